@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.20)
+project(crawler VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CRAWLER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CRAWLER_WERROR "Treat warnings in our own code as errors" ON)
+option(CRAWLER_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+if(CRAWLER_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+# Bullet: the double-precision build, flags and libraries from ONE .pc file (DESIGN.md pitfall).
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(GTest REQUIRED)
+
+# Warnings for our own targets only (third-party headers come in as SYSTEM).
+function(crawler_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wno-sign-conversion)
+  if(CRAWLER_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+enable_testing()
+
+# Modules in dependency order: robot <- sim <- env <- {policy, is, ga} <- learn <- experiment;
+# render <- robot. A module folder without a CMakeLists.txt is not built yet.
+set(CRAWLER_MODULES robot sim env policy is ga learn render experiment)
+foreach(module ${CRAWLER_MODULES})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/${module}/CMakeLists.txt)
+    add_subdirectory(lib/${module})
+  endif()
+endforeach()
+
+add_subdirectory(app)
+add_subdirectory(tests)
+if(CRAWLER_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,79 @@
+// CrawlerEnv: a URDF robot in Bullet behind the Env interface (paper 4.1-4.2, generalised).
+//
+// observation (S = J + T): actuated joint positions normalised to [0,1] by their limits, then the
+//   touch bits (0/1) of the touch sensors, in RobotModel order.
+// action (J): servo targets in [0,1], mapped linearly onto [lower, upper] of each joint.
+// step: the servos drive toward the targets and physics runs until every joint is within
+//   `target_tolerance` of its target (Reached), or a touch bit changes and stays changed for
+//   `touch_debounce` substeps (TouchChanged), or `step_timeout` of sim time passes (Timeout),
+//   or the state turns non-finite or runaway (Fault).
+// reward: forward speed of the body along world +x over the step, in cm/s, with the duration
+//   floored at `min_reward_duration` so a step cut short by contact does not divide jitter by
+//   a few milliseconds.
+// reset: a fresh Bullet world every episode (bit-exact replays), the robot placed at its rest
+//   pose and settled for `settle_time` with the servos holding `rest_action`.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "env/env.hpp"
+#include "robot/robot_model.hpp"
+
+namespace crawler::env {
+
+struct CrawlerEnvConfig {
+  double physics_hz = 240.0;          // fixed physics rate [Hz]
+  int solver_iterations = 10;         // Bullet constraint solver iterations
+  double gravity = 9.81;              // [m/s^2]
+  double ground_friction = 1.0;       // multiplied with each link's lateral friction
+  double target_tolerance = 0.02;     // fraction of each joint's range counted as "reached"
+  double step_timeout = 1.0;          // longest step [s]
+  int touch_debounce = 3;             // substeps a changed touch bit must persist
+  double touch_distance = 0.002;      // contact points closer than this count as touch [m]
+  double min_reward_duration = 0.05;  // floor of the reward's denominator [s]
+  double settle_time = 0.5;           // settling at reset [s]
+  double rest_action = 0.5;           // servo target (in [0,1]) held while settling
+  double servo_gain = 20.0;           // servo speed command per rad of error [1/s]
+  double fault_speed = 50.0;          // any link faster than this [m/s] is a blow-up
+  void validate() const;              // throws std::invalid_argument naming the field
+};
+
+// Pose of every link frame (URDF link frame, not the inertial one) in world coordinates,
+// indexed like RobotModel::links(). The renderer draws from this.
+using LinkPoses = std::vector<Eigen::Isometry3d>;
+
+class CrawlerEnv : public Env {
+ public:
+  CrawlerEnv(std::shared_ptr<const robot::RobotModel> model, CrawlerEnvConfig config = {});
+  ~CrawlerEnv() override;
+  CrawlerEnv(const CrawlerEnv&) = delete;
+  CrawlerEnv& operator=(const CrawlerEnv&) = delete;
+
+  const Spaces& spaces() const override { return spaces_; }
+  Eigen::VectorXd reset(std::uint64_t seed) override;
+  StepResult step(const Eigen::VectorXd& action) override;
+  std::uint64_t totalSteps() const override { return total_steps_; }
+  std::uint64_t totalSubsteps() const override { return total_substeps_; }
+  std::string describe() const override;
+
+  // For rendering and tests: called after every physics substep of step() when set.
+  void setSubstepObserver(std::function<void(double sim_time)> observer);
+  LinkPoses linkPoses() const;
+  Eigen::Vector3d bodyPosition() const;        // root link origin in world [m]
+  Eigen::VectorXd jointPositions() const;      // actuated joints [rad or m] (J)
+  double simTime() const;                      // since reset [s]
+  const robot::RobotModel& model() const { return *model_; }
+  const CrawlerEnvConfig& config() const { return config_; }
+
+ private:
+  struct Impl;
+  std::shared_ptr<const robot::RobotModel> model_;
+  CrawlerEnvConfig config_;
+  Spaces spaces_;
+  std::unique_ptr<Impl> impl_;
+  std::uint64_t total_steps_ = 0, total_substeps_ = 0;
+};
+
+}  // namespace crawler::env

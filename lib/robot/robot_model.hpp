@@ -1,0 +1,121 @@
+// RobotModel: the immutable description of a robot, parsed once from URDF and shared read-only
+// (also across threads) by the simulator, the environment and the renderer.
+//
+// Conventions taken from the URDF, never from names in code:
+//  - actuated joints are the non-fixed joints, in the order their <joint> elements appear in the
+//    file; observation size S = J + T, action size J;
+//  - touch sensors are Gazebo-style `<gazebo reference="LINK"><sensor type="contact"/></gazebo>`,
+//    in file order;
+//  - friction is Bullet's `<contact><lateral_friction value=".."/></contact>` inside `<link>`.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace crawler::robot {
+
+// Every loading problem: what() is one line "SOURCE: ELEMENT: problem".
+class UrdfError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class JointType { Revolute, Continuous, Prismatic, Fixed };
+const char* toString(JointType type);
+
+struct Geometry {
+  enum class Kind { Box, Cylinder, Sphere, Mesh };
+  Kind kind = Kind::Box;
+  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  // full extents x, y, z [m] (box)
+  double radius = 0.0;                                  // [m] (cylinder, sphere)
+  double length = 0.0;                                  // along local z [m] (cylinder)
+  std::string mesh_file;                                // resolved path (mesh)
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  // (mesh)
+};
+const char* toString(Geometry::Kind kind);
+
+struct Visual {
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // in the link frame
+  Geometry geometry;
+  Eigen::Vector4d rgba{0.7, 0.7, 0.7, 1.0};  // material colour, grey when none is given
+};
+
+struct Collision {
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // in the link frame
+  Geometry geometry;
+};
+
+struct Inertial {
+  double mass = 0.0;                                          // [kg], > 0
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // COM frame in the link frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();          // about the COM, in `origin` axes
+};
+
+struct Link {
+  std::string name;
+  int parent_joint = -1;          // index into RobotModel::joints(), -1 for the root
+  std::vector<int> child_joints;  // indices into joints(), in file order
+  Inertial inertial;
+  std::vector<Visual> visuals;
+  std::vector<Collision> collisions;
+  std::optional<double> lateral_friction;  // Bullet <contact><lateral_friction>
+};
+
+struct Joint {
+  std::string name;
+  JointType type = JointType::Fixed;
+  int parent_link = -1;                                       // index into links()
+  int child_link = -1;                                        // index into links()
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // child frame in parent frame
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();            // unit, in the child frame
+  double lower = 0.0;     // [rad] or [m]; continuous joints: -pi
+  double upper = 0.0;     // [rad] or [m]; continuous joints: +pi
+  double effort = 0.0;    // max torque [N m] or force [N], > 0 when actuated
+  double velocity = 0.0;  // max speed [rad/s] or [m/s], > 0 when actuated
+  double damping = 0.0;
+  double friction = 0.0;
+};
+
+struct TouchSensor {
+  std::string name;
+  int link = -1;  // index into links()
+};
+
+class RobotModel {
+ public:
+  const std::string& name() const { return name_; }
+  const std::string& source() const { return source_; }  // file path or "<string>"
+  const std::vector<Link>& links() const { return links_; }
+  const std::vector<Joint>& joints() const { return joints_; }
+  int rootLink() const { return root_link_; }
+  // Links ordered so every parent comes before its children (depth first, file order).
+  const std::vector<int>& topologicalLinks() const { return topo_links_; }
+  const std::vector<int>& actuatedJoints() const { return actuated_; }  // indices into joints()
+  const std::vector<TouchSensor>& touchSensors() const { return sensors_; }
+
+  int actionSize() const { return static_cast<int>(actuated_.size()); }                // J
+  int observationSize() const { return actionSize() + static_cast<int>(sensors_.size()); }  // S
+  int linkIndex(const std::string& name) const;  // -1 when absent
+  double totalMass() const;
+
+ private:
+  friend class ModelBuilder;
+  std::string name_, source_;
+  std::vector<Link> links_;
+  std::vector<Joint> joints_;
+  int root_link_ = -1;
+  std::vector<int> topo_links_;
+  std::vector<int> actuated_;
+  std::vector<TouchSensor> sensors_;
+};
+
+// Load from a file; relative paths in the file resolve against its folder.
+RobotModel loadUrdfFile(const std::string& path);
+// Load from text; `source` names it in error messages.
+RobotModel loadUrdfString(const std::string& xml, const std::string& source = "<string>");
+
+}  // namespace crawler::robot
