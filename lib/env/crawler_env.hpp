@@ -10,8 +10,10 @@
 // reward: forward speed of the body along world +x over the step, in cm/s, with the duration
 //   floored at `min_reward_duration` so a step cut short by contact does not divide jitter by
 //   a few milliseconds.
-// reset: a fresh Bullet world every episode (bit-exact replays), the robot placed at its rest
-//   pose and settled for `settle_time` with the servos holding `rest_action`.
+// reset: a fresh Bullet world every episode (bit-exact replays), the robot in its rest pose
+//   (every actuated joint at 0, clamped into its limits: the URDF as drawn), its lowest
+//   collision point `drop_height` above the ground, settled for `settle_time` with the servos
+//   holding the rest pose. CrawlerEnv is deterministic: the seed of reset() changes nothing.
 #pragma once
 
 #include <cstdint>
@@ -34,9 +36,9 @@ struct CrawlerEnvConfig {
   double touch_distance = 0.002;      // contact points closer than this count as touch [m]
   double min_reward_duration = 0.05;  // floor of the reward's denominator [s]
   double settle_time = 0.5;           // settling at reset [s]
-  double rest_action = 0.5;           // servo target (in [0,1]) held while settling
+  double drop_height = 0.002;         // gap under the lowest collider at reset [m]
   double servo_gain = 20.0;           // servo speed command per rad of error [1/s]
-  double fault_speed = 50.0;          // any link faster than this [m/s] is a blow-up
+  double fault_speed = 50.0;          // base or joint speed above this [m/s, rad/s]: blow-up
   void validate() const;              // throws std::invalid_argument naming the field
 };
 

@@ -1,0 +1,47 @@
+// `crawler inspect URDF`: the model summary a user checks before training a new arm.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "robot/robot_model.hpp"
+
+namespace crawler::app {
+
+void addInspectCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("inspect", "Print a URDF robot's links, actuated joints, touch "
+                                            "sensors and the sizes learning will use");
+  auto path = std::make_shared<std::string>();
+  cmd->add_option("urdf", *path, "URDF file")->required();
+  cmd->callback([path] {
+    const robot::RobotModel m = robot::loadUrdfFile(*path);
+    std::printf("robot %s (%s)\n", m.name().c_str(), m.source().c_str());
+    std::printf("links %zu, total mass %.3f kg, root '%s'\n", m.links().size(), m.totalMass(),
+                m.links()[static_cast<std::size_t>(m.rootLink())].name.c_str());
+    for (int li : m.topologicalLinks()) {
+      const auto& l = m.links()[static_cast<std::size_t>(li)];
+      std::printf("  link %-14s mass %.3f kg  visuals %zu  collisions %zu", l.name.c_str(),
+                  l.inertial.mass, l.visuals.size(), l.collisions.size());
+      if (l.lateral_friction) std::printf("  friction %.2f", *l.lateral_friction);
+      std::printf("\n");
+    }
+    std::printf("actuated joints (action order) J = %d\n", m.actionSize());
+    for (int ji : m.actuatedJoints()) {
+      const auto& j = m.joints()[static_cast<std::size_t>(ji)];
+      std::printf("  joint %-12s %-10s %s -> %s  limits [%.3f, %.3f]  effort %.2f  velocity %.2f\n",
+                  j.name.c_str(), robot::toString(j.type),
+                  m.links()[static_cast<std::size_t>(j.parent_link)].name.c_str(),
+                  m.links()[static_cast<std::size_t>(j.child_link)].name.c_str(), j.lower, j.upper,
+                  j.effort, j.velocity);
+    }
+    std::printf("touch sensors T = %zu\n", m.touchSensors().size());
+    for (const auto& s : m.touchSensors())
+      std::printf("  sensor %-12s on link %s\n", s.name.c_str(),
+                  m.links()[static_cast<std::size_t>(s.link)].name.c_str());
+    const int S = m.observationSize(), J = m.actionSize();
+    std::printf("observation S = J + T = %d, action J = %d, policy parameters (2S+1)*J = %d\n", S,
+                J, (2 * S + 1) * J);
+  });
+}
+
+}  // namespace crawler::app

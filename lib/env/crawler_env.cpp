@@ -1,0 +1,220 @@
+#include "env/crawler_env.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/world.hpp"
+
+namespace crawler::env {
+namespace {
+
+[[noreturn]] void bad(const std::string& field, const std::string& why) {
+  throw std::invalid_argument("env config: " + field + " " + why);
+}
+
+// Lowest z of a link's collision geometry with the link frame at `pose`.
+double lowestPoint(const robot::Link& link, const Eigen::Isometry3d& pose) {
+  double z = std::numeric_limits<double>::infinity();
+  for (const auto& c : link.collisions) {
+    const Eigen::Isometry3d t = pose * c.origin;
+    const auto& g = c.geometry;
+    switch (g.kind) {
+      case robot::Geometry::Kind::Box:
+        for (int k = 0; k < 8; ++k) {
+          const Eigen::Vector3d corner(k & 1 ? 0.5 : -0.5, k & 2 ? 0.5 : -0.5, k & 4 ? 0.5 : -0.5);
+          z = std::min(z, (t * corner.cwiseProduct(g.box_size)).z());
+        }
+        break;
+      case robot::Geometry::Kind::Sphere: z = std::min(z, t.translation().z() - g.radius); break;
+      case robot::Geometry::Kind::Cylinder: {
+        const Eigen::Vector3d axis = t.linear().col(2);
+        const double rim = g.radius * std::sqrt(std::max(0.0, 1.0 - axis.z() * axis.z()));
+        for (double end : {-0.5, 0.5})
+          z = std::min(z, (t.translation() + end * g.length * axis).z() - rim);
+        break;
+      }
+      case robot::Geometry::Kind::Mesh: break;
+    }
+  }
+  return z;
+}
+
+}  // namespace
+
+void CrawlerEnvConfig::validate() const {
+  if (!(physics_hz >= 30.0 && physics_hz <= 100000.0)) bad("physics_hz", "must be in [30, 1e5]");
+  if (solver_iterations < 1) bad("solver_iterations", "must be >= 1");
+  if (!(gravity >= 0.0)) bad("gravity", "must be >= 0");
+  if (!(ground_friction >= 0.0)) bad("ground_friction", "must be >= 0");
+  if (!(target_tolerance > 0.0 && target_tolerance < 0.5)) bad("target_tolerance", "must be in (0, 0.5)");
+  if (!(step_timeout > 0.0)) bad("step_timeout", "must be > 0");
+  if (touch_debounce < 1) bad("touch_debounce", "must be >= 1");
+  if (!(touch_distance >= 0.0)) bad("touch_distance", "must be >= 0");
+  if (!(min_reward_duration >= 0.0)) bad("min_reward_duration", "must be >= 0");
+  if (!(settle_time >= 0.0)) bad("settle_time", "must be >= 0");
+  if (!(drop_height >= 0.0)) bad("drop_height", "must be >= 0");
+  if (!(servo_gain > 0.0)) bad("servo_gain", "must be > 0");
+  if (!(fault_speed > 0.0)) bad("fault_speed", "must be > 0");
+}
+
+struct CrawlerEnv::Impl {
+  sim::WorldConfig world_config;
+  std::unique_ptr<sim::World> world;
+  Eigen::VectorXd rest;                 // rest joint positions (J)
+  Eigen::VectorXd lower, range;         // actuated joint limits (J)
+  std::vector<bool> touch;              // debounced touch state (T)
+  std::vector<int> touch_pending;       // substeps the raw state has differed (T)
+  bool faulted = false;
+  std::function<void(double)> observer;
+};
+
+CrawlerEnv::CrawlerEnv(std::shared_ptr<const robot::RobotModel> model, CrawlerEnvConfig config)
+    : model_(std::move(model)), config_(config), impl_(std::make_unique<Impl>()) {
+  if (!model_) throw std::invalid_argument("CrawlerEnv: no model");
+  config_.validate();
+  const int J = model_->actionSize();
+  const int S = model_->observationSize();
+  spaces_.observation = Box{Eigen::VectorXd::Zero(S), Eigen::VectorXd::Ones(S)};
+  spaces_.action = Box{Eigen::VectorXd::Zero(J), Eigen::VectorXd::Ones(J)};
+  auto& m = *impl_;
+  m.lower.resize(J);
+  m.range.resize(J);
+  m.rest = Eigen::VectorXd::Zero(J);
+  for (int a = 0; a < J; ++a) {
+    const auto& j = model_->joints()[static_cast<std::size_t>(model_->actuatedJoints()[static_cast<std::size_t>(a)])];
+    m.lower[a] = j.lower;
+    m.range[a] = j.upper - j.lower;
+    m.rest[a] = std::clamp(0.0, j.lower, j.upper);
+  }
+  m.world_config.physics_hz = config_.physics_hz;
+  m.world_config.solver_iterations = config_.solver_iterations;
+  m.world_config.gravity = config_.gravity;
+  m.world_config.ground_friction = config_.ground_friction;
+  m.world_config.servo_gain = config_.servo_gain;
+  m.world_config.touch_distance = config_.touch_distance;
+  // place the robot so its lowest collider in the rest pose hangs drop_height above the ground
+  {
+    sim::World probe(*model_, m.world_config, m.rest);
+    const auto poses = probe.linkPoses();
+    double z = std::numeric_limits<double>::infinity();
+    for (std::size_t li = 0; li < poses.size(); ++li)
+      z = std::min(z, lowestPoint(model_->links()[li], poses[li]));
+    if (!std::isfinite(z)) throw std::invalid_argument(model_->source() + ": robot has no collision geometry");
+    m.world_config.base_position = Eigen::Vector3d(0, 0, -z + config_.drop_height);
+  }
+  reset(0);
+}
+
+CrawlerEnv::~CrawlerEnv() = default;
+
+Eigen::VectorXd CrawlerEnv::reset(std::uint64_t /*seed*/) {
+  auto& m = *impl_;
+  m.world = std::make_unique<sim::World>(*model_, m.world_config, m.rest);
+  m.world->setServoTargets(m.rest);
+  const auto settle = static_cast<long>(std::lround(config_.settle_time * config_.physics_hz));
+  for (long k = 0; k < settle; ++k) m.world->step();
+  m.faulted = !m.world->finite();
+  m.touch = m.world->touches();
+  m.touch_pending.assign(m.touch.size(), 0);
+  Eigen::VectorXd obs(model_->observationSize());
+  const Eigen::VectorXd q = m.world->jointPositions();
+  const int J = model_->actionSize();
+  for (int a = 0; a < J; ++a) obs[a] = std::clamp((q[a] - m.lower[a]) / m.range[a], 0.0, 1.0);
+  for (std::size_t s = 0; s < m.touch.size(); ++s) obs[J + static_cast<Eigen::Index>(s)] = m.touch[s] ? 1.0 : 0.0;
+  return obs;
+}
+
+StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
+  auto& m = *impl_;
+  const int J = model_->actionSize();
+  if (action.size() != J)
+    throw std::invalid_argument("CrawlerEnv::step: action size " + std::to_string(action.size()) +
+                                " != " + std::to_string(J));
+  if (!action.allFinite()) throw std::invalid_argument("CrawlerEnv::step: non-finite action");
+  ++total_steps_;
+  StepResult r;
+  auto observe = [&] {
+    Eigen::VectorXd obs(model_->observationSize());
+    const Eigen::VectorXd q = m.world->jointPositions();
+    for (int a = 0; a < J; ++a) {
+      const double x = (q[a] - m.lower[a]) / m.range[a];
+      obs[a] = std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : 0.5;
+    }
+    for (std::size_t s = 0; s < m.touch.size(); ++s)
+      obs[J + static_cast<Eigen::Index>(s)] = m.touch[s] ? 1.0 : 0.0;
+    return obs;
+  };
+  if (m.faulted) {
+    r.observation = observe();
+    r.end = StepEnd::Fault;
+    return r;
+  }
+  const Eigen::VectorXd a = action.cwiseMax(0.0).cwiseMin(1.0);
+  const Eigen::VectorXd target = m.lower + a.cwiseProduct(m.range);
+  m.world->setServoTargets(target);
+  const double x0 = m.world->basePosition().x();
+  const double t0 = m.world->time();
+  const long max_substeps =
+      std::max(1L, static_cast<long>(std::lround(config_.step_timeout * config_.physics_hz)));
+  const Eigen::VectorXd tolerance = config_.target_tolerance * m.range;
+  r.end = StepEnd::Timeout;
+  for (long k = 0; k < max_substeps; ++k) {
+    m.world->step();
+    ++r.substeps;
+    if (m.observer) m.observer(m.world->time());
+    if (!m.world->finite() || m.world->maxLinkSpeed() > config_.fault_speed) {
+      m.faulted = true;
+      r.end = StepEnd::Fault;
+      break;
+    }
+    bool changed = false;
+    for (std::size_t s = 0; s < m.touch.size(); ++s) {
+      if (m.world->touching(static_cast<int>(s)) != m.touch[s]) {
+        if (++m.touch_pending[s] >= config_.touch_debounce) {
+          m.touch[s] = !m.touch[s];
+          m.touch_pending[s] = 0;
+          changed = true;
+        }
+      } else {
+        m.touch_pending[s] = 0;
+      }
+    }
+    if (changed) {
+      r.end = StepEnd::TouchChanged;
+      break;
+    }
+    const Eigen::VectorXd q = m.world->jointPositions();
+    if (((q - target).cwiseAbs().array() <= tolerance.array()).all()) {
+      r.end = StepEnd::Reached;
+      break;
+    }
+  }
+  total_substeps_ += static_cast<std::uint64_t>(r.substeps);
+  r.sim_seconds = m.world->time() - t0;
+  r.observation = observe();
+  if (r.end != StepEnd::Fault) {
+    const double dx = m.world->basePosition().x() - x0;
+    r.reward = 100.0 * dx / std::max(r.sim_seconds, config_.min_reward_duration);  // cm/s
+  }
+  return r;
+}
+
+std::string CrawlerEnv::describe() const {
+  std::ostringstream o;
+  o << "CrawlerEnv(" << model_->source() << ", J=" << model_->actionSize()
+    << ", T=" << model_->touchSensors().size() << ", " << config_.physics_hz << " Hz, timeout "
+    << config_.step_timeout << " s, reward cm/s)";
+  return o.str();
+}
+
+void CrawlerEnv::setSubstepObserver(std::function<void(double)> observer) {
+  impl_->observer = std::move(observer);
+}
+LinkPoses CrawlerEnv::linkPoses() const { return impl_->world->linkPoses(); }
+Eigen::Vector3d CrawlerEnv::bodyPosition() const { return impl_->world->basePosition(); }
+Eigen::VectorXd CrawlerEnv::jointPositions() const { return impl_->world->jointPositions(); }
+double CrawlerEnv::simTime() const { return impl_->world->time(); }
+
+}  // namespace crawler::env

@@ -1,0 +1,370 @@
+#include "robot/robot_model.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <map>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <console_bridge/console.h>
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+
+namespace crawler::robot {
+
+const char* toString(JointType type) {
+  switch (type) {
+    case JointType::Revolute: return "revolute";
+    case JointType::Continuous: return "continuous";
+    case JointType::Prismatic: return "prismatic";
+    case JointType::Fixed: return "fixed";
+  }
+  return "?";
+}
+
+const char* toString(Geometry::Kind kind) {
+  switch (kind) {
+    case Geometry::Kind::Box: return "box";
+    case Geometry::Kind::Cylinder: return "cylinder";
+    case Geometry::Kind::Sphere: return "sphere";
+    case Geometry::Kind::Mesh: return "mesh";
+  }
+  return "?";
+}
+
+int RobotModel::linkIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < links_.size(); ++i)
+    if (links_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+double RobotModel::totalMass() const {
+  double m = 0.0;
+  for (const auto& l : links_) m += l.inertial.mass;
+  return m;
+}
+
+namespace {
+
+constexpr std::size_t kMaxUrdfBytes = 16u << 20;  // larger files are refused, not parsed
+
+// urdfdom reports through console_bridge's global handler; collect its errors instead of
+// letting it print, so the caller gets one line. The handler is global, hence the mutex.
+class CollectingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+  }
+  std::string first_error;
+};
+std::mutex& urdfdomMutex() {
+  static std::mutex m;
+  return m;
+}
+
+Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  Eigen::Quaterniond q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  t.linear() = q.normalized().toRotationMatrix();
+  return t;
+}
+
+bool finite(const Eigen::Isometry3d& t) { return t.matrix().allFinite(); }
+
+std::string oneLine(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  while (!s.empty() && (s.back() == ' ' || s.back() == '.')) s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+// Builds a RobotModel from urdfdom's tree plus the extensions urdfdom ignores.
+class ModelBuilder {
+ public:
+  ModelBuilder(std::string source, std::string base_dir)
+      : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
+
+  [[noreturn]] void fail(const std::string& element, const std::string& problem) const {
+    throw UrdfError(source_ + ": " + element + ": " + oneLine(problem));
+  }
+
+  RobotModel build(const std::string& xml) {
+    if (xml.size() > kMaxUrdfBytes)
+      fail("file", "too large (" + std::to_string(xml.size()) + " bytes, limit " +
+                       std::to_string(kMaxUrdfBytes) + ")");
+    readXml(xml);
+    urdf::ModelInterfaceSharedPtr urdf_model;
+    {
+      std::lock_guard<std::mutex> lock(urdfdomMutex());
+      CollectingHandler handler;
+      console_bridge::useOutputHandler(&handler);
+      try {
+        urdf_model = urdf::parseURDF(xml);
+      } catch (const std::exception& e) {
+        handler.first_error = e.what();
+      }
+      console_bridge::restorePreviousOutputHandler();
+      if (!urdf_model)
+        fail("robot", handler.first_error.empty() ? "urdfdom rejected the model"
+                                                  : handler.first_error);
+    }
+    convert(*urdf_model);
+    return std::move(model_);
+  }
+
+ private:
+  // Pass 1 over the raw XML: well-formedness with a line number, file order of links and joints,
+  // Bullet <contact> friction, Gazebo contact sensors, and the checks urdfdom does not make.
+  void readXml(const std::string& xml) {
+    tinyxml2::XMLDocument doc;
+    if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
+      fail("xml", std::string("malformed XML at line ") + std::to_string(doc.ErrorLineNum()) +
+                      ": " + doc.ErrorName());
+    const auto* robot = doc.FirstChildElement("robot");
+    if (!robot) fail("xml", "no <robot> element");
+    for (const auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
+      const char* name = e->Attribute("name");
+      if (!name) fail("link", "a <link> has no name");
+      link_order_.push_back(name);
+      const std::string where = std::string("link '") + name + "'";
+      const auto* inertial = e->FirstChildElement("inertial");
+      if (!inertial) fail(where, "no <inertial> (every link needs a mass and an inertia)");
+      const auto* mass = inertial->FirstChildElement("mass");
+      double m = 0.0;
+      if (!mass || mass->QueryDoubleAttribute("value", &m) != tinyxml2::XML_SUCCESS)
+        fail(where, "<inertial> has no <mass value=..>");
+      if (!(m > 0.0) || !std::isfinite(m))
+        fail(where, "mass must be positive and finite, got " + std::to_string(m));
+      if (const auto* contact = e->FirstChildElement("contact")) {
+        if (const auto* lf = contact->FirstChildElement("lateral_friction")) {
+          double mu = 0.0;
+          if (lf->QueryDoubleAttribute("value", &mu) != tinyxml2::XML_SUCCESS || !(mu >= 0.0) ||
+              !std::isfinite(mu))
+            fail(where, "<contact><lateral_friction value=..> must be a number >= 0");
+          friction_[name] = mu;
+        }
+      }
+    }
+    for (const auto* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+      const char* name = e->Attribute("name");
+      if (!name) fail("joint", "a <joint> has no name");
+      const char* type = e->Attribute("type");
+      const std::string t = type ? type : "";
+      if (t != "revolute" && t != "continuous" && t != "prismatic" && t != "fixed")
+        fail(std::string("joint '") + name + "'",
+             "unsupported joint type '" + t + "' (revolute, continuous, prismatic, fixed)");
+      joint_order_.push_back(name);
+    }
+    for (const auto* g = robot->FirstChildElement("gazebo"); g;
+         g = g->NextSiblingElement("gazebo")) {
+      for (const auto* s = g->FirstChildElement("sensor"); s; s = s->NextSiblingElement("sensor")) {
+        const char* type = s->Attribute("type");
+        if (!type || std::string(type) != "contact") continue;
+        const char* ref = g->Attribute("reference");
+        const char* name = s->Attribute("name");
+        const std::string sname = name ? name : std::string("sensor_") + std::to_string(sensors_.size());
+        if (!ref) fail("sensor '" + sname + "'", "<gazebo> holding a contact sensor has no reference link");
+        sensors_.emplace_back(sname, ref);
+      }
+    }
+  }
+
+  Geometry convertGeometry(const urdf::GeometrySharedPtr& g, const std::string& where) const {
+    if (!g) fail(where, "no geometry");
+    Geometry out;
+    switch (g->type) {
+      case urdf::Geometry::BOX: {
+        const auto& b = static_cast<const urdf::Box&>(*g);
+        out.kind = Geometry::Kind::Box;
+        out.box_size = Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
+        if (!(out.box_size.minCoeff() > 0.0) || !out.box_size.allFinite())
+          fail(where, "box size must be positive");
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& c = static_cast<const urdf::Cylinder&>(*g);
+        out.kind = Geometry::Kind::Cylinder;
+        out.radius = c.radius;
+        out.length = c.length;
+        if (!(c.radius > 0.0 && c.length > 0.0) || !std::isfinite(c.radius + c.length))
+          fail(where, "cylinder radius and length must be positive");
+        break;
+      }
+      case urdf::Geometry::SPHERE: {
+        const auto& s = static_cast<const urdf::Sphere&>(*g);
+        out.kind = Geometry::Kind::Sphere;
+        out.radius = s.radius;
+        if (!(s.radius > 0.0) || !std::isfinite(s.radius)) fail(where, "sphere radius must be positive");
+        break;
+      }
+      case urdf::Geometry::MESH: {
+        const auto& m = static_cast<const urdf::Mesh&>(*g);
+        fail(where, "mesh geometry ('" + m.filename + "') is not supported yet (box, cylinder, sphere)");
+      }
+    }
+    return out;
+  }
+
+  void convert(const urdf::ModelInterface& u) {
+    model_.name_ = u.getName();
+    model_.source_ = source_;
+    // links in file order
+    for (const auto& name : link_order_) {
+      auto it = u.links_.find(name);
+      if (it == u.links_.end()) fail("link '" + name + "'", "missing from the parsed model");
+      const urdf::Link& ul = *it->second;
+      const std::string where = "link '" + name + "'";
+      Link l;
+      l.name = name;
+      const auto& in = *ul.inertial;  // presence checked in readXml
+      l.inertial.mass = in.mass;
+      l.inertial.origin = toIsometry(in.origin);
+      l.inertial.inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      if (!l.inertial.inertia.allFinite() || !finite(l.inertial.origin))
+        fail(where, "inertial has non-finite values");
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(l.inertial.inertia);
+      if (eig.eigenvalues().minCoeff() <= 0.0)
+        fail(where, "inertia matrix must be positive definite");
+      for (const auto& v : ul.visual_array) {
+        if (!v) continue;
+        Visual vis;
+        vis.origin = toIsometry(v->origin);
+        vis.geometry = convertGeometry(v->geometry, where + " <visual>");
+        if (v->material) {
+          const auto& c = v->material->color;
+          vis.rgba = Eigen::Vector4d(c.r, c.g, c.b, c.a);
+        }
+        l.visuals.push_back(vis);
+      }
+      for (const auto& c : ul.collision_array) {
+        if (!c) continue;
+        Collision col;
+        col.origin = toIsometry(c->origin);
+        col.geometry = convertGeometry(c->geometry, where + " <collision>");
+        l.collisions.push_back(col);
+      }
+      if (auto f = friction_.find(name); f != friction_.end()) l.lateral_friction = f->second;
+      model_.links_.push_back(std::move(l));
+    }
+    // joints in file order
+    for (const auto& name : joint_order_) {
+      auto it = u.joints_.find(name);
+      if (it == u.joints_.end()) fail("joint '" + name + "'", "missing from the parsed model");
+      const urdf::Joint& uj = *it->second;
+      const std::string where = "joint '" + name + "'";
+      Joint j;
+      j.name = name;
+      switch (uj.type) {
+        case urdf::Joint::REVOLUTE: j.type = JointType::Revolute; break;
+        case urdf::Joint::CONTINUOUS: j.type = JointType::Continuous; break;
+        case urdf::Joint::PRISMATIC: j.type = JointType::Prismatic; break;
+        case urdf::Joint::FIXED: j.type = JointType::Fixed; break;
+        default: fail(where, "unsupported joint type");
+      }
+      j.parent_link = model_.linkIndex(uj.parent_link_name);
+      j.child_link = model_.linkIndex(uj.child_link_name);
+      if (j.parent_link < 0) fail(where, "parent link '" + uj.parent_link_name + "' does not exist");
+      if (j.child_link < 0) fail(where, "child link '" + uj.child_link_name + "' does not exist");
+      j.origin = toIsometry(uj.parent_to_joint_origin_transform);
+      if (!finite(j.origin)) fail(where, "origin has non-finite values");
+      j.axis = Eigen::Vector3d(uj.axis.x, uj.axis.y, uj.axis.z);
+      if (j.type != JointType::Fixed) {
+        if (!j.axis.allFinite() || j.axis.norm() < 1e-9) fail(where, "axis must be a non-zero vector");
+        j.axis.normalize();
+      }
+      if (uj.dynamics) {
+        j.damping = uj.dynamics->damping;
+        j.friction = uj.dynamics->friction;
+      }
+      if (j.type == JointType::Revolute || j.type == JointType::Prismatic) {
+        if (!uj.limits) fail(where, "needs <limit lower upper effort velocity>");
+        j.lower = uj.limits->lower;
+        j.upper = uj.limits->upper;
+        if (!std::isfinite(j.lower) || !std::isfinite(j.upper))
+          fail(where, "limits must be finite");
+        if (j.lower > j.upper)
+          fail(where, "lower limit " + std::to_string(j.lower) + " > upper limit " +
+                          std::to_string(j.upper));
+        if (j.lower == j.upper) fail(where, "lower limit equals upper limit (no range to actuate)");
+      } else if (j.type == JointType::Continuous) {
+        j.lower = -M_PI;
+        j.upper = M_PI;
+      }
+      if (j.type != JointType::Fixed) {
+        if (!uj.limits) fail(where, "needs <limit effort velocity> for its servo");
+        j.effort = uj.limits->effort;
+        j.velocity = uj.limits->velocity;
+        if (!(j.effort > 0.0) || !std::isfinite(j.effort)) fail(where, "effort must be positive");
+        if (!(j.velocity > 0.0) || !std::isfinite(j.velocity))
+          fail(where, "velocity must be positive");
+      }
+      const int ji = static_cast<int>(model_.joints_.size());
+      auto& child = model_.links_[static_cast<std::size_t>(j.child_link)];
+      if (child.parent_joint >= 0) fail(where, "link '" + child.name + "' has two parent joints");
+      child.parent_joint = ji;
+      model_.links_[static_cast<std::size_t>(j.parent_link)].child_joints.push_back(ji);
+      if (j.type != JointType::Fixed) model_.actuated_.push_back(ji);
+      model_.joints_.push_back(j);
+    }
+    // the tree: exactly one root, every link reachable once (no loops)
+    for (std::size_t i = 0; i < model_.links_.size(); ++i) {
+      if (model_.links_[i].parent_joint >= 0) continue;
+      if (model_.root_link_ >= 0)
+        fail("robot", "more than one root link ('" + model_.links_[static_cast<std::size_t>(model_.root_link_)].name +
+                          "' and '" + model_.links_[i].name + "')");
+      model_.root_link_ = static_cast<int>(i);
+    }
+    if (model_.root_link_ < 0) fail("robot", "no root link (the joints form a loop)");
+    std::function<void(int)> visit = [&](int li) {
+      model_.topo_links_.push_back(li);
+      for (int ji : model_.links_[static_cast<std::size_t>(li)].child_joints)
+        visit(model_.joints_[static_cast<std::size_t>(ji)].child_link);
+    };
+    visit(model_.root_link_);
+    if (model_.topo_links_.size() != model_.links_.size())
+      fail("robot", "kinematic loop: some links are not reachable from the root");
+    if (model_.actuated_.empty()) fail("robot", "no actuated joint (revolute, continuous or prismatic)");
+    for (const auto& [sname, ref] : sensors_) {
+      const int li = model_.linkIndex(ref);
+      if (li < 0) fail("sensor '" + sname + "'", "names link '" + ref + "', which does not exist");
+      if (model_.links_[static_cast<std::size_t>(li)].collisions.empty())
+        fail("sensor '" + sname + "'", "link '" + ref + "' has no <collision> to touch with");
+      model_.sensors_.push_back(TouchSensor{sname, li});
+    }
+  }
+
+  std::string source_, base_dir_;
+  RobotModel model_;
+  std::vector<std::string> link_order_, joint_order_;
+  std::map<std::string, double> friction_;
+  std::vector<std::pair<std::string, std::string>> sensors_;
+};
+
+RobotModel loadUrdfString(const std::string& xml, const std::string& source) {
+  return ModelBuilder(source, ".").build(xml);
+}
+
+RobotModel loadUrdfFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UrdfError(path + ": file: cannot open (" + std::strerror(errno) + ")");
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg()));
+  if (size > kMaxUrdfBytes)
+    throw UrdfError(path + ": file: too large (" + std::to_string(size) + " bytes, limit " +
+                    std::to_string(kMaxUrdfBytes) + ")");
+  in.seekg(0);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw UrdfError(path + ": file: read error");
+  const auto slash = path.find_last_of('/');
+  return ModelBuilder(path, slash == std::string::npos ? "." : path.substr(0, slash)).build(text.str());
+}
+
+}  // namespace crawler::robot

@@ -1,0 +1,71 @@
+// World: a Bullet multibody world built from a RobotModel — a floating-base btMultiBody,
+// a static ground plane, joint-limit constraints and one speed-bounded position servo per
+// actuated joint. Mutable simulation state; the RobotModel it reads stays immutable.
+//
+// Conversion follows Bullet's own URDF importer: each Bullet link frame is the URDF link's
+// principal inertial frame; joint pivots and axes are expressed from the joint origins.
+// Everything below this header is Bullet; the header itself exposes Eigen only.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "robot/robot_model.hpp"
+
+namespace crawler::sim {
+
+struct WorldConfig {
+  double physics_hz = 240.0;     // fixed step rate [Hz]
+  int solver_iterations = 10;    // constraint solver iterations
+  double gravity = 9.81;         // [m/s^2], along -z
+  double ground_friction = 1.0;  // Bullet multiplies it with each link's friction
+  double default_friction = 0.5;  // links without <contact><lateral_friction> (Bullet's default)
+  double servo_gain = 20.0;      // commanded joint speed per unit of position error [1/s]
+  double touch_distance = 0.002;  // contact points closer than this are touch [m]
+  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();  // root link origin at build [m]
+};
+
+class World {
+ public:
+  // Builds the world with the actuated joints at `joint_positions` (J; empty = all zero,
+  // clamped into the limits) and the root link origin at config.base_position.
+  World(const robot::RobotModel& model, const WorldConfig& config,
+        const Eigen::VectorXd& joint_positions = {});
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // Servo targets for the actuated joints [rad or m] (J), clamped into the limits.
+  void setServoTargets(const Eigen::VectorXd& targets);
+  // One fixed physics step: servo commands updated from the current state, then Bullet.
+  void step();
+  // The bare Bullet step, with the servo commands left as they are (for benchmarks).
+  void stepBulletOnly();
+
+  double timeStep() const { return 1.0 / config_.physics_hz; }
+  double time() const { return time_; }  // simulated since build [s]
+  long substeps() const { return substeps_; }
+
+  Eigen::VectorXd jointPositions() const;   // actuated joints (J)
+  Eigen::VectorXd jointVelocities() const;  // actuated joints (J)
+  bool touching(int sensor) const;          // sensor indexes RobotModel::touchSensors()
+  std::vector<bool> touches() const;
+  // URDF link frames in world, indexed like RobotModel::links().
+  std::vector<Eigen::Isometry3d> linkPoses() const;
+  Eigen::Vector3d basePosition() const;    // root link origin [m]
+  Eigen::Vector3d baseVelocity() const;    // root COM linear velocity [m/s]
+  double maxLinkSpeed() const;             // largest COM speed of any link [m/s]
+  bool finite() const;                     // every position and velocity finite
+
+ private:
+  struct Impl;
+  const robot::RobotModel& model_;
+  WorldConfig config_;
+  std::unique_ptr<Impl> impl_;
+  double time_ = 0.0;
+  long substeps_ = 0;
+};
+
+}  // namespace crawler::sim
