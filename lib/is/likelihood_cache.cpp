@@ -1,0 +1,150 @@
+#include "is/likelihood_cache.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace crawler::is {
+
+namespace {
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+constexpr double kRebaseNats = 300.0;
+constexpr double kCancelFraction = 0.25;
+}  // namespace
+
+LikelihoodCache::LikelihoodCache(policy::PolicyShape shape) : shape_(shape) {}
+
+void LikelihoodCache::reset(std::vector<Eigen::VectorXd> thetas,
+                            std::vector<env::Episode> episodes) {
+  if (thetas.size() != episodes.size())
+    throw std::invalid_argument("LikelihoodCache::reset: thetas and episodes differ in number");
+  policies_.clear();
+  for (auto& t : thetas) policies_.emplace_back(shape_, std::move(t));
+  episodes_ = std::move(episodes);
+  const int n = size();
+  returns_.resize(n);
+  for (int i = 0; i < n; ++i) returns_(i) = episodes_[std::size_t(i)].meanReward();
+  log_lik_ = recomputeMatrix();
+  row_ref_.resize(n);
+  row_sum_.resize(n);
+  row_peak_.resize(n);
+  row_updates_.assign(std::size_t(n), 0);
+  for (int i = 0; i < n; ++i) resumRow(i);
+}
+
+Eigen::MatrixXd LikelihoodCache::recomputeMatrix() const {
+  const int n = size();
+  Eigen::MatrixXd m(n, n);
+  for (int j = 0; j < n; ++j) {
+    const policy::GaussianPolicy& pj = policies_[std::size_t(j)];
+    for (int i = 0; i < n; ++i) m(i, j) = pj.logProbEpisode(episodes_[std::size_t(i)]);
+  }
+  return m;
+}
+
+Eigen::VectorXd LikelihoodCache::recomputeLogMixtures() const {
+  Eigen::VectorXd out(size());
+  for (int i = 0; i < size(); ++i) out(i) = logSumExp(log_lik_.row(i).transpose());
+  return out;
+}
+
+void LikelihoodCache::resumRow(int i) {
+  const double ref = log_lik_.row(i).maxCoeff();
+  row_ref_(i) = ref;
+  row_sum_(i) = ref == kNegInf ? 0.0 : (log_lik_.row(i).array() - ref).exp().sum();
+  row_peak_(i) = row_sum_(i);
+  row_updates_[std::size_t(i)] = 0;
+  ++row_resums_;
+}
+
+void LikelihoodCache::updateRowEntry(int i, double old_value, double new_value) {
+  const double ref = row_ref_(i);
+  if (ref == kNegInf || new_value - ref > kRebaseNats ||
+      ++row_updates_[std::size_t(i)] >= size()) {
+    resumRow(i);
+    return;
+  }
+  const double added = row_sum_(i) + std::exp(new_value - ref);
+  row_peak_(i) = std::max(row_peak_(i), added);
+  const double s = added - std::exp(old_value - ref);
+  if (!(s > kCancelFraction * row_peak_(i))) {
+    resumRow(i);
+    return;
+  }
+  row_sum_(i) = s;
+}
+
+void LikelihoodCache::replace(int slot, Eigen::VectorXd theta, env::Episode episode) {
+  const int n = size();
+  if (slot < 0 || slot >= n) throw std::out_of_range("LikelihoodCache::replace: bad slot");
+  policies_[std::size_t(slot)] = policy::GaussianPolicy(shape_, std::move(theta));
+  episodes_[std::size_t(slot)] = std::move(episode);
+  returns_(slot) = episodes_[std::size_t(slot)].meanReward();
+  // column: every other episode under the new policy
+  const policy::GaussianPolicy& p_new = policies_[std::size_t(slot)];
+  for (int i = 0; i < n; ++i) {
+    if (i == slot) continue;
+    const double old_value = log_lik_(i, slot);
+    const double new_value = p_new.logProbEpisode(episodes_[std::size_t(i)]);
+    log_lik_(i, slot) = new_value;
+    updateRowEntry(i, old_value, new_value);
+  }
+  // row: the new episode under every policy (itself included)
+  const env::Episode& h = episodes_[std::size_t(slot)];
+  for (int j = 0; j < n; ++j) log_lik_(slot, j) = policies_[std::size_t(j)].logProbEpisode(h);
+  resumRow(slot);
+}
+
+double LikelihoodCache::logMixture(int i) const {
+  if (row_sum_(i) <= 0.0) return kNegInf;
+  return row_ref_(i) + std::log(row_sum_(i));
+}
+
+Eigen::VectorXd LikelihoodCache::logMixtures() const {
+  Eigen::VectorXd out(size());
+  for (int i = 0; i < size(); ++i) out(i) = logMixture(i);
+  return out;
+}
+
+Eigen::VectorXd LikelihoodCache::logLikelihoodsUnder(const Eigen::VectorXd& theta) const {
+  const policy::GaussianPolicy p(shape_, theta);
+  Eigen::VectorXd out(size());
+  for (int i = 0; i < size(); ++i) out(i) = p.logProbEpisode(episodes_[std::size_t(i)]);
+  return out;
+}
+
+Estimate LikelihoodCache::shelton(const Eigen::VectorXd& theta) const {
+  return sheltonIs(logLikelihoodsUnder(theta), logMixtures(), returns_);
+}
+
+Estimate LikelihoodCache::sheltonMember(int j) const {
+  return sheltonIs(log_lik_.col(j), logMixtures(), returns_);
+}
+
+LikelihoodCache::State LikelihoodCache::state() const {
+  State s{{}, episodes_, log_lik_, row_ref_, row_sum_, row_peak_, row_updates_};
+  for (const auto& p : policies_) s.thetas.push_back(p.parameters());
+  return s;
+}
+
+void LikelihoodCache::restore(State s) {
+  const std::size_t n = s.thetas.size();
+  const auto ni = Eigen::Index(n);
+  if (s.episodes.size() != n || s.log_lik.rows() != ni || s.log_lik.cols() != ni ||
+      s.row_ref.size() != ni || s.row_sum.size() != ni || s.row_peak.size() != ni ||
+      s.row_updates.size() != n)
+    throw std::invalid_argument("LikelihoodCache::restore: inconsistent sizes");
+  std::vector<policy::GaussianPolicy> policies;
+  for (auto& t : s.thetas) policies.emplace_back(shape_, std::move(t));  // validates sizes
+  policies_ = std::move(policies);
+  episodes_ = std::move(s.episodes);
+  log_lik_ = std::move(s.log_lik);
+  row_ref_ = std::move(s.row_ref);
+  row_sum_ = std::move(s.row_sum);
+  row_peak_ = std::move(s.row_peak);
+  row_updates_ = std::move(s.row_updates);
+  returns_.resize(ni);
+  for (std::size_t i = 0; i < n; ++i) returns_(Eigen::Index(i)) = episodes_[i].meanReward();
+}
+
+}  // namespace crawler::is

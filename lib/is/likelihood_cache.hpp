@@ -1,0 +1,88 @@
+// LikelihoodCache: the population's experience for multi-policy importance sampling.
+//
+// Slot i holds a policy theta_i and the episode h_i it produced. The cache keeps the N x N
+// matrix L(i, j) = log Pr(h_i | theta_j) (action part; the dynamics cancel in every ratio) and,
+// per episode i, the log of the Shelton denominator log sum_j Pr(h_i | theta_j).
+//
+// Replacing one slot changes only row i and column i of L: replace() evaluates the new episode
+// under the N policies and the N episodes under the new policy, O(N*M) likelihood work. The
+// per-row sums are updated incrementally (sum_j exp(L(i,j) - ref_i)); a row is re-summed from
+// L, O(N), when the incremental sum could have lost precision: after cancellation (the sum
+// falls below a quarter of its peak since the last re-sum), after N incremental updates, or
+// when a new entry exceeds the row's reference by 300 nats. Amortised cost per replacement stays
+// O(N*M + N), and the denominators agree with a full recomputation to ~1e-12 relative.
+//
+// Episode values R_i are Episode::meanReward (the paper's V).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "env/episode.hpp"
+#include "is/estimators.hpp"
+#include "policy/gaussian_policy.hpp"
+
+namespace crawler::is {
+
+class LikelihoodCache {
+ public:
+  explicit LikelihoodCache(policy::PolicyShape shape);
+
+  // Fills the cache from scratch: O(N^2 M). thetas and episodes pair up by index.
+  void reset(std::vector<Eigen::VectorXd> thetas, std::vector<env::Episode> episodes);
+  // Puts a new policy and its episode in `slot`, dropping the old pair: O(N M).
+  void replace(int slot, Eigen::VectorXd theta, env::Episode episode);
+
+  int size() const { return static_cast<int>(policies_.size()); }
+  const policy::PolicyShape& shape() const { return shape_; }
+  const Eigen::VectorXd& theta(int j) const { return policies_.at(std::size_t(j)).parameters(); }
+  const policy::GaussianPolicy& policy(int j) const { return policies_.at(std::size_t(j)); }
+  const env::Episode& episode(int i) const { return episodes_.at(std::size_t(i)); }
+  const Eigen::VectorXd& returns() const { return returns_; }  // R_i (N)
+  const Eigen::MatrixXd& logLikelihoods() const { return log_lik_; }  // L (N x N)
+
+  double logMixture(int i) const;  // log sum_j Pr(h_i | theta_j)
+  Eigen::VectorXd logMixtures() const;  // (N)
+
+  // log Pr(h_i | theta) for every stored episode: the column of a new policy, O(N M).
+  Eigen::VectorXd logLikelihoodsUnder(const Eigen::VectorXd& theta) const;
+  // Shelton's multi-policy weighted estimate of a policy's value from the pool.
+  Estimate shelton(const Eigen::VectorXd& theta) const;
+  // Same for member j, from its stored column (no likelihood work).
+  Estimate sheltonMember(int j) const;
+
+  // The matrix recomputed from scratch (for tests and the benchmark's baseline): O(N^2 M).
+  Eigen::MatrixXd recomputeMatrix() const;
+  // Log mixtures recomputed from the matrix by plain log-sum-exp.
+  Eigen::VectorXd recomputeLogMixtures() const;
+
+  // The whole internal state, for checkpoints (restoring it reproduces every later value bit
+  // for bit).
+  struct State {
+    std::vector<Eigen::VectorXd> thetas;
+    std::vector<env::Episode> episodes;
+    Eigen::MatrixXd log_lik;
+    Eigen::VectorXd row_ref, row_sum, row_peak;
+    std::vector<int> row_updates;
+  };
+  State state() const;
+  void restore(State s);  // throws std::invalid_argument when sizes disagree
+
+  std::uint64_t rowResums() const { return row_resums_; }  // diagnostics: rows re-summed
+
+ private:
+  void resumRow(int i);
+  void updateRowEntry(int i, double old_value, double new_value);
+
+  policy::PolicyShape shape_;
+  std::vector<policy::GaussianPolicy> policies_;
+  std::vector<env::Episode> episodes_;
+  Eigen::VectorXd returns_;
+  Eigen::MatrixXd log_lik_;
+  Eigen::VectorXd row_ref_, row_sum_, row_peak_;
+  std::vector<int> row_updates_;
+  std::uint64_t row_resums_ = 0;
+};
+
+}  // namespace crawler::is

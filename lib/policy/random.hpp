@@ -1,0 +1,46 @@
+// Stateless random draws on a std::mt19937_64: every function reads raw engine output and keeps
+// nothing between calls, so the engine's state is the whole random state (checkpointable with
+// operator<<) and results are identical across standard libraries. std::normal_distribution is
+// avoided on purpose: it caches its second Box-Muller value.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+namespace crawler::policy {
+
+using Rng = std::mt19937_64;
+
+// Uniform on [0, 1) with 53 random bits.
+inline double uniform01(Rng& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+// Uniform on (0, 1]: safe to take the log of.
+inline double uniformOpen01(Rng& rng) {
+  return (static_cast<double>(rng() >> 11) + 1.0) * 0x1.0p-53;
+}
+
+// Standard normal by Box-Muller from two fresh engine outputs (the sine twin is discarded).
+inline double standardNormal(Rng& rng) {
+  const double u1 = uniformOpen01(rng);
+  const double u2 = uniform01(rng);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586476925 * u2);
+}
+
+// Uniform integer in [0, n), n >= 1, without modulo bias (rejection of the top remainder).
+inline std::uint64_t uniformIndex(Rng& rng, std::uint64_t n) {
+  const std::uint64_t limit = UINT64_MAX - UINT64_MAX % n;
+  std::uint64_t x = rng();
+  while (x >= limit) x = rng();
+  return x % n;
+}
+
+// SplitMix64 finaliser: derives well-mixed independent seeds from one user seed.
+inline std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+}  // namespace crawler::policy
