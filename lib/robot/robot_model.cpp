@@ -77,6 +77,12 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
 
 bool finite(const Eigen::Isometry3d& t) { return t.matrix().allFinite(); }
 
+std::string num(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
 std::string oneLine(std::string s) {
   std::replace(s.begin(), s.end(), '\n', ' ');
   while (!s.empty() && (s.back() == ' ' || s.back() == '.')) s.pop_back();
@@ -141,7 +147,7 @@ class ModelBuilder {
       if (!mass || mass->QueryDoubleAttribute("value", &m) != tinyxml2::XML_SUCCESS)
         fail(where, "<inertial> has no <mass value=..>");
       if (!(m > 0.0) || !std::isfinite(m))
-        fail(where, "mass must be positive and finite, got " + std::to_string(m));
+        fail(where, "mass must be positive and finite, got " + num(m));
       if (const auto* contact = e->FirstChildElement("contact")) {
         if (const auto* lf = contact->FirstChildElement("lateral_friction")) {
           double mu = 0.0;
@@ -160,6 +166,13 @@ class ModelBuilder {
       if (t != "revolute" && t != "continuous" && t != "prismatic" && t != "fixed")
         fail(std::string("joint '") + name + "'",
              "unsupported joint type '" + t + "' (revolute, continuous, prismatic, fixed)");
+      if (t != "fixed") {
+        const auto* limit = e->FirstChildElement("limit");
+        const std::string where = std::string("joint '") + name + "'";
+        if (!limit) fail(where, "needs <limit effort=.. velocity=..> for its servo");
+        if (!limit->Attribute("effort")) fail(where, "<limit> has no effort (servo torque)");
+        if (!limit->Attribute("velocity")) fail(where, "<limit> has no velocity (servo speed)");
+      }
       joint_order_.push_back(name);
     }
     for (const auto* g = robot->FirstChildElement("gazebo"); g;
@@ -290,8 +303,7 @@ class ModelBuilder {
         if (!std::isfinite(j.lower) || !std::isfinite(j.upper))
           fail(where, "limits must be finite");
         if (j.lower > j.upper)
-          fail(where, "lower limit " + std::to_string(j.lower) + " > upper limit " +
-                          std::to_string(j.upper));
+          fail(where, "lower limit " + num(j.lower) + " > upper limit " + num(j.upper));
         if (j.lower == j.upper) fail(where, "lower limit equals upper limit (no range to actuate)");
       } else if (j.type == JointType::Continuous) {
         j.lower = -M_PI;

@@ -327,11 +327,12 @@ Eigen::Vector3d World::baseVelocity() const { return eig(impl_->body->getBaseVel
 
 double World::maxLinkSpeed() const {
   const auto& mb = *impl_->body;
-  double v = mb.getBaseVel().length();
-  // link COM velocities are not cached by Bullet; bound them by base speed plus joint speeds
-  // times a generous lever (1 m): enough to flag a blow-up, never a normal motion.
-  for (int i = 0; i < mb.getNumLinks(); ++i) v = std::max(v, std::abs(mb.getJointVel(i)));
-  return v + mb.getBaseOmega().length();
+  // Bullet caches no link COM velocities; this bound (base speed + base spin + fastest joint)
+  // flags a blow-up and never a normal motion. Fixed joints have no DOF to read.
+  double v = 0.0;
+  for (int i = 0; i < mb.getNumLinks(); ++i)
+    if (mb.getLink(i).m_dofCount > 0) v = std::max(v, std::abs(mb.getJointVel(i)));
+  return mb.getBaseVel().length() + mb.getBaseOmega().length() + v;
 }
 
 bool World::finite() const {
@@ -341,7 +342,9 @@ bool World::finite() const {
       !std::isfinite(mb.getBaseOmega().length2()))
     return false;
   for (int i = 0; i < mb.getNumLinks(); ++i)
-    if (!std::isfinite(mb.getJointPos(i)) || !std::isfinite(mb.getJointVel(i))) return false;
+    if (mb.getLink(i).m_dofCount > 0 &&
+        (!std::isfinite(mb.getJointPos(i)) || !std::isfinite(mb.getJointVel(i))))
+      return false;
   return true;
 }
 

@@ -56,7 +56,7 @@ class World {
   std::vector<Eigen::Isometry3d> linkPoses() const;
   Eigen::Vector3d basePosition() const;    // root link origin [m]
   Eigen::Vector3d baseVelocity() const;    // root COM linear velocity [m/s]
-  double maxLinkSpeed() const;             // largest COM speed of any link [m/s]
+  double maxLinkSpeed() const;  // bound: base speed + spin + fastest joint [m/s, rad/s]
   bool finite() const;                     // every position and velocity finite
 
  private:

@@ -1,0 +1,1 @@
+crawler_test(robot_model_test SOURCES robot_model_test.cpp LIBS crawler_robot)
