@@ -1,0 +1,71 @@
+#include "env/keyframe_gait.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace crawler::env {
+
+KeyframeGait::KeyframeGait(std::vector<Eigen::VectorXd> keyframes, double tolerance)
+    : keyframes_(std::move(keyframes)), tolerance_(tolerance) {
+  if (keyframes_.empty()) throw std::invalid_argument("gait: no keyframes");
+  for (const auto& k : keyframes_)
+    if (k.size() != keyframes_[0].size() || !k.allFinite() || k.minCoeff() < 0.0 || k.maxCoeff() > 1.0)
+      throw std::invalid_argument("gait: keyframes must have one size and values in [0,1]");
+}
+
+KeyframeGait KeyframeGait::load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot open gait file");
+  std::vector<Eigen::VectorXd> frames;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    line = line.substr(0, line.find('#'));
+    std::istringstream fields(line);
+    std::vector<double> v;
+    double x;
+    while (fields >> x) v.push_back(x);
+    if (!fields.eof()) throw std::invalid_argument(path + ": line " + std::to_string(line_no) + ": not a number");
+    if (v.empty()) continue;
+    frames.push_back(Eigen::Map<Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+  }
+  try {
+    return KeyframeGait(std::move(frames));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+}
+
+KeyframeGait KeyframeGait::mirrored() const {
+  return KeyframeGait(std::vector<Eigen::VectorXd>(keyframes_.rbegin(), keyframes_.rend()), tolerance_);
+}
+
+void KeyframeGait::observe(const StepResult& result) {
+  const Eigen::VectorXd& target = keyframes_[phase_];
+  const bool at = (result.observation.head(target.size()) - target).cwiseAbs().maxCoeff() <= tolerance_;
+  if (at || result.end == StepEnd::Timeout) phase_ = (phase_ + 1) % keyframes_.size();
+}
+
+GaitRun runGait(Env& env, KeyframeGait gait, int steps, std::uint64_t seed) {
+  if (gait.keyframes()[0].size() != env.spaces().action.size())
+    throw std::invalid_argument("gait: keyframe size does not match the robot's action size " +
+                                std::to_string(env.spaces().action.size()));
+  env.reset(seed);
+  gait.restart();
+  GaitRun run;
+  double sum = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    const StepResult r = env.step(gait.action());
+    gait.observe(r);
+    sum += r.reward;
+    run.sim_seconds += r.sim_seconds;
+    ++run.steps;
+    if (r.end == StepEnd::Fault) break;
+  }
+  run.mean_reward = run.steps > 0 ? sum / run.steps : 0.0;
+  return run;
+}
+
+}  // namespace crawler::env

@@ -1,0 +1,45 @@
+// KeyframeGait: a hand-made periodic controller that drives any Env through step() alone.
+// It holds keyframe k's action until the observation shows every actuated joint within
+// `tolerance` of it (or the step timed out), then moves to keyframe k+1, cyclically.
+// It is the reference line learned gaits are compared with, and the physics tests' gait.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "env/env.hpp"
+
+namespace crawler::env {
+
+class KeyframeGait {
+ public:
+  // keyframes: actions in the Env's action box, all of one size.
+  explicit KeyframeGait(std::vector<Eigen::VectorXd> keyframes, double tolerance = 0.03);
+  // A file of keyframes: one per line, J numbers in [0,1]; '#' starts a comment.
+  static KeyframeGait load(const std::string& path);
+
+  const std::vector<Eigen::VectorXd>& keyframes() const { return keyframes_; }
+  KeyframeGait mirrored() const;  // the keyframes in reverse order
+  void restart() { phase_ = 0; }
+  Eigen::VectorXd action() const { return keyframes_[phase_]; }
+  // Advances the phase from the result of the step that took action().
+  void observe(const StepResult& result);
+
+ private:
+  std::vector<Eigen::VectorXd> keyframes_;
+  double tolerance_;
+  std::size_t phase_ = 0;
+};
+
+struct GaitRun {
+  double mean_reward = 0.0;  // per step, the Env's reward unit
+  int steps = 0;
+  double sim_seconds = 0.0;
+};
+
+// Runs `steps` decisions of the gait from reset(seed).
+GaitRun runGait(Env& env, KeyframeGait gait, int steps, std::uint64_t seed = 0);
+
+}  // namespace crawler::env

@@ -1,0 +1,2 @@
+crawler_test(crawler_env_test SOURCES crawler_env_test.cpp LIBS crawler_env)
+crawler_test(keyframe_gait_test SOURCES keyframe_gait_test.cpp LIBS crawler_env_core)

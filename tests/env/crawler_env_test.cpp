@@ -1,0 +1,175 @@
+#include "env/crawler_env.hpp"
+
+#include <cstring>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "env/keyframe_gait.hpp"
+
+namespace crawler::env {
+namespace {
+
+std::shared_ptr<const robot::RobotModel> crawler() {
+  static const auto m = std::make_shared<const robot::RobotModel>(
+      robot::loadUrdfFile(std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler.urdf"));
+  return m;
+}
+
+KeyframeGait handGait() {
+  return KeyframeGait::load(std::string(CRAWLER_SOURCE_DIR) + "/assets/gaits/crawler.gait");
+}
+
+Eigen::VectorXd vec(double a, double b) {
+  Eigen::VectorXd v(2);
+  v << a, b;
+  return v;
+}
+
+TEST(CrawlerEnv, DeclaresSpacesFromTheModel) {
+  CrawlerEnv env(crawler());
+  EXPECT_EQ(env.spaces().observation.size(), 3);
+  EXPECT_EQ(env.spaces().action.size(), 2);
+  const Eigen::VectorXd obs = env.reset(0);
+  EXPECT_TRUE(env.spaces().observation.contains(obs));
+  EXPECT_EQ(obs[2], 0.0) << "the rest pose holds the tip in the air";
+  EXPECT_NEAR(env.bodyPosition().z(), 0.03, 0.002) << "settled on the ground";
+}
+
+TEST(CrawlerEnv, HandMadeGaitCrawlsForwardAndItsMirrorDoesNot) {
+  CrawlerEnv env(crawler());
+  const GaitRun forward = runGait(env, handGait(), 80);
+  const double x_forward = env.bodyPosition().x();
+  const GaitRun backward = runGait(env, handGait().mirrored(), 80);
+  const double x_backward = env.bodyPosition().x();
+  std::printf("  gait: %.1f cm in %.1f s (mean reward %.2f cm/s); mirrored: %.1f cm (%.2f cm/s)\n",
+              100 * x_forward, forward.sim_seconds, forward.mean_reward, 100 * x_backward,
+              backward.mean_reward);
+  EXPECT_GT(x_forward, 0.10) << "80 steps of the hand gait crawl at least 10 cm";
+  EXPECT_GT(forward.mean_reward, 1.0);
+  EXPECT_LT(x_backward, 0.0);
+  EXPECT_LT(backward.mean_reward, 0.0);
+}
+
+TEST(CrawlerEnv, RandomActionsGoNowhereFast) {
+  CrawlerEnv env(crawler());
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (int episode = 0; episode < 20; ++episode) {
+    env.reset(static_cast<std::uint64_t>(episode));
+    for (int k = 0; k < 20; ++k) {
+      const StepResult r = env.step(vec(u(rng), u(rng)));
+      EXPECT_TRUE(env.spaces().observation.contains(r.observation));
+      sum += r.reward;
+      sum2 += r.reward * r.reward;
+      ++n;
+    }
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  const GaitRun gait = runGait(env, handGait(), 80);
+  std::printf("  random actions: mean %.2f cm/s (sd %.2f, %d steps); hand gait %.2f cm/s\n", mean,
+              sd, n, gait.mean_reward);
+  EXPECT_LT(std::abs(mean), 0.5 * gait.mean_reward);
+}
+
+TEST(CrawlerEnv, StepsEndByReachingTouchingOrTimingOut) {
+  CrawlerEnv env(crawler());
+  env.reset(0);
+  StepResult r = env.step(vec(0.2, 0.3));  // in the air: reachable
+  EXPECT_EQ(r.end, StepEnd::Reached);
+  EXPECT_GT(r.substeps, 1);
+  EXPECT_NEAR(r.sim_seconds, r.substeps / env.config().physics_hz, 1e-9);
+  r = env.step(vec(1.0, 0.2));  // shoulder down: the tip lands before the target
+  EXPECT_EQ(r.end, StepEnd::TouchChanged);
+  EXPECT_EQ(r.observation[2], 1.0);
+  CrawlerEnvConfig quick;
+  quick.step_timeout = 0.05;  // too short for a long swing in the air
+  CrawlerEnv hasty(crawler(), quick);
+  hasty.reset(0);
+  r = hasty.step(vec(0.0, 1.0));
+  EXPECT_EQ(r.end, StepEnd::Timeout);
+  EXPECT_EQ(r.substeps, static_cast<int>(std::lround(quick.step_timeout * quick.physics_hz)));
+  EXPECT_EQ(hasty.totalSubsteps(), static_cast<std::uint64_t>(r.substeps));
+  EXPECT_EQ(env.totalSteps(), 2u);
+}
+
+TEST(CrawlerEnv, SameActionsGiveBitIdenticalEpisodes) {
+  auto run = [] {
+    CrawlerEnv env(crawler());
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<double> trace;
+    for (int episode = 0; episode < 3; ++episode) {
+      const Eigen::VectorXd o = env.reset(static_cast<std::uint64_t>(episode));
+      trace.insert(trace.end(), o.data(), o.data() + o.size());
+      for (int k = 0; k < 20; ++k) {
+        const StepResult r = env.step(vec(u(rng), u(rng)));
+        trace.insert(trace.end(), r.observation.data(), r.observation.data() + r.observation.size());
+        trace.push_back(r.reward);
+        trace.push_back(r.sim_seconds);
+      }
+      const Eigen::Vector3d x = env.bodyPosition();
+      trace.insert(trace.end(), x.data(), x.data() + 3);
+    }
+    return trace;
+  };
+  const auto a = run(), b = run();
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+}
+
+TEST(CrawlerEnv, ResetStartsFromTheSameRestPose) {
+  CrawlerEnv env(crawler());
+  const Eigen::VectorXd o1 = env.reset(0);
+  const Eigen::Vector3d x1 = env.bodyPosition();
+  for (int k = 0; k < 10; ++k) env.step(vec(0.9, 0.9));
+  const Eigen::VectorXd o2 = env.reset(1);
+  EXPECT_EQ(std::memcmp(o1.data(), o2.data(), sizeof(double) * 3), 0);
+  EXPECT_EQ(x1, env.bodyPosition());
+}
+
+TEST(CrawlerEnv, AFaultEndsTheEpisodeCleanly) {
+  CrawlerEnvConfig c;
+  c.fault_speed = 1e-6;  // any motion counts as a blow-up
+  CrawlerEnv env(crawler(), c);
+  env.reset(0);
+  StepResult r = env.step(vec(0.9, 0.9));
+  EXPECT_EQ(r.end, StepEnd::Fault);
+  EXPECT_EQ(r.reward, 0.0);
+  EXPECT_TRUE(r.observation.allFinite());
+  r = env.step(vec(0.1, 0.1));
+  EXPECT_EQ(r.end, StepEnd::Fault);
+  EXPECT_EQ(r.substeps, 0);
+  env.reset(0);
+}
+
+TEST(CrawlerEnv, RejectsBadActionsAndConfigs) {
+  CrawlerEnv env(crawler());
+  env.reset(0);
+  EXPECT_THROW(env.step(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  EXPECT_THROW(env.step(vec(std::nan(""), 0.5)), std::invalid_argument);
+  CrawlerEnvConfig c;
+  c.step_timeout = -1;
+  try {
+    CrawlerEnv bad(crawler(), c);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("step_timeout"), std::string::npos);
+  }
+}
+
+TEST(CrawlerEnv, RewardIsForwardSpeedInCentimetresPerSecond) {
+  CrawlerEnv env(crawler());
+  env.reset(0);
+  for (int k = 0; k < 40; ++k) {
+    const double x0 = env.bodyPosition().x();
+    const StepResult r = env.step(handGait().keyframes()[static_cast<std::size_t>(k % 4)]);
+    const double dx = env.bodyPosition().x() - x0;
+    EXPECT_NEAR(r.reward, 100.0 * dx / std::max(r.sim_seconds, env.config().min_reward_duration), 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace crawler::env

@@ -1,0 +1,49 @@
+#include "env/keyframe_gait.hpp"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+namespace crawler::env {
+namespace {
+
+Eigen::VectorXd v1(double x) { return Eigen::VectorXd::Constant(1, x); }
+
+TEST(KeyframeGait, AdvancesWhenTheJointsReachTheKeyframe) {
+  KeyframeGait g({v1(0.2), v1(0.8)}, 0.05);
+  StepResult r;
+  r.observation = v1(0.5);
+  r.end = StepEnd::TouchChanged;
+  g.observe(r);
+  EXPECT_EQ(g.action()[0], 0.2) << "not there yet: hold";
+  r.observation = v1(0.23);
+  g.observe(r);
+  EXPECT_EQ(g.action()[0], 0.8);
+  r.observation = v1(0.1);
+  r.end = StepEnd::Timeout;
+  g.observe(r);
+  EXPECT_EQ(g.action()[0], 0.2) << "a timed-out keyframe is given up";
+  EXPECT_EQ(g.mirrored().keyframes()[0][0], 0.8);
+}
+
+TEST(KeyframeGait, LoadsFilesAndNamesBadOnes) {
+  const std::string path = std::string(CRAWLER_BINARY_DIR) + "/gait_test.gait";
+  {
+    std::ofstream(path) << "# comment\n0.1 0.2\n\n0.3 0.4 # trailing\n";
+  }
+  const KeyframeGait g = KeyframeGait::load(path);
+  ASSERT_EQ(g.keyframes().size(), 2u);
+  EXPECT_EQ(g.keyframes()[1][1], 0.4);
+  {
+    std::ofstream(path) << "0.1 x\n";
+  }
+  EXPECT_THROW(KeyframeGait::load(path), std::invalid_argument);
+  {
+    std::ofstream(path) << "0.1 1.5\n";
+  }
+  EXPECT_THROW(KeyframeGait::load(path), std::invalid_argument);
+  EXPECT_THROW(KeyframeGait::load(path + ".missing"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace crawler::env
