@@ -1,0 +1,20 @@
+// Learning curves: Records as CSV. One header row, one row per record; doubles printed with
+// 17 significant digits (round-trip exact), NaN as "nan".
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "learn/learner.hpp"
+
+namespace crawler::learn {
+
+// "env_steps,eval_mean,eval_std,eval_env_steps,iteration,best_value,population_mean,ess_mean,ess_min"
+std::string curveCsvHeader();
+std::string curveCsvRow(const Record& r);
+void writeCurveCsv(std::ostream& out, const std::vector<Record>& records);
+// Writes the whole curve to `path` atomically (temp file + rename).
+void writeCurveCsvFile(const std::string& path, const std::vector<Record>& records);
+
+}  // namespace crawler::learn

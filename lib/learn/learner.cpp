@@ -1,0 +1,302 @@
+#include "learn/learner.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "learn/ga_is.hpp"
+#include "learn/naive_ga.hpp"
+#include "learn/rollout.hpp"
+#include "learn/sga.hpp"
+
+namespace crawler::learn {
+
+namespace {
+
+constexpr std::uint64_t kEvalStream = 1;
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void bad(const std::string& field, const std::string& what) {
+  throw std::invalid_argument("LearnerConfig." + field + " " + what);
+}
+
+void writeRecord(BinaryWriter& w, const Record& r) {
+  w.u64(r.env_steps);
+  w.u64(r.eval_env_steps);
+  w.u64(r.iteration);
+  w.f64(r.eval_mean);
+  w.f64(r.eval_std);
+  w.f64(r.best_value);
+  w.f64(r.population_mean);
+  w.f64(r.ess_mean);
+  w.f64(r.ess_min);
+}
+
+Record readRecord(BinaryReader& rd) {
+  Record r;
+  r.env_steps = rd.u64();
+  r.eval_env_steps = rd.u64();
+  r.iteration = rd.u64();
+  r.eval_mean = rd.f64();
+  r.eval_std = rd.f64();
+  r.best_value = rd.f64();
+  r.population_mean = rd.f64();
+  r.ess_mean = rd.f64();
+  r.ess_min = rd.f64();
+  return r;
+}
+
+}  // namespace
+
+const char* toString(Method m) {
+  switch (m) {
+    case Method::GaIs: return "ga-is";
+    case Method::NaiveGa: return "naive-ga";
+    case Method::Sga: return "sga";
+  }
+  return "?";
+}
+
+Method parseMethod(const std::string& name) {
+  if (name == "ga-is") return Method::GaIs;
+  if (name == "naive-ga") return Method::NaiveGa;
+  if (name == "sga") return Method::Sga;
+  throw std::invalid_argument("unknown method '" + name + "' (expected ga-is, naive-ga or sga)");
+}
+
+void LearnerConfig::validate() const {
+  if (eval.every < 1) bad("eval.every", "must be >= 1");
+  if (eval.episodes < 1) bad("eval.episodes", "must be >= 1");
+  if (eval.episode_steps < 1) bad("eval.episode_steps", "must be >= 1");
+  if (ga.population < 3) bad("ga.population", "must be >= 3");
+  if (ga.children < 1) bad("ga.children", "must be >= 1");
+  if (ga.episode_steps < 1) bad("ga.episode_steps", "must be >= 1");
+  if (!(ga.init_stddev >= 0.0 && std::isfinite(ga.init_stddev)))
+    bad("ga.init_stddev", "must be finite and >= 0");
+  ga.undx.validate();
+  if (sga.episode_steps < 1) bad("sga.episode_steps", "must be >= 1");
+  if (!(sga.learning_rate > 0.0 && std::isfinite(sga.learning_rate)))
+    bad("sga.learning_rate", "must be finite and > 0");
+  if (!(sga.trace_decay >= 0.0 && sga.trace_decay < 1.0))
+    bad("sga.trace_decay", "must be in [0, 1)");
+  if (!(sga.baseline_rate > 0.0 && sga.baseline_rate <= 1.0))
+    bad("sga.baseline_rate", "must be in (0, 1]");
+  if (!(sga.max_update_norm >= 0.0 && std::isfinite(sga.max_update_norm)))
+    bad("sga.max_update_norm", "must be finite and >= 0");
+  if (!(sga.init_stddev >= 0.0 && std::isfinite(sga.init_stddev)))
+    bad("sga.init_stddev", "must be finite and >= 0");
+}
+
+bool Record::operator==(const Record& o) const {
+  return env_steps == o.env_steps && eval_env_steps == o.eval_env_steps &&
+         iteration == o.iteration && sameBits(eval_mean, o.eval_mean) &&
+         sameBits(eval_std, o.eval_std) && sameBits(best_value, o.best_value) &&
+         sameBits(population_mean, o.population_mean) && sameBits(ess_mean, o.ess_mean) &&
+         sameBits(ess_min, o.ess_min);
+}
+
+Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed)
+    : rng_(policy::mixSeed(seed, 0)),
+      config_(config),
+      shape_(shape),
+      seed_(seed),
+      eval_rng_(policy::mixSeed(seed, kEvalStream)) {
+  config_.validate();
+  if (shape_.observation_size < 1 || shape_.action_size < 1)
+    throw std::invalid_argument("Learner: policy shape needs S >= 1 and J >= 1");
+}
+
+bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
+                  std::uint64_t max_iterations) {
+  if (env.spaces().observation.size() != shape_.observation_size ||
+      env.spaces().action.size() != shape_.action_size)
+    throw std::invalid_argument("Learner::run: env " + env.describe() +
+                                " does not match the policy shape S=" +
+                                std::to_string(shape_.observation_size) +
+                                ", J=" + std::to_string(shape_.action_size));
+  if (records_.empty()) {
+    next_eval_ = config_.eval.every;
+    evaluate(env, sink);
+  }
+  std::uint64_t done = 0;
+  while (env_steps_ < budget && done < max_iterations) {
+    iterate(env);
+    ++iterations_;
+    ++done;
+    bool due = false;
+    while (env_steps_ >= next_eval_) {
+      next_eval_ += config_.eval.every;
+      due = true;
+    }
+    if (due) evaluate(env, sink);
+  }
+  const bool finished = env_steps_ >= budget;
+  if (finished && records_.back().env_steps != env_steps_) evaluate(env, sink);
+  return finished;
+}
+
+void Learner::evaluate(env::Env& env, const RecordSink& sink) {
+  const policy::GaussianPolicy p(shape_, bestParameters());
+  const int e = config_.eval.episodes;
+  double sum = 0.0, sum_sq = 0.0;
+  std::vector<double> values;
+  for (int k = 0; k < e; ++k) {
+    const std::uint64_t reset_seed = eval_rng_();
+    const env::Episode ep = runEpisode(env, p, config_.eval.episode_steps, reset_seed, eval_rng_);
+    eval_steps_ += std::uint64_t(ep.length());
+    values.push_back(ep.meanReward());
+    sum += values.back();
+  }
+  const double mean = sum / e;
+  for (double v : values) sum_sq += (v - mean) * (v - mean);
+  Record r;
+  r.env_steps = env_steps_;
+  r.eval_env_steps = eval_steps_;
+  r.iteration = iterations_;
+  r.eval_mean = mean;
+  r.eval_std = e > 1 ? std::sqrt(sum_sq / (e - 1)) : 0.0;
+  r.best_value = bestValue();
+  const Diagnostics d = diagnostics();
+  r.population_mean = d.population_mean;
+  r.ess_mean = d.ess_mean;
+  r.ess_min = d.ess_min;
+  records_.push_back(r);
+  if (sink) sink(r);
+}
+
+env::Episode Learner::rollout(env::Env& env, const Eigen::VectorXd& theta, int steps) {
+  const policy::GaussianPolicy p(shape_, theta);
+  const std::uint64_t reset_seed = rng_();
+  env::Episode e = runEpisode(env, p, steps, reset_seed, rng_);
+  charge(std::uint64_t(e.length()));
+  return e;
+}
+
+Eigen::VectorXd Learner::randomParameters(double stddev) {
+  Eigen::VectorXd t(shape_.parameterCount());
+  for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = stddev * policy::standardNormal(rng_);
+  return t;
+}
+
+void writeConfig(BinaryWriter& w, const LearnerConfig& c) {
+  w.str(toString(c.method));
+  w.u64(c.eval.every);
+  w.i64(c.eval.episodes);
+  w.i64(c.eval.episode_steps);
+  w.i64(c.ga.population);
+  w.i64(c.ga.children);
+  w.i64(c.ga.episode_steps);
+  w.f64(c.ga.undx.alpha);
+  w.f64(c.ga.undx.beta);
+  w.f64(c.ga.init_stddev);
+  w.i64(c.sga.episode_steps);
+  w.f64(c.sga.learning_rate);
+  w.f64(c.sga.trace_decay);
+  w.f64(c.sga.baseline_rate);
+  w.f64(c.sga.max_update_norm);
+  w.f64(c.sga.init_stddev);
+}
+
+LearnerConfig readConfig(BinaryReader& r) {
+  LearnerConfig c;
+  try {
+    c.method = parseMethod(r.str());
+  } catch (const std::invalid_argument& e) {
+    r.fail(e.what());
+  }
+  c.eval.every = r.u64();
+  c.eval.episodes = r.i32();
+  c.eval.episode_steps = r.i32();
+  c.ga.population = r.i32();
+  c.ga.children = r.i32();
+  c.ga.episode_steps = r.i32();
+  c.ga.undx.alpha = r.f64();
+  c.ga.undx.beta = r.f64();
+  c.ga.init_stddev = r.f64();
+  c.sga.episode_steps = r.i32();
+  c.sga.learning_rate = r.f64();
+  c.sga.trace_decay = r.f64();
+  c.sga.baseline_rate = r.f64();
+  c.sga.max_update_norm = r.f64();
+  c.sga.init_stddev = r.f64();
+  return c;
+}
+
+bool sameConfig(const LearnerConfig& a, const LearnerConfig& b) {
+  BinaryWriter wa, wb;
+  writeConfig(wa, a);
+  writeConfig(wb, b);
+  return wa.bytes() == wb.bytes();
+}
+
+std::string Learner::serialize() const {
+  BinaryWriter w;
+  writeConfig(w, config_);
+  w.i64(shape_.observation_size);
+  w.i64(shape_.action_size);
+  w.u64(seed_);
+  w.rng(rng_);
+  w.rng(eval_rng_);
+  w.u64(env_steps_);
+  w.u64(eval_steps_);
+  w.u64(iterations_);
+  w.u64(next_eval_);
+  w.u64(records_.size());
+  for (const Record& r : records_) writeRecord(w, r);
+  saveState(w);
+  return w.bytes();
+}
+
+void Learner::save(const std::string& path) const { writeCheckpointFile(path, serialize()); }
+
+std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes,
+                                              const std::string& source) {
+  BinaryReader r(bytes, source);
+  const LearnerConfig config = readConfig(r);
+  policy::PolicyShape shape;
+  shape.observation_size = r.i32();
+  shape.action_size = r.i32();
+  if (shape.observation_size < 1 || shape.observation_size > 100000 || shape.action_size < 1 ||
+      shape.action_size > 100000)
+    r.fail("implausible policy shape");
+  const std::uint64_t seed = r.u64();
+  std::unique_ptr<Learner> l;
+  try {
+    l = makeLearner(config, shape, seed);
+  } catch (const std::invalid_argument& e) {
+    r.fail(std::string("bad configuration: ") + e.what());
+  }
+  r.rng(l->rng_);
+  r.rng(l->eval_rng_);
+  l->env_steps_ = r.u64();
+  l->eval_steps_ = r.u64();
+  l->iterations_ = r.u64();
+  l->next_eval_ = r.u64();
+  const std::uint64_t n = r.u64();
+  if (n > bytes.size()) r.fail("record count larger than the file");
+  for (std::uint64_t k = 0; k < n; ++k) l->records_.push_back(readRecord(r));
+  try {
+    l->loadState(r);
+  } catch (const std::invalid_argument& e) {
+    r.fail(e.what());
+  }
+  if (!r.atEnd()) r.fail("trailing bytes after the learner state");
+  return l;
+}
+
+std::unique_ptr<Learner> Learner::load(const std::string& path) {
+  return deserialize(readCheckpointFile(path), path);
+}
+
+std::unique_ptr<Learner> makeLearner(const LearnerConfig& config, policy::PolicyShape shape,
+                                     std::uint64_t seed) {
+  switch (config.method) {
+    case Method::GaIs: return std::make_unique<GaIsLearner>(config, shape, seed);
+    case Method::NaiveGa: return std::make_unique<NaiveGaLearner>(config, shape, seed);
+    case Method::Sga: return std::make_unique<SgaLearner>(config, shape, seed);
+  }
+  throw std::invalid_argument("makeLearner: unknown method");
+}
+
+}  // namespace crawler::learn

@@ -1,0 +1,166 @@
+// Learner: the one interface of every policy-learning method (GA-IS, naive GA, SGA).
+//
+// A learner is built from a configuration, the policy shape (from the Env's spaces) and a seed;
+// run() spends a budget of environment steps in an Env and emits Records. Records are data:
+// the CSV writer, the progress line and the experiment module all consume them.
+//
+// Evaluation: at env step 0 and whenever the charged env steps cross a multiple of
+// EvalConfig::every, the learner's current best policy (best by its own value estimate) runs
+// EvalConfig::episodes episodes of EvalConfig::episode_steps steps. Those steps are counted in
+// Record::eval_env_steps, never charged to the budget, and draw from a separate random stream
+// (seeded from the user seed), so evaluating does not change what the learner does.
+// A final record is emitted when the budget is reached. Iterations (a generation, an episode)
+// are never cut: the last one may overshoot the budget, and Record::env_steps says by how much.
+//
+// Determinism: the same configuration and seed give the same records bit for bit. The full
+// state (population, pool, likelihood matrix, engines, counters, records) is checkpointed by
+// save(); load() + run() continues exactly as if never interrupted. Env state does not need
+// saving: every episode starts with Env::reset(seed drawn from the learner's stream).
+//
+// Threads: a learner owns all its mutable state; run many learners in parallel threads, each
+// with its own Env.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "env/env.hpp"
+#include "ga/undx.hpp"
+#include "learn/checkpoint.hpp"
+#include "policy/gaussian_policy.hpp"
+
+namespace crawler::learn {
+
+enum class Method { GaIs, NaiveGa, Sga };
+const char* toString(Method m);  // "ga-is", "naive-ga", "sga"
+Method parseMethod(const std::string& name);  // throws std::invalid_argument
+
+struct EvalConfig {
+  std::uint64_t every = 1000;  // charged env steps between evaluations (>= 1)
+  int episodes = 10;           // evaluation episodes per record (>= 1)
+  int episode_steps = 20;      // decisions per evaluation episode (>= 1)
+};
+
+// GA-IS and naive GA (paper 4.3 defaults).
+struct GaConfig {
+  int population = 30;      // N (>= 3)
+  int children = 10;        // C per generation (>= 1)
+  int episode_steps = 20;   // M: steps of every training episode
+  ga::UndxConfig undx;      // alpha = 0.5, beta = 0.35
+  double init_stddev = 1.0; // initial parameters ~ N(0, init_stddev^2) each
+};
+
+// Kimura's stochastic gradient ascent, per-step updates:
+//   e_t = grad log pi(a_t | x_t), D_t = e_t + trace_decay D_{t-1} (D reset per episode),
+//   theta += learning_rate (r_t - b) D_t  (the step clipped to norm max_update_norm if > 0),
+//   b += baseline_rate (r_t - b)          (running reward baseline, starts at the first reward).
+struct SgaConfig {
+  int episode_steps = 20;       // steps per episode (the trace is reset at each reset)
+  double learning_rate = 0.02;  // alpha
+  double trace_decay = 0.9;     // gamma in [0, 1)
+  double baseline_rate = 0.05;  // in (0, 1]
+  double max_update_norm = 1.0; // per-step clip of |delta theta|; 0 disables
+  double init_stddev = 1.0;     // initial parameters ~ N(0, init_stddev^2) each
+};
+
+struct LearnerConfig {
+  Method method = Method::GaIs;
+  GaConfig ga;
+  SgaConfig sga;
+  EvalConfig eval;
+  void validate() const;  // throws std::invalid_argument naming the field
+};
+
+struct Record {
+  std::uint64_t env_steps = 0;       // charged env steps so far
+  std::uint64_t eval_env_steps = 0;  // evaluation env steps so far (not charged)
+  std::uint64_t iteration = 0;       // generations (GA) or episodes (SGA) done
+  double eval_mean = 0.0;            // mean episode value (mean reward per step) of evaluation
+  double eval_std = 0.0;             // sample standard deviation over the evaluation episodes
+  double best_value = 0.0;           // the learner's own value of the evaluated policy
+  double population_mean = std::numeric_limits<double>::quiet_NaN();  // GA: mean own value
+  double ess_mean = std::numeric_limits<double>::quiet_NaN();  // GA-IS: children's ESS, last gen
+  double ess_min = std::numeric_limits<double>::quiet_NaN();
+  bool operator==(const Record& o) const;  // bit-exact comparison (NaN equals NaN)
+};
+using RecordSink = std::function<void(const Record&)>;
+
+class Learner {
+ public:
+  Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed);
+  virtual ~Learner() = default;
+  Learner(const Learner&) = delete;
+  Learner& operator=(const Learner&) = delete;
+
+  Method method() const { return config_.method; }
+  const LearnerConfig& config() const { return config_; }
+  const policy::PolicyShape& shape() const { return shape_; }
+  std::uint64_t seed() const { return seed_; }
+
+  // Runs iterations until envSteps() >= budget, or until `max_iterations` iterations were done
+  // by this call. Returns true when the budget is reached. Throws std::invalid_argument when the
+  // Env's spaces do not match the policy shape.
+  bool run(env::Env& env, std::uint64_t budget, const RecordSink& sink = {},
+           std::uint64_t max_iterations = std::numeric_limits<std::uint64_t>::max());
+
+  std::uint64_t envSteps() const { return env_steps_; }
+  std::uint64_t evalSteps() const { return eval_steps_; }
+  std::uint64_t iterations() const { return iterations_; }
+  const std::vector<Record>& records() const { return records_; }
+
+  // The best policy by the learner's own value, and that value.
+  virtual Eigen::VectorXd bestParameters() const = 0;
+  virtual double bestValue() const = 0;
+
+  // Full state to a checkpoint file (atomic) and back. load() throws CheckpointError naming the
+  // file when it is unreadable, truncated or corrupt.
+  void save(const std::string& path) const;
+  std::string serialize() const;
+  static std::unique_ptr<Learner> load(const std::string& path);
+  static std::unique_ptr<Learner> deserialize(const std::string& bytes, const std::string& source);
+
+ protected:
+  struct Diagnostics {
+    double population_mean = std::numeric_limits<double>::quiet_NaN();
+    double ess_mean = std::numeric_limits<double>::quiet_NaN();
+    double ess_min = std::numeric_limits<double>::quiet_NaN();
+  };
+  virtual void iterate(env::Env& env) = 0;  // one generation or episode; charges its steps
+  virtual Diagnostics diagnostics() const = 0;
+  virtual void saveState(BinaryWriter& w) const = 0;
+  virtual void loadState(BinaryReader& r) = 0;
+
+  // One training episode, charged to the budget, randomness from the learner stream.
+  env::Episode rollout(env::Env& env, const Eigen::VectorXd& theta, int steps);
+  Eigen::VectorXd randomParameters(double stddev);
+  void charge(std::uint64_t steps) { env_steps_ += steps; }
+
+  policy::Rng rng_;  // the learner's stream: parents, crossover, actions, reset seeds
+
+ private:
+  void evaluate(env::Env& env, const RecordSink& sink);
+
+  LearnerConfig config_;
+  policy::PolicyShape shape_;
+  std::uint64_t seed_;
+  policy::Rng eval_rng_;  // evaluation stream
+  std::uint64_t env_steps_ = 0, eval_steps_ = 0, iterations_ = 0, next_eval_ = 0;
+  std::vector<Record> records_;
+};
+
+// A fresh learner of config.method.
+std::unique_ptr<Learner> makeLearner(const LearnerConfig& config, policy::PolicyShape shape,
+                                     std::uint64_t seed);
+
+// Configuration to/from the checkpoint payload (all fields).
+void writeConfig(BinaryWriter& w, const LearnerConfig& c);
+LearnerConfig readConfig(BinaryReader& r);
+bool sameConfig(const LearnerConfig& a, const LearnerConfig& b);
+
+}  // namespace crawler::learn
