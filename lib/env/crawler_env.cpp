@@ -62,8 +62,10 @@ void CrawlerEnvConfig::validate() const {
 struct CrawlerEnv::Impl {
   sim::WorldConfig world_config;
   std::unique_ptr<sim::World> world;
-  Eigen::VectorXd rest;                 // rest joint positions (J)
+  Eigen::VectorXd rest;                 // rest joint targets (J)
+  Eigen::VectorXd start_q;              // joint positions after settling (J)
   Eigen::VectorXd lower, range;         // actuated joint limits (J)
+  Eigen::VectorXd q_scratch;            // joint positions inside the substep loop (J)
   std::vector<bool> touch;              // debounced touch state (T)
   std::vector<int> touch_pending;       // substeps the raw state has differed (T)
   bool faulted = false;
@@ -102,7 +104,18 @@ CrawlerEnv::CrawlerEnv(std::shared_ptr<const robot::RobotModel> model, CrawlerEn
     for (std::size_t li = 0; li < poses.size(); ++li)
       z = std::min(z, lowestPoint(model_->links()[li], poses[li]));
     if (!std::isfinite(z)) throw std::invalid_argument(model_->source() + ": robot has no collision geometry");
-    m.world_config.base_position = Eigen::Vector3d(0, 0, -z + config_.drop_height);
+    m.world_config.base_pose.translation() = Eigen::Vector3d(0, 0, -z + config_.drop_height);
+  }
+  // settle once; every reset then starts a fresh world at the settled pose, at rest
+  {
+    sim::World settling(*model_, m.world_config, m.rest);
+    settling.setServoTargets(m.rest);
+    const auto n = static_cast<long>(std::lround(config_.settle_time * config_.physics_hz));
+    for (long k = 0; k < n; ++k) settling.step();
+    if (!settling.finite())
+      throw std::invalid_argument(model_->source() + ": the robot blows up while settling at rest");
+    m.world_config.base_pose = settling.basePose();
+    m.start_q = settling.jointPositions();
   }
   reset(0);
 }
@@ -111,11 +124,9 @@ CrawlerEnv::~CrawlerEnv() = default;
 
 Eigen::VectorXd CrawlerEnv::reset(std::uint64_t /*seed*/) {
   auto& m = *impl_;
-  m.world = std::make_unique<sim::World>(*model_, m.world_config, m.rest);
+  m.world = std::make_unique<sim::World>(*model_, m.world_config, m.start_q);
   m.world->setServoTargets(m.rest);
-  const auto settle = static_cast<long>(std::lround(config_.settle_time * config_.physics_hz));
-  for (long k = 0; k < settle; ++k) m.world->step();
-  m.faulted = !m.world->finite();
+  m.faulted = false;
   m.touch = m.world->touches();
   m.touch_pending.assign(m.touch.size(), 0);
   Eigen::VectorXd obs(model_->observationSize());
@@ -160,6 +171,7 @@ StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
       std::max(1L, static_cast<long>(std::lround(config_.step_timeout * config_.physics_hz)));
   const Eigen::VectorXd tolerance = config_.target_tolerance * m.range;
   r.end = StepEnd::Timeout;
+  Eigen::VectorXd& q = m.q_scratch;
   for (long k = 0; k < max_substeps; ++k) {
     m.world->step();
     ++r.substeps;
@@ -185,7 +197,7 @@ StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
       r.end = StepEnd::TouchChanged;
       break;
     }
-    const Eigen::VectorXd q = m.world->jointPositions();
+    m.world->jointPositions(q);
     if (((q - target).cwiseAbs().array() <= tolerance.array()).all()) {
       r.end = StepEnd::Reached;
       break;

@@ -12,8 +12,10 @@
 //   a few milliseconds.
 // reset: a fresh Bullet world every episode (bit-exact replays), the robot in its rest pose
 //   (every actuated joint at 0, clamped into its limits: the URDF as drawn), its lowest
-//   collision point `drop_height` above the ground, settled for `settle_time` with the servos
-//   holding the rest pose. CrawlerEnv is deterministic: the seed of reset() changes nothing.
+//   collision point `drop_height` above the ground, settled once (at construction) for
+//   `settle_time` with the servos holding the rest pose; each reset rebuilds the world at that
+//   settled pose with zero velocities. CrawlerEnv is deterministic: the seed of reset()
+//   changes nothing.
 #pragma once
 
 #include <cstdint>
@@ -35,7 +37,7 @@ struct CrawlerEnvConfig {
   int touch_debounce = 3;             // substeps a changed touch bit must persist
   double touch_distance = 0.002;      // contact points closer than this count as touch [m]
   double min_reward_duration = 0.05;  // floor of the reward's denominator [s]
-  double settle_time = 0.5;           // settling at reset [s]
+  double settle_time = 0.5;           // settling once at construction [s]
   double drop_height = 0.002;         // gap under the lowest collider at reset [m]
   double servo_gain = 20.0;           // servo speed command per rad of error [1/s]
   double fault_speed = 50.0;          // base or joint speed above this [m/s, rad/s]: blow-up

@@ -61,10 +61,19 @@ btCollisionShape* makeShape(const robot::Geometry& g) {
 
 double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
 
+// Small pools: a crawler has a handful of contacts, and Bullet's defaults (4096 each) make
+// building a world cost most of a millisecond, paid at every reset.
+btDefaultCollisionConstructionInfo smallPools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 64;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 64;
+  return info;
+}
+
 }  // namespace
 
 struct World::Impl {
-  btDefaultCollisionConfiguration collision_config;
+  btDefaultCollisionConfiguration collision_config{smallPools()};
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
@@ -173,9 +182,7 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
   }
   mb.setHasSelfCollision(false);
   mb.finalizeMultiDof();
-  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
-  base.translation() = config.base_position;
-  mb.setBaseWorldTransform(bt(base) * m.inertial_frames[root]);
+  mb.setBaseWorldTransform(bt(config.base_pose) * m.inertial_frames[root]);
   m.world->addMultiBody(&mb);
 
   // actuated joints: start positions, limits, servos
@@ -266,13 +273,18 @@ void World::stepBulletOnly() {
 }
 
 Eigen::VectorXd World::jointPositions() const {
+  Eigen::VectorXd q;
+  jointPositions(q);
+  return q;
+}
+
+void World::jointPositions(Eigen::VectorXd& q) const {
   const auto& m = *impl_;
-  Eigen::VectorXd q(static_cast<Eigen::Index>(m.actuated_mb.size()));
+  q.resize(static_cast<Eigen::Index>(m.actuated_mb.size()));
   for (std::size_t a = 0; a < m.actuated_mb.size(); ++a) {
     const double v = m.body->getJointPos(m.actuated_mb[a]);
     q[static_cast<Eigen::Index>(a)] = m.continuous[a] ? wrapAngle(v) : v;
   }
-  return q;
 }
 
 Eigen::VectorXd World::jointVelocities() const {
@@ -317,10 +329,11 @@ std::vector<Eigen::Isometry3d> World::linkPoses() const {
   return poses;
 }
 
-Eigen::Vector3d World::basePosition() const {
-  const auto& m = *impl_;
+Eigen::Vector3d World::basePosition() const { return basePose().translation(); }
+
+Eigen::Isometry3d World::basePose() const {
   const auto root = static_cast<std::size_t>(model_.rootLink());
-  return eig((m.body->getBaseWorldTransform() * m.inertial_frames[root].inverse()).getOrigin());
+  return eig(impl_->body->getBaseWorldTransform() * impl_->inertial_frames[root].inverse());
 }
 
 Eigen::Vector3d World::baseVelocity() const { return eig(impl_->body->getBaseVel()); }

@@ -24,13 +24,13 @@ struct WorldConfig {
   double default_friction = 0.5;  // links without <contact><lateral_friction> (Bullet's default)
   double servo_gain = 20.0;      // commanded joint speed per unit of position error [1/s]
   double touch_distance = 0.002;  // contact points closer than this are touch [m]
-  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();  // root link origin at build [m]
+  Eigen::Isometry3d base_pose = Eigen::Isometry3d::Identity();  // root link frame at build
 };
 
 class World {
  public:
-  // Builds the world with the actuated joints at `joint_positions` (J; empty = all zero,
-  // clamped into the limits) and the root link origin at config.base_position.
+  // Builds the world at rest with the actuated joints at `joint_positions` (J; empty = all
+  // zero, clamped into the limits) and the root link frame at config.base_pose.
   World(const robot::RobotModel& model, const WorldConfig& config,
         const Eigen::VectorXd& joint_positions = {});
   ~World();
@@ -49,12 +49,14 @@ class World {
   long substeps() const { return substeps_; }
 
   Eigen::VectorXd jointPositions() const;   // actuated joints (J)
+  void jointPositions(Eigen::VectorXd& out) const;  // the same, into `out` (no allocation)
   Eigen::VectorXd jointVelocities() const;  // actuated joints (J)
   bool touching(int sensor) const;          // sensor indexes RobotModel::touchSensors()
   std::vector<bool> touches() const;
   // URDF link frames in world, indexed like RobotModel::links().
   std::vector<Eigen::Isometry3d> linkPoses() const;
   Eigen::Vector3d basePosition() const;    // root link origin [m]
+  Eigen::Isometry3d basePose() const;      // root link frame
   Eigen::Vector3d baseVelocity() const;    // root COM linear velocity [m/s]
   double maxLinkSpeed() const;  // bound: base speed + spin + fastest joint [m/s, rad/s]
   bool finite() const;                     // every position and velocity finite

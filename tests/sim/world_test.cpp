@@ -23,7 +23,7 @@ Eigen::VectorXd vec(std::initializer_list<double> v) {
 WorldConfig freeAir() {
   WorldConfig c;
   c.gravity = 0.0;
-  c.base_position = Eigen::Vector3d(0, 0, 1.0);
+  c.base_pose.translation() = Eigen::Vector3d(0, 0, 1.0);
   return c;
 }
 
@@ -93,7 +93,7 @@ TEST(World, JointLimitHoldsAgainstAStrongFastCommand) {
 
 TEST(World, TouchBitFlipsWhenTheTipLandsAndAgainWhenItLifts) {
   WorldConfig c;
-  c.base_position = Eigen::Vector3d(0, 0, 0.0302);  // body bottom 0.2 mm above the ground
+  c.base_pose.translation() = Eigen::Vector3d(0, 0, 0.0302);  // body bottom 0.2 mm above the ground
   World w(crawler(), c);
   for (int k = 0; k < 60; ++k) w.step();
   ASSERT_FALSE(w.touching(0)) << "arm horizontal at rest: tip in the air";
@@ -120,7 +120,7 @@ TEST(World, TouchBitFlipsWhenTheTipLandsAndAgainWhenItLifts) {
 TEST(World, SameCommandsGiveBitIdenticalStates) {
   auto run = [] {
     WorldConfig c;
-    c.base_position = Eigen::Vector3d(0, 0, 0.032);
+    c.base_pose.translation() = Eigen::Vector3d(0, 0, 0.032);
     World w(crawler(), c);
     std::vector<double> trace;
     for (int k = 0; k < 600; ++k) {
@@ -138,7 +138,7 @@ TEST(World, SameCommandsGiveBitIdenticalStates) {
 
 TEST(World, RestsOnTheGroundUnderGravity) {
   WorldConfig c;
-  c.base_position = Eigen::Vector3d(0, 0, 0.04);
+  c.base_pose.translation() = Eigen::Vector3d(0, 0, 0.04);
   World w(crawler(), c);
   for (int k = 0; k < 480; ++k) w.step();
   EXPECT_NEAR(w.basePosition().z(), 0.03, 0.003);  // half the body's height
