@@ -1,0 +1,238 @@
+#include "is/estimators.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "env/toy_env.hpp"
+#include "policy/gaussian_policy.hpp"
+#include "policy/truncated_normal.hpp"
+
+namespace crawler::is {
+namespace {
+
+using policy::GaussianPolicy;
+using policy::PolicyShape;
+using policy::Rng;
+
+const PolicyShape kShape{1, 1};
+
+// theta for S = J = 1: mu = sigmoid(w0 x + w1 (1 - x)), sigma = sigmoid(w2) + 0.1.
+Eigen::VectorXd theta(double w0, double w1, double w2) {
+  Eigen::VectorXd t(3);
+  t << w0, w1, w2;
+  return t;
+}
+
+env::Episode rollout(env::TargetEnv& e, const GaussianPolicy& p, int m, Rng& rng) {
+  env::Episode ep;
+  ep.observations.resize(1, m);
+  ep.actions.resize(1, m);
+  ep.rewards.resize(m);
+  Eigen::VectorXd x = e.reset(0);
+  for (int t = 0; t < m; ++t) {
+    const Eigen::VectorXd a = p.sample(x, rng);
+    ep.observations.col(t) = x;
+    ep.actions.col(t) = a;
+    const env::StepResult r = e.step(a);
+    ep.rewards(t) = r.reward;
+    x = r.observation;
+  }
+  return ep;
+}
+
+double trueValue(const env::TargetEnv& e, const GaussianPolicy& p) {
+  const Eigen::VectorXd mu = p.mean(e.x0());
+  Eigen::VectorXd m(mu.size()), v(mu.size());
+  for (Eigen::Index i = 0; i < mu.size(); ++i) {
+    const policy::TruncMoments tm = policy::truncMoments(mu(i), p.stddev()(i));
+    m(i) = tm.mean;
+    v(i) = tm.variance;
+  }
+  return e.expectedReward(m, v);
+}
+
+env::TargetEnv makeEnv() {
+  return env::TargetEnv(Eigen::VectorXd::Constant(1, 0.5), Eigen::VectorXd::Constant(1, 0.8));
+}
+
+TEST(Estimators, LogSumExpAndEss) {
+  Eigen::VectorXd v(3);
+  v << 1000.0, 1000.0, 1000.0;
+  EXPECT_NEAR(logSumExp(v), 1000.0 + std::log(3.0), 1e-12);
+  EXPECT_EQ(logSumExp(Eigen::VectorXd()), -std::numeric_limits<double>::infinity());
+  EXPECT_NEAR(effectiveSampleSize(Eigen::VectorXd::Constant(25, -800.0)), 25.0, 1e-12);
+  Eigen::VectorXd w = Eigen::VectorXd::Constant(10, -50.0);
+  w(3) = 0.0;
+  EXPECT_NEAR(effectiveSampleSize(w), 1.0, 1e-12);
+}
+
+TEST(Estimators, LogSpaceAgreesWithDirectProductsForShortEpisodes) {
+  env::TargetEnv e = makeEnv();
+  Rng rng(1);
+  const GaussianPolicy b(kShape, theta(0.5, -0.2, 0.0)), t(kShape, theta(1.5, 0.3, -1.0));
+  const int n = 50, m = 5;
+  Eigen::VectorXd log_w(n), w(n), ret(n);
+  for (int i = 0; i < n; ++i) {
+    const env::Episode ep = rollout(e, b, m, rng);
+    double prod = 1.0;
+    for (int k = 0; k < m; ++k) {
+      const Eigen::VectorXd x = ep.observations.col(k), a = ep.actions.col(k);
+      prod *= std::exp(t.logProb(x, a)) / std::exp(b.logProb(x, a));
+    }
+    w(i) = prod;
+    log_w(i) = t.logProbEpisode(ep) - b.logProbEpisode(ep);
+    ret(i) = ep.meanReward();
+  }
+  const double ord = (ret.array() * w.array()).sum() / n;
+  const double wis = (ret.array() * w.array()).sum() / w.sum();
+  const double ess = w.sum() * w.sum() / w.squaredNorm();
+  EXPECT_NEAR(ordinaryIs(log_w, ret).value, ord, 1e-12 * std::abs(ord));
+  EXPECT_NEAR(weightedIs(log_w, ret).value, wis, 1e-12 * std::abs(wis));
+  EXPECT_NEAR(weightedIs(log_w, ret).ess, ess, 1e-10 * ess);
+  EXPECT_NEAR(ordinaryIs(log_w, ret).ess, ess, 1e-10 * ess);
+}
+
+TEST(Estimators, LogSpaceStaysFiniteWhereDirectProductsUnderflow) {
+  env::TargetEnv e = makeEnv();
+  Rng rng(2);
+  // target far from behaviour: per-step ratios ~1e-3, 200 steps -> products ~1e-600
+  const GaussianPolicy b(kShape, theta(0.0, 0.0, -3.0)), t(kShape, theta(4.0, 4.0, -3.0));
+  const int n = 40, m = 200;
+  Eigen::VectorXd log_w(n), ret(n), scaled(n);
+  double direct_sum = 0.0;
+  // the weighted estimate is invariant to a constant factor c per step: direct products of
+  // c * ratio stay in range and give a reference
+  const double log_c = 7.0;
+  std::vector<env::Episode> eps;
+  for (int i = 0; i < n; ++i) eps.push_back(rollout(e, b, m, rng));
+  for (int i = 0; i < n; ++i) {
+    const env::Episode& ep = eps[std::size_t(i)];
+    double prod = 1.0, prod_scaled = 1.0;
+    for (int k = 0; k < m; ++k) {
+      const Eigen::VectorXd x = ep.observations.col(k), a = ep.actions.col(k);
+      const double r = std::exp(t.logProb(x, a)) / std::exp(b.logProb(x, a));
+      prod *= r;
+      prod_scaled *= r * std::exp(log_c);
+    }
+    direct_sum += prod;
+    scaled(i) = prod_scaled;
+    log_w(i) = t.logProbEpisode(ep) - b.logProbEpisode(ep);
+    ret(i) = ep.meanReward();
+  }
+  ASSERT_EQ(direct_sum, 0.0) << "the test needs the direct products to underflow";
+  const Estimate w = weightedIs(log_w, ret);
+  ASSERT_TRUE(std::isfinite(w.value));
+  ASSERT_TRUE(std::isfinite(w.ess));
+  const double ref = (ret.array() * scaled.array()).sum() / scaled.sum();
+  EXPECT_NEAR(w.value, ref, 1e-9 * std::abs(ref));
+  EXPECT_GE(w.ess, 1.0);
+  const Estimate o = ordinaryIs(log_w, ret);
+  EXPECT_TRUE(std::isfinite(o.value));  // tiny but finite (may be 0 after exp of -600)
+}
+
+TEST(Estimators, OrdinaryIsIsUnbiased) {
+  env::TargetEnv e = makeEnv();
+  Rng rng(3);
+  const GaussianPolicy b(kShape, theta(0.2, 0.2, 0.5)), t(kShape, theta(1.2, 0.8, -0.5));
+  const double truth = trueValue(e, t);
+  const int reps = 3000, n = 10, m = 3;
+  double s = 0.0, s2 = 0.0, spd = 0.0, spd2 = 0.0;
+  for (int r = 0; r < reps; ++r) {
+    Eigen::VectorXd log_w(n), ret(n);
+    std::vector<Eigen::VectorXd> prefix, rewards;
+    for (int i = 0; i < n; ++i) {
+      const env::Episode ep = rollout(e, b, m, rng);
+      log_w(i) = t.logProbEpisode(ep) - b.logProbEpisode(ep);
+      ret(i) = ep.meanReward();
+      prefix.push_back(prefixLogRatios(t.stepLogProbs(ep), b.stepLogProbs(ep)));
+      rewards.push_back(ep.rewards);
+    }
+    const double v = ordinaryIs(log_w, ret).value;
+    s += v;
+    s2 += v * v;
+    const double vp = perDecisionOrdinary(prefix, rewards).value;
+    spd += vp;
+    spd2 += vp * vp;
+  }
+  const double mean = s / reps, se = std::sqrt((s2 / reps - mean * mean) / reps);
+  EXPECT_NEAR(mean, truth, 4.0 * se) << "truth " << truth << " se " << se;
+  const double mean_pd = spd / reps, se_pd = std::sqrt((spd2 / reps - mean_pd * mean_pd) / reps);
+  EXPECT_NEAR(mean_pd, truth, 4.0 * se_pd) << "truth " << truth << " se " << se_pd;
+  EXPECT_LT(se_pd, se);  // per-decision weighting has lower variance here
+}
+
+TEST(Estimators, WeightedAndPerDecisionWeightedConverge) {
+  env::TargetEnv e = makeEnv();
+  Rng rng(4);
+  const GaussianPolicy b(kShape, theta(0.2, 0.2, 0.5)), t(kShape, theta(1.2, 0.8, -0.5));
+  const double truth = trueValue(e, t);
+  const int n = 20000, m = 3;
+  Eigen::VectorXd log_w(n), ret(n);
+  std::vector<Eigen::VectorXd> prefix, rewards;
+  for (int i = 0; i < n; ++i) {
+    const env::Episode ep = rollout(e, b, m, rng);
+    log_w(i) = t.logProbEpisode(ep) - b.logProbEpisode(ep);
+    ret(i) = ep.meanReward();
+    prefix.push_back(prefixLogRatios(t.stepLogProbs(ep), b.stepLogProbs(ep)));
+    rewards.push_back(ep.rewards);
+  }
+  const Estimate w = weightedIs(log_w, ret);
+  EXPECT_NEAR(w.value, truth, 0.005);
+  EXPECT_GT(w.ess, 100.0);
+  EXPECT_LT(w.ess, n);
+  const Estimate pd = perDecisionWeighted(prefix, rewards);
+  EXPECT_NEAR(pd.value, truth, 0.005);
+  EXPECT_GT(pd.ess, w.ess);  // early steps carry fewer ratios
+}
+
+TEST(Estimators, SheltonMultiPolicyConverges) {
+  env::TargetEnv e = makeEnv();
+  Rng rng(5);
+  std::vector<GaussianPolicy> behaviours = {
+      GaussianPolicy(kShape, theta(-0.5, 0.0, 0.0)), GaussianPolicy(kShape, theta(0.5, 1.0, 0.5)),
+      GaussianPolicy(kShape, theta(2.0, 0.5, -1.0)), GaussianPolicy(kShape, theta(0.0, -1.0, 1.0))};
+  const GaussianPolicy t(kShape, theta(1.0, 1.0, -0.5));
+  const double truth = trueValue(e, t);
+  const int per = 4000, m = 4;
+  const int n = per * int(behaviours.size());
+  Eigen::VectorXd log_t(n), log_mix(n), ret(n);
+  std::vector<Eigen::VectorXd> prefix, rewards;
+  int i = 0;
+  for (const auto& b : behaviours) {
+    for (int k = 0; k < per; ++k, ++i) {
+      const env::Episode ep = rollout(e, b, m, rng);
+      Eigen::VectorXd lb(Eigen::Index(behaviours.size()));
+      std::vector<Eigen::VectorXd> steps;
+      for (std::size_t j = 0; j < behaviours.size(); ++j) {
+        lb(Eigen::Index(j)) = behaviours[j].logProbEpisode(ep);
+        steps.push_back(behaviours[j].stepLogProbs(ep));
+      }
+      log_t(i) = t.logProbEpisode(ep);
+      log_mix(i) = logSumExp(lb);
+      ret(i) = ep.meanReward();
+      prefix.push_back(mixturePrefixLogRatios(t.stepLogProbs(ep), steps));
+      rewards.push_back(ep.rewards);
+    }
+  }
+  const Estimate s = sheltonIs(log_t, log_mix, ret);
+  EXPECT_NEAR(s.value, truth, 0.005) << "truth " << truth;
+  EXPECT_GT(s.ess, 500.0);
+  EXPECT_NEAR(perDecisionWeighted(prefix, rewards).value, truth, 0.005);
+  // the last prefix ratio of the mixture is the episode's Shelton log weight
+  EXPECT_NEAR(prefix.back()(m - 1), log_t(n - 1) - log_mix(n - 1), 1e-10);
+}
+
+TEST(Estimators, SheltonWithOneBehaviourIsWeightedIs) {
+  Eigen::VectorXd lt(4), lb(4), r(4);
+  lt << -1, -2, -3, -0.5;
+  lb << -1.5, -1, -2, -2;
+  r << 1, 2, 3, 4;
+  const Estimate a = sheltonIs(lt, lb, r), b = weightedIs(lt - lb, r);
+  EXPECT_DOUBLE_EQ(a.value, b.value);
+  EXPECT_DOUBLE_EQ(a.ess, b.ess);
+}
+
+}  // namespace
+}  // namespace crawler::is

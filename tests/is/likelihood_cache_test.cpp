@@ -1,0 +1,152 @@
+#include "is/likelihood_cache.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "env/toy_env.hpp"
+
+namespace crawler::is {
+namespace {
+
+using policy::GaussianPolicy;
+using policy::Rng;
+
+const policy::PolicyShape kShape{2, 2};
+
+Eigen::VectorXd randomTheta(Rng& rng, double scale) {
+  Eigen::VectorXd t(kShape.parameterCount());
+  for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = scale * policy::standardNormal(rng);
+  return t;
+}
+
+env::Episode rollout(env::Env& e, const Eigen::VectorXd& theta, int m, Rng& rng) {
+  const GaussianPolicy p(kShape, theta);
+  env::Episode ep;
+  ep.observations.resize(2, m);
+  ep.actions.resize(2, m);
+  ep.rewards.resize(m);
+  Eigen::VectorXd x = e.reset(rng());
+  for (int t = 0; t < m; ++t) {
+    ep.observations.col(t) = x;
+    ep.actions.col(t) = p.sample(x, rng);
+    const env::StepResult r = e.step(ep.actions.col(t));
+    ep.rewards(t) = r.reward;
+    x = r.observation;
+  }
+  return ep;
+}
+
+void expectMatchesRecomputation(const LikelihoodCache& c) {
+  const Eigen::MatrixXd full = c.recomputeMatrix();
+  ASSERT_EQ(full.rows(), c.size());
+  for (int i = 0; i < c.size(); ++i)
+    for (int j = 0; j < c.size(); ++j)
+      ASSERT_EQ(c.logLikelihoods()(i, j), full(i, j)) << i << "," << j;  // same arithmetic
+  const Eigen::VectorXd mix = c.recomputeLogMixtures();
+  for (int i = 0; i < c.size(); ++i)
+    ASSERT_NEAR(c.logMixture(i), mix(i), 1e-12 * std::max(1.0, std::abs(mix(i)))) << "row " << i;
+}
+
+TEST(LikelihoodCache, UpdatesMatchFullRecomputationAfterManyReplacements) {
+  env::ToyCrawlerEnv e;
+  Rng rng(21);
+  const int n = 12, m = 20;
+  std::vector<Eigen::VectorXd> thetas;
+  std::vector<env::Episode> eps;
+  for (int j = 0; j < n; ++j) {
+    thetas.push_back(randomTheta(rng, 1.0));
+    eps.push_back(rollout(e, thetas.back(), m, rng));
+  }
+  LikelihoodCache c(kShape);
+  c.reset(thetas, eps);
+  expectMatchesRecomputation(c);
+  for (int k = 0; k < 500; ++k) {
+    const int slot = static_cast<int>(policy::uniformIndex(rng, n));
+    // mixed scales: near-deterministic policies (sigma -> 0.1) make rows span hundreds of nats
+    const double scale = (k % 7 == 0) ? 8.0 : 1.0;
+    const Eigen::VectorXd t = randomTheta(rng, scale);
+    c.replace(slot, t, rollout(e, t, m, rng));
+    if (k % 50 == 0) expectMatchesRecomputation(c);
+  }
+  expectMatchesRecomputation(c);
+  for (int i = 0; i < n; ++i) EXPECT_EQ(c.returns()(i), c.episode(i).meanReward());
+}
+
+TEST(LikelihoodCache, RemovingDominantTermsStaysAccurate) {
+  env::ToyCrawlerEnv e;
+  Rng rng(22);
+  const int n = 6, m = 20;
+  std::vector<Eigen::VectorXd> thetas;
+  std::vector<env::Episode> eps;
+  for (int j = 0; j < n; ++j) {
+    thetas.push_back(randomTheta(rng, 0.5));
+    eps.push_back(rollout(e, thetas.back(), m, rng));
+  }
+  LikelihoodCache c(kShape);
+  c.reset(thetas, eps);
+  // slot 0's own policy dominates row 0; replacing slot 1 then slot 0 exercises removal of
+  // dominant terms
+  for (int k = 0; k < 40; ++k) {
+    const int slot = k % 2;
+    const Eigen::VectorXd t = randomTheta(rng, 6.0);
+    c.replace(slot, t, rollout(e, t, m, rng));
+    expectMatchesRecomputation(c);
+  }
+  // beyond the n + 40 mandatory re-sums, some rows were re-summed by the precision guards
+  EXPECT_GT(c.rowResums(), std::uint64_t(n + 40));
+}
+
+TEST(LikelihoodCache, SheltonOfAMemberEqualsItsColumn) {
+  env::ToyCrawlerEnv e;
+  Rng rng(23);
+  const int n = 8, m = 10;
+  std::vector<Eigen::VectorXd> thetas;
+  std::vector<env::Episode> eps;
+  for (int j = 0; j < n; ++j) {
+    thetas.push_back(randomTheta(rng, 1.0));
+    eps.push_back(rollout(e, thetas.back(), m, rng));
+  }
+  LikelihoodCache c(kShape);
+  c.reset(thetas, eps);
+  for (int j = 0; j < n; ++j) {
+    const Estimate a = c.sheltonMember(j), b = c.shelton(c.theta(j));
+    EXPECT_EQ(a.value, b.value);
+    EXPECT_EQ(a.ess, b.ess);
+    EXPECT_GE(a.ess, 1.0);
+    EXPECT_LE(a.ess, n + 1e-9);
+  }
+}
+
+TEST(LikelihoodCache, StateRestoreContinuesIdentically) {
+  env::ToyCrawlerEnv e;
+  Rng rng(24);
+  const int n = 5, m = 10;
+  std::vector<Eigen::VectorXd> thetas;
+  std::vector<env::Episode> eps;
+  for (int j = 0; j < n; ++j) {
+    thetas.push_back(randomTheta(rng, 1.0));
+    eps.push_back(rollout(e, thetas.back(), m, rng));
+  }
+  LikelihoodCache a(kShape);
+  a.reset(thetas, eps);
+  for (int k = 0; k < 7; ++k) {
+    const Eigen::VectorXd t = randomTheta(rng, 2.0);
+    a.replace(k % n, t, rollout(e, t, m, rng));
+  }
+  LikelihoodCache b(kShape);
+  b.restore(a.state());
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd t = randomTheta(rng, 2.0);
+    const env::Episode ep = rollout(e, t, m, rng);
+    a.replace(k % n, t, ep);
+    b.replace(k % n, t, ep);
+    for (int i = 0; i < n; ++i) ASSERT_EQ(a.logMixture(i), b.logMixture(i));
+  }
+  LikelihoodCache::State bad = a.state();
+  bad.row_sum.resize(2);
+  EXPECT_THROW(b.restore(bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace crawler::is
