@@ -15,5 +15,6 @@ class InputError : public std::runtime_error {
 };
 
 void addInspectCommand(CLI::App& app);
+void addGaitCommand(CLI::App& app);
 
 }  // namespace crawler::app

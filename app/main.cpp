@@ -8,6 +8,7 @@ int main(int argc, char** argv) {
   CLI::App app{"crawler: learn a gait for a URDF robot in Bullet with GA + importance sampling"};
   app.require_subcommand(1);
   crawler::app::addInspectCommand(app);
+  crawler::app::addGaitCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

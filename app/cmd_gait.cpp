@@ -1,0 +1,57 @@
+// `crawler gait`: drive a robot with a hand-made keyframe gait and report how far it went.
+// The reference line every learned gait is compared with.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "env/crawler_env.hpp"
+#include "env/keyframe_gait.hpp"
+
+namespace crawler::app {
+
+void addGaitCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("gait", "Run a hand-made keyframe gait and print how far the "
+                                         "body went");
+  struct Options {
+    std::string urdf = "robots/crawler.urdf";
+    std::string gait = "assets/gaits/crawler.gait";
+    int steps = 80;
+    bool mirrored = false;
+  };
+  auto o = std::make_shared<Options>();
+  cmd->add_option("--urdf", o->urdf, "URDF file")->capture_default_str();
+  cmd->add_option("--gait", o->gait, "keyframe file: one action per line, values in [0,1]")
+      ->capture_default_str();
+  cmd->add_option("--steps", o->steps, "environment steps (decisions)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_flag("--mirrored", o->mirrored, "play the keyframes in reverse order");
+  cmd->callback([o] {
+    auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(o->urdf));
+    env::KeyframeGait gait = [&] {
+      try {
+        return env::KeyframeGait::load(o->gait);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(e.what());
+      }
+    }();
+    if (o->mirrored) gait = gait.mirrored();
+    if (gait.keyframes()[0].size() != model->actionSize())
+      throw InputError(o->gait + ": keyframes have " + std::to_string(gait.keyframes()[0].size()) +
+                       " values, " + o->urdf + " has " + std::to_string(model->actionSize()) +
+                       " actuated joints");
+    env::CrawlerEnv env(model);
+    env.reset(0);
+    const Eigen::Vector3d start = env.bodyPosition();
+    const env::GaitRun run = env::runGait(env, gait, o->steps);
+    const Eigen::Vector3d moved = env.bodyPosition() - start;
+    std::printf("%s with %s%s: %d steps, %.2f s simulated, %llu substeps\n", o->urdf.c_str(),
+                o->gait.c_str(), o->mirrored ? " (mirrored)" : "", run.steps, run.sim_seconds,
+                static_cast<unsigned long long>(env.totalSubsteps()));
+    std::printf("body moved %+.1f cm forward (x), %+.1f cm sideways (y); mean reward %.2f cm/s\n",
+                100.0 * moved.x(), 100.0 * moved.y(), run.mean_reward);
+  });
+}
+
+}  // namespace crawler::app
