@@ -74,8 +74,9 @@ StepResult ToyCrawlerEnv::step(const Eigen::VectorXd& action) {
   if (action.size() != 2) throw std::invalid_argument("ToyCrawlerEnv::step: action needs size 2");
   ++steps_;
   StepResult r;
-  r.reward = (state_(0) - action(0)) * (2.0 * state_(1) - 1.0);
-  state_ = action.cwiseMax(0.0).cwiseMin(1.0);
+  const Eigen::VectorXd a = action.cwiseMax(0.0).cwiseMin(1.0);
+  r.reward = (state_(0) - a(0)) * (state_(1) + a(1) - 1.0);
+  state_ = a;
   r.observation = state_;
   r.sim_seconds = 1.0;
   r.substeps = 1;

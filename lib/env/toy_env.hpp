@@ -7,13 +7,14 @@
 // for every episode length: the steps are independent and identically distributed.
 //
 // ToyCrawlerEnv: a two-joint caricature of the paper's crawling robot (S = J = 2). The state is
-// the previous action (the arm reached its target): x = (swing, lift); "lift" > 0.5 means the
-// arm touches the ground. The reward of action a from state x is
-//   r = (x_1 - a_1) * (2 x_2 - 1)
-// i.e. moving the arm backwards while touching pushes the body forward, and moving it forwards
-// while lifted also scores (the body is carried along by the previous push). The best
-// deterministic gait is the 4-cycle (1,1) -> (0,1) -> (0,0) -> (1,0) with value 0.5 per step;
-// a uniformly random policy has value 0. Its optimum needs a state-dependent policy.
+// the previous action (the arm reached its target): x = (swing, lift), lift near 1 = the arm on
+// the ground. The reward of action a from state x is
+//   r = (x_1 - a_1) * (x_2 + a_2 - 1)
+// i.e. swinging the arm backwards while it stays down pushes the body forward, and swinging it
+// forwards while it stays up also scores (the body coasts); swinging while the lift changes
+// scores little. The gait (0,0) -> (1,0) -> (1,1) -> (0,1) -> (0,0) earns 0.5 per step, the best
+// of all cycles of up to 4 steps on a 5x5 grid; a uniformly random policy earns 0. Its optimum
+// needs a state-dependent policy.
 // Resets start from a state drawn uniformly from the reset seed.
 #pragma once
 

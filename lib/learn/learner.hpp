@@ -62,7 +62,7 @@ struct GaConfig {
 //   b += baseline_rate (r_t - b)          (running reward baseline, starts at the first reward).
 struct SgaConfig {
   int episode_steps = 20;       // steps per episode (the trace is reset at each reset)
-  double learning_rate = 0.02;  // alpha
+  double learning_rate = 0.1;   // alpha (tuned on ToyCrawlerEnv; rewards of order 1)
   double trace_decay = 0.9;     // gamma in [0, 1)
   double baseline_rate = 0.05;  // in (0, 1]
   double max_update_norm = 1.0; // per-step clip of |delta theta|; 0 disables

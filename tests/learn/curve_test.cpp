@@ -1,0 +1,42 @@
+#include "learn/curve.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "test_util.hpp"
+
+namespace crawler::learn {
+namespace {
+
+TEST(Curve, HeaderAndRowsRoundTrip) {
+  Record r;
+  r.env_steps = 1200;
+  r.eval_env_steps = 400;
+  r.iteration = 31;
+  r.eval_mean = 0.1;
+  r.eval_std = 1.0 / 3.0;
+  r.best_value = -2.5;
+  r.ess_mean = 4.25;
+  r.ess_min = 1.0;
+  const std::string path = testing::tempPath("curve.csv");
+  writeCurveCsvFile(path, {r, r});
+  std::ifstream f(path);
+  std::string header, row;
+  std::getline(f, header);
+  EXPECT_EQ(header.rfind("env_steps,eval_mean,eval_std,", 0), 0u);
+  std::getline(f, row);
+  EXPECT_EQ(row, curveCsvRow(r));
+  std::stringstream s(row);
+  std::string cell;
+  std::vector<std::string> cells;
+  while (std::getline(s, cell, ',')) cells.push_back(cell);
+  ASSERT_EQ(cells.size(), 9u);
+  EXPECT_EQ(cells[0], "1200");
+  EXPECT_EQ(std::stod(cells[2]), 1.0 / 3.0);  // 17 digits: exact round trip
+  EXPECT_EQ(cells[6], "nan");                 // population_mean unset
+}
+
+}  // namespace
+}  // namespace crawler::learn

@@ -1,0 +1,140 @@
+#include "learn/learner.hpp"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "env/toy_env.hpp"
+#include "learn/ga_is.hpp"
+#include "test_util.hpp"
+
+namespace crawler::learn {
+namespace {
+
+using testing::toyConfig;
+
+const policy::PolicyShape kToy{2, 2};
+
+class AllMethods : public ::testing::TestWithParam<Method> {};
+
+std::uint64_t budgetFor(Method m) { return m == Method::GaIs ? 1800 : 2000; }
+
+TEST_P(AllMethods, SameSeedSameRecordsBitForBit) {
+  const LearnerConfig c = toyConfig(GetParam());
+  env::ToyCrawlerEnv e1, e2, e3;
+  auto a = makeLearner(c, kToy, 0);
+  auto b = makeLearner(c, kToy, 0);
+  auto other = makeLearner(c, kToy, 1);
+  std::vector<Record> streamed;
+  a->run(e1, budgetFor(GetParam()), [&](const Record& r) { streamed.push_back(r); });
+  b->run(e2, budgetFor(GetParam()));
+  other->run(e3, budgetFor(GetParam()));
+  ASSERT_EQ(a->records().size(), b->records().size());
+  for (std::size_t i = 0; i < a->records().size(); ++i) {
+    EXPECT_TRUE(a->records()[i] == b->records()[i]) << "record " << i;
+    EXPECT_TRUE(a->records()[i] == streamed[i]) << "record " << i;
+  }
+  EXPECT_EQ(a->bestParameters(), b->bestParameters());
+  EXPECT_NE(a->bestParameters(), other->bestParameters());
+}
+
+TEST_P(AllMethods, ResumedRunEqualsUninterruptedRun) {
+  const LearnerConfig c = toyConfig(GetParam());
+  const std::uint64_t budget = budgetFor(GetParam());
+  env::ToyCrawlerEnv e1, e2;
+  auto whole = makeLearner(c, kToy, 42);
+  whole->run(e1, budget);
+
+  auto first = makeLearner(c, kToy, 42);
+  EXPECT_FALSE(first->run(e2, budget, {}, 3));  // interrupted after 3 iterations
+  const std::string path = testing::tempPath(std::string(toString(GetParam())) + "_resume.ckpt");
+  first->save(path);
+  first.reset();
+  auto resumed = Learner::load(path);
+  env::ToyCrawlerEnv e3;  // a fresh env, as after a restart
+  EXPECT_TRUE(resumed->run(e3, budget));
+
+  ASSERT_EQ(whole->records().size(), resumed->records().size());
+  for (std::size_t i = 0; i < whole->records().size(); ++i)
+    EXPECT_TRUE(whole->records()[i] == resumed->records()[i]) << "record " << i;
+  EXPECT_EQ(whole->bestParameters(), resumed->bestParameters());
+  EXPECT_EQ(whole->envSteps(), resumed->envSteps());
+  EXPECT_EQ(whole->serialize(), resumed->serialize());  // the whole state, bit for bit
+}
+
+TEST_P(AllMethods, EvaluationStepsAreNotCharged) {
+  LearnerConfig c = toyConfig(GetParam());
+  env::ToyCrawlerEnv e;
+  auto l = makeLearner(c, kToy, 3);
+  l->run(e, 1500);
+  EXPECT_GE(l->envSteps(), 1500u);
+  EXPECT_EQ(e.totalSteps(), l->envSteps() + l->evalSteps());
+  const auto& rec = l->records();
+  ASSERT_GE(rec.size(), 3u);
+  EXPECT_EQ(rec.front().env_steps, 0u);
+  EXPECT_EQ(rec.back().env_steps, l->envSteps());
+  for (std::size_t i = 1; i < rec.size(); ++i) {
+    EXPECT_GT(rec[i].env_steps, rec[i - 1].env_steps);
+    EXPECT_EQ(rec[i].eval_env_steps - rec[i - 1].eval_env_steps,
+              std::uint64_t(c.eval.episodes * c.eval.episode_steps));
+  }
+  // evaluation uses its own stream: more evaluation episodes do not change the learning
+  LearnerConfig c2 = c;
+  c2.eval.episodes = 1;
+  env::ToyCrawlerEnv e2;
+  auto l2 = makeLearner(c2, kToy, 3);
+  l2->run(e2, 1500);
+  EXPECT_EQ(l->bestParameters(), l2->bestParameters());
+}
+
+INSTANTIATE_TEST_SUITE_P(Learners, AllMethods,
+                         ::testing::Values(Method::GaIs, Method::NaiveGa, Method::Sga),
+                         [](const auto& param_info) {
+                           std::string s = toString(param_info.param);
+                           for (char& ch : s)
+                             if (ch == '-') ch = '_';
+                           return s;
+                         });
+
+TEST(Learner, ConfigErrorsNameTheField) {
+  LearnerConfig c;
+  c.ga.population = 2;
+  try {
+    c.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ga.population"), std::string::npos);
+  }
+  c = LearnerConfig{};
+  c.sga.trace_decay = 1.0;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  EXPECT_THROW(makeLearner(c, kToy, 0), std::invalid_argument);
+  EXPECT_EQ(parseMethod("naive-ga"), Method::NaiveGa);
+  EXPECT_THROW(parseMethod("cmaes"), std::invalid_argument);
+}
+
+TEST(Learner, EnvShapeMismatchIsAnError) {
+  env::TargetEnv e(Eigen::VectorXd::Constant(3, 0.5), Eigen::VectorXd::Constant(2, 0.5));
+  auto l = makeLearner(toyConfig(Method::Sga), kToy, 0);
+  EXPECT_THROW(l->run(e, 100), std::invalid_argument);
+}
+
+TEST(Learner, CorruptCheckpointIsACheckpointError) {
+  env::ToyCrawlerEnv e;
+  auto l = makeLearner(toyConfig(Method::GaIs), kToy, 0);
+  l->run(e, 700);
+  const std::string path = testing::tempPath("learner_corrupt.ckpt");
+  l->save(path);
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(100);
+    f.put('\x5a');
+  }
+  EXPECT_THROW(Learner::load(path), CheckpointError);
+  // a valid container holding garbage is also caught
+  writeCheckpointFile(path, "garbage payload");
+  EXPECT_THROW(Learner::load(path), CheckpointError);
+}
+
+}  // namespace
+}  // namespace crawler::learn

@@ -1,0 +1,24 @@
+// Helpers shared by the learn tests.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include "learn/learner.hpp"
+
+namespace crawler::learn::testing {
+
+// Small, fast configuration on the toy crawler.
+inline LearnerConfig toyConfig(Method m) {
+  LearnerConfig c;
+  c.method = m;
+  c.eval.every = 500;
+  c.eval.episodes = 5;
+  return c;
+}
+
+inline std::string tempPath(const std::string& name) {
+  return std::string(CRAWLER_BINARY_DIR) + "/learn_test_" + name;
+}
+
+}  // namespace crawler::learn::testing
