@@ -16,5 +16,7 @@ class InputError : public std::runtime_error {
 
 void addInspectCommand(CLI::App& app);
 void addGaitCommand(CLI::App& app);
+void addTrainCommand(CLI::App& app);
+void addExperimentCommand(CLI::App& app);
 
 }  // namespace crawler::app

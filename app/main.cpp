@@ -9,6 +9,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   crawler::app::addInspectCommand(app);
   crawler::app::addGaitCommand(app);
+  crawler::app::addTrainCommand(app);
+  crawler::app::addExperimentCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,7 +6,9 @@ namespace crawler::env {
 
 namespace {
 
-Box unitBox(Eigen::Index n) { return Box{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n)}; }
+Box unitBox(Eigen::Index n) {
+  return Box{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n)};
+}
 
 void requireUnit(const Eigen::VectorXd& v, const char* what) {
   if (v.size() < 1 || !((v.array() >= 0.0) && (v.array() <= 1.0)).all())
@@ -32,7 +34,9 @@ TargetEnv::TargetEnv(Eigen::VectorXd x0, Eigen::VectorXd target)
   spaces_ = Spaces{unitBox(x0_.size()), unitBox(target_.size())};
 }
 
-Eigen::VectorXd TargetEnv::reset(std::uint64_t /*seed*/) { return x0_; }
+Eigen::VectorXd TargetEnv::reset(std::uint64_t /*seed*/) {
+  return x0_;
+}
 
 double TargetEnv::reward(const Eigen::VectorXd& action) const {
   return 1.0 - (action - target_).squaredNorm() / static_cast<double>(target_.size());
@@ -52,8 +56,8 @@ StepResult TargetEnv::step(const Eigen::VectorXd& action) {
 
 double TargetEnv::expectedReward(const Eigen::VectorXd& mean,
                                  const Eigen::VectorXd& variance) const {
-  return 1.0 - (variance.sum() + (mean - target_).squaredNorm()) /
-                   static_cast<double>(target_.size());
+  return 1.0 -
+         (variance.sum() + (mean - target_).squaredNorm()) / static_cast<double>(target_.size());
 }
 
 std::string TargetEnv::describe() const {
@@ -61,7 +65,8 @@ std::string TargetEnv::describe() const {
          ")";
 }
 
-ToyCrawlerEnv::ToyCrawlerEnv() : spaces_{unitBox(2), unitBox(2)}, state_(Eigen::VectorXd::Zero(2)) {}
+ToyCrawlerEnv::ToyCrawlerEnv()
+    : spaces_{unitBox(2), unitBox(2)}, state_(Eigen::VectorXd::Zero(2)) {}
 
 Eigen::VectorXd ToyCrawlerEnv::reset(std::uint64_t seed) {
   std::uint64_t s = seed;
@@ -83,6 +88,8 @@ StepResult ToyCrawlerEnv::step(const Eigen::VectorXd& action) {
   return r;
 }
 
-std::string ToyCrawlerEnv::describe() const { return "ToyCrawlerEnv(S=2, J=2)"; }
+std::string ToyCrawlerEnv::describe() const {
+  return "ToyCrawlerEnv(S=2, J=2)";
+}
 
 }  // namespace crawler::env

@@ -56,7 +56,9 @@ std::vector<int> rankOrder(const std::vector<double>& values) {
   return order;
 }
 
-double linearRankWeight(int rank, int n) { return rank <= 1 ? 0.0 : double(n + 2 - rank); }
+double linearRankWeight(int rank, int n) {
+  return rank <= 1 ? 0.0 : double(n + 2 - rank);
+}
 
 Survivors selectSurvivors(const std::vector<double>& values, policy::Rng& rng) {
   const int n = static_cast<int>(values.size());

@@ -19,8 +19,8 @@
 namespace crawler::ga {
 
 struct UndxConfig {
-  double alpha = 0.5;   // std of xi (along the primary axis, in units of |d|)
-  double beta = 0.35;   // std of eta times sqrt(n) (across it, in units of D)
+  double alpha = 0.5;     // std of xi (along the primary axis, in units of |d|)
+  double beta = 0.35;     // std of eta times sqrt(n) (across it, in units of D)
   void validate() const;  // throws std::invalid_argument naming the field
 };
 

@@ -95,7 +95,8 @@ Estimate perDecisionOrdinary(const std::vector<Eigen::VectorXd>& log_ratio_prefi
     std::vector<double> lw;
     for (std::size_t i = 0; i < n; ++i)
       if (std::size_t(rewards[i].size()) > t) lw.push_back(log_ratio_prefix[i](Eigen::Index(t)));
-    ess += effectiveSampleSize(Eigen::Map<const Eigen::VectorXd>(lw.data(), Eigen::Index(lw.size())));
+    ess +=
+        effectiveSampleSize(Eigen::Map<const Eigen::VectorXd>(lw.data(), Eigen::Index(lw.size())));
     ++counted;
   }
   e.ess = counted ? ess / counted : 0.0;

@@ -59,8 +59,7 @@ void LikelihoodCache::resumRow(int i) {
 
 void LikelihoodCache::updateRowEntry(int i, double old_value, double new_value) {
   const double ref = row_ref_(i);
-  if (ref == kNegInf || new_value - ref > kRebaseNats ||
-      ++row_updates_[std::size_t(i)] >= size()) {
+  if (ref == kNegInf || new_value - ref > kRebaseNats || ++row_updates_[std::size_t(i)] >= size()) {
     resumRow(i);
     return;
   }

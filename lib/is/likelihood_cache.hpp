@@ -39,10 +39,10 @@ class LikelihoodCache {
   const Eigen::VectorXd& theta(int j) const { return policies_.at(std::size_t(j)).parameters(); }
   const policy::GaussianPolicy& policy(int j) const { return policies_.at(std::size_t(j)); }
   const env::Episode& episode(int i) const { return episodes_.at(std::size_t(i)); }
-  const Eigen::VectorXd& returns() const { return returns_; }  // R_i (N)
+  const Eigen::VectorXd& returns() const { return returns_; }         // R_i (N)
   const Eigen::MatrixXd& logLikelihoods() const { return log_lik_; }  // L (N x N)
 
-  double logMixture(int i) const;  // log sum_j Pr(h_i | theta_j)
+  double logMixture(int i) const;       // log sum_j Pr(h_i | theta_j)
   Eigen::VectorXd logMixtures() const;  // (N)
 
   // log Pr(h_i | theta) for every stored episode: the column of a new policy, O(N M).

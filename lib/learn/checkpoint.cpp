@@ -31,7 +31,9 @@ std::uint64_t fnv1a64(const std::string& bytes) {
   return h;
 }
 
-void BinaryWriter::u64(std::uint64_t v) { putLe(buf_, v, 8); }
+void BinaryWriter::u64(std::uint64_t v) {
+  putLe(buf_, v, 8);
+}
 void BinaryWriter::f64(double v) {
   std::uint64_t bits;
   std::memcpy(&bits, &v, sizeof bits);

@@ -12,8 +12,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
-GaIsLearner::GaIsLearner(const LearnerConfig& config, policy::PolicyShape shape,
-                         std::uint64_t seed)
+GaIsLearner::GaIsLearner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed)
     : Learner(config, shape, seed), pool_(shape), last_ess_mean_(kNaN), last_ess_min_(kNaN) {
   for (int j = 0; j < config.ga.population; ++j)
     initial_.push_back(randomParameters(config.ga.init_stddev));

@@ -31,7 +31,7 @@ struct GenerationInfo {
   std::array<is::Estimate, 2> parent_estimates;
   std::vector<Eigen::VectorXd> children;
   std::vector<is::Estimate> child_estimates;  // Shelton IS value and ESS of each child
-  ga::Survivors survivors;  // family indices: 0, 1 = parents, 2.. = children
+  ga::Survivors survivors;                    // family indices: 0, 1 = parents, 2.. = children
 };
 using GenerationObserver = std::function<void(const GenerationInfo&)>;
 

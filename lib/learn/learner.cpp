@@ -15,7 +15,9 @@ namespace {
 
 constexpr std::uint64_t kEvalStream = 1;
 
-bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool sameBits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 void bad(const std::string& field, const std::string& what) {
   throw std::invalid_argument("LearnerConfig." + field + " " + what);
@@ -51,9 +53,12 @@ Record readRecord(BinaryReader& rd) {
 
 const char* toString(Method m) {
   switch (m) {
-    case Method::GaIs: return "ga-is";
-    case Method::NaiveGa: return "naive-ga";
-    case Method::Sga: return "sga";
+    case Method::GaIs:
+      return "ga-is";
+    case Method::NaiveGa:
+      return "naive-ga";
+    case Method::Sga:
+      return "sga";
   }
   return "?";
 }
@@ -111,10 +116,9 @@ bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
                   std::uint64_t max_iterations) {
   if (env.spaces().observation.size() != shape_.observation_size ||
       env.spaces().action.size() != shape_.action_size)
-    throw std::invalid_argument("Learner::run: env " + env.describe() +
-                                " does not match the policy shape S=" +
-                                std::to_string(shape_.observation_size) +
-                                ", J=" + std::to_string(shape_.action_size));
+    throw std::invalid_argument(
+        "Learner::run: env " + env.describe() + " does not match the policy shape S=" +
+        std::to_string(shape_.observation_size) + ", J=" + std::to_string(shape_.action_size));
   if (records_.empty()) {
     next_eval_ = config_.eval.every;
     evaluate(env, sink);
@@ -248,10 +252,11 @@ std::string Learner::serialize() const {
   return w.bytes();
 }
 
-void Learner::save(const std::string& path) const { writeCheckpointFile(path, serialize()); }
+void Learner::save(const std::string& path) const {
+  writeCheckpointFile(path, serialize());
+}
 
-std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes,
-                                              const std::string& source) {
+std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const std::string& source) {
   BinaryReader r(bytes, source);
   const LearnerConfig config = readConfig(r);
   policy::PolicyShape shape;
@@ -292,9 +297,12 @@ std::unique_ptr<Learner> Learner::load(const std::string& path) {
 std::unique_ptr<Learner> makeLearner(const LearnerConfig& config, policy::PolicyShape shape,
                                      std::uint64_t seed) {
   switch (config.method) {
-    case Method::GaIs: return std::make_unique<GaIsLearner>(config, shape, seed);
-    case Method::NaiveGa: return std::make_unique<NaiveGaLearner>(config, shape, seed);
-    case Method::Sga: return std::make_unique<SgaLearner>(config, shape, seed);
+    case Method::GaIs:
+      return std::make_unique<GaIsLearner>(config, shape, seed);
+    case Method::NaiveGa:
+      return std::make_unique<NaiveGaLearner>(config, shape, seed);
+    case Method::Sga:
+      return std::make_unique<SgaLearner>(config, shape, seed);
   }
   throw std::invalid_argument("makeLearner: unknown method");
 }

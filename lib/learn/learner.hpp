@@ -38,7 +38,7 @@
 namespace crawler::learn {
 
 enum class Method { GaIs, NaiveGa, Sga };
-const char* toString(Method m);  // "ga-is", "naive-ga", "sga"
+const char* toString(Method m);               // "ga-is", "naive-ga", "sga"
 Method parseMethod(const std::string& name);  // throws std::invalid_argument
 
 struct EvalConfig {
@@ -49,11 +49,11 @@ struct EvalConfig {
 
 // GA-IS and naive GA (paper 4.3 defaults).
 struct GaConfig {
-  int population = 30;      // N (>= 3)
-  int children = 10;        // C per generation (>= 1)
-  int episode_steps = 20;   // M: steps of every training episode
-  ga::UndxConfig undx;      // alpha = 0.5, beta = 0.35
-  double init_stddev = 1.0; // initial parameters ~ N(0, init_stddev^2) each
+  int population = 30;       // N (>= 3)
+  int children = 10;         // C per generation (>= 1)
+  int episode_steps = 20;    // M: steps of every training episode
+  ga::UndxConfig undx;       // alpha = 0.5, beta = 0.35
+  double init_stddev = 1.0;  // initial parameters ~ N(0, init_stddev^2) each
 };
 
 // Kimura's stochastic gradient ascent, per-step updates:
@@ -61,12 +61,12 @@ struct GaConfig {
 //   theta += learning_rate (r_t - b) D_t  (the step clipped to norm max_update_norm if > 0),
 //   b += baseline_rate (r_t - b)          (running reward baseline, starts at the first reward).
 struct SgaConfig {
-  int episode_steps = 20;       // steps per episode (the trace is reset at each reset)
-  double learning_rate = 0.1;   // alpha (tuned on ToyCrawlerEnv; rewards of order 1)
-  double trace_decay = 0.9;     // gamma in [0, 1)
-  double baseline_rate = 0.05;  // in (0, 1]
-  double max_update_norm = 1.0; // per-step clip of |delta theta|; 0 disables
-  double init_stddev = 1.0;     // initial parameters ~ N(0, init_stddev^2) each
+  int episode_steps = 20;        // steps per episode (the trace is reset at each reset)
+  double learning_rate = 0.1;    // alpha (tuned on ToyCrawlerEnv; rewards of order 1)
+  double trace_decay = 0.9;      // gamma in [0, 1)
+  double baseline_rate = 0.05;   // in (0, 1]
+  double max_update_norm = 1.0;  // per-step clip of |delta theta|; 0 disables
+  double init_stddev = 1.0;      // initial parameters ~ N(0, init_stddev^2) each
 };
 
 struct LearnerConfig {

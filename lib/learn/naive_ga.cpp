@@ -25,7 +25,9 @@ Eigen::VectorXd NaiveGaLearner::bestParameters() const {
   return population_[std::size_t(bestIndex())];
 }
 
-double NaiveGaLearner::bestValue() const { return values_[std::size_t(bestIndex())]; }
+double NaiveGaLearner::bestValue() const {
+  return values_[std::size_t(bestIndex())];
+}
 
 void NaiveGaLearner::iterate(env::Env& env) {
   const GaConfig& g = config().ga;
@@ -40,8 +42,8 @@ void NaiveGaLearner::iterate(env::Env& env) {
   const Eigen::VectorXd p2 = population_[std::size_t(p[1])];
   std::vector<Eigen::VectorXd> family = {p1, p2};
   std::vector<double> values = {values_[std::size_t(p[0])], values_[std::size_t(p[1])]};
-  for (auto& c : ga::undxChildren(p1, p2, population_[std::size_t(p[2])], g.children, g.undx,
-                                  rng_)) {
+  for (auto& c :
+       ga::undxChildren(p1, p2, population_[std::size_t(p[2])], g.children, g.undx, rng_)) {
     values.push_back(rollout(env, c, g.episode_steps).meanReward());
     family.push_back(std::move(c));
   }

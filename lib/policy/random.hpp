@@ -13,7 +13,9 @@ namespace crawler::policy {
 using Rng = std::mt19937_64;
 
 // Uniform on [0, 1) with 53 random bits.
-inline double uniform01(Rng& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+inline double uniform01(Rng& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
 
 // Uniform on (0, 1]: safe to take the log of.
 inline double uniformOpen01(Rng& rng) {

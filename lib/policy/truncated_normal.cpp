@@ -10,7 +10,9 @@ namespace {
 
 constexpr double kInvSqrt2 = 0.707106781186547524400844362105;
 
-double logPhiDensity(double x) { return -0.5 * x * x - kLogSqrt2Pi; }
+double logPhiDensity(double x) {
+  return -0.5 * x * x - kLogSqrt2Pi;
+}
 
 // log(exp(x) - exp(y)) for x >= y.
 double logDiffExp(double x, double y) {
@@ -20,7 +22,9 @@ double logDiffExp(double x, double y) {
 
 }  // namespace
 
-double normalCdf(double x) { return 0.5 * std::erfc(-x * kInvSqrt2); }
+double normalCdf(double x) {
+  return 0.5 * std::erfc(-x * kInvSqrt2);
+}
 
 double logNormalTail(double x) {
   if (x < 0.0) return std::log1p(-0.5 * std::erfc(-x * kInvSqrt2));
@@ -31,7 +35,9 @@ double logNormalTail(double x) {
   return logPhiDensity(x) - std::log(x) + std::log(series);
 }
 
-double logNormalCdf(double x) { return logNormalTail(-x); }
+double logNormalCdf(double x) {
+  return logNormalTail(-x);
+}
 
 double normalQuantile(double p) {
   if (!(p > 0.0 && p < 1.0)) {

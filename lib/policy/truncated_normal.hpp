@@ -10,9 +10,9 @@ namespace crawler::policy {
 
 constexpr double kLogSqrt2Pi = 0.918938533204672741780329736406;  // log(sqrt(2 pi))
 
-double normalCdf(double x);      // Phi(x)
-double logNormalCdf(double x);   // log Phi(x), accurate for x -> -inf
-double logNormalTail(double x);  // log(1 - Phi(x)), accurate for x -> +inf
+double normalCdf(double x);       // Phi(x)
+double logNormalCdf(double x);    // log Phi(x), accurate for x -> -inf
+double logNormalTail(double x);   // log(1 - Phi(x)), accurate for x -> +inf
 double normalQuantile(double p);  // Phi^{-1}(p), p in (0, 1); relative error ~1e-15
 
 // log Z(mu, sigma) over [0, 1], sigma > 0.

@@ -18,7 +18,8 @@ TEST(Mgg, LinearRankWeights) {
 
 TEST(Mgg, BestAlwaysSurvivesAndSecondFollowsLinearRanking) {
   // a family of C + 2 = 12 with values in scrambled order
-  const std::vector<double> values = {0.3, -1.0, 2.5, 0.7, 0.1, 1.9, -0.2, 0.8, 0.0, 1.1, -3.0, 0.4};
+  const std::vector<double> values = {0.3,  -1.0, 2.5, 0.7, 0.1,  1.9,
+                                      -0.2, 0.8,  0.0, 1.1, -3.0, 0.4};
   const int n = int(values.size());
   const std::vector<int> order = rankOrder(values);
   std::vector<int> rank_of(static_cast<std::size_t>(n));
@@ -80,7 +81,8 @@ TEST(Mgg, ParentsAreDistinctAndUniform) {
 
 TEST(Mgg, NanRanksLastAndTiesKeepFamilyOrder) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const std::vector<int> order = rankOrder({1.0, nan, 3.0, 1.0, -std::numeric_limits<double>::infinity()});
+  const std::vector<int> order =
+      rankOrder({1.0, nan, 3.0, 1.0, -std::numeric_limits<double>::infinity()});
   EXPECT_EQ(order, (std::vector<int>{2, 0, 3, 4, 1}));
 }
 

@@ -41,7 +41,7 @@ TEST(Undx, MeanAtMidpointAndVariancesAlongAndAcrossTheAxis) {
   const Eigen::VectorXd r = p3 - p1;
   const Eigen::VectorXd perp = r - r.dot(e1) * e1;
   const double big_d = perp.norm();
-  const double var_along = 0.25 * d.squaredNorm();             // alpha^2 |d|^2
+  const double var_along = 0.25 * d.squaredNorm();              // alpha^2 |d|^2
   const double var_across = 0.35 * 0.35 * big_d * big_d / dim;  // beta^2 D^2 / n
   // mean: 5 standard errors in each coordinate
   for (int k = 0; k < dim; ++k)

@@ -17,7 +17,9 @@ const policy::PolicyShape kToy{2, 2};
 
 class AllMethods : public ::testing::TestWithParam<Method> {};
 
-std::uint64_t budgetFor(Method m) { return m == Method::GaIs ? 1800 : 2000; }
+std::uint64_t budgetFor(Method m) {
+  return m == Method::GaIs ? 1800 : 2000;
+}
 
 TEST_P(AllMethods, SameSeedSameRecordsBitForBit) {
   const LearnerConfig c = toyConfig(GetParam());

@@ -19,7 +19,8 @@ TEST(ToyEnv, TargetRewardAndExpectedReward) {
   const int n = 200000;
   for (int i = 0; i < n; ++i)
     s += e.reward(Eigen::Vector2d(policy::uniform01(rng), policy::uniform01(rng)));
-  const double truth = e.expectedReward(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d::Constant(1.0 / 12));
+  const double truth =
+      e.expectedReward(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d::Constant(1.0 / 12));
   EXPECT_NEAR(s / n, truth, 0.002);
   EXPECT_EQ(e.totalSteps(), 2u);
   EXPECT_THROW(TargetEnv(Eigen::VectorXd::Constant(1, 2.0), Eigen::VectorXd::Zero(1)),

@@ -43,12 +43,10 @@ TEST(TruncatedNormal, NormaliserMatchesHighPrecisionIncludingTails) {
     double mu, sigma, log_z;
   };
   // references: mpmath at 50-80 digits
-  for (const Case c : {Case{0.3, 0.5, -0.43852012041573774075},
-                       Case{-0.5, 0.1, -15.064998393988724297},
-                       Case{1.5, 0.1, -15.064998393988724297},
-                       Case{0.5, 1.1, -1.0482128022291514978},
-                       Case{2.0, 0.05, -203.91715537109724168},
-                       Case{-5.0, 0.1, -1254.8313611394199013}}) {
+  for (const Case c :
+       {Case{0.3, 0.5, -0.43852012041573774075}, Case{-0.5, 0.1, -15.064998393988724297},
+        Case{1.5, 0.1, -15.064998393988724297}, Case{0.5, 1.1, -1.0482128022291514978},
+        Case{2.0, 0.05, -203.91715537109724168}, Case{-5.0, 0.1, -1254.8313611394199013}}) {
     const double got = truncLogNormaliser(c.mu, c.sigma);
     EXPECT_TRUE(std::isfinite(got));
     EXPECT_NEAR(got, c.log_z, 1e-12 * std::max(1.0, std::abs(c.log_z)))
@@ -151,8 +149,8 @@ TEST(TruncatedNormal, InverseCdfFallbackPassesKolmogorovSmirnovInTails) {
   Rng rng(12);
   const int n = 10000;
   // (mu, sigma): centre, lower tail, deep upper tail where resampling would never succeed
-  for (auto [mu, sigma] : {std::pair{0.4, 0.3}, std::pair{-1.0, 0.1}, std::pair{1.8, 0.2},
-                           std::pair{-3.0, 0.1}}) {
+  for (auto [mu, sigma] :
+       {std::pair{0.4, 0.3}, std::pair{-1.0, 0.1}, std::pair{1.8, 0.2}, std::pair{-3.0, 0.1}}) {
     std::vector<double> x(n);
     for (double& v : x) {
       bool fb = false;

@@ -1,0 +1,262 @@
+// `crawler train`: learn a policy for a URDF robot (or the toy crawler) with GA-IS, the naive GA
+// or SGA, writing DIR/curve.csv, DIR/policy.json and DIR/checkpoint.bin. A checkpoint is saved
+// at every evaluation record, so `--resume` continues an interrupted run exactly.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "env/crawler_env.hpp"
+#include "env/toy_env.hpp"
+#include "learn/curve.hpp"
+#include "learn/learner.hpp"
+
+namespace crawler::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct TrainOptions {
+  std::string urdf;
+  bool toy = false;
+  std::string method = "ga-is";
+  int episode_steps = 20;
+  std::uint64_t steps = 0;
+  std::uint64_t seed = 0;
+  std::string out;
+  bool resume = false;
+  int population = 30;
+  int children = 10;
+  std::uint64_t eval_every = 1000;
+  int eval_episodes = 10;
+  int eval_steps = 20;
+  double sga_rate = learn::SgaConfig{}.learning_rate;
+  bool quiet = false;
+};
+
+std::string hexDouble(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%a", v);
+  return buf;
+}
+
+json configJson(const learn::LearnerConfig& c) {
+  return json{{"method", learn::toString(c.method)},
+              {"ga",
+               {{"population", c.ga.population},
+                {"children", c.ga.children},
+                {"episode_steps", c.ga.episode_steps},
+                {"undx_alpha", c.ga.undx.alpha},
+                {"undx_beta", c.ga.undx.beta},
+                {"init_stddev", c.ga.init_stddev}}},
+              {"sga",
+               {{"episode_steps", c.sga.episode_steps},
+                {"learning_rate", c.sga.learning_rate},
+                {"trace_decay", c.sga.trace_decay},
+                {"baseline_rate", c.sga.baseline_rate},
+                {"max_update_norm", c.sga.max_update_norm},
+                {"init_stddev", c.sga.init_stddev}}},
+              {"eval",
+               {{"every", c.eval.every},
+                {"episodes", c.eval.episodes},
+                {"episode_steps", c.eval.episode_steps}}}};
+}
+
+void writeTextAtomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    f << text;
+    f.flush();
+    if (!f) throw std::runtime_error(tmp.string() + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+
+void writePolicyJson(const fs::path& path, const learn::Learner& l, const std::string& urdf,
+                     const std::string& env_description) {
+  const Eigen::VectorXd theta = l.bestParameters();
+  json params = json::array(), hex = json::array();
+  for (Eigen::Index k = 0; k < theta.size(); ++k) {
+    params.push_back(theta(k));
+    hex.push_back(hexDouble(theta(k)));
+  }
+  const double best = l.bestValue();
+  json j{{"format", "crawler-policy-1"},
+         {"policy",
+          "GaussianPolicy: features (x, 1-x, 1); theta is (2S+1) x J column-major, column i = "
+          "action i; mu_i = sigmoid(theta[0:2S, i] . (x, 1-x)), sigma_i = "
+          "sigmoid(theta[2S, i]) + 0.1; actions N(mu, sigma^2) truncated to [0,1]"},
+         {"observation_size", l.shape().observation_size},
+         {"action_size", l.shape().action_size},
+         {"parameters", params},
+         {"parameters_hex", hex},
+         {"best_value", std::isfinite(best) ? json(best) : json(nullptr)},
+         {"urdf", urdf},
+         {"env", env_description},
+         {"seed", l.seed()},
+         {"env_steps", l.envSteps()},
+         {"eval_env_steps", l.evalSteps()},
+         {"iterations", l.iterations()},
+         {"config", configJson(l.config())}};
+  if (!l.records().empty()) {
+    j["final_eval_mean"] = l.records().back().eval_mean;
+    j["final_eval_std"] = l.records().back().eval_std;
+  }
+  writeTextAtomic(path, j.dump(2) + "\n");
+}
+
+learn::LearnerConfig configFrom(const TrainOptions& o) {
+  learn::LearnerConfig c;
+  c.method = learn::parseMethod(o.method);
+  c.ga.population = o.population;
+  c.ga.children = o.children;
+  c.ga.episode_steps = o.episode_steps;
+  c.sga.episode_steps = o.episode_steps;
+  c.sga.learning_rate = o.sga_rate;
+  c.eval.every = o.eval_every;
+  c.eval.episodes = o.eval_episodes;
+  c.eval.episode_steps = o.eval_steps;
+  c.validate();
+  return c;
+}
+
+std::string fmt(double v, const char* f = "%.4f") {
+  if (std::isnan(v)) return "-";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+void runTrain(const TrainOptions& o) {
+  if (o.steps < 1) throw InputError("--steps must be >= 1");
+  if (o.toy == !o.urdf.empty())
+    throw InputError(o.toy ? "--toy and --urdf exclude each other" : "--urdf URDF is required");
+  const learn::LearnerConfig config = configFrom(o);  // std::invalid_argument -> exit 2
+
+  std::unique_ptr<env::Env> env;
+  if (o.toy) {
+    env = std::make_unique<env::ToyCrawlerEnv>();
+  } else {
+    auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(o.urdf));
+    env = std::make_unique<env::CrawlerEnv>(model);
+  }
+  const policy::PolicyShape shape{env->spaces().observation.size(), env->spaces().action.size()};
+  const std::string urdf = o.toy ? std::string("(toy)") : o.urdf;
+
+  const fs::path dir(o.out);
+  const fs::path ckpt = dir / "checkpoint.bin", curve = dir / "curve.csv",
+                 policy_json = dir / "policy.json";
+  std::unique_ptr<learn::Learner> learner;
+  if (o.resume) {
+    if (!fs::exists(ckpt)) throw InputError(ckpt.string() + ": no checkpoint to resume");
+    try {
+      learner = learn::Learner::load(ckpt.string());
+    } catch (const learn::CheckpointError& e) {
+      throw InputError(e.what());
+    }
+    if (!learn::sameConfig(learner->config(), config) || learner->seed() != o.seed ||
+        !(learner->shape() == shape))
+      throw InputError(ckpt.string() + ": the checkpoint was made with other settings (method " +
+                       learn::toString(learner->method()) + ", seed " +
+                       std::to_string(learner->seed()) +
+                       "); pass the same flags as the original run");
+    if (fs::exists(policy_json)) {
+      try {
+        std::ifstream f(policy_json);
+        const json prev = json::parse(f);
+        if (prev.value("urdf", urdf) != urdf)
+          throw InputError(ckpt.string() + ": the run was trained on " +
+                           prev.value("urdf", std::string()) + ", not " + urdf);
+      } catch (const json::exception& e) {
+        throw InputError(policy_json.string() + ": unreadable: " + e.what());
+      }
+    }
+  } else {
+    if (fs::exists(ckpt))
+      throw InputError(ckpt.string() +
+                       " exists: pass --resume to continue that run, or choose another --out");
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw InputError(dir.string() + ": cannot create output folder: " + ec.message());
+    learner = learn::makeLearner(config, shape, o.seed);
+  }
+
+  if (!o.quiet)
+    std::printf("train %s on %s, seed %llu, budget %llu env steps -> %s\n",
+                learn::toString(config.method), env->describe().c_str(),
+                static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.steps),
+                dir.string().c_str());
+  auto saveAll = [&] {
+    learner->save(ckpt.string());
+    learn::writeCurveCsvFile(curve.string(), learner->records());
+    writePolicyJson(policy_json, *learner, urdf, env->describe());
+  };
+  const auto sink = [&](const learn::Record& r) {
+    saveAll();
+    if (!o.quiet)
+      std::printf("steps %8llu  eval %s +- %s  best(own) %s  ess %s (min %s)\n",
+                  static_cast<unsigned long long>(r.env_steps), fmt(r.eval_mean).c_str(),
+                  fmt(r.eval_std).c_str(), fmt(r.best_value).c_str(),
+                  fmt(r.ess_mean, "%.2f").c_str(), fmt(r.ess_min, "%.2f").c_str());
+    std::fflush(stdout);
+  };
+  learner->run(*env, o.steps, sink);
+  saveAll();
+  if (!o.quiet)
+    std::printf("done: %llu env steps (+%llu evaluation), wrote %s, %s, %s\n",
+                static_cast<unsigned long long>(learner->envSteps()),
+                static_cast<unsigned long long>(learner->evalSteps()), curve.string().c_str(),
+                policy_json.string().c_str(), ckpt.string().c_str());
+}
+
+}  // namespace
+
+void addTrainCommand(CLI::App& app) {
+  auto* cmd =
+      app.add_subcommand("train",
+                         "Learn a policy with GA-IS, the naive GA or SGA; writes DIR/curve.csv, "
+                         "DIR/policy.json and DIR/checkpoint.bin");
+  auto o = std::make_shared<TrainOptions>();
+  cmd->add_option("--urdf", o->urdf, "URDF robot to train (Bullet crawler env)");
+  cmd->add_flag("--toy", o->toy, "train on the analytic toy crawler instead of a URDF (testing)");
+  cmd->add_option("--method", o->method, "learning method")
+      ->check(CLI::IsMember({"ga-is", "naive-ga", "sga"}))
+      ->capture_default_str();
+  cmd->add_option("--episode-steps", o->episode_steps,
+                  "M: steps per training episode (20 = paper; naive-GA-2 uses 600)")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--steps", o->steps, "budget of charged env steps")->required();
+  cmd->add_option("--seed", o->seed, "random seed (any 64-bit value; 0 is ordinary)")
+      ->capture_default_str();
+  cmd->add_option("--out", o->out, "output folder")->required();
+  cmd->add_flag("--resume", o->resume, "continue the run checkpointed in --out");
+  cmd->add_option("--population", o->population, "N: GA population")
+      ->check(CLI::Range(3, 100000))
+      ->capture_default_str();
+  cmd->add_option("--children", o->children, "C: children per generation")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--eval-every", o->eval_every, "env steps between evaluation records")
+      ->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40))
+      ->capture_default_str();
+  cmd->add_option("--eval-episodes", o->eval_episodes, "E: evaluation episodes per record")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--eval-steps", o->eval_steps, "steps per evaluation episode")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--sga-rate", o->sga_rate, "SGA learning rate")->capture_default_str();
+  cmd->add_flag("--quiet", o->quiet, "no progress lines");
+  cmd->callback([o] { runTrain(*o); });
+}
+
+}  // namespace crawler::app
