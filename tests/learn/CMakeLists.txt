@@ -7,3 +7,7 @@ crawler_test(learn_ga_is_test SOURCES ga_is_test.cpp LIBS ${learn_libs})
 crawler_test(learn_naive_ga_test SOURCES naive_ga_test.cpp LIBS ${learn_libs})
 crawler_test(learn_sga_test SOURCES sga_test.cpp LIBS ${learn_libs})
 crawler_test(learn_curve_test SOURCES curve_test.cpp LIBS ${learn_libs})
+if(TARGET crawler_env)
+  crawler_test(learn_crawler_integration_test SOURCES crawler_integration_test.cpp
+               LIBS crawler_learn crawler_env)
+endif()

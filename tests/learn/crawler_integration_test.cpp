@@ -1,0 +1,52 @@
+// GA-IS on the Bullet crawler (robots/crawler.urdf): a short run beats its initial population.
+// The only learn test that needs Bullet; about 5 s in a Release build.
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "env/crawler_env.hpp"
+#include "learn/ga_is.hpp"
+#include "learn/rollout.hpp"
+
+namespace crawler::learn {
+namespace {
+
+// True value of a policy: mean of `episodes` 20-step episode values on a separate stream.
+double trueValue(env::Env& e, const policy::PolicyShape& shape, const Eigen::VectorXd& theta,
+                 int episodes, std::uint64_t seed) {
+  policy::Rng rng(seed);
+  const policy::GaussianPolicy p(shape, theta);
+  double sum = 0.0;
+  for (int k = 0; k < episodes; ++k) sum += runEpisode(e, p, 20, rng(), rng).meanReward();
+  return sum / episodes;
+}
+
+TEST(CrawlerIntegration, ShortGaIsRunBeatsItsInitialPopulation) {
+  auto model = std::make_shared<const robot::RobotModel>(
+      robot::loadUrdfFile(std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler.urdf"));
+  env::CrawlerEnv e(model);
+  const policy::PolicyShape shape{e.spaces().observation.size(), e.spaces().action.size()};
+  ASSERT_EQ(shape.parameterCount(), 14);
+  LearnerConfig c;  // paper defaults: N = 30, M = 20, C = 10
+  c.eval.every = 100000;
+  c.eval.episodes = 1;
+  double initial = 0.0, final_best = 0.0;
+  const int seeds = 2;
+  for (int s = 0; s < seeds; ++s) {
+    GaIsLearner l(c, shape, std::uint64_t(s));
+    double pop = 0.0;
+    for (const auto& theta : l.population())
+      pop += trueValue(e, shape, theta, 10, 1000 + std::uint64_t(s));
+    initial += pop / double(l.population().size());
+    l.run(e, 3000);
+    final_best += trueValue(e, shape, l.bestParameters(), 50, 2000 + std::uint64_t(s));
+  }
+  initial /= seeds;
+  final_best /= seeds;
+  // measured (6 seeds, 3000 steps): initial population mean 1.2-2.0 cm/s, best after the run
+  // 2.4-4.4 cm/s (at 5000 steps 2.7-11.1)
+  EXPECT_GT(final_best, initial + 0.5) << "initial " << initial << " final best " << final_best;
+}
+
+}  // namespace
+}  // namespace crawler::learn
