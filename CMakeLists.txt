@@ -23,6 +23,7 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(tinyxml2 REQUIRED)
+find_package(assimp REQUIRED)  # STL / OBJ meshes in URDFs
 find_package(GTest REQUIRED)
 
 # Warnings for our own targets only (third-party headers come in as SYSTEM).

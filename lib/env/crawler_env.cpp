@@ -35,7 +35,10 @@ double lowestPoint(const robot::Link& link, const Eigen::Isometry3d& pose) {
           z = std::min(z, (t.translation() + end * g.length * axis).z() - rim);
         break;
       }
-      case robot::Geometry::Kind::Mesh: break;
+      case robot::Geometry::Kind::Mesh:
+        if (g.mesh)
+          for (const auto& v : g.mesh->vertices) z = std::min(z, (t * v).z());
+        break;
     }
   }
   return z;

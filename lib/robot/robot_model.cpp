@@ -1,38 +1,52 @@
 #include "robot/robot_model.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
-#include <cstring>
-#include <map>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
+#include <assimp/Importer.hpp>
 
 namespace crawler::robot {
 
 const char* toString(JointType type) {
   switch (type) {
-    case JointType::Revolute: return "revolute";
-    case JointType::Continuous: return "continuous";
-    case JointType::Prismatic: return "prismatic";
-    case JointType::Fixed: return "fixed";
+    case JointType::Revolute:
+      return "revolute";
+    case JointType::Continuous:
+      return "continuous";
+    case JointType::Prismatic:
+      return "prismatic";
+    case JointType::Fixed:
+      return "fixed";
   }
   return "?";
 }
 
 const char* toString(Geometry::Kind kind) {
   switch (kind) {
-    case Geometry::Kind::Box: return "box";
-    case Geometry::Kind::Cylinder: return "cylinder";
-    case Geometry::Kind::Sphere: return "sphere";
-    case Geometry::Kind::Mesh: return "mesh";
+    case Geometry::Kind::Box:
+      return "box";
+    case Geometry::Kind::Cylinder:
+      return "cylinder";
+    case Geometry::Kind::Sphere:
+      return "sphere";
+    case Geometry::Kind::Mesh:
+      return "mesh";
   }
   return "?";
 }
@@ -49,16 +63,39 @@ double RobotModel::totalMass() const {
   return m;
 }
 
+std::vector<std::string> packageSearchPaths(const LoadOptions& options) {
+  std::vector<std::string> out;
+  for (const auto& p : options.package_paths)
+    if (!p.empty()) out.push_back(p);
+  if (options.use_environment) {
+    if (const char* env = std::getenv("CRAWLER_PACKAGE_PATH")) {
+      std::string all(env);
+      std::size_t start = 0;
+      while (start <= all.size()) {
+        const std::size_t end = std::min(all.find(':', start), all.size());
+        if (end > start) out.push_back(all.substr(start, end - start));
+        start = end + 1;
+      }
+    }
+  }
+  return out;
+}
+
 namespace {
 
-constexpr std::size_t kMaxUrdfBytes = 16u << 20;  // larger files are refused, not parsed
+namespace fs = std::filesystem;
+
+constexpr std::size_t kMaxUrdfBytes = 16u << 20;     // larger files are refused, not parsed
+constexpr std::uintmax_t kMaxMeshBytes = 64u << 20;  // larger mesh files are refused
+constexpr std::size_t kMaxLinks = 1000;              // more links (or joints) are refused
 
 // urdfdom reports through console_bridge's global handler; collect its errors instead of
 // letting it print, so the caller gets one line. The handler is global, hence the mutex.
 class CollectingHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty())
+      first_error = text;
   }
   std::string first_error;
 };
@@ -75,7 +112,9 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
   return t;
 }
 
-bool finite(const Eigen::Isometry3d& t) { return t.matrix().allFinite(); }
+bool finite(const Eigen::Isometry3d& t) {
+  return t.matrix().allFinite();
+}
 
 std::string num(double v) {
   std::ostringstream o;
@@ -94,8 +133,8 @@ std::string oneLine(std::string s) {
 // Builds a RobotModel from urdfdom's tree plus the extensions urdfdom ignores.
 class ModelBuilder {
  public:
-  ModelBuilder(std::string source, std::string base_dir)
-      : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
+  ModelBuilder(std::string source, std::string base_dir, LoadOptions options)
+      : source_(std::move(source)), base_dir_(std::move(base_dir)), options_(std::move(options)) {}
 
   [[noreturn]] void fail(const std::string& element, const std::string& problem) const {
     throw UrdfError(source_ + ": " + element + ": " + oneLine(problem));
@@ -117,9 +156,11 @@ class ModelBuilder {
         handler.first_error = e.what();
       }
       console_bridge::restorePreviousOutputHandler();
-      if (!urdf_model)
-        fail("robot", handler.first_error.empty() ? "urdfdom rejected the model"
-                                                  : handler.first_error);
+      // urdfdom skips some elements it cannot parse (a <visual> with a bad scale) and still
+      // returns a model: any error it reported fails the load.
+      if (!urdf_model || !handler.first_error.empty())
+        fail("robot",
+             handler.first_error.empty() ? "urdfdom rejected the model" : handler.first_error);
     }
     convert(*urdf_model);
     return std::move(model_);
@@ -129,6 +170,7 @@ class ModelBuilder {
   // Pass 1 over the raw XML: well-formedness with a line number, file order of links and joints,
   // Bullet <contact> friction, Gazebo contact sensors, and the checks urdfdom does not make.
   void readXml(const std::string& xml) {
+    if (xml.find_first_not_of(" \t\r\n") == std::string::npos) fail("file", "is empty");
     tinyxml2::XMLDocument doc;
     if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
       fail("xml", std::string("malformed XML at line ") + std::to_string(doc.ErrorLineNum()) +
@@ -139,6 +181,8 @@ class ModelBuilder {
       const char* name = e->Attribute("name");
       if (!name) fail("link", "a <link> has no name");
       link_order_.push_back(name);
+      if (link_order_.size() > kMaxLinks)
+        fail("robot", "more than " + std::to_string(kMaxLinks) + " links");
       const std::string where = std::string("link '") + name + "'";
       const auto* inertial = e->FirstChildElement("inertial");
       if (!inertial) fail(where, "no <inertial> (every link needs a mass and an inertia)");
@@ -174,6 +218,8 @@ class ModelBuilder {
         if (!limit->Attribute("velocity")) fail(where, "<limit> has no velocity (servo speed)");
       }
       joint_order_.push_back(name);
+      if (joint_order_.size() > kMaxLinks)
+        fail("robot", "more than " + std::to_string(kMaxLinks) + " joints");
     }
     for (const auto* g = robot->FirstChildElement("gazebo"); g;
          g = g->NextSiblingElement("gazebo")) {
@@ -182,14 +228,16 @@ class ModelBuilder {
         if (!type || std::string(type) != "contact") continue;
         const char* ref = g->Attribute("reference");
         const char* name = s->Attribute("name");
-        const std::string sname = name ? name : std::string("sensor_") + std::to_string(sensors_.size());
-        if (!ref) fail("sensor '" + sname + "'", "<gazebo> holding a contact sensor has no reference link");
+        const std::string sname =
+            name ? name : std::string("sensor_") + std::to_string(sensors_.size());
+        if (!ref)
+          fail("sensor '" + sname + "'", "<gazebo> holding a contact sensor has no reference link");
         sensors_.emplace_back(sname, ref);
       }
     }
   }
 
-  Geometry convertGeometry(const urdf::GeometrySharedPtr& g, const std::string& where) const {
+  Geometry convertGeometry(const urdf::GeometrySharedPtr& g, const std::string& where) {
     if (!g) fail(where, "no geometry");
     Geometry out;
     switch (g->type) {
@@ -214,15 +262,131 @@ class ModelBuilder {
         const auto& s = static_cast<const urdf::Sphere&>(*g);
         out.kind = Geometry::Kind::Sphere;
         out.radius = s.radius;
-        if (!(s.radius > 0.0) || !std::isfinite(s.radius)) fail(where, "sphere radius must be positive");
+        if (!(s.radius > 0.0) || !std::isfinite(s.radius))
+          fail(where, "sphere radius must be positive");
         break;
       }
       case urdf::Geometry::MESH: {
         const auto& m = static_cast<const urdf::Mesh&>(*g);
-        fail(where, "mesh geometry ('" + m.filename + "') is not supported yet (box, cylinder, sphere)");
+        out.kind = Geometry::Kind::Mesh;
+        out.mesh_scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
+        if (!out.mesh_scale.allFinite() || !(out.mesh_scale.cwiseAbs().minCoeff() > 0.0))
+          fail(where, "mesh scale must be finite and non-zero");
+        out.mesh_file = resolveMesh(m.filename, where);
+        out.mesh = loadMesh(out.mesh_file, m.filename, out.mesh_scale, where);
+        break;
       }
     }
     return out;
+  }
+
+  // The file a mesh URI names, or an error listing every place it looked.
+  std::string resolveMesh(const std::string& uri, const std::string& where) const {
+    if (uri.empty()) fail(where, "<mesh> has no filename");
+    std::vector<std::string> candidates;
+    const std::string pkg = "package://", file = "file://";
+    if (uri.compare(0, pkg.size(), pkg) == 0) {
+      const std::string rest = uri.substr(pkg.size());
+      const auto slash = rest.find('/');
+      if (slash == std::string::npos || slash == 0 || slash + 1 == rest.size())
+        fail(where, "mesh '" + uri + "': expected package://NAME/PATH");
+      const std::string name = rest.substr(0, slash), tail = rest.substr(slash + 1);
+      const auto search = packageSearchPaths(options_);
+      if (search.empty())
+        fail(where, "mesh '" + uri +
+                        "' not found: no package search paths (set "
+                        "CRAWLER_PACKAGE_PATH or pass package paths)");
+      for (std::string p : search) {
+        while (p.size() > 1 && p.back() == '/') p.pop_back();
+        candidates.push_back((fs::path(p) / name / tail).string());
+        if (fs::path(p).filename() == name) candidates.push_back((fs::path(p) / tail).string());
+      }
+    } else if (uri.compare(0, file.size(), file) == 0) {
+      candidates.push_back(uri.substr(file.size()));
+    } else if (uri.find("://") != std::string::npos) {
+      fail(where, "mesh '" + uri + "': unsupported URI scheme (package://, file:// or a path)");
+    } else if (fs::path(uri).is_absolute()) {
+      candidates.push_back(uri);
+    } else {
+      candidates.push_back((fs::path(base_dir_.empty() ? "." : base_dir_) / uri).string());
+    }
+    for (const auto& c : candidates) {
+      std::error_code ec;
+      if (fs::exists(c, ec)) return fs::path(c).lexically_normal().string();
+    }
+    std::string looked;
+    for (const auto& c : candidates) looked += (looked.empty() ? "" : ", ") + c;
+    fail(where, "mesh '" + uri + "' not found; looked in: " + looked);
+  }
+
+  // Reads an STL or OBJ file once per (file, scale) through assimp: every triangle of every
+  // node, node transforms and `scale` applied.
+  std::shared_ptr<const TriangleMesh> loadMesh(const std::string& path, const std::string& uri,
+                                               const Eigen::Vector3d& scale,
+                                               const std::string& where) {
+    const std::string key =
+        path + "|" + num(scale.x()) + " " + num(scale.y()) + " " + num(scale.z());
+    if (auto it = meshes_.find(key); it != meshes_.end()) return it->second;
+    const std::string what = "mesh '" + uri + "'" + (uri == path ? "" : " (" + path + ")");
+    std::string ext = fs::path(path).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".stl" && ext != ".obj")
+      fail(where, what + ": unsupported mesh format '" + ext + "' (STL, OBJ)");
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) fail(where, what + ": not a regular file");
+    const std::uintmax_t bytes = fs::file_size(path, ec);
+    if (ec) fail(where, what + ": cannot read (" + ec.message() + ")");
+    if (bytes > kMaxMeshBytes)
+      fail(where, what + ": too large (" + std::to_string(bytes) + " bytes, limit " +
+                      std::to_string(kMaxMeshBytes) + ")");
+    Assimp::Importer importer;
+    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                                aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+    const aiScene* scene = importer.ReadFile(
+        path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+    if (!scene || !scene->mRootNode)
+      fail(where, what + ": cannot read: " + importer.GetErrorString());
+    auto mesh = std::make_shared<TriangleMesh>();
+    const bool mirrored = scale.prod() < 0.0;  // a mirroring scale flips the winding
+    std::function<void(const aiNode*, const aiMatrix4x4&, int)> visit =
+        [&](const aiNode* node, const aiMatrix4x4& parent, int depth) {
+          if (depth > 64) fail(where, what + ": node tree too deep");
+          const aiMatrix4x4 t = parent * node->mTransformation;
+          for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+            if (node->mMeshes[k] >= scene->mNumMeshes) continue;
+            const aiMesh* am = scene->mMeshes[node->mMeshes[k]];
+            const auto offset = static_cast<int>(mesh->vertices.size());
+            for (unsigned v = 0; v < am->mNumVertices; ++v) {
+              const aiVector3D p = t * am->mVertices[v];
+              mesh->vertices.emplace_back(scale.x() * p.x, scale.y() * p.y, scale.z() * p.z);
+            }
+            for (unsigned f = 0; f < am->mNumFaces; ++f) {
+              const aiFace& face = am->mFaces[f];
+              if (face.mNumIndices != 3) continue;
+              std::array<int, 3> tri{};
+              bool ok = true;
+              for (int c = 0; c < 3; ++c) {
+                const unsigned idx = face.mIndices[c];
+                ok = ok && idx < am->mNumVertices;
+                tri[static_cast<std::size_t>(c)] = offset + static_cast<int>(idx);
+              }
+              if (!ok) continue;
+              if (mirrored) std::swap(tri[1], tri[2]);
+              mesh->triangles.push_back(tri);
+            }
+          }
+          for (unsigned c = 0; c < node->mNumChildren; ++c) visit(node->mChildren[c], t, depth + 1);
+        };
+    visit(scene->mRootNode, aiMatrix4x4(), 0);
+    if (mesh->triangles.empty()) fail(where, what + ": has no triangles");
+    mesh->min = mesh->max = mesh->vertices.front();
+    for (const auto& v : mesh->vertices) {
+      if (!v.allFinite()) fail(where, what + ": has non-finite vertices");
+      mesh->min = mesh->min.cwiseMin(v);
+      mesh->max = mesh->max.cwiseMax(v);
+    }
+    meshes_[key] = mesh;
+    return mesh;
   }
 
   void convert(const urdf::ModelInterface& u) {
@@ -275,21 +439,32 @@ class ModelBuilder {
       Joint j;
       j.name = name;
       switch (uj.type) {
-        case urdf::Joint::REVOLUTE: j.type = JointType::Revolute; break;
-        case urdf::Joint::CONTINUOUS: j.type = JointType::Continuous; break;
-        case urdf::Joint::PRISMATIC: j.type = JointType::Prismatic; break;
-        case urdf::Joint::FIXED: j.type = JointType::Fixed; break;
-        default: fail(where, "unsupported joint type");
+        case urdf::Joint::REVOLUTE:
+          j.type = JointType::Revolute;
+          break;
+        case urdf::Joint::CONTINUOUS:
+          j.type = JointType::Continuous;
+          break;
+        case urdf::Joint::PRISMATIC:
+          j.type = JointType::Prismatic;
+          break;
+        case urdf::Joint::FIXED:
+          j.type = JointType::Fixed;
+          break;
+        default:
+          fail(where, "unsupported joint type");
       }
       j.parent_link = model_.linkIndex(uj.parent_link_name);
       j.child_link = model_.linkIndex(uj.child_link_name);
-      if (j.parent_link < 0) fail(where, "parent link '" + uj.parent_link_name + "' does not exist");
+      if (j.parent_link < 0)
+        fail(where, "parent link '" + uj.parent_link_name + "' does not exist");
       if (j.child_link < 0) fail(where, "child link '" + uj.child_link_name + "' does not exist");
       j.origin = toIsometry(uj.parent_to_joint_origin_transform);
       if (!finite(j.origin)) fail(where, "origin has non-finite values");
       j.axis = Eigen::Vector3d(uj.axis.x, uj.axis.y, uj.axis.z);
       if (j.type != JointType::Fixed) {
-        if (!j.axis.allFinite() || j.axis.norm() < 1e-9) fail(where, "axis must be a non-zero vector");
+        if (!j.axis.allFinite() || j.axis.norm() < 1e-9)
+          fail(where, "axis must be a non-zero vector");
         j.axis.normalize();
       }
       if (uj.dynamics) {
@@ -329,20 +504,26 @@ class ModelBuilder {
     for (std::size_t i = 0; i < model_.links_.size(); ++i) {
       if (model_.links_[i].parent_joint >= 0) continue;
       if (model_.root_link_ >= 0)
-        fail("robot", "more than one root link ('" + model_.links_[static_cast<std::size_t>(model_.root_link_)].name +
+        fail("robot", "more than one root link ('" +
+                          model_.links_[static_cast<std::size_t>(model_.root_link_)].name +
                           "' and '" + model_.links_[i].name + "')");
       model_.root_link_ = static_cast<int>(i);
     }
     if (model_.root_link_ < 0) fail("robot", "no root link (the joints form a loop)");
-    std::function<void(int)> visit = [&](int li) {
+    // depth first, children in file order; iterative, so a long chain cannot exhaust the stack
+    std::vector<int> stack{model_.root_link_};
+    while (!stack.empty() && model_.topo_links_.size() <= model_.links_.size()) {
+      const int li = stack.back();
+      stack.pop_back();
       model_.topo_links_.push_back(li);
-      for (int ji : model_.links_[static_cast<std::size_t>(li)].child_joints)
-        visit(model_.joints_[static_cast<std::size_t>(ji)].child_link);
-    };
-    visit(model_.root_link_);
+      const auto& children = model_.links_[static_cast<std::size_t>(li)].child_joints;
+      for (auto it = children.rbegin(); it != children.rend(); ++it)
+        stack.push_back(model_.joints_[static_cast<std::size_t>(*it)].child_link);
+    }
     if (model_.topo_links_.size() != model_.links_.size())
       fail("robot", "kinematic loop: some links are not reachable from the root");
-    if (model_.actuated_.empty()) fail("robot", "no actuated joint (revolute, continuous or prismatic)");
+    if (model_.actuated_.empty())
+      fail("robot", "no actuated joint (revolute, continuous or prismatic)");
     for (const auto& [sname, ref] : sensors_) {
       const int li = model_.linkIndex(ref);
       if (li < 0) fail("sensor '" + sname + "'", "names link '" + ref + "', which does not exist");
@@ -353,17 +534,20 @@ class ModelBuilder {
   }
 
   std::string source_, base_dir_;
+  LoadOptions options_;
+  std::map<std::string, std::shared_ptr<const TriangleMesh>> meshes_;  // by file and scale
   RobotModel model_;
   std::vector<std::string> link_order_, joint_order_;
   std::map<std::string, double> friction_;
   std::vector<std::pair<std::string, std::string>> sensors_;
 };
 
-RobotModel loadUrdfString(const std::string& xml, const std::string& source) {
-  return ModelBuilder(source, ".").build(xml);
+RobotModel loadUrdfString(const std::string& xml, const std::string& source,
+                          const LoadOptions& options) {
+  return ModelBuilder(source, options.base_dir, options).build(xml);
 }
 
-RobotModel loadUrdfFile(const std::string& path) {
+RobotModel loadUrdfFile(const std::string& path, const LoadOptions& options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw UrdfError(path + ": file: cannot open (" + std::strerror(errno) + ")");
   in.seekg(0, std::ios::end);
@@ -375,8 +559,8 @@ RobotModel loadUrdfFile(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (!in && !in.eof()) throw UrdfError(path + ": file: read error");
-  const auto slash = path.find_last_of('/');
-  return ModelBuilder(path, slash == std::string::npos ? "." : path.substr(0, slash)).build(text.str());
+  const std::string dir = fs::path(path).parent_path().string();
+  return ModelBuilder(path, dir.empty() ? "." : dir, options).build(text.str());
 }
 
 }  // namespace crawler::robot

@@ -7,8 +7,20 @@
 //  - touch sensors are Gazebo-style `<gazebo reference="LINK"><sensor type="contact"/></gazebo>`,
 //    in file order;
 //  - friction is Bullet's `<contact><lateral_friction value=".."/></contact>` inside `<link>`.
+//
+// Meshes (`<mesh filename=".." scale=".."/>`, STL or OBJ) are read once, at load, through
+// assimp: the model keeps their triangles (scaled), so the simulator (convex hull) and the
+// renderer share one load. Mesh paths resolve as
+//  - `package://NAME/REST`: against each search path P in turn, as P/NAME/REST, or as P/REST
+//    when P itself is a folder named NAME; search paths are LoadOptions::package_paths, then
+//    the colon-separated environment variable CRAWLER_PACKAGE_PATH;
+//  - `file:///abs/path` and absolute paths: as they are;
+//  - relative paths: against the URDF file's folder (LoadOptions::base_dir for strings).
+// An unresolved path is an error that lists every place it looked.
 #pragma once
 
+#include <array>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -27,14 +39,24 @@ class UrdfError : public std::runtime_error {
 enum class JointType { Revolute, Continuous, Prismatic, Fixed };
 const char* toString(JointType type);
 
+// Triangles of a mesh geometry, in the geometry's frame with the URDF scale applied.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices;          // [m] (V)
+  std::vector<std::array<int, 3>> triangles;      // indices into vertices, counter-clockwise seen
+                                                  // from outside (F)
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();  // bounding box of vertices [m]
+  Eigen::Vector3d max = Eigen::Vector3d::Zero();
+};
+
 struct Geometry {
   enum class Kind { Box, Cylinder, Sphere, Mesh };
   Kind kind = Kind::Box;
-  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  // full extents x, y, z [m] (box)
-  double radius = 0.0;                                  // [m] (cylinder, sphere)
-  double length = 0.0;                                  // along local z [m] (cylinder)
-  std::string mesh_file;                                // resolved path (mesh)
-  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  // (mesh)
+  Eigen::Vector3d box_size = Eigen::Vector3d::Zero();    // full extents x, y, z [m] (box)
+  double radius = 0.0;                                   // [m] (cylinder, sphere)
+  double length = 0.0;                                   // along local z [m] (cylinder)
+  std::string mesh_file;                                 // resolved path (mesh)
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  // (mesh), already applied to `mesh`
+  std::shared_ptr<const TriangleMesh> mesh;  // (mesh) never null for a mesh; shared read-only
 };
 const char* toString(Geometry::Kind kind);
 
@@ -50,9 +72,9 @@ struct Collision {
 };
 
 struct Inertial {
-  double mass = 0.0;                                          // [kg], > 0
+  double mass = 0.0;                                         // [kg], > 0
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // COM frame in the link frame
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();          // about the COM, in `origin` axes
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();         // about the COM, in `origin` axes
 };
 
 struct Link {
@@ -68,12 +90,12 @@ struct Link {
 struct Joint {
   std::string name;
   JointType type = JointType::Fixed;
-  int parent_link = -1;                                       // index into links()
-  int child_link = -1;                                        // index into links()
+  int parent_link = -1;                                      // index into links()
+  int child_link = -1;                                       // index into links()
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // child frame in parent frame
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();            // unit, in the child frame
-  double lower = 0.0;     // [rad] or [m]; continuous joints: -pi
-  double upper = 0.0;     // [rad] or [m]; continuous joints: +pi
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();           // unit, in the child frame
+  double lower = 0.0;                                        // [rad] or [m]; continuous joints: -pi
+  double upper = 0.0;                                        // [rad] or [m]; continuous joints: +pi
   double effort = 0.0;    // max torque [N m] or force [N], > 0 when actuated
   double velocity = 0.0;  // max speed [rad/s] or [m/s], > 0 when actuated
   double damping = 0.0;
@@ -97,7 +119,7 @@ class RobotModel {
   const std::vector<int>& actuatedJoints() const { return actuated_; }  // indices into joints()
   const std::vector<TouchSensor>& touchSensors() const { return sensors_; }
 
-  int actionSize() const { return static_cast<int>(actuated_.size()); }                // J
+  int actionSize() const { return static_cast<int>(actuated_.size()); }                     // J
   int observationSize() const { return actionSize() + static_cast<int>(sensors_.size()); }  // S
   int linkIndex(const std::string& name) const;  // -1 when absent
   double totalMass() const;
@@ -113,9 +135,22 @@ class RobotModel {
   std::vector<TouchSensor> sensors_;
 };
 
+struct LoadOptions {
+  // Searched, in order, for `package://NAME/...` mesh paths, before CRAWLER_PACKAGE_PATH.
+  std::vector<std::string> package_paths;
+  bool use_environment = true;  // also search CRAWLER_PACKAGE_PATH (colon-separated)
+  // Folder that relative mesh paths resolve against in loadUrdfString ("" = current folder);
+  // loadUrdfFile uses the file's own folder.
+  std::string base_dir;
+};
+
 // Load from a file; relative paths in the file resolve against its folder.
-RobotModel loadUrdfFile(const std::string& path);
+RobotModel loadUrdfFile(const std::string& path, const LoadOptions& options = {});
 // Load from text; `source` names it in error messages.
-RobotModel loadUrdfString(const std::string& xml, const std::string& source = "<string>");
+RobotModel loadUrdfString(const std::string& xml, const std::string& source = "<string>",
+                          const LoadOptions& options = {});
+
+// Where `package://` paths are searched: options.package_paths, then CRAWLER_PACKAGE_PATH.
+std::vector<std::string> packageSearchPaths(const LoadOptions& options);
 
 }  // namespace crawler::robot

@@ -4,24 +4,30 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <LinearMath/btConvexHullComputer.h>
+#include <btBulletDynamicsCommon.h>
 #include <Eigen/Eigenvalues>
 
 namespace crawler::sim {
 namespace {
 
-btVector3 bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
-Eigen::Vector3d eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btVector3 bt(const Eigen::Vector3d& v) {
+  return btVector3(v.x(), v.y(), v.z());
+}
+Eigen::Vector3d eig(const btVector3& v) {
+  return Eigen::Vector3d(v.x(), v.y(), v.z());
+}
 
 btTransform bt(const Eigen::Isometry3d& t) {
   const Eigen::Quaterniond q(t.linear());
-  return btTransform(btQuaternion(q.x(), q.y(), q.z(), q.w()), bt(Eigen::Vector3d(t.translation())));
+  return btTransform(btQuaternion(q.x(), q.y(), q.z(), q.w()),
+                     bt(Eigen::Vector3d(t.translation())));
 }
 
 Eigen::Isometry3d eig(const btTransform& t) {
@@ -48,18 +54,52 @@ Principal principal(const robot::Inertial& in) {
   return {bt(frame), bt(Eigen::Vector3d(solver.eigenvalues()))};
 }
 
+// Margin of mesh hulls [m]: Bullet's default (4 cm) would float a small robot on a cushion;
+// this is the value of Bullet's own URDF importer.
+constexpr double kHullMargin = 0.001;
+// Meshes with more vertices than this are reduced to their hull's vertices first, so that
+// support queries (linear in the point count) stay cheap.
+constexpr std::size_t kHullDirectMaxPoints = 64;
+
 btCollisionShape* makeShape(const robot::Geometry& g) {
   using Kind = robot::Geometry::Kind;
   switch (g.kind) {
-    case Kind::Box: return new btBoxShape(bt(Eigen::Vector3d(g.box_size * 0.5)));
-    case Kind::Sphere: return new btSphereShape(g.radius);
-    case Kind::Cylinder: return new btCylinderShapeZ(btVector3(g.radius, g.radius, g.length * 0.5));
-    case Kind::Mesh: break;
+    case Kind::Box:
+      return new btBoxShape(bt(Eigen::Vector3d(g.box_size * 0.5)));
+    case Kind::Sphere:
+      return new btSphereShape(g.radius);
+    case Kind::Cylinder:
+      return new btCylinderShapeZ(btVector3(g.radius, g.radius, g.length * 0.5));
+    case Kind::Mesh: {
+      if (!g.mesh || g.mesh->vertices.empty())
+        throw std::invalid_argument("sim: mesh collision geometry without vertices");
+      const auto& verts = g.mesh->vertices;
+      auto* hull = new btConvexHullShape();
+      if (verts.size() <= kHullDirectMaxPoints) {
+        for (const auto& v : verts) hull->addPoint(bt(v), false);
+      } else {
+        std::vector<btScalar> coords;
+        coords.reserve(3 * verts.size());
+        for (const auto& v : verts) coords.insert(coords.end(), {v.x(), v.y(), v.z()});
+        btConvexHullComputer computer;
+        computer.compute(coords.data(), 3 * static_cast<int>(sizeof(btScalar)),
+                         static_cast<int>(verts.size()), 0, 0);
+        if (computer.vertices.size() == 0)  // degenerate (flat or a point): keep every vertex
+          for (const auto& v : verts) hull->addPoint(bt(v), false);
+        for (int k = 0; k < computer.vertices.size(); ++k)
+          hull->addPoint(computer.vertices[k], false);
+      }
+      hull->recalcLocalAabb();
+      hull->setMargin(kHullMargin);
+      return hull;
+    }
   }
-  throw std::invalid_argument("sim: mesh collision geometry is not supported");
+  throw std::invalid_argument("sim: unknown collision geometry");
 }
 
-double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
+double wrapAngle(double a) {
+  return std::remainder(a, 2.0 * M_PI);
+}
 
 // Small pools: a crawler has a handful of contacts, and Bullet's defaults (4096 each) make
 // building a world cost most of a millisecond, paid at every reset.
@@ -147,7 +187,8 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.actionSize());
   if (joint_positions.size() == q0.size()) q0 = joint_positions;
   for (int a = 0; a < model.actionSize(); ++a) {
-    const auto& j = joints[static_cast<std::size_t>(model.actuatedJoints()[static_cast<std::size_t>(a)])];
+    const auto& j =
+        joints[static_cast<std::size_t>(model.actuatedJoints()[static_cast<std::size_t>(a)])];
     q0[a] = std::clamp(q0[a], j.lower, j.upper);
   }
 
@@ -158,7 +199,8 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
     const auto pi = static_cast<std::size_t>(joint.parent_link);
     const btTransform offset_a = m.inertial_frames[pi].inverse() * bt(joint.origin);
     const btTransform offset_b = m.inertial_frames[li].inverse();
-    const btQuaternion parent_rot_to_this = offset_b.getRotation() * offset_a.inverse().getRotation();
+    const btQuaternion parent_rot_to_this =
+        offset_b.getRotation() * offset_a.inverse().getRotation();
     const int i = m.mb_index[li];
     const int parent = m.mb_index[pi];
     const btVector3 axis = quatRotate(offset_b.getRotation(), bt(joint.axis));
@@ -329,14 +371,18 @@ std::vector<Eigen::Isometry3d> World::linkPoses() const {
   return poses;
 }
 
-Eigen::Vector3d World::basePosition() const { return basePose().translation(); }
+Eigen::Vector3d World::basePosition() const {
+  return basePose().translation();
+}
 
 Eigen::Isometry3d World::basePose() const {
   const auto root = static_cast<std::size_t>(model_.rootLink());
   return eig(impl_->body->getBaseWorldTransform() * impl_->inertial_frames[root].inverse());
 }
 
-Eigen::Vector3d World::baseVelocity() const { return eig(impl_->body->getBaseVel()); }
+Eigen::Vector3d World::baseVelocity() const {
+  return eig(impl_->body->getBaseVel());
+}
 
 double World::maxLinkSpeed() const {
   const auto& mb = *impl_->body;

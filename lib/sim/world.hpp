@@ -17,12 +17,12 @@
 namespace crawler::sim {
 
 struct WorldConfig {
-  double physics_hz = 240.0;     // fixed step rate [Hz]
-  int solver_iterations = 10;    // constraint solver iterations
-  double gravity = 9.81;         // [m/s^2], along -z
-  double ground_friction = 1.0;  // Bullet multiplies it with each link's friction
+  double physics_hz = 240.0;      // fixed step rate [Hz]
+  int solver_iterations = 10;     // constraint solver iterations
+  double gravity = 9.81;          // [m/s^2], along -z
+  double ground_friction = 1.0;   // Bullet multiplies it with each link's friction
   double default_friction = 0.5;  // links without <contact><lateral_friction> (Bullet's default)
-  double servo_gain = 20.0;      // commanded joint speed per unit of position error [1/s]
+  double servo_gain = 20.0;       // commanded joint speed per unit of position error [1/s]
   double touch_distance = 0.002;  // contact points closer than this are touch [m]
   Eigen::Isometry3d base_pose = Eigen::Isometry3d::Identity();  // root link frame at build
 };
@@ -48,18 +48,18 @@ class World {
   double time() const { return time_; }  // simulated since build [s]
   long substeps() const { return substeps_; }
 
-  Eigen::VectorXd jointPositions() const;   // actuated joints (J)
+  Eigen::VectorXd jointPositions() const;           // actuated joints (J)
   void jointPositions(Eigen::VectorXd& out) const;  // the same, into `out` (no allocation)
-  Eigen::VectorXd jointVelocities() const;  // actuated joints (J)
-  bool touching(int sensor) const;          // sensor indexes RobotModel::touchSensors()
+  Eigen::VectorXd jointVelocities() const;          // actuated joints (J)
+  bool touching(int sensor) const;                  // sensor indexes RobotModel::touchSensors()
   std::vector<bool> touches() const;
   // URDF link frames in world, indexed like RobotModel::links().
   std::vector<Eigen::Isometry3d> linkPoses() const;
-  Eigen::Vector3d basePosition() const;    // root link origin [m]
-  Eigen::Isometry3d basePose() const;      // root link frame
-  Eigen::Vector3d baseVelocity() const;    // root COM linear velocity [m/s]
-  double maxLinkSpeed() const;  // bound: base speed + spin + fastest joint [m/s, rad/s]
-  bool finite() const;                     // every position and velocity finite
+  Eigen::Vector3d basePosition() const;  // root link origin [m]
+  Eigen::Isometry3d basePose() const;    // root link frame
+  Eigen::Vector3d baseVelocity() const;  // root COM linear velocity [m/s]
+  double maxLinkSpeed() const;           // bound: base speed + spin + fastest joint [m/s, rad/s]
+  bool finite() const;                   // every position and velocity finite
 
  private:
   struct Impl;

@@ -1,0 +1,8 @@
+<?xml version="1.0"?>
+<!-- tests/robot/bad: a closed loop with no root at all (a -> b -> a) -->
+<robot name="bad">
+  <link name="a"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial><collision><geometry><box size="0.2 0.1 0.05"/></geometry></collision></link>
+  <link name="b"><inertial><mass value="0.1"/><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial><collision><geometry><box size="0.1 0.02 0.02"/></geometry></collision></link>
+  <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="2" velocity="3"/></joint>
+  <joint name="j2" type="revolute"><parent link="b"/><child link="a"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="2" velocity="3"/></joint>
+</robot>
