@@ -18,5 +18,6 @@ void addInspectCommand(CLI::App& app);
 void addGaitCommand(CLI::App& app);
 void addTrainCommand(CLI::App& app);
 void addExperimentCommand(CLI::App& app);
+void addRenderCommand(CLI::App& app);
 
 }  // namespace crawler::app

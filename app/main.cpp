@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   crawler::app::addGaitCommand(app);
   crawler::app::addTrainCommand(app);
   crawler::app::addExperimentCommand(app);
+  crawler::app::addRenderCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -521,6 +521,50 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
     std::memcpy(out->row(y), im.readback.data() + static_cast<std::size_t>(h - 1 - y) * rb, rb);
 }
 
+Camera frameRobot(const robot::RobotModel& model, const LinkPoses& poses, Camera base,
+                  double margin) {
+  if (poses.size() != model.links().size())
+    throw std::invalid_argument("frameRobot: " + std::to_string(poses.size()) +
+                                " link poses for a model of " +
+                                std::to_string(model.links().size()) + " links");
+  Eigen::AlignedBox3d box;
+  for (std::size_t i = 0; i < model.links().size(); ++i)
+    for (const robot::Visual& vis : model.links()[i].visuals) {
+      const robot::Geometry& g = vis.geometry;
+      Eigen::Vector3d half = Eigen::Vector3d::Zero();  // of the visual's own bounding box
+      switch (g.kind) {
+        case robot::Geometry::Kind::Box:
+          half = 0.5 * g.box_size;
+          break;
+        case robot::Geometry::Kind::Cylinder:
+          half = Eigen::Vector3d(g.radius, g.radius, 0.5 * g.length);
+          break;
+        case robot::Geometry::Kind::Sphere:
+          half = Eigen::Vector3d::Constant(g.radius);
+          break;
+        case robot::Geometry::Kind::Mesh:
+          continue;
+      }
+      const Eigen::Isometry3d to_world = poses[i] * vis.origin;
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::Vector3d corner((k & 1) ? half.x() : -half.x(), (k & 2) ? half.y() : -half.y(),
+                                     (k & 4) ? half.z() : -half.z());
+        box.extend(to_world * corner);
+      }
+    }
+  const Eigen::Vector3d root = poses[static_cast<std::size_t>(model.rootLink())].translation();
+  if (box.isEmpty()) box.extend(root);
+  const Eigen::Vector3d centre = box.center();
+  const double radius = std::max(0.5 * box.sizes().norm(), 0.05);
+  Camera c = base;
+  if (c.mode == Camera::Mode::Follow)
+    c.target = Eigen::Vector3d(centre.x() - root.x(), centre.y() - root.y(), centre.z());
+  else
+    c.target = centre;
+  c.distance = std::max(margin, 1.0) * radius / std::sin(0.5 * c.fov_y * kPi / 180.0);
+  return c;
+}
+
 LinkPoses restPoses(const robot::RobotModel& model, const Eigen::Isometry3d& root) {
   LinkPoses poses(model.links().size(), Eigen::Isometry3d::Identity());
   for (int li : model.topologicalLinks()) {

@@ -81,6 +81,12 @@ class Renderer {
   std::unique_ptr<Impl> impl_;
 };
 
+// `base` aimed at the robot at `poses`: the look-at offset is the centre of the visuals' bounding
+// box relative to the root link (Follow) or that centre itself (Fixed), and the distance fits
+// the box (with `margin` >= 1 room for moving limbs) in the vertical field of view.
+Camera frameRobot(const robot::RobotModel& model, const LinkPoses& poses, Camera base = {},
+                  double margin = 1.05);
+
 // Link frames of the model with every joint at 0 (the URDF as drawn), root at `root`.
 LinkPoses restPoses(const robot::RobotModel& model,
                     const Eigen::Isometry3d& root = Eigen::Isometry3d::Identity());

@@ -1,0 +1,467 @@
+// `crawler render`: pictures of a robot, headless (OSMesa, no display needed).
+//  - with --policy DIR/policy.json: runs the saved policy in the Bullet env (mean action, or
+//    sampled with --stochastic) and writes FRAMES/frame_0000.png ... at a fixed sim-time rate,
+//    plus FRAMES/filmstrip.png: one gait cycle (found from the joint trajectory) in one picture;
+//  - with --gait FILE: the same for a hand-made keyframe gait (assets/gaits/*.gait);
+//  - with --urdf only: the robot at rest, settled on the ground, in FRAMES/frame_0000.png and a
+//    filmstrip of four views (side, front, top, rear), for checking a new arm.
+// FRAMES/render.json records the effective settings and seed.
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "env/crawler_env.hpp"
+#include "env/keyframe_gait.hpp"
+#include "policy/gaussian_policy.hpp"
+#include "policy/random.hpp"
+#include "render/image.hpp"
+#include "render/png_io.hpp"
+#include "render/renderer.hpp"
+#include "robot/robot_model.hpp"
+
+namespace crawler::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct RenderCmdOptions {
+  std::string policy, urdf, gait, out;
+  int frames = 150;
+  double fps = 30.0;
+  int width = 640, height = 480;
+  std::uint64_t seed = 0;
+  bool stochastic = false;
+  bool fixed_camera = false;
+  int filmstrip_frames = 6;
+  int samples = 4;
+  bool labels = true;
+  bool quiet = false;
+};
+
+struct PolicyFile {
+  policy::PolicyShape shape;
+  Eigen::VectorXd theta;
+  std::string urdf;  // as recorded by `crawler train`; may be empty or "(toy)"
+};
+
+PolicyFile loadPolicyFile(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  json j;
+  try {
+    j = json::parse(f);
+  } catch (const json::exception& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+  auto bad = [&](const std::string& why) { return InputError(path + ": " + why); };
+  if (!j.is_object()) throw bad("not a policy file (expected a JSON object)");
+  if (j.contains("format") && j["format"] != "crawler-policy-1")
+    throw bad("unknown format " + j["format"].dump() + " (expected \"crawler-policy-1\")");
+  PolicyFile p;
+  for (const char* key : {"observation_size", "action_size"})
+    if (!j.contains(key) || !j[key].is_number_integer() || j[key].get<int>() < 1)
+      throw bad(std::string("missing or bad '") + key + "' (a positive integer)");
+  p.shape = {j["observation_size"].get<int>(), j["action_size"].get<int>()};
+  std::vector<double> values;
+  if (j.contains("parameters_hex") && j["parameters_hex"].is_array()) {
+    // Exact: the hex floats `crawler train` writes next to the decimal ones.
+    for (const json& v : j["parameters_hex"]) {
+      if (!v.is_string()) throw bad("'parameters_hex' holds a non-string");
+      const std::string s = v.get<std::string>();
+      char* end = nullptr;
+      const double d = std::strtod(s.c_str(), &end);
+      if (end == s.c_str() || *end != '\0') throw bad("'parameters_hex' value '" + s + "'");
+      values.push_back(d);
+    }
+  } else if (j.contains("parameters") && j["parameters"].is_array()) {
+    for (const json& v : j["parameters"]) {
+      if (!v.is_number()) throw bad("'parameters' holds a non-number");
+      values.push_back(v.get<double>());
+    }
+  } else {
+    throw bad("missing 'parameters'");
+  }
+  if (static_cast<int>(values.size()) != p.shape.parameterCount())
+    throw bad("has " + std::to_string(values.size()) +
+              " parameters, (2S+1)*J = " + std::to_string(p.shape.parameterCount()) +
+              " expected for S = " + std::to_string(p.shape.observation_size) +
+              ", J = " + std::to_string(p.shape.action_size));
+  p.theta =
+      Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  if (j.contains("urdf") && j["urdf"].is_string()) p.urdf = j["urdf"].get<std::string>();
+  return p;
+}
+
+// The URDF to load: --urdf, else the one the policy file names (as given to `crawler train`,
+// so relative to where training ran; the policy's folder is tried too).
+std::string resolveUrdf(const RenderCmdOptions& o, const PolicyFile* pf) {
+  if (!o.urdf.empty()) return o.urdf;
+  if (!pf) throw InputError("render: pass --policy DIR/policy.json or --urdf URDF");
+  if (pf->urdf.empty() || pf->urdf == "(toy)")
+    throw InputError(o.policy + ": trained on the toy env, not a URDF; pass --urdf URDF");
+  const fs::path named(pf->urdf);
+  if (fs::exists(named)) return named.string();
+  const fs::path beside = fs::path(o.policy).parent_path() / named;
+  if (named.is_relative() && fs::exists(beside)) return beside.string();
+  throw InputError(o.policy + ": names URDF " + pf->urdf +
+                   ", which does not exist here; pass --urdf URDF");
+}
+
+struct Captured {
+  double t = 0.0;  // since the first frame [s]
+  render::LinkPoses poses;
+  Eigen::VectorXd q;  // actuated joint positions (J)
+  Eigen::Vector3d body;
+};
+
+// Indices of `k` frames spanning one gait cycle, from the last full cycle of the joint
+// trajectory. The period is the first clear minimum of the mean squared difference
+// d(L) = mean_t |q(t+L) - q(t)|^2 (joints scaled to unit variance) after d has risen well
+// above it, searched past the first third (the start-up transient). No period: `k` frames
+// spread evenly over the whole run, period 0.
+std::vector<std::size_t> pickCycle(const std::vector<Captured>& f, int k, double* period_s) {
+  const std::size_t n = f.size();
+  *period_s = 0.0;
+  auto spread = [&](std::size_t first, std::size_t span) {
+    std::vector<std::size_t> idx;
+    const std::size_t m = std::min<std::size_t>(static_cast<std::size_t>(k), span);
+    for (std::size_t i = 0; i < m; ++i) idx.push_back(first + (i * span) / m);
+    return idx;
+  };
+  if (n < 12 || f.front().q.size() == 0) return spread(0, n);
+  const std::size_t s = n / 3;
+  const Eigen::Index J = f.front().q.size();
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(J), var = Eigen::VectorXd::Zero(J);
+  for (std::size_t t = s; t < n; ++t) mean += f[t].q;
+  mean /= static_cast<double>(n - s);
+  for (std::size_t t = s; t < n; ++t) var += (f[t].q - mean).cwiseAbs2();
+  var /= static_cast<double>(n - s);
+  Eigen::VectorXd scale(J);
+  for (Eigen::Index i = 0; i < J; ++i) scale[i] = var[i] > 1e-8 ? 1.0 / std::sqrt(var[i]) : 0.0;
+  if (scale.isZero()) return spread(0, n);  // nothing moves
+  const std::size_t max_lag = (n - s) / 2;
+  std::vector<double> d(max_lag + 2, 0.0);
+  for (std::size_t lag = 1; lag <= max_lag + 1 && s + lag < n; ++lag) {
+    double sum = 0.0;
+    for (std::size_t t = s; t + lag < n; ++t)
+      sum += (f[t + lag].q - f[t].q).cwiseProduct(scale).squaredNorm();
+    d[lag] = sum / static_cast<double>(n - s - lag) / (2.0 * static_cast<double>(J));
+  }
+  double peak = 0.0;
+  for (std::size_t lag = 2; lag <= max_lag; ++lag) {
+    peak = std::max(peak, d[lag - 1]);
+    if (peak > 0.5 && d[lag] < 0.2 && d[lag] <= d[lag - 1] && d[lag] <= d[lag + 1]) {
+      *period_s = f[n - 1].t - f[n - 1 - lag].t;
+      return spread(n - 1 - lag, lag);
+    }
+  }
+  return spread(0, n);
+}
+
+std::string timeLabel(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "t %.2f s", t);
+  return buf;
+}
+
+void label(render::Image& img, const std::string& text, int scale) {
+  render::drawText(img, 3 * scale, 3 * scale, text, scale, {30, 30, 40}, {255, 255, 255}, 0.65);
+}
+
+// Filmstrip with a caption band on top.
+render::Image captioned(const std::vector<render::Image>& tiles, const std::string& caption) {
+  render::FilmstripOptions fo;
+  fo.gap = 4;
+  fo.background = {250, 250, 250};
+  const render::Image strip = render::composeFilmstrip(tiles, fo);
+  const int scale = 2, band = render::textHeight(scale) + 10;
+  render::Image out(strip.width, strip.height + band, fo.background);
+  for (int y = 0; y < strip.height; ++y)
+    std::copy_n(strip.row(y), strip.rowBytes(), out.row(y + band));
+  render::drawText(out, fo.gap + 2, 7, caption, scale, {40, 40, 50});
+  return out;
+}
+
+void writeJsonFile(const fs::path& path, const json& j) {
+  std::ofstream f(path, std::ios::trunc);
+  f << j.dump(2) << "\n";
+  if (!f) throw InputError(path.string() + ": cannot write");
+}
+
+void runRender(const RenderCmdOptions& o) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  if (!o.policy.empty() && !o.gait.empty())
+    throw InputError("render: --policy and --gait exclude each other");
+  if (o.stochastic && o.policy.empty()) throw InputError("render: --stochastic needs --policy");
+  std::optional<PolicyFile> pf;
+  if (!o.policy.empty()) pf = loadPolicyFile(o.policy);
+  const std::string urdf = resolveUrdf(o, pf ? &*pf : nullptr);
+  auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf));
+
+  std::optional<policy::GaussianPolicy> pol;
+  if (pf) {
+    const policy::PolicyShape model_shape{model->observationSize(), model->actionSize()};
+    if (!(pf->shape == model_shape))
+      throw InputError(o.policy + ": policy for S = " + std::to_string(pf->shape.observation_size) +
+                       ", J = " + std::to_string(pf->shape.action_size) + ", but " + urdf +
+                       " has S = " + std::to_string(model_shape.observation_size) +
+                       ", J = " + std::to_string(model_shape.action_size));
+    try {
+      pol.emplace(pf->shape, pf->theta);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(o.policy + ": " + e.what());
+    }
+  }
+  std::optional<env::KeyframeGait> gait;
+  if (!o.gait.empty()) {
+    try {
+      gait = env::KeyframeGait::load(o.gait);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+    if (gait->keyframes()[0].size() != model->actionSize())
+      throw InputError(o.gait + ": keyframes have " + std::to_string(gait->keyframes()[0].size()) +
+                       " values, " + urdf + " has " + std::to_string(model->actionSize()) +
+                       " actuated joints");
+  }
+  const bool rest = !pol && !gait;
+
+  const fs::path dir(o.out);
+  {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir))
+      throw InputError(dir.string() + ": cannot create output folder: " +
+                       (ec ? ec.message() : std::string("not a directory")));
+  }
+
+  // Simulate and keep the link poses at a fixed sim-time rate (frame 0 = the settled start).
+  env::CrawlerEnv environment(model);
+  Eigen::VectorXd x = environment.reset(o.seed);
+  const int wanted = rest ? 1 : o.frames;
+  std::vector<Captured> frames;
+  frames.reserve(static_cast<std::size_t>(wanted));
+  const double t0 = environment.simTime(), dt = 1.0 / o.fps;
+  auto capture = [&](double t) {
+    frames.push_back({t - t0, environment.linkPoses(), environment.jointPositions(),
+                      environment.bodyPosition()});
+  };
+  capture(t0);
+  double next_t = t0 + dt;
+  environment.setSubstepObserver([&](double t) {
+    if (static_cast<int>(frames.size()) < wanted && t >= next_t - 1e-9) {
+      capture(t);
+      next_t += dt;
+    }
+  });
+  policy::Rng rng(policy::mixSeed(o.seed, 7));
+  int steps = 0;
+  bool faulted = false;
+  while (static_cast<int>(frames.size()) < wanted) {
+    Eigen::VectorXd a;
+    if (pol)
+      a = o.stochastic ? pol->sample(x, rng) : pol->mean(x);
+    else
+      a = gait->action();
+    const env::StepResult r = environment.step(a);
+    if (gait) gait->observe(r);
+    x = r.observation;
+    ++steps;
+    if (r.end == env::StepEnd::Fault) {
+      faulted = true;
+      break;
+    }
+  }
+  environment.setSubstepObserver(nullptr);
+  if (faulted)
+    std::fprintf(stderr,
+                 "crawler: warning: the physics faulted after %d steps; rendering the %zu "
+                 "frames before it\n",
+                 steps, frames.size());
+
+  // Frames.
+  render::RenderOptions ro;
+  ro.width = o.width;
+  ro.height = o.height;
+  ro.samples = o.samples;
+  render::Renderer renderer(*model, ro);
+  if (renderer.skippedVisuals() > 0)
+    std::fprintf(stderr, "crawler: warning: %d mesh visual(s) of %s are not drawn\n",
+                 renderer.skippedVisuals(), urdf.c_str());
+  render::Camera follow = render::frameRobot(*model, frames.front().poses);
+  render::Camera camera = follow;
+  if (o.fixed_camera) {
+    render::Camera fixed_base;
+    fixed_base.mode = render::Camera::Mode::Fixed;
+    camera = render::frameRobot(*model, frames.front().poses, fixed_base, 1.5);
+  }
+  std::size_t written = 0;
+  try {
+    render::PngWriteQueue queue(render::PngOptions{}, 1, 4);
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      render::Image img = renderer.render(frames[i].poses, camera);
+      if (o.labels) label(img, timeLabel(frames[i].t), o.width >= 480 ? 2 : 1);
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%04zu.png", i);
+      queue.push((dir / name).string(), std::move(img));
+    }
+    queue.finish();
+    written = queue.written();
+  } catch (const render::RenderError& e) {
+    throw InputError(e.what());
+  }
+
+  // Filmstrip: one gait cycle, or four views of the robot at rest.
+  const int tw = std::max(64, o.width / 2), th = std::max(48, o.height / 2);
+  render::RenderOptions to = ro;
+  to.width = tw;
+  to.height = th;
+  render::Renderer tiles_renderer(*model, to);
+  std::vector<render::Image> tiles;
+  std::vector<std::size_t> strip_idx;
+  double period = 0.0;
+  std::string caption;
+  if (rest) {
+    struct ViewSpec {
+      const char* name;
+      double azimuth, elevation;
+    };
+    const ViewSpec views[] = {{"side", follow.azimuth, follow.elevation},
+                              {"front", -20.0, 12.0},
+                              {"top", -90.0, 80.0},
+                              {"rear", -150.0, 22.0}};
+    for (const ViewSpec& v : views) {
+      render::Camera c = follow;
+      c.azimuth = v.azimuth;
+      c.elevation = v.elevation;
+      render::Image img = tiles_renderer.render(frames.front().poses, c);
+      label(img, v.name, 1);
+      tiles.push_back(std::move(img));
+    }
+    caption = model->name() + " at rest";
+  } else {
+    strip_idx = pickCycle(frames, std::max(1, o.filmstrip_frames), &period);
+    // A camera fixed at the cycle's mean body position: the body's advance reads against it.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::size_t i : strip_idx) mean += frames[i].body;
+    mean /= static_cast<double>(strip_idx.size());
+    const render::Camera c = follow.fixedAt(
+        {mean.x() + follow.target.x(), mean.y() + follow.target.y(), follow.target.z()});
+    for (std::size_t i : strip_idx) {
+      render::Image img = tiles_renderer.render(frames[i].poses, c);
+      label(img, timeLabel(frames[i].t), 1);
+      tiles.push_back(std::move(img));
+    }
+    char buf[64];
+    if (period > 0.0)
+      std::snprintf(buf, sizeof buf, ": one gait cycle, %.2f s", period);
+    else
+      std::snprintf(buf, sizeof buf, ": %.2f s (no clear cycle)", frames.back().t);
+    caption = model->name() +
+              (pol ? (o.stochastic ? " policy, sampled" : " policy, mean action")
+                   : std::string(" keyframe gait")) +
+              buf;
+  }
+  const fs::path strip_path = dir / "filmstrip.png";
+  try {
+    render::writePng(strip_path.string(), captioned(tiles, caption));
+  } catch (const render::RenderError& e) {
+    throw InputError(e.what());
+  }
+
+  const Eigen::Vector3d moved = frames.back().body - frames.front().body;
+  json meta{
+      {"command", "render"},
+      {"policy", o.policy.empty() ? json(nullptr) : json(o.policy)},
+      {"gait", o.gait.empty() ? json(nullptr) : json(o.gait)},
+      {"urdf", urdf},
+      {"mode",
+       rest ? "rest" : (pol ? (o.stochastic ? "policy-sampled" : "policy-mean") : "keyframe-gait")},
+      {"seed", o.seed},
+      {"frames", frames.size()},
+      {"fps", o.fps},
+      {"env_steps", steps},
+      {"sim_seconds", frames.back().t},
+      {"body_moved_m", {moved.x(), moved.y(), moved.z()}},
+      {"faulted", faulted},
+      {"width", o.width},
+      {"height", o.height},
+      {"samples", o.samples},
+      {"camera", o.fixed_camera ? "fixed" : "follow"},
+      {"filmstrip", {{"frames", strip_idx}, {"period_s", period}, {"tile", {tw, th}}}},
+      {"env", environment.describe()},
+      {"gl", renderer.glDescription()}};
+  writeJsonFile(dir / "render.json", meta);
+
+  if (!o.quiet) {
+    const double secs = std::chrono::duration<double>(clock::now() - start).count();
+    std::printf(
+        "%s: %zu frame(s) %s/frame_0000.png..%04zu, %.2f s sim at %g fps, body moved "
+        "%+.1f cm\n",
+        urdf.c_str(), written, dir.string().c_str(), frames.size() - 1, frames.back().t, o.fps,
+        100.0 * moved.x());
+    std::printf("filmstrip %s (%s), settings %s, %.1f s wall\n", strip_path.string().c_str(),
+                caption.c_str(), (dir / "render.json").string().c_str(), secs);
+  }
+}
+
+}  // namespace
+
+void addRenderCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "render",
+      "Render a saved policy (or a keyframe gait, or the robot at rest) off-screen to "
+      "FRAMES/frame_NNNN.png and FRAMES/filmstrip.png; no display needed");
+  auto o = std::make_shared<RenderCmdOptions>();
+  cmd->add_option("--policy", o->policy,
+                  "policy file written by `crawler train` (DIR/policy.json)");
+  cmd->add_option("--urdf", o->urdf,
+                  "URDF robot (default: the one named in the policy file); alone: the robot at "
+                  "rest");
+  cmd->add_option("--gait", o->gait, "hand-made keyframe gait file instead of a policy");
+  cmd->add_option("--out", o->out, "output folder FRAMES")->required();
+  cmd->add_option("--frames", o->frames, "frames to write (one at rest)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--fps", o->fps, "frames per second of simulated time")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  cmd->add_option("--width", o->width, "image width [px]")
+      ->check(CLI::Range(16, 8192))
+      ->capture_default_str();
+  cmd->add_option("--height", o->height, "image height [px]")
+      ->check(CLI::Range(16, 8192))
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of the env reset and of --stochastic actions")
+      ->capture_default_str();
+  cmd->add_flag("--stochastic", o->stochastic, "sample actions from the policy (default: mean)");
+  cmd->add_flag("--fixed-camera", o->fixed_camera,
+                "camera fixed at the start (default: follows the body from the side)");
+  cmd->add_option("--filmstrip-frames", o->filmstrip_frames, "frames in the filmstrip")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--samples", o->samples, "multisample anti-aliasing samples (1 = off)")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  cmd->add_flag("!--no-labels", o->labels, "no time label on the frames");
+  cmd->add_flag("--quiet", o->quiet, "no summary lines");
+  cmd->callback([o] { runRender(*o); });
+}
+
+}  // namespace crawler::app
