@@ -9,6 +9,9 @@
 #include "test_util.hpp"
 
 namespace crawler::learn {
+
+void PrintTo(Method m, std::ostream* os) { *os << toString(m); }
+
 namespace {
 
 using testing::toyConfig;
