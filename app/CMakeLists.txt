@@ -11,4 +11,5 @@ foreach(lib crawler_robot crawler_env crawler_policy crawler_learn crawler_rende
   endif()
 endforeach()
 target_link_libraries(crawler PRIVATE ${app_libs} CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(crawler PRIVATE CRAWLER_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 crawler_warnings(crawler)

@@ -49,8 +49,8 @@ void addGaitCommand(CLI::App& app) {
     std::printf("%s with %s%s: %d steps, %.2f s simulated, %llu substeps\n", o->urdf.c_str(),
                 o->gait.c_str(), o->mirrored ? " (mirrored)" : "", run.steps, run.sim_seconds,
                 static_cast<unsigned long long>(env.totalSubsteps()));
-    std::printf("body moved %+.1f cm forward (x), %+.1f cm sideways (y); mean reward %.2f cm/s\n",
-                100.0 * moved.x(), 100.0 * moved.y(), run.mean_reward);
+    std::printf("body moved %+.1f cm forward (x), %+.1f cm sideways (y); mean reward %.3f %s\n",
+                100.0 * moved.x(), 100.0 * moved.y(), run.mean_reward, env.rewardUnit().c_str());
   });
 }
 

@@ -210,8 +210,10 @@ StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
   r.sim_seconds = m.world->time() - t0;
   r.observation = observe();
   if (r.end != StepEnd::Fault) {
-    const double dx = m.world->basePosition().x() - x0;
-    r.reward = 100.0 * dx / std::max(r.sim_seconds, config_.min_reward_duration);  // cm/s
+    const double dx_cm = 100.0 * (m.world->basePosition().x() - x0);
+    r.reward = config_.reward == RewardKind::Displacement
+                   ? dx_cm
+                   : dx_cm / std::max(r.sim_seconds, config_.min_reward_duration);
   }
   return r;
 }
@@ -220,8 +222,12 @@ std::string CrawlerEnv::describe() const {
   std::ostringstream o;
   o << "CrawlerEnv(" << model_->source() << ", J=" << model_->actionSize()
     << ", T=" << model_->touchSensors().size() << ", " << config_.physics_hz << " Hz, timeout "
-    << config_.step_timeout << " s, reward cm/s)";
+    << config_.step_timeout << " s, reward " << rewardUnit() << ")";
   return o.str();
+}
+
+std::string CrawlerEnv::rewardUnit() const {
+  return config_.reward == RewardKind::Displacement ? "cm/step" : "cm/s";
 }
 
 void CrawlerEnv::setSubstepObserver(std::function<void(double)> observer) {

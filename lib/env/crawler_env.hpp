@@ -7,9 +7,13 @@
 //   `target_tolerance` of its target (Reached), or a touch bit changes and stays changed for
 //   `touch_debounce` substeps (TouchChanged), or `step_timeout` of sim time passes (Timeout),
 //   or the state turns non-finite or runaway (Fault).
-// reward: forward speed of the body along world +x over the step, in cm/s, with the duration
-//   floored at `min_reward_duration` so a step cut short by contact does not divide jitter by
-//   a few milliseconds.
+// reward (`reward`): Displacement (default) = forward travel of the body (root link origin,
+//   world +x) over the step in cm, so an episode's summed reward is its net progress and its
+//   mean reward is progress per decision [cm/step]; Speed = the paper's "speed of the body at
+//   each step", 100 dx / max(dt, min_reward_duration) [cm/s]. Speed is exploitable here: a
+//   policy can collect fast short forward steps and slow long backward ones, so a high mean
+//   speed can go with backward travel (a gait found by search scored +25 cm/s while moving
+//   -24 cm in 80 steps). Displacement cannot be gamed that way.
 // reset: a fresh Bullet world every episode (bit-exact replays), the robot in its rest pose
 //   (every actuated joint at 0, clamped into its limits: the URDF as drawn), its lowest
 //   collision point `drop_height` above the ground, settled once (at construction) for
@@ -27,7 +31,10 @@
 
 namespace crawler::env {
 
+enum class RewardKind { Displacement, Speed };
+
 struct CrawlerEnvConfig {
+  RewardKind reward = RewardKind::Displacement;
   double physics_hz = 240.0;          // fixed physics rate [Hz]
   int solver_iterations = 10;         // Bullet constraint solver iterations
   double gravity = 9.81;              // [m/s^2]
@@ -36,7 +43,7 @@ struct CrawlerEnvConfig {
   double step_timeout = 1.0;          // longest step [s]
   int touch_debounce = 3;             // substeps a changed touch bit must persist
   double touch_distance = 0.002;      // contact points closer than this count as touch [m]
-  double min_reward_duration = 0.05;  // floor of the reward's denominator [s]
+  double min_reward_duration = 0.05;  // Speed reward: floor of the denominator [s]
   double settle_time = 0.5;           // settling once at construction [s]
   double drop_height = 0.002;         // gap under the lowest collider at reset [m]
   double servo_gain = 20.0;           // servo speed command per rad of error [1/s]
@@ -61,6 +68,7 @@ class CrawlerEnv : public Env {
   std::uint64_t totalSteps() const override { return total_steps_; }
   std::uint64_t totalSubsteps() const override { return total_substeps_; }
   std::string describe() const override;
+  std::string rewardUnit() const override;
 
   // For rendering and tests: called after every physics substep of step() when set.
   void setSubstepObserver(std::function<void(double sim_time)> observer);

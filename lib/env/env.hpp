@@ -33,7 +33,7 @@ const char* toString(StepEnd end);
 
 struct StepResult {
   Eigen::VectorXd observation;  // next observation (S)
-  double reward = 0.0;          // env-defined; CrawlerEnv: forward body speed [cm/s]
+  double reward = 0.0;          // env-defined, in Env::rewardUnit()
   double sim_seconds = 0.0;     // simulated duration of the step [s]
   int substeps = 0;             // physics substeps taken
   StepEnd end = StepEnd::Reached;
@@ -50,6 +50,7 @@ class Env {
   virtual std::uint64_t totalSteps() const = 0;
   virtual std::uint64_t totalSubsteps() const = 0;
   virtual std::string describe() const = 0;  // one line, for logs and output files
+  virtual std::string rewardUnit() const { return ""; }  // e.g. "cm/step"
 };
 
 // Makes independent Envs of one kind: one per thread or per parallel trial.

@@ -16,8 +16,14 @@ std::shared_ptr<const robot::RobotModel> crawler() {
   return m;
 }
 
+// The gait designed by inverse kinematics: lift, reach, lower, pull back.
 KeyframeGait handGait() {
   return KeyframeGait::load(std::string(CRAWLER_SOURCE_DIR) + "/assets/gaits/crawler.gait");
+}
+
+// The search-tuned gait used as the experiments' reference line.
+KeyframeGait fastGait() {
+  return KeyframeGait::load(std::string(CRAWLER_SOURCE_DIR) + "/assets/gaits/crawler-fast.gait");
 }
 
 Eigen::VectorXd vec(double a, double b) {
@@ -42,11 +48,11 @@ TEST(CrawlerEnv, HandMadeGaitCrawlsForwardAndItsMirrorDoesNot) {
   const double x_forward = env.bodyPosition().x();
   const GaitRun backward = runGait(env, handGait().mirrored(), 80);
   const double x_backward = env.bodyPosition().x();
-  std::printf("  gait: %.1f cm in %.1f s (mean reward %.2f cm/s); mirrored: %.1f cm (%.2f cm/s)\n",
+  std::printf("  gait: %.1f cm in %.1f s (mean reward %.3f cm/step); mirrored: %.1f cm (%.3f cm/step)\n",
               100 * x_forward, forward.sim_seconds, forward.mean_reward, 100 * x_backward,
               backward.mean_reward);
   EXPECT_GT(x_forward, 0.10) << "80 steps of the hand gait crawl at least 10 cm";
-  EXPECT_GT(forward.mean_reward, 1.0);
+  EXPECT_GT(forward.mean_reward, 0.1);
   EXPECT_LT(x_backward, 0.0);
   EXPECT_LT(backward.mean_reward, 0.0);
 }
@@ -68,10 +74,19 @@ TEST(CrawlerEnv, RandomActionsGoNowhereFast) {
     }
   }
   const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
-  const GaitRun gait = runGait(env, handGait(), 80);
-  std::printf("  random actions: mean %.2f cm/s (sd %.2f, %d steps); hand gait %.2f cm/s\n", mean,
-              sd, n, gait.mean_reward);
-  EXPECT_LT(std::abs(mean), 0.5 * gait.mean_reward);
+  const GaitRun gait = runGait(env, fastGait(), 80);
+  std::printf("  random actions: mean %.3f cm/step (sd %.3f, %d steps); tuned gait %.3f cm/step\n",
+              mean, sd, n, gait.mean_reward);
+  EXPECT_LT(std::abs(mean), 0.25 * gait.mean_reward);
+}
+
+TEST(CrawlerEnv, TunedGaitCrawlsMetres) {
+  CrawlerEnv env(crawler());
+  const GaitRun run = runGait(env, fastGait(), 80);
+  std::printf("  tuned gait: %.1f cm in %.1f s (%.3f cm/step)\n", 100 * env.bodyPosition().x(),
+              run.sim_seconds, run.mean_reward);
+  EXPECT_GT(env.bodyPosition().x(), 3.0) << "80 steps of the tuned gait crawl over 3 m";
+  EXPECT_LT(std::abs(env.bodyPosition().y()), 0.05) << "and straight";
 }
 
 TEST(CrawlerEnv, StepsEndByReachingTouchingOrTimingOut) {
@@ -160,14 +175,32 @@ TEST(CrawlerEnv, RejectsBadActionsAndConfigs) {
   }
 }
 
-TEST(CrawlerEnv, RewardIsForwardSpeedInCentimetresPerSecond) {
+TEST(CrawlerEnv, RewardIsForwardTravelInCentimetresAndSumsToTheEpisodesProgress) {
   CrawlerEnv env(crawler());
+  EXPECT_EQ(env.rewardUnit(), "cm/step");
+  env.reset(0);
+  const double start = env.bodyPosition().x();
+  double sum = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    const double x0 = env.bodyPosition().x();
+    const StepResult r = env.step(handGait().keyframes()[static_cast<std::size_t>(k % 4)]);
+    EXPECT_NEAR(r.reward, 100.0 * (env.bodyPosition().x() - x0), 1e-9);
+    sum += r.reward;
+  }
+  EXPECT_NEAR(sum, 100.0 * (env.bodyPosition().x() - start), 1e-9);
+}
+
+TEST(CrawlerEnv, SpeedRewardIsTheFlooredSpeedInCentimetresPerSecond) {
+  CrawlerEnvConfig c;
+  c.reward = RewardKind::Speed;
+  CrawlerEnv env(crawler(), c);
+  EXPECT_EQ(env.rewardUnit(), "cm/s");
   env.reset(0);
   for (int k = 0; k < 40; ++k) {
     const double x0 = env.bodyPosition().x();
     const StepResult r = env.step(handGait().keyframes()[static_cast<std::size_t>(k % 4)]);
     const double dx = env.bodyPosition().x() - x0;
-    EXPECT_NEAR(r.reward, 100.0 * dx / std::max(r.sim_seconds, env.config().min_reward_duration), 1e-9);
+    EXPECT_NEAR(r.reward, 100.0 * dx / std::max(r.sim_seconds, c.min_reward_duration), 1e-9);
   }
 }
 

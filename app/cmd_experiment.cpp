@@ -1,0 +1,96 @@
+// `crawler experiment`: the paper's comparison (Figures 5 and 6) as seeded runs in parallel.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <set>
+#include <thread>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "experiment/experiment.hpp"
+
+#ifndef CRAWLER_ASSET_DIR
+#define CRAWLER_ASSET_DIR "assets"
+#endif
+
+namespace crawler::app {
+
+namespace fs = std::filesystem;
+
+// A preset NAME is assets/experiments/NAME.json, looked up from the current folder first, then
+// in the source tree the program was built from.
+std::string presetPath(const std::string& name) {
+  for (const fs::path& dir : {fs::path("assets/experiments"), fs::path(CRAWLER_ASSET_DIR) / "experiments"}) {
+    const fs::path p = dir / (name + ".json");
+    if (fs::exists(p)) return p.string();
+  }
+  std::string known;
+  for (const fs::path& dir : {fs::path("assets/experiments"), fs::path(CRAWLER_ASSET_DIR) / "experiments"}) {
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".json") known += (known.empty() ? "" : ", ") + e.path().stem().string();
+    break;
+  }
+  throw InputError("no experiment preset '" + name + "' (known: " + (known.empty() ? "none found" : known) + ")");
+}
+
+void addExperimentCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "experiment", "Run methods x trials in parallel and reproduce the paper's Figures 5 and 6");
+  struct Options {
+    std::string preset, config, out;
+    int trials = 0, jobs = 0;
+    std::uint64_t steps = 0;
+    std::vector<std::string> methods;
+    bool quiet = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* preset = cmd->add_option("--preset", o->preset, "preset name in assets/experiments/ (figure5, quick, episode-length)");
+  cmd->add_option("--config", o->config, "experiment config file (JSON)")->excludes(preset);
+  cmd->add_option("--out", o->out, "output folder")->required();
+  cmd->add_option("--trials", o->trials, "override the number of trials")->check(CLI::Range(1, 10000));
+  cmd->add_option("--steps", o->steps, "override the env-step budget per run")->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
+  cmd->add_option("--jobs", o->jobs, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--methods", o->methods, "run only these methods of the preset");
+  cmd->add_flag("--quiet", o->quiet, "no progress lines");
+  cmd->callback([o] {
+    if (o->preset.empty() && o->config.empty()) throw InputError("give --preset NAME or --config FILE");
+    const std::string path = o->config.empty() ? presetPath(o->preset) : o->config;
+    experiment::ExperimentConfig c = experiment::loadExperimentConfig(path);
+    if (o->trials) c.trials = o->trials;
+    if (o->steps) c.steps = o->steps;
+    if (!o->methods.empty()) {
+      const std::set<std::string> wanted(o->methods.begin(), o->methods.end());
+      std::vector<experiment::MethodSpec> kept;
+      for (const auto& m : c.methods)
+        if (wanted.count(m.name)) kept.push_back(m);
+      for (const auto& w : wanted) {
+        bool found = false;
+        for (const auto& m : c.methods) found |= m.name == w;
+        if (!found) throw InputError(path + ": no method '" + w + "' in this experiment");
+      }
+      c.methods = kept;
+    }
+    const int jobs = o->jobs ? o->jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    const bool quiet = o->quiet;
+    const auto result = experiment::runExperiment(c, o->out, jobs, [quiet](const std::string& line) {
+      if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
+    });
+    std::printf("experiment %s: %zu runs on %d jobs in %.1f s -> %s\n", path.c_str(),
+                result.runs.size(), result.jobs, result.wall_seconds, o->out.c_str());
+    const char* unit = result.reference.unit.c_str();
+    std::printf("threshold %.3f %s (random policy %.3f, hand gait %s)\n", result.threshold, unit,
+                result.reference.random_mean,
+                result.reference.gait_mean ? std::to_string(*result.reference.gait_mean).c_str() : "-");
+    for (const auto& m : result.methods) {
+      std::printf("  %-12s final %.3f ± %.3f %s, mean curve reaches threshold at %s env steps\n",
+                  m.name.c_str(), m.final_eval_mean, m.final_eval_std, unit,
+                  m.steps_to_threshold ? std::to_string(*m.steps_to_threshold).c_str() : "never");
+    }
+    if (result.speedup_ga_is_vs_naive_ga_1)
+      std::printf("speedup ga-is vs naive-ga-1 (steps to threshold): %.2f\n", *result.speedup_ga_is_vs_naive_ga_1);
+  });
+}
+
+}  // namespace crawler::app

@@ -1,0 +1,194 @@
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+
+#include "experiment/experiment.hpp"
+
+namespace crawler::experiment {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+[[noreturn]] void fail(const std::string& where, const std::string& problem) {
+  throw std::invalid_argument(where + ": " + problem);
+}
+
+void onlyKeys(const std::string& where, const json& j, const std::set<std::string>& allowed) {
+  if (!j.is_object()) fail(where, "must be a JSON object");
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (!allowed.count(it.key())) fail(where, "unknown key '" + it.key() + "'");
+}
+
+template <typename T>
+void get(const std::string& where, const json& j, const char* key, T& out) {
+  if (!j.contains(key) || j[key].is_null()) return;
+  try {
+    out = j[key].get<T>();
+  } catch (const std::exception&) {
+    fail(where, std::string("key '") + key + "' has the wrong type");
+  }
+}
+
+}  // namespace
+
+learn::LearnerConfig methodFromJson(const std::string& where, const json& j) {
+  onlyKeys(where, j,
+           {"method", "episode_steps", "population", "children", "init_stddev", "undx_alpha",
+            "undx_beta", "sga_rate", "sga_trace_decay", "sga_baseline_rate",
+            "sga_max_update_norm"});
+  learn::LearnerConfig c;
+  std::string method;
+  get(where, j, "method", method);
+  if (method.empty()) fail(where, "needs \"method\" (ga-is, naive-ga or sga)");
+  try {
+    c.method = learn::parseMethod(method);
+  } catch (const std::invalid_argument& e) {
+    fail(where, e.what());
+  }
+  int m = -1;
+  get(where, j, "episode_steps", m);
+  if (m != -1) c.ga.episode_steps = c.sga.episode_steps = m;
+  get(where, j, "population", c.ga.population);
+  get(where, j, "children", c.ga.children);
+  double init = std::nan("");
+  get(where, j, "init_stddev", init);
+  if (!std::isnan(init)) c.ga.init_stddev = c.sga.init_stddev = init;
+  get(where, j, "undx_alpha", c.ga.undx.alpha);
+  get(where, j, "undx_beta", c.ga.undx.beta);
+  get(where, j, "sga_rate", c.sga.learning_rate);
+  get(where, j, "sga_trace_decay", c.sga.trace_decay);
+  get(where, j, "sga_baseline_rate", c.sga.baseline_rate);
+  get(where, j, "sga_max_update_norm", c.sga.max_update_norm);
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    fail(where, e.what());
+  }
+  return c;
+}
+
+json methodToJson(const learn::LearnerConfig& c) {
+  json j;
+  j["method"] = learn::toString(c.method);
+  if (c.method == learn::Method::Sga) {
+    j["episode_steps"] = c.sga.episode_steps;
+    j["init_stddev"] = c.sga.init_stddev;
+    j["sga_rate"] = c.sga.learning_rate;
+    j["sga_trace_decay"] = c.sga.trace_decay;
+    j["sga_baseline_rate"] = c.sga.baseline_rate;
+    j["sga_max_update_norm"] = c.sga.max_update_norm;
+  } else {
+    j["episode_steps"] = c.ga.episode_steps;
+    j["population"] = c.ga.population;
+    j["children"] = c.ga.children;
+    j["init_stddev"] = c.ga.init_stddev;
+    j["undx_alpha"] = c.ga.undx.alpha;
+    j["undx_beta"] = c.ga.undx.beta;
+  }
+  return j;
+}
+
+void ExperimentConfig::validate() const {
+  if (methods.empty()) fail(name, "no methods");
+  if (trials < 1) fail(name, "trials must be >= 1");
+  if (steps < 1) fail(name, "steps must be >= 1");
+  if (random_policies < 1) fail(name, "random_policies must be >= 1");
+  if (figure6.episodes < 1) fail(name, "figure6.episodes must be >= 1");
+  std::set<std::string> names;
+  for (const auto& m : methods) {
+    if (m.name.empty() || m.name.find('/') != std::string::npos || m.name[0] == '.')
+      fail(name, "bad method name '" + m.name + "'");
+    if (!names.insert(m.name).second) fail(name, "method '" + m.name + "' given twice");
+  }
+  if (threshold && !std::isfinite(*threshold)) fail(name, "threshold must be finite");
+  try {
+    env.validate();
+    learn::LearnerConfig probe;
+    probe.eval = eval;
+    probe.validate();
+  } catch (const std::invalid_argument& e) {
+    fail(name, e.what());
+  }
+}
+
+ExperimentConfig loadExperimentConfig(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) fail(path, "cannot open experiment config");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    fail(path, std::string("not valid JSON: ") + e.what());
+  }
+  onlyKeys(path, j,
+           {"description", "urdf", "gait", "trials", "steps", "seed", "eval", "threshold",
+            "random_policies", "figure6", "env", "methods"});
+  ExperimentConfig c;
+  c.name = path;
+  get(path, j, "urdf", c.urdf);
+  get(path, j, "gait", c.gait);
+  // relative paths in a config file are relative to the file's folder
+  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  auto resolve = [&](std::string& p) {
+    if (!p.empty() && std::filesystem::path(p).is_relative())
+      p = (base / p).lexically_normal().string();
+  };
+  resolve(c.urdf);
+  resolve(c.gait);
+  get(path, j, "trials", c.trials);
+  get(path, j, "steps", c.steps);
+  get(path, j, "seed", c.seed);
+  get(path, j, "random_policies", c.random_policies);
+  if (j.contains("threshold") && !j["threshold"].is_null()) {
+    double t = 0;
+    get(path, j, "threshold", t);
+    c.threshold = t;
+  }
+  if (j.contains("eval")) {
+    const std::string where = path + ": eval";
+    onlyKeys(where, j["eval"], {"every", "episodes", "episode_steps"});
+    get(where, j["eval"], "every", c.eval.every);
+    get(where, j["eval"], "episodes", c.eval.episodes);
+    get(where, j["eval"], "episode_steps", c.eval.episode_steps);
+  }
+  if (j.contains("figure6")) {
+    const std::string where = path + ": figure6";
+    onlyKeys(where, j["figure6"], {"enabled", "steps", "episodes"});
+    get(where, j["figure6"], "enabled", c.figure6.enabled);
+    get(where, j["figure6"], "steps", c.figure6.steps);
+    get(where, j["figure6"], "episodes", c.figure6.episodes);
+  }
+  if (j.contains("env")) {
+    const std::string where = path + ": env";
+    const json& e = j["env"];
+    onlyKeys(where, e,
+             {"reward", "physics_hz", "solver_iterations", "ground_friction", "target_tolerance",
+              "step_timeout", "touch_debounce", "touch_distance", "min_reward_duration",
+              "settle_time", "servo_gain"});
+    std::string reward;
+    get(where, e, "reward", reward);
+    if (reward == "speed")
+      c.env.reward = env::RewardKind::Speed;
+    else if (!reward.empty() && reward != "displacement")
+      fail(where, "reward must be \"displacement\" or \"speed\", not \"" + reward + "\"");
+    get(where, e, "physics_hz", c.env.physics_hz);
+    get(where, e, "solver_iterations", c.env.solver_iterations);
+    get(where, e, "ground_friction", c.env.ground_friction);
+    get(where, e, "target_tolerance", c.env.target_tolerance);
+    get(where, e, "step_timeout", c.env.step_timeout);
+    get(where, e, "touch_debounce", c.env.touch_debounce);
+    get(where, e, "touch_distance", c.env.touch_distance);
+    get(where, e, "min_reward_duration", c.env.min_reward_duration);
+    get(where, e, "settle_time", c.env.settle_time);
+    get(where, e, "servo_gain", c.env.servo_gain);
+  }
+  if (!j.contains("methods") || !j["methods"].is_object()) fail(path, "needs \"methods\": {name: options}");
+  for (auto it = j["methods"].begin(); it != j["methods"].end(); ++it)
+    c.methods.push_back({it.key(), methodFromJson(path + ": methods." + it.key(), it.value())});
+  c.validate();
+  return c;
+}
+
+}  // namespace crawler::experiment

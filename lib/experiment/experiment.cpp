@@ -1,0 +1,452 @@
+#include "experiment/experiment.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "env/keyframe_gait.hpp"
+#include "experiment/plot.hpp"
+#include "learn/curve.hpp"
+#include "learn/ga_is.hpp"
+#include "learn/rollout.hpp"
+#include "policy/random.hpp"
+
+namespace crawler::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+// Seed streams of the experiment itself (the learners derive their own from their seed).
+constexpr std::uint64_t kRandomReferenceStream = 7001;
+constexpr std::uint64_t kFigure6Stream = 7002;
+
+double seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+void writeFileAtomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+std::string fmt(double v) {
+  if (std::isnan(v)) return "nan";
+  std::ostringstream o;
+  o.precision(10);
+  o << v;
+  return o.str();
+}
+
+json optionalSteps(const std::optional<std::uint64_t>& s) { return s ? json(*s) : json(nullptr); }
+
+struct MeanStd {
+  double mean = 0.0, std = 0.0, min = 0.0, max = 0.0;
+};
+
+MeanStd stats(const std::vector<double>& v) {
+  MeanStd s;
+  if (v.empty()) return s;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  s.mean = sum / static_cast<double>(v.size());
+  double ss = 0.0;
+  for (double x : v) ss += (x - s.mean) * (x - s.mean);
+  s.std = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
+  s.min = *std::min_element(v.begin(), v.end());
+  s.max = *std::max_element(v.begin(), v.end());
+  return s;
+}
+
+policy::PolicyShape shapeOf(const env::Env& e) {
+  return policy::PolicyShape{e.spaces().observation.size(), e.spaces().action.size()};
+}
+
+double initStddev(const ExperimentConfig& c) {
+  for (const auto& m : c.methods)
+    if (m.config.method != learn::Method::Sga) return m.config.ga.init_stddev;
+  return c.methods.front().config.sga.init_stddev;
+}
+
+Reference measureReference(const ExperimentConfig& c,
+                           const std::shared_ptr<const robot::RobotModel>& model) {
+  env::CrawlerEnv e(model, c.env);
+  const policy::PolicyShape shape = shapeOf(e);
+  policy::Rng rng(policy::mixSeed(c.seed, kRandomReferenceStream));
+  std::vector<double> values;
+  const double sd = initStddev(c);
+  for (int p = 0; p < c.random_policies; ++p) {
+    Eigen::VectorXd theta(shape.parameterCount());
+    for (Eigen::Index i = 0; i < theta.size(); ++i) theta[i] = sd * policy::standardNormal(rng);
+    const policy::GaussianPolicy pol(shape, theta);
+    for (int k = 0; k < c.eval.episodes; ++k)
+      values.push_back(learn::runEpisode(e, pol, c.eval.episode_steps, rng(), rng).meanReward());
+  }
+  Reference r;
+  r.unit = e.rewardUnit();
+  const MeanStd s = stats(values);
+  r.random_mean = s.mean;
+  r.random_std = s.std;
+  if (!c.gait.empty()) {
+    const env::KeyframeGait gait = env::KeyframeGait::load(c.gait);
+    if (gait.keyframes()[0].size() != model->actionSize())
+      throw std::invalid_argument(c.gait + ": gait has " +
+                                  std::to_string(gait.keyframes()[0].size()) + " values, " +
+                                  c.urdf + " has " + std::to_string(model->actionSize()) +
+                                  " actuated joints");
+    r.gait_mean = env::runGait(e, gait, c.eval.episode_steps).mean_reward;
+  }
+  return r;
+}
+
+const MethodSpec* gaIsMethod(const ExperimentConfig& c) {
+  for (const auto& m : c.methods)
+    if (m.name == "ga-is") return &m;
+  for (const auto& m : c.methods)
+    if (m.config.method == learn::Method::GaIs) return &m;
+  return nullptr;
+}
+
+Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
+                       const std::shared_ptr<const robot::RobotModel>& model) {
+  env::CrawlerEnv e(model, c.env);
+  learn::LearnerConfig lc = spec.config;
+  lc.eval = c.eval;
+  learn::GaIsLearner learner(lc, shapeOf(e), policy::mixSeed(c.seed, 0));  // = trial 0's seed
+  std::optional<learn::GenerationInfo> captured;
+  learner.setGenerationObserver([&](const learn::GenerationInfo& g) {
+    if (!captured && g.env_steps >= c.figure6.steps) captured = g;
+  });
+  const std::uint64_t per_generation = 2 * static_cast<std::uint64_t>(lc.ga.episode_steps);
+  std::uint64_t budget = c.figure6.steps;
+  while (!captured) {
+    budget += per_generation;
+    learner.run(e, budget);
+  }
+  Figure6Data out;
+  out.generation = captured->generation;
+  out.env_steps = captured->env_steps;
+  policy::Rng rng(policy::mixSeed(c.seed, kFigure6Stream));
+  for (std::size_t i = 0; i < captured->children.size(); ++i) {
+    const policy::GaussianPolicy pol(shapeOf(e), captured->children[i]);
+    std::vector<double> values;
+    for (int k = 0; k < c.figure6.episodes; ++k)
+      values.push_back(learn::runEpisode(e, pol, lc.ga.episode_steps, rng(), rng).meanReward());
+    const MeanStd s = stats(values);
+    out.children.push_back({captured->child_estimates[i].value, captured->child_estimates[i].ess,
+                            s.mean, s.std, s.min, s.max});
+  }
+  return out;
+}
+
+std::string figure5Script(const ExperimentResult& r, const ExperimentConfig& c) {
+  const std::string& unit = r.reference.unit;
+  std::ostringstream g;
+  g << "set terminal pngcairo size 1100,650 font 'DejaVu Sans,11'\n"
+       "set output 'figure5.png'\n"
+       "set title \"Learning curves: mean over " << c.trials << " trials, band = ±1 sd ("
+    << fs::path(c.urdf).filename().string() << ")\"\n"
+       "set xlabel 'environment steps (charged)'\n"
+       "set ylabel 'evaluation: mean reward per step [" << unit << "]'\n"
+       "set key outside right top box\n"
+       "set grid\n"
+       "set xrange [0:" << c.steps << "]\n"
+       "plot ";
+  const int n = static_cast<int>(r.methods.size());
+  for (int i = 0; i < n; ++i) {
+    g << "'figure5.dat' index " << i
+      << " using 1:($2-$3):($2+$3) with filledcurves fs transparent solid 0.15 noborder lc "
+      << i + 1 << " notitle, \\\n     "
+      << "'figure5.dat' index " << i << " using 1:2 with lines lw 2 lc " << i + 1 << " title '"
+      << r.methods[static_cast<std::size_t>(i)].name << "', \\\n     ";
+  }
+  g << fmt(r.reference.random_mean) << " with lines dt 2 lw 1.5 lc rgb '#555555' title 'random policy'";
+  if (r.reference.gait_mean)
+    g << ", \\\n     " << fmt(*r.reference.gait_mean)
+      << " with lines dt 3 lw 2 lc rgb '#000000' title 'hand-made gait'";
+  g << ", \\\n     " << fmt(r.threshold)
+    << " with lines dt 4 lw 1 lc rgb '#aa0000' title 'threshold'\n";
+  return g.str();
+}
+
+std::string figure6Script(const Figure6Data& f, const std::string& unit) {
+  std::ostringstream g;
+  g << "set terminal pngcairo size 900,550 font 'DejaVu Sans,11'\n"
+       "set output 'figure6.png'\n"
+       "set title \"GA-IS generation " << f.generation << " at " << f.env_steps
+    << " env steps: children's IS values vs real episodes\"\n"
+       "set xlabel 'child'\n"
+       "set ylabel 'mean reward per step [" << unit << "]'\n"
+       "set xrange [0:" << f.children.size() + 1 << "]\n"
+       "set xtics 1\n"
+       "set grid ytics\n"
+       "set key outside right top box\n"
+       "set datafile separator ','\n"
+       "plot 'figure6.csv' using 1:5:7:8 with yerrorbars lw 1.5 pt 7 lc rgb '#1f5fbf' "
+       "title 'real episodes: mean, min-max', \\\n"
+       "     '' using 1:2 with points pt 4 ps 2.2 lw 2 lc rgb '#d62728' title 'IS estimate'\n";
+  return g.str();
+}
+
+}  // namespace
+
+std::vector<CurvePoint> aggregate(const std::vector<const RunResult*>& runs, std::uint64_t every,
+                                  std::uint64_t budget) {
+  std::vector<CurvePoint> curve;
+  if (runs.empty()) return curve;
+  for (std::uint64_t c = 0;; c = std::min(budget, c + every)) {
+    std::vector<double> v;
+    for (const RunResult* run : runs) {
+      const learn::Record* last = nullptr;
+      for (const auto& rec : run->records) {
+        if (rec.env_steps > c) break;
+        last = &rec;
+      }
+      if (last) v.push_back(last->eval_mean);
+    }
+    if (!v.empty()) {
+      const MeanStd s = stats(v);
+      curve.push_back({c, s.mean, s.std, s.min, s.max});
+    }
+    if (c >= budget) break;
+  }
+  return curve;
+}
+
+std::optional<std::uint64_t> firstReaching(const std::vector<CurvePoint>& curve, double threshold) {
+  for (const auto& p : curve)
+    if (p.mean >= threshold) return p.env_steps;
+  return std::nullopt;
+}
+
+std::optional<std::uint64_t> firstReaching(const std::vector<learn::Record>& records,
+                                           double threshold) {
+  for (const auto& r : records)
+    if (r.eval_mean >= threshold) return r.env_steps;
+  return std::nullopt;
+}
+
+ExperimentResult runExperiment(const ExperimentConfig& config, const std::string& out, int jobs,
+                               const Progress& progress) {
+  config.validate();
+  if (jobs < 1) throw std::invalid_argument("jobs must be >= 1");
+  const auto start = Clock::now();
+  std::mutex mutex;
+  auto say = [&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (progress) progress(line);
+  };
+  const auto model =
+      std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(config.urdf));
+  fs::create_directories(out);
+
+  ExperimentResult result;
+  result.jobs = jobs;
+  result.reference = measureReference(config, model);
+  if (config.threshold) {
+    result.threshold = *config.threshold;
+  } else if (result.reference.gait_mean) {
+    result.threshold = 0.5 * (result.reference.random_mean + *result.reference.gait_mean);
+  } else {
+    throw std::invalid_argument(config.name +
+                                ": no threshold given and no hand gait to derive one from");
+  }
+  const std::string& unit = result.reference.unit;
+  say("reference: random policy " + fmt(result.reference.random_mean) + " " + unit +
+      ", hand gait " +
+      (result.reference.gait_mean ? fmt(*result.reference.gait_mean) : std::string("-")) + " " +
+      unit + ", threshold " + fmt(result.threshold) + " " + unit);
+
+  // every method x trial, plus the Figure-6 run, as independent tasks
+  struct Task {
+    const MethodSpec* method = nullptr;  // null: the Figure-6 task
+    int trial = 0;
+  };
+  std::vector<Task> tasks;
+  const MethodSpec* fig6 = config.figure6.enabled ? gaIsMethod(config) : nullptr;
+  if (fig6) tasks.push_back({nullptr, 0});
+  for (const auto& m : config.methods)
+    for (int k = 0; k < config.trials; ++k) tasks.push_back({&m, k});
+  // longest first (long episodes overshoot the budget most), so the last task to finish is short
+  auto cost = [&](const Task& t) {
+    if (!t.method) return 0.0;
+    const auto& lc = t.method->config;
+    const double m = lc.method == learn::Method::Sga ? lc.sga.episode_steps : lc.ga.episode_steps;
+    const double first = lc.method == learn::Method::Sga ? m : m * lc.ga.population;
+    return std::max(static_cast<double>(config.steps), first);
+  };
+  std::stable_sort(tasks.begin(), tasks.end(),
+                   [&](const Task& a, const Task& b) { return cost(a) > cost(b); });
+  result.runs.resize(tasks.size());
+  std::size_t done = 0;
+
+  tbb::task_arena arena(jobs);
+  arena.execute([&] {
+    tbb::parallel_for(
+        std::size_t{0}, tasks.size(),
+        [&](std::size_t t) {
+          const Task& task = tasks[t];
+          const auto t0 = Clock::now();
+          if (!task.method) {
+            Figure6Data f = runFigure6(config, *fig6, model);
+            std::lock_guard<std::mutex> lock(mutex);
+            result.figure6 = std::move(f);
+            ++done;
+            if (progress)
+              progress("[" + std::to_string(done) + "/" + std::to_string(tasks.size()) +
+                       "] figure 6: " + std::to_string(result.figure6->children.size()) +
+                       " children at " + std::to_string(result.figure6->env_steps) +
+                       " env steps (" + fmt(seconds(t0)) + " s)");
+            return;
+          }
+          env::CrawlerEnv e(model, config.env);
+          learn::LearnerConfig lc = task.method->config;
+          lc.eval = config.eval;
+          RunResult& run = result.runs[t];
+          run.method = task.method->name;
+          run.trial = task.trial;
+          run.seed = policy::mixSeed(config.seed, static_cast<std::uint64_t>(task.trial));
+          auto learner = learn::makeLearner(lc, shapeOf(e), run.seed);
+          learner->run(e, config.steps);
+          run.records = learner->records();
+          run.wall_seconds = seconds(t0);
+          const fs::path dir =
+              fs::path(out) / run.method / ("trial_" + std::to_string(run.trial));
+          fs::create_directories(dir);
+          learn::writeCurveCsvFile((dir / "curve.csv").string(), run.records);
+          std::lock_guard<std::mutex> lock(mutex);
+          ++done;
+          if (progress)
+            progress("[" + std::to_string(done) + "/" + std::to_string(tasks.size()) + "] " +
+                     run.method + " trial " + std::to_string(run.trial) + ": final eval " +
+                     fmt(run.records.back().eval_mean) + " " + unit + " (" + fmt(run.wall_seconds) +
+                     " s)");
+        },
+        tbb::simple_partitioner());
+  });
+  result.runs.erase(std::remove_if(result.runs.begin(), result.runs.end(),
+                                   [](const RunResult& r) { return r.method.empty(); }),
+                    result.runs.end());
+
+  // aggregate per method
+  std::ostringstream curves, dat;
+  curves << "method,env_steps,mean,std,min,max,trials\n";
+  for (const auto& m : config.methods) {
+    std::vector<const RunResult*> runs;
+    for (const auto& r : result.runs)
+      if (r.method == m.name) runs.push_back(&r);
+    const auto curve = aggregate(runs, config.eval.every, config.steps);
+    MethodSummary s;
+    s.name = m.name;
+    s.steps_to_threshold = firstReaching(curve, result.threshold);
+    for (const RunResult* r : runs) s.trial_steps_to_threshold.push_back(firstReaching(r->records, result.threshold));
+    // at the budget, not after an iteration's overshoot (naive-ga-2's first generation alone
+    // is N*M = 18000 steps)
+    if (!curve.empty()) {
+      s.final_eval_mean = curve.back().mean;
+      s.final_eval_std = curve.back().std;
+    }
+    result.methods.push_back(s);
+    dat << "# " << m.name << "\n";
+    for (const auto& p : curve) {
+      curves << m.name << ',' << p.env_steps << ',' << fmt(p.mean) << ',' << fmt(p.std) << ','
+             << fmt(p.min) << ',' << fmt(p.max) << ',' << runs.size() << '\n';
+      dat << p.env_steps << ' ' << fmt(p.mean) << ' ' << fmt(p.std) << '\n';
+    }
+    dat << "\n\n";
+  }
+  const MethodSummary* ga_is = nullptr;
+  const MethodSummary* naive1 = nullptr;
+  for (const auto& s : result.methods) {
+    if (s.name == "ga-is") ga_is = &s;
+    if (s.name == "naive-ga-1") naive1 = &s;
+  }
+  if (ga_is && naive1 && ga_is->steps_to_threshold && naive1->steps_to_threshold &&
+      *ga_is->steps_to_threshold > 0)
+    result.speedup_ga_is_vs_naive_ga_1 =
+        static_cast<double>(*naive1->steps_to_threshold) / static_cast<double>(*ga_is->steps_to_threshold);
+  result.wall_seconds = seconds(start);
+
+  // files
+  writeFileAtomic(fs::path(out) / "curves.csv", curves.str());
+  writeFileAtomic(fs::path(out) / "figure5.dat", dat.str());
+  json summary;
+  summary["unit"] = unit;
+  summary["threshold"] = result.threshold;
+  summary["threshold_rule"] = config.threshold ? "given in the configuration"
+                                               : "half-way between the random policy and the hand-made gait";
+  summary["reference"] = {{"random_policy_mean", result.reference.random_mean},
+                          {"random_policy_std", result.reference.random_std},
+                          {"hand_gait_mean", result.reference.gait_mean ? json(*result.reference.gait_mean) : json(nullptr)}};
+  json methods = json::object();
+  for (const auto& s : result.methods) {
+    json t = json::array();
+    for (const auto& x : s.trial_steps_to_threshold) t.push_back(optionalSteps(x));
+    double wall = 0.0;
+    int n = 0;
+    for (const auto& r : result.runs)
+      if (r.method == s.name) wall += r.wall_seconds, ++n;
+    methods[s.name] = {{"steps_to_threshold", optionalSteps(s.steps_to_threshold)},
+                       {"trial_steps_to_threshold", t},
+                       {"final_eval_mean", s.final_eval_mean},
+                       {"final_eval_std", s.final_eval_std},
+                       {"mean_wall_seconds_per_trial", n ? wall / n : 0.0}};
+  }
+  summary["methods"] = methods;
+  summary["speedup_ga_is_vs_naive_ga_1"] =
+      result.speedup_ga_is_vs_naive_ga_1 ? json(*result.speedup_ga_is_vs_naive_ga_1) : json(nullptr);
+  summary["wall_seconds"] = result.wall_seconds;
+  summary["jobs"] = jobs;
+  summary["hardware_threads"] = std::thread::hardware_concurrency();
+  json cfg;
+  cfg["name"] = config.name;
+  cfg["urdf"] = config.urdf;
+  cfg["gait"] = config.gait;
+  cfg["trials"] = config.trials;
+  cfg["steps"] = config.steps;
+  cfg["seed"] = config.seed;
+  cfg["eval"] = {{"every", config.eval.every}, {"episodes", config.eval.episodes},
+                 {"episode_steps", config.eval.episode_steps}};
+  cfg["figure6"] = {{"enabled", config.figure6.enabled}, {"steps", config.figure6.steps},
+                    {"episodes", config.figure6.episodes}};
+  json mj = json::object();
+  for (const auto& m : config.methods) mj[m.name] = methodToJson(m.config);
+  cfg["methods"] = mj;
+  summary["config"] = cfg;
+  writeFileAtomic(fs::path(out) / "summary.json", summary.dump(2) + "\n");
+  writeFileAtomic(fs::path(out) / "config.json", cfg.dump(2) + "\n");
+  if (result.figure6) {
+    std::ostringstream f6;
+    f6 << "child,is_value,is_ess,episodes,real_mean,real_std,real_min,real_max\n";
+    int i = 1;
+    for (const auto& c : result.figure6->children)
+      f6 << i++ << ',' << fmt(c.is_value) << ',' << fmt(c.ess) << ',' << config.figure6.episodes
+         << ',' << fmt(c.real_mean) << ',' << fmt(c.real_std) << ',' << fmt(c.real_min) << ','
+         << fmt(c.real_max) << '\n';
+    writeFileAtomic(fs::path(out) / "figure6.csv", f6.str());
+  }
+  std::string why = runGnuplot(out, "figure5.gp", figure5Script(result, config));
+  if (!why.empty()) say("figure5.png not drawn: " + why + " (the CSV files are written)");
+  if (result.figure6) {
+    why = runGnuplot(out, "figure6.gp", figure6Script(*result.figure6, result.reference.unit));
+    if (!why.empty()) say("figure6.png not drawn: " + why + " (figure6.csv is written)");
+  }
+  return result;
+}
+
+}  // namespace crawler::experiment

@@ -1,0 +1,119 @@
+// Experiment: many seeded learning runs (methods x trials) in parallel, their curves aggregated,
+// steps-to-threshold and speedup summarised, the paper's Figures 5 and 6 reproduced.
+//
+// A method is a named preset of `crawler train` options (e.g. naive-ga-1 = the naive GA with
+// M = 20, naive-ga-2 = with M = 600). Every run is independent: its own CrawlerEnv built from
+// the one shared immutable RobotModel, its own learner and seed, so results do not depend on
+// the number of jobs. Reference lines: a random policy (parameters from the learners' initial
+// distribution) and the hand-made keyframe gait, measured on the evaluation protocol.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "env/crawler_env.hpp"
+#include "learn/learner.hpp"
+
+namespace crawler::experiment {
+
+struct MethodSpec {
+  std::string name;             // e.g. "ga-is", "naive-ga-1"
+  learn::LearnerConfig config;  // its train options (eval settings come from the experiment)
+};
+
+struct Figure6Spec {
+  bool enabled = true;
+  std::uint64_t steps = 3000;  // env steps of the GA-IS run at which its children are examined
+  int episodes = 30;           // real episodes run per child
+};
+
+struct ExperimentConfig {
+  std::string name;                 // preset name or config file
+  std::string urdf = "robots/crawler.urdf";
+  std::string gait;                 // keyframe gait file for the reference line ("" = none)
+  env::CrawlerEnvConfig env;
+  std::vector<MethodSpec> methods;
+  int trials = 10;
+  std::uint64_t steps = 30000;      // budget of charged env steps per run
+  std::uint64_t seed = 1;           // trial k of every method uses seed mixSeed(seed, k)
+  learn::EvalConfig eval;           // shared by every method
+  std::optional<double> threshold;  // unset: half-way between random policy and hand gait
+  int random_policies = 30;         // random-policy reference: policies x eval.episodes
+  Figure6Spec figure6;
+  void validate() const;            // throws std::invalid_argument naming the field
+};
+
+// Reads a preset / config file (JSON). Errors name the file and the key.
+ExperimentConfig loadExperimentConfig(const std::string& path);
+// The method options of `crawler train` as JSON keys (method, episode_steps, population, ...).
+learn::LearnerConfig methodFromJson(const std::string& where, const nlohmann::ordered_json& j);
+nlohmann::ordered_json methodToJson(const learn::LearnerConfig& c);
+
+struct RunResult {
+  std::string method;
+  int trial = 0;
+  std::uint64_t seed = 0;
+  std::vector<learn::Record> records;
+  double wall_seconds = 0.0;
+};
+
+struct Reference {
+  std::string unit;                            // the env's reward unit, e.g. cm/step
+  double random_mean = 0.0, random_std = 0.0;  // random policies' evaluation value
+  std::optional<double> gait_mean;             // the hand gait's value (mean reward per step)
+};
+
+struct Figure6Child {
+  double is_value = 0.0, ess = 0.0;
+  double real_mean = 0.0, real_std = 0.0, real_min = 0.0, real_max = 0.0;
+};
+
+struct Figure6Data {
+  std::uint64_t generation = 0, env_steps = 0;
+  std::vector<Figure6Child> children;
+};
+
+struct MethodSummary {
+  std::string name;
+  std::optional<std::uint64_t> steps_to_threshold;  // of the mean curve
+  std::vector<std::optional<std::uint64_t>> trial_steps_to_threshold;
+  double final_eval_mean = 0.0, final_eval_std = 0.0;  // over trials
+};
+
+struct ExperimentResult {
+  std::vector<RunResult> runs;
+  Reference reference;
+  double threshold = 0.0;
+  std::vector<MethodSummary> methods;
+  std::optional<double> speedup_ga_is_vs_naive_ga_1;
+  std::optional<Figure6Data> figure6;
+  double wall_seconds = 0.0;
+  int jobs = 1;
+};
+
+using Progress = std::function<void(const std::string& line)>;
+
+// Runs everything with `jobs` worker threads and writes into `out`:
+//   <method>/trial_<k>/curve.csv, curves.csv, summary.json, figure6.csv, config.json,
+//   figure5.png and figure6.png (when gnuplot is there; otherwise `progress` says so).
+ExperimentResult runExperiment(const ExperimentConfig& config, const std::string& out, int jobs,
+                               const Progress& progress = {});
+
+// Aggregation, exposed for tests.
+struct CurvePoint {
+  std::uint64_t env_steps = 0;
+  double mean = 0.0, std = 0.0, min = 0.0, max = 0.0;
+};
+// Curve value of a run at checkpoint c: eval_mean of its last record with env_steps <= c.
+std::vector<CurvePoint> aggregate(const std::vector<const RunResult*>& runs,
+                                  std::uint64_t every, std::uint64_t budget);
+std::optional<std::uint64_t> firstReaching(const std::vector<CurvePoint>& curve, double threshold);
+std::optional<std::uint64_t> firstReaching(const std::vector<learn::Record>& records,
+                                           double threshold);
+
+}  // namespace crawler::experiment

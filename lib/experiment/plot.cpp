@@ -1,0 +1,25 @@
+#include "experiment/plot.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace crawler::experiment {
+
+bool gnuplotAvailable() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+
+std::string runGnuplot(const std::string& dir, const std::string& script_name,
+                       const std::string& script) {
+  const std::filesystem::path path = std::filesystem::path(dir) / script_name;
+  {
+    std::ofstream out(path);
+    out << script;
+    if (!out) return "cannot write " + path.string();
+  }
+  if (!gnuplotAvailable()) return "gnuplot is not installed (apt-get install gnuplot-nox)";
+  const std::string cmd = "cd '" + dir + "' && gnuplot '" + script_name + "' 2>'" + script_name + ".log'";
+  if (std::system(cmd.c_str()) != 0) return "gnuplot failed, see " + path.string() + ".log";
+  return "";
+}
+
+}  // namespace crawler::experiment
