@@ -132,11 +132,15 @@ struct Captured {
 // Indices of `k` frames spanning one gait cycle, from the last full cycle of the joint
 // trajectory. The period is the first clear minimum of the mean squared difference
 // d(L) = mean_t |q(t+L) - q(t)|^2 (joints scaled to unit variance) after d has risen well
-// above it, searched past the first third (the start-up transient). No period: `k` frames
-// spread evenly over the whole run, period 0.
-std::vector<std::size_t> pickCycle(const std::vector<Captured>& f, int k, double* period_s) {
+// above it, searched past the first third (the start-up transient). No period (Still: the
+// joints stop moving; Aperiodic): `k` frames spread evenly over the whole run, period 0.
+enum class Motion { Cycle, Still, Aperiodic };
+
+std::vector<std::size_t> pickCycle(const std::vector<Captured>& f, int k, double* period_s,
+                                   Motion* motion) {
   const std::size_t n = f.size();
   *period_s = 0.0;
+  *motion = Motion::Aperiodic;
   auto spread = [&](std::size_t first, std::size_t span) {
     std::vector<std::size_t> idx;
     const std::size_t m = std::min<std::size_t>(static_cast<std::size_t>(k), span);
@@ -152,8 +156,12 @@ std::vector<std::size_t> pickCycle(const std::vector<Captured>& f, int k, double
   for (std::size_t t = s; t < n; ++t) var += (f[t].q - mean).cwiseAbs2();
   var /= static_cast<double>(n - s);
   Eigen::VectorXd scale(J);
-  for (Eigen::Index i = 0; i < J; ++i) scale[i] = var[i] > 1e-8 ? 1.0 / std::sqrt(var[i]) : 0.0;
-  if (scale.isZero()) return spread(0, n);  // nothing moves
+  // Joints moving less than ~0.2 degrees rms count as still.
+  for (Eigen::Index i = 0; i < J; ++i) scale[i] = var[i] > 1e-5 ? 1.0 / std::sqrt(var[i]) : 0.0;
+  if (scale.isZero()) {
+    *motion = Motion::Still;
+    return spread(0, n);
+  }
   const std::size_t max_lag = (n - s) / 2;
   std::vector<double> d(max_lag + 2, 0.0);
   for (std::size_t lag = 1; lag <= max_lag + 1 && s + lag < n; ++lag) {
@@ -167,6 +175,7 @@ std::vector<std::size_t> pickCycle(const std::vector<Captured>& f, int k, double
     peak = std::max(peak, d[lag - 1]);
     if (peak > 0.5 && d[lag] < 0.2 && d[lag] <= d[lag - 1] && d[lag] <= d[lag + 1]) {
       *period_s = f[n - 1].t - f[n - 1 - lag].t;
+      *motion = Motion::Cycle;
       return spread(n - 1 - lag, lag);
     }
   }
@@ -302,7 +311,8 @@ void runRender(const RenderCmdOptions& o) {
   ro.samples = o.samples;
   render::Renderer renderer(*model, ro);
   if (renderer.skippedVisuals() > 0)
-    std::fprintf(stderr, "crawler: warning: %d mesh visual(s) of %s are not drawn\n",
+    std::fprintf(stderr,
+                 "crawler: warning: %d visual(s) of %s are not drawn (meshes without triangles)\n",
                  renderer.skippedVisuals(), urdf.c_str());
   render::Camera follow = render::frameRobot(*model, frames.front().poses);
   render::Camera camera = follow;
@@ -336,6 +346,7 @@ void runRender(const RenderCmdOptions& o) {
   std::vector<render::Image> tiles;
   std::vector<std::size_t> strip_idx;
   double period = 0.0;
+  Motion motion = Motion::Aperiodic;
   std::string caption;
   if (rest) {
     struct ViewSpec {
@@ -356,21 +367,24 @@ void runRender(const RenderCmdOptions& o) {
     }
     caption = model->name() + " at rest";
   } else {
-    strip_idx = pickCycle(frames, std::max(1, o.filmstrip_frames), &period);
-    // A camera fixed at the cycle's mean body position: the body's advance reads against it.
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (std::size_t i : strip_idx) mean += frames[i].body;
-    mean /= static_cast<double>(strip_idx.size());
-    const render::Camera c = follow.fixedAt(
-        {mean.x() + follow.target.x(), mean.y() + follow.target.y(), follow.target.z()});
+    strip_idx = pickCycle(frames, std::max(1, o.filmstrip_frames), &period, &motion);
+    // A camera fixed on the cycle, framing every pose of it: the body's advance reads against
+    // the picture's edge and the ground.
+    std::vector<render::LinkPoses> cycle_poses;
+    for (std::size_t i : strip_idx) cycle_poses.push_back(frames[i].poses);
+    render::Camera fixed_base = follow;
+    fixed_base.mode = render::Camera::Mode::Fixed;
+    const render::Camera c = render::frameRobot(*model, cycle_poses, fixed_base);
     for (std::size_t i : strip_idx) {
       render::Image img = tiles_renderer.render(frames[i].poses, c);
       label(img, timeLabel(frames[i].t), 1);
       tiles.push_back(std::move(img));
     }
     char buf[64];
-    if (period > 0.0)
+    if (motion == Motion::Cycle)
       std::snprintf(buf, sizeof buf, ": one gait cycle, %.2f s", period);
+    else if (motion == Motion::Still)
+      std::snprintf(buf, sizeof buf, ": %.2f s (comes to rest)", frames.back().t);
     else
       std::snprintf(buf, sizeof buf, ": %.2f s (no clear cycle)", frames.back().t);
     caption = model->name() +
@@ -404,7 +418,14 @@ void runRender(const RenderCmdOptions& o) {
       {"height", o.height},
       {"samples", o.samples},
       {"camera", o.fixed_camera ? "fixed" : "follow"},
-      {"filmstrip", {{"frames", strip_idx}, {"period_s", period}, {"tile", {tw, th}}}},
+      {"filmstrip",
+       {{"frames", strip_idx},
+        {"period_s", period},
+        {"motion", rest                      ? "rest"
+                   : motion == Motion::Cycle ? "cycle"
+                   : motion == Motion::Still ? "still"
+                                             : "aperiodic"},
+        {"tile", {tw, th}}}},
       {"env", environment.describe()},
       {"gl", renderer.glDescription()}};
   writeJsonFile(dir / "render.json", meta);
@@ -416,6 +437,10 @@ void runRender(const RenderCmdOptions& o) {
         "%+.1f cm\n",
         urdf.c_str(), written, dir.string().c_str(), frames.size() - 1, frames.back().t, o.fps,
         100.0 * moved.x());
+    if (motion == Motion::Still && pol && !o.stochastic)
+      std::printf(
+          "note: under the mean action the joints come to rest (a fixed point of the "
+          "policy); --stochastic shows the sampled behaviour\n");
     std::printf("filmstrip %s (%s), settings %s, %.1f s wall\n", strip_path.string().c_str(),
                 caption.c_str(), (dir / "render.json").string().c_str(), secs);
   }

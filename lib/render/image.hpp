@@ -48,7 +48,7 @@ Image composeFilmstrip(const std::vector<Image>& frames, const FilmstripOptions&
 Image downscale(const Image& image, int factor);
 
 // Draws `text` with a built-in 5x7 pixel font (digits, a-z, A-Z as lower case, space and
-// ".,:=+-/()%"; other characters draw as a box) at (x, y) = top left, each font pixel a
+// ".,:=+-_/()%"; other characters draw as a box) at (x, y) = top left, each font pixel a
 // scale x scale square, on a plate of `plate` colour when plate_alpha > 0. Clipped to the image.
 void drawText(Image& image, int x, int y, const std::string& text, int scale, Rgb colour,
               Rgb plate = {255, 255, 255}, double plate_alpha = 0.0);

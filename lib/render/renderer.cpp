@@ -84,6 +84,22 @@ void addSphere(Mesh& m, double r, int slices, int stacks) {
     }
 }
 
+// Flat-shaded: one normal per triangle (meshes from CAD are often faceted on purpose, and
+// averaged normals smear sharp edges). Degenerate triangles are dropped.
+void addTriangleMesh(Mesh& m, const robot::TriangleMesh& mesh) {
+  const int nv = static_cast<int>(mesh.vertices.size());
+  for (const auto& t : mesh.triangles) {
+    if (t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] >= nv || t[1] >= nv || t[2] >= nv) continue;
+    const Eigen::Vector3d& a = mesh.vertices[static_cast<std::size_t>(t[0])];
+    const Eigen::Vector3d& b = mesh.vertices[static_cast<std::size_t>(t[1])];
+    const Eigen::Vector3d& c = mesh.vertices[static_cast<std::size_t>(t[2])];
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    if (!(n.norm() > 0.0)) continue;
+    const Eigen::Vector3d u = n.normalized();
+    m.tri(u, a, u, b, u, c);
+  }
+}
+
 struct DrawItem {
   GLuint vbo = 0;
   int vertices = 0;
@@ -240,8 +256,12 @@ Renderer::Renderer(const robot::RobotModel& model, RenderOptions options)
           addSphere(m, g.radius, 32, 20);
           break;
         case robot::Geometry::Kind::Mesh:
-          ++im.skipped;
-          continue;
+          if (!g.mesh || g.mesh->triangles.empty()) {
+            ++im.skipped;
+            continue;
+          }
+          addTriangleMesh(m, *g.mesh);
+          break;
       }
       const Eigen::Matrix3d rot = vis.origin.linear();
       for (std::size_t i = 0; i < m.data.size(); i += 6) {
@@ -523,36 +543,49 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
 
 Camera frameRobot(const robot::RobotModel& model, const LinkPoses& poses, Camera base,
                   double margin) {
-  if (poses.size() != model.links().size())
-    throw std::invalid_argument("frameRobot: " + std::to_string(poses.size()) +
-                                " link poses for a model of " +
-                                std::to_string(model.links().size()) + " links");
+  return frameRobot(model, std::vector<LinkPoses>{poses}, base, margin);
+}
+
+Camera frameRobot(const robot::RobotModel& model, const std::vector<LinkPoses>& pose_set,
+                  Camera base, double margin) {
+  if (!(margin > 0.0)) throw std::invalid_argument("frameRobot: margin must be > 0");
+  if (pose_set.empty()) throw std::invalid_argument("frameRobot: no poses");
+  for (const LinkPoses& poses : pose_set)
+    if (poses.size() != model.links().size())
+      throw std::invalid_argument("frameRobot: " + std::to_string(poses.size()) +
+                                  " link poses for a model of " +
+                                  std::to_string(model.links().size()) + " links");
   Eigen::AlignedBox3d box;
-  for (std::size_t i = 0; i < model.links().size(); ++i)
-    for (const robot::Visual& vis : model.links()[i].visuals) {
-      const robot::Geometry& g = vis.geometry;
-      Eigen::Vector3d half = Eigen::Vector3d::Zero();  // of the visual's own bounding box
-      switch (g.kind) {
-        case robot::Geometry::Kind::Box:
-          half = 0.5 * g.box_size;
-          break;
-        case robot::Geometry::Kind::Cylinder:
-          half = Eigen::Vector3d(g.radius, g.radius, 0.5 * g.length);
-          break;
-        case robot::Geometry::Kind::Sphere:
-          half = Eigen::Vector3d::Constant(g.radius);
-          break;
-        case robot::Geometry::Kind::Mesh:
-          continue;
+  for (const LinkPoses& poses : pose_set)
+    for (std::size_t i = 0; i < model.links().size(); ++i)
+      for (const robot::Visual& vis : model.links()[i].visuals) {
+        const robot::Geometry& g = vis.geometry;
+        Eigen::Vector3d half = Eigen::Vector3d::Zero();  // of the visual's own bounding box
+        switch (g.kind) {
+          case robot::Geometry::Kind::Box:
+            half = 0.5 * g.box_size;
+            break;
+          case robot::Geometry::Kind::Cylinder:
+            half = Eigen::Vector3d(g.radius, g.radius, 0.5 * g.length);
+            break;
+          case robot::Geometry::Kind::Sphere:
+            half = Eigen::Vector3d::Constant(g.radius);
+            break;
+          case robot::Geometry::Kind::Mesh:
+            if (!g.mesh || g.mesh->vertices.empty()) continue;
+            for (const Eigen::Vector3d& p : g.mesh->vertices) box.extend(poses[i] * vis.origin * p);
+            continue;
+        }
+        const Eigen::Isometry3d to_world = poses[i] * vis.origin;
+        for (int k = 0; k < 8; ++k) {
+          const Eigen::Vector3d corner((k & 1) ? half.x() : -half.x(),
+                                       (k & 2) ? half.y() : -half.y(),
+                                       (k & 4) ? half.z() : -half.z());
+          box.extend(to_world * corner);
+        }
       }
-      const Eigen::Isometry3d to_world = poses[i] * vis.origin;
-      for (int k = 0; k < 8; ++k) {
-        const Eigen::Vector3d corner((k & 1) ? half.x() : -half.x(), (k & 2) ? half.y() : -half.y(),
-                                     (k & 4) ? half.z() : -half.z());
-        box.extend(to_world * corner);
-      }
-    }
-  const Eigen::Vector3d root = poses[static_cast<std::size_t>(model.rootLink())].translation();
+  const Eigen::Vector3d root =
+      pose_set.front()[static_cast<std::size_t>(model.rootLink())].translation();
   if (box.isEmpty()) box.extend(root);
   const Eigen::Vector3d centre = box.center();
   const double radius = std::max(0.5 * box.sizes().norm(), 0.05);
@@ -561,7 +594,7 @@ Camera frameRobot(const robot::RobotModel& model, const LinkPoses& poses, Camera
     c.target = Eigen::Vector3d(centre.x() - root.x(), centre.y() - root.y(), centre.z());
   else
     c.target = centre;
-  c.distance = std::max(margin, 1.0) * radius / std::sin(0.5 * c.fov_y * kPi / 180.0);
+  c.distance = margin * radius / std::sin(0.5 * c.fov_y * kPi / 180.0);
   return c;
 }
 

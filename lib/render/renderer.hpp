@@ -1,10 +1,10 @@
 // Renderer: draws a RobotModel at a pose into an off-screen OSMesa context (no X, no DISPLAY, no
 // GPU: Mesa's llvmpipe rasteriser on the CPU) and reads the picture back as a top-down Image.
 //
-// What is drawn: every box, cylinder and sphere visual of the URDF in its material colour, lit by
-// a key and a fill light, depth-tested, 4x multisampled; a checkerboard ground (0.1 m squares,
-// a darker line every metre, mipmapped) with planar shadows of the robot; a sky gradient and
-// distance fog. Mesh visuals are skipped (no mesh loader here): see skippedVisuals().
+// What is drawn: every box, cylinder, sphere and mesh visual of the URDF (meshes flat-shaded
+// from RobotModel's triangles) in its material colour, lit by a key and a fill light,
+// depth-tested, 4x multisampled; a checkerboard ground (0.1 m squares, a darker line every
+// metre, mipmapped) with planar shadows of the robot; a sky gradient and distance fog.
 //
 // Why legacy (compatibility-profile) GL and not a shader pipeline: the scene is a few dozen
 // primitives lit by two directional lights, which fixed-function lighting does exactly per
@@ -72,7 +72,7 @@ class Renderer {
   View view(const LinkPoses& poses, const Camera& camera) const;
 
   const RenderOptions& options() const { return options_; }
-  int skippedVisuals() const;         // mesh visuals that are not drawn
+  int skippedVisuals() const;         // visuals not drawn (a mesh without triangles)
   std::string glDescription() const;  // GL_RENDERER and GL_VERSION, for logs
 
  private:
@@ -82,10 +82,14 @@ class Renderer {
 };
 
 // `base` aimed at the robot at `poses`: the look-at offset is the centre of the visuals' bounding
-// box relative to the root link (Follow) or that centre itself (Fixed), and the distance fits
-// the box (with `margin` >= 1 room for moving limbs) in the vertical field of view.
+// box relative to the root link (Follow) or that centre itself (Fixed), and the distance is
+// `margin` times the one that fits the box's bounding sphere in the vertical field of view
+// (below 1 frames tighter: the picture is wider than tall).
 Camera frameRobot(const robot::RobotModel& model, const LinkPoses& poses, Camera base = {},
-                  double margin = 1.05);
+                  double margin = 0.9);
+// The same for the union of several poses (a Follow camera offsets from the first one's root).
+Camera frameRobot(const robot::RobotModel& model, const std::vector<LinkPoses>& pose_set,
+                  Camera base = {}, double margin = 0.9);
 
 // Link frames of the model with every joint at 0 (the URDF as drawn), root at `root`.
 LinkPoses restPoses(const robot::RobotModel& model,
