@@ -1,5 +1,6 @@
 // GA-IS on the Bullet crawler (robots/crawler.urdf): a short run beats its initial population.
-// The only learn test that needs Bullet; about 5 s in a Release build.
+// The only learn test that needs Bullet; about 10 s in a Release build.
+#include <cmath>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -43,9 +44,11 @@ TEST(CrawlerIntegration, ShortGaIsRunBeatsItsInitialPopulation) {
   }
   initial /= seeds;
   final_best /= seeds;
-  // measured (6 seeds, 3000 steps): initial population mean 1.2-2.0 cm/s, best after the run
-  // 2.4-4.4 cm/s (at 5000 steps 2.7-11.1)
-  EXPECT_GT(final_best, initial + 0.5) << "initial " << initial << " final best " << final_best;
+  // measured with the cm/step reward (seeds 0-3, 3000 steps): initial population mean
+  // 0.59-0.68, best after the run 0.80-0.99 (ratios 1.19-1.6)
+  EXPECT_GT(final_best, initial) << "initial " << initial << " final best " << final_best;
+  EXPECT_GT(final_best - initial, 0.1 * std::abs(initial))
+      << "initial " << initial << " final best " << final_best;
 }
 
 }  // namespace
