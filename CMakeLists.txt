@@ -12,9 +12,21 @@ option(CRAWLER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(CRAWLER_WERROR "Treat warnings in our own code as errors" ON)
 option(CRAWLER_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
+option(CRAWLER_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; see tests/fuzz/run.sh)" OFF)
+
 if(CRAWLER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(CRAWLER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(WARNING "CRAWLER_FUZZ needs clang (configure with -DCMAKE_CXX_COMPILER=clang++): no fuzz targets")
+  else()
+    # coverage for libFuzzer everywhere, ASan + UBSan; tests/fuzz adds libFuzzer's main
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                        -fno-sanitize-recover=undefined)
+    add_link_options(-fsanitize=address,undefined)
+  endif()
 endif()
 
 find_package(PkgConfig REQUIRED)

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "robot/robot_model.hpp"
@@ -9,12 +10,19 @@
 namespace crawler::app {
 
 void addInspectCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("inspect", "Print a URDF robot's links, actuated joints, touch "
-                                            "sensors and the sizes learning will use");
+  auto* cmd = app.add_subcommand("inspect",
+                                 "Print a URDF robot's links, actuated joints, touch "
+                                 "sensors and the sizes learning will use");
   auto path = std::make_shared<std::string>();
+  auto packages = std::make_shared<std::vector<std::string>>();
   cmd->add_option("urdf", *path, "URDF file")->required();
-  cmd->callback([path] {
-    const robot::RobotModel m = robot::loadUrdfFile(*path);
+  cmd->add_option("--package-path", *packages,
+                  "folder searched for package://NAME/... meshes (repeatable; searched before "
+                  "CRAWLER_PACKAGE_PATH, colon-separated)");
+  cmd->callback([path, packages] {
+    robot::LoadOptions options;
+    options.package_paths = *packages;
+    const robot::RobotModel m = robot::loadUrdfFile(*path, options);
     std::printf("robot %s (%s)\n", m.name().c_str(), m.source().c_str());
     std::printf("links %zu, total mass %.3f kg, root '%s'\n", m.links().size(), m.totalMass(),
                 m.links()[static_cast<std::size_t>(m.rootLink())].name.c_str());
@@ -22,6 +30,12 @@ void addInspectCommand(CLI::App& app) {
       const auto& l = m.links()[static_cast<std::size_t>(li)];
       std::printf("  link %-14s mass %.3f kg  visuals %zu  collisions %zu", l.name.c_str(),
                   l.inertial.mass, l.visuals.size(), l.collisions.size());
+      std::size_t triangles = 0;
+      for (const auto& v : l.visuals)
+        if (v.geometry.mesh) triangles += v.geometry.mesh->triangles.size();
+      for (const auto& c : l.collisions)
+        if (c.geometry.mesh) triangles += c.geometry.mesh->triangles.size();
+      if (triangles > 0) std::printf("  mesh triangles %zu", triangles);
       if (l.lateral_friction) std::printf("  friction %.2f", *l.lateral_friction);
       std::printf("\n");
     }

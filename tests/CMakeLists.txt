@@ -13,8 +13,12 @@ function(crawler_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 endfunction()
 
-foreach(module ${CRAWLER_MODULES} app)
+foreach(module ${CRAWLER_MODULES} robots app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+if(CRAWLER_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_subdirectory(fuzz)
+endif()

@@ -177,6 +177,7 @@ class ModelBuilder {
                       ": " + doc.ErrorName());
     const auto* robot = doc.FirstChildElement("robot");
     if (!robot) fail("xml", "no <robot> element");
+    refusePercentSigns(robot);
     for (const auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
       const char* name = e->Attribute("name");
       if (!name) fail("link", "a <link> has no name");
@@ -217,10 +218,18 @@ class ModelBuilder {
         if (!limit->Attribute("effort")) fail(where, "<limit> has no effort (servo torque)");
         if (!limit->Attribute("velocity")) fail(where, "<limit> has no velocity (servo speed)");
       }
+      const auto* parent = e->FirstChildElement("parent");
+      const auto* child = e->FirstChildElement("child");
+      const char* parent_link = parent ? parent->Attribute("link") : nullptr;
+      const char* child_link = child ? child->Attribute("link") : nullptr;
+      if (!parent_link) fail(std::string("joint '") + name + "'", "no <parent link=..>");
+      if (!child_link) fail(std::string("joint '") + name + "'", "no <child link=..>");
       joint_order_.push_back(name);
+      joint_links_.emplace_back(parent_link, child_link);
       if (joint_order_.size() > kMaxLinks)
         fail("robot", "more than " + std::to_string(kMaxLinks) + " joints");
     }
+    checkTree();
     for (const auto* g = robot->FirstChildElement("gazebo"); g;
          g = g->NextSiblingElement("gazebo")) {
       for (const auto* s = g->FirstChildElement("sensor"); s; s = s->NextSiblingElement("sensor")) {
@@ -234,6 +243,80 @@ class ModelBuilder {
           fail("sensor '" + sname + "'", "<gazebo> holding a contact sensor has no reference link");
         sensors_.emplace_back(sname, ref);
       }
+    }
+  }
+
+  // urdfdom passes some of its parse errors, which quote the offending attribute value, to
+  // console_bridge as a printf format (CONSOLE_BRIDGE_logError(e.what())): a '%' in a number
+  // would be read as a conversion, "%n" writes memory. No URDF number holds a '%', so refuse
+  // it in every attribute urdfdom may parse (file names are never parsed as numbers).
+  void refusePercentSigns(const tinyxml2::XMLElement* root) const {
+    std::vector<const tinyxml2::XMLElement*> stack{root};
+    while (!stack.empty()) {
+      const tinyxml2::XMLElement* e = stack.back();
+      stack.pop_back();
+      for (const auto* a = e->FirstAttribute(); a; a = a->Next()) {
+        if (std::strcmp(a->Name(), "filename") == 0) continue;
+        if (std::strchr(a->Value(), '%'))
+          fail(std::string("<") + e->Name() + " " + a->Name() + "=..> at line " +
+                   std::to_string(a->GetLineNum()),
+               "'%' is not allowed in a URDF attribute");
+      }
+      for (const auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
+        stack.push_back(c);
+    }
+  }
+
+  // The link/joint graph must be a tree before urdfdom sees it: urdfdom links children by
+  // shared_ptr, so a loop leaks the model it builds, and its messages name no joint.
+  void checkTree() const {
+    std::map<std::string, int> link_index;
+    for (std::size_t i = 0; i < link_order_.size(); ++i)
+      if (!link_index.emplace(link_order_[i], static_cast<int>(i)).second)
+        fail("link '" + link_order_[i] + "'", "two links have this name");
+    std::map<std::string, int> joint_names;
+    std::vector<int> parent_of(link_order_.size(), -1);  // joint index per child link
+    std::vector<std::vector<int>> children(link_order_.size());
+    for (std::size_t j = 0; j < joint_order_.size(); ++j) {
+      const std::string where = "joint '" + joint_order_[j] + "'";
+      if (!joint_names.emplace(joint_order_[j], static_cast<int>(j)).second)
+        fail(where, "two joints have this name");
+      const auto& [parent, child] = joint_links_[j];
+      const auto p = link_index.find(parent), c = link_index.find(child);
+      if (p == link_index.end()) fail(where, "parent link '" + parent + "' does not exist");
+      if (c == link_index.end()) fail(where, "child link '" + child + "' does not exist");
+      if (p->second == c->second) fail(where, "link '" + child + "' is its own parent");
+      auto& slot = parent_of[static_cast<std::size_t>(c->second)];
+      if (slot >= 0) fail(where, "link '" + child + "' has two parent joints");
+      slot = static_cast<int>(j);
+      children[static_cast<std::size_t>(p->second)].push_back(c->second);
+    }
+    int root = -1;
+    for (std::size_t i = 0; i < parent_of.size(); ++i) {
+      if (parent_of[i] >= 0) continue;
+      if (root >= 0)
+        fail("robot", "more than one root link ('" + link_order_[static_cast<std::size_t>(root)] +
+                          "' and '" + link_order_[i] +
+                          "'): every link but one needs a parent joint");
+      root = static_cast<int>(i);
+    }
+    if (root < 0) fail("robot", "no root link: the joints form a kinematic loop");
+    std::vector<bool> seen(link_order_.size(), false);
+    std::vector<int> stack{root};
+    std::size_t reached = 0;
+    while (!stack.empty()) {
+      const int l = stack.back();
+      stack.pop_back();
+      if (seen[static_cast<std::size_t>(l)]) continue;
+      seen[static_cast<std::size_t>(l)] = true;
+      ++reached;
+      for (int c : children[static_cast<std::size_t>(l)]) stack.push_back(c);
+    }
+    if (reached != link_order_.size()) {
+      std::size_t i = 0;
+      while (seen[i]) ++i;
+      fail("robot", "kinematic loop: link '" + link_order_[i] + "' is not reachable from root '" +
+                        link_order_[static_cast<std::size_t>(root)] + "'");
     }
   }
 
@@ -538,6 +621,7 @@ class ModelBuilder {
   std::map<std::string, std::shared_ptr<const TriangleMesh>> meshes_;  // by file and scale
   RobotModel model_;
   std::vector<std::string> link_order_, joint_order_;
+  std::vector<std::pair<std::string, std::string>> joint_links_;  // (parent, child) per joint
   std::map<std::string, double> friction_;
   std::vector<std::pair<std::string, std::string>> sensors_;
 };
@@ -548,6 +632,8 @@ RobotModel loadUrdfString(const std::string& xml, const std::string& source,
 }
 
 RobotModel loadUrdfFile(const std::string& path, const LoadOptions& options) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw UrdfError(path + ": file: is a folder, not a URDF file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw UrdfError(path + ": file: cannot open (" + std::strerror(errno) + ")");
   in.seekg(0, std::ios::end);

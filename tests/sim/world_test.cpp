@@ -1,6 +1,9 @@
 #include "sim/world.hpp"
 
+#include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -52,9 +55,10 @@ TEST(World, ServoReachesATargetInFreeAirAtBoundedSpeed) {
     w.step();
     peak_speed = std::max(peak_speed, w.jointVelocities().cwiseAbs().maxCoeff());
   }
-  EXPECT_LT((w.jointPositions() - target).cwiseAbs().maxCoeff(), 0.01) << w.jointPositions().transpose();
-  EXPECT_GT(peak_speed, 3.0);                 // it moved at speed
-  EXPECT_LT(peak_speed, 4.0 * 1.05 + 0.05);   // URDF velocity limit 4 rad/s
+  EXPECT_LT((w.jointPositions() - target).cwiseAbs().maxCoeff(), 0.01)
+      << w.jointPositions().transpose();
+  EXPECT_GT(peak_speed, 3.0);                                  // it moved at speed
+  EXPECT_LT(peak_speed, 4.0 * 1.05 + 0.05);                    // URDF velocity limit 4 rad/s
   EXPECT_LT(w.jointVelocities().cwiseAbs().maxCoeff(), 0.05);  // and stopped there
 }
 
@@ -74,9 +78,11 @@ TEST(World, JointLimitHoldsAgainstAStrongFastCommand) {
       "<inertia ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"
       "<collision><geometry><box size=\"0.3 0.3 0.1\"/></geometry></collision></link>"
       "<link name=\"arm\"><inertial><origin xyz=\"0.2 0 0\"/><mass value=\"1\"/>"
-      "<inertia ixx=\"0.001\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>"
+      "<inertia ixx=\"0.001\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" "
+      "iyz=\"0\"/></inertial></link>"
       "<joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/>"
-      "<axis xyz=\"0 1 0\"/><limit lower=\"-0.5\" upper=\"0.5\" effort=\"50\" velocity=\"30\"/></joint></robot>";
+      "<axis xyz=\"0 1 0\"/><limit lower=\"-0.5\" upper=\"0.5\" effort=\"50\" "
+      "velocity=\"30\"/></joint></robot>";
   const robot::RobotModel m = robot::loadUrdfString(xml, "strong.urdf");
   WorldConfig c = freeAir();
   c.servo_gain = 1000.0;
@@ -144,6 +150,77 @@ TEST(World, RestsOnTheGroundUnderGravity) {
   EXPECT_NEAR(w.basePosition().z(), 0.03, 0.003);  // half the body's height
   EXPECT_LT(w.baseVelocity().norm(), 1e-3);
   EXPECT_TRUE(w.finite());
+}
+
+// A UV sphere of `radius` as an OBJ file with many vertices (more than the hull path's
+// direct-use limit, so the convex hull is computed).
+std::string writeSphereObj(double radius, int rings, int segments) {
+  const std::string path = std::string(CRAWLER_BINARY_DIR) + "/world_test_sphere.obj";
+  std::ofstream f(path);
+  f << "v 0 0 " << radius << "\n";
+  for (int r = 1; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const double th = M_PI * r / rings, ph = 2 * M_PI * s / segments;
+      f << "v " << radius * std::sin(th) * std::cos(ph) << " "
+        << radius * std::sin(th) * std::sin(ph) << " " << radius * std::cos(th) << "\n";
+    }
+  f << "v 0 0 " << -radius << "\n";
+  auto idx = [&](int r, int s) { return 2 + (r - 1) * segments + (s % segments); };
+  const int last = 2 + (rings - 1) * segments;
+  for (int s = 0; s < segments; ++s) f << "f 1 " << idx(1, s) << " " << idx(1, s + 1) << "\n";
+  for (int r = 1; r < rings - 1; ++r)
+    for (int s = 0; s < segments; ++s)
+      f << "f " << idx(r, s) << " " << idx(r + 1, s) << " " << idx(r + 1, s + 1) << " "
+        << idx(r, s + 1) << "\n";
+  for (int s = 0; s < segments; ++s)
+    f << "f " << idx(rings - 1, s + 1) << " " << idx(rings - 1, s) << " " << last << "\n";
+  return path;
+}
+
+TEST(World, AMeshCollidesAsItsConvexHull) {
+  const std::string obj = writeSphereObj(0.05, 12, 16);  // 178 vertices
+  const std::string xml =
+      "<robot name=\"ball\"><link name=\"base\"><inertial><mass value=\"1\"/>"
+      "<inertia ixx=\"0.001\" iyy=\"0.001\" izz=\"0.001\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>"
+      "</inertial><collision><geometry><mesh filename=\"" +
+      obj +
+      "\"/></geometry></collision>"
+      "</link><link name=\"arm\"><inertial><mass value=\"0.01\"/><inertia ixx=\"1e-6\" "
+      "iyy=\"1e-6\" izz=\"1e-6\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>"
+      "<joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/>"
+      "<axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>"
+      "</joint></robot>";
+  const robot::RobotModel m = robot::loadUrdfString(xml, "ball.urdf");
+  ASSERT_GT(m.links()[0].collisions[0].geometry.mesh->vertices.size(), 100u);
+  WorldConfig c;
+  c.base_pose.translation() = Eigen::Vector3d(0, 0, 0.08);
+  World w(m, c);
+  for (int k = 0; k < 720; ++k) w.step();
+  // the hull of the sphere's vertices plus Bullet's 1 mm hull margin
+  EXPECT_NEAR(w.basePosition().z(), 0.05 + 0.001, 0.002);
+  EXPECT_TRUE(w.finite());
+  std::filesystem::remove(obj);
+}
+
+TEST(World, TheMeshCrawlerRestsOnItsBodyHull) {
+  const robot::RobotModel m =
+      robot::loadUrdfFile(std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler_mesh.urdf");
+  WorldConfig c;
+  c.base_pose.translation() = Eigen::Vector3d(0, 0, 0.04);
+  World w(m, c);
+  for (int k = 0; k < 480; ++k) w.step();
+  EXPECT_NEAR(w.basePosition().z(), 0.03 + 0.001, 0.003);  // body.obj reaches 3 cm below
+  EXPECT_LT(w.baseVelocity().norm(), 5e-3);
+  // lowering the arm puts the icosphere tip on the ground
+  Eigen::VectorXd down(2);
+  down << 0.9, 0.4;
+  w.setServoTargets(down);
+  bool touched = false;
+  for (int k = 0; k < 480 && !touched; ++k) {
+    w.step();
+    touched = w.touching(0);
+  }
+  EXPECT_TRUE(touched);
 }
 
 }  // namespace
