@@ -23,12 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// SGA step sizes measured per env (seed 0, 30000 steps): the toy crawler's rewards are of order
-// 1 (0.1 works), the Bullet crawler's are cm/s of order 10 with per-step noise, where 0.1..0.003
-// only random-walk and 3e-4 climbs (2.5 -> 6.6 cm/s).
-constexpr double kSgaRateToy = 0.1;
-constexpr double kSgaRateCrawler = 3e-4;
-
 struct TrainOptions {
   std::string urdf;
   bool toy = false;
@@ -43,7 +37,7 @@ struct TrainOptions {
   std::uint64_t eval_every = 1000;
   int eval_episodes = 10;
   int eval_steps = 20;
-  double sga_rate = std::nan("");  // NaN: by env (kSgaRateToy / kSgaRateCrawler)
+  double sga_rate = learn::SgaConfig{}.learning_rate;
   bool quiet = false;
 };
 
@@ -126,8 +120,7 @@ learn::LearnerConfig configFrom(const TrainOptions& o) {
   c.ga.children = o.children;
   c.ga.episode_steps = o.episode_steps;
   c.sga.episode_steps = o.episode_steps;
-  c.sga.learning_rate =
-      !std::isnan(o.sga_rate) ? o.sga_rate : (o.toy ? kSgaRateToy : kSgaRateCrawler);
+  c.sga.learning_rate = o.sga_rate;
   c.eval.every = o.eval_every;
   c.eval.episodes = o.eval_episodes;
   c.eval.episode_steps = o.eval_steps;
@@ -262,7 +255,8 @@ void addTrainCommand(CLI::App& app) {
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
   cmd->add_option("--sga-rate", o->sga_rate,
-                  "SGA learning rate (default: 3e-4 for a URDF robot, 0.1 for --toy)");
+                  "SGA learning rate (0.1 measured on the toy and on the crawler's cm/step reward)")
+      ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o] { runTrain(*o); });
 }
