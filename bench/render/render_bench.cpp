@@ -3,6 +3,8 @@
 // items_per_second is frames/s. Run: build/bench/render/render_bench
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
+
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -39,6 +41,20 @@ render::LinkPoses pose(int frame) {
   return p;
 }
 
+// CPU time of the whole process (every thread: llvmpipe's rasteriser threads, the PNG writer)
+// [s]: a figure that holds when other jobs share the machine and wall time does not.
+double processCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+void setCpuCounter(benchmark::State& state, double cpu0) {
+  state.counters["cpu_ms/frame"] =
+      1e3 * (processCpuSeconds() - cpu0) / static_cast<double>(state.iterations());
+}
+
 std::string outDir() {
   const auto d = std::filesystem::temp_directory_path() / "crawler_render_bench";
   std::filesystem::create_directories(d);
@@ -51,10 +67,12 @@ void BM_Render(benchmark::State& state) {
   render::Renderer r(model(), o);
   render::Image img;
   int frame = 0;
+  const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
     r.render(pose(frame++), render::Camera{}, &img);
     benchmark::DoNotOptimize(img.rgb.data());
   }
+  setCpuCounter(state, cpu0);
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(std::to_string(o.samples) + "x MSAA");
 }
@@ -109,11 +127,13 @@ void BM_EncodePng(benchmark::State& state) {
   std::string label;
   const render::PngOptions o = pngSetting(static_cast<int>(state.range(0)), &label);
   std::size_t bytes = 0;
+  const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
     const auto png = render::encodePng(img, o);
     bytes = png.size();
     benchmark::DoNotOptimize(png.data());
   }
+  setCpuCounter(state, cpu0);
   state.SetItemsProcessed(state.iterations());
   state.counters["KiB"] = static_cast<double>(bytes) / 1024.0;
   state.SetLabel(label);
@@ -127,11 +147,13 @@ void BM_RenderAndWrite(benchmark::State& state) {
   const std::string dir = outDir();
   render::Image img;
   int frame = 0;
+  const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
     r.render(pose(frame), render::Camera{}, &img);
     render::writePng(dir + "/sync_" + std::to_string(frame % 8) + ".png", img, o);
     ++frame;
   }
+  setCpuCounter(state, cpu0);
   state.SetItemsProcessed(state.iterations());
   state.SetLabel("synchronous, " + label);
 }
@@ -144,6 +166,7 @@ void BM_RenderAndWriteQueued(benchmark::State& state) {
   const std::string dir = outDir();
   render::PngWriteQueue q(o, 1, 4);
   int frame = 0;
+  const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
     render::Image img;
     r.render(pose(frame), render::Camera{}, &img);
@@ -151,6 +174,7 @@ void BM_RenderAndWriteQueued(benchmark::State& state) {
     ++frame;
   }
   q.finish();  // inside the timed region's end: the last writes count
+  setCpuCounter(state, cpu0);
   state.SetItemsProcessed(state.iterations());
   state.SetLabel("write queue (1 thread), " + label);
 }

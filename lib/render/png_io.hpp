@@ -24,9 +24,10 @@ class RenderError : public std::runtime_error {
 };
 
 struct PngOptions {
-  // zlib level 0..9. Level 1 with the Sub filter encodes a 640x480 frame several times faster
-  // than libpng's defaults (level 6, adaptive filters) for a file ~1.3x larger: rendered frames
-  // are mostly flat colour and a checker texture, which cheap filters already predict well.
+  // zlib level 0..9. Level 1 with the Sub filter encodes a 640x480 frame ~5x faster than
+  // libpng's defaults (level 6, adaptive filters: 19.5 vs 3.9 ms CPU, bench/render) for a file
+  // ~1.25x larger (80 vs 65 KiB): rendered frames are mostly flat colour and a checker texture,
+  // which one cheap filter already predicts well.
   int compression_level = 1;
   enum class Filter { None, Sub, Up, Paeth, Adaptive } filter = Filter::Sub;
   enum class Strategy { Default, Filtered, Rle, HuffmanOnly } strategy = Strategy::Default;

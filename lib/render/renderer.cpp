@@ -143,15 +143,17 @@ void RenderOptions::validate() const {
 
 struct Renderer::Impl {
   OSMesaContext ctx = nullptr;
-  std::vector<std::uint8_t> buffer;  // OSMesa colour buffer (RGBA, bottom-up)
-  GLuint fbo = 0, colour_rb = 0, depth_rb = 0;
+  std::vector<std::uint8_t> buffer;             // OSMesa colour buffer (RGBA, bottom-up)
+  GLuint fbo = 0, colour_rb = 0, depth_rb = 0;  // multisampled, for the robot
+  GLuint resolve_fbo = 0, resolve_tex = 0;      // single-sampled resolve target
   GLuint ground_tex = 0;
   int samples = 1;
   int root_link = 0;
   std::size_t link_count = 0;
   int skipped = 0;
   std::vector<LinkDraw> links;
-  std::vector<std::uint8_t> readback;  // RGB bottom-up
+  std::vector<Eigen::AlignedBox3d> link_boxes;  // of each link's visuals, in the link frame
+  std::vector<std::uint8_t> readback;           // RGB bottom-up
 
   void makeCurrent(int w, int h) {
     if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, w, h))
@@ -168,6 +170,8 @@ struct Renderer::Impl {
       if (ground_tex) glDeleteTextures(1, &ground_tex);
       if (fbo) glDeleteFramebuffers(1, &fbo);
       if (colour_rb) glDeleteRenderbuffers(1, &colour_rb);
+      if (resolve_fbo) glDeleteFramebuffers(1, &resolve_fbo);
+      if (resolve_tex) glDeleteTextures(1, &resolve_tex);
       if (depth_rb) glDeleteRenderbuffers(1, &depth_rb);
     }
     OSMesaDestroyContext(ctx);
@@ -220,6 +224,17 @@ Renderer::Renderer(const robot::RobotModel& model, RenderOptions options)
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw RenderError("OSMesa: multisampled framebuffer incomplete (" +
                         std::to_string(im.samples) + " samples)");
+    glGenTextures(1, &im.resolve_tex);
+    glBindTexture(GL_TEXTURE_2D, im.resolve_tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glGenFramebuffers(1, &im.resolve_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, im.resolve_fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, im.resolve_tex, 0);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw RenderError("OSMesa: resolve framebuffer incomplete");
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
 
@@ -242,6 +257,7 @@ Renderer::Renderer(const robot::RobotModel& model, RenderOptions options)
   // One vertex buffer per visual, in its link's frame.
   for (const robot::Link& link : model.links()) {
     LinkDraw ld;
+    Eigen::AlignedBox3d box;
     for (const robot::Visual& vis : link.visuals) {
       Mesh m;
       const robot::Geometry& g = vis.geometry;
@@ -274,6 +290,8 @@ Renderer::Renderer(const robot::RobotModel& model, RenderOptions options)
           m.data[i + 3 + static_cast<std::size_t>(k)] = static_cast<float>(p[k]);
         }
       }
+      for (std::size_t i = 0; i < m.data.size(); i += 6)
+        box.extend(Eigen::Vector3d(m.data[i + 3], m.data[i + 4], m.data[i + 5]));
       DrawItem d;
       d.vertices = m.vertexCount();
       d.rgba = vis.rgba;
@@ -284,6 +302,7 @@ Renderer::Renderer(const robot::RobotModel& model, RenderOptions options)
       ld.items.push_back(d);
     }
     im.links.push_back(std::move(ld));
+    im.link_boxes.push_back(box);
   }
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   if (glGetError() != GL_NO_ERROR) throw RenderError("OpenGL error while setting up the renderer");
@@ -358,12 +377,56 @@ void lightDir(GLenum light, const Eigen::Vector3d& towards_light) {
 
 }  // namespace
 
+namespace {
+
+// The robot's screen rectangle (GL pixels, bottom-up, padded, clipped to the viewport) from its
+// links' boxes; the whole viewport when a corner is behind the eye. False when off-screen.
+bool robotRect(const Renderer::Impl& im, const LinkPoses& poses, const View& v, int w, int h,
+               int rect[4]) {
+  const Eigen::Matrix4d pv = v.projection * v.view;
+  double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
+  bool any = false, whole = false;
+  for (std::size_t i = 0; i < im.link_boxes.size() && !whole; ++i) {
+    const Eigen::AlignedBox3d& b = im.link_boxes[i];
+    if (b.isEmpty()) continue;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d corner = b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k));
+      const Eigen::Vector4d c = pv * (poses[i] * corner).homogeneous();
+      if (c.w() <= 1e-9) {
+        whole = true;
+        break;
+      }
+      const double px = (c.x() / c.w() + 1.0) * 0.5 * w, py = (c.y() / c.w() + 1.0) * 0.5 * h;
+      x0 = std::min(x0, px);
+      y0 = std::min(y0, py);
+      x1 = std::max(x1, px);
+      y1 = std::max(y1, py);
+      any = true;
+    }
+  }
+  if (whole) {
+    rect[0] = 0, rect[1] = 0, rect[2] = w, rect[3] = h;
+    return true;
+  }
+  if (!any) return false;
+  const int pad = 2;
+  const int ix0 = std::max(0, static_cast<int>(std::floor(std::max(x0, -1.0))) - pad);
+  const int iy0 = std::max(0, static_cast<int>(std::floor(std::max(y0, -1.0))) - pad);
+  const int ix1 = std::min(w, static_cast<int>(std::ceil(std::min(x1, w + 1.0))) + pad);
+  const int iy1 = std::min(h, static_cast<int>(std::ceil(std::min(y1, h + 1.0))) + pad);
+  if (ix1 <= ix0 || iy1 <= iy0) return false;
+  rect[0] = ix0, rect[1] = iy0, rect[2] = ix1 - ix0, rect[3] = iy1 - iy0;
+  return true;
+}
+
+}  // namespace
+
 void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) {
   const View v = view(poses, camera);
   Impl& im = *impl_;
   const int w = options_.width, h = options_.height;
   im.makeCurrent(w, h);
-  glBindFramebuffer(GL_FRAMEBUFFER, im.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, w, h);
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
@@ -375,34 +438,33 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
   glDepthMask(GL_TRUE);
   glShadeModel(GL_SMOOTH);
   if (im.samples > 1) glEnable(GL_MULTISAMPLE);
-  glClearColor(0.f, 0.f, 0.f, 1.f);
+  // Sky: cleared to the horizon colour (also what shows beyond the ground's far edge), then a
+  // gradient quad above the horizon only (the projected far point straight ahead): pixels
+  // below it are the ground's, and filling them twice costs llvmpipe time.
+  const Eigen::Vector3f zenith(0.50f, 0.66f, 0.86f), horizon(0.86f, 0.90f, 0.95f);
+  glClearColor(horizon.x(), horizon.y(), horizon.z(), 1.f);
   glClearStencil(0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-
-  // Sky: a vertical gradient from the horizon (projected far point straight ahead) up.
-  const Eigen::Vector3f zenith(0.50f, 0.66f, 0.86f), horizon(0.86f, 0.90f, 0.95f);
   {
     Eigen::Vector3d ahead = v.center - v.eye;
     ahead.z() = 0.0;
     const Eigen::Vector4d clip =
         v.projection * v.view * (v.eye + 1e4 * ahead.normalized()).homogeneous();
-    const float hy = static_cast<float>(std::clamp(clip.y() / clip.w(), -1.0, 0.999));
+    const float hy = static_cast<float>(std::clamp(clip.y() / clip.w(), -1.0, 1.0));
     glMatrixMode(GL_PROJECTION);
     glLoadIdentity();
     glMatrixMode(GL_MODELVIEW);
     glLoadIdentity();
-    glBegin(GL_QUADS);
-    glColor3f(horizon.x(), horizon.y(), horizon.z());
-    glVertex2f(-1.f, -1.f);
-    glVertex2f(1.f, -1.f);
-    glVertex2f(1.f, hy);
-    glVertex2f(-1.f, hy);
-    glVertex2f(-1.f, hy);
-    glVertex2f(1.f, hy);
-    glColor3f(zenith.x(), zenith.y(), zenith.z());
-    glVertex2f(1.f, 1.f);
-    glVertex2f(-1.f, 1.f);
-    glEnd();
+    if (hy < 1.f) {
+      glBegin(GL_QUADS);
+      glColor3f(horizon.x(), horizon.y(), horizon.z());
+      glVertex2f(-1.f, hy);
+      glVertex2f(1.f, hy);
+      glColor3f(zenith.x(), zenith.y(), zenith.z());
+      glVertex2f(1.f, 1.f);
+      glVertex2f(-1.f, 1.f);
+      glEnd();
+    }
   }
 
   glMatrixMode(GL_PROJECTION);
@@ -505,31 +567,83 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
     if (options_.lighting) glEnable(GL_LIGHTING);
   }
 
-  // The robot: opaque visuals, then translucent ones blended without depth writes.
-  glEnable(GL_DEPTH_TEST);
+  // The robot. Without multisampling: straight into the picture, depth-tested against the
+  // ground. With it: only the robot goes through the multisampled buffer, cleared to
+  // transparent inside the robot's screen rectangle, and the resolved, premultiplied result is
+  // blended over the single-sampled sky and ground. The ground needs no multisampling (its
+  // texture is mipmap-filtered) and it covers most pixels, so this keeps the cost of
+  // anti-aliasing proportional to the robot's area on screen (about half the frame time at
+  // 640x480, 4 samples, measured). The ground never hides the robot: the robot is above z = 0.
   if (options_.lighting) {
     const GLfloat spec[4] = {0.6f, 0.6f, 0.6f, 1.f};
     glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, spec);
     glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 40.f);
   }
-  drawLinks(im.links, poses, true, false);
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glDepthMask(GL_FALSE);
-  drawLinks(im.links, poses, true, true);
-  glDepthMask(GL_TRUE);
-  glDisable(GL_BLEND);
-  glDisableClientState(GL_VERTEX_ARRAY);
-  glDisableClientState(GL_NORMAL_ARRAY);
-  glBindBuffer(GL_ARRAY_BUFFER, 0);
-
-  // Resolve the samples and read back (GL rows are bottom-up; Image rows top-down).
-  if (im.fbo) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, im.fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  auto drawRobot = [&] {
+    glEnable(GL_DEPTH_TEST);
+    drawLinks(im.links, poses, true, false);
+    glEnable(GL_BLEND);
+    // Premultiplied alpha into the transparent buffer; the ordinary "over" elsewhere.
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    drawLinks(im.links, poses, true, true);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glDisableClientState(GL_VERTEX_ARRAY);
+    glDisableClientState(GL_NORMAL_ARRAY);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+  };
+  if (!im.fbo) {
+    drawRobot();
+  } else {
+    int rect[4];  // x, y, width, height in GL pixels (bottom-up)
+    if (robotRect(im, poses, v, w, h, rect)) {
+      glBindFramebuffer(GL_FRAMEBUFFER, im.fbo);
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(rect[0], rect[1], rect[2], rect[3]);
+      glClearColor(0.f, 0.f, 0.f, 0.f);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      drawRobot();
+      glDisable(GL_SCISSOR_TEST);
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, im.fbo);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, im.resolve_fbo);
+      const int x1 = rect[0] + rect[2], y1 = rect[1] + rect[3];
+      glBlitFramebuffer(rect[0], rect[1], x1, y1, rect[0], rect[1], x1, y1, GL_COLOR_BUFFER_BIT,
+                        GL_NEAREST);
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      // Composite: one textured quad over the rectangle, texel for pixel.
+      glDisable(GL_LIGHTING);
+      glDisable(GL_FOG);
+      glDisable(GL_DEPTH_TEST);
+      glMatrixMode(GL_PROJECTION);
+      glLoadIdentity();
+      glOrtho(0.0, w, 0.0, h, -1.0, 1.0);
+      glMatrixMode(GL_MODELVIEW);
+      glLoadIdentity();
+      glEnable(GL_TEXTURE_2D);
+      glBindTexture(GL_TEXTURE_2D, im.resolve_tex);
+      glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      const double u0 = double(rect[0]) / w, v0 = double(rect[1]) / h, u1 = double(x1) / w,
+                   v1 = double(y1) / h;
+      glBegin(GL_QUADS);
+      glTexCoord2d(u0, v0);
+      glVertex2i(rect[0], rect[1]);
+      glTexCoord2d(u1, v0);
+      glVertex2i(x1, rect[1]);
+      glTexCoord2d(u1, v1);
+      glVertex2i(x1, y1);
+      glTexCoord2d(u0, v1);
+      glVertex2i(rect[0], y1);
+      glEnd();
+      glDisable(GL_BLEND);
+      glDisable(GL_TEXTURE_2D);
+      glBindTexture(GL_TEXTURE_2D, 0);
+    }
   }
+
+  // Read back (GL rows are bottom-up; Image rows top-down).
   if (out->width != w || out->height != h) *out = Image(w, h);
   im.readback.resize(out->rgb.size());
   glPixelStorei(GL_PACK_ALIGNMENT, 1);

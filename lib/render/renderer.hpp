@@ -72,11 +72,11 @@ class Renderer {
   View view(const LinkPoses& poses, const Camera& camera) const;
 
   const RenderOptions& options() const { return options_; }
+  struct Impl;
   int skippedVisuals() const;         // visuals not drawn (a mesh without triangles)
   std::string glDescription() const;  // GL_RENDERER and GL_VERSION, for logs
 
  private:
-  struct Impl;
   RenderOptions options_;
   std::unique_ptr<Impl> impl_;
 };

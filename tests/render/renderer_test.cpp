@@ -123,6 +123,24 @@ TEST(Renderer, SameInputsGiveIdenticalImages) {
   EXPECT_FALSE(first == a.render(moved, fixed));
 }
 
+TEST(Renderer, MultisamplingChangesOnlyEdges) {
+  RenderOptions o;
+  o.width = 160;
+  o.height = 120;
+  o.samples = 1;
+  Renderer one(crawlerModel(), o);
+  o.samples = 4;
+  Renderer four(crawlerModel(), o);
+  const LinkPoses poses = restOnGround();
+  const Image a = one.render(poses, Camera{}), b = four.render(poses, Camera{});
+  int differ = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      if (!near(a.at(x, y), b.at(x, y), 8)) ++differ;
+  EXPECT_GT(differ, 0);                             // some edges are smoothed...
+  EXPECT_LT(differ, a.width * a.height * 4 / 100);  // ...and nothing else changes
+}
+
 TEST(Renderer, FollowCameraKeepsBodyInPlaceFixedCameraDoesNot) {
   RenderOptions o;
   o.width = 96;
