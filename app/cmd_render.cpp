@@ -298,6 +298,7 @@ void runRender(const RenderCmdOptions& o) {
     }
   }
   environment.setSubstepObserver(nullptr);
+  const double sim_wall = std::chrono::duration<double>(clock::now() - start).count();
   if (faulted)
     std::fprintf(stderr,
                  "crawler: warning: the physics faulted after %d steps; rendering the %zu "
@@ -336,6 +337,8 @@ void runRender(const RenderCmdOptions& o) {
   } catch (const render::RenderError& e) {
     throw InputError(e.what());
   }
+
+  const double frames_wall = std::chrono::duration<double>(clock::now() - start).count() - sim_wall;
 
   // Filmstrip: one gait cycle, or four views of the robot at rest.
   const int tw = std::max(64, o.width / 2), th = std::max(48, o.height / 2);
@@ -426,6 +429,7 @@ void runRender(const RenderCmdOptions& o) {
                    : motion == Motion::Still ? "still"
                                              : "aperiodic"},
         {"tile", {tw, th}}}},
+      {"wall_seconds", {{"simulation", sim_wall}, {"frames_render_and_write", frames_wall}}},
       {"env", environment.describe()},
       {"gl", renderer.glDescription()}};
   writeJsonFile(dir / "render.json", meta);
