@@ -129,12 +129,17 @@ struct Captured {
   Eigen::Vector3d body;
 };
 
+// Cycle: a clear period; Rough: a weak one (a sampled gait repeats only roughly); Still: the
+// joints stop moving; Aperiodic: no period.
+enum class Motion { Cycle, Rough, Still, Aperiodic };
+constexpr double kWindow = 1.5;  // [s] shown when there is no period
+
 // Indices of `k` frames spanning one gait cycle, from the last full cycle of the joint
-// trajectory. The period is the first clear minimum of the mean squared difference
-// d(L) = mean_t |q(t+L) - q(t)|^2 (joints scaled to unit variance) after d has risen well
-// above it, searched past the first third (the start-up transient). No period (Still: the
-// joints stop moving; Aperiodic): `k` frames spread evenly over the whole run, period 0.
-enum class Motion { Cycle, Still, Aperiodic };
+// trajectory. The period is the first clear minimum (d < 0.2) of the mean squared difference
+// d(L) = mean_t |q(t+L) - q(t)|^2 / 2J (joints scaled to unit variance; ~1 for unrelated
+// poses) after d has risen above 0.5, searched past the first third (the start-up transient);
+// failing that the deepest minimum below 0.6 (Rough). Still: `k` frames over the whole run;
+// Aperiodic: over the last kWindow seconds.
 
 std::vector<std::size_t> pickCycle(const std::vector<Captured>& f, int k, double* period_s,
                                    Motion* motion) {
@@ -170,16 +175,26 @@ std::vector<std::size_t> pickCycle(const std::vector<Captured>& f, int k, double
       sum += (f[t + lag].q - f[t].q).cwiseProduct(scale).squaredNorm();
     d[lag] = sum / static_cast<double>(n - s - lag) / (2.0 * static_cast<double>(J));
   }
-  double peak = 0.0;
+  double peak = 0.0, rough_d = 0.6;
+  std::size_t rough_lag = 0;
   for (std::size_t lag = 2; lag <= max_lag; ++lag) {
     peak = std::max(peak, d[lag - 1]);
-    if (peak > 0.5 && d[lag] < 0.2 && d[lag] <= d[lag - 1] && d[lag] <= d[lag + 1]) {
+    if (peak <= 0.5 || d[lag] > d[lag - 1] || d[lag] > d[lag + 1]) continue;  // not a dip
+    if (d[lag] < 0.2) {
       *period_s = f[n - 1].t - f[n - 1 - lag].t;
       *motion = Motion::Cycle;
       return spread(n - 1 - lag, lag);
     }
+    if (d[lag] < rough_d) rough_d = d[lag], rough_lag = lag;
   }
-  return spread(0, n);
+  if (rough_lag > 0) {
+    *period_s = f[n - 1].t - f[n - 1 - rough_lag].t;
+    *motion = Motion::Rough;
+    return spread(n - 1 - rough_lag, rough_lag);
+  }
+  std::size_t span = 1;
+  while (span < n - 1 && f[n - 1].t - f[n - 1 - span].t < kWindow) ++span;
+  return spread(n - 1 - span, span + 1);
 }
 
 std::string timeLabel(double t) {
@@ -386,10 +401,13 @@ void runRender(const RenderCmdOptions& o) {
     char buf[64];
     if (motion == Motion::Cycle)
       std::snprintf(buf, sizeof buf, ": one gait cycle, %.2f s", period);
+    else if (motion == Motion::Rough)
+      std::snprintf(buf, sizeof buf, ": about one gait cycle, %.2f s", period);
     else if (motion == Motion::Still)
       std::snprintf(buf, sizeof buf, ": %.2f s (comes to rest)", frames.back().t);
     else
-      std::snprintf(buf, sizeof buf, ": %.2f s (no clear cycle)", frames.back().t);
+      std::snprintf(buf, sizeof buf, ": last %.2f s (no clear cycle)",
+                    frames.back().t - frames[strip_idx.front()].t);
     caption = model->name() +
               (pol ? (o.stochastic ? " policy, sampled" : " policy, mean action")
                    : std::string(" keyframe gait")) +
@@ -426,6 +444,7 @@ void runRender(const RenderCmdOptions& o) {
         {"period_s", period},
         {"motion", rest                      ? "rest"
                    : motion == Motion::Cycle ? "cycle"
+                   : motion == Motion::Rough ? "rough-cycle"
                    : motion == Motion::Still ? "still"
                                              : "aperiodic"},
         {"tile", {tw, th}}}},

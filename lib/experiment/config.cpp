@@ -103,6 +103,8 @@ void ExperimentConfig::validate() const {
     if (!names.insert(m.name).second) fail(name, "method '" + m.name + "' given twice");
   }
   if (threshold && !std::isfinite(*threshold)) fail(name, "threshold must be finite");
+  if (!(threshold_fraction > 0.0 && threshold_fraction <= 1.0))
+    fail(name, "threshold_fraction must be in (0, 1]");
   try {
     env.validate();
     learn::LearnerConfig probe;
@@ -124,7 +126,7 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
   }
   onlyKeys(path, j,
            {"description", "urdf", "gait", "trials", "steps", "seed", "eval", "threshold",
-            "random_policies", "figure6", "env", "methods"});
+            "threshold_fraction", "random_policies", "figure6", "env", "methods"});
   ExperimentConfig c;
   c.name = path;
   get(path, j, "urdf", c.urdf);
@@ -141,6 +143,7 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
   get(path, j, "steps", c.steps);
   get(path, j, "seed", c.seed);
   get(path, j, "random_policies", c.random_policies);
+  get(path, j, "threshold_fraction", c.threshold_fraction);
   if (j.contains("threshold") && !j["threshold"].is_null()) {
     double t = 0;
     get(path, j, "threshold", t);

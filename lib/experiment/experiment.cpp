@@ -261,7 +261,9 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   if (config.threshold) {
     result.threshold = *config.threshold;
   } else if (result.reference.gait_mean) {
-    result.threshold = 0.5 * (result.reference.random_mean + *result.reference.gait_mean);
+    result.threshold = result.reference.random_mean +
+                       config.threshold_fraction *
+                           (*result.reference.gait_mean - result.reference.random_mean);
   } else {
     throw std::invalid_argument(config.name +
                                 ": no threshold given and no hand gait to derive one from");
@@ -388,8 +390,10 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   json summary;
   summary["unit"] = unit;
   summary["threshold"] = result.threshold;
-  summary["threshold_rule"] = config.threshold ? "given in the configuration"
-                                               : "half-way between the random policy and the hand-made gait";
+  summary["threshold_rule"] =
+      config.threshold ? std::string("given in the configuration")
+                       : fmt(config.threshold_fraction) +
+                             " of the way from the random policy to the hand-made gait";
   summary["reference"] = {{"random_policy_mean", result.reference.random_mean},
                           {"random_policy_std", result.reference.random_std},
                           {"hand_gait_mean", result.reference.gait_mean ? json(*result.reference.gait_mean) : json(nullptr)}};

@@ -42,7 +42,9 @@ struct ExperimentConfig {
   std::uint64_t steps = 30000;      // budget of charged env steps per run
   std::uint64_t seed = 1;           // trial k of every method uses seed mixSeed(seed, k)
   learn::EvalConfig eval;           // shared by every method
-  std::optional<double> threshold;  // unset: half-way between random policy and hand gait
+  std::optional<double> threshold;  // unset: threshold_fraction of the way from the random
+                                    // policy to the hand gait
+  double threshold_fraction = 0.5;
   int random_policies = 30;         // random-policy reference: policies x eval.episodes
   Figure6Spec figure6;
   void validate() const;            // throws std::invalid_argument naming the field
