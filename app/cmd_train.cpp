@@ -27,6 +27,7 @@ struct TrainOptions {
   std::string urdf;
   bool toy = false;
   std::string method = "ga-is";
+  std::string estimator = "shelton";
   int episode_steps = 20;
   std::uint64_t steps = 0;
   std::uint64_t seed = 0;
@@ -55,7 +56,8 @@ json configJson(const learn::LearnerConfig& c) {
                 {"episode_steps", c.ga.episode_steps},
                 {"undx_alpha", c.ga.undx.alpha},
                 {"undx_beta", c.ga.undx.beta},
-                {"init_stddev", c.ga.init_stddev}}},
+                {"init_stddev", c.ga.init_stddev},
+                {"estimator", learn::toString(c.ga.estimator)}}},
               {"sga",
                {{"episode_steps", c.sga.episode_steps},
                 {"learning_rate", c.sga.learning_rate},
@@ -119,6 +121,7 @@ learn::LearnerConfig configFrom(const TrainOptions& o) {
   c.ga.population = o.population;
   c.ga.children = o.children;
   c.ga.episode_steps = o.episode_steps;
+  c.ga.estimator = learn::parseEstimator(o.estimator);
   c.sga.episode_steps = o.episode_steps;
   c.sga.learning_rate = o.sga_rate;
   c.eval.every = o.eval_every;
@@ -229,6 +232,11 @@ void addTrainCommand(CLI::App& app) {
   cmd->add_flag("--toy", o->toy, "train on the analytic toy crawler instead of a URDF (testing)");
   cmd->add_option("--method", o->method, "learning method")
       ->check(CLI::IsMember({"ga-is", "naive-ga", "sga"}))
+      ->capture_default_str();
+  cmd->add_option("--estimator", o->estimator,
+                  "GA-IS valuation: shelton (whole-episode weights, the paper) or per-decision "
+                  "(step-prefix weights)")
+      ->check(CLI::IsMember({"shelton", "per-decision"}))
       ->capture_default_str();
   cmd->add_option("--episode-steps", o->episode_steps,
                   "M: steps per training episode (20 = paper; naive-GA-2 uses 600)")

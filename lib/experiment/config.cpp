@@ -37,7 +37,7 @@ learn::LearnerConfig methodFromJson(const std::string& where, const json& j) {
   onlyKeys(where, j,
            {"method", "episode_steps", "population", "children", "init_stddev", "undx_alpha",
             "undx_beta", "sga_rate", "sga_trace_decay", "sga_baseline_rate",
-            "sga_max_update_norm"});
+            "sga_max_update_norm", "estimator"});
   learn::LearnerConfig c;
   std::string method;
   get(where, j, "method", method);
@@ -57,6 +57,15 @@ learn::LearnerConfig methodFromJson(const std::string& where, const json& j) {
   if (!std::isnan(init)) c.ga.init_stddev = c.sga.init_stddev = init;
   get(where, j, "undx_alpha", c.ga.undx.alpha);
   get(where, j, "undx_beta", c.ga.undx.beta);
+  std::string estimator;
+  get(where, j, "estimator", estimator);
+  if (!estimator.empty()) {
+    try {
+      c.ga.estimator = learn::parseEstimator(estimator);
+    } catch (const std::invalid_argument& e) {
+      fail(where, e.what());
+    }
+  }
   get(where, j, "sga_rate", c.sga.learning_rate);
   get(where, j, "sga_trace_decay", c.sga.trace_decay);
   get(where, j, "sga_baseline_rate", c.sga.baseline_rate);
@@ -86,6 +95,7 @@ json methodToJson(const learn::LearnerConfig& c) {
     j["init_stddev"] = c.ga.init_stddev;
     j["undx_alpha"] = c.ga.undx.alpha;
     j["undx_beta"] = c.ga.undx.beta;
+    if (c.method == learn::Method::GaIs) j["estimator"] = learn::toString(c.ga.estimator);
   }
   return j;
 }

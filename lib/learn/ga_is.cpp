@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "ga/undx.hpp"
+#include "is/per_decision.hpp"
 
 namespace crawler::learn {
 
@@ -27,12 +29,19 @@ std::vector<Eigen::VectorXd> GaIsLearner::population() const {
 
 is::Estimate GaIsLearner::estimate(const Eigen::VectorXd& theta) const {
   if (!initialised_) return is::Estimate{};
+  if (config().ga.estimator == Estimator::PerDecision)
+    return is::PerDecisionMixture(pool_).estimate(theta);
   return pool_.shelton(theta);
 }
 
 std::vector<is::Estimate> GaIsLearner::memberEstimates() const {
   std::vector<is::Estimate> out;
   if (!initialised_) return out;
+  if (config().ga.estimator == Estimator::PerDecision) {
+    const is::PerDecisionMixture pd(pool_);
+    for (int j = 0; j < pool_.size(); ++j) out.push_back(pd.member(j));
+    return out;
+  }
   const Eigen::VectorXd mix = pool_.logMixtures();
   for (int j = 0; j < pool_.size(); ++j)
     out.push_back(is::sheltonIs(pool_.logLikelihoods().col(j), mix, pool_.returns()));
@@ -83,16 +92,23 @@ void GaIsLearner::iterate(env::Env& env) {
   info.parent_parameters = {p1, p2};
   info.children = ga::undxChildren(p1, p2, p3, g.children, g.undx, rng_);
 
-  const Eigen::VectorXd mix = pool_.logMixtures();
+  const bool per_decision = g.estimator == Estimator::PerDecision;
+  const Eigen::VectorXd mix = per_decision ? Eigen::VectorXd() : pool_.logMixtures();
+  std::optional<is::PerDecisionMixture> pd;
+  if (per_decision) pd.emplace(pool_);
   std::vector<double> values;
   for (int k = 0; k < 2; ++k) {
-    info.parent_estimates[std::size_t(k)] = is::sheltonIs(
-        pool_.logLikelihoods().col(info.parents[std::size_t(k)]), mix, pool_.returns());
+    const int slot = info.parents[std::size_t(k)];
+    info.parent_estimates[std::size_t(k)] =
+        per_decision ? pd->member(slot)
+                     : is::sheltonIs(pool_.logLikelihoods().col(slot), mix, pool_.returns());
     values.push_back(info.parent_estimates[std::size_t(k)].value);
   }
   double ess_sum = 0.0, ess_min = std::numeric_limits<double>::infinity();
   for (const auto& c : info.children) {
-    const is::Estimate e = is::sheltonIs(pool_.logLikelihoodsUnder(c), mix, pool_.returns());
+    const is::Estimate e = per_decision
+                               ? pd->estimate(c)
+                               : is::sheltonIs(pool_.logLikelihoodsUnder(c), mix, pool_.returns());
     info.child_estimates.push_back(e);
     values.push_back(e.value);
     ess_sum += e.ess;

@@ -8,7 +8,9 @@
 //     pick of the rest; the survivors replace p1 and p2 in the pool, the parents' episodes are
 //     dropped, and each survivor runs one fresh episode (2*M charged steps per generation). A
 //     surviving parent also gets a fresh episode, so every slot's episode comes from its policy.
-// The best policy is the member with the highest current Shelton value over the pool.
+// With GaConfig::estimator == PerDecision every value above is the per-decision Shelton estimate
+// instead (is::PerDecisionMixture, built once per generation from the pool: O(N^2 M)).
+// The best policy is the member with the highest current value over the pool.
 #pragma once
 
 #include <array>
@@ -45,9 +47,10 @@ class GaIsLearner : public Learner {
   bool initialised() const { return initialised_; }
   const is::LikelihoodCache& pool() const { return pool_; }
   std::vector<Eigen::VectorXd> population() const;
-  // IS (Shelton) value of any policy against the current pool; NaN before initialisation.
+  // IS value (the configured estimator) of any policy against the current pool; NaN before
+  // initialisation.
   is::Estimate estimate(const Eigen::VectorXd& theta) const;
-  // Current Shelton value of every member (N).
+  // Current IS value of every member (N).
   std::vector<is::Estimate> memberEstimates() const;
 
   Eigen::VectorXd bestParameters() const override;

@@ -70,6 +70,17 @@ Method parseMethod(const std::string& name) {
   throw std::invalid_argument("unknown method '" + name + "' (expected ga-is, naive-ga or sga)");
 }
 
+const char* toString(Estimator e) {
+  return e == Estimator::PerDecision ? "per-decision" : "shelton";
+}
+
+Estimator parseEstimator(const std::string& name) {
+  if (name == "shelton") return Estimator::Shelton;
+  if (name == "per-decision") return Estimator::PerDecision;
+  throw std::invalid_argument("unknown estimator '" + name +
+                              "' (expected shelton or per-decision)");
+}
+
 void LearnerConfig::validate() const {
   if (eval.every < 1) bad("eval.every", "must be >= 1");
   if (eval.episodes < 1) bad("eval.episodes", "must be >= 1");
@@ -200,6 +211,7 @@ void writeConfig(BinaryWriter& w, const LearnerConfig& c) {
   w.f64(c.sga.baseline_rate);
   w.f64(c.sga.max_update_norm);
   w.f64(c.sga.init_stddev);
+  w.str(toString(c.ga.estimator));
 }
 
 LearnerConfig readConfig(BinaryReader& r) {
@@ -224,6 +236,11 @@ LearnerConfig readConfig(BinaryReader& r) {
   c.sga.baseline_rate = r.f64();
   c.sga.max_update_norm = r.f64();
   c.sga.init_stddev = r.f64();
+  try {
+    c.ga.estimator = parseEstimator(r.str());
+  } catch (const std::invalid_argument& e) {
+    r.fail(e.what());
+  }
   return c;
 }
 

@@ -41,6 +41,14 @@ enum class Method { GaIs, NaiveGa, Sga };
 const char* toString(Method m);               // "ga-is", "naive-ga", "sga"
 Method parseMethod(const std::string& name);  // throws std::invalid_argument
 
+// How GA-IS values children and parents from the pool (paper 3.2):
+//   Shelton: multi-policy weighted IS of the episode value, one weight per whole episode;
+//   PerDecision: the same mixture weights per step prefix (is::PerDecisionMixture): the reward of
+//     step t is weighted by the likelihood ratio of steps 0..t only.
+enum class Estimator { Shelton, PerDecision };
+const char* toString(Estimator e);                  // "shelton", "per-decision"
+Estimator parseEstimator(const std::string& name);  // throws std::invalid_argument
+
 struct EvalConfig {
   std::uint64_t every = 1000;  // charged env steps between evaluations (>= 1)
   int episodes = 10;           // evaluation episodes per record (>= 1)
@@ -54,6 +62,7 @@ struct GaConfig {
   int episode_steps = 20;    // M: steps of every training episode
   ga::UndxConfig undx;       // alpha = 0.5, beta = 0.35
   double init_stddev = 1.0;  // initial parameters ~ N(0, init_stddev^2) each
+  Estimator estimator = Estimator::Shelton;  // GA-IS only
 };
 
 // Kimura's stochastic gradient ascent, per-step updates:

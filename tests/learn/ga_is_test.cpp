@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "env/toy_env.hpp"
+#include "is/per_decision.hpp"
 #include "learn/naive_ga.hpp"
 #include "test_util.hpp"
 
@@ -65,6 +66,56 @@ TEST(GaIs, ImprovesTheToyCrawlerFromARandomStart) {
   }
   // random policies earn ~0; the best 4-step gait 0.5. Measured gain per seed 0.08-0.24.
   EXPECT_GT(gain / 3, 0.06);
+}
+
+LearnerConfig perDecisionConfig() {
+  LearnerConfig c = toyConfig(Method::GaIs);
+  c.ga.estimator = Estimator::PerDecision;
+  return c;
+}
+
+TEST(GaIs, PerDecisionValuesChildrenWithThePerDecisionMixture) {
+  GaIsLearner l(perDecisionConfig(), kToy, 8);
+  std::vector<GenerationInfo> gens;
+  std::vector<std::vector<is::Estimate>> recomputed;
+  l.setGenerationObserver([&](const GenerationInfo& g) {
+    gens.push_back(g);
+    const is::PerDecisionMixture pd(l.pool());  // the pool before the survivors' episodes
+    std::vector<is::Estimate> v;
+    for (const auto& c : g.children) v.push_back(pd.estimate(c));
+    recomputed.push_back(v);
+  });
+  env::ToyCrawlerEnv e;
+  l.run(e, 600 + 5 * 40);
+  ASSERT_EQ(gens.size(), 5u);
+  for (std::size_t k = 0; k < gens.size(); ++k)
+    for (std::size_t c = 0; c < gens[k].children.size(); ++c) {
+      EXPECT_EQ(gens[k].child_estimates[c].value, recomputed[k][c].value);
+      // a different estimator than the whole-episode one
+      EXPECT_TRUE(std::isfinite(gens[k].child_estimates[c].value));
+    }
+  const auto members = l.memberEstimates();
+  const is::PerDecisionMixture pd(l.pool());
+  for (int j = 0; j < l.pool().size(); ++j) {
+    EXPECT_EQ(members[std::size_t(j)].value, pd.member(j).value);
+    EXPECT_NE(members[std::size_t(j)].value, l.pool().sheltonMember(j).value);
+  }
+}
+
+TEST(GaIs, PerDecisionResumesExactlyAndImprovesTheToyCrawler) {
+  const LearnerConfig c = perDecisionConfig();
+  env::ToyCrawlerEnv e1, e2, e3;
+  GaIsLearner whole(c, kToy, 9);
+  whole.run(e1, 7000);
+  auto first = makeLearner(c, kToy, 9);
+  first->run(e2, 7000, {}, 40);
+  const std::string path = testing::tempPath("per_decision_resume.ckpt");
+  first->save(path);
+  auto resumed = Learner::load(path);
+  EXPECT_EQ(resumed->config().ga.estimator, Estimator::PerDecision);
+  resumed->run(e3, 7000);
+  EXPECT_EQ(whole.serialize(), resumed->serialize());
+  EXPECT_GT(whole.records().back().eval_mean - whole.records().front().eval_mean, 0.06);
 }
 
 TEST(GaIs, NeedsFewerEnvStepsThanNaiveGa) {
