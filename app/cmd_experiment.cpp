@@ -84,12 +84,19 @@ void addExperimentCommand(CLI::App& app) {
                 result.reference.random_mean,
                 result.reference.gait_mean ? std::to_string(*result.reference.gait_mean).c_str() : "-");
     for (const auto& m : result.methods) {
-      std::printf("  %-12s final %.3f ± %.3f %s, mean curve reaches threshold at %s env steps\n",
-                  m.name.c_str(), m.final_eval_mean, m.final_eval_std, unit,
-                  m.steps_to_threshold ? std::to_string(*m.steps_to_threshold).c_str() : "never");
+      const std::string reach = m.steps_to_threshold
+                                    ? "at " + std::to_string(*m.steps_to_threshold) + " env steps"
+                                    : std::string("never within the budget");
+      std::printf("  %-12s final %.3f ± %.3f %s; mean curve reaches the threshold %s (%d of %zu "
+                  "trials reach it)\n",
+                  m.name.c_str(), m.final_eval_mean, m.final_eval_std, unit, reach.c_str(),
+                  m.trials_reaching, m.trial_steps_to_threshold.size());
     }
     if (result.speedup_ga_is_vs_naive_ga_1)
       std::printf("speedup ga-is vs naive-ga-1 (steps to threshold): %.2f\n", *result.speedup_ga_is_vs_naive_ga_1);
+    else if (result.speedup_lower_bound)
+      std::printf("speedup ga-is vs naive-ga-1: naive-ga-1 never reaches the threshold, so at least %.2f\n",
+                  *result.speedup_lower_bound);
   });
 }
 

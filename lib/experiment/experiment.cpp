@@ -356,7 +356,11 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     MethodSummary s;
     s.name = m.name;
     s.steps_to_threshold = firstReaching(curve, result.threshold);
-    for (const RunResult* r : runs) s.trial_steps_to_threshold.push_back(firstReaching(r->records, result.threshold));
+    for (const RunResult* r : runs) {
+      s.trial_steps_to_threshold.push_back(firstReaching(r->records, result.threshold));
+      if (s.trial_steps_to_threshold.back() && *s.trial_steps_to_threshold.back() <= config.steps)
+        ++s.trials_reaching;
+    }
     // at the budget, not after an iteration's overshoot (naive-ga-2's first generation alone
     // is N*M = 18000 steps)
     if (!curve.empty()) {
@@ -382,6 +386,10 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
       *ga_is->steps_to_threshold > 0)
     result.speedup_ga_is_vs_naive_ga_1 =
         static_cast<double>(*naive1->steps_to_threshold) / static_cast<double>(*ga_is->steps_to_threshold);
+  else if (ga_is && naive1 && ga_is->steps_to_threshold && !naive1->steps_to_threshold &&
+           *ga_is->steps_to_threshold > 0)
+    result.speedup_lower_bound =
+        static_cast<double>(config.steps) / static_cast<double>(*ga_is->steps_to_threshold);
   result.wall_seconds = seconds(start);
 
   // files
@@ -407,6 +415,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
       if (r.method == s.name) wall += r.wall_seconds, ++n;
     methods[s.name] = {{"steps_to_threshold", optionalSteps(s.steps_to_threshold)},
                        {"trial_steps_to_threshold", t},
+                       {"trials_reaching", s.trials_reaching},
                        {"final_eval_mean", s.final_eval_mean},
                        {"final_eval_std", s.final_eval_std},
                        {"mean_wall_seconds_per_trial", n ? wall / n : 0.0}};
@@ -414,6 +423,11 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   summary["methods"] = methods;
   summary["speedup_ga_is_vs_naive_ga_1"] =
       result.speedup_ga_is_vs_naive_ga_1 ? json(*result.speedup_ga_is_vs_naive_ga_1) : json(nullptr);
+  summary["speedup_lower_bound"] =
+      result.speedup_lower_bound ? json(*result.speedup_lower_bound) : json(nullptr);
+  summary["speedup_rule"] =
+      "steps at which naive-ga-1's mean curve first reaches the threshold / the same for ga-is; "
+      "when only ga-is reaches it, speedup_lower_bound = budget / ga-is steps";
   summary["wall_seconds"] = result.wall_seconds;
   summary["jobs"] = jobs;
   summary["hardware_threads"] = std::thread::hardware_concurrency();

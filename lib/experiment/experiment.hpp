@@ -84,6 +84,7 @@ struct MethodSummary {
   std::string name;
   std::optional<std::uint64_t> steps_to_threshold;  // of the mean curve
   std::vector<std::optional<std::uint64_t>> trial_steps_to_threshold;
+  int trials_reaching = 0;  // trials whose own curve reaches the threshold within the budget
   double final_eval_mean = 0.0, final_eval_std = 0.0;  // over trials
 };
 
@@ -93,6 +94,9 @@ struct ExperimentResult {
   double threshold = 0.0;
   std::vector<MethodSummary> methods;
   std::optional<double> speedup_ga_is_vs_naive_ga_1;
+  // When ga-is reaches the threshold and naive-ga-1 never does within the budget: the speedup
+  // is at least budget / ga-is steps.
+  std::optional<double> speedup_lower_bound;
   std::optional<Figure6Data> figure6;
   double wall_seconds = 0.0;
   int jobs = 1;
