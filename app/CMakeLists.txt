@@ -12,4 +12,14 @@ foreach(lib crawler_robot crawler_env crawler_policy crawler_learn crawler_rende
 endforeach()
 target_link_libraries(crawler PRIVATE ${app_libs} CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(crawler PRIVATE CRAWLER_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+# The version in output files: project version and `git describe` of the tree at configure time.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE crawler_git_describe
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(crawler_git_describe)
+  set(crawler_version "${PROJECT_VERSION} (git ${crawler_git_describe} at configure time)")
+else()
+  set(crawler_version "${PROJECT_VERSION}")
+endif()
+target_compile_definitions(crawler PRIVATE CRAWLER_VERSION="${crawler_version}")
 crawler_warnings(crawler)

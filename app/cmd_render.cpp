@@ -5,14 +5,12 @@
 //  - with --gait FILE: the same for a hand-made keyframe gait (assets/gaits/*.gait);
 //  - with --urdf only: the robot at rest, settled on the ground, in FRAMES/frame_0000.png and a
 //    filmstrip of four views (side, front, top, rear), for checking a new arm.
-// FRAMES/render.json records the effective settings and seed.
+// FRAMES/render.json records the effective settings and seed ("options": every option's
+// effective value) and FRAMES/options.toml repeats the run (crawler --options FILE render).
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -27,6 +25,7 @@
 #include "env/keyframe_gait.hpp"
 #include "policy/gaussian_policy.hpp"
 #include "policy/random.hpp"
+#include "policy_file.hpp"
 #include "render/image.hpp"
 #include "render/png_io.hpp"
 #include "render/renderer.hpp"
@@ -53,73 +52,11 @@ struct RenderCmdOptions {
   bool quiet = false;
 };
 
-struct PolicyFile {
-  policy::PolicyShape shape;
-  Eigen::VectorXd theta;
-  std::string urdf;  // as recorded by `crawler train`; may be empty or "(toy)"
-};
-
-PolicyFile loadPolicyFile(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError(path + ": cannot open: " + std::strerror(errno));
-  json j;
-  try {
-    j = json::parse(f);
-  } catch (const json::exception& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
-  }
-  auto bad = [&](const std::string& why) { return InputError(path + ": " + why); };
-  if (!j.is_object()) throw bad("not a policy file (expected a JSON object)");
-  if (j.contains("format") && j["format"] != "crawler-policy-1")
-    throw bad("unknown format " + j["format"].dump() + " (expected \"crawler-policy-1\")");
-  PolicyFile p;
-  for (const char* key : {"observation_size", "action_size"})
-    if (!j.contains(key) || !j[key].is_number_integer() || j[key].get<int>() < 1)
-      throw bad(std::string("missing or bad '") + key + "' (a positive integer)");
-  p.shape = {j["observation_size"].get<int>(), j["action_size"].get<int>()};
-  std::vector<double> values;
-  if (j.contains("parameters_hex") && j["parameters_hex"].is_array()) {
-    // Exact: the hex floats `crawler train` writes next to the decimal ones.
-    for (const json& v : j["parameters_hex"]) {
-      if (!v.is_string()) throw bad("'parameters_hex' holds a non-string");
-      const std::string s = v.get<std::string>();
-      char* end = nullptr;
-      const double d = std::strtod(s.c_str(), &end);
-      if (end == s.c_str() || *end != '\0') throw bad("'parameters_hex' value '" + s + "'");
-      values.push_back(d);
-    }
-  } else if (j.contains("parameters") && j["parameters"].is_array()) {
-    for (const json& v : j["parameters"]) {
-      if (!v.is_number()) throw bad("'parameters' holds a non-number");
-      values.push_back(v.get<double>());
-    }
-  } else {
-    throw bad("missing 'parameters'");
-  }
-  if (static_cast<int>(values.size()) != p.shape.parameterCount())
-    throw bad("has " + std::to_string(values.size()) +
-              " parameters, (2S+1)*J = " + std::to_string(p.shape.parameterCount()) +
-              " expected for S = " + std::to_string(p.shape.observation_size) +
-              ", J = " + std::to_string(p.shape.action_size));
-  p.theta =
-      Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
-  if (j.contains("urdf") && j["urdf"].is_string()) p.urdf = j["urdf"].get<std::string>();
-  return p;
-}
-
-// The URDF to load: --urdf, else the one the policy file names (as given to `crawler train`,
-// so relative to where training ran; the policy's folder is tried too).
+// The URDF to load: --urdf, else the one the policy file names (resolvePolicyUrdf).
 std::string resolveUrdf(const RenderCmdOptions& o, const PolicyFile* pf) {
   if (!o.urdf.empty()) return o.urdf;
   if (!pf) throw InputError("render: pass --policy DIR/policy.json or --urdf URDF");
-  if (pf->urdf.empty() || pf->urdf == "(toy)")
-    throw InputError(o.policy + ": trained on the toy env, not a URDF; pass --urdf URDF");
-  const fs::path named(pf->urdf);
-  if (fs::exists(named)) return named.string();
-  const fs::path beside = fs::path(o.policy).parent_path() / named;
-  if (named.is_relative() && fs::exists(beside)) return beside.string();
-  throw InputError(o.policy + ": names URDF " + pf->urdf +
-                   ", which does not exist here; pass --urdf URDF");
+  return resolvePolicyUrdf(o.policy, *pf, o.urdf);
 }
 
 struct Captured {
@@ -227,7 +164,7 @@ void writeJsonFile(const fs::path& path, const json& j) {
   if (!f) throw InputError(path.string() + ": cannot write");
 }
 
-void runRender(const RenderCmdOptions& o) {
+void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   if (!o.policy.empty() && !o.gait.empty())
@@ -239,19 +176,7 @@ void runRender(const RenderCmdOptions& o) {
   auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf));
 
   std::optional<policy::GaussianPolicy> pol;
-  if (pf) {
-    const policy::PolicyShape model_shape{model->observationSize(), model->actionSize()};
-    if (!(pf->shape == model_shape))
-      throw InputError(o.policy + ": policy for S = " + std::to_string(pf->shape.observation_size) +
-                       ", J = " + std::to_string(pf->shape.action_size) + ", but " + urdf +
-                       " has S = " + std::to_string(model_shape.observation_size) +
-                       ", J = " + std::to_string(model_shape.action_size));
-    try {
-      pol.emplace(pf->shape, pf->theta);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(o.policy + ": " + e.what());
-    }
-  }
+  if (pf) pol.emplace(policyForModel(*pf, o.policy, *model, urdf));
   std::optional<env::KeyframeGait> gait;
   if (!o.gait.empty()) {
     try {
@@ -450,8 +375,12 @@ void runRender(const RenderCmdOptions& o) {
         {"tile", {tw, th}}}},
       {"wall_seconds", {{"simulation", sim_wall}, {"frames_render_and_write", frames_wall}}},
       {"env", environment.describe()},
-      {"gl", renderer.glDescription()}};
+      {"gl", renderer.glDescription()},
+      {"options", optionsJson(cmd)},
+      {"command_line", commandLine()},
+      {"version", programVersion()}};
   writeJsonFile(dir / "render.json", meta);
+  writeOptionsFile(dir, cmd);
 
   if (!o.quiet) {
     const double secs = std::chrono::duration<double>(clock::now() - start).count();
@@ -509,7 +438,7 @@ void addRenderCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("!--no-labels", o->labels, "no time label on the frames");
   cmd->add_flag("--quiet", o->quiet, "no summary lines");
-  cmd->callback([o] { runRender(*o); });
+  cmd->callback([o, cmd] { runRender(*o, *cmd); });
 }
 
 }  // namespace crawler::app

@@ -1,6 +1,12 @@
 // `crawler train`: learn a policy for a URDF robot (or the toy crawler) with GA-IS, the naive GA
 // or SGA, writing DIR/curve.csv, DIR/policy.json and DIR/checkpoint.bin. A checkpoint is saved
-// at every evaluation record, so `--resume` continues an interrupted run exactly.
+// at every evaluation record, so `--resume` continues an interrupted run exactly. DIR/options.toml
+// holds every option's effective value (crawler --options DIR/options.toml train repeats the run).
+// On a terminal, a progress line updated in place sits below the record lines.
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +21,7 @@
 #include "env/toy_env.hpp"
 #include "learn/curve.hpp"
 #include "learn/learner.hpp"
+#include "policy_file.hpp"
 
 namespace crawler::app {
 
@@ -42,12 +49,6 @@ struct TrainOptions {
   bool quiet = false;
 };
 
-std::string hexDouble(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%a", v);
-  return buf;
-}
-
 json configJson(const learn::LearnerConfig& c) {
   return json{{"method", learn::toString(c.method)},
               {"ga",
@@ -69,17 +70,6 @@ json configJson(const learn::LearnerConfig& c) {
                {{"every", c.eval.every},
                 {"episodes", c.eval.episodes},
                 {"episode_steps", c.eval.episode_steps}}}};
-}
-
-void writeTextAtomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) throw std::runtime_error(tmp.string() + ": write failed");
-  }
-  fs::rename(tmp, path);
 }
 
 void writePolicyJson(const fs::path& path, const learn::Learner& l, const std::string& urdf,
@@ -138,7 +128,82 @@ std::string fmt(double v, const char* f = "%.4f") {
   return buf;
 }
 
-void runTrain(const TrainOptions& o) {
+std::string clockTime(double seconds) {
+  const long s = std::lround(seconds);
+  char buf[32];
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+  return buf;
+}
+
+// The progress line on a terminal: env steps / budget, iteration, the learner's own best value,
+// the last evaluation, elapsed time and ETA, rewritten in place with '\r'. Record lines are
+// printed above it. Off the terminal (or with --quiet) it prints nothing.
+class ProgressLine {
+ public:
+  ProgressLine(bool enabled, std::uint64_t budget, std::uint64_t start_steps, const char* unit)
+      : enabled_(enabled), budget_(budget), start_steps_(start_steps), unit_(unit) {}
+
+  // A record line (with its newline), above the progress line.
+  void printAbove(const std::string& line) {
+    std::fputs(enabled_ ? ("\r\033[K" + line).c_str() : line.c_str(), stdout);
+    shown_ = false;
+    std::fflush(stdout);
+  }
+
+  void update(const learn::Learner& l, bool force = false) {
+    if (!enabled_) return;
+    const auto now = Clock::now();
+    if (!force && shown_ && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const std::uint64_t steps = l.envSteps();
+    const double done = static_cast<double>(steps - std::min(steps, start_steps_));
+    std::string eta = "-";
+    if (steps >= budget_)
+      eta = "0:00";
+    else if (done > 0.0 && elapsed > 0.0)
+      eta = clockTime(elapsed * static_cast<double>(budget_ - steps) / done);
+    const double best = l.bestValue();
+    const double last_eval = l.records().empty() ? std::nan("") : l.records().back().eval_mean;
+    char buf[256];
+    std::snprintf(
+        buf, sizeof buf,
+        "steps %llu/%llu (%.0f%%)  %s %llu  best(own) %s  eval %s %s  %s elapsed  ETA %s",
+        static_cast<unsigned long long>(steps), static_cast<unsigned long long>(budget_),
+        std::min(100.0, 100.0 * static_cast<double>(steps) / static_cast<double>(budget_)),
+        l.method() == learn::Method::Sga ? "episode" : "gen",
+        static_cast<unsigned long long>(l.iterations()),
+        std::isfinite(best) ? fmt(best).c_str() : "-", fmt(last_eval).c_str(), unit_,
+        clockTime(elapsed).c_str(), eta.c_str());
+    std::string line = buf;
+    winsize ws{};
+    if (::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 1 && line.size() >= ws.ws_col)
+      line.resize(ws.ws_col - 1u);  // a wrapped line cannot be rewritten with '\r'
+    std::fputs(("\r" + line + "\033[K").c_str(), stdout);
+    std::fflush(stdout);
+    shown_ = true;
+  }
+
+  // Clears the progress line before the closing lines.
+  void finish() {
+    if (enabled_ && shown_) std::fputs("\r\033[K", stdout);
+    shown_ = false;
+    std::fflush(stdout);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  bool enabled_;
+  std::uint64_t budget_, start_steps_;
+  const char* unit_;
+  bool shown_ = false;
+  Clock::time_point start_ = Clock::now(), last_{};
+};
+
+void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   if (o.steps < 1) throw InputError("--steps must be >= 1");
   if (o.toy == !o.urdf.empty())
     throw InputError(o.toy ? "--toy and --urdf exclude each other" : "--urdf URDF is required");
@@ -191,6 +256,7 @@ void runTrain(const TrainOptions& o) {
     if (ec) throw InputError(dir.string() + ": cannot create output folder: " + ec.message());
     learner = learn::makeLearner(config, shape, o.seed);
   }
+  writeOptionsFile(dir, cmd);
 
   if (!o.quiet)
     std::printf("train %s on %s, seed %llu, budget %llu env steps -> %s\n",
@@ -202,16 +268,26 @@ void runTrain(const TrainOptions& o) {
     learn::writeCurveCsvFile(curve.string(), learner->records());
     writePolicyJson(policy_json, *learner, urdf, env->describe());
   };
+  const std::string unit = env->rewardUnit();
+  ProgressLine progress(!o.quiet && ::isatty(STDOUT_FILENO) == 1, o.steps, learner->envSteps(),
+                        unit.c_str());
   const auto sink = [&](const learn::Record& r) {
     saveAll();
-    if (!o.quiet)
-      std::printf("steps %8llu  eval %s +- %s  best(own) %s  ess %s (min %s)\n",
-                  static_cast<unsigned long long>(r.env_steps), fmt(r.eval_mean).c_str(),
-                  fmt(r.eval_std).c_str(), fmt(r.best_value).c_str(),
-                  fmt(r.ess_mean, "%.2f").c_str(), fmt(r.ess_min, "%.2f").c_str());
+    if (!o.quiet) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "steps %8llu  eval %s +- %s  best(own) %s  ess %s (min %s)\n",
+                    static_cast<unsigned long long>(r.env_steps), fmt(r.eval_mean).c_str(),
+                    fmt(r.eval_std).c_str(), fmt(r.best_value).c_str(),
+                    fmt(r.ess_mean, "%.2f").c_str(), fmt(r.ess_min, "%.2f").c_str());
+      progress.printAbove(line);
+    }
     std::fflush(stdout);
   };
-  learner->run(*env, o.steps, sink);
+  // One iteration per call (the same iterations and records as one call) so the progress line
+  // can follow them.
+  while (!learner->run(*env, o.steps, sink, 1)) progress.update(*learner);
+  progress.finish();
   saveAll();
   if (!o.quiet)
     std::printf("done: %llu env steps (+%llu evaluation), wrote %s, %s, %s\n",
@@ -266,7 +342,7 @@ void addTrainCommand(CLI::App& app) {
                   "SGA learning rate (0.1 measured on the toy and on the crawler's cm/step reward)")
       ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
-  cmd->callback([o] { runTrain(*o); });
+  cmd->callback([o, cmd] { runTrain(*o, *cmd); });
 }
 
 }  // namespace crawler::app

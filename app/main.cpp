@@ -1,32 +1,301 @@
+// The `crawler` program: the subcommands (cmd_<name>.cpp), the options file (--options, CLI11's
+// TOML-style config) and the exit codes: 0 ok, 2 bad input or usage, 1 internal failure. Every
+// error is one line on stderr.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
+#include "policy_file.hpp"
 #include "robot/robot_model.hpp"
 
+#ifndef CRAWLER_VERSION
+#define CRAWLER_VERSION "unknown"
+#endif
+
+namespace crawler::app {
+
+namespace {
+
+std::string g_command_line;
+// True from the moment CLI11 starts reading the options file until its values are all applied
+// (the --options option's own callback, which CLI11 runs before any command-line value is
+// converted): an error thrown meanwhile is the file's.
+bool g_reading_options_file = false;
+
+class OptionsFileFormat : public CLI::ConfigTOML {
+ public:
+  std::vector<CLI::ConfigItem> from_config(std::istream& input) const override {
+    g_reading_options_file = true;
+    return CLI::ConfigTOML::from_config(input);
+  }
+};
+
+std::string shellQuote(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-+=./:,@%") == std::string::npos)
+    return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string oneLine(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+enum class Kind { Flag, Integer, Unsigned, Float, Text, List };
+
+struct OptionValue {
+  std::string name;
+  Kind kind = Kind::Text;
+  std::vector<std::string> values;  // one for every kind but List; none = not set
+};
+
+bool startsWith(const std::string& s, const char* prefix) {
+  return s.rfind(prefix, 0) == 0;
+}
+
+std::vector<OptionValue> effectiveOptions(const CLI::App& cmd) {
+  std::vector<OptionValue> out;
+  for (const CLI::Option* opt : cmd.get_options()) {
+    if (!opt->get_configurable()) continue;  // --help, --options
+    OptionValue v;
+    v.name = opt->get_single_name();
+    if (v.name.empty()) continue;
+    if (opt->get_expected_min() == 0 && opt->get_type_size_max() <= 1) {
+      // A flag: true when it is in effect, the way an options file says it (`no-labels = true`
+      // means --no-labels was given, whatever variable it clears).
+      v.kind = Kind::Flag;
+      const std::string stored = opt->count() > 0 ? opt->results().back() : opt->get_default_str();
+      bool value = false, on = true;
+      try {
+        value = !stored.empty() && CLI::detail::to_flag_value(stored) > 0;
+        on = CLI::detail::to_flag_value(opt->get_flag_value(v.name, "true")) > 0;
+      } catch (const std::exception&) {
+      }
+      v.values = {value == on ? "true" : "false"};
+    } else if (opt->get_items_expected_max() > 1) {
+      v.kind = Kind::List;
+      if (opt->count() > 0) v.values = opt->reduced_results();
+    } else {
+      const std::string type = opt->get_type_name();
+      v.kind = startsWith(type, "UINT")    ? Kind::Unsigned
+               : startsWith(type, "INT")   ? Kind::Integer
+               : startsWith(type, "FLOAT") ? Kind::Float
+                                           : Kind::Text;
+      std::string value;
+      if (opt->count() > 0) {
+        const auto r = opt->reduced_results();
+        if (!r.empty()) value = r.back();
+      } else {
+        value = opt->get_default_str();
+      }
+      if (!value.empty()) v.values = {value};
+    }
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+bool hasSubcommand(const CLI::App& app, const std::string& name) {
+  for (const CLI::App* sub : app.get_subcommands({}))
+    if (sub->get_name() == name) return true;
+  return false;
+}
+
+std::string tomlString(const std::string& s) {
+  // CLI11's reader strips one pair of quotes and knows no escapes.
+  return s.find('"') == std::string::npos ? "\"" + s + "\"" : "'" + s + "'";
+}
+
+}  // namespace
+
+const char* programVersion() {
+  return CRAWLER_VERSION;
+}
+const std::string& commandLine() {
+  return g_command_line;
+}
+
+std::string optionsToml(const CLI::App& cmd) {
+  const std::string name = cmd.get_name();
+  std::string t = "# crawler " + name +
+                  ": the effective value of every option (command line, else options file, "
+                  "else default)\n# version " +
+                  programVersion() + "\n# command " + commandLine() +
+                  "\n# repeat: crawler --options THIS_FILE " + name +
+                  " [--out OTHER_FOLDER] (flags given there override this file)\n[" + name + "]\n";
+  for (const OptionValue& v : effectiveOptions(cmd)) {
+    if (v.values.empty()) {
+      t += "# " + v.name + " = (not set)\n";
+      continue;
+    }
+    std::string value;
+    if (v.kind == Kind::List) {
+      for (const std::string& s : v.values) value += (value.empty() ? "" : ", ") + tomlString(s);
+      value = "[" + value + "]";
+    } else if (v.kind == Kind::Text) {
+      value = tomlString(v.values.front());
+    } else {
+      value = v.values.front();
+    }
+    t += v.name + " = " + value + "\n";
+  }
+  return t;
+}
+
+nlohmann::json optionsJson(const CLI::App& cmd) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const OptionValue& v : effectiveOptions(cmd)) {
+    if (v.kind == Kind::List) {
+      j[v.name] = v.values;
+      continue;
+    }
+    if (v.values.empty()) {
+      j[v.name] = nullptr;
+      continue;
+    }
+    const std::string& s = v.values.front();
+    char* end = nullptr;
+    switch (v.kind) {
+      case Kind::Flag:
+        j[v.name] = s == "true";
+        break;
+      case Kind::Unsigned: {
+        const unsigned long long u = std::strtoull(s.c_str(), &end, 0);
+        j[v.name] = *end == '\0' ? nlohmann::json(u) : nlohmann::json(s);
+        break;
+      }
+      case Kind::Integer: {
+        const long long i = std::strtoll(s.c_str(), &end, 0);
+        j[v.name] = *end == '\0' ? nlohmann::json(i) : nlohmann::json(s);
+        break;
+      }
+      case Kind::Float: {
+        const double d = std::strtod(s.c_str(), &end);
+        j[v.name] = *end == '\0' ? nlohmann::json(d) : nlohmann::json(s);
+        break;
+      }
+      default:
+        j[v.name] = s;
+    }
+  }
+  return j;
+}
+
+void writeOptionsFile(const std::filesystem::path& dir, const CLI::App& cmd) {
+  writeTextAtomic(dir / "options.toml", optionsToml(cmd));
+}
+
+}  // namespace crawler::app
+
 int main(int argc, char** argv) {
+  using namespace crawler::app;
+  for (int i = 0; i < argc; ++i)
+    g_command_line += (i ? " " : "") + (i ? shellQuote(argv[i]) : std::string("crawler"));
+
   CLI::App app{"crawler: learn a gait for a URDF robot in Bullet with GA + importance sampling"};
+  // Inherited by the subcommands added below.
+  app.option_defaults()->always_capture_default();
+  app.allow_config_extras(CLI::config_extras_mode::error);
+  app.config_formatter(std::make_shared<OptionsFileFormat>());
+  app.fallthrough();  // --options is also accepted after the subcommand's name
+  CLI::Option* options_file = app.set_config(
+      "--options", "",
+      "read options from a TOML file: a [SUBCOMMAND] section of `long-option = value` lines "
+      "(e.g. [train] steps = 30000); flags on the command line override the file. Every run "
+      "folder gets an options.toml that repeats the run.");
+  options_file->type_name("FILE")->each([](const std::string&) { g_reading_options_file = false; });
+  app.set_version_flag("--version", programVersion());
   app.require_subcommand(1);
-  crawler::app::addInspectCommand(app);
-  crawler::app::addGaitCommand(app);
-  crawler::app::addTrainCommand(app);
-  crawler::app::addExperimentCommand(app);
-  crawler::app::addRenderCommand(app);
+  addInspectCommand(app);
+  addGaitCommand(app);
+  addTrainCommand(app);
+  addEvalCommand(app);
+  addExperimentCommand(app);
+  addRenderCommand(app);
+  for (CLI::App* sub : app.get_subcommands({})) {
+    sub->footer("Every option can also come from a file: crawler --options FILE.toml " +
+                sub->get_name() + " ..., FILE.toml holding a [" + sub->get_name() +
+                "] section of `long-option = value` lines; the command line overrides it.");
+    // No default worth showing or writing to options.toml: a required option's, and one its
+    // own check refuses (experiment's --trials 0 = keep the preset's).
+    for (CLI::Option* opt : sub->get_options()) {
+      if (opt->get_required()) opt->default_str("");
+      for (int k = 0; !opt->get_default_str().empty(); ++k) {
+        CLI::Validator* check = nullptr;
+        try {
+          check = opt->get_validator(k);
+        } catch (const CLI::OptionNotFound&) {
+          break;
+        }
+        std::string value = opt->get_default_str();
+        if (!(*check)(value).empty()) opt->default_str("");
+      }
+    }
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  } catch (const crawler::robot::UrdfError& e) {
-    std::fprintf(stderr, "crawler: error: %s\n", e.what());
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version: stdout, exit 0
+    std::string msg = oneLine(e.what());
+    std::string file;
+    for (const std::string& f : options_file->results()) file += (file.empty() ? "" : ", ") + f;
+    if (dynamic_cast<const CLI::FileError*>(&e) && !file.empty()) {
+      msg = file + ": cannot read the options file (missing, or not a file)";
+    } else if (g_reading_options_file && !file.empty()) {
+      const std::string extras = "INI was not able to parse ";
+      if (dynamic_cast<const CLI::ConfigError*>(&e) && startsWith(msg, extras.c_str())) {
+        const std::string key = msg.substr(extras.size());
+        const auto dot = key.find('.');
+        if (dot == std::string::npos)
+          msg = file + ": '" + key + "' is outside a [SUBCOMMAND] section (e.g. [train])";
+        else if (!hasSubcommand(app, key.substr(0, dot)))
+          msg = file + ": unknown section [" + key.substr(0, dot) + "] (sections are subcommands)";
+        else
+          msg = file + ": unknown option '" + key.substr(dot + 1) + "' in section [" +
+                key.substr(0, dot) + "]";
+      } else {
+        msg = file + ": " + msg;
+      }
+    } else {
+      // CLI11 checks required options before leftover arguments: name the leftover first.
+      const std::vector<std::string> rest = app.remaining(true);
+      if (dynamic_cast<const CLI::RequiredError*>(&e) && !rest.empty()) {
+        if (app.get_subcommands().empty() && !rest.front().empty() && rest.front()[0] != '-') {
+          std::string known;
+          for (const CLI::App* sub : app.get_subcommands({}))
+            known += (known.empty() ? "" : ", ") + sub->get_name();
+          msg = "unknown subcommand '" + rest.front() + "' (known: " + known + ")";
+        } else {
+          msg = "unknown argument '" + rest.front() + "'";
+        }
+      }
+      const auto subs = app.get_subcommands();
+      msg += "; see 'crawler" + (subs.empty() ? std::string() : " " + subs.front()->get_name()) +
+             " --help'";
+    }
+    std::fprintf(stderr, "crawler: error: %s\n", msg.c_str());
     return 2;
-  } catch (const crawler::app::InputError& e) {
-    std::fprintf(stderr, "crawler: error: %s\n", e.what());
+  } catch (const crawler::robot::UrdfError& e) {
+    std::fprintf(stderr, "crawler: error: %s\n", oneLine(e.what()).c_str());
+    return 2;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "crawler: error: %s\n", oneLine(e.what()).c_str());
     return 2;
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "crawler: error: %s\n", e.what());
+    std::fprintf(stderr, "crawler: error: %s\n", oneLine(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "crawler: internal error: %s\n", e.what());
+    std::fprintf(stderr, "crawler: internal error: %s\n", oneLine(e.what()).c_str());
     return 1;
   }
   return 0;

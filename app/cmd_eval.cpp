@@ -1,0 +1,202 @@
+// `crawler eval`: run a saved policy (DIR/policy.json from `crawler train`) for K episodes of M
+// steps and report its episode value (mean reward per step): mean, sample standard deviation,
+// min, max. Actions are sampled from the policy by default, as the learner's evaluation records
+// (curve.csv) do; --mean takes the mean action instead (then every CrawlerEnv episode is the same,
+// the env being deterministic). With --out DIR: DIR/eval.json and DIR/options.toml.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "env/crawler_env.hpp"
+#include "env/toy_env.hpp"
+#include "learn/rollout.hpp"
+#include "policy/gaussian_policy.hpp"
+#include "policy/random.hpp"
+#include "policy_file.hpp"
+
+namespace crawler::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr std::uint64_t kEvalCommandStream = 0xE7A1;  // reset seeds and action noise
+
+struct EvalOptions {
+  std::string policy, urdf, out;
+  int episodes = 30;
+  int steps = 20;
+  std::uint64_t seed = 0;
+  bool mean = false;
+  bool stochastic = false;
+  bool quiet = false;
+};
+
+// One episode with the mean action at every step (Learner::evaluate samples; see runEpisode).
+env::Episode runMeanEpisode(env::Env& e, const policy::GaussianPolicy& p, int steps,
+                            std::uint64_t reset_seed) {
+  env::Episode ep;
+  ep.rewards.resize(steps);
+  Eigen::VectorXd x = e.reset(reset_seed);
+  int t = 0;
+  for (; t < steps; ++t) {
+    const env::StepResult r = e.step(p.mean(x));
+    ep.rewards(t) = r.reward;
+    x = r.observation;
+    if (r.end == env::StepEnd::Fault) {
+      ep.faulted = true;
+      ++t;
+      break;
+    }
+  }
+  ep.rewards.conservativeResize(t);
+  return ep;
+}
+
+void runEval(const EvalOptions& o, const CLI::App& cmd) {
+  if (o.mean && o.stochastic) throw InputError("eval: --mean and --stochastic exclude each other");
+  const PolicyFile pf = loadPolicyFile(o.policy);
+
+  std::unique_ptr<env::Env> environment;
+  std::string urdf;
+  std::optional<policy::GaussianPolicy> pol;
+  if (pf.toy() && o.urdf.empty()) {
+    environment = std::make_unique<env::ToyCrawlerEnv>();
+    urdf = "(toy)";
+    const policy::PolicyShape shape{environment->spaces().observation.size(),
+                                    environment->spaces().action.size()};
+    if (!(pf.shape == shape))
+      throw InputError(o.policy + ": policy for S = " + std::to_string(pf.shape.observation_size) +
+                       ", J = " + std::to_string(pf.shape.action_size) +
+                       ", but the toy env has S = " + std::to_string(shape.observation_size) +
+                       ", J = " + std::to_string(shape.action_size));
+    try {
+      pol.emplace(pf.shape, pf.theta);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(o.policy + ": " + e.what());
+    }
+  } else {
+    urdf = resolvePolicyUrdf(o.policy, pf, o.urdf);
+    auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf));
+    pol.emplace(policyForModel(pf, o.policy, *model, urdf));
+    environment = std::make_unique<env::CrawlerEnv>(model);
+  }
+  if (!pf.env.empty() && pf.env != environment->describe())
+    std::fprintf(stderr, "crawler: warning: %s was trained on \"%s\", evaluating on \"%s\"\n",
+                 o.policy.c_str(), pf.env.c_str(), environment->describe().c_str());
+
+  const fs::path dir(o.out);
+  if (!o.out.empty()) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir))
+      throw InputError(dir.string() + ": cannot create output folder: " +
+                       (ec ? ec.message() : std::string("not a directory")));
+  }
+
+  // As Learner::evaluate: per episode a reset seed, then the actions, from one stream.
+  policy::Rng rng(policy::mixSeed(o.seed, kEvalCommandStream));
+  std::vector<double> values;
+  std::uint64_t env_steps = 0;
+  int faulted = 0;
+  for (int k = 0; k < o.episodes; ++k) {
+    const std::uint64_t reset_seed = rng();
+    const env::Episode ep = o.mean
+                                ? runMeanEpisode(*environment, *pol, o.steps, reset_seed)
+                                : learn::runEpisode(*environment, *pol, o.steps, reset_seed, rng);
+    values.push_back(ep.meanReward());
+    env_steps += static_cast<std::uint64_t>(ep.length());
+    faulted += ep.faulted ? 1 : 0;
+  }
+  const double n = static_cast<double>(values.size());
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  const double mean = sum / n;
+  double sq = 0.0;
+  for (double v : values) sq += (v - mean) * (v - mean);
+  const double sd = values.size() > 1 ? std::sqrt(sq / (n - 1.0)) : 0.0;
+  const double lo = *std::min_element(values.begin(), values.end());
+  const double hi = *std::max_element(values.begin(), values.end());
+  const std::string unit = environment->rewardUnit();
+  const char* mode = o.mean ? "mean action" : "sampled actions";
+
+  if (!o.quiet) {
+    std::printf("eval %s on %s: %d episodes x %d steps, %s, seed %llu\n", o.policy.c_str(),
+                environment->describe().c_str(), o.episodes, o.steps, mode,
+                static_cast<unsigned long long>(o.seed));
+    std::printf(
+        "episode value (mean reward per step): mean %.4f %s, sd %.4f (sample, n = %d), "
+        "min %.4f, max %.4f\n",
+        mean, unit.c_str(), sd, o.episodes, lo, hi);
+    std::printf("env steps %llu (%d faulted episode%s)", static_cast<unsigned long long>(env_steps),
+                faulted, faulted == 1 ? "" : "s");
+    if (pf.final_eval_mean)
+      std::printf("; training's last evaluation %.4f +- %.4f %s", *pf.final_eval_mean,
+                  pf.final_eval_std.value_or(std::nan("")), unit.c_str());
+    std::printf("\n");
+  }
+  if (!o.out.empty()) {
+    json j{{"command", "eval"},
+           {"policy", o.policy},
+           {"urdf", urdf},
+           {"env", environment->describe()},
+           {"unit", unit},
+           {"mode", o.mean ? "mean" : "sampled"},
+           {"seed", o.seed},
+           {"episodes", o.episodes},
+           {"episode_steps", o.steps},
+           {"mean", mean},
+           {"std", sd},
+           {"min", lo},
+           {"max", hi},
+           {"env_steps", env_steps},
+           {"faulted_episodes", faulted},
+           {"values", values},
+           {"options", optionsJson(cmd)},
+           {"command_line", commandLine()},
+           {"version", programVersion()}};
+    writeTextAtomic(dir / "eval.json", j.dump(2) + "\n");
+    writeOptionsFile(dir, cmd);
+    if (!o.quiet) std::printf("wrote %s\n", (dir / "eval.json").string().c_str());
+  }
+}
+
+}  // namespace
+
+void addEvalCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "eval",
+      "Run a saved policy (DIR/policy.json) for K episodes and print the mean, sample sd, min "
+      "and max of its episode value (mean reward per step)");
+  auto o = std::make_shared<EvalOptions>();
+  cmd->add_option("--policy", o->policy, "policy file written by `crawler train` (DIR/policy.json)")
+      ->required();
+  cmd->add_option("--urdf", o->urdf,
+                  "URDF robot (default: the one named in the policy file, as `crawler render`)");
+  cmd->add_option("--episodes", o->episodes, "K: episodes")
+      ->check(CLI::Range(1, 10000000))
+      ->capture_default_str();
+  cmd->add_option("--steps", o->steps, "M: steps (decisions) per episode")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of the episodes' reset seeds and action noise")
+      ->capture_default_str();
+  cmd->add_flag("--mean", o->mean,
+                "take the policy's mean action (default: sample actions, as training's "
+                "evaluation records do)");
+  cmd->add_flag("--stochastic", o->stochastic, "sample actions from the policy (the default)");
+  cmd->add_option("--out", o->out, "also write DIR/eval.json and DIR/options.toml");
+  cmd->add_flag("--quiet", o->quiet, "no summary lines");
+  cmd->callback([o, cmd] { runEval(*o, *cmd); });
+}
+
+}  // namespace crawler::app

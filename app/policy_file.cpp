@@ -1,0 +1,121 @@
+#include "policy_file.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+
+namespace crawler::app {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+PolicyFile loadPolicyFile(const std::string& path) {
+  if (fs::is_directory(path)) throw InputError(path + ": is a folder, not a policy file");
+  std::ifstream f(path);
+  if (!f) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  json j;
+  try {
+    j = json::parse(f);
+  } catch (const json::exception& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+  auto bad = [&](const std::string& why) { return InputError(path + ": " + why); };
+  if (!j.is_object()) throw bad("not a policy file (expected a JSON object)");
+  if (j.contains("format") && j["format"] != "crawler-policy-1")
+    throw bad("unknown format " + j["format"].dump() + " (expected \"crawler-policy-1\")");
+  PolicyFile p;
+  for (const char* key : {"observation_size", "action_size"})
+    if (!j.contains(key) || !j[key].is_number_integer() || j[key].get<long long>() < 1 ||
+        j[key].get<long long>() > 10000)
+      throw bad(std::string("missing or bad '") + key + "' (an integer in [1, 10000])");
+  p.shape = {j["observation_size"].get<int>(), j["action_size"].get<int>()};
+  std::vector<double> values;
+  if (j.contains("parameters_hex") && j["parameters_hex"].is_array()) {
+    // Exact: the hex floats `crawler train` writes next to the decimal ones.
+    for (const json& v : j["parameters_hex"]) {
+      if (!v.is_string()) throw bad("'parameters_hex' holds a non-string");
+      const std::string s = v.get<std::string>();
+      char* end = nullptr;
+      const double d = std::strtod(s.c_str(), &end);
+      if (end == s.c_str() || *end != '\0') throw bad("'parameters_hex' value '" + s + "'");
+      values.push_back(d);
+    }
+  } else if (j.contains("parameters") && j["parameters"].is_array()) {
+    for (const json& v : j["parameters"]) {
+      if (!v.is_number()) throw bad("'parameters' holds a non-number");
+      values.push_back(v.get<double>());
+    }
+  } else {
+    throw bad("missing 'parameters'");
+  }
+  if (static_cast<long long>(values.size()) != p.shape.parameterCount())
+    throw bad("has " + std::to_string(values.size()) +
+              " parameters, (2S+1)*J = " + std::to_string(p.shape.parameterCount()) +
+              " expected for S = " + std::to_string(p.shape.observation_size) +
+              ", J = " + std::to_string(p.shape.action_size));
+  p.theta =
+      Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  if (j.contains("urdf") && j["urdf"].is_string()) p.urdf = j["urdf"].get<std::string>();
+  if (j.contains("env") && j["env"].is_string()) p.env = j["env"].get<std::string>();
+  if (j.contains("seed") && j["seed"].is_number_unsigned()) p.seed = j["seed"].get<std::uint64_t>();
+  if (j.contains("final_eval_mean") && j["final_eval_mean"].is_number())
+    p.final_eval_mean = j["final_eval_mean"].get<double>();
+  if (j.contains("final_eval_std") && j["final_eval_std"].is_number())
+    p.final_eval_std = j["final_eval_std"].get<double>();
+  return p;
+}
+
+std::string resolvePolicyUrdf(const std::string& policy_path, const PolicyFile& pf,
+                              const std::string& urdf_override) {
+  if (!urdf_override.empty()) return urdf_override;
+  if (pf.urdf.empty() || pf.toy())
+    throw InputError(policy_path + ": trained on the toy env, not a URDF; pass --urdf URDF");
+  const fs::path named(pf.urdf);
+  if (fs::exists(named)) return named.string();
+  const fs::path beside = fs::path(policy_path).parent_path() / named;
+  if (named.is_relative() && fs::exists(beside)) return beside.string();
+  throw InputError(policy_path + ": names URDF " + pf.urdf +
+                   ", which does not exist here; pass --urdf URDF");
+}
+
+policy::GaussianPolicy policyForModel(const PolicyFile& pf, const std::string& policy_path,
+                                      const robot::RobotModel& model, const std::string& urdf) {
+  const policy::PolicyShape model_shape{model.observationSize(), model.actionSize()};
+  if (!(pf.shape == model_shape))
+    throw InputError(policy_path + ": policy for S = " + std::to_string(pf.shape.observation_size) +
+                     ", J = " + std::to_string(pf.shape.action_size) + ", but " + urdf +
+                     " has S = " + std::to_string(model_shape.observation_size) +
+                     ", J = " + std::to_string(model_shape.action_size));
+  try {
+    return policy::GaussianPolicy(pf.shape, pf.theta);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(policy_path + ": " + e.what());
+  }
+}
+
+void writeTextAtomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    f << text;
+    f.flush();
+    if (!f) throw std::runtime_error(tmp.string() + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+
+std::string hexDouble(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%a", v);
+  return buf;
+}
+
+}  // namespace crawler::app
