@@ -47,14 +47,14 @@ void addExperimentCommand(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   auto* preset = cmd->add_option("--preset", o->preset, "preset name in assets/experiments/ (figure5, quick, episode-length)");
-  cmd->add_option("--config", o->config, "experiment config file (JSON)")->excludes(preset);
+  cmd->add_option("--config", o->config, "experiment config file (JSON, as the presets; not the --options file)")->excludes(preset);
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_option("--trials", o->trials, "override the number of trials")->check(CLI::Range(1, 10000));
   cmd->add_option("--steps", o->steps, "override the env-step budget per run")->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
   cmd->add_option("--jobs", o->jobs, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_option("--methods", o->methods, "run only these methods of the preset");
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
-  cmd->callback([o] {
+  cmd->callback([o, cmd] {
     if (o->preset.empty() && o->config.empty()) throw InputError("give --preset NAME or --config FILE");
     const std::string path = o->config.empty() ? presetPath(o->preset) : o->config;
     experiment::ExperimentConfig c = experiment::loadExperimentConfig(path);
@@ -71,6 +71,13 @@ void addExperimentCommand(CLI::App& app) {
         if (!found) throw InputError(path + ": no method '" + w + "' in this experiment");
       }
       c.methods = kept;
+    }
+    {
+      // DIR/options.toml: this command's options (the experiment itself is in DIR/config.json).
+      std::error_code ec;
+      fs::create_directories(o->out, ec);
+      if (ec) throw InputError(o->out + ": cannot create output folder: " + ec.message());
+      writeOptionsFile(o->out, *cmd);
     }
     const int jobs = o->jobs ? o->jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     const bool quiet = o->quiet;
