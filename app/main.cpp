@@ -73,14 +73,17 @@ std::vector<OptionValue> effectiveOptions(const CLI::App& cmd) {
       // A flag: true when it is in effect, the way an options file says it (`no-labels = true`
       // means --no-labels was given, whatever variable it clears).
       v.kind = Kind::Flag;
-      const std::string stored = opt->count() > 0 ? opt->results().back() : opt->get_default_str();
-      bool value = false, on = true;
-      try {
-        value = !stored.empty() && CLI::detail::to_flag_value(stored) > 0;
-        on = CLI::detail::to_flag_value(opt->get_flag_value(v.name, "true")) > 0;
-      } catch (const std::exception&) {
+      bool in_effect = false;  // not given: off
+      if (opt->count() > 0) {
+        try {
+          // The stored result is the variable's value; `on` is what giving the flag stores.
+          const bool value = CLI::detail::to_flag_value(opt->results().back()) > 0;
+          const bool on = CLI::detail::to_flag_value(opt->get_flag_value(v.name, "true")) > 0;
+          in_effect = value == on;
+        } catch (const std::exception&) {
+        }
       }
-      v.values = {value == on ? "true" : "false"};
+      v.values = {in_effect ? "true" : "false"};
     } else if (opt->get_items_expected_max() > 1) {
       v.kind = Kind::List;
       if (opt->count() > 0) v.values = opt->reduced_results();

@@ -11,4 +11,10 @@ if(TARGET crawler)
                LIBS crawler_learn nlohmann_json::nlohmann_json)
   target_compile_definitions(kill_resume_test PRIVATE CRAWLER_EXE="$<TARGET_FILE:crawler>")
   add_dependencies(kill_resume_test crawler)
+
+  # Exit codes and one-line errors, crawler eval, --options files and options.toml round trips,
+  # the training progress line on a pipe and on a pseudo-terminal (forkpty: libutil)
+  crawler_test(cli_exit_test SOURCES cli_exit_test.cpp LIBS util nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_exit_test PRIVATE CRAWLER_EXE="$<TARGET_FILE:crawler>")
+  add_dependencies(cli_exit_test crawler)
 endif()

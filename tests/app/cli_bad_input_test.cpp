@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -99,6 +100,11 @@ Outcome crawler(const std::vector<std::string>& args, double guard_seconds = 120
 struct BadFile {
   std::string file, fragment;
 };
+
+// Readable in test listings (ctest names) instead of gtest's byte dump.
+void PrintTo(const BadFile& b, std::ostream* os) {
+  *os << b.file;
+}
 
 std::vector<BadFile> badFiles() {
   std::vector<BadFile> out;

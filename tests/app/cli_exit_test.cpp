@@ -1,0 +1,612 @@
+// The `crawler` program as a user meets it, run as a real process: exit codes (0 ok, 2 bad
+// input or usage, one line on stderr), `crawler eval`, the options file (--options FILE.toml)
+// and the options.toml every run folder gets (fed back, it repeats the run), and the training
+// progress line (in place with '\r' on a terminal, absent when stdout is a pipe).
+#include <fcntl.h>
+#include <poll.h>
+#include <pty.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+const fs::path kWork = fs::path(CRAWLER_BINARY_DIR) / "cli_exit_test";
+const std::string kUrdf = std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler.urdf";
+const std::string kArm3 = std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler_arm3.urdf";
+
+struct Outcome {
+  bool exited = false;  // by exit(), not by a signal or the hang guard
+  int code = -1;
+  bool hung = false;
+  std::string out, err;  // err is empty on a terminal (it shares out)
+};
+
+std::vector<char*> argvOf(std::vector<std::string>& s) {
+  std::vector<char*> v;
+  for (auto& a : s) v.push_back(a.data());
+  v.push_back(nullptr);
+  return v;
+}
+
+// Reads the given fds until every one is at EOF (or errors, as a pty master does when the
+// child has gone) or the deadline passes.
+void drain(const std::vector<std::pair<int, std::string*>>& fds, Clock::time_point deadline,
+           bool* hung) {
+  std::vector<bool> open(fds.size(), true);
+  auto anyOpen = [&] {
+    for (bool o : open)
+      if (o) return true;
+    return false;
+  };
+  while (anyOpen()) {
+    if (Clock::now() > deadline) {
+      *hung = true;
+      return;
+    }
+    std::vector<pollfd> p;
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < fds.size(); ++i)
+      if (open[i]) p.push_back({fds[i].first, POLLIN, 0}), idx.push_back(i);
+    if (::poll(p.data(), p.size(), 100) <= 0) continue;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      if (!(p[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      char buf[4096];
+      const ssize_t n = ::read(p[k].fd, buf, sizeof buf);
+      if (n > 0)
+        fds[idx[k]].second->append(buf, static_cast<std::size_t>(n));
+      else
+        open[idx[k]] = false;
+    }
+  }
+}
+
+void reap(pid_t pid, bool hung, Outcome& r) {
+  int status = 0;
+  if (hung) ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  r.hung = hung;
+  r.exited = !hung && WIFEXITED(status);
+  r.code = r.exited ? WEXITSTATUS(status) : -1;
+}
+
+// CRAWLER_EXE with `args`; stdout and stderr are pipes, stdin /dev/null.
+Outcome crawler(const std::vector<std::string>& args, double guard_seconds = 300.0) {
+  std::vector<std::string> s{CRAWLER_EXE};
+  s.insert(s.end(), args.begin(), args.end());
+  std::vector<char*> argv = argvOf(s);
+  int out[2], err[2];
+  if (::pipe(out) != 0 || ::pipe(err) != 0) return {};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int in = ::open("/dev/null", O_RDONLY);
+    ::dup2(in, 0);
+    ::dup2(out[1], 1);
+    ::dup2(err[1], 2);
+    ::close(out[0]);
+    ::close(err[0]);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ::close(out[1]);
+  ::close(err[1]);
+  Outcome r;
+  bool hung = false;
+  drain({{out[0], &r.out}, {err[0], &r.err}},
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(guard_seconds)),
+        &hung);
+  ::close(out[0]);
+  ::close(err[0]);
+  reap(pid, hung, r);
+  return r;
+}
+
+// The same on a pseudo-terminal (stdin, stdout and stderr), 160 columns wide.
+Outcome crawlerOnTerminal(const std::vector<std::string>& args, double guard_seconds = 300.0) {
+  std::vector<std::string> s{CRAWLER_EXE};
+  s.insert(s.end(), args.begin(), args.end());
+  std::vector<char*> argv = argvOf(s);
+  winsize ws{};
+  ws.ws_row = 40;
+  ws.ws_col = 160;
+  int master = -1;
+  const pid_t pid = ::forkpty(&master, nullptr, nullptr, &ws);
+  if (pid == 0) {
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  Outcome r;
+  if (pid < 0) return r;
+  bool hung = false;
+  drain({{master, &r.out}},
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(guard_seconds)),
+        &hung);
+  ::close(master);
+  reap(pid, hung, r);
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void writeFile(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+std::string show(const std::vector<std::string>& args) {
+  std::string s = "crawler";
+  for (const auto& a : args) s += " " + a;
+  return s;
+}
+
+// The contract for bad input and usage: exit 2, one line on stderr with `fragment` in it.
+void expectOneLineError(const Outcome& r, const std::string& fragment, const std::string& what) {
+  ASSERT_FALSE(r.hung) << what;
+  ASSERT_TRUE(r.exited) << what;
+  EXPECT_EQ(r.code, 2) << what << "\nstderr: " << r.err;
+  ASSERT_FALSE(r.err.empty()) << what;
+  EXPECT_EQ(r.err.rfind("crawler: error: ", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << what << ": not one line:\n" << r.err;
+  EXPECT_NE(r.err.find(fragment), std::string::npos) << what << ": no '" << fragment << "' in\n"
+                                                     << r.err;
+}
+
+void expectOk(const Outcome& r, const std::string& what) {
+  ASSERT_FALSE(r.hung) << what;
+  ASSERT_TRUE(r.exited && r.code == 0) << what << " exit " << r.code << "\nstderr: " << r.err;
+}
+
+// One small training run shared by the tests below (robots/crawler.urdf, seed 7), in a folder
+// of this process (ctest runs tests in parallel processes), removed at exit.
+const fs::path kRunA = kWork / ("run_a_" + std::to_string(::getpid()));
+
+class RemoveRunA : public ::testing::Environment {
+ public:
+  void TearDown() override { fs::remove_all(kRunA); }
+};
+const auto* const kRemoveRunA = ::testing::AddGlobalTestEnvironment(new RemoveRunA);
+
+const fs::path& trainedRun() {
+  static const fs::path dir = [] {
+    const fs::path d = kRunA;
+    fs::remove_all(d);
+    const std::vector<std::string> args{
+        "train", "--urdf",     kUrdf, "--steps", "1000", "--eval-every", "500",      "--population",
+        "12",    "--children", "4",   "--seed",  "7",    "--out",        d.string(), "--quiet"};
+    const Outcome r = crawler(args);
+    EXPECT_TRUE(r.exited && r.code == 0) << show(args) << "\n" << r.err;
+    return d;
+  }();
+  return dir;
+}
+
+// ---- help and usage errors ----
+
+TEST(Help, ProgramAndEverySubcommandHelpExitZero) {
+  for (const std::vector<std::string>& args :
+       std::vector<std::vector<std::string>>{{"--help"},
+                                             {"--version"},
+                                             {"inspect", "--help"},
+                                             {"gait", "--help"},
+                                             {"train", "--help"},
+                                             {"eval", "--help"},
+                                             {"experiment", "--help"},
+                                             {"render", "--help"}}) {
+    const Outcome r = crawler(args);
+    expectOk(r, show(args));
+    EXPECT_TRUE(r.err.empty()) << show(args) << ": " << r.err;
+    EXPECT_FALSE(r.out.empty()) << show(args);
+    if (args.size() == 2) {
+      EXPECT_NE(r.out.find("Usage:"), std::string::npos) << r.out;
+      EXPECT_NE(r.out.find("--options FILE.toml " + args[0]), std::string::npos)
+          << show(args) << ": the help does not mention the options file:\n"
+          << r.out;
+    }
+  }
+}
+
+struct UsageCase {
+  std::string name;
+  std::vector<std::string> args;
+  std::string fragment;  // expected in the one stderr line
+};
+
+void PrintTo(const UsageCase& c, std::ostream* os) {
+  *os << show(c.args);
+}
+
+class UsageError : public ::testing::TestWithParam<UsageCase> {};
+
+TEST_P(UsageError, ExitsTwoWithOneLine) {
+  expectOneLineError(crawler(GetParam().args), GetParam().fragment, show(GetParam().args));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, UsageError,
+    ::testing::Values(
+        UsageCase{"steps_not_a_number",
+                  {"train", "--steps", "abc", "--urdf", kUrdf, "--out", "unused"},
+                  "--steps = abc"},
+        UsageCase{"unknown_subcommand", {"frobnicate"}, "unknown subcommand 'frobnicate'"},
+        UsageCase{"unknown_flag", {"train", "--bogus"}, "'--bogus'"},
+        UsageCase{"unknown_flag_with_required_given",
+                  {"train", "--urdf", kUrdf, "--out", "unused", "--steps", "5", "--bogus"},
+                  "--bogus"},
+        UsageCase{"missing_required_flag", {"train", "--urdf", kUrdf}, "--steps is required"},
+        UsageCase{"no_subcommand", {}, "subcommand is required"},
+        UsageCase{"eval_without_policy", {"eval"}, "--policy is required"},
+        UsageCase{
+            "eval_zero_episodes", {"eval", "--policy", "p.json", "--episodes", "0"}, "--episodes"},
+        UsageCase{"render_width_out_of_range",
+                  {"render", "--urdf", kUrdf, "--out", "unused", "--width", "5"},
+                  "--width"},
+        UsageCase{"options_without_file", {"train", "--options"}, "--options"}),
+    [](const ::testing::TestParamInfo<UsageCase>& p) { return p.param.name; });
+
+// ---- crawler eval ----
+
+TEST(Eval, MissingPolicyIsOneLineNamingTheFile) {
+  const std::string p = (kWork / "no_such_run" / "policy.json").string();
+  expectOneLineError(crawler({"eval", "--policy", p}), p + ": cannot open", "missing");
+}
+
+TEST(Eval, CorruptPolicyIsOneLineNamingTheFile) {
+  const fs::path dir = kWork / "corrupt";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"{\"format\": \"crawler-policy-1\", \"observation_size\": 3,", "not valid JSON"},
+      {"{}", "'observation_size'"},
+      {"[1, 2, 3]", "not a policy file"},
+      {"{\"observation_size\": 3, \"action_size\": 2, \"parameters\": [1, 2]}", "has 2 parameters"},
+      {"{\"observation_size\": 3, \"action_size\": 2, \"parameters_hex\": [\"zz\"]}",
+       "'parameters_hex' value 'zz'"}};
+  int k = 0;
+  for (const auto& [text, fragment] : cases) {
+    const fs::path p = dir / ("policy_" + std::to_string(k++) + ".json");
+    writeFile(p, text);
+    expectOneLineError(crawler({"eval", "--policy", p.string()}), p.string() + ": ", text);
+    expectOneLineError(crawler({"eval", "--policy", p.string()}), fragment, text);
+  }
+  expectOneLineError(crawler({"eval", "--policy", dir.string()}), dir.string() + ": is a folder",
+                     "a folder");
+}
+
+TEST(Eval, PolicyForAnotherRobotIsOneLineError) {
+  const std::string p = (trainedRun() / "policy.json").string();
+  expectOneLineError(crawler({"eval", "--policy", p, "--urdf", kArm3}),
+                     p + ": policy for S = 3, J = 2, but " + kArm3 + " has S = 4, J = 3", "arm3");
+}
+
+// Parses "mean X UNIT" from eval's summary line.
+double printedMean(const std::string& out) {
+  std::smatch m;
+  const std::regex re(
+      "episode value \\(mean reward per step\\): mean (-?[0-9.]+) cm/step, sd "
+      "(-?[0-9.]+)");
+  if (!std::regex_search(out, m, re)) return std::nan("");
+  return std::stod(m[1]);
+}
+
+TEST(Eval, HappyPathPrintsMeanAndWritesEvalJson) {
+  const std::string p = (trainedRun() / "policy.json").string();
+  const fs::path out = kWork / "eval_happy";
+  fs::remove_all(out);
+  const Outcome r = crawler({"eval", "--policy", p, "--episodes", "5", "--steps", "10", "--seed",
+                             "3", "--out", out.string()});
+  expectOk(r, "eval");
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const double mean = printedMean(r.out);
+  ASSERT_TRUE(std::isfinite(mean)) << r.out;
+  EXPECT_NE(r.out.find("sampled actions"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("env steps 50"), std::string::npos) << r.out;
+
+  const json j = json::parse(slurp(out / "eval.json"));
+  EXPECT_EQ(j["episodes"], 5);
+  EXPECT_EQ(j["episode_steps"], 10);
+  EXPECT_EQ(j["mode"], "sampled");
+  EXPECT_EQ(j["unit"], "cm/step");
+  EXPECT_EQ(j["seed"], 3u);
+  ASSERT_EQ(j["values"].size(), 5u);
+  double sum = 0.0, lo = 1e300, hi = -1e300;
+  for (double v : j["values"]) sum += v, lo = std::min(lo, v), hi = std::max(hi, v);
+  const double m = sum / 5.0;
+  double sq = 0.0;
+  for (double v : j["values"]) sq += (v - m) * (v - m);
+  EXPECT_NEAR(j["mean"].get<double>(), m, 1e-12);
+  EXPECT_NEAR(j["std"].get<double>(), std::sqrt(sq / 4.0), 1e-12);  // sample sd
+  EXPECT_EQ(j["min"].get<double>(), lo);
+  EXPECT_EQ(j["max"].get<double>(), hi);
+  EXPECT_EQ(j["env_steps"], 50u);
+  EXPECT_NEAR(mean, m, 6e-5) << "printed mean vs eval.json";
+  EXPECT_EQ(j["options"]["seed"], 3u);
+  EXPECT_EQ(j["options"]["episodes"], 5);
+  EXPECT_EQ(j["options"]["mean"], false);
+  EXPECT_NE(j["command_line"].get<std::string>().find("eval --policy"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "options.toml"));
+  EXPECT_FALSE(fs::exists(out / "eval.json.tmp"));
+
+  // The same seed gives the same episodes; another seed others.
+  const Outcome again = crawler(
+      {"eval", "--policy", p, "--episodes", "5", "--steps", "10", "--seed", "3", "--quiet"});
+  expectOk(again, "eval again");
+  EXPECT_TRUE(again.out.empty()) << "--quiet printed:\n" << again.out;
+  const Outcome other =
+      crawler({"eval", "--policy", p, "--episodes", "5", "--steps", "10", "--seed", "4"});
+  expectOk(other, "eval seed 4");
+  EXPECT_NE(printedMean(other.out), mean) << "seed 4 gave the same mean as seed 3";
+}
+
+TEST(Eval, MeanActionIsDeterministic) {
+  const std::string p = (trainedRun() / "policy.json").string();
+  const fs::path out = kWork / "eval_mean";
+  const Outcome r =
+      crawler({"eval", "--policy", p, "--episodes", "3", "--mean", "--out", out.string()});
+  expectOk(r, "eval --mean");
+  EXPECT_NE(r.out.find("mean action"), std::string::npos) << r.out;
+  const json j = json::parse(slurp(out / "eval.json"));
+  EXPECT_EQ(j["mode"], "mean");
+  EXPECT_EQ(j["std"].get<double>(), 0.0) << "CrawlerEnv is deterministic";
+  EXPECT_EQ(j["min"].get<double>(), j["max"].get<double>());
+  expectOneLineError(crawler({"eval", "--policy", p, "--mean", "--stochastic"}),
+                     "--mean and --stochastic exclude each other", "both");
+}
+
+TEST(Eval, ToyPolicyRunsOnTheToyEnv) {
+  const fs::path run = kWork / "run_toy";
+  fs::remove_all(run);
+  expectOk(crawler({"train", "--toy", "--steps", "300", "--eval-every", "300", "--population", "5",
+                    "--children", "2", "--out", run.string(), "--quiet"}),
+           "train --toy");
+  const Outcome r =
+      crawler({"eval", "--policy", (run / "policy.json").string(), "--episodes", "4"});
+  expectOk(r, "eval toy");
+  EXPECT_NE(r.out.find("mean "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("env steps 80"), std::string::npos) << r.out;
+}
+
+// ---- the options file ----
+
+// `name = value` lines of an options.toml, without comments.
+std::vector<std::string> settings(const std::string& toml) {
+  std::vector<std::string> out;
+  for (const std::string& l : lines(toml))
+    if (!l.empty() && l[0] != '#') out.push_back(l);
+  return out;
+}
+
+TEST(OptionsFile, TrainWritesEveryOptionAndTheFileRepeatsTheRun) {
+  const fs::path a = trainedRun(), b = kWork / "run_b", c = kWork / "run_c";
+  const std::string toml = slurp(a / "options.toml");
+  ASSERT_FALSE(toml.empty()) << "no " << a / "options.toml";
+  EXPECT_FALSE(fs::exists(a / "options.toml.tmp"));
+  const std::vector<std::string> s = settings(toml);
+  ASSERT_FALSE(s.empty());
+  EXPECT_EQ(s.front(), "[train]");
+  for (const char* expected :
+       {"seed = 7", "population = 12", "children = 4", "steps = 1000", "eval-every = 500",
+        "method = \"ga-is\"",  // a default
+        "episode-steps = 20", "estimator = \"shelton\"", "resume = false", "quiet = true"})
+    EXPECT_NE(std::find(s.begin(), s.end(), expected), s.end()) << expected << " not in\n" << toml;
+  EXPECT_NE(toml.find("# command crawler train --urdf"), std::string::npos) << toml;
+  EXPECT_NE(toml.find("# version "), std::string::npos) << toml;
+
+  // Fed back, it repeats the run exactly.
+  fs::remove_all(b);
+  expectOk(crawler({"--options", (a / "options.toml").string(), "train", "--out", b.string()}),
+           "train from options.toml");
+  EXPECT_EQ(slurp(a / "curve.csv"), slurp(b / "curve.csv"));
+  EXPECT_EQ(slurp(a / "checkpoint.bin"), slurp(b / "checkpoint.bin"));
+  const json pa = json::parse(slurp(a / "policy.json")), pb = json::parse(slurp(b / "policy.json"));
+  EXPECT_EQ(pa["parameters_hex"], pb["parameters_hex"]);
+  EXPECT_EQ(pb["seed"], 7u);
+  // ... and writes the same options but for --out.
+  std::vector<std::string> sb = settings(slurp(b / "options.toml"));
+  std::vector<std::string> sa = s;
+  for (auto* v : {&sa, &sb})
+    v->erase(std::remove_if(v->begin(), v->end(),
+                            [](const std::string& l) { return l.rfind("out = ", 0) == 0; }),
+             v->end());
+  EXPECT_EQ(sa, sb);
+
+  // Flags override the file, also given after the subcommand.
+  fs::remove_all(c);
+  expectOk(crawler({"train", "--options", (a / "options.toml").string(), "--out", c.string(),
+                    "--seed", "8", "--steps", "600"}),
+           "train from options.toml with overrides");
+  const std::vector<std::string> sc = settings(slurp(c / "options.toml"));
+  EXPECT_NE(std::find(sc.begin(), sc.end(), "seed = 8"), sc.end());
+  EXPECT_NE(std::find(sc.begin(), sc.end(), "steps = 600"), sc.end());
+  EXPECT_NE(std::find(sc.begin(), sc.end(), "population = 12"), sc.end());
+  EXPECT_EQ(json::parse(slurp(c / "policy.json"))["seed"], 8u);
+}
+
+TEST(OptionsFile, EvalRoundTrip) {
+  const std::string p = (trainedRun() / "policy.json").string();
+  const fs::path e1 = kWork / "eval_rt1", e2 = kWork / "eval_rt2";
+  expectOk(crawler({"eval", "--policy", p, "--episodes", "4", "--steps", "8", "--seed", "11",
+                    "--out", e1.string(), "--quiet"}),
+           "eval");
+  expectOk(crawler({"--options", (e1 / "options.toml").string(), "eval", "--out", e2.string()}),
+           "eval from options.toml");
+  const json j1 = json::parse(slurp(e1 / "eval.json")), j2 = json::parse(slurp(e2 / "eval.json"));
+  EXPECT_EQ(j1["values"], j2["values"]);
+  EXPECT_EQ(j2["episodes"], 4);
+  EXPECT_EQ(j2["seed"], 11u);
+}
+
+TEST(OptionsFile, HandWrittenFileWithSeveralSections) {
+  const fs::path f = kWork / "hand" / "options.toml", out = kWork / "eval_hand";
+  writeFile(f, "# my settings\n[eval]\npolicy = \"" + (trainedRun() / "policy.json").string() +
+                   "\"\nepisodes = 3\nsteps = 6\nmean = true\n\n[train]\nsteps = 99\n");
+  const Outcome r = crawler({"--options", f.string(), "eval", "--out", out.string()});
+  expectOk(r, "eval from a hand-written file");
+  const json j = json::parse(slurp(out / "eval.json"));
+  EXPECT_EQ(j["episodes"], 3);
+  EXPECT_EQ(j["episode_steps"], 6);
+  EXPECT_EQ(j["mode"], "mean");
+}
+
+TEST(OptionsFile, RenderJsonHoldsTheEffectiveOptionsAndSeed) {
+  const fs::path out = kWork / "render_rest";
+  fs::remove_all(out);
+  expectOk(crawler({"render", "--urdf", kUrdf, "--out", out.string(), "--width", "64", "--height",
+                    "48", "--seed", "5", "--quiet"}),
+           "render");
+  const json j = json::parse(slurp(out / "render.json"));
+  EXPECT_EQ(j["seed"], 5u);
+  const json& o = j["options"];
+  EXPECT_EQ(o["seed"], 5u);
+  EXPECT_EQ(o["width"], 64);
+  EXPECT_EQ(o["height"], 48);
+  EXPECT_EQ(o["frames"], 150);  // a default
+  EXPECT_EQ(o["fps"], 30.0);
+  EXPECT_EQ(o["no-labels"], false);
+  EXPECT_EQ(o["stochastic"], false);
+  EXPECT_EQ(o["urdf"], kUrdf);
+  EXPECT_TRUE(o["policy"].is_null());
+  EXPECT_NE(j["command_line"].get<std::string>().find("render --urdf"), std::string::npos);
+  const std::string toml = slurp(out / "options.toml");
+  EXPECT_NE(toml.find("[render]\n"), std::string::npos) << toml;
+  EXPECT_NE(toml.find("\nno-labels = false\n"), std::string::npos) << toml;
+  EXPECT_NE(toml.find("\n# policy = (not set)\n"), std::string::npos) << toml;
+
+  // A negated flag survives the round trip: --no-labels is written as `no-labels = true`.
+  const fs::path nl = kWork / "render_no_labels", again = kWork / "render_no_labels_again";
+  expectOk(crawler({"render", "--urdf", kUrdf, "--out", nl.string(), "--width", "64", "--height",
+                    "48", "--no-labels", "--quiet"}),
+           "render --no-labels");
+  EXPECT_NE(slurp(nl / "options.toml").find("\nno-labels = true\n"), std::string::npos);
+  expectOk(
+      crawler({"--options", (nl / "options.toml").string(), "render", "--out", again.string()}),
+      "render from options.toml");
+  EXPECT_EQ(json::parse(slurp(again / "render.json"))["options"]["no-labels"], true);
+  EXPECT_EQ(json::parse(slurp(again / "render.json"))["options"]["width"], 64);
+}
+
+TEST(OptionsFile, ExperimentConfigFlagStillMeansTheExperimentJson) {
+  const std::string missing = (kWork / "no_such_experiment.json").string();
+  expectOneLineError(
+      crawler({"experiment", "--config", missing, "--out", (kWork / "exp").string()}), missing,
+      "experiment --config");
+  // ... also from an options file.
+  const fs::path f = kWork / "exp_options.toml";
+  writeFile(f, "[experiment]\nconfig = \"" + missing + "\"\nout = \"" + (kWork / "exp").string() +
+                   "\"\n");
+  expectOneLineError(crawler({"--options", f.string(), "experiment"}), missing,
+                     "experiment from options file");
+}
+
+struct BadOptionsFile {
+  std::string name, text, fragment;
+};
+
+void PrintTo(const BadOptionsFile& c, std::ostream* os) {
+  *os << c.name;
+}
+
+class BadOptions : public ::testing::TestWithParam<BadOptionsFile> {};
+
+TEST_P(BadOptions, OneLineErrorNamingTheFile) {
+  const fs::path f = kWork / "bad_options" / (GetParam().name + ".toml");
+  fs::remove(f);
+  if (GetParam().name != "missing") writeFile(f, GetParam().text);
+  const Outcome r = crawler(
+      {"--options", f.string(), "train", "--urdf", kUrdf, "--out", (kWork / "never").string()});
+  expectOneLineError(r, f.string() + ": ", GetParam().name);
+  expectOneLineError(r, GetParam().fragment, GetParam().name);
+  EXPECT_FALSE(fs::exists(kWork / "never"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, BadOptions,
+    ::testing::Values(
+        BadOptionsFile{"missing", "", "cannot read the options file"},
+        BadOptionsFile{"unknown_key", "[train]\nsteps = 10\nstepz = 10\n",
+                       "unknown option 'stepz' in section [train]"},
+        BadOptionsFile{"unknown_section", "[trian]\nsteps = 10\n", "unknown section [trian]"},
+        BadOptionsFile{"outside_section", "steps = 10\n", "'steps' is outside a [SUBCOMMAND]"},
+        BadOptionsFile{"bad_number", "[train]\nsteps = abc\n", "--steps = abc"},
+        BadOptionsFile{"out_of_range", "[train]\nsteps = 10\npopulation = 1\n", "--population"},
+        BadOptionsFile{"bad_choice", "[train]\nsteps = 10\nmethod = \"cem\"\n", "--method"},
+        BadOptionsFile{"not_settable", "[train]\nsteps = 10\nhelp = true\n", "help"}),
+    [](const ::testing::TestParamInfo<BadOptionsFile>& p) { return p.param.name; });
+
+// ---- the training progress line ----
+
+std::vector<std::string> progressRun(const std::string& tag) {
+  const fs::path out = kWork / tag;
+  fs::remove_all(out);
+  return {"train",        "--urdf", kUrdf,        "--steps", "2000",  "--eval-every", "500",
+          "--population", "12",     "--children", "4",       "--out", out.string()};
+}
+
+TEST(Progress, PipeGetsRecordLinesAndNoCarriageReturn) {
+  const Outcome r = crawler(progressRun("progress_pipe"));
+  expectOk(r, "train to a pipe");
+  EXPECT_EQ(r.out.find('\r'), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("ETA"), std::string::npos) << r.out;
+  int records = 0;
+  for (const std::string& l : lines(r.out)) records += l.rfind("steps ", 0) == 0;
+  EXPECT_EQ(records, 5) << "one line per evaluation record (0, 520, 1000, 1520, 2000):\n" << r.out;
+  EXPECT_NE(r.out.find("\ndone: "), std::string::npos) << r.out;
+}
+
+TEST(Progress, TerminalGetsALineUpdatedInPlace) {
+  const Outcome r = crawlerOnTerminal(progressRun("progress_tty"));
+  expectOk(r, "train on a terminal");
+  // The terminal turns "\n" into "\r\n"; the progress line's own '\r' is followed by text.
+  bool in_place = false;
+  for (std::size_t i = r.out.find('\r'); i != std::string::npos; i = r.out.find('\r', i + 1))
+    in_place |= i + 1 < r.out.size() && r.out[i + 1] != '\n';
+  EXPECT_TRUE(in_place) << r.out;
+  EXPECT_NE(r.out.find("ETA "), std::string::npos) << r.out;
+  EXPECT_TRUE(
+      std::regex_search(r.out, std::regex("\rsteps [0-9]+/2000 \\([0-9]+%\\)  gen [0-9]+  ")))
+      << r.out;
+  // The record lines are the same as off the terminal.
+  for (const char* record :
+       {"steps        0  eval ", "steps     1000  eval ", "steps     2000  eval ", "done: 2000"})
+    EXPECT_NE(r.out.find(record), std::string::npos) << record << " not in\n" << r.out;
+
+  const Outcome quiet = crawlerOnTerminal([] {
+    auto a = progressRun("progress_tty_quiet");
+    a.push_back("--quiet");
+    return a;
+  }());
+  expectOk(quiet, "train --quiet on a terminal");
+  EXPECT_TRUE(quiet.out.empty()) << quiet.out;
+}
+
+}  // namespace
