@@ -357,9 +357,11 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     s.name = m.name;
     s.steps_to_threshold = firstReaching(curve, result.threshold);
     for (const RunResult* r : runs) {
-      s.trial_steps_to_threshold.push_back(firstReaching(r->records, result.threshold));
-      if (s.trial_steps_to_threshold.back() && *s.trial_steps_to_threshold.back() <= config.steps)
-        ++s.trials_reaching;
+      // a record past the budget (the last iteration's overshoot) does not count
+      std::optional<std::uint64_t> t = firstReaching(r->records, result.threshold);
+      if (t && *t > config.steps) t.reset();
+      s.trial_steps_to_threshold.push_back(t);
+      if (t) ++s.trials_reaching;
     }
     // at the budget, not after an iteration's overshoot (naive-ga-2's first generation alone
     // is N*M = 18000 steps)
