@@ -125,18 +125,32 @@ std::vector<std::uint8_t> encodePng(const Image& image, const PngOptions& option
 }
 
 void writePng(const std::string& path, const Image& image, const PngOptions& options) {
-  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "wb"));
+  // Written to PATH.tmp and renamed: a killed render never leaves a truncated PNG. The file is
+  // opened before encoding, so a bad path fails fast.
+  const std::string tmp = path + ".tmp";
+  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(tmp.c_str(), "wb"));
   if (!f) throw RenderError(path + ": cannot open for writing: " + std::strerror(errno));
   std::vector<std::uint8_t> bytes;
   try {
     bytes = encodePng(image, options);
   } catch (const RenderError& e) {
+    f.reset();
+    std::remove(tmp.c_str());
     throw RenderError(path + ": " + e.what());
   }
-  if (std::fwrite(bytes.data(), 1, bytes.size(), f.get()) != bytes.size())
-    throw RenderError(path + ": write failed: " + std::strerror(errno));
-  if (std::fclose(f.release()) != 0)
-    throw RenderError(path + ": close failed: " + std::strerror(errno));
+  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f.get()) == bytes.size();
+  const int write_errno = errno;
+  const bool closed = std::fclose(f.release()) == 0;
+  if (!written || !closed) {
+    std::remove(tmp.c_str());
+    throw RenderError(path + (written ? ": close failed: " : ": write failed: ") +
+                      std::strerror(written ? errno : write_errno));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::remove(tmp.c_str());
+    throw RenderError(path + ": cannot rename the temporary file into place: " + std::strerror(e));
+  }
 }
 
 Image readPng(const std::string& path) {

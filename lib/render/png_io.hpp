@@ -35,7 +35,8 @@ struct PngOptions {
 };
 
 std::vector<std::uint8_t> encodePng(const Image& image, const PngOptions& options = {});
-// Opens `path` before encoding, so a bad path fails fast. Overwrites an existing file.
+// Atomic: writes PATH.tmp, then renames it to PATH (a killed process leaves no truncated PNG);
+// overwrites an existing file. Opens the file before encoding, so a bad path fails fast.
 void writePng(const std::string& path, const Image& image, const PngOptions& options = {});
 // Any PNG (palette, grey, 16-bit, alpha composited on black) converted to 8-bit RGB.
 Image readPng(const std::string& path);

@@ -47,6 +47,23 @@ TEST(Png, RoundTripKeepsSizeAndPixelsTopDown) {
   EXPECT_EQ(back.at(0, 20)[1], static_cast<std::uint8_t>(20 * 13));
 }
 
+TEST(Png, WritesAtomicallyAndLeavesNoTemporary) {
+  const fs::path d = tempDir("atomic");
+  const std::string path = (d / "a.png").string();
+  writePng(path, pattern(8, 8));
+  writePng(path, pattern(5, 3));  // overwrite: the reader sees the old or the new file, whole
+  EXPECT_EQ(readPng(path).width, 5);
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(d)) files += e.is_regular_file();
+  EXPECT_EQ(files, 1u);
+  // a failed encode (zero-sized image) leaves neither the file nor a temporary
+  const std::string bad = (d / "bad.png").string();
+  EXPECT_THROW(writePng(bad, Image()), RenderError);
+  EXPECT_FALSE(fs::exists(bad));
+  EXPECT_FALSE(fs::exists(bad + ".tmp"));
+}
+
 TEST(Png, BadOutputPathGivesClearError) {
   const std::string path = "/nonexistent_dir_for_crawler_test/frame.png";
   try {
