@@ -158,7 +158,7 @@ std::string figure5Script(const ExperimentResult& r, const ExperimentConfig& c) 
   const std::string& unit = r.reference.unit;
   std::ostringstream g;
   g << "set terminal pngcairo size 1100,650 font 'DejaVu Sans,11'\n"
-       "set output 'figure5.png'\n"
+       "set output 'figure5.png.tmp'\n"
        "set title \"Learning curves: mean over " << c.trials << " trials, band = ±1 sd ("
     << fs::path(c.urdf).filename().string() << ")\"\n"
        "set xlabel 'environment steps (charged)'\n"
@@ -187,7 +187,7 @@ std::string figure5Script(const ExperimentResult& r, const ExperimentConfig& c) 
 std::string figure6Script(const Figure6Data& f, const std::string& unit) {
   std::ostringstream g;
   g << "set terminal pngcairo size 900,550 font 'DejaVu Sans,11'\n"
-       "set output 'figure6.png'\n"
+       "set output 'figure6.png.tmp'\n"
        "set title \"GA-IS generation " << f.generation << " at " << f.env_steps
     << " env steps: children's IS values vs real episodes\"\n"
        "set xlabel 'child'\n"
@@ -460,10 +460,11 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
          << fmt(c.real_max) << '\n';
     writeFileAtomic(fs::path(out) / "figure6.csv", f6.str());
   }
-  std::string why = runGnuplot(out, "figure5.gp", figure5Script(result, config));
+  std::string why = runGnuplot(out, "figure5.gp", figure5Script(result, config), "figure5.png");
   if (!why.empty()) say("figure5.png not drawn: " + why + " (the CSV files are written)");
   if (result.figure6) {
-    why = runGnuplot(out, "figure6.gp", figure6Script(*result.figure6, result.reference.unit));
+    why = runGnuplot(out, "figure6.gp", figure6Script(*result.figure6, result.reference.unit),
+                     "figure6.png");
     if (!why.empty()) say("figure6.png not drawn: " + why + " (figure6.csv is written)");
   }
   return result;

@@ -9,7 +9,7 @@ namespace crawler::experiment {
 bool gnuplotAvailable() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 std::string runGnuplot(const std::string& dir, const std::string& script_name,
-                       const std::string& script) {
+                       const std::string& script, const std::string& output) {
   const std::filesystem::path path = std::filesystem::path(dir) / script_name;
   {
     std::ofstream out(path);
@@ -19,6 +19,11 @@ std::string runGnuplot(const std::string& dir, const std::string& script_name,
   if (!gnuplotAvailable()) return "gnuplot is not installed (apt-get install gnuplot-nox)";
   const std::string cmd = "cd '" + dir + "' && gnuplot '" + script_name + "' 2>'" + script_name + ".log'";
   if (std::system(cmd.c_str()) != 0) return "gnuplot failed, see " + path.string() + ".log";
+  // The script writes OUTPUT.tmp; renamed only once gnuplot succeeded (never a half-drawn PNG).
+  std::error_code ec;
+  const std::filesystem::path png = std::filesystem::path(dir) / output;
+  std::filesystem::rename(png.string() + ".tmp", png, ec);
+  if (ec) return "cannot rename " + png.string() + ".tmp: " + ec.message();
   return "";
 }
 

@@ -122,6 +122,8 @@ TEST(ExperimentIntegration, QuickPresetWritesEveryOutput) {
     EXPECT_GT(fs::file_size(out / "figure5.png"), 1000u);
     EXPECT_GT(fs::file_size(out / "figure6.png"), 1000u);
   }
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path() << ": a temporary file was left";
   std::ifstream sf(out / "summary.json");
   const nlohmann::json s = nlohmann::json::parse(sf);
   for (const char* k : {"threshold", "methods", "speedup_ga_is_vs_naive_ga_1"})
