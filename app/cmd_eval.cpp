@@ -90,10 +90,6 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
     pol.emplace(policyForModel(pf, o.policy, *model, urdf));
     environment = std::make_unique<env::CrawlerEnv>(model);
   }
-  if (!pf.env.empty() && pf.env != environment->describe())
-    std::fprintf(stderr, "crawler: warning: %s was trained on \"%s\", evaluating on \"%s\"\n",
-                 o.policy.c_str(), pf.env.c_str(), environment->describe().c_str());
-
   const fs::path dir(o.out);
   if (!o.out.empty()) {
     std::error_code ec;
@@ -149,6 +145,7 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
            {"policy", o.policy},
            {"urdf", urdf},
            {"env", environment->describe()},
+           {"trained_on", pf.env.empty() ? json(nullptr) : json(pf.env)},
            {"unit", unit},
            {"mode", o.mean ? "mean" : "sampled"},
            {"seed", o.seed},

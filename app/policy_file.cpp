@@ -76,8 +76,9 @@ PolicyFile loadPolicyFile(const std::string& path) {
 std::string resolvePolicyUrdf(const std::string& policy_path, const PolicyFile& pf,
                               const std::string& urdf_override) {
   if (!urdf_override.empty()) return urdf_override;
-  if (pf.urdf.empty() || pf.toy())
+  if (pf.toy())
     throw InputError(policy_path + ": trained on the toy env, not a URDF; pass --urdf URDF");
+  if (pf.urdf.empty()) throw InputError(policy_path + ": names no URDF; pass --urdf URDF");
   const fs::path named(pf.urdf);
   if (fs::exists(named)) return named.string();
   const fs::path beside = fs::path(policy_path).parent_path() / named;
