@@ -9,8 +9,9 @@
 //      after it (nothing before it is redone, nothing after it is skipped);
 //  (c) no half-written file: every file present right after the kill parses (the checkpoint
 //      loads, curve.csv is whole lines and a prefix of the uninterrupted curve, policy.json is
-//      valid JSON), a *.tmp left by the kill does not survive into the completed run, and the
-//      completed run folder holds exactly checkpoint.bin, curve.csv and policy.json.
+//      valid JSON, options.toml is whole), a *.tmp left by the kill does not survive into the
+//      completed run, and the completed run folder holds exactly checkpoint.bin, curve.csv,
+//      policy.json and options.toml.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -134,6 +135,15 @@ std::set<std::string> names(const fs::path& dir) {
   return out;
 }
 
+// What a finished run folder holds: the three results and options.toml (the effective
+// options, which name the folder and --resume, so it is not compared between runs).
+const std::set<std::string> kRunFiles{"checkpoint.bin", "curve.csv", "options.toml",
+                                      "policy.json"};
+
+bool isTmp(const std::string& n) {
+  return n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0;
+}
+
 struct Reference {
   std::string curve, policy, checkpoint;
   std::vector<std::string> curve_lines;
@@ -160,7 +170,7 @@ class KillResume : public ::testing::Test {
     r.checkpoint = slurp(dir / "checkpoint.bin");
     r.curve_lines = lines(r.curve);
     EXPECT_GE(r.curve_lines.size(), 4u) << "too few records for kills in between";
-    EXPECT_EQ(names(dir), (std::set<std::string>{"checkpoint.bin", "curve.csv", "policy.json"}));
+    EXPECT_EQ(names(dir), kRunFiles);
     return r;
   }
 
@@ -209,9 +219,16 @@ class KillResume : public ::testing::Test {
       // (c) every file present right after the kill parses
       const std::set<std::string> after_kill = names(dir);
       for (const std::string& n : after_kill)
-        EXPECT_TRUE(n == "checkpoint.bin" || n == "curve.csv" || n == "policy.json" ||
-                    n == "checkpoint.bin.tmp" || n == "curve.csv.tmp" || n == "policy.json.tmp")
+        EXPECT_TRUE(kRunFiles.count(isTmp(n) ? n.substr(0, n.size() - 4) : n))
             << "unexpected file " << n;
+      if (after_kill.count("options.toml")) {
+        const std::string text = slurp(dir / "options.toml");
+        EXPECT_TRUE(!text.empty() && text.back() == '\n' &&
+                    text.find("\n[train]\n") != std::string::npos &&
+                    text.find("\nsteps = ") != std::string::npos)
+            << "options.toml after the kill is incomplete:\n"
+            << text;
+      }
       std::unique_ptr<crawler::learn::Learner> ckpt;
       try {
         ckpt = crawler::learn::Learner::load((dir / "checkpoint.bin").string());
@@ -251,7 +268,7 @@ class KillResume : public ::testing::Test {
       }
       std::string tmp_files;
       for (const std::string& n : after_kill)
-        if (n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0) tmp_files += " " + n;
+        if (isTmp(n)) tmp_files += " " + n;
       std::printf("%s: killed %.3f s after the first checkpoint; checkpoint at %llu env steps "
                   "(%zu of %zu records); left:%s\n",
                   tag.c_str(), delay, static_cast<unsigned long long>(ckpt->envSteps()),
@@ -280,7 +297,7 @@ class KillResume : public ::testing::Test {
       EXPECT_EQ(slurp(dir / "policy.json"), ref.policy);
       EXPECT_TRUE(slurp(dir / "checkpoint.bin") == ref.checkpoint) << "checkpoint.bin differs";
       // (c) no temporary file survives into the completed run
-      EXPECT_EQ(names(dir), (std::set<std::string>{"checkpoint.bin", "curve.csv", "policy.json"}));
+      EXPECT_EQ(names(dir), kRunFiles);
       if (!HasFailure()) fs::remove_all(dir);
       for (const Child* x : std::initializer_list<const Child*>{&c, &r}) {
         fs::remove(x->out);
