@@ -177,8 +177,10 @@ void addEvalCommand(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
   cmd->add_option("--policy", o->policy, "policy file written by `crawler train` (DIR/policy.json)")
       ->required();
-  cmd->add_option("--urdf", o->urdf,
-                  "URDF robot (default: the one named in the policy file, as `crawler render`)");
+  cmd->add_option(
+      "--urdf", o->urdf,
+      "URDF robot (default: the one the policy file names, as given to `crawler train`: "
+      "relative to the current folder, else to the policy file's folder)");
   cmd->add_option("--episodes", o->episodes, "K: episodes")
       ->check(CLI::Range(1, 10000000))
       ->capture_default_str();

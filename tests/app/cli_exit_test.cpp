@@ -90,7 +90,8 @@ void reap(pid_t pid, bool hung, Outcome& r) {
 }
 
 // CRAWLER_EXE with `args`; stdout and stderr are pipes, stdin /dev/null.
-Outcome crawler(const std::vector<std::string>& args, double guard_seconds = 300.0) {
+Outcome crawler(const std::vector<std::string>& args, double guard_seconds = 300.0,
+                const fs::path& cwd = {}) {
   std::vector<std::string> s{CRAWLER_EXE};
   s.insert(s.end(), args.begin(), args.end());
   std::vector<char*> argv = argvOf(s);
@@ -104,6 +105,7 @@ Outcome crawler(const std::vector<std::string>& args, double guard_seconds = 300
     ::dup2(err[1], 2);
     ::close(out[0]);
     ::close(err[0]);
+    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126);
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
@@ -366,6 +368,39 @@ TEST(Eval, HappyPathPrintsMeanAndWritesEvalJson) {
       crawler({"eval", "--policy", p, "--episodes", "5", "--steps", "10", "--seed", "4"});
   expectOk(other, "eval seed 4");
   EXPECT_NE(printedMean(other.out), mean) << "seed 4 gave the same mean as seed 3";
+}
+
+TEST(Eval, FindsTheUrdfAsRenderDoes) {
+  // Trained with a relative --urdf in a folder that is also the run folder: eval from elsewhere
+  // finds the URDF beside the policy file.
+  const fs::path run = kWork / ("relative_" + std::to_string(::getpid()));
+  fs::remove_all(run);
+  fs::create_directories(run);
+  fs::copy_file(kUrdf, run / "crawler.urdf");
+  expectOk(crawler({"train", "--urdf", "crawler.urdf", "--steps", "300", "--eval-every", "300",
+                    "--population", "5", "--children", "2", "--out", ".", "--quiet"},
+                   300.0, run),
+           "train with a relative URDF");
+  const std::string p = (run / "policy.json").string();
+  const Outcome r =
+      crawler({"eval", "--policy", p, "--episodes", "2", "--out", "eval"}, 300.0, kWork);
+  expectOk(r, "eval from another folder");
+  EXPECT_EQ(json::parse(slurp(kWork / "eval" / "eval.json"))["urdf"],
+            (run / "crawler.urdf").string());
+  // A URDF found nowhere is a one-line error naming the policy file.
+  json j = json::parse(slurp(run / "policy.json"));
+  j["urdf"] = "gone.urdf";
+  writeFile(run / "gone.json", j.dump());
+  expectOneLineError(crawler({"eval", "--policy", (run / "gone.json").string()}),
+                     (run / "gone.json").string() + ": names URDF gone.urdf, which does not exist",
+                     "gone");
+  // A toy policy with --urdf: the sizes decide.
+  j["urdf"] = "(toy)";
+  writeFile(run / "toy.json", j.dump());
+  expectOk(crawler({"eval", "--policy", (run / "toy.json").string(), "--urdf", kUrdf, "--episodes",
+                    "1"}),
+           "policy file says toy, --urdf given");
+  fs::remove_all(run);
 }
 
 TEST(Eval, MeanActionIsDeterministic) {
