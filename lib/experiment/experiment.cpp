@@ -433,17 +433,37 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   summary["wall_seconds"] = result.wall_seconds;
   summary["jobs"] = jobs;
   summary["hardware_threads"] = std::thread::hardware_concurrency();
+  // The effective experiment, in the config-file format: `crawler experiment --config
+  // DIR/config.json` repeats it (paths made absolute, so they resolve from any folder).
   json cfg;
-  cfg["name"] = config.name;
-  cfg["urdf"] = config.urdf;
-  cfg["gait"] = config.gait;
+  auto absolute = [](const std::string& p) {
+    return p.empty() ? p : fs::absolute(p).lexically_normal().string();
+  };
+  cfg["description"] = "effective configuration of " + config.name;
+  cfg["urdf"] = absolute(config.urdf);
+  cfg["gait"] = absolute(config.gait);
   cfg["trials"] = config.trials;
   cfg["steps"] = config.steps;
   cfg["seed"] = config.seed;
   cfg["eval"] = {{"every", config.eval.every}, {"episodes", config.eval.episodes},
                  {"episode_steps", config.eval.episode_steps}};
+  cfg["threshold"] = config.threshold ? json(*config.threshold) : json(nullptr);
+  cfg["threshold_fraction"] = config.threshold_fraction;
+  cfg["random_policies"] = config.random_policies;
   cfg["figure6"] = {{"enabled", config.figure6.enabled}, {"steps", config.figure6.steps},
                     {"episodes", config.figure6.episodes}};
+  const env::CrawlerEnvConfig& ec = config.env;
+  cfg["env"] = {{"reward", ec.reward == env::RewardKind::Speed ? "speed" : "displacement"},
+                {"physics_hz", ec.physics_hz},
+                {"solver_iterations", ec.solver_iterations},
+                {"ground_friction", ec.ground_friction},
+                {"target_tolerance", ec.target_tolerance},
+                {"step_timeout", ec.step_timeout},
+                {"touch_debounce", ec.touch_debounce},
+                {"touch_distance", ec.touch_distance},
+                {"min_reward_duration", ec.min_reward_duration},
+                {"settle_time", ec.settle_time},
+                {"servo_gain", ec.servo_gain}};
   json mj = json::object();
   for (const auto& m : config.methods) mj[m.name] = methodToJson(m.config);
   cfg["methods"] = mj;

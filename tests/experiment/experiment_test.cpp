@@ -155,6 +155,21 @@ TEST(ExperimentIntegration, QuickPresetWritesEveryOutput) {
   int rows = 0;
   for (std::string line; std::getline(cf, line);) ++rows;
   EXPECT_EQ(rows, 1 + 4 * int(c.steps / c.eval.every + 1));
+  // config.json is the effective experiment in the config-file format: it loads back equal
+  const ExperimentConfig back = loadExperimentConfig((out / "config.json").string());
+  EXPECT_EQ(back.trials, c.trials);
+  EXPECT_EQ(back.steps, c.steps);
+  EXPECT_EQ(back.seed, c.seed);
+  EXPECT_EQ(back.threshold_fraction, c.threshold_fraction);
+  EXPECT_EQ(back.random_policies, c.random_policies);
+  EXPECT_EQ(back.env.physics_hz, c.env.physics_hz);
+  EXPECT_EQ(fs::canonical(back.urdf), fs::canonical(c.urdf));
+  ASSERT_EQ(back.methods.size(), c.methods.size());
+  for (std::size_t k = 0; k < c.methods.size(); ++k) {
+    EXPECT_EQ(back.methods[k].name, c.methods[k].name);
+    EXPECT_TRUE(learn::sameConfig(back.methods[k].config, c.methods[k].config))
+        << c.methods[k].name;
+  }
   // figure6: every child has an IS value and real episodes
   std::ifstream f6(out / "figure6.csv");
   int children = 0;
