@@ -159,7 +159,8 @@ std::string figure5Script(const ExperimentResult& r, const ExperimentConfig& c) 
   std::ostringstream g;
   g << "set terminal pngcairo size 1100,650 font 'DejaVu Sans,11'\n"
        "set output 'figure5.png.tmp'\n"
-       "set title \"Learning curves: mean over " << c.trials << " trials, band = ±1 sd ("
+       "set title \"Learning curves: mean over " << c.trials << " trials"
+    << (r.methods.size() <= 4 ? ", band = ±1 sd" : "") << " ("
     << fs::path(c.urdf).filename().string() << ")\"\n"
        "set xlabel 'environment steps (charged)'\n"
        "set ylabel 'evaluation: mean reward per step [" << unit << "]'\n"
@@ -168,12 +169,21 @@ std::string figure5Script(const ExperimentResult& r, const ExperimentConfig& c) 
        "set xrange [0:" << c.steps << "]\n"
        "plot ";
   const int n = static_cast<int>(r.methods.size());
+  // distinct colours (gnuplot's default cycle repeats after 8); bands only while they stay
+  // readable, i.e. for up to 4 methods
+  static const char* kColours[] = {"#9400d3", "#009e73", "#56b4e9", "#e69f00", "#d55e00",
+                                   "#0072b2", "#cc79a7", "#444488", "#8c564b", "#bcbd22",
+                                   "#7f7f7f", "#17becf"};
+  const bool bands = n <= 4;
   for (int i = 0; i < n; ++i) {
-    g << "'figure5.dat' index " << i
-      << " using 1:($2-$3):($2+$3) with filledcurves fs transparent solid 0.15 noborder lc "
-      << i + 1 << " notitle, \\\n     "
-      << "'figure5.dat' index " << i << " using 1:2 with lines lw 2 lc " << i + 1 << " title '"
-      << r.methods[static_cast<std::size_t>(i)].name << "', \\\n     ";
+    const std::string lc = std::string("lc rgb '") + kColours[i % 12] + "'";
+    const char* dash = i < 12 ? "" : " dt 2";
+    if (bands)
+      g << "'figure5.dat' index " << i
+        << " using 1:($2-$3):($2+$3) with filledcurves fs transparent solid 0.15 noborder " << lc
+        << " notitle, \\\n     ";
+    g << "'figure5.dat' index " << i << " using 1:2 with lines lw 2" << dash << " " << lc
+      << " title '" << r.methods[static_cast<std::size_t>(i)].name << "', \\\n     ";
   }
   g << fmt(r.reference.random_mean) << " with lines dt 2 lw 1.5 lc rgb '#555555' title 'random policy'";
   if (r.reference.gait_mean)
