@@ -17,6 +17,12 @@ option(CRAWLER_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; see 
 if(CRAWLER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12's ASan instrumentation makes -Wmaybe-uninitialized report false positives inside
+    # libstdc++ (std::function in <regex>, tests/app/cli_exit_test.cpp), fatal with -Werror;
+    # the plain build keeps the warning.
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 if(CRAWLER_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

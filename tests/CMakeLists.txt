@@ -1,5 +1,14 @@
 include(GoogleTest)
 
+# Sanitizer builds: every test (and the `crawler` children the app tests start, which inherit
+# the environment) reads the checked-in LeakSanitizer suppressions of third-party leaks.
+# One variable only: gtest_discover_tests splits PROPERTIES values at ';'.
+set(crawler_test_properties)
+if(CRAWLER_SANITIZE OR CRAWLER_FUZZ)
+  set(crawler_test_properties PROPERTIES ENVIRONMENT
+      "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizer/lsan.supp:print_suppressions=0")
+endif()
+
 # crawler_test(NAME SOURCES a.cpp b.cpp LIBS crawler_x ...): one GoogleTest program, its tests
 # registered with CTest one by one. Tests find shipped files through CRAWLER_SOURCE_DIR.
 function(crawler_test name)
@@ -10,7 +19,8 @@ function(crawler_test name)
   target_compile_definitions(${name} PRIVATE CRAWLER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              CRAWLER_BINARY_DIR="${PROJECT_BINARY_DIR}")
   crawler_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
+                       ${crawler_test_properties})
 endfunction()
 
 foreach(module ${CRAWLER_MODULES} robots app)
