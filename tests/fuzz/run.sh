@@ -18,6 +18,8 @@ seeds=$build/fuzz-seeds
 mkdir -p "$seeds" "$build/fuzz-corpus" "$build/fuzz-artifacts"
 cp "$root"/robots/*.urdf "$root"/tests/robot/bad/*.urdf "$seeds/"
 echo "fuzz: urdf_fuzzer for ${seconds}s"
+# third-party leaks (assimp on a corrupt mesh) are not findings: tests/sanitizer/lsan.supp
+export LSAN_OPTIONS="suppressions=$root/tests/sanitizer/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 # -timeout: one input running longer than this is a hang; -rss_limit_mb: memory blow-up.
 "$build/tests/fuzz/urdf_fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
   -max_len=16384 -dict="$root/tests/fuzz/urdf.dict" -print_final_stats=1 \
