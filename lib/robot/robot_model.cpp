@@ -137,7 +137,8 @@ class ModelBuilder {
       : source_(std::move(source)), base_dir_(std::move(base_dir)), options_(std::move(options)) {}
 
   [[noreturn]] void fail(const std::string& element, const std::string& problem) const {
-    throw UrdfError(source_ + ": " + element + ": " + oneLine(problem));
+    // element quotes names from the file, which may span lines (found by fuzzing)
+    throw UrdfError(source_ + ": " + oneLine(element) + ": " + oneLine(problem));
   }
 
   RobotModel build(const std::string& xml) {

@@ -1,0 +1,9 @@
+<?xml version="1.0"?>
+<!-- tests/robot/bad: a link name spanning two lines (found by fuzzing: the error quoted it and was two lines) -->
+<robot name="bad">
+  <link name="base"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial><collision><geometry><box size="0.2 0.1 0.05"/></geometry></collision></link>
+  <link name="fore
+arm"><inertial><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial><collision><geometry><box size="0.1 0.02 0.02"/></geometry></collision></link>
+  <joint name="j" type="revolute"><parent link="base"/><child link="fore
+arm"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="2" velocity="3"/></joint>
+</robot>
