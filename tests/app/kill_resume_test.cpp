@@ -174,8 +174,8 @@ class KillResume : public ::testing::Test {
     return r;
   }
 
-  // Runs `flags` in kWork/NAME_killK, kills it `delays[K]` seconds after its first checkpoint,
-  // checks the folder, resumes it and compares with the reference.
+  // `kills` times: runs `flags` in kWork/NAME_killK, kills it at a seeded random moment after
+  // its first checkpoint, checks the folder, resumes it and compares with the reference.
   void killAndResume(const std::string& name, const std::vector<std::string>& flags,
                      std::uint64_t rng_seed, int kills) {
     const Reference ref = reference(name, flags);
