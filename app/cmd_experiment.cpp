@@ -1,4 +1,5 @@
 // `crawler experiment`: the paper's comparison (Figures 5 and 6) as seeded runs in parallel.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -39,7 +40,8 @@ void addExperimentCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "experiment", "Run methods x trials in parallel and reproduce the paper's Figures 5 and 6");
   struct Options {
-    std::string preset, config, out;
+    std::string preset, config, out, urdf, gait;
+    double threshold = std::nan("");
     int trials = 0, jobs = 0;
     std::uint64_t steps = 0;
     std::vector<std::string> methods;
@@ -53,6 +55,12 @@ void addExperimentCommand(CLI::App& app) {
   cmd->add_option("--steps", o->steps, "override the env-step budget per run")->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
   cmd->add_option("--jobs", o->jobs, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_option("--methods", o->methods, "run only these methods of the preset");
+  cmd->add_option("--urdf", o->urdf,
+                  "another robot (sizes come from the URDF); its reference gait is --gait, else "
+                  "assets/gaits/NAME.gait when it exists");
+  cmd->add_option("--gait", o->gait, "override the hand-made reference gait (keyframe file)");
+  cmd->add_option("--threshold", o->threshold,
+                  "override the threshold (default: derived from the random policy and the gait)");
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o, cmd] {
     if (o->preset.empty() && o->config.empty()) throw InputError("give --preset NAME or --config FILE");
@@ -60,6 +68,16 @@ void addExperimentCommand(CLI::App& app) {
     experiment::ExperimentConfig c = experiment::loadExperimentConfig(path);
     if (o->trials) c.trials = o->trials;
     if (o->steps) c.steps = o->steps;
+    if (!o->urdf.empty()) {
+      c.urdf = o->urdf;
+      c.gait.clear();  // the preset's gait belongs to the preset's robot
+      const fs::path own = fs::path(CRAWLER_ASSET_DIR) / "gaits" / (fs::path(o->urdf).stem().string() + ".gait");
+      if (o->gait.empty() && fs::exists(own)) c.gait = own.string();
+    }
+    if (!o->gait.empty()) c.gait = o->gait;
+    if (!std::isnan(o->threshold)) c.threshold = o->threshold;
+    if (c.gait.empty() && !c.threshold)
+      throw InputError(c.urdf + ": no reference gait for this robot: give --gait FILE or --threshold T");
     if (!o->methods.empty()) {
       const std::set<std::string> wanted(o->methods.begin(), o->methods.end());
       std::vector<experiment::MethodSpec> kept;

@@ -563,6 +563,34 @@ TEST(OptionsFile, ExperimentConfigFlagStillMeansTheExperimentJson) {
                      "experiment from options file");
 }
 
+// Another robot through the experiment command: its own gait from assets/gaits/NAME.gait is the
+// reference; a robot with no gait needs --gait or --threshold.
+TEST(Experiment, UrdfSwapsTheRobotAndItsReferenceGait) {
+  const std::string twin = std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler_twin.urdf";
+  const fs::path out = kWork / ("exp_twin_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const Outcome r = crawler({"experiment", "--preset", "quick", "--urdf", twin, "--trials", "1",
+                             "--steps", "300", "--methods", "sga", "--out", out.string(),
+                             "--quiet"});
+  expectOk(r, "experiment --urdf twin");
+  const std::string cfg = slurp(out / "config.json");
+  EXPECT_NE(cfg.find("crawler_twin.urdf"), std::string::npos) << cfg;
+  EXPECT_NE(cfg.find("crawler_twin.gait"), std::string::npos) << cfg;
+  fs::remove_all(out);
+
+  const fs::path mine = kWork / "mybot.urdf";  // no assets/gaits/mybot.gait
+  fs::copy_file(kUrdf, mine, fs::copy_options::overwrite_existing);
+  expectOneLineError(crawler({"experiment", "--preset", "quick", "--urdf", mine.string(), "--out",
+                              out.string()}),
+                     "--gait FILE or --threshold", "experiment on a robot without a gait");
+  const Outcome t = crawler({"experiment", "--preset", "quick", "--urdf", mine.string(),
+                             "--threshold", "1.0", "--trials", "1", "--steps", "300", "--methods",
+                             "sga", "--out", out.string(), "--quiet"});
+  expectOk(t, "experiment with --threshold");
+  EXPECT_NE(slurp(out / "summary.json").find("\"threshold\": 1.0"), std::string::npos);
+  fs::remove_all(out);
+}
+
 struct BadOptionsFile {
   std::string name, text, fragment;
 };
