@@ -158,11 +158,6 @@ render::Image captioned(const std::vector<render::Image>& tiles, const std::stri
   return out;
 }
 
-void writeJsonFile(const fs::path& path, const json& j) {
-  std::ofstream f(path, std::ios::trunc);
-  f << j.dump(2) << "\n";
-  if (!f) throw InputError(path.string() + ": cannot write");
-}
 
 void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   using clock = std::chrono::steady_clock;
@@ -379,7 +374,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
       {"options", optionsJson(cmd)},
       {"command_line", commandLine()},
       {"version", programVersion()}};
-  writeJsonFile(dir / "render.json", meta);
+  writeTextAtomic(dir / "render.json", meta.dump(2) + "\n");
   writeOptionsFile(dir, cmd);
 
   if (!o.quiet) {
