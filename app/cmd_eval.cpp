@@ -41,27 +41,6 @@ struct EvalOptions {
   bool quiet = false;
 };
 
-// One episode with the mean action at every step (Learner::evaluate samples; see runEpisode).
-env::Episode runMeanEpisode(env::Env& e, const policy::GaussianPolicy& p, int steps,
-                            std::uint64_t reset_seed) {
-  env::Episode ep;
-  ep.rewards.resize(steps);
-  Eigen::VectorXd x = e.reset(reset_seed);
-  int t = 0;
-  for (; t < steps; ++t) {
-    const env::StepResult r = e.step(p.mean(x));
-    ep.rewards(t) = r.reward;
-    x = r.observation;
-    if (r.end == env::StepEnd::Fault) {
-      ep.faulted = true;
-      ++t;
-      break;
-    }
-  }
-  ep.rewards.conservativeResize(t);
-  return ep;
-}
-
 void runEval(const EvalOptions& o, const CLI::App& cmd) {
   if (o.mean && o.stochastic) throw InputError("eval: --mean and --stochastic exclude each other");
   const PolicyFile pf = loadPolicyFile(o.policy);
@@ -99,24 +78,16 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
                        (ec ? ec.message() : std::string("not a directory")));
   }
 
-  // As Learner::evaluate: per episode a reset seed, then the actions, from one stream.
+  // The protocol of Learner::evaluate (learn::runEpisodes), on the command's own stream.
   policy::Rng rng(policy::mixSeed(o.seed, kEvalCommandStream));
-  std::vector<double> values;
-  std::uint64_t env_steps = 0;
-  int faulted = 0;
-  for (int k = 0; k < o.episodes; ++k) {
-    const std::uint64_t reset_seed = rng();
-    const env::Episode ep = o.mean
-                                ? runMeanEpisode(*environment, *pol, o.steps, reset_seed)
-                                : learn::runEpisode(*environment, *pol, o.steps, reset_seed, rng);
-    values.push_back(ep.meanReward());
-    env_steps += static_cast<std::uint64_t>(ep.length());
-    faulted += ep.faulted ? 1 : 0;
-  }
+  const learn::EpisodeValues run =
+      learn::runEpisodes(*environment, *pol, o.episodes, o.steps, rng,
+                         o.mean ? learn::Actions::Mean : learn::Actions::Sampled);
+  const std::vector<double>& values = run.values;
+  const std::uint64_t env_steps = run.env_steps;
+  const int faulted = run.faulted;
   const double n = static_cast<double>(values.size());
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  const double mean = sum / n;
+  const double mean = run.mean();
   double sq = 0.0;
   for (double v : values) sq += (v - mean) * (v - mean);
   const double sd = values.size() > 1 ? std::sqrt(sq / (n - 1.0)) : 0.0;

@@ -94,8 +94,8 @@ Reference measureReference(const ExperimentConfig& c,
     Eigen::VectorXd theta(shape.parameterCount());
     for (Eigen::Index i = 0; i < theta.size(); ++i) theta[i] = sd * policy::standardNormal(rng);
     const policy::GaussianPolicy pol(shape, theta);
-    for (int k = 0; k < c.eval.episodes; ++k)
-      values.push_back(learn::runEpisode(e, pol, c.eval.episode_steps, rng(), rng).meanReward());
+    const auto run = learn::runEpisodes(e, pol, c.eval.episodes, c.eval.episode_steps, rng);
+    values.insert(values.end(), run.values.begin(), run.values.end());
   }
   Reference r;
   r.unit = e.rewardUnit();
@@ -144,10 +144,8 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   policy::Rng rng(policy::mixSeed(c.seed, kFigure6Stream));
   for (std::size_t i = 0; i < captured->children.size(); ++i) {
     const policy::GaussianPolicy pol(shapeOf(e), captured->children[i]);
-    std::vector<double> values;
-    for (int k = 0; k < c.figure6.episodes; ++k)
-      values.push_back(learn::runEpisode(e, pol, lc.ga.episode_steps, rng(), rng).meanReward());
-    const MeanStd s = stats(values);
+    const MeanStd s =
+        stats(learn::runEpisodes(e, pol, c.figure6.episodes, lc.ga.episode_steps, rng).values);
     out.children.push_back({captured->child_estimates[i].value, captured->child_estimates[i].ess,
                             s.mean, s.std, s.min, s.max});
   }

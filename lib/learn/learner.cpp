@@ -154,17 +154,11 @@ bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
 void Learner::evaluate(env::Env& env, const RecordSink& sink) {
   const policy::GaussianPolicy p(shape_, bestParameters());
   const int e = config_.eval.episodes;
-  double sum = 0.0, sum_sq = 0.0;
-  std::vector<double> values;
-  for (int k = 0; k < e; ++k) {
-    const std::uint64_t reset_seed = eval_rng_();
-    const env::Episode ep = runEpisode(env, p, config_.eval.episode_steps, reset_seed, eval_rng_);
-    eval_steps_ += std::uint64_t(ep.length());
-    values.push_back(ep.meanReward());
-    sum += values.back();
-  }
-  const double mean = sum / e;
-  for (double v : values) sum_sq += (v - mean) * (v - mean);
+  const EpisodeValues run = runEpisodes(env, p, e, config_.eval.episode_steps, eval_rng_);
+  eval_steps_ += run.env_steps;
+  const double mean = run.mean();
+  double sum_sq = 0.0;
+  for (double v : run.values) sum_sq += (v - mean) * (v - mean);
   Record r;
   r.env_steps = env_steps_;
   r.eval_env_steps = eval_steps_;

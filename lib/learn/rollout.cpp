@@ -1,11 +1,12 @@
 #include "learn/rollout.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 namespace crawler::learn {
 
 env::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int steps,
-                        std::uint64_t reset_seed, policy::Rng& rng) {
+                        std::uint64_t reset_seed, policy::Rng& rng, Actions actions) {
   const int s = policy.shape().observation_size, j = policy.shape().action_size;
   if (env.spaces().observation.size() != s || env.spaces().action.size() != j)
     throw std::invalid_argument("runEpisode: the policy's shape does not match the env (" +
@@ -17,7 +18,7 @@ env::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int
   Eigen::VectorXd x = env.reset(reset_seed);
   int t = 0;
   for (; t < steps; ++t) {
-    const Eigen::VectorXd a = policy.sample(x, rng);
+    const Eigen::VectorXd a = actions == Actions::Mean ? policy.mean(x) : policy.sample(x, rng);
     e.observations.col(t) = x;
     e.actions.col(t) = a;
     const env::StepResult r = env.step(a);
@@ -35,6 +36,26 @@ env::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int
     e.rewards.conservativeResize(t);
   }
   return e;
+}
+
+double EpisodeValues::mean() const {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  return sum / static_cast<double>(values.size());
+}
+
+EpisodeValues runEpisodes(env::Env& env, const policy::GaussianPolicy& policy, int episodes,
+                          int steps, policy::Rng& rng, Actions actions) {
+  EpisodeValues out;
+  for (int k = 0; k < episodes; ++k) {
+    const std::uint64_t reset_seed = rng();
+    const env::Episode ep = runEpisode(env, policy, steps, reset_seed, rng, actions);
+    out.values.push_back(ep.meanReward());
+    out.env_steps += static_cast<std::uint64_t>(ep.length());
+    out.faulted += ep.faulted ? 1 : 0;
+  }
+  return out;
 }
 
 }  // namespace crawler::learn

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "env/env.hpp"
 #include "env/episode.hpp"
@@ -9,10 +10,24 @@
 
 namespace crawler::learn {
 
-// Resets `env` with `reset_seed` and takes up to `steps` decisions, actions drawn from `rng`.
-// A Fault ends the episode early: the faulting step is kept (its action was taken, its reward
-// is whatever the Env reported, 0 for CrawlerEnv) and `faulted` is set.
+enum class Actions { Sampled, Mean };  // drawn from the policy, or its mean (rng unused)
+
+// Resets `env` with `reset_seed` and takes up to `steps` decisions, actions drawn from `rng`
+// (or the mean action). A Fault ends the episode early: the faulting step is kept (its action
+// was taken, its reward is whatever the Env reported, 0 for CrawlerEnv) and `faulted` is set.
 env::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int steps,
-                        std::uint64_t reset_seed, policy::Rng& rng);
+                        std::uint64_t reset_seed, policy::Rng& rng,
+                        Actions actions = Actions::Sampled);
+
+// `episodes` episodes of one policy, the evaluation protocol of every learner and command: per
+// episode a reset seed rng(), then its actions from the same rng.
+struct EpisodeValues {
+  std::vector<double> values;   // Episode::meanReward of each episode
+  std::uint64_t env_steps = 0;  // decisions taken in all
+  int faulted = 0;              // episodes ended by a Fault
+  double mean() const;          // of values (NaN when empty)
+};
+EpisodeValues runEpisodes(env::Env& env, const policy::GaussianPolicy& policy, int episodes,
+                          int steps, policy::Rng& rng, Actions actions = Actions::Sampled);
 
 }  // namespace crawler::learn

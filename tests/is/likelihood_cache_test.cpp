@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "env/toy_env.hpp"
+#include "test_rollout.hpp"
 
 namespace crawler::is {
 namespace {
@@ -21,20 +22,7 @@ Eigen::VectorXd randomTheta(Rng& rng, double scale) {
 }
 
 env::Episode rollout(env::Env& e, const Eigen::VectorXd& theta, int m, Rng& rng) {
-  const GaussianPolicy p(kShape, theta);
-  env::Episode ep;
-  ep.observations.resize(2, m);
-  ep.actions.resize(2, m);
-  ep.rewards.resize(m);
-  Eigen::VectorXd x = e.reset(rng());
-  for (int t = 0; t < m; ++t) {
-    ep.observations.col(t) = x;
-    ep.actions.col(t) = p.sample(x, rng);
-    const env::StepResult r = e.step(ep.actions.col(t));
-    ep.rewards(t) = r.reward;
-    x = r.observation;
-  }
-  return ep;
+  return testing::rollout(e, GaussianPolicy(kShape, theta), m, rng);
 }
 
 void expectMatchesRecomputation(const LikelihoodCache& c) {

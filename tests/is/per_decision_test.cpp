@@ -9,34 +9,19 @@
 
 #include "env/toy_env.hpp"
 #include "policy/truncated_normal.hpp"
+#include "test_rollout.hpp"
 
 namespace crawler::is {
 namespace {
 
 using policy::GaussianPolicy;
 using policy::Rng;
+using testing::rollout;
 
 Eigen::VectorXd randomTheta(const policy::PolicyShape& s, Rng& rng, double scale) {
   Eigen::VectorXd t(s.parameterCount());
   for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = scale * policy::standardNormal(rng);
   return t;
-}
-
-env::Episode rollout(env::Env& e, const GaussianPolicy& p, int m, Rng& rng) {
-  const int s = e.spaces().observation.size(), j = e.spaces().action.size();
-  env::Episode ep;
-  ep.observations.resize(s, m);
-  ep.actions.resize(j, m);
-  ep.rewards.resize(m);
-  Eigen::VectorXd x = e.reset(rng());
-  for (int t = 0; t < m; ++t) {
-    ep.observations.col(t) = x;
-    ep.actions.col(t) = p.sample(x, rng);
-    const env::StepResult r = e.step(ep.actions.col(t));
-    ep.rewards(t) = r.reward;
-    x = r.observation;
-  }
-  return ep;
 }
 
 LikelihoodCache makePool(env::Env& e, const policy::PolicyShape& shape, int n, int m,

@@ -17,9 +17,7 @@ double trueValue(env::Env& e, const policy::PolicyShape& shape, const Eigen::Vec
                  int episodes, std::uint64_t seed) {
   policy::Rng rng(seed);
   const policy::GaussianPolicy p(shape, theta);
-  double sum = 0.0;
-  for (int k = 0; k < episodes; ++k) sum += runEpisode(e, p, 20, rng(), rng).meanReward();
-  return sum / episodes;
+  return runEpisodes(e, p, episodes, 20, rng).mean();
 }
 
 TEST(CrawlerIntegration, ShortGaIsRunBeatsItsInitialPopulation) {

@@ -90,9 +90,7 @@ double trueValue(Env& e, const policy::PolicyShape& shape, const Eigen::VectorXd
                  int episodes, std::uint64_t seed) {
   policy::Rng rng(seed);
   const policy::GaussianPolicy p(shape, theta);
-  double sum = 0.0;
-  for (int k = 0; k < episodes; ++k) sum += learn::runEpisode(e, p, 20, rng(), rng).meanReward();
-  return sum / episodes;
+  return learn::runEpisodes(e, p, episodes, 20, rng).mean();
 }
 
 // Sizes from the model only: nothing here names a link or a joint.
