@@ -48,27 +48,27 @@ std::vector<is::Estimate> GaIsLearner::memberEstimates() const {
   return out;
 }
 
-int GaIsLearner::bestIndex() const {
-  const std::vector<is::Estimate> est = memberEstimates();
-  int best = 0;
+GaIsLearner::Best GaIsLearner::best() const {
+  const std::vector<is::Estimate> est = memberEstimates();  // once: O(N^2 M) per-decision
+  std::size_t best = 0;
   double best_v = -std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < est.size(); ++j) {
     if (est[j].value > best_v) {
       best_v = est[j].value;
-      best = static_cast<int>(j);
+      best = j;
     }
   }
-  return best;
+  return {static_cast<int>(best), est[best].value};
 }
 
 Eigen::VectorXd GaIsLearner::bestParameters() const {
   if (!initialised_) return initial_.front();
-  return pool_.theta(bestIndex());
+  return pool_.theta(best().index);
 }
 
 double GaIsLearner::bestValue() const {
   if (!initialised_) return kNaN;
-  return memberEstimates()[std::size_t(bestIndex())].value;
+  return best().value;
 }
 
 void GaIsLearner::iterate(env::Env& env) {

@@ -63,7 +63,11 @@ class GaIsLearner : public Learner {
   void loadState(BinaryReader& r) override;
 
  private:
-  int bestIndex() const;
+  struct Best {
+    int index;     // pool slot of the member with the highest current IS value
+    double value;  // that value
+  };
+  Best best() const;
 
   std::vector<Eigen::VectorXd> initial_;  // population before iteration 0
   is::LikelihoodCache pool_;
