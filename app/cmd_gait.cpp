@@ -1,5 +1,6 @@
 // `crawler gait`: drive a robot with a hand-made keyframe gait and report how far it went.
 // The reference line every learned gait is compared with.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -7,6 +8,7 @@
 #include "commands.hpp"
 #include "env/crawler_env.hpp"
 #include "env/keyframe_gait.hpp"
+#include "learn/search.hpp"
 
 namespace crawler::app {
 
@@ -18,6 +20,9 @@ void addGaitCommand(CLI::App& app) {
     std::string gait = "assets/gaits/crawler.gait";
     int steps = 80;
     bool mirrored = false;
+    double noise = 0.0;
+    int episodes = 30;
+    std::uint64_t seed = 0;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--urdf", o->urdf, "URDF file")->capture_default_str();
@@ -27,6 +32,15 @@ void addGaitCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
   cmd->add_flag("--mirrored", o->mirrored, "play the keyframes in reverse order");
+  cmd->add_option("--noise", o->noise,
+                  "also run it with truncated-normal noise of this sd on every target (the "
+                  "policy's sigma floor is 0.1): mean over --episodes runs")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--episodes", o->episodes, "runs with --noise")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--seed", o->seed, "seed of the noise")->capture_default_str();
   cmd->callback([o] {
     auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(o->urdf));
     env::KeyframeGait gait = [&] {
@@ -51,6 +65,19 @@ void addGaitCommand(CLI::App& app) {
                 static_cast<unsigned long long>(env.totalSubsteps()));
     std::printf("body moved %+.1f cm forward (x), %+.1f cm sideways (y); mean reward %.3f %s\n",
                 100.0 * moved.x(), 100.0 * moved.y(), run.mean_reward, env.rewardUnit().c_str());
+    std::printf("speed %.2f cm per simulated second\n",
+                run.sim_seconds > 0 ? 100.0 * moved.x() / run.sim_seconds : 0.0);
+    if (o->noise > 0.0) {
+      policy::Rng rng(policy::mixSeed(o->seed, 0));
+      const learn::GaitValues noisy =
+          learn::runGaitEpisodes(env, gait, o->episodes, o->steps, o->noise, rng);
+      double ss = 0.0;
+      for (double v : noisy.values) ss += (v - noisy.mean()) * (v - noisy.mean());
+      std::printf("with noise sd %.3g on its targets: mean reward %.3f %s (sd %.3f over %d runs)\n",
+                  o->noise, noisy.mean(), env.rewardUnit().c_str(),
+                  noisy.values.size() > 1 ? std::sqrt(ss / (static_cast<double>(noisy.values.size()) - 1.0)) : 0.0,
+                  o->episodes);
+    }
   });
 }
 

@@ -29,6 +29,7 @@ void addTrainCommand(CLI::App& app);
 void addEvalCommand(CLI::App& app);
 void addExperimentCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
+void addSearchCommand(CLI::App& app);
 
 // The program version: project version and `git describe` of the source tree when it was
 // configured.

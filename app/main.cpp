@@ -224,6 +224,7 @@ int main(int argc, char** argv) {
   addEvalCommand(app);
   addExperimentCommand(app);
   addRenderCommand(app);
+  addSearchCommand(app);
   for (CLI::App* sub : app.get_subcommands({})) {
     sub->footer("Every option can also come from a file: crawler --options FILE.toml " +
                 sub->get_name() + " ..., FILE.toml holding a [" + sub->get_name() +

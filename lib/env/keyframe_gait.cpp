@@ -45,7 +45,7 @@ KeyframeGait KeyframeGait::mirrored() const {
 void KeyframeGait::observe(const StepResult& result) {
   const Eigen::VectorXd& target = keyframes_[phase_];
   const bool at = (result.observation.head(target.size()) - target).cwiseAbs().maxCoeff() <= tolerance_;
-  if (at || result.end == StepEnd::Timeout) phase_ = (phase_ + 1) % keyframes_.size();
+  if (at || result.end == StepEnd::Reached || result.end == StepEnd::Timeout) phase_ = (phase_ + 1) % keyframes_.size();
 }
 
 GaitRun runGait(Env& env, KeyframeGait gait, int steps, std::uint64_t seed) {

@@ -1,6 +1,8 @@
 // KeyframeGait: a hand-made periodic controller that drives any Env through step() alone.
-// It holds keyframe k's action until the observation shows every actuated joint within
-// `tolerance` of it (or the step timed out), then moves to keyframe k+1, cyclically.
+// It holds keyframe k's action until the step ends Reached (the commanded targets reached: the
+// same as the keyframe unless noise was added to it), or the observation shows every actuated
+// joint within `tolerance` of it, or the step timed out; then moves to keyframe k+1, cyclically.
+// A step ended by a touch change repeats the keyframe.
 // It is the reference line learned gaits are compared with, and the physics tests' gait.
 #pragma once
 

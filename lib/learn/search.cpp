@@ -1,0 +1,148 @@
+#include "learn/search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "policy/truncated_normal.hpp"
+
+namespace crawler::learn {
+
+void CemConfig::validate() const {
+  auto bad = [](const char* field, const char* why) {
+    throw std::invalid_argument(std::string("search config: ") + field + " " + why);
+  };
+  if (population < 2) bad("population", "must be >= 2");
+  if (!(elite_fraction > 0.0 && elite_fraction <= 1.0)) bad("elite_fraction", "must be in (0, 1]");
+  if (!(smoothing > 0.0 && smoothing <= 1.0)) bad("smoothing", "must be in (0, 1]");
+  if (!(init_stddev > 0.0 && std::isfinite(init_stddev))) bad("init_stddev", "must be > 0");
+  if (!(extra_stddev >= 0.0 && std::isfinite(extra_stddev))) bad("extra_stddev", "must be >= 0");
+  if (lower && upper && !(*lower < *upper)) bad("lower", "must be < upper");
+  if (final_candidates < 0) bad("final_candidates", "must be >= 0");
+}
+
+CemResult crossEntropySearch(const CemConfig& c, const Eigen::VectorXd& init_mean,
+                             const SearchObjective& objective, std::uint64_t budget,
+                             std::uint64_t seed, const RoundSink& sink) {
+  c.validate();
+  const Eigen::Index d = init_mean.size();
+  if (d < 1) throw std::invalid_argument("crossEntropySearch: empty search space");
+  policy::Rng sample_rng(policy::mixSeed(seed, 1));  // candidates
+  policy::Rng value_rng(policy::mixSeed(seed, 2));   // episodes
+  auto clip = [&](Eigen::VectorXd x) {
+    if (c.lower) x = x.cwiseMax(*c.lower);
+    if (c.upper) x = x.cwiseMin(*c.upper);
+    return x;
+  };
+  Eigen::VectorXd m = clip(init_mean);
+  Eigen::VectorXd s = Eigen::VectorXd::Constant(d, c.init_stddev);
+  const int n_elite = std::max(1, static_cast<int>(std::ceil(c.elite_fraction * c.population)));
+  CemResult out;
+  std::vector<Eigen::VectorXd> cand(static_cast<std::size_t>(c.population));
+  std::vector<double> value(static_cast<std::size_t>(c.population));
+  std::vector<int> order(static_cast<std::size_t>(c.population));
+  std::vector<Eigen::VectorXd> elite;
+  int round = 0;
+  while (out.env_steps < budget) {
+    const double progress = static_cast<double>(out.env_steps) / static_cast<double>(budget);
+    const double extra = c.extra_stddev * std::max(0.0, 1.0 - progress);
+    for (int k = 0; k < c.population; ++k) {
+      Eigen::VectorXd x(d);
+      for (Eigen::Index i = 0; i < d; ++i)
+        x[i] = m[i] + std::sqrt(s[i] * s[i] + extra * extra) * policy::standardNormal(sample_rng);
+      cand[static_cast<std::size_t>(k)] = clip(std::move(x));
+      value[static_cast<std::size_t>(k)] =
+          objective(cand[static_cast<std::size_t>(k)], value_rng, out.env_steps, false);
+    }
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return value[static_cast<std::size_t>(a)] > value[static_cast<std::size_t>(b)];
+    });
+    Eigen::VectorXd em = Eigen::VectorXd::Zero(d), ev = Eigen::VectorXd::Zero(d);
+    elite.clear();
+    double elite_sum = 0.0;
+    for (int r = 0; r < n_elite; ++r) {
+      elite.push_back(cand[static_cast<std::size_t>(order[static_cast<std::size_t>(r)])]);
+      em += elite.back();
+      elite_sum += value[static_cast<std::size_t>(order[static_cast<std::size_t>(r)])];
+    }
+    em /= n_elite;
+    for (const auto& e : elite) ev += (e - em).cwiseAbs2();
+    ev /= n_elite;
+    m = clip(c.smoothing * em + (1.0 - c.smoothing) * m);
+    s = (c.smoothing * ev.cwiseSqrt() + (1.0 - c.smoothing) * s).eval();
+    CemRound rec;
+    rec.round = ++round;
+    rec.env_steps = out.env_steps;
+    rec.best = value[static_cast<std::size_t>(order[0])];
+    rec.elite_mean = elite_sum / n_elite;
+    rec.population_mean =
+        std::accumulate(value.begin(), value.end(), 0.0) / static_cast<double>(c.population);
+    rec.stddev_mean = s.mean();
+    out.rounds.push_back(rec);
+    if (sink) sink(rec);
+  }
+  // the incumbent: the final mean and the best of the last elite, re-valued on fresh episodes
+  std::vector<Eigen::VectorXd> finalists{m};
+  for (int r = 0; r < std::min<int>(c.final_candidates, static_cast<int>(elite.size())); ++r)
+    finalists.push_back(elite[static_cast<std::size_t>(r)]);
+  out.best_value = -std::numeric_limits<double>::infinity();
+  for (const auto& f : finalists) {
+    const double v = objective(f, value_rng, out.env_steps, true);
+    if (v > out.best_value) {
+      out.best_value = v;
+      out.best = f;
+    }
+  }
+  return out;
+}
+
+env::KeyframeGait gaitFromVector(const Eigen::VectorXd& x, int action_size) {
+  if (action_size < 1 || x.size() % action_size != 0)
+    throw std::invalid_argument("gaitFromVector: size is not a multiple of the action size");
+  std::vector<Eigen::VectorXd> frames;
+  for (Eigen::Index k = 0; k < x.size() / action_size; ++k)
+    frames.push_back(x.segment(k * action_size, action_size).cwiseMax(0.0).cwiseMin(1.0));
+  return env::KeyframeGait(std::move(frames));
+}
+
+double GaitValues::mean() const {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+}
+
+GaitValues runGaitEpisodes(env::Env& env, const env::KeyframeGait& gait_in, int episodes,
+                           int steps, double noise, policy::Rng& rng) {
+  if (gait_in.keyframes()[0].size() != env.spaces().action.size())
+    throw std::invalid_argument("gait: keyframe size does not match the robot's action size " +
+                                std::to_string(env.spaces().action.size()));
+  if (!(noise >= 0.0 && std::isfinite(noise)))
+    throw std::invalid_argument("gait: noise must be a finite value >= 0");
+  GaitValues out;
+  for (int e = 0; e < episodes; ++e) {
+    env::KeyframeGait gait = gait_in;
+    gait.restart();
+    env.reset(rng());
+    double sum = 0.0;
+    int t = 0;
+    for (; t < steps; ++t) {
+      Eigen::VectorXd a = gait.action();
+      if (noise > 0.0)
+        for (Eigen::Index i = 0; i < a.size(); ++i) a[i] = policy::sampleTruncNormal(a[i], noise, rng);
+      const env::StepResult r = env.step(a);
+      gait.observe(r);
+      sum += r.reward;
+      out.sim_seconds += r.sim_seconds;
+      if (r.end == env::StepEnd::Fault) {
+        ++t;
+        break;
+      }
+    }
+    out.env_steps += static_cast<std::uint64_t>(t);
+    out.values.push_back(t > 0 ? sum / t : 0.0);
+  }
+  return out;
+}
+
+}  // namespace crawler::learn
