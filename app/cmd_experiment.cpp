@@ -40,7 +40,7 @@ void addExperimentCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "experiment", "Run methods x trials in parallel and reproduce the paper's Figures 5 and 6");
   struct Options {
-    std::string preset, config, out, urdf, gait;
+    std::string preset, config, out, urdf, gait, ceiling;
     double threshold = std::nan("");
     int trials = 0, jobs = 0;
     std::uint64_t steps = 0;
@@ -59,6 +59,9 @@ void addExperimentCommand(CLI::App& app) {
                   "another robot (sizes come from the URDF); its reference gait is --gait, else "
                   "assets/gaits/NAME.gait when it exists");
   cmd->add_option("--gait", o->gait, "override the hand-made reference gait (keyframe file)");
+  cmd->add_option("--ceiling", o->ceiling,
+                  "override the class-ceiling reference (policy.json of crawler search --space "
+                  "policy); the default threshold is then derived from it instead of the gait");
   cmd->add_option("--threshold", o->threshold,
                   "override the threshold (default: derived from the random policy and the gait)");
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
@@ -70,14 +73,16 @@ void addExperimentCommand(CLI::App& app) {
     if (o->steps) c.steps = o->steps;
     if (!o->urdf.empty()) {
       c.urdf = o->urdf;
-      c.gait.clear();  // the preset's gait belongs to the preset's robot
+      c.gait.clear();  // the preset's gait and ceiling belong to the preset's robot
+      c.ceiling.clear();
       const fs::path own = fs::path(CRAWLER_ASSET_DIR) / "gaits" / (fs::path(o->urdf).stem().string() + ".gait");
       if (o->gait.empty() && fs::exists(own)) c.gait = own.string();
     }
     if (!o->gait.empty()) c.gait = o->gait;
+    if (!o->ceiling.empty()) c.ceiling = o->ceiling;
     if (!std::isnan(o->threshold)) c.threshold = o->threshold;
-    if (c.gait.empty() && !c.threshold)
-      throw InputError(c.urdf + ": no reference gait for this robot: give --gait FILE or --threshold T");
+    if (c.gait.empty() && c.ceiling.empty() && !c.threshold)
+      throw InputError(c.urdf + ": no reference gait for this robot: give --gait FILE, --ceiling FILE or --threshold T");
     if (!o->methods.empty()) {
       const std::set<std::string> wanted(o->methods.begin(), o->methods.end());
       std::vector<experiment::MethodSpec> kept;
@@ -105,9 +110,12 @@ void addExperimentCommand(CLI::App& app) {
     std::printf("experiment %s: %zu runs on %d jobs in %.1f s -> %s\n", path.c_str(),
                 result.runs.size(), result.jobs, result.wall_seconds, o->out.c_str());
     const char* unit = result.reference.unit.c_str();
-    std::printf("threshold %.3f %s (random policy %.3f, hand gait %s)\n", result.threshold, unit,
-                result.reference.random_mean,
-                result.reference.gait_mean ? std::to_string(*result.reference.gait_mean).c_str() : "-");
+    auto value = [](const std::optional<double>& v) { return v ? std::to_string(*v) : std::string("-"); };
+    const char* top = result.reference.ceiling_mean ? "class ceiling" : "hand gait";
+    std::printf("threshold %.3f %s (%s; random policy %.3f, hand gait %s, class ceiling %s)\n",
+                result.threshold, unit, c.threshold ? "given" : (std::string("from the ") + top).c_str(),
+                result.reference.random_mean, value(result.reference.gait_mean).c_str(),
+                value(result.reference.ceiling_mean).c_str());
     for (const auto& m : result.methods) {
       const std::string reach = m.steps_to_threshold
                                     ? "at " + std::to_string(*m.steps_to_threshold) + " env steps"
@@ -122,6 +130,25 @@ void addExperimentCommand(CLI::App& app) {
     else if (result.speedup_lower_bound)
       std::printf("speedup ga-is vs naive-ga-1: naive-ga-1 never reaches the threshold, so at least %.2f\n",
                   *result.speedup_lower_bound);
+    const experiment::Speedups& sp = result.speedups;
+    auto ratio2 = [](double v) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.2f", v);
+      return std::string(buf);
+    };
+    if (!sp.trials.empty())
+      std::printf("per-trial speedup: median %s (%d of %zu trial pairs both reach the threshold)\n",
+                  sp.trials_median ? ratio2(*sp.trials_median).c_str() : "-", sp.trials_reaching_both,
+                  sp.trials.size());
+    for (const auto& f : sp.by_fraction) {
+      auto steps = [](const std::optional<std::uint64_t>& s) { return s ? std::to_string(*s) : std::string("never"); };
+      const std::string ratio = f.speedup               ? ratio2(*f.speedup)
+                                : f.speedup_lower_bound ? "at least " + ratio2(*f.speedup_lower_bound)
+                                                        : std::string("-");
+      std::printf("  at %.2f of the way to the %s (%.3f %s): ga-is %s, naive-ga-1 %s env steps, speedup %s\n",
+                  f.fraction, top, f.threshold, unit, steps(f.ga_is_steps).c_str(),
+                  steps(f.naive_ga_1_steps).c_str(), ratio.c_str());
+    }
   });
 }
 

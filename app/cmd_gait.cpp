@@ -23,6 +23,7 @@ void addGaitCommand(CLI::App& app) {
     double noise = 0.0;
     int episodes = 30;
     std::uint64_t seed = 0;
+    bool trace = false;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--urdf", o->urdf, "URDF file")->capture_default_str();
@@ -41,6 +42,8 @@ void addGaitCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
   cmd->add_option("--seed", o->seed, "seed of the noise")->capture_default_str();
+  cmd->add_flag("--trace", o->trace,
+                "one line per step of the exact run: action, why it ended, observation, reward");
   cmd->callback([o] {
     auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(o->urdf));
     env::KeyframeGait gait = [&] {
@@ -56,6 +59,22 @@ void addGaitCommand(CLI::App& app) {
                        " values, " + o->urdf + " has " + std::to_string(model->actionSize()) +
                        " actuated joints");
     env::CrawlerEnv env(model);
+    if (o->trace) {
+      env.reset(0);
+      env::KeyframeGait g = gait;
+      g.restart();
+      for (int k = 0; k < o->steps; ++k) {
+        const Eigen::VectorXd a = g.action();
+        const env::StepResult r = env.step(a);
+        g.observe(r);
+        std::printf("step %3d  action", k);
+        for (Eigen::Index i = 0; i < a.size(); ++i) std::printf(" %.3f", a[i]);
+        std::printf("  %-13s obs", env::toString(r.end));
+        for (Eigen::Index i = 0; i < r.observation.size(); ++i) std::printf(" %.3f", r.observation[i]);
+        std::printf("  %+7.3f %s in %.3f s\n", r.reward, env.rewardUnit().c_str(), r.sim_seconds);
+        if (r.end == env::StepEnd::Fault) break;
+      }
+    }
     env.reset(0);
     const Eigen::Vector3d start = env.bodyPosition();
     const env::GaitRun run = env::runGait(env, gait, o->steps);

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -32,6 +33,61 @@ void get(const std::string& where, const json& j, const char* key, T& out) {
 }
 
 }  // namespace
+
+policy::GaussianPolicy loadCeilingPolicy(const std::string& path, const policy::PolicyShape& shape,
+                                         const std::string& urdf) {
+  if (std::filesystem::is_directory(path)) fail(path, "is a folder, not a policy file");
+  std::ifstream in(path);
+  if (!in) fail(path, "cannot open class-ceiling policy file");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    fail(path, std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object()) fail(path, "not a policy file (expected a JSON object)");
+  if (j.contains("format") && j["format"] != "crawler-policy-1")
+    fail(path, "unknown format " + j["format"].dump() + " (expected \"crawler-policy-1\")");
+  for (const char* key : {"observation_size", "action_size"})
+    if (!j.contains(key) || !j[key].is_number_integer() || j[key].get<long long>() < 1 ||
+        j[key].get<long long>() > 10000)
+      fail(path, std::string("missing or bad '") + key + "' (an integer in [1, 10000])");
+  const policy::PolicyShape own{j["observation_size"].get<int>(), j["action_size"].get<int>()};
+  if (!(own == shape))
+    fail(path, "policy for S = " + std::to_string(own.observation_size) +
+                   ", J = " + std::to_string(own.action_size) + ", but " + urdf +
+                   " has S = " + std::to_string(shape.observation_size) +
+                   ", J = " + std::to_string(shape.action_size));
+  std::vector<double> values;
+  if (j.contains("parameters_hex") && j["parameters_hex"].is_array()) {
+    // exact: the hex floats next to the decimal ones
+    for (const json& v : j["parameters_hex"]) {
+      if (!v.is_string()) fail(path, "'parameters_hex' holds a non-string");
+      const std::string t = v.get<std::string>();
+      char* end = nullptr;
+      const double d = std::strtod(t.c_str(), &end);
+      if (end == t.c_str() || *end != '\0') fail(path, "'parameters_hex' value '" + t + "'");
+      values.push_back(d);
+    }
+  } else if (j.contains("parameters") && j["parameters"].is_array()) {
+    for (const json& v : j["parameters"]) {
+      if (!v.is_number()) fail(path, "'parameters' holds a non-number");
+      values.push_back(v.get<double>());
+    }
+  } else {
+    fail(path, "missing 'parameters'");
+  }
+  if (static_cast<long long>(values.size()) != own.parameterCount())
+    fail(path, "has " + std::to_string(values.size()) + " parameters, (2S+1)*J = " +
+                   std::to_string(own.parameterCount()) + " expected");
+  try {
+    return policy::GaussianPolicy(
+        own, Eigen::Map<const Eigen::VectorXd>(values.data(),
+                                               static_cast<Eigen::Index>(values.size())));
+  } catch (const std::invalid_argument& e) {
+    fail(path, e.what());
+  }
+}
 
 learn::LearnerConfig methodFromJson(const std::string& where, const json& j) {
   onlyKeys(where, j,
@@ -135,12 +191,13 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
     fail(path, std::string("not valid JSON: ") + e.what());
   }
   onlyKeys(path, j,
-           {"description", "urdf", "gait", "trials", "steps", "seed", "eval", "threshold",
-            "threshold_fraction", "random_policies", "figure6", "env", "methods"});
+           {"description", "urdf", "gait", "ceiling", "trials", "steps", "seed", "eval",
+            "threshold", "threshold_fraction", "random_policies", "figure6", "env", "methods"});
   ExperimentConfig c;
   c.name = path;
   get(path, j, "urdf", c.urdf);
   get(path, j, "gait", c.gait);
+  get(path, j, "ceiling", c.ceiling);
   // relative paths in a config file are relative to the file's folder
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   auto resolve = [&](std::string& p) {
@@ -149,6 +206,7 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
   };
   resolve(c.urdf);
   resolve(c.gait);
+  resolve(c.ceiling);
   get(path, j, "trials", c.trials);
   get(path, j, "steps", c.steps);
   get(path, j, "seed", c.seed);

@@ -29,6 +29,9 @@ using Clock = std::chrono::steady_clock;
 // Seed streams of the experiment itself (the learners derive their own from their seed).
 constexpr std::uint64_t kRandomReferenceStream = 7001;
 constexpr std::uint64_t kFigure6Stream = 7002;
+constexpr std::uint64_t kCeilingReferenceStream = 7003;
+// speedup_by_fraction: thresholds these fractions of the way from the random policy to the top
+constexpr double kSpeedupFractions[] = {0.25, 0.5, 0.75};
 
 double seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
@@ -54,6 +57,7 @@ std::string fmt(double v) {
 }
 
 json optionalSteps(const std::optional<std::uint64_t>& s) { return s ? json(*s) : json(nullptr); }
+json optionalValue(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
 struct MeanStd {
   double mean = 0.0, std = 0.0, min = 0.0, max = 0.0;
@@ -110,6 +114,14 @@ Reference measureReference(const ExperimentConfig& c,
                                   c.urdf + " has " + std::to_string(model->actionSize()) +
                                   " actuated joints");
     r.gait_mean = env::runGait(e, gait, c.eval.episode_steps).mean_reward;
+  }
+  if (!c.ceiling.empty()) {
+    // random_policies x eval.episodes episodes, so its standard error is small
+    const policy::GaussianPolicy ceiling = loadCeilingPolicy(c.ceiling, shape, c.urdf);
+    policy::Rng crng(policy::mixSeed(c.seed, kCeilingReferenceStream));
+    r.ceiling_mean = learn::runEpisodes(e, ceiling, c.random_policies * c.eval.episodes,
+                                        c.eval.episode_steps, crng)
+                         .mean();
   }
   return r;
 }
@@ -187,6 +199,9 @@ std::string figure5Script(const ExperimentResult& r, const ExperimentConfig& c) 
   if (r.reference.gait_mean)
     g << ", \\\n     " << fmt(*r.reference.gait_mean)
       << " with lines dt 3 lw 2 lc rgb '#000000' title 'hand-made gait'";
+  if (r.reference.ceiling_mean)
+    g << ", \\\n     " << fmt(*r.reference.ceiling_mean)
+      << " with lines dt 5 lw 2 lc rgb '#8b4513' title 'class ceiling (search)'";
   g << ", \\\n     " << fmt(r.threshold)
     << " with lines dt 4 lw 1 lc rgb '#aa0000' title 'threshold'\n";
   return g.str();
@@ -249,6 +264,76 @@ std::optional<std::uint64_t> firstReaching(const std::vector<learn::Record>& rec
   return std::nullopt;
 }
 
+std::optional<double> derivedThreshold(const Reference& reference, double fraction) {
+  const std::optional<double> top = reference.top();
+  if (!top) return std::nullopt;
+  return reference.random_mean + fraction * (*top - reference.random_mean);
+}
+
+Speedups computeSpeedups(const std::vector<RunResult>& runs, const Reference& reference,
+                         double threshold, std::uint64_t every, std::uint64_t budget) {
+  std::vector<const RunResult*> ga_is, naive1;
+  for (const auto& r : runs) {
+    if (r.method == "ga-is") ga_is.push_back(&r);
+    if (r.method == "naive-ga-1") naive1.push_back(&r);
+  }
+  Speedups out;
+  if (ga_is.empty() || naive1.empty()) return out;
+  const auto ga_curve = aggregate(ga_is, every, budget);
+  const auto naive_curve = aggregate(naive1, every, budget);
+  // ratio of the mean curves' steps, or the lower bound when only ga-is reaches it
+  auto atThreshold = [&](double t, FractionSpeedup& f) {
+    f.threshold = t;
+    f.ga_is_steps = firstReaching(ga_curve, t);
+    f.naive_ga_1_steps = firstReaching(naive_curve, t);
+    if (!f.ga_is_steps || *f.ga_is_steps == 0) return;
+    if (f.naive_ga_1_steps)
+      f.speedup = static_cast<double>(*f.naive_ga_1_steps) / static_cast<double>(*f.ga_is_steps);
+    else
+      f.speedup_lower_bound = static_cast<double>(budget) / static_cast<double>(*f.ga_is_steps);
+  };
+  FractionSpeedup given;
+  atThreshold(threshold, given);
+  out.speedup = given.speedup;
+  out.lower_bound = given.speedup_lower_bound;
+  for (double f : kSpeedupFractions) {
+    const std::optional<double> t = derivedThreshold(reference, f);
+    if (!t) break;
+    FractionSpeedup at;
+    at.fraction = f;
+    atThreshold(*t, at);
+    out.by_fraction.push_back(at);
+  }
+  // per trial index: both trials' own curves, a record past the budget does not count
+  auto trialSteps = [&](const RunResult& r) {
+    std::optional<std::uint64_t> s = firstReaching(r.records, threshold);
+    if (s && *s > budget) s.reset();
+    return s;
+  };
+  int trials = 0;
+  for (const RunResult* r : ga_is) trials = std::max(trials, r->trial + 1);
+  for (const RunResult* r : naive1) trials = std::max(trials, r->trial + 1);
+  out.trials.assign(static_cast<std::size_t>(trials), std::nullopt);
+  std::vector<double> reached;
+  for (const RunResult* a : ga_is)
+    for (const RunResult* b : naive1) {
+      if (a->trial != b->trial) continue;
+      const auto sa = trialSteps(*a), sb = trialSteps(*b);
+      if (!sa || !sb) continue;
+      ++out.trials_reaching_both;
+      if (*sa == 0) continue;  // no ratio when ga-is is there from the start
+      const double v = static_cast<double>(*sb) / static_cast<double>(*sa);
+      out.trials[static_cast<std::size_t>(a->trial)] = v;
+      reached.push_back(v);
+    }
+  if (!reached.empty()) {
+    std::sort(reached.begin(), reached.end());
+    const std::size_t n = reached.size();
+    out.trials_median = n % 2 ? reached[n / 2] : 0.5 * (reached[n / 2 - 1] + reached[n / 2]);
+  }
+  return out;
+}
+
 ExperimentResult runExperiment(const ExperimentConfig& config, const std::string& out, int jobs,
                                const Progress& progress) {
   config.validate();
@@ -268,19 +353,22 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   result.reference = measureReference(config, model);
   if (config.threshold) {
     result.threshold = *config.threshold;
-  } else if (result.reference.gait_mean) {
-    result.threshold = result.reference.random_mean +
-                       config.threshold_fraction *
-                           (*result.reference.gait_mean - result.reference.random_mean);
+  } else if (const auto t = derivedThreshold(result.reference, config.threshold_fraction)) {
+    result.threshold = *t;
   } else {
-    throw std::invalid_argument(config.name +
-                                ": no threshold given and no hand gait to derive one from");
+    throw std::invalid_argument(
+        config.name + ": no threshold given and no hand gait or class ceiling to derive one from");
   }
   const std::string& unit = result.reference.unit;
-  say("reference: random policy " + fmt(result.reference.random_mean) + " " + unit +
-      ", hand gait " +
-      (result.reference.gait_mean ? fmt(*result.reference.gait_mean) : std::string("-")) + " " +
-      unit + ", threshold " + fmt(result.threshold) + " " + unit);
+  const Reference& ref = result.reference;
+  const char* top_name = ref.ceiling_mean ? "the class ceiling" : "the hand-made gait";
+  say("reference: random policy " + fmt(ref.random_mean) + " " + unit + ", hand gait " +
+      (ref.gait_mean ? fmt(*ref.gait_mean) + " " + unit : std::string("-")) +
+      (ref.ceiling_mean ? ", class ceiling " + fmt(*ref.ceiling_mean) + " " + unit : "") +
+      ", threshold " + fmt(result.threshold) + " " + unit +
+      (config.threshold ? " (given)"
+                        : " (" + fmt(config.threshold_fraction) + " of the way to " + top_name +
+                              ")"));
 
   // every method x trial, plus the Figure-6 run, as independent tasks
   struct Task {
@@ -386,20 +474,22 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     }
     dat << "\n\n";
   }
-  const MethodSummary* ga_is = nullptr;
-  const MethodSummary* naive1 = nullptr;
-  for (const auto& s : result.methods) {
-    if (s.name == "ga-is") ga_is = &s;
-    if (s.name == "naive-ga-1") naive1 = &s;
+  result.speedups = computeSpeedups(result.runs, result.reference, result.threshold,
+                                    config.eval.every, config.steps);
+  result.speedup_ga_is_vs_naive_ga_1 = result.speedups.speedup;
+  result.speedup_lower_bound = result.speedups.lower_bound;
+  if (!result.speedups.by_fraction.empty()) {
+    std::string line = "speedup ga-is vs naive-ga-1 by fraction of the way to " +
+                       std::string(top_name) + ":";
+    for (const auto& f : result.speedups.by_fraction)
+      line += " " + fmt(f.fraction) + " (" + fmt(f.threshold) + " " + unit + ") " +
+              (f.speedup               ? fmt(*f.speedup)
+               : f.speedup_lower_bound ? ">= " + fmt(*f.speedup_lower_bound)
+                                       : std::string("-")) +
+              ";";
+    line.pop_back();
+    say(line);
   }
-  if (ga_is && naive1 && ga_is->steps_to_threshold && naive1->steps_to_threshold &&
-      *ga_is->steps_to_threshold > 0)
-    result.speedup_ga_is_vs_naive_ga_1 =
-        static_cast<double>(*naive1->steps_to_threshold) / static_cast<double>(*ga_is->steps_to_threshold);
-  else if (ga_is && naive1 && ga_is->steps_to_threshold && !naive1->steps_to_threshold &&
-           *ga_is->steps_to_threshold > 0)
-    result.speedup_lower_bound =
-        static_cast<double>(config.steps) / static_cast<double>(*ga_is->steps_to_threshold);
   result.wall_seconds = seconds(start);
 
   // files
@@ -408,13 +498,20 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   json summary;
   summary["unit"] = unit;
   summary["threshold"] = result.threshold;
+  const std::string top_rule =
+      ref.ceiling_mean ? "the class ceiling (best policy of the class found by crawler search)"
+                       : "the hand-made gait";
   summary["threshold_rule"] =
       config.threshold ? std::string("given in the configuration")
-                       : fmt(config.threshold_fraction) +
-                             " of the way from the random policy to the hand-made gait";
-  summary["reference"] = {{"random_policy_mean", result.reference.random_mean},
-                          {"random_policy_std", result.reference.random_std},
-                          {"hand_gait_mean", result.reference.gait_mean ? json(*result.reference.gait_mean) : json(nullptr)}};
+                       : fmt(config.threshold_fraction) + " of the way from the random policy to " +
+                             top_rule;
+  summary["reference"] = {{"random_policy_mean", ref.random_mean},
+                          {"random_policy_std", ref.random_std},
+                          {"hand_gait_mean", optionalValue(ref.gait_mean)},
+                          {"class_ceiling_mean", optionalValue(ref.ceiling_mean)},
+                          {"top", ref.ceiling_mean ? json("class_ceiling_mean")
+                                  : ref.gait_mean  ? json("hand_gait_mean")
+                                                   : json(nullptr)}};
   json methods = json::object();
   for (const auto& s : result.methods) {
     json t = json::array();
@@ -438,6 +535,26 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   summary["speedup_rule"] =
       "steps at which naive-ga-1's mean curve first reaches the threshold / the same for ga-is; "
       "when only ga-is reaches it, speedup_lower_bound = budget / ga-is steps";
+  const Speedups& sp = result.speedups;
+  json trials = json::array();
+  for (const auto& v : sp.trials) trials.push_back(optionalValue(v));
+  summary["speedup_trials"] = trials;
+  summary["speedup_trials_median"] = optionalValue(sp.trials_median);
+  summary["speedup_trials_reaching_both"] = sp.trials_reaching_both;
+  json by_fraction = json::object();
+  for (const auto& f : sp.by_fraction)
+    by_fraction[fmt(f.fraction)] = {{"threshold", f.threshold},
+                                    {"ga_is_steps", optionalSteps(f.ga_is_steps)},
+                                    {"naive_ga_1_steps", optionalSteps(f.naive_ga_1_steps)},
+                                    {"speedup", optionalValue(f.speedup)},
+                                    {"speedup_lower_bound", optionalValue(f.speedup_lower_bound)}};
+  summary["speedup_by_fraction"] = sp.by_fraction.empty() ? json(nullptr) : by_fraction;
+  summary["speedup_trials_rule"] =
+      "speedup_trials[k] = naive-ga-1 trial k's steps to the threshold / ga-is trial k's, null "
+      "unless both reach it within the budget (or ga-is does at step 0); "
+      "speedup_trials_reaching_both counts the pairs that reach it; speedup_by_fraction: the "
+      "speedup rule at the threshold f of the way from the random policy to the top reference "
+      "(null without one)";
   summary["wall_seconds"] = result.wall_seconds;
   summary["jobs"] = jobs;
   summary["hardware_threads"] = std::thread::hardware_concurrency();
@@ -450,6 +567,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   cfg["description"] = "effective configuration of " + config.name;
   cfg["urdf"] = absolute(config.urdf);
   cfg["gait"] = absolute(config.gait);
+  cfg["ceiling"] = absolute(config.ceiling);
   cfg["trials"] = config.trials;
   cfg["steps"] = config.steps;
   cfg["seed"] = config.seed;

@@ -5,7 +5,9 @@
 // M = 20, naive-ga-2 = with M = 600). Every run is independent: its own CrawlerEnv built from
 // the one shared immutable RobotModel, its own learner and seed, so results do not depend on
 // the number of jobs. Reference lines: a random policy (parameters from the learners' initial
-// distribution) and the hand-made keyframe gait, measured on the evaluation protocol.
+// distribution), the hand-made keyframe gait and, when configured, the class ceiling (the best
+// policy of the paper's class found by `crawler search --space policy`), measured on the
+// evaluation protocol.
 #pragma once
 
 #include <cstdint>
@@ -36,6 +38,7 @@ struct ExperimentConfig {
   std::string name;                 // preset name or config file
   std::string urdf = "robots/crawler.urdf";
   std::string gait;                 // keyframe gait file for the reference line ("" = none)
+  std::string ceiling;              // class-ceiling policy file (crawler-policy-1, "" = none)
   env::CrawlerEnvConfig env;
   std::vector<MethodSpec> methods;
   int trials = 10;
@@ -43,7 +46,7 @@ struct ExperimentConfig {
   std::uint64_t seed = 1;           // trial k of every method uses seed mixSeed(seed, k)
   learn::EvalConfig eval;           // shared by every method
   std::optional<double> threshold;  // unset: threshold_fraction of the way from the random
-                                    // policy to the hand gait
+                                    // policy to the top reference (ceiling, else hand gait)
   double threshold_fraction = 0.5;
   int random_policies = 30;         // random-policy reference: policies x eval.episodes
   Figure6Spec figure6;
@@ -52,6 +55,11 @@ struct ExperimentConfig {
 
 // Reads a preset / config file (JSON). Errors name the file and the key.
 ExperimentConfig loadExperimentConfig(const std::string& path);
+// The class-ceiling policy (format crawler-policy-1: observation_size, action_size,
+// parameters_hex or parameters) for a robot of `shape` (from `urdf`). Every problem, a size
+// mismatch included, is a one-line std::invalid_argument naming `path`.
+policy::GaussianPolicy loadCeilingPolicy(const std::string& path, const policy::PolicyShape& shape,
+                                         const std::string& urdf);
 // The method options of `crawler train` as JSON keys (method, episode_steps, population, ...).
 learn::LearnerConfig methodFromJson(const std::string& where, const nlohmann::ordered_json& j);
 nlohmann::ordered_json methodToJson(const learn::LearnerConfig& c);
@@ -68,6 +76,9 @@ struct Reference {
   std::string unit;                            // the env's reward unit, e.g. cm/step
   double random_mean = 0.0, random_std = 0.0;  // random policies' evaluation value
   std::optional<double> gait_mean;             // the hand gait's value (mean reward per step)
+  std::optional<double> ceiling_mean;          // the class ceiling's value (sampled actions)
+  // The top of the threshold rule: the class ceiling when there is one, else the hand gait.
+  std::optional<double> top() const { return ceiling_mean ? ceiling_mean : gait_mean; }
 };
 
 struct Figure6Child {
@@ -88,15 +99,34 @@ struct MethodSummary {
   double final_eval_mean = 0.0, final_eval_std = 0.0;  // over trials
 };
 
+// ga-is vs naive-ga-1 at one threshold `fraction` of the way from the random policy to the top.
+struct FractionSpeedup {
+  double fraction = 0.0, threshold = 0.0;
+  std::optional<std::uint64_t> ga_is_steps, naive_ga_1_steps;  // of the mean curves
+  std::optional<double> speedup;
+  std::optional<double> speedup_lower_bound;  // budget / ga-is steps when only ga-is reaches it
+};
+
+struct Speedups {
+  // At the threshold, from the mean curves. When ga-is reaches the threshold and naive-ga-1
+  // never does within the budget: the speedup is at least budget / ga-is steps.
+  std::optional<double> speedup, lower_bound;
+  // Per trial index k: naive-ga-1 trial k's steps / ga-is trial k's (null unless both reach it,
+  // and when ga-is does at step 0)
+  std::vector<std::optional<double>> trials;
+  std::optional<double> trials_median;  // over the non-null ones
+  int trials_reaching_both = 0;         // pairs (k) whose two trials both reach it
+  std::vector<FractionSpeedup> by_fraction;  // 0.25, 0.5, 0.75; empty without a top reference
+};
+
 struct ExperimentResult {
   std::vector<RunResult> runs;
   Reference reference;
   double threshold = 0.0;
   std::vector<MethodSummary> methods;
-  std::optional<double> speedup_ga_is_vs_naive_ga_1;
-  // When ga-is reaches the threshold and naive-ga-1 never does within the budget: the speedup
-  // is at least budget / ga-is steps.
-  std::optional<double> speedup_lower_bound;
+  std::optional<double> speedup_ga_is_vs_naive_ga_1;  // = speedups.speedup
+  std::optional<double> speedup_lower_bound;          // = speedups.lower_bound
+  Speedups speedups;
   std::optional<Figure6Data> figure6;
   double wall_seconds = 0.0;
   int jobs = 1;
@@ -121,5 +151,15 @@ std::vector<CurvePoint> aggregate(const std::vector<const RunResult*>& runs,
 std::optional<std::uint64_t> firstReaching(const std::vector<CurvePoint>& curve, double threshold);
 std::optional<std::uint64_t> firstReaching(const std::vector<learn::Record>& records,
                                            double threshold);
+
+// Threshold rule, exposed for tests: `fraction` of the way from the random policy to
+// reference.top(); nullopt when there is no top reference.
+std::optional<double> derivedThreshold(const Reference& reference, double fraction);
+// Speedup arithmetic, exposed for tests: ga-is vs naive-ga-1 runs (found by method name in
+// `runs`, trials matched by RunResult::trial) at `threshold` and at derivedThreshold(reference,
+// f) for f = 0.25, 0.5, 0.75, curves aggregated every `every` steps up to `budget`. A trial's
+// first record past the budget does not count.
+Speedups computeSpeedups(const std::vector<RunResult>& runs, const Reference& reference,
+                         double threshold, std::uint64_t every, std::uint64_t budget);
 
 }  // namespace crawler::experiment

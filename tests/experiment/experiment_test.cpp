@@ -3,9 +3,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "robot/robot_model.hpp"
 
 namespace crawler::experiment {
 namespace {
@@ -46,6 +49,160 @@ std::string writeTemp(const std::string& name, const std::string& text) {
   return p.string();
 }
 
+TEST(ThresholdRule, TopIsTheClassCeilingWhenThereIsOneElseTheHandGait) {
+  Reference r;
+  r.random_mean = 1.0;
+  EXPECT_EQ(derivedThreshold(r, 0.5), std::nullopt);  // no top reference
+  r.gait_mean = 5.0;
+  EXPECT_DOUBLE_EQ(*derivedThreshold(r, 0.5), 3.0);   // 1 + 0.5 (5 - 1)
+  r.ceiling_mean = 9.0;
+  EXPECT_DOUBLE_EQ(*r.top(), 9.0);
+  EXPECT_DOUBLE_EQ(*derivedThreshold(r, 0.5), 5.0);   // 1 + 0.5 (9 - 1)
+  EXPECT_DOUBLE_EQ(*derivedThreshold(r, 0.25), 3.0);  // 1 + 0.25 (9 - 1)
+  r.gait_mean.reset();
+  EXPECT_DOUBLE_EQ(*derivedThreshold(r, 0.1), 1.8);  // a ceiling alone is enough
+}
+
+RunResult run(const std::string& method, int trial, std::vector<learn::Record> records) {
+  RunResult r;
+  r.method = method;
+  r.trial = trial;
+  r.records = std::move(records);
+  return r;
+}
+
+// Hand-made curves, checkpoints every 1000 up to 3000; random 0, ceiling 8 (the gait's 100 is
+// ignored): fractions 0.25, 0.5, 0.75 are thresholds 2, 4, 6; the threshold is 4.
+//   ga-is mean curve 0, 3, 4, 17/3 (trial 2's 3100 record is past the budget);
+//   naive-ga-1 mean curve 0, 2/3, 2, 3.
+TEST(Speedups, PerTrialAndByFractionArithmetic) {
+  Reference ref;
+  ref.random_mean = 0.0;
+  ref.gait_mean = 100.0;
+  ref.ceiling_mean = 8.0;
+  // runs out of order: trials are matched by RunResult::trial, other methods ignored
+  const std::vector<RunResult> runs = {
+      run("naive-ga-1", 2, {rec(0, 0), rec(1000, 0), rec(2000, 0), rec(3000, 0)}),
+      run("ga-is", 2, {rec(0, 0), rec(1000, 1), rec(2000, 2), rec(3100, 9)}),
+      run("naive-ga-1", 1, {rec(0, 0), rec(1000, 1), rec(2000, 2), rec(3000, 5)}),
+      run("naive-ga-1", 0, {rec(0, 0), rec(1000, 1), rec(2000, 4), rec(3000, 4)}),
+      run("sga", 0, {rec(0, 50)}),
+      run("ga-is", 0, {rec(0, 0), rec(1000, 5), rec(2000, 6), rec(3000, 7)}),
+      run("ga-is", 1, {rec(0, 0), rec(1000, 3), rec(2000, 4), rec(3000, 8)}),
+  };
+  const double threshold = *derivedThreshold(ref, 0.5);
+  EXPECT_DOUBLE_EQ(threshold, 4.0);
+  const Speedups s = computeSpeedups(runs, ref, threshold, 1000, 3000);
+  // mean curves: ga-is reaches 4 at 2000, naive-ga-1 never (3 at the budget)
+  EXPECT_EQ(s.speedup, std::nullopt);
+  ASSERT_TRUE(s.lower_bound);
+  EXPECT_DOUBLE_EQ(*s.lower_bound, 1.5);  // 3000 / 2000
+  // per trial: 0: 2000 / 1000; 1: 3000 / 2000; 2: ga-is only past the budget, naive never
+  ASSERT_EQ(s.trials.size(), 3u);
+  ASSERT_TRUE(s.trials[0] && s.trials[1]);
+  EXPECT_DOUBLE_EQ(*s.trials[0], 2.0);
+  EXPECT_DOUBLE_EQ(*s.trials[1], 1.5);
+  EXPECT_EQ(s.trials[2], std::nullopt);
+  EXPECT_EQ(s.trials_reaching_both, 2);
+  ASSERT_TRUE(s.trials_median);
+  EXPECT_DOUBLE_EQ(*s.trials_median, 1.75);  // even count: mean of the middle two
+  ASSERT_EQ(s.by_fraction.size(), 3u);
+  const FractionSpeedup &q = s.by_fraction[0], &h = s.by_fraction[1], &t = s.by_fraction[2];
+  EXPECT_DOUBLE_EQ(q.fraction, 0.25);
+  EXPECT_DOUBLE_EQ(q.threshold, 2.0);
+  EXPECT_EQ(q.ga_is_steps, std::optional<std::uint64_t>(1000));
+  EXPECT_EQ(q.naive_ga_1_steps, std::optional<std::uint64_t>(2000));
+  ASSERT_TRUE(q.speedup);
+  EXPECT_DOUBLE_EQ(*q.speedup, 2.0);
+  EXPECT_EQ(q.speedup_lower_bound, std::nullopt);
+  // 0.5 is the threshold itself
+  EXPECT_EQ(h.threshold, threshold);
+  EXPECT_EQ(h.ga_is_steps, std::optional<std::uint64_t>(2000));
+  EXPECT_EQ(h.naive_ga_1_steps, std::nullopt);
+  EXPECT_EQ(h.speedup, std::nullopt);
+  EXPECT_EQ(h.speedup_lower_bound, s.lower_bound);
+  EXPECT_DOUBLE_EQ(t.threshold, 6.0);
+  EXPECT_EQ(t.ga_is_steps, std::nullopt);
+  EXPECT_EQ(t.naive_ga_1_steps, std::nullopt);
+  EXPECT_EQ(t.speedup, std::nullopt);
+  EXPECT_EQ(t.speedup_lower_bound, std::nullopt);
+
+  // without the ceiling the top is the gait: thresholds 25, 50, 75, reached by neither
+  ref.ceiling_mean.reset();
+  const Speedups g = computeSpeedups(runs, ref, threshold, 1000, 3000);
+  ASSERT_EQ(g.by_fraction.size(), 3u);
+  EXPECT_DOUBLE_EQ(g.by_fraction[1].threshold, 50.0);
+  EXPECT_EQ(g.by_fraction[0].ga_is_steps, std::nullopt);
+  EXPECT_EQ(g.trials, s.trials);  // per-trial speedups are at the given threshold
+  // no top reference: no fractions; no naive-ga-1: nothing
+  ref.gait_mean.reset();
+  EXPECT_TRUE(computeSpeedups(runs, ref, threshold, 1000, 3000).by_fraction.empty());
+  const std::vector<RunResult> only_ga_is(runs.begin() + 5, runs.end());
+  const Speedups none = computeSpeedups(only_ga_is, ref, threshold, 1000, 3000);
+  EXPECT_EQ(none.speedup, std::nullopt);
+  EXPECT_EQ(none.lower_bound, std::nullopt);
+  EXPECT_TRUE(none.trials.empty());
+}
+
+TEST(Speedups, BothMeanCurvesReachingGiveTheRatio) {
+  Reference ref;
+  ref.gait_mean = 10.0;
+  // trial 1 of ga-is is there at step 0: both reach it, but there is no ratio
+  const std::vector<RunResult> runs = {
+      run("ga-is", 0, {rec(0, 0), rec(500, 6), rec(1000, 6)}),
+      run("naive-ga-1", 0, {rec(0, 0), rec(500, 1), rec(1000, 6)}),
+      run("ga-is", 1, {rec(0, 6), rec(500, 6), rec(1000, 6)}),
+      run("naive-ga-1", 1, {rec(0, 0), rec(500, 6), rec(1000, 6)}),
+  };
+  const Speedups s = computeSpeedups(runs, ref, 5.0, 250, 1000);
+  // mean curves: ga-is 3, 3, 6 (at 500); naive-ga-1 0, 0, 3.5, 3.5, 6 (at 1000)
+  ASSERT_TRUE(s.speedup);
+  EXPECT_DOUBLE_EQ(*s.speedup, 2.0);  // 1000 / 500
+  EXPECT_EQ(s.lower_bound, std::nullopt);
+  ASSERT_EQ(s.trials.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.trials[0].value_or(0.0), 2.0);
+  EXPECT_EQ(s.trials[1], std::nullopt);
+  EXPECT_EQ(s.trials_reaching_both, 2);
+  EXPECT_DOUBLE_EQ(s.trials_median.value_or(0.0), 2.0);
+}
+
+// S = 3, J = 2: (2S+1) J = 14 parameters
+std::string policyJson(int s, int j, int count) {
+  std::string p;
+  for (int k = 0; k < count; ++k) p += (k ? ", " : "") + std::string("\"0x1p-3\"");
+  return R"({"format": "crawler-policy-1", "observation_size": )" + std::to_string(s) +
+         R"(, "action_size": )" + std::to_string(j) + R"(, "parameters_hex": [)" + p + "]}";
+}
+
+void expectCeilingError(const std::string& path, const std::string& needle) {
+  try {
+    loadCeilingPolicy(path, policy::PolicyShape{3, 2}, "robot.urdf");
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(needle), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
+
+TEST(CeilingPolicy, LoadsExactlyAndErrorsNameTheFile) {
+  const policy::GaussianPolicy p =
+      loadCeilingPolicy(writeTemp("ceiling_ok.json", policyJson(3, 2, 14)), {3, 2}, "robot.urdf");
+  ASSERT_EQ(p.parameters().size(), 14);
+  EXPECT_EQ(p.parameters()[13], 0.125);
+  expectCeilingError((fs::path(CRAWLER_BINARY_DIR) / "experiment_test_no_such_ceiling.json").string(),
+                     "cannot open");
+  expectCeilingError(writeTemp("ceiling_bad.json", "{ not json"), "not valid JSON");
+  // sizes of another robot: the message names both
+  expectCeilingError(writeTemp("ceiling_sizes.json", policyJson(4, 2, 18)), "robot.urdf");
+  expectCeilingError(writeTemp("ceiling_count.json", policyJson(3, 2, 13)), "13 parameters");
+  expectCeilingError(writeTemp("ceiling_format.json", R"({"format": "crawler-policy-9"})"),
+                     "format");
+  expectCeilingError(writeTemp("ceiling_nosize.json", R"({"action_size": 2})"),
+                     "observation_size");
+}
+
 void expectError(const std::string& text, const std::string& needle) {
   const std::string path = writeTemp("bad.json", text);
   try {
@@ -68,6 +225,16 @@ TEST(ExperimentConfig, ErrorsNameTheFileAndTheKey) {
   expectError(R"({"methods": {"g": {"method": "ga-is", "estimator": "magic"}}})", "magic");
   expectError(R"({"threshold_fraction": 1.5, )" + ok_methods + "}", "threshold_fraction");
   expectError(R"({"methods": {}})", "no methods");
+}
+
+TEST(ExperimentConfig, CeilingResolvesAgainstTheConfigFile) {
+  const std::string path =
+      writeTemp("ceiling_config.json", R"({"ceiling": "results/best/policy.json", "methods": )"
+                                       R"({"g": {"method": "ga-is"}}})");
+  const ExperimentConfig c = loadExperimentConfig(path);
+  EXPECT_EQ(c.ceiling,
+            (fs::path(CRAWLER_BINARY_DIR) / "results/best/policy.json").lexically_normal().string());
+  expectError(R"({"ceiling": 3, "methods": {"g": {"method": "ga-is"}}})", "ceiling");
 }
 
 TEST(ExperimentConfig, ShippedPresetsSayWhatTheDocsSay) {
@@ -129,11 +296,19 @@ TEST(ExperimentIntegration, QuickPresetWritesEveryOutput) {
   for (const char* k : {"threshold", "methods", "speedup_ga_is_vs_naive_ga_1"})
     EXPECT_TRUE(s.contains(k)) << k;
   EXPECT_DOUBLE_EQ(s["threshold"].get<double>(), r.threshold);
-  // threshold = random + 0.1 (gait - random)
+  // threshold = random + 0.1 (top - random), top = the class ceiling when the preset has one,
+  // else the gait
   ASSERT_TRUE(r.reference.gait_mean);
-  EXPECT_NEAR(r.threshold,
-              r.reference.random_mean + 0.1 * (*r.reference.gait_mean - r.reference.random_mean),
-              1e-12);
+  EXPECT_EQ(r.reference.ceiling_mean.has_value(), !c.ceiling.empty());
+  const double top = r.reference.ceiling_mean ? *r.reference.ceiling_mean : *r.reference.gait_mean;
+  EXPECT_NEAR(r.threshold, r.reference.random_mean + 0.1 * (top - r.reference.random_mean), 1e-12);
+  for (const char* k : {"speedup_lower_bound", "speedup_trials", "speedup_trials_median",
+                        "speedup_by_fraction"})
+    EXPECT_TRUE(s.contains(k)) << k;
+  EXPECT_EQ(s["speedup_trials"].size(), std::size_t(c.trials));
+  for (const char* f : {"0.25", "0.5", "0.75"})
+    EXPECT_TRUE(s["speedup_by_fraction"].contains(f)) << f;
+  EXPECT_TRUE(s["reference"].contains("class_ceiling_mean"));
   for (const MethodSpec& m : c.methods) {
     const auto& jm = s["methods"][m.name];
     for (const char* k : {"steps_to_threshold", "trial_steps_to_threshold", "final_eval_mean"})
@@ -170,11 +345,62 @@ TEST(ExperimentIntegration, QuickPresetWritesEveryOutput) {
     EXPECT_TRUE(learn::sameConfig(back.methods[k].config, c.methods[k].config))
         << c.methods[k].name;
   }
+  EXPECT_EQ(back.ceiling.empty(), c.ceiling.empty());
   // figure6: every child has an IS value and real episodes
   std::ifstream f6(out / "figure6.csv");
   int children = 0;
   for (std::string line; std::getline(f6, line);) ++children;
   EXPECT_EQ(children - 1, 10);
+}
+
+// A ceiling in a tiny experiment: measured, the top of the threshold rule, in summary.json,
+// config.json and the figure script.
+TEST(ExperimentIntegration, ClassCeilingIsMeasuredAndTopsTheThreshold) {
+  ExperimentConfig c = loadExperimentConfig(kSource + "/assets/experiments/quick.json");
+  c.trials = 1;
+  c.steps = 600;
+  c.eval = {300, 2, 20};
+  c.random_policies = 2;
+  c.figure6.enabled = false;
+  std::vector<MethodSpec> kept;
+  for (const MethodSpec& m : c.methods)
+    if (m.name == "ga-is" || m.name == "naive-ga-1") kept.push_back(m);
+  c.methods = kept;
+  const robot::RobotModel model = robot::loadUrdfFile(c.urdf);
+  const policy::PolicyShape shape{model.observationSize(), model.actionSize()};
+  c.ceiling = writeTemp("ceiling_run.json", policyJson(shape.observation_size, shape.action_size,
+                                                       shape.parameterCount()));
+  const fs::path out = fs::path(CRAWLER_BINARY_DIR) / "experiment_test_ceiling";
+  fs::remove_all(out);
+  std::vector<std::string> lines;
+  const ExperimentResult r =
+      runExperiment(c, out.string(), 2, [&](const std::string& l) { lines.push_back(l); });
+  ASSERT_TRUE(r.reference.ceiling_mean);
+  ASSERT_TRUE(r.reference.gait_mean);
+  EXPECT_DOUBLE_EQ(r.threshold, *derivedThreshold(r.reference, c.threshold_fraction));
+  EXPECT_NEAR(r.threshold,
+              r.reference.random_mean +
+                  c.threshold_fraction * (*r.reference.ceiling_mean - r.reference.random_mean),
+              1e-12);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_NE(lines.front().find("class ceiling"), std::string::npos) << lines.front();
+  EXPECT_NE(lines.back().find("by fraction of the way to the class ceiling: 0.25"),
+            std::string::npos)
+      << lines.back();
+  std::ifstream sf(out / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(sf);
+  EXPECT_DOUBLE_EQ(s["reference"]["class_ceiling_mean"].get<double>(), *r.reference.ceiling_mean);
+  EXPECT_NE(s["threshold_rule"].get<std::string>().find("class ceiling"), std::string::npos);
+  EXPECT_DOUBLE_EQ(s["speedup_by_fraction"]["0.25"]["threshold"].get<double>(),
+                   *derivedThreshold(r.reference, 0.25));
+  std::ifstream gp(out / "figure5.gp");
+  const std::string script((std::istreambuf_iterator<char>(gp)), std::istreambuf_iterator<char>());
+  EXPECT_NE(script.find("class ceiling (search)"), std::string::npos);
+  const ExperimentConfig back = loadExperimentConfig((out / "config.json").string());
+  EXPECT_EQ(fs::canonical(back.ceiling), fs::canonical(c.ceiling));
+  // the ceiling is measured on its own seed stream: the same run gives the same value
+  const ExperimentResult again = runExperiment(c, out.string(), 1);
+  EXPECT_EQ(again.reference.ceiling_mean, r.reference.ceiling_mean);
 }
 
 }  // namespace
