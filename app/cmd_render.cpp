@@ -354,6 +354,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
       {"env_steps", steps},
       {"sim_seconds", frames.back().t},
       {"body_moved_m", {moved.x(), moved.y(), moved.z()}},
+      {"forward_speed_cm_per_s", frames.back().t > 0.0 ? 100.0 * moved.x() / frames.back().t : 0.0},
       {"faulted", faulted},
       {"width", o.width},
       {"height", o.height},

@@ -39,7 +39,7 @@ struct SearchOptions {
   int keyframes = 4;
   int population = 40;
   double elite = 0.2;
-  double init_stddev = 0.0;  // 0: the space's default (policy 2.0, gait 0.3)
+  double init_stddev = 0.0;  // 0: the space's default (policy 5.0, gait 0.3)
   int episodes = 0;          // 0: the space's default (policy 5, gait 1 without noise, else 5)
   int episode_steps = 20;
   double noise = 0.0;
@@ -66,7 +66,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
   learn::CemConfig cem;
   cem.population = o.population;
   cem.elite_fraction = o.elite;
-  cem.init_stddev = o.init_stddev > 0.0 ? o.init_stddev : (policy_space ? 2.0 : 0.3);
+  cem.init_stddev = o.init_stddev > 0.0 ? o.init_stddev : (policy_space ? 5.0 : 0.3);
   cem.extra_stddev = policy_space ? 0.5 : 0.05;
   if (!policy_space) {
     cem.lower = 0.0;
@@ -216,7 +216,7 @@ void addSearchCommand(CLI::App& app) {
       ->check(CLI::Range(2, 100000));
   cmd->add_option("--elite", o->elite, "elite fraction")->capture_default_str()->check(CLI::Range(0.01, 1.0));
   cmd->add_option("--init-stddev", o->init_stddev,
-                  "initial search spread (0: policy 2.0, gait 0.3)")
+                  "initial search spread (0: policy 5.0, gait 0.3)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--episodes", o->episodes,

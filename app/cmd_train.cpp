@@ -46,6 +46,7 @@ struct TrainOptions {
   int eval_episodes = 10;
   int eval_steps = 20;
   double sga_rate = learn::SgaConfig{}.learning_rate;
+  double init_stddev = learn::GaConfig{}.init_stddev;
   bool quiet = false;
 };
 
@@ -114,6 +115,7 @@ learn::LearnerConfig configFrom(const TrainOptions& o) {
   c.ga.estimator = learn::parseEstimator(o.estimator);
   c.sga.episode_steps = o.episode_steps;
   c.sga.learning_rate = o.sga_rate;
+  c.ga.init_stddev = c.sga.init_stddev = o.init_stddev;
   c.eval.every = o.eval_every;
   c.eval.episodes = o.eval_episodes;
   c.eval.episode_steps = o.eval_steps;
@@ -338,8 +340,12 @@ void addTrainCommand(CLI::App& app) {
   cmd->add_option("--eval-steps", o->eval_steps, "steps per evaluation episode")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
+  cmd->add_option("--init-stddev", o->init_stddev,
+                  "initial policy parameters ~ N(0, s^2) each (population, or SGA's start)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--sga-rate", o->sga_rate,
-                  "SGA learning rate (0.1 measured on the toy and on the crawler's cm/step reward)")
+                  "SGA learning rate (0.01 measured best on the default crawler; 0.1 on the toy task)")
       ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o, cmd] { runTrain(*o, *cmd); });

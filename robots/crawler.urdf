@@ -1,8 +1,14 @@
 <?xml version="1.0"?>
-<!-- The default crawler (paper, section 4.1): a box body resting on the ground and, on its front
-     (+x), an arm of two links driven by two pitch servos, ending in a tip that carries the touch
-     sensor. High friction at the tip, low under the body: pushing with the tip drags the body
-     forward. Units: m, kg, rad, N m, rad/s. -->
+<!-- The default crawler (paper, section 4.1): a box body sliding on the ground and, on its front
+     (+x), an arm of two pitch servos ending in a tip that carries the touch sensor. The arm is a
+     leg: the shoulder (at the body's top front edge) lifts and lowers it, the upper arm reaches
+     forward level, the forearm hangs down from the elbow, and the elbow swings the tip forward
+     and back. The natural gait is the paper's cycle: reach (swing the tip forward in the air),
+     touch (lower it onto the ground), pull (swing it back on the ground: high friction at the
+     tip, low under the body, so the body slides forward), lift. The joint limits bound each
+     motion to its useful range, so a gait made of extreme targets (and of touch events) is a
+     good one, and the truncated-normal noise of a policy changes it little.
+     Units: m, kg, rad, N m, rad/s. -->
 <robot name="crawler">
   <material name="body_blue"><color rgba="0.20 0.40 0.80 1"/></material>
   <material name="arm_orange"><color rgba="0.95 0.55 0.15 1"/></material>
@@ -12,21 +18,21 @@
     <inertial>
       <origin xyz="0 0 0"/>
       <mass value="1.0"/>
-      <!-- solid box 0.30 x 0.20 x 0.06 -->
-      <inertia ixx="0.00363" ixy="0" ixz="0" iyy="0.00780" iyz="0" izz="0.01083"/>
+      <!-- solid box 0.30 x 0.20 x 0.10 -->
+      <inertia ixx="0.004167" ixy="0" ixz="0" iyy="0.008333" iyz="0" izz="0.010833"/>
     </inertial>
-    <visual><geometry><box size="0.30 0.20 0.06"/></geometry><material name="body_blue"/></visual>
-    <collision><geometry><box size="0.30 0.20 0.06"/></geometry></collision>
+    <visual><geometry><box size="0.30 0.20 0.10"/></geometry><material name="body_blue"/></visual>
+    <collision><geometry><box size="0.30 0.20 0.10"/></geometry></collision>
     <contact><lateral_friction value="0.1"/></contact>
   </link>
 
   <joint name="shoulder" type="revolute">
     <parent link="body"/>
     <child link="upper_arm"/>
-    <!-- front top edge of the body; +angle pitches the arm down -->
-    <origin xyz="0.15 0 0.03" rpy="0 0 0"/>
+    <!-- front top edge of the body; +angle pitches the arm down (presses the tip on the ground) -->
+    <origin xyz="0.15 0 0.05" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.6" upper="1.0" effort="3.0" velocity="4.0"/>
+    <limit lower="-0.2" upper="0.2" effort="3.0" velocity="4.0"/>
     <dynamics damping="0.0" friction="0.0"/>
   </joint>
 
@@ -44,27 +50,29 @@
   <joint name="elbow" type="revolute">
     <parent link="upper_arm"/>
     <child link="forearm"/>
-    <origin xyz="0.14 0 0" rpy="0 0 0"/>
+    <!-- end of the upper arm; the forearm's x axis points down (pitch pi/2): at 0 the forearm
+         hangs vertically, +angle swings the tip back (the pull), -angle forward (the reach) -->
+    <origin xyz="0.14 0 0" rpy="0 1.5708 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0.0" upper="2.2" effort="2.0" velocity="4.0"/>
+    <limit lower="-0.9" upper="0.9" effort="2.0" velocity="4.0"/>
     <dynamics damping="0.0" friction="0.0"/>
   </joint>
 
   <link name="forearm">
     <inertial>
-      <origin xyz="0.06 0 0"/>
+      <origin xyz="0.04 0 0"/>
       <mass value="0.08"/>
-      <inertia ixx="0.000011" ixy="0" ixz="0" iyy="0.000102" iyz="0" izz="0.000102"/>
+      <inertia ixx="0.000008" ixy="0" ixz="0" iyy="0.000047" iyz="0" izz="0.000047"/>
     </inertial>
-    <visual><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.025 0.025"/></geometry><material name="arm_orange"/></visual>
-    <collision><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.025 0.025"/></geometry></collision>
+    <visual><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.025 0.025"/></geometry><material name="arm_orange"/></visual>
+    <collision><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.025 0.025"/></geometry></collision>
     <contact><lateral_friction value="0.5"/></contact>
   </link>
 
   <joint name="tip_mount" type="fixed">
     <parent link="forearm"/>
     <child link="tip"/>
-    <origin xyz="0.12 0 0" rpy="0 0 0"/>
+    <origin xyz="0.08 0 0" rpy="0 0 0"/>
   </joint>
 
   <link name="tip">

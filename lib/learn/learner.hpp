@@ -61,7 +61,10 @@ struct GaConfig {
   int children = 10;         // C per generation (>= 1)
   int episode_steps = 20;    // M: steps of every training episode
   ga::UndxConfig undx;       // alpha = 0.5, beta = 0.35
-  double init_stddev = 1.0;  // initial parameters ~ N(0, init_stddev^2) each
+  // initial parameters ~ N(0, init_stddev^2) each. The paper gives no value; 2 measured best on
+  // the default crawler (README, "What limited learning"): with 1 the initial policies are all
+  // near-uniform noise (sigma ~ 0.6, means ~ 0.5) and the naive GA never leaves the random level.
+  double init_stddev = 2.0;
   Estimator estimator = Estimator::Shelton;  // GA-IS only
 };
 
@@ -71,11 +74,12 @@ struct GaConfig {
 //   b += baseline_rate (r_t - b)          (running reward baseline, starts at the first reward).
 struct SgaConfig {
   int episode_steps = 20;        // steps per episode (the trace is reset at each reset)
-  double learning_rate = 0.1;    // alpha (tuned on ToyCrawlerEnv; rewards of order 1)
+  double learning_rate = 0.01;   // alpha (measured on the default crawler: 0.003 / 0.01 / 0.03 /
+                                 // 0.1 end at 3.2 / 3.2 / 0.05 / 0.2 cm/step; see the README)
   double trace_decay = 0.9;      // gamma in [0, 1)
   double baseline_rate = 0.05;   // in (0, 1]
   double max_update_norm = 1.0;  // per-step clip of |delta theta|; 0 disables
-  double init_stddev = 1.0;      // initial parameters ~ N(0, init_stddev^2) each
+  double init_stddev = 2.0;      // initial parameters ~ N(0, init_stddev^2) each (as GaConfig)
 };
 
 struct LearnerConfig {

@@ -16,7 +16,7 @@ std::shared_ptr<const robot::RobotModel> crawler() {
   return m;
 }
 
-// The gait designed by inverse kinematics: lift, reach, lower, pull back.
+// The hand-made gait: the paper's cycle with extreme targets (reach, lower, pull back, lift).
 KeyframeGait handGait() {
   return KeyframeGait::load(std::string(CRAWLER_SOURCE_DIR) + "/assets/gaits/crawler.gait");
 }
@@ -39,7 +39,7 @@ TEST(CrawlerEnv, DeclaresSpacesFromTheModel) {
   const Eigen::VectorXd obs = env.reset(0);
   EXPECT_TRUE(env.spaces().observation.contains(obs));
   EXPECT_EQ(obs[2], 0.0) << "the rest pose holds the tip in the air";
-  EXPECT_NEAR(env.bodyPosition().z(), 0.03, 0.002) << "settled on the ground";
+  EXPECT_NEAR(env.bodyPosition().z(), 0.05, 0.002) << "settled on the ground";
 }
 
 TEST(CrawlerEnv, HandMadeGaitCrawlsForwardAndItsMirrorDoesNot) {

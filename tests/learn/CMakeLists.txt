@@ -11,3 +11,4 @@ if(TARGET crawler_env)
   crawler_test(learn_crawler_integration_test SOURCES crawler_integration_test.cpp
                LIBS crawler_learn crawler_env)
 endif()
+crawler_test(learn_search_test SOURCES search_test.cpp LIBS ${learn_libs})

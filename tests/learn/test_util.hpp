@@ -14,6 +14,7 @@ inline LearnerConfig toyConfig(Method m) {
   c.method = m;
   c.eval.every = 500;
   c.eval.episodes = 5;
+  c.sga.learning_rate = 0.1;  // tuned for the toy tasks (rewards in [0, 1]; the crawler's: 0.01)
   return c;
 }
 

@@ -32,7 +32,7 @@ WorldConfig freeAir() {
 
 TEST(World, LinkPosesFollowTheUrdfKinematics) {
   const auto& m = crawler();
-  const Eigen::VectorXd q = vec({0.3, 0.5});
+  const Eigen::VectorXd q = vec({0.15, -0.5});
   World w(m, freeAir(), q);
   const auto poses = w.linkPoses();
   EXPECT_TRUE(w.basePosition().isApprox(Eigen::Vector3d(0, 0, 1.0), 1e-12));
@@ -48,7 +48,7 @@ TEST(World, LinkPosesFollowTheUrdfKinematics) {
 TEST(World, ServoReachesATargetInFreeAirAtBoundedSpeed) {
   const auto& m = crawler();
   World w(m, freeAir());
-  const Eigen::VectorXd target = vec({0.8, 1.5});
+  const Eigen::VectorXd target = vec({0.15, 0.8});  // elbow from 0: 0.8 rad at up to 4 rad/s
   w.setServoTargets(target);
   double peak_speed = 0.0;
   for (int k = 0; k < 480; ++k) {  // 2 s at 240 Hz
@@ -66,8 +66,8 @@ TEST(World, TargetsOutsideTheLimitsAreClampedToThem) {
   World w(crawler(), freeAir());
   w.setServoTargets(vec({5.0, -5.0}));
   for (int k = 0; k < 480; ++k) w.step();
-  EXPECT_NEAR(w.jointPositions()[0], 1.0, 0.02);  // shoulder upper limit
-  EXPECT_NEAR(w.jointPositions()[1], 0.0, 0.02);  // elbow lower limit
+  EXPECT_NEAR(w.jointPositions()[0], 0.2, 0.02);   // shoulder upper limit
+  EXPECT_NEAR(w.jointPositions()[1], -0.9, 0.02);  // elbow lower limit
 }
 
 TEST(World, JointLimitHoldsAgainstAStrongFastCommand) {
@@ -99,11 +99,11 @@ TEST(World, JointLimitHoldsAgainstAStrongFastCommand) {
 
 TEST(World, TouchBitFlipsWhenTheTipLandsAndAgainWhenItLifts) {
   WorldConfig c;
-  c.base_pose.translation() = Eigen::Vector3d(0, 0, 0.0302);  // body bottom 0.2 mm above the ground
+  c.base_pose.translation() = Eigen::Vector3d(0, 0, 0.0502);  // body bottom 0.2 mm above the ground
   World w(crawler(), c);
   for (int k = 0; k < 60; ++k) w.step();
-  ASSERT_FALSE(w.touching(0)) << "arm horizontal at rest: tip in the air";
-  w.setServoTargets(vec({0.9, 0.4}));  // arm down: tip to the ground
+  ASSERT_FALSE(w.touching(0)) << "upper arm level at rest: the hanging tip 5 mm in the air";
+  w.setServoTargets(vec({0.2, 0.0}));  // shoulder down: tip to the ground
   int landed = -1;
   for (int k = 0; k < 480 && landed < 0; ++k) {
     w.step();
@@ -112,7 +112,7 @@ TEST(World, TouchBitFlipsWhenTheTipLandsAndAgainWhenItLifts) {
   ASSERT_GE(landed, 0) << "tip never touched the ground";
   for (int k = 0; k < 120; ++k) w.step();
   EXPECT_TRUE(w.touching(0)) << "tip pressed down stays in contact";
-  w.setServoTargets(vec({-0.6, 0.0}));  // arm up
+  w.setServoTargets(vec({-0.2, 0.0}));  // shoulder up
   int lifted = -1;
   for (int k = 0; k < 480 && lifted < 0; ++k) {
     w.step();
@@ -144,10 +144,10 @@ TEST(World, SameCommandsGiveBitIdenticalStates) {
 
 TEST(World, RestsOnTheGroundUnderGravity) {
   WorldConfig c;
-  c.base_pose.translation() = Eigen::Vector3d(0, 0, 0.04);
+  c.base_pose.translation() = Eigen::Vector3d(0, 0, 0.06);
   World w(crawler(), c);
   for (int k = 0; k < 480; ++k) w.step();
-  EXPECT_NEAR(w.basePosition().z(), 0.03, 0.003);  // half the body's height
+  EXPECT_NEAR(w.basePosition().z(), 0.05, 0.003);  // half the body's height
   EXPECT_LT(w.baseVelocity().norm(), 1e-3);
   EXPECT_TRUE(w.finite());
 }

@@ -1,0 +1,141 @@
+// Tests of lib/learn/search.hpp: the cross-entropy search behind `crawler search`, on analytic
+// objectives with known optima and on the toy crawler, whose best 4-keyframe gait is known.
+#include "learn/search.hpp"
+
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "env/toy_env.hpp"
+#include "learn/rollout.hpp"
+
+namespace crawler::learn {
+namespace {
+
+// -|x - c|^2 plus N(0, noise^2), one "env step" per call (ten in the final pass).
+SearchObjective noisyQuadratic(const Eigen::VectorXd& c, double noise) {
+  return [c, noise](const Eigen::VectorXd& x, policy::Rng& rng, std::uint64_t& steps, bool fin) {
+    const int n = fin ? 10 : 1;
+    double v = 0.0;
+    for (int k = 0; k < n; ++k) v += -(x - c).squaredNorm() + noise * policy::standardNormal(rng);
+    steps += static_cast<std::uint64_t>(n);
+    return v / n;
+  };
+}
+
+TEST(Cem, FindsTheOptimumOfANoisyQuadratic) {
+  Eigen::VectorXd c(5);
+  c << 1.0, -2.0, 0.5, 3.0, -0.7;
+  CemConfig cfg;
+  const CemResult r =
+      crossEntropySearch(cfg, Eigen::VectorXd::Zero(5), noisyQuadratic(c, 0.1), 20000, 3);
+  EXPECT_LT((r.best - c).cwiseAbs().maxCoeff(), 0.1) << r.best.transpose();
+  EXPECT_NEAR(r.best_value, -(r.best - c).squaredNorm(), 3 * 0.1 / std::sqrt(10.0));
+  // the budget: rounds are never cut, then the finalists are re-valued (10 steps each)
+  EXPECT_GE(r.env_steps, 20000u);
+  EXPECT_LE(r.env_steps, 20000u + static_cast<std::uint64_t>(cfg.population) +
+                             10u * static_cast<std::uint64_t>(cfg.final_candidates + 1));
+  ASSERT_FALSE(r.rounds.empty());
+  EXPECT_GT(r.rounds.back().elite_mean, r.rounds.front().elite_mean);
+  EXPECT_LT(r.rounds.back().stddev_mean, cfg.init_stddev);
+}
+
+TEST(Cem, SameSeedSameSearchOtherSeedAnother) {
+  const Eigen::VectorXd c = Eigen::VectorXd::Constant(3, 0.4);
+  auto run = [&](std::uint64_t seed) {
+    return crossEntropySearch(CemConfig{}, Eigen::VectorXd::Zero(3), noisyQuadratic(c, 0.5), 2000,
+                              seed);
+  };
+  const CemResult a = run(1), b = run(1), d = run(2);
+  EXPECT_EQ(a.best, b.best);
+  EXPECT_EQ(a.best_value, b.best_value);
+  EXPECT_NE(a.best, d.best);
+}
+
+TEST(Cem, BoxBoundsHold) {
+  CemConfig cfg;
+  cfg.lower = 0.0;
+  cfg.upper = 1.0;
+  cfg.init_stddev = 0.3;
+  const Eigen::VectorXd c(Eigen::Vector2d(1.5, 0.25));  // first optimum outside the box
+  std::uint64_t outside = 0;
+  const SearchObjective f = [&](const Eigen::VectorXd& x, policy::Rng& rng, std::uint64_t& steps,
+                                bool fin) {
+    if (x.minCoeff() < 0.0 || x.maxCoeff() > 1.0) ++outside;
+    return noisyQuadratic(c, 0.0)(x, rng, steps, fin);
+  };
+  const CemResult r = crossEntropySearch(cfg, Eigen::VectorXd::Constant(2, 0.5), f, 5000, 1);
+  EXPECT_EQ(outside, 0u);
+  EXPECT_NEAR(r.best[0], 1.0, 1e-3);
+  EXPECT_NEAR(r.best[1], 0.25, 0.02);
+}
+
+TEST(Cem, BadConfigNamesTheField) {
+  CemConfig cfg;
+  cfg.population = 1;
+  try {
+    cfg.validate();
+    FAIL() << "population 1 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("population"), std::string::npos);
+  }
+}
+
+TEST(GaitEpisodes, WithoutNoiseTheyAreTheGaitRunWithNoiseTheyVary) {
+  env::ToyCrawlerEnv e;
+  const env::KeyframeGait gait({Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1), Eigen::Vector2d(0, 1),
+                                Eigen::Vector2d(0, 0)});
+  const double exact = env::runGait(e, gait, 40, 5).mean_reward;
+  policy::Rng rng(5);
+  // the toy env's reset state comes from the seed, so compare runs from the same reset
+  const GaitValues v = runGaitEpisodes(e, gait, 3, 40, 0.0, rng);
+  ASSERT_EQ(v.values.size(), 3u);
+  EXPECT_EQ(v.env_steps, 120u);
+  for (double x : v.values) EXPECT_NEAR(x, exact, 0.02);  // only the first step's state differs
+  const GaitValues noisy = runGaitEpisodes(e, gait, 50, 40, 0.1, rng);
+  double lo = 1e9, hi = -1e9;
+  for (double x : noisy.values) lo = std::min(lo, x), hi = std::max(hi, x);
+  EXPECT_GT(hi - lo, 1e-3);
+  EXPECT_LT(noisy.mean(), exact);  // noise on extreme targets shortens every swing
+  EXPECT_THROW(runGaitEpisodes(e, gait, 1, 10, -1.0, rng), std::invalid_argument);
+}
+
+TEST(GaitSearch, FindsTheToyCrawlersBestCycle) {
+  // the best 4-step cycle of ToyCrawlerEnv earns 0.5 per step (env/toy_env.hpp)
+  env::ToyCrawlerEnv e;
+  CemConfig cfg;
+  cfg.lower = 0.0;
+  cfg.upper = 1.0;
+  cfg.init_stddev = 0.3;
+  cfg.extra_stddev = 0.05;
+  const SearchObjective f = [&](const Eigen::VectorXd& x, policy::Rng& rng, std::uint64_t& steps,
+                                bool) {
+    const GaitValues v = runGaitEpisodes(e, gaitFromVector(x, 2), 2, 20, 0.0, rng);
+    steps += v.env_steps;
+    return v.mean();
+  };
+  const CemResult r = crossEntropySearch(cfg, Eigen::VectorXd::Constant(8, 0.5), f, 60000, 2);
+  std::printf("  toy gait search: %.3f per step (best cycle 0.5)\n", r.best_value);
+  EXPECT_GT(r.best_value, 0.45) << r.best.transpose();
+}
+
+TEST(PolicySearch, LearnsTheToyCrawler) {
+  // a random policy earns ~0 on the toy crawler; the best cycle 0.5 per step
+  env::ToyCrawlerEnv e;
+  const policy::PolicyShape shape{2, 2};
+  CemConfig cfg;
+  cfg.init_stddev = 5.0;
+  const SearchObjective f = [&](const Eigen::VectorXd& x, policy::Rng& rng, std::uint64_t& steps,
+                                bool fin) {
+    const EpisodeValues v = runEpisodes(e, policy::GaussianPolicy(shape, x), fin ? 50 : 5, 20, rng);
+    steps += v.env_steps;
+    return v.mean();
+  };
+  const CemResult r =
+      crossEntropySearch(cfg, Eigen::VectorXd::Zero(shape.parameterCount()), f, 60000, 4);
+  std::printf("  toy policy search: %.3f per step (random ~0, best cycle 0.5)\n", r.best_value);
+  EXPECT_GT(r.best_value, 0.2);
+}
+
+}  // namespace
+}  // namespace crawler::learn
