@@ -226,7 +226,8 @@ TEST(Help, ProgramAndEverySubcommandHelpExitZero) {
                                              {"train", "--help"},
                                              {"eval", "--help"},
                                              {"experiment", "--help"},
-                                             {"render", "--help"}}) {
+                                             {"render", "--help"},
+                                             {"search", "--help"}}) {
     const Outcome r = crawler(args);
     expectOk(r, show(args));
     EXPECT_TRUE(r.err.empty()) << show(args) << ": " << r.err;
@@ -418,6 +419,51 @@ TEST(Eval, MeanActionIsDeterministic) {
                      "--mean and --stochastic exclude each other", "both");
 }
 
+// ---- search and gait ----
+
+TEST(Search, GaitSearchWritesAGaitThatGaitPlays) {
+  const fs::path out = kWork / ("search_gait_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const Outcome r = crawler({"search", "--urdf", kUrdf, "--space", "gait", "--steps", "2000",
+                             "--population", "10", "--seed", "3", "--final-episodes", "3",
+                             "--out", out.string(), "--quiet"});
+  expectOk(r, "search --space gait");
+  for (const char* f : {"gait.gait", "search.csv", "search.json", "options.toml"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const json j = json::parse(slurp(out / "search.json"));
+  EXPECT_GE(j["env_steps"].get<std::uint64_t>(), 2000u);
+  EXPECT_EQ(j["keyframes"].size(), 8u);  // 4 keyframes x 2 joints
+  // the gait file plays back to the value the search reported (exact: no noise, one run)
+  const Outcome g = crawler({"gait", "--urdf", kUrdf, "--gait", (out / "gait.gait").string(),
+                             "--steps", "20", "--noise", "0.1", "--episodes", "3", "--trace"});
+  expectOk(g, "gait of the searched gait");
+  char want[64];
+  std::snprintf(want, sizeof want, "mean reward %.3f", j["exact_value"].get<double>());
+  EXPECT_NE(g.out.find(want), std::string::npos) << want << " not in\n" << g.out;
+  EXPECT_NE(g.out.find("with noise sd 0.1"), std::string::npos) << g.out;
+  EXPECT_NE(g.out.find("step  19"), std::string::npos) << "--trace prints every step\n" << g.out;
+  fs::remove_all(out);
+}
+
+TEST(Search, PolicySearchWritesAPolicyThatEvalRuns) {
+  const fs::path out = kWork / ("search_policy_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  expectOk(crawler({"search", "--urdf", kUrdf, "--space", "policy", "--steps", "1500",
+                    "--population", "8", "--episodes", "2", "--final-episodes", "4", "--out",
+                    out.string(), "--quiet"}),
+           "search --space policy");
+  const json j = json::parse(slurp(out / "search.json"));
+  EXPECT_TRUE(j["best_value"].is_number());
+  EXPECT_TRUE(j["mean_action_value"].is_number());
+  const Outcome e = crawler({"eval", "--policy", (out / "policy.json").string(), "--episodes", "2"});
+  expectOk(e, "eval of the searched policy");
+  expectOneLineError(crawler({"search", "--space", "keyframes", "--out", out.string()}),
+                     "--space", "bad space");
+  expectOneLineError(crawler({"search", "--urdf", "/nonexistent.urdf", "--out", out.string()}),
+                     "/nonexistent.urdf", "missing urdf");
+  fs::remove_all(out);
+}
+
 TEST(Eval, ToyPolicyRunsOnTheToyEnv) {
   const fs::path run = kWork / "run_toy";
   fs::remove_all(run);
@@ -582,7 +628,7 @@ TEST(Experiment, UrdfSwapsTheRobotAndItsReferenceGait) {
   fs::copy_file(kUrdf, mine, fs::copy_options::overwrite_existing);
   expectOneLineError(crawler({"experiment", "--preset", "quick", "--urdf", mine.string(), "--out",
                               out.string()}),
-                     "--gait FILE or --threshold", "experiment on a robot without a gait");
+                     "--gait FILE, --ceiling FILE or --threshold", "experiment on a robot without a gait");
   const Outcome t = crawler({"experiment", "--preset", "quick", "--urdf", mine.string(),
                              "--threshold", "1.0", "--trials", "1", "--steps", "300", "--methods",
                              "sga", "--out", out.string(), "--quiet"});

@@ -296,12 +296,14 @@ TEST(ExperimentIntegration, QuickPresetWritesEveryOutput) {
   for (const char* k : {"threshold", "methods", "speedup_ga_is_vs_naive_ga_1"})
     EXPECT_TRUE(s.contains(k)) << k;
   EXPECT_DOUBLE_EQ(s["threshold"].get<double>(), r.threshold);
-  // threshold = random + 0.1 (top - random), top = the class ceiling when the preset has one,
-  // else the gait
+  // threshold = random + threshold_fraction (top - random), top = the class ceiling when the
+  // preset has one, else the gait
   ASSERT_TRUE(r.reference.gait_mean);
   EXPECT_EQ(r.reference.ceiling_mean.has_value(), !c.ceiling.empty());
   const double top = r.reference.ceiling_mean ? *r.reference.ceiling_mean : *r.reference.gait_mean;
-  EXPECT_NEAR(r.threshold, r.reference.random_mean + 0.1 * (top - r.reference.random_mean), 1e-12);
+  EXPECT_NEAR(r.threshold,
+              r.reference.random_mean + c.threshold_fraction * (top - r.reference.random_mean),
+              1e-12);
   for (const char* k : {"speedup_lower_bound", "speedup_trials", "speedup_trials_median",
                         "speedup_by_fraction"})
     EXPECT_TRUE(s.contains(k)) << k;
