@@ -26,6 +26,20 @@ TEST(KeyframeGait, AdvancesWhenTheJointsReachTheKeyframe) {
   EXPECT_EQ(g.mirrored().keyframes()[0][0], 0.8);
 }
 
+TEST(KeyframeGait, AdvancesWhenItsStepReachedANoisyTarget) {
+  // with noise on the target (crawler gait --noise), the joints stop where the noisy target
+  // was, away from the keyframe: a step that ended Reached still completes the keyframe
+  KeyframeGait g({v1(0.2), v1(0.8)}, 0.05);
+  StepResult r;
+  r.observation = v1(0.35);
+  r.end = StepEnd::TouchChanged;
+  g.observe(r);
+  EXPECT_EQ(g.action()[0], 0.2) << "interrupted by a touch change: repeat";
+  r.end = StepEnd::Reached;
+  g.observe(r);
+  EXPECT_EQ(g.action()[0], 0.8);
+}
+
 TEST(KeyframeGait, LoadsFilesAndNamesBadOnes) {
   const std::string path = std::string(CRAWLER_BINARY_DIR) + "/gait_test.gait";
   {
