@@ -153,12 +153,13 @@ void addEvalCommand(CLI::App& app) {
       "URDF robot (default: the one the policy file names, as given to `crawler train`: "
       "relative to the current folder, else to the policy file's folder)");
   cmd->add_option("--episodes", o->episodes, "K: episodes")
-      ->check(CLI::Range(1, 10000000))
+      ->check(inRange(1, 10000000))
       ->capture_default_str();
   cmd->add_option("--steps", o->steps, "M: steps (decisions) per episode")
-      ->check(CLI::Range(1, 1000000))
+      ->check(inRange(1, 1000000))
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the episodes' reset seeds and action noise")
+      ->check(unsignedInteger())
       ->capture_default_str();
   cmd->add_flag("--mean", o->mean,
                 "take the policy's mean action (default: sample actions, as training's "

@@ -51,9 +51,9 @@ void addExperimentCommand(CLI::App& app) {
   auto* preset = cmd->add_option("--preset", o->preset, "preset name in assets/experiments/ (figure5, quick, episode-length)");
   cmd->add_option("--config", o->config, "experiment config file (JSON, as the presets; not the --options file)")->excludes(preset);
   cmd->add_option("--out", o->out, "output folder")->required();
-  cmd->add_option("--trials", o->trials, "override the number of trials")->check(CLI::Range(1, 10000));
-  cmd->add_option("--steps", o->steps, "override the env-step budget per run")->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
-  cmd->add_option("--jobs", o->jobs, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--trials", o->trials, "override the number of trials")->check(inRange(1, 10000));
+  cmd->add_option("--steps", o->steps, "override the env-step budget per run")->check(inRange(1, 1099511627776.0));
+  cmd->add_option("--jobs", o->jobs, "worker threads (default: all cores)")->check(inRange(1, 1024));
   cmd->add_option("--methods", o->methods, "run only these methods of the preset");
   cmd->add_option("--urdf", o->urdf,
                   "another robot (sizes come from the URDF); its reference gait is --gait, else "
@@ -63,7 +63,9 @@ void addExperimentCommand(CLI::App& app) {
                   "override the class-ceiling reference (policy.json of crawler search --space "
                   "policy); the default threshold is then derived from it instead of the gait");
   cmd->add_option("--threshold", o->threshold,
-                  "override the threshold (default: derived from the random policy and the gait)");
+                  "override the threshold (default: derived from the random policy and the class "
+                  "ceiling, else the gait)")
+      ->check(inRange(-1e12, 1e12));
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o, cmd] {
     if (o->preset.empty() && o->config.empty()) throw InputError("give --preset NAME or --config FILE");

@@ -410,27 +410,28 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_option("--gait", o->gait, "hand-made keyframe gait file instead of a policy");
   cmd->add_option("--out", o->out, "output folder FRAMES")->required();
   cmd->add_option("--frames", o->frames, "frames to write (one at rest)")
-      ->check(CLI::Range(1, 100000))
+      ->check(inRange(1, 100000))
       ->capture_default_str();
   cmd->add_option("--fps", o->fps, "frames per second of simulated time")
-      ->check(CLI::Range(0.1, 1000.0))
+      ->check(inRange(0.1, 1000.0))
       ->capture_default_str();
   cmd->add_option("--width", o->width, "image width [px]")
-      ->check(CLI::Range(16, 8192))
+      ->check(inRange(16, 8192))
       ->capture_default_str();
   cmd->add_option("--height", o->height, "image height [px]")
-      ->check(CLI::Range(16, 8192))
+      ->check(inRange(16, 8192))
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the env reset and of --stochastic actions")
+      ->check(unsignedInteger())
       ->capture_default_str();
   cmd->add_flag("--stochastic", o->stochastic, "sample actions from the policy (default: mean)");
   cmd->add_flag("--fixed-camera", o->fixed_camera,
                 "camera fixed at the start (default: follows the body from the side)");
   cmd->add_option("--filmstrip-frames", o->filmstrip_frames, "frames in the filmstrip")
-      ->check(CLI::Range(1, 64))
+      ->check(inRange(1, 64))
       ->capture_default_str();
   cmd->add_option("--samples", o->samples, "multisample anti-aliasing samples (1 = off)")
-      ->check(CLI::Range(1, 16))
+      ->check(inRange(1, 16))
       ->capture_default_str();
   cmd->add_flag("!--no-labels", o->labels, "no time label on the frames");
   cmd->add_flag("--quiet", o->quiet, "no summary lines");

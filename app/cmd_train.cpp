@@ -318,35 +318,39 @@ void addTrainCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--episode-steps", o->episode_steps,
                   "M: steps per training episode (20 = paper; naive-GA-2 uses 600)")
-      ->check(CLI::Range(1, 1000000))
+      ->check(inRange(1, 1000000))
       ->capture_default_str();
-  cmd->add_option("--steps", o->steps, "budget of charged env steps")->required();
+  cmd->add_option("--steps", o->steps, "budget of charged env steps")
+      ->required()
+      ->check(inRange(1, 1099511627776.0));
   cmd->add_option("--seed", o->seed, "random seed (any 64-bit value; 0 is ordinary)")
+      ->check(unsignedInteger())
       ->capture_default_str();
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_flag("--resume", o->resume, "continue the run checkpointed in --out");
   cmd->add_option("--population", o->population, "N: GA population")
-      ->check(CLI::Range(3, 100000))
+      ->check(inRange(3, 100000))
       ->capture_default_str();
   cmd->add_option("--children", o->children, "C: children per generation")
-      ->check(CLI::Range(1, 100000))
+      ->check(inRange(1, 100000))
       ->capture_default_str();
   cmd->add_option("--eval-every", o->eval_every, "env steps between evaluation records")
-      ->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40))
+      ->check(inRange(1, 1099511627776.0))
       ->capture_default_str();
   cmd->add_option("--eval-episodes", o->eval_episodes, "E: evaluation episodes per record")
-      ->check(CLI::Range(1, 100000))
+      ->check(inRange(1, 100000))
       ->capture_default_str();
   cmd->add_option("--eval-steps", o->eval_steps, "steps per evaluation episode")
-      ->check(CLI::Range(1, 1000000))
+      ->check(inRange(1, 1000000))
       ->capture_default_str();
   cmd->add_option("--init-stddev", o->init_stddev,
                   "initial policy parameters ~ N(0, s^2) each (population, or SGA's start)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(inRange(0.0, 100.0));
   cmd->add_option("--sga-rate", o->sga_rate,
                   "SGA learning rate (0.01 measured best on the default crawler; 0.1 on the toy task)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(inRange(1e-12, 1e6));
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o, cmd] { runTrain(*o, *cmd); });
 }

@@ -23,6 +23,14 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The one check of every numeric option, flags and options files alike (CLI11 runs validators
+// on the text before converting it): a finite number in [lo, hi]. NaN and infinities are
+// refused (they pass CLI::Range: every comparison with NaN is false), and so is a negative value
+// for an unsigned option, which CLI11 would otherwise wrap around (-1 -> 2^64 - 1).
+CLI::Validator inRange(double lo, double hi);
+// A whole number in [0, 2^64 - 1], given as digits (seeds).
+CLI::Validator unsignedInteger();
+
 void addInspectCommand(CLI::App& app);
 void addGaitCommand(CLI::App& app);
 void addTrainCommand(CLI::App& app);

@@ -1,6 +1,8 @@
 // The `crawler` program: the subcommands (cmd_<name>.cpp), the options file (--options, CLI11's
 // TOML-style config) and the exit codes: 0 ok, 2 bad input or usage, 1 internal failure. Every
 // error is one line on stderr.
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -17,6 +19,38 @@
 #endif
 
 namespace crawler::app {
+
+CLI::Validator inRange(double lo, double hi) {
+  char desc[96];
+  std::snprintf(desc, sizeof desc, "NUMBER in [%.15g - %.15g]", lo, hi);
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || end == text.c_str() || *end != '\0') return "'" + text + "' is not a number";
+        if (!std::isfinite(v)) return "'" + text + "' is not a finite number";
+        if (v < lo || v > hi) {
+          char buf[128];
+          std::snprintf(buf, sizeof buf, "%s is not in [%.15g, %.15g]", text.c_str(), lo, hi);
+          return buf;
+        }
+        return {};
+      },
+      desc);
+}
+
+CLI::Validator unsignedInteger() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+          return "'" + text + "' is not a whole number >= 0";
+        errno = 0;
+        (void)std::strtoull(text.c_str(), nullptr, 10);
+        if (errno == ERANGE) return text + " does not fit in 64 bits";
+        return {};
+      },
+      "UINT");
+}
 
 namespace {
 
