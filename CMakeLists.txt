@@ -57,7 +57,7 @@ enable_testing()
 
 # Modules in dependency order: robot <- sim <- env <- {policy, is, ga} <- learn <- experiment;
 # render <- robot. A module folder without a CMakeLists.txt is not built yet.
-set(CRAWLER_MODULES robot sim env policy is ga learn render experiment)
+set(CRAWLER_MODULES core robot sim env policy is ga learn render experiment)
 foreach(module ${CRAWLER_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/${module}/CMakeLists.txt)
     add_subdirectory(lib/${module})

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "core/input_file.hpp"
 #include "policy_file.hpp"
 #include "robot/robot_model.hpp"
 
@@ -277,6 +278,22 @@ int main(int argc, char** argv) {
         std::string value = opt->get_default_str();
         if (!(*check)(value).empty()) opt->default_str("");
       }
+    }
+  }
+
+  // The options file is checked before CLI11 opens it: a regular file of at most 1 MiB (CLI11
+  // would read /dev/zero for ever and block on a FIFO).
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    std::string file;
+    if (a == "--options" && i + 1 < argc) file = argv[i + 1];
+    if (startsWith(a, "--options=")) file = a.substr(10);
+    if (file.empty()) continue;
+    try {
+      (void)crawler::core::readInputFile(file, 1u << 20);
+    } catch (const crawler::core::InputFileError& e) {
+      std::fprintf(stderr, "crawler: error: %s: cannot read the options file: %s\n", oneLine(file).c_str(), e.what());
+      return 2;
     }
   }
 

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "core/input_file.hpp"
 
 namespace crawler::app {
 
@@ -18,9 +19,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 PolicyFile loadPolicyFile(const std::string& path) {
-  if (fs::is_directory(path)) throw InputError(path + ": is a folder, not a policy file");
-  std::ifstream f(path);
-  if (!f) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  std::string f;
+  try {
+    f = core::readInputFile(path, 16u << 20);
+  } catch (const core::InputFileError& e) {
+    throw InputError(path + ": " + e.what());
+  }
   json j;
   try {
     j = json::parse(f);

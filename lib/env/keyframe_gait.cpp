@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/input_file.hpp"
+
 namespace crawler::env {
 
 KeyframeGait::KeyframeGait(std::vector<Eigen::VectorXd> keyframes, double tolerance)
@@ -15,8 +17,13 @@ KeyframeGait::KeyframeGait(std::vector<Eigen::VectorXd> keyframes, double tolera
 }
 
 KeyframeGait KeyframeGait::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open gait file");
+  std::istringstream in([&] {
+    try {
+      return core::readInputFile(path, 1u << 20);
+    } catch (const core::InputFileError& e) {
+      throw std::invalid_argument(path + ": gait file " + e.what());
+    }
+  }());
   std::vector<Eigen::VectorXd> frames;
   std::string line;
   int line_no = 0;

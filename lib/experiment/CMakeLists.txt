@@ -4,5 +4,5 @@ find_package(nlohmann_json REQUIRED)
 add_library(crawler_experiment experiment.cpp config.cpp plot.cpp)
 target_include_directories(crawler_experiment PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(crawler_experiment PUBLIC crawler_learn crawler_env nlohmann_json::nlohmann_json
-                                         PRIVATE TBB::tbb)
+                                         PRIVATE TBB::tbb crawler_core)
 crawler_warnings(crawler_experiment)

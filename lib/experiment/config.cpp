@@ -5,6 +5,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "core/input_file.hpp"
+
 #include "experiment/experiment.hpp"
 
 namespace crawler::experiment {
@@ -32,13 +34,18 @@ void get(const std::string& where, const json& j, const char* key, T& out) {
   }
 }
 
+constexpr std::uintmax_t kMaxInputBytes = 16u << 20;  // experiment configs and policy files
+
 }  // namespace
 
 policy::GaussianPolicy loadCeilingPolicy(const std::string& path, const policy::PolicyShape& shape,
                                          const std::string& urdf) {
-  if (std::filesystem::is_directory(path)) fail(path, "is a folder, not a policy file");
-  std::ifstream in(path);
-  if (!in) fail(path, "cannot open class-ceiling policy file");
+  std::string in;
+  try {
+    in = core::readInputFile(path, kMaxInputBytes);
+  } catch (const core::InputFileError& e) {
+    fail(path, std::string("class-ceiling policy file ") + e.what());
+  }
   json j;
   try {
     j = json::parse(in);
@@ -182,8 +189,12 @@ void ExperimentConfig::validate() const {
 }
 
 ExperimentConfig loadExperimentConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail(path, "cannot open experiment config");
+  std::string in;
+  try {
+    in = core::readInputFile(path, kMaxInputBytes);
+  } catch (const core::InputFileError& e) {
+    fail(path, std::string("experiment config ") + e.what());
+  }
   json j;
   try {
     j = json::parse(in);

@@ -21,6 +21,8 @@
 #include <Eigen/Eigenvalues>
 #include <assimp/Importer.hpp>
 
+#include "core/input_file.hpp"
+
 namespace crawler::robot {
 
 const char* toString(JointType type) {
@@ -633,21 +635,14 @@ RobotModel loadUrdfString(const std::string& xml, const std::string& source,
 }
 
 RobotModel loadUrdfFile(const std::string& path, const LoadOptions& options) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw UrdfError(path + ": file: is a folder, not a URDF file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UrdfError(path + ": file: cannot open (" + std::strerror(errno) + ")");
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg()));
-  if (size > kMaxUrdfBytes)
-    throw UrdfError(path + ": file: too large (" + std::to_string(size) + " bytes, limit " +
-                    std::to_string(kMaxUrdfBytes) + ")");
-  in.seekg(0);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in && !in.eof()) throw UrdfError(path + ": file: read error");
+  std::string text;
+  try {
+    text = core::readInputFile(path, kMaxUrdfBytes);
+  } catch (const core::InputFileError& e) {
+    throw UrdfError(path + ": file: " + e.what());
+  }
   const std::string dir = fs::path(path).parent_path().string();
-  return ModelBuilder(path, dir.empty() ? "." : dir, options).build(text.str());
+  return ModelBuilder(path, dir.empty() ? "." : dir, options).build(text);
 }
 
 }  // namespace crawler::robot

@@ -6,6 +6,7 @@
 #include <poll.h>
 #include <pty.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -434,6 +435,37 @@ TEST(Eval, MeanActionIsDeterministic) {
   EXPECT_EQ(j["min"].get<double>(), j["max"].get<double>());
   expectOneLineError(crawler({"eval", "--policy", p, "--mean", "--stochastic"}),
                      "--mean and --stochastic exclude each other", "both");
+}
+
+// ---- special files: every input path is a regular file or a one-line error, never a hang ----
+
+TEST(SpecialFiles, DevicesFifosAndFoldersAreOneLineErrors) {
+  const fs::path dir = kWork / ("special_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string notRegular = "is not a regular file";
+  for (const std::string& bad : {std::string("/dev/zero"), fifo.string()}) {
+    expectOneLineError(crawler({"inspect", bad}), bad + ": file: " + notRegular, "inspect " + bad);
+    expectOneLineError(crawler({"gait", "--urdf", kUrdf, "--gait", bad}),
+                       bad + ": gait file " + notRegular,
+                       "gait " + bad);
+    expectOneLineError(crawler({"--options", bad, "train", "--toy", "--steps", "5", "--out",
+                                (dir / "never").string()}),
+                       bad + ": cannot read the options file: " + notRegular, "options " + bad);
+    expectOneLineError(crawler({"eval", "--policy", bad}), bad + ": " + notRegular, "eval " + bad);
+    expectOneLineError(
+        crawler({"experiment", "--config", bad, "--out", (dir / "never").string()}),
+        bad + ": experiment config " + notRegular, "experiment " + bad);
+  }
+  expectOneLineError(crawler({"gait", "--urdf", kUrdf, "--gait", dir.string()}),
+                     dir.string() + ": gait file is a folder, not a file", "gait DIR");
+  expectOneLineError(crawler({"experiment", "--config", dir.string(), "--out",
+                              (dir / "never").string()}),
+                     dir.string() + ": experiment config is a folder, not a file",
+                     "experiment --config DIR");
+  EXPECT_FALSE(fs::exists(dir / "never"));
+  fs::remove_all(dir);
 }
 
 // ---- search and gait ----

@@ -1,0 +1,1 @@
+crawler_test(core_input_file_test SOURCES input_file_test.cpp LIBS crawler_core)
