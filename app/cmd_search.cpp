@@ -152,8 +152,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
             {"urdf", o.urdf},
             {"env", environment.describe()},
             {"seed", o.seed},
-            {"env_steps", result.env_steps},
-            {"final_eval_mean", result.best_value}};
+            {"env_steps", result.env_steps}};
     writeTextAtomic(dir / "policy.json", pj.dump(2) + "\n");
     policy::Rng rng(policy::mixSeed(o.seed, 3));
     const policy::GaussianPolicy best(shape, result.best);

@@ -1,6 +1,8 @@
 #include "policy_file.hpp"
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -41,24 +43,42 @@ PolicyFile loadPolicyFile(const std::string& path) {
         j[key].get<long long>() > 10000)
       throw bad(std::string("missing or bad '") + key + "' (an integer in [1, 10000])");
   p.shape = {j["observation_size"].get<int>(), j["action_size"].get<int>()};
-  std::vector<double> values;
-  if (j.contains("parameters_hex") && j["parameters_hex"].is_array()) {
-    // Exact: the hex floats `crawler train` writes next to the decimal ones.
+  // One source, the other checked against it: "parameters" (decimal, what a person edits) is
+  // the policy; "parameters_hex" (exact, what `crawler train` writes beside it) must then hold
+  // the same values, or the file says which edit was not carried over.
+  if (j.contains("parameters") && !j["parameters"].is_array())
+    throw bad("'parameters' is not an array of numbers");
+  if (j.contains("parameters_hex") && !j["parameters_hex"].is_array())
+    throw bad("'parameters_hex' is not an array of strings");
+  std::vector<double> values, exact;
+  if (j.contains("parameters"))
+    for (const json& v : j["parameters"]) {
+      if (!v.is_number()) throw bad("'parameters' holds a non-number: " + v.dump());
+      values.push_back(v.get<double>());
+    }
+  if (j.contains("parameters_hex"))
     for (const json& v : j["parameters_hex"]) {
       if (!v.is_string()) throw bad("'parameters_hex' holds a non-string");
       const std::string s = v.get<std::string>();
       char* end = nullptr;
       const double d = std::strtod(s.c_str(), &end);
       if (end == s.c_str() || *end != '\0') throw bad("'parameters_hex' value '" + s + "'");
-      values.push_back(d);
+      exact.push_back(d);
     }
-  } else if (j.contains("parameters") && j["parameters"].is_array()) {
-    for (const json& v : j["parameters"]) {
-      if (!v.is_number()) throw bad("'parameters' holds a non-number");
-      values.push_back(v.get<double>());
-    }
-  } else {
-    throw bad("missing 'parameters'");
+  if (!j.contains("parameters") && !j.contains("parameters_hex")) throw bad("missing 'parameters'");
+  if (j.contains("parameters") && j.contains("parameters_hex")) {
+    if (values.size() != exact.size())
+      throw bad("'parameters' has " + std::to_string(values.size()) + " values, 'parameters_hex' " +
+                std::to_string(exact.size()) + ": edit both, or remove 'parameters_hex'");
+    for (std::size_t k = 0; k < values.size(); ++k)
+      // the decimal is JSON's shortest round-trip text of the exact value: equal to 1e-15
+      if (!(std::abs(values[k] - exact[k]) <= 1e-15 * std::max(1.0, std::abs(exact[k]))))
+        throw bad("'parameters' [" + std::to_string(k) + "] = " + json(values[k]).dump() +
+                  " but 'parameters_hex' holds " + json(exact[k]).dump() +
+                  ": edit both, or remove 'parameters_hex'");
+    values = exact;  // bit-exact
+  } else if (!j.contains("parameters")) {
+    values = exact;
   }
   if (static_cast<long long>(values.size()) != p.shape.parameterCount())
     throw bad("has " + std::to_string(values.size()) +

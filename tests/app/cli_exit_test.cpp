@@ -312,7 +312,17 @@ TEST(Eval, CorruptPolicyIsOneLineNamingTheFile) {
       {"[1, 2, 3]", "not a policy file"},
       {"{\"observation_size\": 3, \"action_size\": 2, \"parameters\": [1, 2]}", "has 2 parameters"},
       {"{\"observation_size\": 3, \"action_size\": 2, \"parameters_hex\": [\"zz\"]}",
-       "'parameters_hex' value 'zz'"}};
+       "'parameters_hex' value 'zz'"},
+      // one source, the other checked: an edit of "parameters" is never silently ignored
+      {"{\"observation_size\": 3, \"action_size\": 2, \"parameters\": [\"abc\"], "
+       "\"parameters_hex\": [\"0x0p+0\"]}",
+       "'parameters' holds a non-number: \"abc\""},
+      {"{\"observation_size\": 3, \"action_size\": 2, \"parameters\": [1, 0], "
+       "\"parameters_hex\": [\"0x0p+0\", \"0x0p+0\"]}",
+       "'parameters' [0] = 1.0 but 'parameters_hex' holds 0.0: edit both"},
+      {"{\"observation_size\": 3, \"action_size\": 2, \"parameters\": [1], "
+       "\"parameters_hex\": [\"0x0p+0\", \"0x0p+0\"]}",
+       "'parameters' has 1 values, 'parameters_hex' 2"}};
   int k = 0;
   for (const auto& [text, fragment] : cases) {
     const fs::path p = dir / ("policy_" + std::to_string(k++) + ".json");
