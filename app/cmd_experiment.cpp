@@ -109,8 +109,9 @@ void addExperimentCommand(CLI::App& app) {
     const auto result = experiment::runExperiment(c, o->out, jobs, [quiet](const std::string& line) {
       if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
     });
-    std::printf("experiment %s: %zu runs on %d jobs in %.1f s -> %s\n", path.c_str(),
-                result.runs.size(), result.jobs, result.wall_seconds, o->out.c_str());
+    std::printf("experiment %s: %zu runs on %d %s in %.1f s -> %s\n", path.c_str(),
+                result.runs.size(), result.jobs, result.jobs == 1 ? "job" : "jobs",
+                result.wall_seconds, o->out.c_str());
     const char* unit = result.reference.unit.c_str();
     auto value = [](const std::optional<double>& v) { return v ? std::to_string(*v) : std::string("-"); };
     const char* top = result.reference.ceiling_mean ? "class ceiling" : "hand gait";
