@@ -74,6 +74,8 @@ void addExperimentCommand(CLI::App& app) {
     if (o->trials) c.trials = o->trials;
     if (o->steps) c.steps = o->steps;
     if (!o->urdf.empty()) {
+      std::error_code ec;
+      if (!fs::exists(o->urdf, ec)) throw InputError(o->urdf + ": URDF file not found");
       c.urdf = o->urdf;
       c.gait.clear();  // the preset's gait and ceiling belong to the preset's robot
       c.ceiling.clear();
@@ -97,18 +99,32 @@ void addExperimentCommand(CLI::App& app) {
       }
       c.methods = kept;
     }
+    std::error_code ec;
+    const bool created = !fs::exists(o->out, ec);
     {
       // DIR/options.toml: this command's options (the experiment itself is in DIR/config.json).
-      std::error_code ec;
       fs::create_directories(o->out, ec);
       if (ec) throw InputError(o->out + ": cannot create output folder: " + ec.message());
       writeOptionsFile(o->out, *cmd);
     }
     const int jobs = o->jobs ? o->jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     const bool quiet = o->quiet;
-    const auto result = experiment::runExperiment(c, o->out, jobs, [quiet](const std::string& line) {
-      if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
-    });
+    const auto result = [&] {
+      try {
+        return experiment::runExperiment(c, o->out, jobs, [quiet](const std::string& line) {
+          if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
+        });
+      } catch (...) {
+        // an experiment that failed before any run leaves no folder of its own behind
+        std::error_code rm;
+        if (created && fs::is_directory(o->out, rm)) {
+          std::size_t n = 0;
+          for (const auto& e : fs::directory_iterator(o->out, rm)) n += e.path().filename() != "options.toml";
+          if (n == 0) fs::remove_all(o->out, rm);
+        }
+        throw;
+      }
+    }();
     std::printf("experiment %s: %zu runs on %d %s in %.1f s -> %s\n", path.c_str(),
                 result.runs.size(), result.jobs, result.jobs == 1 ? "job" : "jobs",
                 result.wall_seconds, o->out.c_str());

@@ -478,6 +478,23 @@ TEST(SpecialFiles, DevicesFifosAndFoldersAreOneLineErrors) {
   fs::remove_all(dir);
 }
 
+TEST(Experiment, MissingUrdfIsNotFoundAndAFailedExperimentLeavesNoFolder) {
+  const fs::path out = kWork / ("failed_experiment_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  expectOneLineError(crawler({"experiment", "--preset", "quick", "--urdf", "/nonexistent.urdf",
+                              "--out", out.string()}),
+                     "/nonexistent.urdf: URDF file not found", "missing urdf");
+  EXPECT_FALSE(fs::exists(out));
+  const fs::path bad = kWork / ("ceiling_for_another_robot_" + std::to_string(::getpid()) + ".json");
+  writeFile(bad, "{\"format\": \"crawler-policy-1\", \"observation_size\": 4, "
+                 "\"action_size\": 3, \"parameters\": [0]}");
+  expectOneLineError(crawler({"experiment", "--preset", "quick", "--ceiling", bad.string(),
+                              "--out", out.string()}),
+                     bad.string() + ": policy for S = 4, J = 3", "ceiling of another robot");
+  EXPECT_FALSE(fs::exists(out)) << "only options.toml would be in it";
+  fs::remove(bad);
+}
+
 // ---- search and gait ----
 
 TEST(Search, GaitSearchWritesAGaitThatGaitPlays) {
