@@ -54,10 +54,7 @@ std::string num(double v) {
 }
 
 void runSearch(const SearchOptions& o, const CLI::App& cmd) {
-  const bool policy_space = o.space == "policy";
-  if (!policy_space && o.space != "gait") throw InputError("--space must be policy or gait");
-  if (o.out.empty()) throw InputError("--out DIR is required");
-  if (!policy_space && o.noise < 0.0) throw InputError("--noise must be >= 0");
+  const bool policy_space = o.space == "policy";  // else "gait" (CLI11 checks the choice)
   auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(o.urdf));
   env::CrawlerEnv environment(model);
   const int S = environment.spaces().observation.size(), J = environment.spaces().action.size();

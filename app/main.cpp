@@ -290,7 +290,7 @@ int main(int argc, char** argv) {
     if (startsWith(a, "--options=")) file = a.substr(10);
     if (file.empty()) continue;
     try {
-      (void)crawler::core::readInputFile(file, 1u << 20);
+      (void)crawler::core::checkInputFile(file, 1u << 20);  // CLI11 reads it
     } catch (const crawler::core::InputFileError& e) {
       std::fprintf(stderr, "crawler: error: %s: cannot read the options file: %s\n", oneLine(file).c_str(), e.what());
       return 2;

@@ -8,8 +8,9 @@
 
 namespace crawler::core {
 
-std::string readInputFile(const std::string& path, std::uintmax_t max_bytes) {
-  namespace fs = std::filesystem;
+namespace fs = std::filesystem;
+
+std::uintmax_t checkInputFile(const std::string& path, std::uintmax_t max_bytes) {
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st))
@@ -23,6 +24,11 @@ std::string readInputFile(const std::string& path, std::uintmax_t max_bytes) {
   if (size > max_bytes)
     throw InputFileError("too large (" + std::to_string(size) + " bytes, limit " +
                          std::to_string(max_bytes) + ")");
+  return size;
+}
+
+std::string readInputFile(const std::string& path, std::uintmax_t max_bytes) {
+  const std::uintmax_t size = checkInputFile(path, max_bytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputFileError(std::string("cannot open: ") + std::strerror(errno));
   std::string text;

@@ -17,7 +17,10 @@ class InputFileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The whole content of `path`, at most `max_bytes` long. Throws InputFileError.
+// Throws InputFileError unless `path` is a regular file of at most `max_bytes`; opens nothing.
+// Returns its size.
+std::uintmax_t checkInputFile(const std::string& path, std::uintmax_t max_bytes);
+// The whole content of `path` after checkInputFile. Throws InputFileError.
 std::string readInputFile(const std::string& path, std::uintmax_t max_bytes);
 
 }  // namespace crawler::core
