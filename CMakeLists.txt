@@ -53,6 +53,13 @@ function(crawler_warnings target)
   endif()
 endfunction()
 
+# Our headers are included as "crawler/<module>/<file>.hpp", the names they are installed
+# under, so they cannot collide with a user's own "env/env.hpp". In the source tree they live
+# in lib/<module>/; the build tree maps the prefix onto lib/ with one symbolic link.
+set(CRAWLER_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${CRAWLER_INCLUDE_DIR})
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/lib ${CRAWLER_INCLUDE_DIR}/crawler SYMBOLIC)
+
 enable_testing()
 
 # Modules in dependency order: robot <- sim <- env <- {policy, is, ga} <- learn <- experiment;

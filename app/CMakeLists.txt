@@ -3,7 +3,7 @@ find_package(nlohmann_json REQUIRED)
 # The `crawler` program: main.cpp wires one cmd_<name>.cpp per subcommand.
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(crawler ${app_sources})
-target_include_directories(crawler PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib)
+target_include_directories(crawler PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CRAWLER_INCLUDE_DIR})
 set(app_libs)
 foreach(lib crawler_core crawler_robot crawler_env crawler_policy crawler_learn crawler_render crawler_experiment)
   if(TARGET ${lib})

@@ -15,11 +15,11 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "env/crawler_env.hpp"
-#include "env/toy_env.hpp"
-#include "learn/rollout.hpp"
-#include "policy/gaussian_policy.hpp"
-#include "policy/random.hpp"
+#include "crawler/env/crawler_env.hpp"
+#include "crawler/env/toy_env.hpp"
+#include "crawler/learn/rollout.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/random.hpp"
 #include "policy_file.hpp"
 
 namespace crawler::app {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "experiment/experiment.hpp"
+#include "crawler/experiment/experiment.hpp"
 
 #ifndef CRAWLER_ASSET_DIR
 #define CRAWLER_ASSET_DIR "assets"

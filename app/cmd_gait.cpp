@@ -6,9 +6,9 @@
 #include <string>
 
 #include "commands.hpp"
-#include "env/crawler_env.hpp"
-#include "env/keyframe_gait.hpp"
-#include "learn/search.hpp"
+#include "crawler/env/crawler_env.hpp"
+#include "crawler/env/keyframe_gait.hpp"
+#include "crawler/learn/search.hpp"
 
 namespace crawler::app {
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "robot/robot_model.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 namespace crawler::app {
 

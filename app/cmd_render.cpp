@@ -21,15 +21,15 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "env/crawler_env.hpp"
-#include "env/keyframe_gait.hpp"
-#include "policy/gaussian_policy.hpp"
-#include "policy/random.hpp"
+#include "crawler/env/crawler_env.hpp"
+#include "crawler/env/keyframe_gait.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/random.hpp"
 #include "policy_file.hpp"
-#include "render/image.hpp"
-#include "render/png_io.hpp"
-#include "render/renderer.hpp"
-#include "robot/robot_model.hpp"
+#include "crawler/render/image.hpp"
+#include "crawler/render/png_io.hpp"
+#include "crawler/render/renderer.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 namespace crawler::app {
 

@@ -19,9 +19,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "env/crawler_env.hpp"
-#include "learn/rollout.hpp"
-#include "learn/search.hpp"
+#include "crawler/env/crawler_env.hpp"
+#include "crawler/learn/rollout.hpp"
+#include "crawler/learn/search.hpp"
 #include "policy_file.hpp"
 
 namespace crawler::app {

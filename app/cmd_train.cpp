@@ -17,10 +17,10 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "env/crawler_env.hpp"
-#include "env/toy_env.hpp"
-#include "learn/curve.hpp"
-#include "learn/learner.hpp"
+#include "crawler/env/crawler_env.hpp"
+#include "crawler/env/toy_env.hpp"
+#include "crawler/learn/curve.hpp"
+#include "crawler/learn/learner.hpp"
 #include "policy_file.hpp"
 
 namespace crawler::app {

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "core/input_file.hpp"
+#include "crawler/core/input_file.hpp"
 #include "policy_file.hpp"
-#include "robot/robot_model.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 #ifndef CRAWLER_VERSION
 #define CRAWLER_VERSION "unknown"

@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "core/input_file.hpp"
+#include "crawler/core/input_file.hpp"
 
 namespace crawler::app {
 

@@ -9,8 +9,8 @@
 
 #include <Eigen/Core>
 
-#include "policy/gaussian_policy.hpp"
-#include "robot/robot_model.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 namespace crawler::app {
 

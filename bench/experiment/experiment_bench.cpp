@@ -11,7 +11,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "experiment/experiment.hpp"
+#include "crawler/experiment/experiment.hpp"
 
 namespace {
 

@@ -12,8 +12,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "is/likelihood_cache.hpp"
-#include "policy/gaussian_policy.hpp"
+#include "crawler/is/likelihood_cache.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
 
 namespace {
 

@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <string>
 
-#include "render/png_io.hpp"
-#include "render/renderer.hpp"
-#include "robot/robot_model.hpp"
+#include "crawler/render/png_io.hpp"
+#include "crawler/render/renderer.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 namespace {
 

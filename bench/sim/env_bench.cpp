@@ -8,8 +8,8 @@
 #include <map>
 #include <random>
 
-#include "env/crawler_env.hpp"
-#include "sim/world.hpp"
+#include "crawler/env/crawler_env.hpp"
+#include "crawler/sim/world.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "core/input_file.hpp"
+#include "crawler/core/input_file.hpp"
 
 #include <cerrno>
 #include <cstring>

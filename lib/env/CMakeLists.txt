@@ -1,6 +1,6 @@
 # crawler_env_core: the Env interface and Episode record, all that learning code may see.
 add_library(crawler_env_core env.cpp keyframe_gait.cpp toy_env.cpp)
-target_include_directories(crawler_env_core PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+target_include_directories(crawler_env_core PUBLIC ${CRAWLER_INCLUDE_DIR})
 target_link_libraries(crawler_env_core PUBLIC Eigen3::Eigen PRIVATE crawler_core)
 crawler_warnings(crawler_env_core)
 

@@ -1,11 +1,11 @@
-#include "env/crawler_env.hpp"
+#include "crawler/env/crawler_env.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "sim/world.hpp"
+#include "crawler/sim/world.hpp"
 
 namespace crawler::env {
 namespace {

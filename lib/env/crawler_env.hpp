@@ -26,8 +26,8 @@
 #include <memory>
 #include <string>
 
-#include "env/env.hpp"
-#include "robot/robot_model.hpp"
+#include "crawler/env/env.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 namespace crawler::env {
 

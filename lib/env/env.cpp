@@ -1,4 +1,4 @@
-#include "env/env.hpp"
+#include "crawler/env/env.hpp"
 
 namespace crawler::env {
 

@@ -1,10 +1,10 @@
-#include "env/keyframe_gait.hpp"
+#include "crawler/env/keyframe_gait.hpp"
 
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
-#include "core/input_file.hpp"
+#include "crawler/core/input_file.hpp"
 
 namespace crawler::env {
 

@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-#include "env/env.hpp"
+#include "crawler/env/env.hpp"
 
 namespace crawler::env {
 

@@ -1,4 +1,4 @@
-#include "env/toy_env.hpp"
+#include "crawler/env/toy_env.hpp"
 
 #include <stdexcept>
 

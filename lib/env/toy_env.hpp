@@ -20,7 +20,7 @@
 
 #include <cstdint>
 
-#include "env/env.hpp"
+#include "crawler/env/env.hpp"
 
 namespace crawler::env {
 

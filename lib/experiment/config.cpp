@@ -5,9 +5,9 @@
 #include <set>
 #include <stdexcept>
 
-#include "core/input_file.hpp"
+#include "crawler/core/input_file.hpp"
 
-#include "experiment/experiment.hpp"
+#include "crawler/experiment/experiment.hpp"
 
 namespace crawler::experiment {
 namespace {

@@ -1,4 +1,4 @@
-#include "experiment/experiment.hpp"
+#include "crawler/experiment/experiment.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -12,12 +12,12 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "env/keyframe_gait.hpp"
-#include "experiment/plot.hpp"
-#include "learn/curve.hpp"
-#include "learn/ga_is.hpp"
-#include "learn/rollout.hpp"
-#include "policy/random.hpp"
+#include "crawler/env/keyframe_gait.hpp"
+#include "crawler/experiment/plot.hpp"
+#include "crawler/learn/curve.hpp"
+#include "crawler/learn/ga_is.hpp"
+#include "crawler/learn/rollout.hpp"
+#include "crawler/policy/random.hpp"
 
 namespace crawler::experiment {
 namespace {

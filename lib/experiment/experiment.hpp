@@ -18,8 +18,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "env/crawler_env.hpp"
-#include "learn/learner.hpp"
+#include "crawler/env/crawler_env.hpp"
+#include "crawler/learn/learner.hpp"
 
 namespace crawler::experiment {
 

@@ -1,4 +1,4 @@
-#include "experiment/plot.hpp"
+#include "crawler/experiment/plot.hpp"
 
 #include <cstdlib>
 #include <filesystem>

@@ -14,7 +14,7 @@
 #include <array>
 #include <vector>
 
-#include "policy/random.hpp"
+#include "crawler/policy/random.hpp"
 
 namespace crawler::ga {
 

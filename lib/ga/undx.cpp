@@ -1,4 +1,4 @@
-#include "ga/undx.hpp"
+#include "crawler/ga/undx.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -14,7 +14,7 @@
 
 #include <Eigen/Core>
 
-#include "policy/random.hpp"
+#include "crawler/policy/random.hpp"
 
 namespace crawler::ga {
 

@@ -1,4 +1,4 @@
-#include "is/estimators.hpp"
+#include "crawler/is/estimators.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "is/likelihood_cache.hpp"
+#include "crawler/is/likelihood_cache.hpp"
 
 #include <cmath>
 #include <limits>

@@ -19,9 +19,9 @@
 
 #include <Eigen/Core>
 
-#include "env/episode.hpp"
-#include "is/estimators.hpp"
-#include "policy/gaussian_policy.hpp"
+#include "crawler/env/episode.hpp"
+#include "crawler/is/estimators.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
 
 namespace crawler::is {
 

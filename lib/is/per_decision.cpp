@@ -1,4 +1,4 @@
-#include "is/per_decision.hpp"
+#include "crawler/is/per_decision.hpp"
 
 #include <stdexcept>
 

@@ -17,8 +17,8 @@
 
 #include <Eigen/Core>
 
-#include "is/estimators.hpp"
-#include "is/likelihood_cache.hpp"
+#include "crawler/is/estimators.hpp"
+#include "crawler/is/likelihood_cache.hpp"
 
 namespace crawler::is {
 

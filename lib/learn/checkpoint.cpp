@@ -1,4 +1,4 @@
-#include "learn/checkpoint.hpp"
+#include "crawler/learn/checkpoint.hpp"
 
 #include <cstdio>
 #include <cstring>

@@ -14,8 +14,8 @@
 
 #include <Eigen/Core>
 
-#include "env/episode.hpp"
-#include "policy/random.hpp"
+#include "crawler/env/episode.hpp"
+#include "crawler/policy/random.hpp"
 
 namespace crawler::learn {
 

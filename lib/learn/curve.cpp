@@ -1,4 +1,4 @@
-#include "learn/curve.hpp"
+#include "crawler/learn/curve.hpp"
 
 #include <cmath>
 #include <cstdio>

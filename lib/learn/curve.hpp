@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "learn/learner.hpp"
+#include "crawler/learn/learner.hpp"
 
 namespace crawler::learn {
 

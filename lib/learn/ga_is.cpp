@@ -1,12 +1,12 @@
-#include "learn/ga_is.hpp"
+#include "crawler/learn/ga_is.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
 
-#include "ga/undx.hpp"
-#include "is/per_decision.hpp"
+#include "crawler/ga/undx.hpp"
+#include "crawler/is/per_decision.hpp"
 
 namespace crawler::learn {
 

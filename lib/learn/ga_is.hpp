@@ -17,9 +17,9 @@
 #include <functional>
 #include <vector>
 
-#include "ga/mgg.hpp"
-#include "is/likelihood_cache.hpp"
-#include "learn/learner.hpp"
+#include "crawler/ga/mgg.hpp"
+#include "crawler/is/likelihood_cache.hpp"
+#include "crawler/learn/learner.hpp"
 
 namespace crawler::learn {
 

@@ -1,13 +1,13 @@
-#include "learn/learner.hpp"
+#include "crawler/learn/learner.hpp"
 
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
-#include "learn/ga_is.hpp"
-#include "learn/naive_ga.hpp"
-#include "learn/rollout.hpp"
-#include "learn/sga.hpp"
+#include "crawler/learn/ga_is.hpp"
+#include "crawler/learn/naive_ga.hpp"
+#include "crawler/learn/rollout.hpp"
+#include "crawler/learn/sga.hpp"
 
 namespace crawler::learn {
 

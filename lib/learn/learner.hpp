@@ -30,10 +30,10 @@
 
 #include <Eigen/Core>
 
-#include "env/env.hpp"
-#include "ga/undx.hpp"
-#include "learn/checkpoint.hpp"
-#include "policy/gaussian_policy.hpp"
+#include "crawler/env/env.hpp"
+#include "crawler/ga/undx.hpp"
+#include "crawler/learn/checkpoint.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
 
 namespace crawler::learn {
 

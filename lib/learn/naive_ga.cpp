@@ -1,10 +1,10 @@
-#include "learn/naive_ga.hpp"
+#include "crawler/learn/naive_ga.hpp"
 
 #include <cmath>
 #include <limits>
 
-#include "ga/mgg.hpp"
-#include "ga/undx.hpp"
+#include "crawler/ga/mgg.hpp"
+#include "crawler/ga/undx.hpp"
 
 namespace crawler::learn {
 

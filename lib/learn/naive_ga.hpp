@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "learn/learner.hpp"
+#include "crawler/learn/learner.hpp"
 
 namespace crawler::learn {
 

@@ -1,4 +1,4 @@
-#include "learn/rollout.hpp"
+#include "crawler/learn/rollout.hpp"
 
 #include <limits>
 #include <stdexcept>

@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "env/env.hpp"
-#include "env/episode.hpp"
-#include "policy/gaussian_policy.hpp"
+#include "crawler/env/env.hpp"
+#include "crawler/env/episode.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
 
 namespace crawler::learn {
 

@@ -1,11 +1,11 @@
-#include "learn/search.hpp"
+#include "crawler/learn/search.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 
-#include "policy/truncated_normal.hpp"
+#include "crawler/policy/truncated_normal.hpp"
 
 namespace crawler::learn {
 

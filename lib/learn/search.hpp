@@ -23,10 +23,10 @@
 
 #include <Eigen/Core>
 
-#include "env/env.hpp"
-#include "env/keyframe_gait.hpp"
-#include "policy/gaussian_policy.hpp"
-#include "policy/random.hpp"
+#include "crawler/env/env.hpp"
+#include "crawler/env/keyframe_gait.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/random.hpp"
 
 namespace crawler::learn {
 

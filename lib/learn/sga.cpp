@@ -1,4 +1,4 @@
-#include "learn/sga.hpp"
+#include "crawler/learn/sga.hpp"
 
 #include <cmath>
 #include <limits>

@@ -5,7 +5,7 @@
 // its best policy is the current one.
 #pragma once
 
-#include "learn/learner.hpp"
+#include "crawler/learn/learner.hpp"
 
 namespace crawler::learn {
 

@@ -9,8 +9,8 @@
 
 #include <Eigen/Core>
 
-#include "env/episode.hpp"
-#include "policy/random.hpp"
+#include "crawler/env/episode.hpp"
+#include "crawler/policy/random.hpp"
 
 namespace crawler::policy {
 

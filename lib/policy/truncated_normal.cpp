@@ -1,4 +1,4 @@
-#include "policy/truncated_normal.hpp"
+#include "crawler/policy/truncated_normal.hpp"
 
 #include <algorithm>
 #include <cmath>

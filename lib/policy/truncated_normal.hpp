@@ -4,7 +4,7 @@
 // stays accurate (relative error ~1e-15) when the interval lies far in a tail.
 #pragma once
 
-#include "policy/random.hpp"
+#include "crawler/policy/random.hpp"
 
 namespace crawler::policy {
 

@@ -1,4 +1,4 @@
-#include "render/camera.hpp"
+#include "crawler/render/camera.hpp"
 
 #include <cmath>
 #include <stdexcept>

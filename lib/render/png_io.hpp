@@ -14,7 +14,7 @@
 #include <thread>
 #include <vector>
 
-#include "render/image.hpp"
+#include "crawler/render/image.hpp"
 
 namespace crawler::render {
 

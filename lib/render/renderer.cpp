@@ -1,4 +1,4 @@
-#include "render/renderer.hpp"
+#include "crawler/render/renderer.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/gl.h>

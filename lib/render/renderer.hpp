@@ -27,10 +27,10 @@
 
 #include <Eigen/Geometry>
 
-#include "render/camera.hpp"
-#include "render/image.hpp"
-#include "render/png_io.hpp"
-#include "robot/robot_model.hpp"
+#include "crawler/render/camera.hpp"
+#include "crawler/render/image.hpp"
+#include "crawler/render/png_io.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 namespace crawler::render {
 

@@ -1,4 +1,4 @@
-#include "robot/robot_model.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -21,7 +21,7 @@
 #include <Eigen/Eigenvalues>
 #include <assimp/Importer.hpp>
 
-#include "core/input_file.hpp"
+#include "crawler/core/input_file.hpp"
 
 namespace crawler::robot {
 

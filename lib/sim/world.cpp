@@ -1,4 +1,4 @@
-#include "sim/world.hpp"
+#include "crawler/sim/world.hpp"
 
 #include <algorithm>
 #include <cmath>

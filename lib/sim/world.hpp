@@ -12,7 +12,7 @@
 
 #include <Eigen/Geometry>
 
-#include "robot/robot_model.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 namespace crawler::sim {
 

@@ -33,9 +33,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "learn/checkpoint.hpp"
-#include "learn/curve.hpp"
-#include "learn/learner.hpp"
+#include "crawler/learn/checkpoint.hpp"
+#include "crawler/learn/curve.hpp"
+#include "crawler/learn/learner.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // Tests of lib/core/input_file.hpp: regular files only, a size cap, and a clear problem for
 // everything else (a folder, a device that never ends, a FIFO that would block, a missing file).
-#include "core/input_file.hpp"
+#include "crawler/core/input_file.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "env/crawler_env.hpp"
+#include "crawler/env/crawler_env.hpp"
 
 namespace crawler::env {
 namespace {

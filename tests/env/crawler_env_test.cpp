@@ -1,11 +1,11 @@
-#include "env/crawler_env.hpp"
+#include "crawler/env/crawler_env.hpp"
 
 #include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "env/keyframe_gait.hpp"
+#include "crawler/env/keyframe_gait.hpp"
 
 namespace crawler::env {
 namespace {

@@ -1,4 +1,4 @@
-#include "env/keyframe_gait.hpp"
+#include "crawler/env/keyframe_gait.hpp"
 
 #include <fstream>
 

@@ -1,4 +1,4 @@
-#include "experiment/experiment.hpp"
+#include "crawler/experiment/experiment.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "robot/robot_model.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 namespace crawler::experiment {
 namespace {

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "robot/robot_model.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const crawler::robot::LoadOptions options = [] {

@@ -1,4 +1,4 @@
-#include "ga/mgg.hpp"
+#include "crawler/ga/mgg.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,13 +1,13 @@
-#include "is/estimators.hpp"
+#include "crawler/is/estimators.hpp"
 
 #include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "env/toy_env.hpp"
-#include "policy/gaussian_policy.hpp"
-#include "policy/truncated_normal.hpp"
+#include "crawler/env/toy_env.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/truncated_normal.hpp"
 
 namespace crawler::is {
 namespace {

@@ -1,10 +1,10 @@
-#include "is/likelihood_cache.hpp"
+#include "crawler/is/likelihood_cache.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "env/toy_env.hpp"
+#include "crawler/env/toy_env.hpp"
 #include "test_rollout.hpp"
 
 namespace crawler::is {

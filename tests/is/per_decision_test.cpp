@@ -1,14 +1,14 @@
 // PerDecisionMixture against the estimator built directly from its definition, and against a
 // known true value: on a task with M = 80 steps the per-decision estimate has a smaller error
 // than the whole-episode Shelton estimate over the same pools.
-#include "is/per_decision.hpp"
+#include "crawler/is/per_decision.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "env/toy_env.hpp"
-#include "policy/truncated_normal.hpp"
+#include "crawler/env/toy_env.hpp"
+#include "crawler/policy/truncated_normal.hpp"
 #include "test_rollout.hpp"
 
 namespace crawler::is {

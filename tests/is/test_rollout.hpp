@@ -2,9 +2,9 @@
 // use learn::runEpisode): reset seed and actions from `rng`, every step recorded.
 #pragma once
 
-#include "env/env.hpp"
-#include "env/episode.hpp"
-#include "policy/gaussian_policy.hpp"
+#include "crawler/env/env.hpp"
+#include "crawler/env/episode.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
 
 namespace crawler::is::testing {
 

@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "env/crawler_env.hpp"
-#include "learn/ga_is.hpp"
-#include "learn/rollout.hpp"
+#include "crawler/env/crawler_env.hpp"
+#include "crawler/learn/ga_is.hpp"
+#include "crawler/learn/rollout.hpp"
 
 namespace crawler::learn {
 namespace {

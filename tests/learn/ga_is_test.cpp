@@ -1,10 +1,10 @@
-#include "learn/ga_is.hpp"
+#include "crawler/learn/ga_is.hpp"
 
 #include <gtest/gtest.h>
 
-#include "env/toy_env.hpp"
-#include "is/per_decision.hpp"
-#include "learn/naive_ga.hpp"
+#include "crawler/env/toy_env.hpp"
+#include "crawler/is/per_decision.hpp"
+#include "crawler/learn/naive_ga.hpp"
 #include "test_util.hpp"
 
 namespace crawler::learn {

@@ -1,11 +1,11 @@
-#include "learn/learner.hpp"
+#include "crawler/learn/learner.hpp"
 
 #include <fstream>
 
 #include <gtest/gtest.h>
 
-#include "env/toy_env.hpp"
-#include "learn/ga_is.hpp"
+#include "crawler/env/toy_env.hpp"
+#include "crawler/learn/ga_is.hpp"
 #include "test_util.hpp"
 
 namespace crawler::learn {

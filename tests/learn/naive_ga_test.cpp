@@ -1,8 +1,8 @@
-#include "learn/naive_ga.hpp"
+#include "crawler/learn/naive_ga.hpp"
 
 #include <gtest/gtest.h>
 
-#include "env/toy_env.hpp"
+#include "crawler/env/toy_env.hpp"
 #include "test_util.hpp"
 
 namespace crawler::learn {

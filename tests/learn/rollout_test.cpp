@@ -1,8 +1,8 @@
-#include "learn/rollout.hpp"
+#include "crawler/learn/rollout.hpp"
 
 #include <gtest/gtest.h>
 
-#include "env/toy_env.hpp"
+#include "crawler/env/toy_env.hpp"
 
 namespace crawler::learn {
 namespace {

@@ -1,13 +1,13 @@
 // Tests of lib/learn/search.hpp: the cross-entropy search behind `crawler search`, on analytic
 // objectives with known optima and on the toy crawler, whose best 4-keyframe gait is known.
-#include "learn/search.hpp"
+#include "crawler/learn/search.hpp"
 
 #include <cstdio>
 
 #include <gtest/gtest.h>
 
-#include "env/toy_env.hpp"
-#include "learn/rollout.hpp"
+#include "crawler/env/toy_env.hpp"
+#include "crawler/learn/rollout.hpp"
 
 namespace crawler::learn {
 namespace {

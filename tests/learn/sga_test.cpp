@@ -1,8 +1,8 @@
-#include "learn/sga.hpp"
+#include "crawler/learn/sga.hpp"
 
 #include <gtest/gtest.h>
 
-#include "env/toy_env.hpp"
+#include "crawler/env/toy_env.hpp"
 #include "test_util.hpp"
 
 namespace crawler::learn {

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "learn/learner.hpp"
+#include "crawler/learn/learner.hpp"
 
 namespace crawler::learn::testing {
 

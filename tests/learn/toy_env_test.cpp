@@ -1,9 +1,9 @@
 // Tests of lib/env/toy_env.hpp (kept with the learn tests: the toy envs exist for them).
-#include "env/toy_env.hpp"
+#include "crawler/env/toy_env.hpp"
 
 #include <gtest/gtest.h>
 
-#include "policy/random.hpp"
+#include "crawler/policy/random.hpp"
 
 namespace crawler::env {
 namespace {

@@ -1,10 +1,10 @@
-#include "policy/gaussian_policy.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "policy/truncated_normal.hpp"
+#include "crawler/policy/truncated_normal.hpp"
 
 namespace crawler::policy {
 namespace {

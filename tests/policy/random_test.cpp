@@ -1,4 +1,4 @@
-#include "policy/random.hpp"
+#include "crawler/policy/random.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "policy/truncated_normal.hpp"
+#include "crawler/policy/truncated_normal.hpp"
 
 namespace crawler::policy {
 namespace {

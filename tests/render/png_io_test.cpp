@@ -1,4 +1,4 @@
-#include "render/png_io.hpp"
+#include "crawler/render/png_io.hpp"
 
 #include <gtest/gtest.h>
 

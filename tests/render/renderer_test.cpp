@@ -1,5 +1,5 @@
 // Headless rendering of the default crawler: pixels, determinism, sizes. No X, no GPU.
-#include "render/renderer.hpp"
+#include "crawler/render/renderer.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "robot/robot_model.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 namespace crawler::render {
 namespace {

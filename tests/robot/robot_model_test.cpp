@@ -1,4 +1,4 @@
-#include "robot/robot_model.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 #include <cstdlib>
 #include <filesystem>

@@ -10,11 +10,11 @@
 
 #include <gtest/gtest.h>
 
-#include "env/crawler_env.hpp"
-#include "env/keyframe_gait.hpp"
-#include "learn/ga_is.hpp"
-#include "learn/rollout.hpp"
-#include "render/renderer.hpp"
+#include "crawler/env/crawler_env.hpp"
+#include "crawler/env/keyframe_gait.hpp"
+#include "crawler/learn/ga_is.hpp"
+#include "crawler/learn/rollout.hpp"
+#include "crawler/render/renderer.hpp"
 
 namespace crawler::env {
 namespace {
