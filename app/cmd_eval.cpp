@@ -39,6 +39,7 @@ struct EvalOptions {
   bool mean = false;
   bool stochastic = false;
   bool quiet = false;
+  bool force = false;
 };
 
 void runEval(const EvalOptions& o, const CLI::App& cmd) {
@@ -70,13 +71,7 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
     environment = std::make_unique<env::CrawlerEnv>(model);
   }
   const fs::path dir(o.out);
-  if (!o.out.empty()) {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir))
-      throw InputError(dir.string() + ": cannot create output folder: " +
-                       (ec ? ec.message() : std::string("not a directory")));
-  }
+  if (!o.out.empty()) prepareOutputFolder(o.out, "eval", false, false, o.force);
 
   // The protocol of Learner::evaluate (learn::runEpisodes), on the command's own stream.
   policy::Rng rng(policy::mixSeed(o.seed, kEvalCommandStream));
@@ -166,6 +161,7 @@ void addEvalCommand(CLI::App& app) {
                 "evaluation records do)");
   cmd->add_flag("--stochastic", o->stochastic, "sample actions from the policy (the default)");
   cmd->add_option("--out", o->out, "also write DIR/eval.json and DIR/options.toml");
+  addForceFlag(*cmd, o->force);
   cmd->add_flag("--quiet", o->quiet, "no summary lines");
   cmd->callback([o, cmd] { runEval(*o, *cmd); });
 }

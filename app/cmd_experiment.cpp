@@ -46,6 +46,7 @@ void addExperimentCommand(CLI::App& app) {
     std::uint64_t steps = 0;
     std::vector<std::string> methods;
     bool quiet = false;
+    bool force = false;
   };
   auto o = std::make_shared<Options>();
   auto* preset = cmd->add_option("--preset", o->preset, "preset name in assets/experiments/ (figure5, quick, episode-length)");
@@ -66,6 +67,7 @@ void addExperimentCommand(CLI::App& app) {
                   "override the threshold (default: derived from the random policy and the class "
                   "ceiling, else the gait)")
       ->check(inRange(-1e12, 1e12));
+  addForceFlag(*cmd, o->force);
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o, cmd] {
     if (o->preset.empty() && o->config.empty()) throw InputError("give --preset NAME or --config FILE");
@@ -99,14 +101,11 @@ void addExperimentCommand(CLI::App& app) {
       }
       c.methods = kept;
     }
-    std::error_code ec;
-    const bool created = !fs::exists(o->out, ec);
-    {
-      // DIR/options.toml: this command's options (the experiment itself is in DIR/config.json).
-      fs::create_directories(o->out, ec);
-      if (ec) throw InputError(o->out + ": cannot create output folder: " + ec.message());
-      writeOptionsFile(o->out, *cmd);
-    }
+    c.validate();  // the overrides above, before the folder is touched
+    const bool created =
+        prepareOutputFolder(o->out, "experiment", false, false, o->force) != OutputFolder::Reused;
+    // DIR/options.toml: this command's options (the experiment itself is in DIR/config.json).
+    writeOptionsFile(o->out, *cmd);
     const int jobs = o->jobs ? o->jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     const bool quiet = o->quiet;
     const auto result = [&] {

@@ -49,16 +49,14 @@ void addGaitCommand(CLI::App& app) {
     auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(o->urdf));
     env::KeyframeGait gait = [&] {
       try {
-        return env::KeyframeGait::load(o->gait);
+        env::KeyframeGait g = env::KeyframeGait::load(o->gait);
+        g.checkRobot(model->name(), model->actionSize(), o->gait, o->urdf);
+        return g;
       } catch (const std::invalid_argument& e) {
         throw InputError(e.what());
       }
     }();
     if (o->mirrored) gait = gait.mirrored();
-    if (gait.keyframes()[0].size() != model->actionSize())
-      throw InputError(o->gait + ": keyframes have " + std::to_string(gait.keyframes()[0].size()) +
-                       " values, " + o->urdf + " has " + std::to_string(model->actionSize()) +
-                       " actuated joints");
     env::CrawlerEnv env(model);
     if (o->trace) {
       env.reset(0);

@@ -50,6 +50,7 @@ struct RenderCmdOptions {
   int samples = 4;
   bool labels = true;
   bool quiet = false;
+  bool force = false;
 };
 
 // The URDF to load: --urdf, else the one the policy file names (resolvePolicyUrdf).
@@ -176,24 +177,15 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   if (!o.gait.empty()) {
     try {
       gait = env::KeyframeGait::load(o.gait);
+      gait->checkRobot(model->name(), model->actionSize(), o.gait, urdf);
     } catch (const std::invalid_argument& e) {
       throw InputError(e.what());
     }
-    if (gait->keyframes()[0].size() != model->actionSize())
-      throw InputError(o.gait + ": keyframes have " + std::to_string(gait->keyframes()[0].size()) +
-                       " values, " + urdf + " has " + std::to_string(model->actionSize()) +
-                       " actuated joints");
   }
   const bool rest = !pol && !gait;
 
   const fs::path dir(o.out);
-  {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir))
-      throw InputError(dir.string() + ": cannot create output folder: " +
-                       (ec ? ec.message() : std::string("not a directory")));
-  }
+  prepareOutputFolder(o.out, "render", false, false, o.force);
 
   // Simulate and keep the link poses at a fixed sim-time rate (frame 0 = the settled start).
   env::CrawlerEnv environment(model);
@@ -434,6 +426,7 @@ void addRenderCommand(CLI::App& app) {
       ->check(inRange(1, 16))
       ->capture_default_str();
   cmd->add_flag("!--no-labels", o->labels, "no time label on the frames");
+  addForceFlag(*cmd, o->force);
   cmd->add_flag("--quiet", o->quiet, "no summary lines");
   cmd->callback([o, cmd] { runRender(*o, *cmd); });
 }

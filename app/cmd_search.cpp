@@ -45,6 +45,7 @@ struct SearchOptions {
   double noise = 0.0;
   int final_episodes = 200;
   bool quiet = false;
+  bool force = false;
 };
 
 std::string num(double v) {
@@ -73,6 +74,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
   const int final_episodes = policy_space || o.noise > 0.0 ? o.final_episodes : 1;
   try {
     cem.validate();
+    prepareOutputFolder(o.out, "search", false, false, o.force);
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
@@ -100,7 +102,6 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
   }
 
   const fs::path dir(o.out);
-  fs::create_directories(dir);
   std::ostringstream csv;
   csv << "# crawler search --space " << o.space << " on " << o.urdf << ", seed " << o.seed
       << ", budget " << o.steps << " env steps\n"
@@ -162,7 +163,8 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
       << "# Found by `crawler search --space gait --keyframes " << o.keyframes << " --steps "
       << o.steps << " --seed " << o.seed << (o.noise > 0 ? " --noise " + num(o.noise) : "")
       << "` (cross-entropy method);\n# value " << num(result.best_value) << ' '
-      << environment.rewardUnit() << " over " << o.episode_steps << "-step runs from reset.\n";
+      << environment.rewardUnit() << " over " << o.episode_steps << "-step runs from reset.\n"
+      << "robot " << model->name() << "\n";
     for (Eigen::Index k = 0; k < o.keyframes; ++k) {
       for (int a = 0; a < J; ++a) g << (a ? " " : "") << num(result.best[k * J + a]);
       g << '\n';
@@ -229,6 +231,7 @@ void addSearchCommand(CLI::App& app) {
   cmd->add_option("--final-episodes", o->final_episodes, "episodes re-valuing the finalists")
       ->capture_default_str()
       ->check(inRange(1, 1000000));
+  addForceFlag(*cmd, o->force);
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o, cmd] { runSearch(*o, *cmd); });
 }

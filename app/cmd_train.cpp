@@ -6,6 +6,8 @@
 #include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <csignal>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,6 +42,7 @@ struct TrainOptions {
   std::uint64_t seed = 0;
   std::string out;
   bool resume = false;
+  bool force = false;
   int population = 30;
   int children = 10;
   std::uint64_t eval_every = 1000;
@@ -205,11 +208,42 @@ class ProgressLine {
   Clock::time_point start_ = Clock::now(), last_{};
 };
 
+// The settings that differ between a checkpoint's configuration and the flags given now:
+// "--population 30 in the checkpoint, 40 now; --seed 0 in the checkpoint, 1 now".
+std::string configDifferences(const learn::Learner& saved, const learn::LearnerConfig& now,
+                              std::uint64_t seed) {
+  const json a = configJson(saved.config()).flatten(), b = configJson(now).flatten();
+  // JSON pointer -> the flag that sets it
+  const std::pair<const char*, const char*> flags[] = {
+      {"/method", "--method"},          {"/ga/population", "--population"},
+      {"/ga/children", "--children"},   {"/ga/episode_steps", "--episode-steps"},
+      {"/ga/init_stddev", "--init-stddev"}, {"/ga/estimator", "--estimator"},
+      {"/sga/learning_rate", "--sga-rate"}, {"/eval/every", "--eval-every"},
+      {"/eval/episodes", "--eval-episodes"}, {"/eval/episode_steps", "--eval-steps"}};
+  std::string out;
+  auto add = [&](const std::string& name, const std::string& then, const std::string& given) {
+    out += (out.empty() ? "" : "; ") + name + " " + then + " in the checkpoint, " + given + " now";
+  };
+  for (const auto& [pointer, flag] : flags)
+    if (a.value(pointer, json()) != b.value(pointer, json()))
+      add(flag, a.value(pointer, json()).dump(), b.value(pointer, json()).dump());
+  if (saved.seed() != seed) add("--seed", std::to_string(saved.seed()), std::to_string(seed));
+  return out;
+}
+
 void runTrain(const TrainOptions& o, const CLI::App& cmd) {
-  if (o.steps < 1) throw InputError("--steps must be >= 1");
   if (o.toy == !o.urdf.empty())
     throw InputError(o.toy ? "--toy and --urdf exclude each other" : "--urdf URDF is required");
   const learn::LearnerConfig config = configFrom(o);  // std::invalid_argument -> exit 2
+  // The budget is a hard cap (learn::Learner::run): refused here, before any work, when it
+  // cannot hold the first iteration.
+  if (!o.resume && learn::firstIterationSteps(config) > o.steps)
+    throw InputError("--steps " + std::to_string(o.steps) + " does not cover " +
+                     learn::describeFirstIteration(config) + ": give --steps >= " +
+                     std::to_string(learn::firstIterationSteps(config)) +
+                     (config.method == learn::Method::Sga
+                          ? std::string(" or a smaller --episode-steps")
+                          : std::string(" or a smaller --population / --episode-steps")));
 
   std::unique_ptr<env::Env> env;
   if (o.toy) {
@@ -219,44 +253,54 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
     env = std::make_unique<env::CrawlerEnv>(model);
   }
   const policy::PolicyShape shape{env->spaces().observation.size(), env->spaces().action.size()};
-  const std::string urdf = o.toy ? std::string("(toy)") : o.urdf;
+  // policy.json names its robot by absolute path: eval and render find it from any folder
+  const std::string urdf =
+      o.toy ? std::string("(toy)") : fs::absolute(o.urdf).lexically_normal().string();
 
   const fs::path dir(o.out);
   const fs::path ckpt = dir / "checkpoint.bin", curve = dir / "curve.csv",
                  policy_json = dir / "policy.json";
   std::unique_ptr<learn::Learner> learner;
   if (o.resume) {
+    prepareOutputFolder(o.out, "train", true, true, false);
     if (!fs::exists(ckpt)) throw InputError(ckpt.string() + ": no checkpoint to resume");
     try {
       learner = learn::Learner::load(ckpt.string());
     } catch (const learn::CheckpointError& e) {
       throw InputError(e.what());
     }
-    if (!learn::sameConfig(learner->config(), config) || learner->seed() != o.seed ||
-        !(learner->shape() == shape))
-      throw InputError(ckpt.string() + ": the checkpoint was made with other settings (method " +
-                       learn::toString(learner->method()) + ", seed " +
-                       std::to_string(learner->seed()) +
-                       "); pass the same flags as the original run");
+    if (!(learner->shape() == shape))
+      throw InputError(ckpt.string() + ": the checkpoint's policy has S = " +
+                       std::to_string(learner->shape().observation_size) + ", J = " +
+                       std::to_string(learner->shape().action_size) + ", this robot S = " +
+                       std::to_string(shape.observation_size) + ", J = " +
+                       std::to_string(shape.action_size));
+    if (!learn::sameConfig(learner->config(), config) || learner->seed() != o.seed)
+      throw InputError(ckpt.string() + ": the run was made with other settings (" +
+                       configDifferences(*learner, config, o.seed) +
+                       "); pass the flags of the original run (its options.toml)");
+    if (learner->envSteps() > o.steps)
+      throw InputError("--steps " + std::to_string(o.steps) + " is less than the " +
+                       std::to_string(learner->envSteps()) + " env steps " + o.out +
+                       " has already trained: a run cannot be shortened (give --steps >= " +
+                       std::to_string(learner->envSteps()) + ")");
     if (fs::exists(policy_json)) {
       try {
         std::ifstream f(policy_json);
         const json prev = json::parse(f);
-        if (prev.value("urdf", urdf) != urdf)
-          throw InputError(ckpt.string() + ": the run was trained on " +
-                           prev.value("urdf", std::string()) + ", not " + urdf);
+        const std::string prev_urdf = prev.value("urdf", urdf);
+        const bool same = o.toy ? prev_urdf == urdf
+                                : fs::absolute(prev_urdf).lexically_normal().string() == urdf;
+        if (!same)
+          throw InputError(ckpt.string() + ": the run was trained on " + prev_urdf + ", not " +
+                           urdf);
       } catch (const json::exception& e) {
         throw InputError(policy_json.string() + ": unreadable: " + e.what());
       }
     }
   } else {
-    if (fs::exists(ckpt))
-      throw InputError(ckpt.string() +
-                       " exists: pass --resume to continue that run, or choose another --out");
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw InputError(dir.string() + ": cannot create output folder: " + ec.message());
     learner = learn::makeLearner(config, shape, o.seed);
+    prepareOutputFolder(o.out, "train", true, false, o.force);
   }
   writeOptionsFile(dir, cmd);
 
@@ -287,8 +331,19 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
     std::fflush(stdout);
   };
   // One iteration per call (the same iterations and records as one call) so the progress line
-  // can follow them.
-  while (!learner->run(*env, o.steps, sink, 1)) progress.update(*learner);
+  // can follow them, and Ctrl-C stops between two iterations with everything saved.
+  catchInterrupts();
+  while (!learner->run(*env, o.steps, sink, 1)) {
+    progress.update(*learner);
+    if (const int sig = interruptSignal()) {
+      saveAll();
+      progress.finish();
+      throw Interrupted(sig, std::string(sig == SIGINT ? "interrupted" : "terminated") + " at " +
+                                 std::to_string(learner->envSteps()) + " of " +
+                                 std::to_string(o.steps) + " env steps; the run is saved in " +
+                                 o.out + ": continue it with the same command and --resume");
+    }
+  }
   progress.finish();
   saveAll();
   if (!o.quiet)
@@ -327,7 +382,11 @@ void addTrainCommand(CLI::App& app) {
       ->check(unsignedInteger())
       ->capture_default_str();
   cmd->add_option("--out", o->out, "output folder")->required();
-  cmd->add_flag("--resume", o->resume, "continue the run checkpointed in --out");
+  cmd->add_flag("--resume", o->resume,
+                "continue the run checkpointed in --out up to --steps (the other flags as the run "
+                "was started: its options.toml)")
+      ->configurable(false);  // an action, not a setting: options.toml repeats the whole run
+  addForceFlag(*cmd, o->force);
   cmd->add_option("--population", o->population, "N: GA population")
       ->check(inRange(3, 100000))
       ->capture_default_str();

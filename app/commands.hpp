@@ -55,4 +55,36 @@ nlohmann::json optionsJson(const CLI::App& cmd);
 // DIR/options.toml, atomically.
 void writeOptionsFile(const std::filesystem::path& dir, const CLI::App& cmd);
 
+// The output-folder policy, the same for every command that writes a folder (--out):
+//  - a missing or empty folder is used (created);
+//  - with --resume (commands that can resume: `resumable`), the folder must hold this command's
+//    own output (its options.toml names the command);
+//  - any other non-empty folder is refused, unless --force is given and the folder holds crawler
+//    output (an options.toml), which is then cleared first. A folder without an options.toml is
+//    never cleared: --force cannot delete a user's files by a typo in --out.
+// So one command never writes into another's folder, and old files never sit beside new ones.
+// Throws InputError naming the folder and what to do. Called before anything is written.
+enum class OutputFolder { Created, Reused, Resumed };
+OutputFolder prepareOutputFolder(const std::string& out, const std::string& command,
+                                 bool resumable, bool resume, bool force);
+// The command whose options.toml is in `dir` ("train"), or "" when there is none.
+std::string outputFolderOwner(const std::filesystem::path& dir);
+// SIGINT / SIGTERM: after catchInterrupts(), the first one only sets interruptSignal() (the
+// signal number; 0 = none), which a long command polls between iterations to save its state and
+// throw Interrupted; a second one ends the program at once (default action). main() prints
+// Interrupted's one line on stderr and exits 128 + signal (130 for Ctrl-C).
+void catchInterrupts();
+int interruptSignal();
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted(int signal, const std::string& what) : std::runtime_error(what), signal_(signal) {}
+  int signal() const { return signal_; }
+
+ private:
+  int signal_;
+};
+
+// --force (command line only: an options file that repeats a run must not clear folders).
+void addForceFlag(CLI::App& cmd, bool& force);
+
 }  // namespace crawler::app

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "crawler/core/input_file.hpp"
+#include "crawler/core/output_file.hpp"
 #include "policy_file.hpp"
 #include "crawler/robot/robot_model.hpp"
 
@@ -97,6 +98,21 @@ bool startsWith(const std::string& s, const char* prefix) {
   return s.rfind(prefix, 0) == 0;
 }
 
+// Options that name a file or folder. Their values are recorded as absolute paths, so that an
+// options.toml repeats its run from any folder.
+bool isPathOption(const std::string& name) {
+  for (const char* p : {"urdf", "policy", "gait", "out", "config", "ceiling", "package-path"})
+    if (name == p) return true;
+  return false;
+}
+
+std::string absolutePath(const std::string& p) {
+  if (p.empty()) return p;
+  std::error_code ec;
+  const std::filesystem::path a = std::filesystem::absolute(p, ec);
+  return ec ? p : a.lexically_normal().string();
+}
+
 std::vector<OptionValue> effectiveOptions(const CLI::App& cmd) {
   std::vector<OptionValue> out;
   for (const CLI::Option* opt : cmd.get_options()) {
@@ -137,6 +153,8 @@ std::vector<OptionValue> effectiveOptions(const CLI::App& cmd) {
       }
       if (!value.empty()) v.values = {value};
     }
+    if (isPathOption(v.name) && v.kind != Kind::Flag)
+      for (std::string& s : v.values) s = absolutePath(s);
     out.push_back(std::move(v));
   }
   return out;
@@ -340,6 +358,9 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "crawler: error: %s\n", msg.c_str());
     return 2;
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "crawler: %s\n", oneLine(e.what()).c_str());
+    return 128 + e.signal();
   } catch (const crawler::robot::UrdfError& e) {
     std::fprintf(stderr, "crawler: error: %s\n", oneLine(e.what()).c_str());
     return 2;
@@ -349,6 +370,10 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "crawler: error: %s\n", oneLine(e.what()).c_str());
     return 2;
+  } catch (const crawler::core::OutputFileError& e) {
+    // The disk, not the program: full, over quota, read-only (exit 1, the reason from errno)
+    std::fprintf(stderr, "crawler: error: %s\n", oneLine(e.what()).c_str());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "crawler: internal error: %s\n", oneLine(e.what()).c_str());
     return 1;

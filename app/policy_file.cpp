@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "crawler/core/input_file.hpp"
+#include "crawler/core/output_file.hpp"
 
 namespace crawler::app {
 
@@ -127,14 +128,7 @@ policy::GaussianPolicy policyForModel(const PolicyFile& pf, const std::string& p
 }
 
 void writeTextAtomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) throw std::runtime_error(tmp.string() + ": write failed");
-  }
-  fs::rename(tmp, path);
+  core::writeFileAtomic(path.string(), text);
 }
 
 std::string hexDouble(double v) {

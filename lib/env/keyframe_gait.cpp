@@ -25,12 +25,24 @@ KeyframeGait KeyframeGait::load(const std::string& path) {
     }
   }());
   std::vector<Eigen::VectorXd> frames;
-  std::string line;
+  std::string robot, line;
   int line_no = 0;
   while (std::getline(in, line)) {
     ++line_no;
     line = line.substr(0, line.find('#'));
     std::istringstream fields(line);
+    std::string word;
+    if (std::istringstream(line) >> word && word == "robot") {
+      std::string extra;
+      fields >> word >> robot;
+      if (robot.empty() || fields >> extra)
+        throw std::invalid_argument(path + ": line " + std::to_string(line_no) +
+                                    ": expected `robot NAME` (one name)");
+      if (!frames.empty())
+        throw std::invalid_argument(path + ": line " + std::to_string(line_no) +
+                                    ": the `robot NAME` line must come before the keyframes");
+      continue;
+    }
     std::vector<double> v;
     double x;
     while (fields >> x) v.push_back(x);
@@ -38,15 +50,33 @@ KeyframeGait KeyframeGait::load(const std::string& path) {
     if (v.empty()) continue;
     frames.push_back(Eigen::Map<Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
   }
+  if (robot.empty())
+    throw std::invalid_argument(path + ": names no robot: its first line must be `robot NAME`, "
+                                       "NAME the <robot name> of the URDF it is for");
   try {
-    return KeyframeGait(std::move(frames));
+    KeyframeGait g(std::move(frames));
+    g.robot_ = robot;
+    return g;
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }
 }
 
+void KeyframeGait::checkRobot(const std::string& name, int action_size,
+                              const std::string& gait_path, const std::string& urdf) const {
+  if (!robot_.empty() && robot_ != name)
+    throw std::invalid_argument(gait_path + ": a gait for robot '" + robot_ + "', but " + urdf +
+                                " is robot '" + name + "'");
+  if (keyframes_[0].size() != action_size)
+    throw std::invalid_argument(gait_path + ": keyframes have " +
+                                std::to_string(keyframes_[0].size()) + " values, " + urdf +
+                                " has " + std::to_string(action_size) + " actuated joints");
+}
+
 KeyframeGait KeyframeGait::mirrored() const {
-  return KeyframeGait(std::vector<Eigen::VectorXd>(keyframes_.rbegin(), keyframes_.rend()), tolerance_);
+  KeyframeGait m(std::vector<Eigen::VectorXd>(keyframes_.rbegin(), keyframes_.rend()), tolerance_);
+  m.robot_ = robot_;
+  return m;
 }
 
 void KeyframeGait::observe(const StepResult& result) {

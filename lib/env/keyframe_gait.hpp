@@ -19,10 +19,18 @@ class KeyframeGait {
  public:
   // keyframes: actions in the Env's action box, all of one size.
   explicit KeyframeGait(std::vector<Eigen::VectorXd> keyframes, double tolerance = 0.03);
-  // A file of keyframes: one per line, J numbers in [0,1]; '#' starts a comment.
+  // A gait file: a header line `robot NAME` (the <robot name> of the URDF it is for), then one
+  // keyframe per line, J numbers in [0,1]; '#' starts a comment. Throws std::invalid_argument
+  // naming the file and the line.
   static KeyframeGait load(const std::string& path);
 
   const std::vector<Eigen::VectorXd>& keyframes() const { return keyframes_; }
+  // The robot a gait file is for ("" for a gait made in code).
+  const std::string& robot() const { return robot_; }
+  // Throws std::invalid_argument naming `gait_path` unless this gait is for robot `name` (when
+  // the gait names one) with `action_size` actuated joints; `urdf` is said in the message.
+  void checkRobot(const std::string& name, int action_size, const std::string& gait_path,
+                  const std::string& urdf) const;
   KeyframeGait mirrored() const;  // the keyframes in reverse order
   void restart() { phase_ = 0; }
   Eigen::VectorXd action() const { return keyframes_[phase_]; }
@@ -31,6 +39,7 @@ class KeyframeGait {
 
  private:
   std::vector<Eigen::VectorXd> keyframes_;
+  std::string robot_;
   double tolerance_;
   std::size_t phase_ = 0;
 };

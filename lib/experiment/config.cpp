@@ -174,6 +174,11 @@ void ExperimentConfig::validate() const {
     if (m.name.empty() || m.name.find('/') != std::string::npos || m.name[0] == '.')
       fail(name, "bad method name '" + m.name + "'");
     if (!names.insert(m.name).second) fail(name, "method '" + m.name + "' given twice");
+    // The budget is a hard cap (learn::Learner::run): a method whose first iteration does not
+    // fit in it would learn nothing.
+    if (learn::firstIterationSteps(m.config) > steps)
+      fail(name, "method '" + m.name + "': " + learn::describeFirstIteration(m.config) +
+                     " does not fit in the budget of " + std::to_string(steps) + " steps");
   }
   if (threshold && !std::isfinite(*threshold)) fail(name, "threshold must be finite");
   if (!(threshold_fraction > 0.0 && threshold_fraction <= 1.0))

@@ -1,5 +1,7 @@
 #include "crawler/experiment/experiment.hpp"
 
+#include "crawler/core/output_file.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -38,14 +40,7 @@ double seconds(Clock::time_point since) {
 }
 
 void writeFileAtomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
+  core::writeFileAtomic(path.string(), text);
 }
 
 std::string fmt(double v) {
@@ -108,11 +103,7 @@ Reference measureReference(const ExperimentConfig& c,
   r.random_std = s.std;
   if (!c.gait.empty()) {
     const env::KeyframeGait gait = env::KeyframeGait::load(c.gait);
-    if (gait.keyframes()[0].size() != model->actionSize())
-      throw std::invalid_argument(c.gait + ": gait has " +
-                                  std::to_string(gait.keyframes()[0].size()) + " values, " +
-                                  c.urdf + " has " + std::to_string(model->actionSize()) +
-                                  " actuated joints");
+    gait.checkRobot(model->name(), model->actionSize(), c.gait, c.urdf);
     r.gait_mean = env::runGait(e, gait, c.eval.episode_steps).mean_reward;
   }
   if (!c.ceiling.empty()) {

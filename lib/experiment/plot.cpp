@@ -2,7 +2,8 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
+
+#include "crawler/core/output_file.hpp"
 
 namespace crawler::experiment {
 
@@ -11,17 +12,20 @@ bool gnuplotAvailable() { return std::system("command -v gnuplot >/dev/null 2>&1
 std::string runGnuplot(const std::string& dir, const std::string& script_name,
                        const std::string& script, const std::string& output) {
   const std::filesystem::path path = std::filesystem::path(dir) / script_name;
-  {
-    std::ofstream out(path);
-    out << script;
-    if (!out) return "cannot write " + path.string();
+  try {
+    core::writeFileAtomic(path.string(), script);
+  } catch (const core::OutputFileError& e) {
+    return e.what();
   }
   if (!gnuplotAvailable()) return "gnuplot is not installed (apt-get install gnuplot-nox)";
   const std::string cmd = "cd '" + dir + "' && gnuplot '" + script_name + "' 2>'" + script_name + ".log'";
-  if (std::system(cmd.c_str()) != 0) return "gnuplot failed, see " + path.string() + ".log";
   // The script writes OUTPUT.tmp; renamed only once gnuplot succeeded (never a half-drawn PNG).
   std::error_code ec;
   const std::filesystem::path png = std::filesystem::path(dir) / output;
+  if (std::system(cmd.c_str()) != 0) {
+    std::filesystem::remove(png.string() + ".tmp", ec);
+    return "gnuplot failed, see " + path.string() + ".log";
+  }
   std::filesystem::rename(png.string() + ".tmp", png, ec);
   if (ec) return "cannot rename " + png.string() + ".tmp: " + ec.message();
   return "";

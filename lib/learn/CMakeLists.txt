@@ -4,5 +4,5 @@ add_library(crawler_learn checkpoint.cpp rollout.cpp learner.cpp ga_is.cpp naive
                           curve.cpp search.cpp)
 target_include_directories(crawler_learn PUBLIC ${CRAWLER_INCLUDE_DIR})
 target_link_libraries(crawler_learn PUBLIC crawler_ga crawler_is crawler_policy crawler_env_core
-                                           Eigen3::Eigen)
+                                           Eigen3::Eigen PRIVATE crawler_core)
 crawler_warnings(crawler_learn)

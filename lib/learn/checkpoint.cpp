@@ -1,5 +1,7 @@
 #include "crawler/learn/checkpoint.hpp"
 
+#include "crawler/core/output_file.hpp"
+
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -136,18 +138,7 @@ void writeCheckpointFile(const std::string& path, const std::string& payload) {
   putLe(out, payload.size(), 8);
   out += payload;
   putLe(out, fnv1a64(payload), 8);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error(tmp + ": cannot open for writing");
-    f.write(out.data(), static_cast<std::streamsize>(out.size()));
-    f.flush();
-    if (!f) throw std::runtime_error(tmp + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename the temporary checkpoint into place");
-  }
+  core::writeFileAtomic(path, out);
 }
 
 std::string readCheckpointFile(const std::string& path) {

@@ -1,8 +1,10 @@
 #include "crawler/learn/curve.hpp"
 
+#include "crawler/core/output_file.hpp"
+
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace crawler::learn {
@@ -34,16 +36,9 @@ void writeCurveCsv(std::ostream& out, const std::vector<Record>& records) {
 }
 
 void writeCurveCsvFile(const std::string& path, const std::vector<Record>& records) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw std::runtime_error(tmp + ": cannot open for writing");
-    writeCurveCsv(f, records);
-    f.flush();
-    if (!f) throw std::runtime_error(tmp + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error(path + ": cannot rename the temporary file into place");
+  std::ostringstream text;
+  writeCurveCsv(text, records);
+  core::writeFileAtomic(path, text.str());
 }
 
 }  // namespace crawler::learn

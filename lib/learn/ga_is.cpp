@@ -71,6 +71,11 @@ double GaIsLearner::bestValue() const {
   return best().value;
 }
 
+std::uint64_t GaIsLearner::nextIterationSteps() const {
+  const auto m = static_cast<std::uint64_t>(config().ga.episode_steps);
+  return initialised_ ? 2 * m : firstIterationSteps(config());
+}
+
 void GaIsLearner::iterate(env::Env& env) {
   const GaConfig& g = config().ga;
   if (!initialised_) {

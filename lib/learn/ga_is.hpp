@@ -55,6 +55,7 @@ class GaIsLearner : public Learner {
 
   Eigen::VectorXd bestParameters() const override;
   double bestValue() const override;
+  std::uint64_t nextIterationSteps() const override;
 
  protected:
   void iterate(env::Env& env) override;

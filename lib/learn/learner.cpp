@@ -130,12 +130,15 @@ bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
     throw std::invalid_argument(
         "Learner::run: env " + env.describe() + " does not match the policy shape S=" +
         std::to_string(shape_.observation_size) + ", J=" + std::to_string(shape_.action_size));
+  if (iterations_ == 0 && !nextIterationFits(budget))
+    throw std::invalid_argument("a budget of " + std::to_string(budget) +
+                                " env steps does not cover " + describeFirstIteration(config_));
   if (records_.empty()) {
     next_eval_ = config_.eval.every;
     evaluate(env, sink);
   }
   std::uint64_t done = 0;
-  while (env_steps_ < budget && done < max_iterations) {
+  while (done < max_iterations && nextIterationFits(budget)) {
     iterate(env);
     ++iterations_;
     ++done;
@@ -146,7 +149,7 @@ bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
     }
     if (due) evaluate(env, sink);
   }
-  const bool finished = env_steps_ >= budget;
+  const bool finished = !nextIterationFits(budget);
   if (finished && records_.back().env_steps != env_steps_) evaluate(env, sink);
   return finished;
 }
@@ -186,6 +189,19 @@ Eigen::VectorXd Learner::randomParameters(double stddev) {
   Eigen::VectorXd t(shape_.parameterCount());
   for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = stddev * policy::standardNormal(rng_);
   return t;
+}
+
+std::uint64_t firstIterationSteps(const LearnerConfig& c) {
+  if (c.method == Method::Sga) return std::uint64_t(c.sga.episode_steps);
+  return std::uint64_t(c.ga.population) * std::uint64_t(c.ga.episode_steps);
+}
+
+std::string describeFirstIteration(const LearnerConfig& c) {
+  if (c.method == Method::Sga)
+    return "the first episode (" + std::to_string(c.sga.episode_steps) + " env steps)";
+  return "the first generation (" + std::to_string(c.ga.population) + " x " +
+         std::to_string(c.ga.episode_steps) + " = " + std::to_string(firstIterationSteps(c)) +
+         " env steps)";
 }
 
 void writeConfig(BinaryWriter& w, const LearnerConfig& c) {

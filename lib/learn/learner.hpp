@@ -9,8 +9,12 @@
 // EvalConfig::episodes episodes of EvalConfig::episode_steps steps. Those steps are counted in
 // Record::eval_env_steps, never charged to the budget, and draw from a separate random stream
 // (seeded from the user seed), so evaluating does not change what the learner does.
-// A final record is emitted when the budget is reached. Iterations (a generation, an episode)
-// are never cut: the last one may overshoot the budget, and Record::env_steps says by how much.
+// The budget is a hard cap. Iterations (a generation, an episode) are never cut, and one runs
+// only when its steps fit in what is left of the budget (nextIterationSteps(), an upper bound:
+// an episode that faults ends early): a run ends at the last iteration that fits, at most one
+// iteration's cost under the budget (GA-IS: 2M env steps; the naive GA: C M; SGA: M), and never
+// over it. A final record is emitted there. A budget that does not cover the first iteration
+// (GA: the initial population, N M env steps) is refused by run().
 //
 // Determinism: the same configuration and seed give the same records bit for bit. The full
 // state (population, pool, likelihood matrix, engines, counters, records) is checkpointed by
@@ -116,13 +120,21 @@ class Learner {
   const policy::PolicyShape& shape() const { return shape_; }
   std::uint64_t seed() const { return seed_; }
 
-  // Runs iterations until envSteps() >= budget, or until `max_iterations` iterations were done
-  // by this call. Returns true when the budget is reached. Throws std::invalid_argument when the
-  // Env's spaces do not match the policy shape.
+  // Runs iterations while the next one fits in the budget, or until `max_iterations` iterations
+  // were done by this call. Returns true when the budget is spent (no further iteration fits).
+  // Throws std::invalid_argument when the Env's spaces do not match the policy shape, or when
+  // no iteration was done yet and the first does not fit in the budget.
   bool run(env::Env& env, std::uint64_t budget, const RecordSink& sink = {},
            std::uint64_t max_iterations = std::numeric_limits<std::uint64_t>::max());
 
   std::uint64_t envSteps() const { return env_steps_; }
+  // The most env steps the next iteration will charge (GA: N M for the initial population, then
+  // C M per naive-GA generation, 2 M per GA-IS generation; SGA: M).
+  virtual std::uint64_t nextIterationSteps() const = 0;
+  // Whether the next iteration fits in `budget`.
+  bool nextIterationFits(std::uint64_t budget) const {
+    return env_steps_ <= budget && nextIterationSteps() <= budget - env_steps_;
+  }
   std::uint64_t evalSteps() const { return eval_steps_; }
   std::uint64_t iterations() const { return iterations_; }
   const std::vector<Record>& records() const { return records_; }
@@ -170,6 +182,11 @@ class Learner {
 // A fresh learner of config.method.
 std::unique_ptr<Learner> makeLearner(const LearnerConfig& config, policy::PolicyShape shape,
                                      std::uint64_t seed);
+
+// The env steps of a fresh learner's first iteration (GA: the initial population, N M; SGA:
+// one episode, M), and the same said in words: "the first generation (30 x 20 = 600 env steps)".
+std::uint64_t firstIterationSteps(const LearnerConfig& config);
+std::string describeFirstIteration(const LearnerConfig& config);
 
 // Configuration to/from the checkpoint payload (all fields).
 void writeConfig(BinaryWriter& w, const LearnerConfig& c);

@@ -29,6 +29,12 @@ double NaiveGaLearner::bestValue() const {
   return values_[std::size_t(bestIndex())];
 }
 
+std::uint64_t NaiveGaLearner::nextIterationSteps() const {
+  const GaConfig& g = config().ga;
+  if (!initialised_) return firstIterationSteps(config());
+  return static_cast<std::uint64_t>(g.episode_steps) * static_cast<std::uint64_t>(g.children);
+}
+
 void NaiveGaLearner::iterate(env::Env& env) {
   const GaConfig& g = config().ga;
   if (!initialised_) {

@@ -19,6 +19,7 @@ class NaiveGaLearner : public Learner {
 
   Eigen::VectorXd bestParameters() const override;
   double bestValue() const override;
+  std::uint64_t nextIterationSteps() const override;
 
  protected:
   void iterate(env::Env& env) override;

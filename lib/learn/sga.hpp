@@ -18,6 +18,7 @@ class SgaLearner : public Learner {
 
   Eigen::VectorXd bestParameters() const override { return theta_; }
   double bestValue() const override;
+  std::uint64_t nextIterationSteps() const override { return firstIterationSteps(config()); }
 
  protected:
   void iterate(env::Env& env) override;

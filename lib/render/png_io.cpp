@@ -8,7 +8,10 @@
 #include <cstring>
 #include <memory>
 #include <new>
+#include <string_view>
 #include <utility>
+
+#include "crawler/core/output_file.hpp"
 
 namespace crawler::render {
 
@@ -103,10 +106,6 @@ bool encodeRaw(const Image& image, int level, int filters, int strategy, EncodeS
   return true;
 }
 
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-
 }  // namespace
 
 std::vector<std::uint8_t> encodePng(const Image& image, const PngOptions& options) {
@@ -125,32 +124,16 @@ std::vector<std::uint8_t> encodePng(const Image& image, const PngOptions& option
 }
 
 void writePng(const std::string& path, const Image& image, const PngOptions& options) {
-  // Written to PATH.tmp and renamed: a killed render never leaves a truncated PNG. The file is
-  // opened before encoding, so a bad path fails fast.
-  const std::string tmp = path + ".tmp";
-  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(tmp.c_str(), "wb"));
-  if (!f) throw RenderError(path + ": cannot open for writing: " + std::strerror(errno));
+  // Encoded, then written atomically (core::writeFileAtomic): a killed render never leaves a
+  // truncated PNG, a full disk leaves no PATH.tmp.
   std::vector<std::uint8_t> bytes;
   try {
     bytes = encodePng(image, options);
   } catch (const RenderError& e) {
-    f.reset();
-    std::remove(tmp.c_str());
     throw RenderError(path + ": " + e.what());
   }
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f.get()) == bytes.size();
-  const int write_errno = errno;
-  const bool closed = std::fclose(f.release()) == 0;
-  if (!written || !closed) {
-    std::remove(tmp.c_str());
-    throw RenderError(path + (written ? ": close failed: " : ": write failed: ") +
-                      std::strerror(written ? errno : write_errno));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    std::remove(tmp.c_str());
-    throw RenderError(path + ": cannot rename the temporary file into place: " + std::strerror(e));
-  }
+  core::writeFileAtomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()),
+                                               bytes.size()));
 }
 
 Image readPng(const std::string& path) {

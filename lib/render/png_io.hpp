@@ -35,8 +35,9 @@ struct PngOptions {
 };
 
 std::vector<std::uint8_t> encodePng(const Image& image, const PngOptions& options = {});
-// Atomic: writes PATH.tmp, then renames it to PATH (a killed process leaves no truncated PNG);
-// overwrites an existing file. Opens the file before encoding, so a bad path fails fast.
+// Atomic (core::writeFileAtomic): a killed process leaves no truncated PNG, a failed write no
+// PATH.tmp; overwrites an existing file. Throws RenderError when encoding fails and
+// core::OutputFileError (with the system's reason) when writing does.
 void writePng(const std::string& path, const Image& image, const PngOptions& options = {});
 // Any PNG (palette, grey, 16-bit, alpha composited on black) converted to 8-bit RGB.
 Image readPng(const std::string& path);

@@ -143,7 +143,7 @@ TEST_P(CliBadFile, TrainExitsTwoWithOneLineAndLeavesNoRunFolder) {
   const fs::path out = kWork / ("run_" + GetParam().file);
   fs::remove_all(out);
   expectOneLineError(
-      crawler({"train", "--urdf", path, "--out", out.string(), "--steps", "100", "--quiet"}), path,
+      crawler({"train", "--urdf", path, "--out", out.string(), "--steps", "600", "--quiet"}), path,
       GetParam().fragment);
   EXPECT_FALSE(fs::exists(out)) << "a failed start left " << out;
 }
@@ -168,7 +168,7 @@ TEST(Cli, HugeFileIsRefusedByInspectAndTrain) {
   }
   expectOneLineError(crawler({"inspect", path}), path, "file: too large");
   expectOneLineError(crawler({"train", "--urdf", path, "--out", (kWork / "run_huge").string(),
-                              "--steps", "100", "--quiet"}),
+                              "--steps", "600", "--quiet"}),
                      path, "file: too large");
   fs::remove(path);
 }

@@ -31,7 +31,10 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-const fs::path kWork = fs::path(CRAWLER_BINARY_DIR) / "cli_exit_test";
+// A folder of this process (ctest runs the tests in parallel processes, and output folders must
+// start empty: the output-folder policy refuses to mix runs), removed at exit.
+const fs::path kWork =
+    fs::path(CRAWLER_BINARY_DIR) / "cli_exit_test" / std::to_string(::getpid());
 const std::string kUrdf = std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler.urdf";
 const std::string kArm3 = std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler_arm3.urdf";
 
@@ -192,15 +195,14 @@ void expectOk(const Outcome& r, const std::string& what) {
   ASSERT_TRUE(r.exited && r.code == 0) << what << " exit " << r.code << "\nstderr: " << r.err;
 }
 
-// One small training run shared by the tests below (robots/crawler.urdf, seed 7), in a folder
-// of this process (ctest runs tests in parallel processes), removed at exit.
-const fs::path kRunA = kWork / ("run_a_" + std::to_string(::getpid()));
+// One small training run shared by the tests below (robots/crawler.urdf, seed 7).
+const fs::path kRunA = kWork / "run_a";
 
-class RemoveRunA : public ::testing::Environment {
+class RemoveWork : public ::testing::Environment {
  public:
-  void TearDown() override { fs::remove_all(kRunA); }
+  void TearDown() override { fs::remove_all(kWork); }
 };
-const auto* const kRemoveRunA = ::testing::AddGlobalTestEnvironment(new RemoveRunA);
+const auto* const kRemoveWork = ::testing::AddGlobalTestEnvironment(new RemoveWork);
 
 const fs::path& trainedRun() {
   static const fs::path dir = [] {
@@ -400,24 +402,36 @@ TEST(Eval, HappyPathPrintsMeanAndWritesEvalJson) {
 }
 
 TEST(Eval, FindsTheUrdfAsRenderDoes) {
-  // Trained with a relative --urdf in a folder that is also the run folder: eval from elsewhere
-  // finds the URDF beside the policy file.
-  const fs::path run = kWork / ("relative_" + std::to_string(::getpid()));
+  // Trained with a relative --urdf: policy.json names it by absolute path, so eval from another
+  // folder finds it.
+  const fs::path run = kWork / "relative";
   fs::remove_all(run);
   fs::create_directories(run);
   fs::copy_file(kUrdf, run / "crawler.urdf");
   expectOk(crawler({"train", "--urdf", "crawler.urdf", "--steps", "300", "--eval-every", "300",
-                    "--population", "5", "--children", "2", "--out", ".", "--quiet"},
+                    "--population", "5", "--children", "2", "--out", "out", "--quiet"},
                    300.0, run),
            "train with a relative URDF");
-  const std::string p = (run / "policy.json").string();
+  const std::string p = (run / "out" / "policy.json").string();
+  EXPECT_EQ(json::parse(slurp(p))["urdf"], (run / "crawler.urdf").string());
   const Outcome r =
       crawler({"eval", "--policy", p, "--episodes", "2", "--out", "eval"}, 300.0, kWork);
   expectOk(r, "eval from another folder");
   EXPECT_EQ(json::parse(slurp(kWork / "eval" / "eval.json"))["urdf"],
             (run / "crawler.urdf").string());
+  // An older policy file naming its URDF relative to its own folder: found beside it.
+  json rel = json::parse(slurp(p));
+  rel["urdf"] = "../crawler.urdf";
+  writeFile(run / "out" / "relative.json", rel.dump());
+  expectOk(crawler({"eval", "--policy", (run / "out" / "relative.json").string(), "--episodes",
+                    "1", "--out", "eval_rel"},
+                   300.0, kWork),
+           "eval of a policy naming its URDF relative to its folder");
+  EXPECT_TRUE(fs::equivalent(
+      json::parse(slurp(kWork / "eval_rel" / "eval.json"))["urdf"].get<std::string>(),
+      run / "crawler.urdf"));
   // A URDF found nowhere is a one-line error naming the policy file.
-  json j = json::parse(slurp(run / "policy.json"));
+  json j = json::parse(slurp(p));
   j["urdf"] = "gone.urdf";
   writeFile(run / "gone.json", j.dump());
   expectOneLineError(crawler({"eval", "--policy", (run / "gone.json").string()}),
@@ -574,8 +588,12 @@ TEST(OptionsFile, TrainWritesEveryOptionAndTheFileRepeatsTheRun) {
   for (const char* expected :
        {"seed = 7", "population = 12", "children = 4", "steps = 1000", "eval-every = 500",
         "method = \"ga-is\"",  // a default
-        "episode-steps = 20", "estimator = \"shelton\"", "resume = false", "quiet = true"})
+        "episode-steps = 20", "estimator = \"shelton\"", "quiet = true"})
     EXPECT_NE(std::find(s.begin(), s.end(), expected), s.end()) << expected << " not in\n" << toml;
+  // an action, not a setting: repeating the run starts it
+  EXPECT_EQ(toml.find("resume"), std::string::npos) << toml;
+  // paths are absolute: the file repeats the run from any folder
+  EXPECT_NE(std::find(s.begin(), s.end(), "urdf = \"" + kUrdf + "\""), s.end()) << toml;
   EXPECT_NE(toml.find("# command crawler train --urdf"), std::string::npos) << toml;
   EXPECT_NE(toml.find("# version "), std::string::npos) << toml;
 

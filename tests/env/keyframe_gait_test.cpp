@@ -43,19 +43,39 @@ TEST(KeyframeGait, AdvancesWhenItsStepReachedANoisyTarget) {
 TEST(KeyframeGait, LoadsFilesAndNamesBadOnes) {
   const std::string path = std::string(CRAWLER_BINARY_DIR) + "/gait_test.gait";
   {
-    std::ofstream(path) << "# comment\n0.1 0.2\n\n0.3 0.4 # trailing\n";
+    std::ofstream(path) << "# comment\nrobot two_joints  # the header\n0.1 0.2\n\n0.3 0.4 # trailing\n";
   }
   const KeyframeGait g = KeyframeGait::load(path);
   ASSERT_EQ(g.keyframes().size(), 2u);
   EXPECT_EQ(g.keyframes()[1][1], 0.4);
-  {
-    std::ofstream(path) << "0.1 x\n";
+  EXPECT_EQ(g.robot(), "two_joints");
+  EXPECT_EQ(g.mirrored().robot(), "two_joints");
+  EXPECT_NO_THROW(g.checkRobot("two_joints", 2, path, "r.urdf"));
+  auto message = [&](auto&& f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no exception)");
+  };
+  EXPECT_EQ(message([&] { g.checkRobot("other", 2, path, "r.urdf"); }),
+            path + ": a gait for robot 'two_joints', but r.urdf is robot 'other'");
+  EXPECT_EQ(message([&] { g.checkRobot("two_joints", 3, path, "r.urdf"); }),
+            path + ": keyframes have 2 values, r.urdf has 3 actuated joints");
+  for (const char* bad : {"robot r\n0.1 x\n", "robot r\n0.1 1.5\n", "0.1 0.2\n",
+                          "0.1 0.2\nrobot r\n", "robot\n0.1 0.2\n", "robot a b\n0.1 0.2\n"}) {
+    {
+      std::ofstream(path) << bad;
+    }
+    const std::string m = message([&] { (void)KeyframeGait::load(path); });
+    EXPECT_EQ(m.rfind(path + ": ", 0), 0u) << bad << " -> " << m;
   }
-  EXPECT_THROW(KeyframeGait::load(path), std::invalid_argument);
   {
-    std::ofstream(path) << "0.1 1.5\n";
+    std::ofstream(path) << "0.1 0.2\n";
   }
-  EXPECT_THROW(KeyframeGait::load(path), std::invalid_argument);
+  EXPECT_NE(message([&] { (void)KeyframeGait::load(path); }).find("names no robot"),
+            std::string::npos);
   EXPECT_THROW(KeyframeGait::load(path + ".missing"), std::invalid_argument);
 }
 

@@ -137,7 +137,7 @@ TEST(GaIs, NeedsFewerEnvStepsThanNaiveGa) {
         if (r.eval_mean >= thr) return true;
       return false;
     };
-    while (li.envSteps() < 12000 && !reached(li, 0.07)) li.run(ei, li.envSteps() + 500);
+    while (li.envSteps() < 12000 && !reached(li, 0.07)) li.run(ei, li.envSteps() + 600);
     ln.run(en, 12000);
     ga_is += first(li, 0.07);
     naive += first(ln, 0.07);

@@ -71,8 +71,10 @@ TEST_P(AllMethods, EvaluationStepsAreNotCharged) {
   LearnerConfig c = toyConfig(GetParam());
   env::ToyCrawlerEnv e;
   auto l = makeLearner(c, kToy, 3);
-  l->run(e, 1500);
-  EXPECT_GE(l->envSteps(), 1500u);
+  EXPECT_TRUE(l->run(e, 1500));
+  // the budget is a hard cap: spent up to less than one more iteration, never passed
+  EXPECT_LE(l->envSteps(), 1500u);
+  EXPECT_GT(l->envSteps() + l->nextIterationSteps(), 1500u);
   EXPECT_EQ(e.totalSteps(), l->envSteps() + l->evalSteps());
   const auto& rec = l->records();
   ASSERT_GE(rec.size(), 3u);
@@ -90,6 +92,38 @@ TEST_P(AllMethods, EvaluationStepsAreNotCharged) {
   auto l2 = makeLearner(c2, kToy, 3);
   l2->run(e2, 1500);
   EXPECT_EQ(l->bestParameters(), l2->bestParameters());
+}
+
+TEST_P(AllMethods, TheBudgetIsAHardCapAndTheFirstIterationMustFitInIt) {
+  const LearnerConfig c = toyConfig(GetParam());
+  const std::uint64_t first = firstIterationSteps(c);
+  EXPECT_EQ(first, GetParam() == Method::Sga ? 20u : 30u * 20u);
+  {
+    env::ToyCrawlerEnv e;
+    auto l = makeLearner(c, kToy, 5);
+    EXPECT_EQ(l->nextIterationSteps(), first);
+    try {
+      l->run(e, first - 1);
+      ADD_FAILURE() << "a budget below the first iteration was accepted";
+    } catch (const std::invalid_argument& err) {
+      EXPECT_NE(std::string(err.what()).find(std::to_string(first) + " env steps"),
+                std::string::npos)
+          << err.what();
+    }
+    EXPECT_EQ(e.totalSteps(), 0u) << "work done before the refusal";
+  }
+  // budgets that are and are not multiples of an iteration's cost: never passed, and stopped
+  // only when the next iteration would pass it
+  for (std::uint64_t budget : {first, first + 1, first + 39, first + 40, first + 999, 5000 + first}) {
+    env::ToyCrawlerEnv e;
+    auto l = makeLearner(c, kToy, 5);
+    while (!l->run(e, budget, {}, 1)) {
+    }
+    EXPECT_LE(l->envSteps(), budget) << budget;
+    EXPECT_GT(l->envSteps() + l->nextIterationSteps(), budget) << budget;
+    EXPECT_EQ(l->records().back().env_steps, l->envSteps()) << "final record at the end";
+    EXPECT_TRUE(l->run(e, budget)) << "a spent budget stays spent";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Learners, AllMethods,

@@ -15,7 +15,7 @@ TEST(NaiveGa, EveryChildRunsItsOwnEpisode) {
   LearnerConfig c = toyConfig(Method::NaiveGa);
   NaiveGaLearner l(c, kToy, 1);
   env::ToyCrawlerEnv e;
-  l.run(e, 1, {}, 1);
+  l.run(e, 600, {}, 1);
   EXPECT_EQ(l.envSteps(), 30u * 20u);  // N initial episodes
   l.run(e, 100000, {}, 3);
   EXPECT_EQ(l.envSteps(), 600u + 3u * 10u * 20u);  // C*M per generation

@@ -1,5 +1,7 @@
 #include "crawler/render/png_io.hpp"
 
+#include "crawler/core/output_file.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -69,10 +71,11 @@ TEST(Png, BadOutputPathGivesClearError) {
   try {
     writePng(path, pattern(4, 4));
     FAIL() << "no error";
-  } catch (const RenderError& e) {
+  } catch (const core::OutputFileError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find(path), std::string::npos) << msg;
-    EXPECT_NE(msg.find("cannot open for writing"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("cannot create"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("No such file or directory"), std::string::npos) << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
   }
 }
@@ -118,7 +121,7 @@ TEST(PngWriteQueue, WritesEveryFileAndReportsErrors) {
   }
   PngWriteQueue q;
   q.push("/nonexistent_dir_for_crawler_test/a.png", pattern(4, 4));
-  EXPECT_THROW(q.finish(), RenderError);
+  EXPECT_THROW(q.finish(), core::OutputFileError);
   q.finish();  // the error is reported once
 }
 
