@@ -131,6 +131,9 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
     writeOptionsFile(dir, cmd);
     if (!o.quiet) std::printf("wrote %s\n", (dir / "eval.json").string().c_str());
   }
+  if (mostFaulted(std::uint64_t(faulted), std::uint64_t(o.episodes)))
+    throw InputError(faultMessage(urdf, std::uint64_t(faulted), std::uint64_t(o.episodes),
+                                  "episodes"));
 }
 
 }  // namespace

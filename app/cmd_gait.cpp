@@ -85,6 +85,11 @@ void addGaitCommand(CLI::App& app) {
                 100.0 * moved.x(), 100.0 * moved.y(), run.mean_reward, env.rewardUnit().c_str());
     std::printf("speed %.2f cm per simulated second\n",
                 run.sim_seconds > 0 ? 100.0 * moved.x() / run.sim_seconds : 0.0);
+    if (run.faulted)
+      throw InputError(o->urdf + ": the physics blew up at step " + std::to_string(run.steps) +
+                       " of " + std::to_string(o->steps) +
+                       " (non-finite or runaway state): the distance above means nothing; check "
+                       "the URDF's masses, inertias, limits and efforts");
     if (o->noise > 0.0) {
       policy::Rng rng(policy::mixSeed(o->seed, 0));
       const learn::GaitValues noisy =

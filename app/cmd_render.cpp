@@ -48,7 +48,7 @@ struct RenderCmdOptions {
   bool fixed_camera = false;
   int filmstrip_frames = 6;
   int samples = 4;
-  bool labels = true;
+  bool no_labels = false;
   bool quiet = false;
   bool force = false;
 };
@@ -254,7 +254,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
     render::PngWriteQueue queue(render::PngOptions{}, 1, 4);
     for (std::size_t i = 0; i < frames.size(); ++i) {
       render::Image img = renderer.render(frames[i].poses, camera);
-      if (o.labels) label(img, timeLabel(frames[i].t), o.width >= 480 ? 2 : 1);
+      if (!o.no_labels) label(img, timeLabel(frames[i].t), o.width >= 480 ? 2 : 1);
       char name[32];
       std::snprintf(name, sizeof name, "frame_%04zu.png", i);
       queue.push((dir / name).string(), std::move(img));
@@ -425,7 +425,7 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_option("--samples", o->samples, "multisample anti-aliasing samples (1 = off)")
       ->check(inRange(1, 16))
       ->capture_default_str();
-  cmd->add_flag("!--no-labels", o->labels, "no time label on the frames");
+  cmd->add_flag("--no-labels", o->no_labels, "no time label on the frames");
   addForceFlag(*cmd, o->force);
   cmd->add_flag("--quiet", o->quiet, "no summary lines");
   cmd->callback([o, cmd] { runRender(*o, *cmd); });

@@ -335,6 +335,14 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   catchInterrupts();
   while (!learner->run(*env, o.steps, sink, 1)) {
     progress.update(*learner);
+    if (learner->episodes() >= 10 &&
+        mostFaulted(learner->faultedEpisodes(), learner->episodes())) {
+      saveAll();
+      progress.finish();
+      throw InputError(faultMessage(urdf, learner->faultedEpisodes(), learner->episodes(),
+                                    "training episodes") +
+                       "; the run so far is in " + o.out);
+    }
     if (const int sig = interruptSignal()) {
       saveAll();
       progress.finish();

@@ -84,6 +84,14 @@ class Interrupted : public std::runtime_error {
   int signal_;
 };
 
+// The fault policy: a run in which most episodes fault (the physics blew up: non-finite or
+// runaway state) says nothing about the policy; the command stops with exit 2 and this one-line
+// message naming the URDF, after writing what it has. `what` says which episodes ("training
+// episodes").
+bool mostFaulted(std::uint64_t faulted, std::uint64_t episodes);
+std::string faultMessage(const std::string& urdf, std::uint64_t faulted, std::uint64_t episodes,
+                         const std::string& what);
+
 // --force (command line only: an options file that repeats a run must not clear folders).
 void addForceFlag(CLI::App& cmd, bool& force);
 

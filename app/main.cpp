@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -171,6 +173,60 @@ std::string tomlString(const std::string& s) {
   return s.find('"') == std::string::npos ? "\"" + s + "\"" : "'" + s + "'";
 }
 
+// What CLI11's TOML-style reader takes silently or blames on the wrong thing: a section given
+// twice (it keeps one), an option given twice in a section, a string without its closing quote
+// (it keeps the quote in the value, and the error then names a file called `"robots/...`).
+// Returns "line N: problem", or "" when the file is fine for CLI11 to read.
+std::string lintOptionsFile(const std::string& text) {
+  std::map<std::string, int> sections;
+  std::map<std::string, int> keys;  // "section.key" -> line
+  std::string section;
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#' || line[first] == ';') continue;
+    line = line.substr(first);
+    while (!line.empty() && (line.back() == ' ' || line.back() == '\t' || line.back() == '\r'))
+      line.pop_back();
+    const std::string at = "line " + std::to_string(n) + ": ";
+    if (line.front() == '[') {
+      const auto close = line.find(']');
+      if (close == std::string::npos) return at + "a section header without its closing ']'";
+      section = line.substr(1, close - 1);
+      const auto [it, fresh] = sections.emplace(section, n);
+      if (!fresh)
+        return at + "section [" + section + "] given twice (first at line " +
+               std::to_string(it->second) + "): merge them";
+      continue;
+    }
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) continue;  // CLI11 reports it
+    std::string key = line.substr(0, eq);
+    while (!key.empty() && (key.back() == ' ' || key.back() == '\t')) key.pop_back();
+    const auto [it, fresh] = keys.emplace(section + "." + key, n);
+    if (!fresh)
+      return at + "'" + key + "' given twice in [" + section + "] (first at line " +
+             std::to_string(it->second) + ")";
+    // every quote opened in the value is closed on the same line (before a trailing comment)
+    const std::string value = line.substr(eq + 1);
+    char open = 0;
+    for (char c : value) {
+      if (open) {
+        if (c == open) open = 0;
+      } else if (c == '"' || c == '\'') {
+        open = c;
+      } else if (c == '#') {
+        break;
+      }
+    }
+    if (open)
+      return at + "the value of '" + key + "' opens a string with " + std::string(1, open) +
+             " that is not closed on its line";
+  }
+  return {};
+}
+
 }  // namespace
 
 const char* programVersion() {
@@ -307,10 +363,16 @@ int main(int argc, char** argv) {
     if (a == "--options" && i + 1 < argc) file = argv[i + 1];
     if (startsWith(a, "--options=")) file = a.substr(10);
     if (file.empty()) continue;
+    std::string text;
     try {
-      (void)crawler::core::checkInputFile(file, 1u << 20);  // CLI11 reads it
+      text = crawler::core::readInputFile(file, 1u << 20);  // then CLI11 reads it again
     } catch (const crawler::core::InputFileError& e) {
       std::fprintf(stderr, "crawler: error: %s: cannot read the options file: %s\n", oneLine(file).c_str(), e.what());
+      return 2;
+    }
+    const std::string problem = lintOptionsFile(text);
+    if (!problem.empty()) {
+      std::fprintf(stderr, "crawler: error: %s: %s\n", oneLine(file).c_str(), oneLine(problem).c_str());
       return 2;
     }
   }
@@ -326,7 +388,14 @@ int main(int argc, char** argv) {
       msg = file + ": cannot read the options file (missing, or not a file)";
     } else if (g_reading_options_file && !file.empty()) {
       const std::string extras = "INI was not able to parse ";
-      if (dynamic_cast<const CLI::ConfigError*>(&e) && startsWith(msg, extras.c_str())) {
+      const std::string not_settable = "This option is not allowed in a configuration file";
+      if (msg.find(not_settable) != std::string::npos) {
+        // "train.resume: This option ..." -> the flag name
+        std::string key = msg.substr(0, msg.find(':'));
+        key = key.substr(key.find('.') + 1);
+        msg = file + ": '" + key + "' cannot be set in an options file (it is an action, not a " +
+              "setting of the run): give --" + key + " on the command line";
+      } else if (dynamic_cast<const CLI::ConfigError*>(&e) && startsWith(msg, extras.c_str())) {
         const std::string key = msg.substr(extras.size());
         const auto dot = key.find('.');
         if (dot == std::string::npos)

@@ -99,9 +99,13 @@ GaitRun runGait(Env& env, KeyframeGait gait, int steps, std::uint64_t seed) {
     sum += r.reward;
     run.sim_seconds += r.sim_seconds;
     ++run.steps;
-    if (r.end == StepEnd::Fault) break;
+    if (r.end == StepEnd::Fault) {
+      run.faulted = true;
+      break;
+    }
   }
-  run.mean_reward = run.steps > 0 ? sum / run.steps : 0.0;
+  // a faulted run is worth 0, as a faulted episode of a policy (learn/rollout.hpp)
+  run.mean_reward = run.steps > 0 && !run.faulted ? sum / run.steps : 0.0;
   return run;
 }
 

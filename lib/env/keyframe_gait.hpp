@@ -48,6 +48,7 @@ struct GaitRun {
   double mean_reward = 0.0;  // per step, the Env's reward unit
   int steps = 0;
   double sim_seconds = 0.0;
+  bool faulted = false;  // ended early by a physics fault (after `steps` steps)
 };
 
 // Runs `steps` decisions of the gait from reset(seed).

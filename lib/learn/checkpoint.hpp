@@ -25,7 +25,8 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-constexpr std::uint32_t kCheckpointVersion = 2;  // 2: GaConfig::estimator
+// 2: GaConfig::estimator; 3: episode and fault counts (Learner and Record)
+constexpr std::uint32_t kCheckpointVersion = 3;
 
 class BinaryWriter {
  public:

@@ -10,7 +10,9 @@
 
 namespace crawler::learn {
 
-// "env_steps,eval_mean,eval_std,eval_env_steps,iteration,best_value,population_mean,ess_mean,ess_min"
+// "env_steps,eval_mean,eval_std,eval_env_steps,iteration,best_value,population_mean,ess_mean,ess_min,
+//  episodes,faulted_episodes,eval_faulted" (training episodes and faulted ones so far; faulted
+//  episodes of the record's evaluation)
 std::string curveCsvHeader();
 std::string curveCsvRow(const Record& r);
 void writeCurveCsv(std::ostream& out, const std::vector<Record>& records);

@@ -33,6 +33,9 @@ void writeRecord(BinaryWriter& w, const Record& r) {
   w.f64(r.population_mean);
   w.f64(r.ess_mean);
   w.f64(r.ess_min);
+  w.u64(r.episodes);
+  w.u64(r.faulted_episodes);
+  w.u64(r.eval_faulted);
 }
 
 Record readRecord(BinaryReader& rd) {
@@ -46,6 +49,9 @@ Record readRecord(BinaryReader& rd) {
   r.population_mean = rd.f64();
   r.ess_mean = rd.f64();
   r.ess_min = rd.f64();
+  r.episodes = rd.u64();
+  r.faulted_episodes = rd.u64();
+  r.eval_faulted = rd.u64();
   return r;
 }
 
@@ -109,7 +115,8 @@ bool Record::operator==(const Record& o) const {
          iteration == o.iteration && sameBits(eval_mean, o.eval_mean) &&
          sameBits(eval_std, o.eval_std) && sameBits(best_value, o.best_value) &&
          sameBits(population_mean, o.population_mean) && sameBits(ess_mean, o.ess_mean) &&
-         sameBits(ess_min, o.ess_min);
+         sameBits(ess_min, o.ess_min) && episodes == o.episodes &&
+         faulted_episodes == o.faulted_episodes && eval_faulted == o.eval_faulted;
 }
 
 Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed)
@@ -173,6 +180,9 @@ void Learner::evaluate(env::Env& env, const RecordSink& sink) {
   r.population_mean = d.population_mean;
   r.ess_mean = d.ess_mean;
   r.ess_min = d.ess_min;
+  r.episodes = episodes_;
+  r.faulted_episodes = faulted_episodes_;
+  r.eval_faulted = static_cast<std::uint64_t>(run.faulted);
   records_.push_back(r);
   if (sink) sink(r);
 }
@@ -182,6 +192,7 @@ env::Episode Learner::rollout(env::Env& env, const Eigen::VectorXd& theta, int s
   const std::uint64_t reset_seed = rng_();
   env::Episode e = runEpisode(env, p, steps, reset_seed, rng_);
   charge(std::uint64_t(e.length()));
+  countEpisode(e.faulted);
   return e;
 }
 
@@ -273,6 +284,8 @@ std::string Learner::serialize() const {
   w.u64(eval_steps_);
   w.u64(iterations_);
   w.u64(next_eval_);
+  w.u64(episodes_);
+  w.u64(faulted_episodes_);
   w.u64(records_.size());
   for (const Record& r : records_) writeRecord(w, r);
   saveState(w);
@@ -305,6 +318,8 @@ std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const st
   l->eval_steps_ = r.u64();
   l->iterations_ = r.u64();
   l->next_eval_ = r.u64();
+  l->episodes_ = r.u64();
+  l->faulted_episodes_ = r.u64();
   const std::uint64_t n = r.u64();
   if (n > bytes.size()) r.fail("record count larger than the file");
   for (std::uint64_t k = 0; k < n; ++k) l->records_.push_back(readRecord(r));

@@ -104,6 +104,11 @@ struct Record {
   double population_mean = std::numeric_limits<double>::quiet_NaN();  // GA: mean own value
   double ess_mean = std::numeric_limits<double>::quiet_NaN();  // GA-IS: children's ESS, last gen
   double ess_min = std::numeric_limits<double>::quiet_NaN();
+  // Faults (learn/rollout.hpp: a faulted episode is worth 0): training episodes so far and how
+  // many of them faulted, and the faulted episodes of this record's evaluation.
+  std::uint64_t episodes = 0;
+  std::uint64_t faulted_episodes = 0;
+  std::uint64_t eval_faulted = 0;
   bool operator==(const Record& o) const;  // bit-exact comparison (NaN equals NaN)
 };
 using RecordSink = std::function<void(const Record&)>;
@@ -137,6 +142,9 @@ class Learner {
   }
   std::uint64_t evalSteps() const { return eval_steps_; }
   std::uint64_t iterations() const { return iterations_; }
+  // Training episodes run so far, and how many of them ended by a physics fault.
+  std::uint64_t episodes() const { return episodes_; }
+  std::uint64_t faultedEpisodes() const { return faulted_episodes_; }
   const std::vector<Record>& records() const { return records_; }
 
   // The best policy by the learner's own value, and that value.
@@ -165,6 +173,11 @@ class Learner {
   env::Episode rollout(env::Env& env, const Eigen::VectorXd& theta, int steps);
   Eigen::VectorXd randomParameters(double stddev);
   void charge(std::uint64_t steps) { env_steps_ += steps; }
+  // Counts one charged training episode (rollout() does it for its own).
+  void countEpisode(bool faulted) {
+    ++episodes_;
+    faulted_episodes_ += faulted ? 1 : 0;
+  }
 
   policy::Rng rng_;  // the learner's stream: parents, crossover, actions, reset seeds
 
@@ -176,6 +189,7 @@ class Learner {
   std::uint64_t seed_;
   policy::Rng eval_rng_;  // evaluation stream
   std::uint64_t env_steps_ = 0, eval_steps_ = 0, iterations_ = 0, next_eval_ = 0;
+  std::uint64_t episodes_ = 0, faulted_episodes_ = 0;
   std::vector<Record> records_;
 };
 

@@ -35,6 +35,7 @@ env::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int
     e.actions.conservativeResize(j, t);
     e.rewards.conservativeResize(t);
   }
+  if (e.faulted) e.rewards.setZero();  // a faulted episode is worth 0 (rollout.hpp)
   return e;
 }
 

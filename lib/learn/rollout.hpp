@@ -14,7 +14,10 @@ enum class Actions { Sampled, Mean };  // drawn from the policy, or its mean (rn
 
 // Resets `env` with `reset_seed` and takes up to `steps` decisions, actions drawn from `rng`
 // (or the mean action). A Fault ends the episode early: the faulting step is kept (its action
-// was taken, its reward is whatever the Env reported, 0 for CrawlerEnv) and `faulted` is set.
+// was taken), `faulted` is set, and every reward of the episode is set to 0: a faulted episode
+// is worth 0, whatever its steps earned before the physics blew up (exploding physics throws
+// the body about, which would otherwise read as fast crawling). Every learner, evaluation and
+// `crawler eval` values episodes through here.
 env::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int steps,
                         std::uint64_t reset_seed, policy::Rng& rng,
                         Actions actions = Actions::Sampled);

@@ -136,6 +136,7 @@ GaitValues runGaitEpisodes(env::Env& env, const env::KeyframeGait& gait_in, int 
       out.sim_seconds += r.sim_seconds;
       if (r.end == env::StepEnd::Fault) {
         ++t;
+        sum = 0.0;  // a faulted run is worth 0, as a faulted episode (rollout.hpp)
         break;
       }
     }

@@ -18,6 +18,7 @@ void SgaLearner::iterate(env::Env& env) {
   Eigen::VectorXd x = env.reset(reset_seed);
   Eigen::VectorXd trace = Eigen::VectorXd::Zero(theta_.size());
   int steps = 0;
+  bool faulted = false;
   for (int t = 0; t < c.episode_steps; ++t) {
     const policy::GaussianPolicy p(shape(), theta_);
     const Eigen::VectorXd a = p.sample(x, rng_);
@@ -35,9 +36,13 @@ void SgaLearner::iterate(env::Env& env) {
     if (delta.allFinite()) theta_ += delta;
     baseline_ += c.baseline_rate * (r.reward - baseline_);
     x = r.observation;
-    if (r.end == env::StepEnd::Fault) break;
+    if (r.end == env::StepEnd::Fault) {
+      faulted = true;
+      break;
+    }
   }
   charge(std::uint64_t(steps));
+  countEpisode(faulted);
 }
 
 void SgaLearner::saveState(BinaryWriter& w) const {
