@@ -17,4 +17,10 @@ if(TARGET crawler)
   crawler_test(cli_exit_test SOURCES cli_exit_test.cpp LIBS util nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_exit_test PRIVATE CRAWLER_EXE="$<TARGET_FILE:crawler>")
   add_dependencies(cli_exit_test crawler)
+
+  # Budgets, output folders, options round trips, faults, gait headers, full disks, Ctrl-C
+  crawler_test(cli_robustness_test SOURCES cli_robustness_test.cpp
+               LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_robustness_test PRIVATE CRAWLER_EXE="$<TARGET_FILE:crawler>")
+  add_dependencies(cli_robustness_test crawler)
 endif()

@@ -591,7 +591,7 @@ TEST(OptionsFile, TrainWritesEveryOptionAndTheFileRepeatsTheRun) {
         "episode-steps = 20", "estimator = \"shelton\"", "quiet = true"})
     EXPECT_NE(std::find(s.begin(), s.end(), expected), s.end()) << expected << " not in\n" << toml;
   // an action, not a setting: repeating the run starts it
-  EXPECT_EQ(toml.find("resume"), std::string::npos) << toml;
+  EXPECT_EQ(toml.find("\nresume"), std::string::npos) << toml;
   // paths are absolute: the file repeats the run from any folder
   EXPECT_NE(std::find(s.begin(), s.end(), "urdf = \"" + kUrdf + "\""), s.end()) << toml;
   EXPECT_NE(toml.find("# command crawler train --urdf"), std::string::npos) << toml;

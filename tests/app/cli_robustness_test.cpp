@@ -1,0 +1,433 @@
+// Nothing lost, nothing endless: the `crawler` program against what a user does by mistake or
+// meets by bad luck, run as a real process. Each test checks the exit code, the one stderr line
+// and what is left on disk. The README's "Exit codes, output folders, budgets and faults"
+// section states the policies tested here:
+//  - the budget is a hard cap, refused up front when it cannot hold the first generation;
+//  - output folders: a non-empty folder is refused unless it is this command's own (--resume)
+//    or --force clears crawler output; a folder of the user's is never cleared;
+//  - options.toml repeats its run from any folder (absolute paths, no --resume);
+//  - faults: a faulted episode is worth 0; a run where most episodes fault stops with exit 2;
+//  - gait files name their robot; I/O errors give the system's reason, exit 1, no .tmp left;
+//  - Ctrl-C saves the run and says how to resume it (exit 130).
+// Numeric flags (NaN, infinities, negatives), special files (devices, FIFOs, folders) and
+// corrupt policy files are in cli_exit_test.cpp; broken URDFs in cli_bad_input_test.cpp.
+#include <signal.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "run_crawler.hpp"
+
+namespace crawler::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A folder of this process (ctest runs tests in parallel processes), removed at exit.
+const fs::path kWork =
+    fs::path(CRAWLER_BINARY_DIR) / "cli_robustness_test" / std::to_string(::getpid());
+const std::string kSource = CRAWLER_SOURCE_DIR;
+const std::string kUrdf = kSource + "/robots/crawler.urdf";
+const std::string kGait = kSource + "/assets/gaits/crawler.gait";
+
+class RemoveWork : public ::testing::Environment {
+ public:
+  void TearDown() override { fs::remove_all(kWork); }
+};
+const auto* const kRemoveWork = ::testing::AddGlobalTestEnvironment(new RemoveWork);
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void writeFile(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+fs::path fresh(const std::string& name) {
+  const fs::path d = kWork / name;
+  fs::remove_all(d);
+  fs::create_directories(d.parent_path());
+  return d;
+}
+
+std::vector<std::string> files(const fs::path& dir) {
+  std::vector<std::string> out;
+  if (!fs::is_directory(dir)) return out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    out.push_back(fs::relative(e.path(), dir).string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool anyTmp(const fs::path& dir) {
+  for (const std::string& f : files(dir))
+    if (f.size() > 4 && f.compare(f.size() - 4, 4, ".tmp") == 0) return true;
+  return false;
+}
+
+// The last data row's first field of a curve.csv: the env steps of the last record.
+std::uint64_t lastRecordSteps(const fs::path& curve) {
+  std::istringstream in(slurp(curve));
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return std::stoull(last.substr(0, last.find(',')));
+}
+
+std::vector<std::string> toyTrain(const fs::path& out, const std::string& steps) {
+  return {"train", "--toy", "--steps", steps, "--eval-every", "300", "--out", out.string(),
+          "--quiet"};
+}
+
+// ---- 2. the budget is a budget ----
+
+TEST(Budget, ABudgetBelowTheFirstGenerationIsRefusedBeforeAnyWork) {
+  const fs::path out = fresh("budget_small");
+  const Outcome r = runCrawler(toyTrain(out, "100"));
+  EXPECT_TRUE(r.oneLineError(2, "--steps 100 does not cover the first generation (30 x 20 = 600 "
+                                "env steps)"))
+      << r.code << " " << r.err;
+  EXPECT_FALSE(fs::exists(out)) << "a refused run left a folder";
+}
+
+TEST(Budget, HugeEpisodesOrPopulationsAreRefusedAtOnceNotRunForMillionsOfSteps) {
+  const fs::path out = fresh("budget_huge");
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--episode-steps", "100000"},
+        std::vector<std::string>{"--population", "100000"}}) {
+    Invocation run;
+    run.args = {"train", "--urdf", kUrdf, "--steps", "3000", "--out", out.string(), "--quiet"};
+    run.args.insert(run.args.end(), extra.begin(), extra.end());
+    run.guard_seconds = 30.0;  // the refusal is immediate; running would take hours
+    const Outcome r = runCrawler(run);
+    EXPECT_FALSE(r.hung) << extra[0];
+    EXPECT_TRUE(r.oneLineError(2, "does not fit") || r.oneLineError(2, "does not cover"))
+        << extra[0] << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+TEST(Budget, ARunStopsAtTheLastGenerationThatFitsAndNeverPassesTheBudget) {
+  // GA-IS: 600 steps of initial population, then 40 per generation: 1010 holds 600 + 10 x 40
+  const fs::path out = fresh("budget_cap");
+  const Outcome r = runCrawler({"train", "--toy", "--steps", "1010", "--out", out.string()});
+  ASSERT_TRUE(r.exited && r.code == 0) << r.err;
+  EXPECT_NE(r.out.find("done: 1000 env steps"), std::string::npos) << r.out;
+  EXPECT_EQ(lastRecordSteps(out / "curve.csv"), 1000u);
+  EXPECT_EQ(json::parse(slurp(out / "policy.json"))["env_steps"], 1000u);
+  // SGA: 20-step episodes; 1010 holds 50 of them
+  const fs::path sga = fresh("budget_cap_sga");
+  const Outcome s = runCrawler({"train", "--toy", "--method", "sga", "--steps", "1010", "--out",
+                                sga.string(), "--quiet"});
+  ASSERT_TRUE(s.exited && s.code == 0) << s.err;
+  EXPECT_EQ(lastRecordSteps(sga / "curve.csv"), 1000u);
+}
+
+TEST(Budget, AnExperimentWhoseMethodCannotStartIsRefused) {
+  const fs::path out = fresh("budget_experiment");
+  const Outcome r = runCrawler(
+      {"experiment", "--preset", "quick", "--steps", "500", "--out", out.string(), "--quiet"});
+  EXPECT_TRUE(r.oneLineError(2, "the first generation (30 x 20 = 600 env steps) does not fit in "
+                                "the budget of 500 steps"))
+      << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// ---- 3. output folders ----
+
+TEST(OutputFolder, ATrainingFolderIsNeverOverwrittenByAnotherCommand) {
+  const fs::path run = fresh("folder_train");
+  ASSERT_EQ(runCrawler(toyTrain(run, "600")).code, 0);
+  const std::string options = slurp(run / "options.toml");
+  const std::vector<std::string> before = files(run);
+  const Outcome again = runCrawler(toyTrain(run, "600"));
+  EXPECT_TRUE(again.oneLineError(2, "holds the output of `crawler train`): pass --resume"))
+      << again.err;
+  const Outcome eval = runCrawler({"eval", "--policy", (run / "policy.json").string(),
+                                   "--episodes", "1", "--out", run.string()});
+  EXPECT_TRUE(eval.oneLineError(2, run.string() + ": the folder is not empty")) << eval.err;
+  const Outcome render = runCrawler({"render", "--urdf", kUrdf, "--out", run.string()});
+  EXPECT_TRUE(render.oneLineError(2, "pass --force to replace it")) << render.err;
+  const Outcome resume = runCrawler({"render", "--urdf", kUrdf, "--out", run.string(), "--resume"});
+  EXPECT_EQ(resume.code, 2) << "render has no --resume";
+  EXPECT_EQ(files(run), before);
+  EXPECT_EQ(slurp(run / "options.toml"), options) << "the record for repeating the run changed";
+}
+
+TEST(OutputFolder, ForceReplacesCrawlerOutputSoNoOldFileSurvives) {
+  const fs::path frames = fresh("folder_render");
+  auto render = [&](const std::string& n, bool force) {
+    std::vector<std::string> a{"render", "--urdf", kUrdf, "--gait", kGait, "--frames", n,
+                               "--width", "64", "--height", "48", "--out", frames.string(),
+                               "--quiet"};
+    if (force) a.push_back("--force");
+    return runCrawler(a);
+  };
+  ASSERT_EQ(render("10", false).code, 0);
+  EXPECT_TRUE(fs::exists(frames / "frame_0009.png"));
+  EXPECT_TRUE(render("4", false).oneLineError(2, "pass --force"));
+  EXPECT_TRUE(fs::exists(frames / "frame_0009.png")) << "a refused render touched the folder";
+  ASSERT_EQ(render("4", true).code, 0);
+  EXPECT_TRUE(fs::exists(frames / "frame_0003.png"));
+  EXPECT_FALSE(fs::exists(frames / "frame_0004.png")) << "an old frame sits beside the new ones";
+  EXPECT_EQ(json::parse(slurp(frames / "render.json"))["frames"], 4);
+}
+
+TEST(OutputFolder, AFolderOfTheUsersIsNeverClearedEvenWithForce) {
+  const fs::path mine = fresh("folder_mine");
+  writeFile(mine / "thesis.tex", "precious");
+  const Outcome r = runCrawler({"render", "--urdf", kUrdf, "--out", mine.string(), "--force"});
+  EXPECT_TRUE(r.oneLineError(2, "holds no crawler output (no options.toml)")) << r.err;
+  EXPECT_EQ(slurp(mine / "thesis.tex"), "precious");
+  EXPECT_EQ(files(mine), std::vector<std::string>{"thesis.tex"});
+  // a file where the folder should be
+  const Outcome f = runCrawler(toyTrain(mine / "thesis.tex", "600"));
+  EXPECT_TRUE(f.oneLineError(2, "exists and is not a folder")) << f.err;
+  // --resume into another command's folder, and into nothing
+  const fs::path ev = fresh("folder_eval");
+  const fs::path run = fresh("folder_for_eval");
+  ASSERT_EQ(runCrawler(toyTrain(run, "600")).code, 0);
+  ASSERT_EQ(runCrawler({"eval", "--policy", (run / "policy.json").string(), "--episodes", "1",
+                        "--out", ev.string(), "--quiet"})
+                .code,
+            0);
+  const Outcome into_eval = runCrawler({"train", "--toy", "--steps", "600", "--out", ev.string(),
+                                        "--resume", "--quiet"});
+  EXPECT_TRUE(into_eval.oneLineError(2, "holds the output of `crawler eval`, not of train"))
+      << into_eval.err;
+  const Outcome nothing = runCrawler(
+      {"train", "--toy", "--steps", "600", "--out", (kWork / "no_run").string(), "--resume"});
+  EXPECT_TRUE(nothing.oneLineError(2, "nothing to resume")) << nothing.err;
+  EXPECT_FALSE(fs::exists(kWork / "no_run"));
+}
+
+// ---- 5. options.toml repeats its run, after --resume too, from any folder ----
+
+TEST(OptionsFile, AfterResumesItRepeatsTheWholeRunFromAnotherFolder) {
+  const fs::path work = fresh("repeat");
+  fs::create_directories(work / "a");
+  fs::copy_file(kUrdf, work / "a" / "robot.urdf");
+  auto train = [&](const std::string& steps, bool resume) {
+    Invocation run;
+    run.cwd = work / "a";  // relative --urdf and --out
+    run.args = {"train", "--urdf", "robot.urdf", "--steps", steps, "--population", "10",
+                "--children", "4", "--eval-every", "200", "--out", "run", "--quiet"};
+    if (resume) run.args.push_back("--resume");
+    return runCrawler(run);
+  };
+  ASSERT_EQ(train("400", false).code, 0);
+  ASSERT_EQ(train("800", true).code, 0);
+  const Outcome shorter = train("600", true);
+  EXPECT_TRUE(shorter.oneLineError(2, "--steps 600 is less than the 800 env steps")) << shorter.err;
+  const fs::path run = work / "a" / "run";
+  const std::string toml = slurp(run / "options.toml");
+  EXPECT_NE(toml.find("\nsteps = 800\n"), std::string::npos) << toml;
+  EXPECT_EQ(toml.find("\nresume"), std::string::npos) << toml;
+  EXPECT_NE(toml.find("\nurdf = \"" + (work / "a" / "robot.urdf").string() + "\"\n"),
+            std::string::npos)
+      << toml;
+
+  // from another folder: the same run, bit for bit, without --resume
+  fs::create_directories(work / "b");
+  Invocation again;
+  again.cwd = work / "b";
+  again.args = {"--options", (run / "options.toml").string(), "train", "--out", "copy"};
+  const Outcome r = runCrawler(again);
+  ASSERT_TRUE(r.exited && r.code == 0) << r.err;
+  EXPECT_EQ(slurp(work / "b" / "copy" / "curve.csv"), slurp(run / "curve.csv"));
+  EXPECT_EQ(slurp(work / "b" / "copy" / "checkpoint.bin"), slurp(run / "checkpoint.bin"));
+  // and its policy evaluates from there (policy.json names the URDF by absolute path)
+  Invocation eval;
+  eval.cwd = work / "b";
+  eval.args = {"eval", "--policy", (run / "policy.json").string(), "--episodes", "1"};
+  const Outcome e = runCrawler(eval);
+  EXPECT_TRUE(e.exited && e.code == 0) << e.err;
+}
+
+TEST(OptionsFile, AResumeWithOtherSettingsNamesThoseThatDiffer) {
+  const fs::path run = fresh("resume_mismatch");
+  ASSERT_EQ(runCrawler({"train", "--toy", "--steps", "600", "--population", "12", "--seed", "3",
+                        "--out", run.string(), "--quiet"})
+                .code,
+            0);
+  const Outcome r = runCrawler({"train", "--toy", "--steps", "1200", "--population", "13",
+                                "--seed", "3", "--out", run.string(), "--resume", "--quiet"});
+  EXPECT_TRUE(r.oneLineError(2, "(--population 12 in the checkpoint, 13 now)")) << r.err;
+  EXPECT_EQ(r.err.find("seed"), std::string::npos) << "the seed matched: " << r.err;
+}
+
+TEST(OptionsFile, MistakesInTheFileAreNamedWithTheirLine) {
+  const fs::path dir = fresh("bad_options");
+  const std::pair<std::string, std::string> cases[] = {
+      {"[train]\nurdf = \"robots/crawler.urdf\nsteps = 600\n",
+       "line 2: the value of 'urdf' opens a string with \" that is not closed on its line"},
+      {"[train]\nsteps = 600\n\n[train]\nseed = 2\n",
+       "line 4: section [train] given twice (first at line 1)"},
+      {"[train]\nsteps = 600\nsteps = 1200\n", "line 3: 'steps' given twice in [train]"},
+      {"[train]\nresume = true\n", "'resume' cannot be set in an options file"},
+      {"[train]\nforce = true\n", "'force' cannot be set in an options file"}};
+  int k = 0;
+  for (const auto& [text, message] : cases) {
+    const fs::path f = dir / ("case" + std::to_string(k++) + ".toml");
+    writeFile(f, text);
+    const Outcome r = runCrawler({"--options", f.string(), "train", "--toy", "--steps", "600",
+                                  "--out", (dir / "never").string()});
+    EXPECT_TRUE(r.oneLineError(2, f.string() + ": " + message)) << text << "\n" << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "never"));
+}
+
+// ---- 6. exploding physics is reported ----
+
+// robots/crawler.urdf with a 10 mg arm on 10 kN m servos: every episode runs away.
+fs::path explodingUrdf() {
+  std::string u = slurp(kUrdf);
+  u = std::regex_replace(u, std::regex(R"re(<mass value="0\.(10|08|02)"/>)re"),
+                         "<mass value=\"1e-5\"/>");
+  u = std::regex_replace(u, std::regex(R"re(ixx="[^"]+" ixy="0" ixz="0" iyy="[^"]+" iyz="0" izz="[^"]+")re"),
+                         "ixx=\"1e-11\" ixy=\"0\" ixz=\"0\" iyy=\"1e-11\" iyz=\"0\" izz=\"1e-11\"");
+  u = std::regex_replace(u, std::regex(R"re(effort="[0-9.]+")re"), "effort=\"1e4\"");
+  u = std::regex_replace(u, std::regex(R"re(velocity="[0-9.]+")re"), "velocity=\"1e4\"");
+  const fs::path p = kWork / "exploding.urdf";
+  writeFile(p, u);
+  return p;
+}
+
+TEST(Faults, TrainEvalAndGaitStopWithExitTwoWhenMostEpisodesFault) {
+  const fs::path urdf = explodingUrdf();
+  const fs::path run = fresh("faults_train");
+  const Outcome t = runCrawler(
+      {"train", "--urdf", urdf.string(), "--steps", "3000", "--out", run.string(), "--quiet"});
+  EXPECT_TRUE(t.oneLineError(2, "the physics blew up in 30 of 30 training episodes")) << t.err;
+  EXPECT_NE(t.err.find(urdf.string()), std::string::npos) << t.err;
+  // what it had is saved, and the faults are counted in curve.csv
+  ASSERT_TRUE(fs::exists(run / "policy.json"));
+  const std::string curve = slurp(run / "curve.csv");
+  EXPECT_NE(curve.find(",episodes,faulted_episodes,eval_faulted\n"), std::string::npos) << curve;
+  EXPECT_NE(curve.find(",0,0,10\n"), std::string::npos) << "10 of 10 evaluation episodes: "
+                                                         << curve;
+
+  const fs::path ev = fresh("faults_eval");
+  const Outcome e = runCrawler({"eval", "--policy", (run / "policy.json").string(), "--episodes",
+                                "6", "--out", ev.string(), "--quiet"});
+  EXPECT_TRUE(e.oneLineError(2, "the physics blew up in 6 of 6 episodes")) << e.err;
+  const json j = json::parse(slurp(ev / "eval.json"));
+  EXPECT_EQ(j["faulted_episodes"], 6);
+  EXPECT_EQ(j["mean"], 0.0) << "a faulted episode is worth 0";
+  EXPECT_EQ(j["max"], 0.0);
+
+  const Outcome g =
+      runCrawler({"gait", "--urdf", urdf.string(), "--gait", kGait, "--steps", "40"});
+  EXPECT_TRUE(g.oneLineError(2, "the physics blew up at step 1 of 40")) << g.err;
+}
+
+TEST(Faults, AnOrdinaryRunCountsNoFaults) {
+  const fs::path run = fresh("faults_none");
+  ASSERT_EQ(runCrawler({"train", "--urdf", kUrdf, "--steps", "600", "--eval-every", "600",
+                        "--out", run.string(), "--quiet"})
+                .code,
+            0);
+  const std::string curve = slurp(run / "curve.csv");
+  EXPECT_NE(curve.find(",30,0,0\n"), std::string::npos) << curve;
+}
+
+// ---- 7. a gait file names its robot ----
+
+TEST(GaitFile, AGaitForAnotherRobotOrForNoneIsRefused) {
+  const std::string cylinder = kSource + "/assets/gaits/crawler_cylinder.gait";
+  const Outcome r = runCrawler({"gait", "--urdf", kUrdf, "--gait", cylinder});
+  EXPECT_TRUE(r.oneLineError(2, cylinder + ": a gait for robot 'crawler_cylinder', but " + kUrdf +
+                                    " is robot 'crawler'"))
+      << r.err;
+  EXPECT_TRUE(r.out.empty()) << "no distance printed: " << r.out;
+  const fs::path headless = kWork / "headless.gait";
+  writeFile(headless, "0 0\n1 0\n1 1\n0 1\n");
+  const Outcome n = runCrawler({"gait", "--urdf", kUrdf, "--gait", headless.string()});
+  EXPECT_TRUE(n.oneLineError(2, headless.string() + ": names no robot")) << n.err;
+  const Outcome render = runCrawler(
+      {"render", "--urdf", kUrdf, "--gait", cylinder, "--out", (kWork / "never").string()});
+  EXPECT_TRUE(render.oneLineError(2, "a gait for robot 'crawler_cylinder'")) << render.err;
+  EXPECT_FALSE(fs::exists(kWork / "never"));
+  // the shipped gaits play on their own robots
+  for (const char* robot : {"crawler", "crawler_cylinder", "crawler_twin"}) {
+    const Outcome ok =
+        runCrawler({"gait", "--urdf", kSource + "/robots/" + robot + ".urdf", "--gait",
+                    kSource + "/assets/gaits/" + robot + ".gait", "--steps", "8"});
+    EXPECT_TRUE(ok.exited && ok.code == 0) << robot << ": " << ok.err;
+  }
+}
+
+// ---- 9. a full disk ----
+
+TEST(FullDisk, AFailedWriteSaysWhyExitsOneAndLeavesNoTmpFile) {
+  // 2 KiB per file: options.toml fits, the first checkpoint does not
+  const fs::path run = fresh("full_train");
+  Invocation t;
+  t.args = toyTrain(run, "600");
+  t.file_size_limit = 2048;
+  const Outcome r = runCrawler(t);
+  EXPECT_TRUE(r.oneLineError(1, "write failed: File too large")) << r.code << " " << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(run.string()), std::string::npos) << "names the file: " << r.err;
+  EXPECT_FALSE(anyTmp(run)) << "left behind: " << ::testing::PrintToString(files(run));
+
+  const fs::path frames = fresh("full_render");
+  Invocation f;
+  f.args = {"render", "--urdf", kUrdf, "--gait", kGait, "--frames", "3", "--out",
+            frames.string(), "--quiet"};
+  f.file_size_limit = 4096;  // a 640 x 480 frame is larger
+  const Outcome fr = runCrawler(f);
+  EXPECT_TRUE(fr.oneLineError(1, "write failed: File too large")) << fr.code << " " << fr.err;
+  EXPECT_FALSE(anyTmp(frames)) << "left behind: " << ::testing::PrintToString(files(frames));
+}
+
+// ---- 12. messages ----
+
+TEST(Interrupt, CtrlCSavesTheRunAndSaysHowToResumeIt) {
+  const fs::path run = fresh("interrupted");
+  Invocation t;
+  t.args = {"train", "--toy", "--steps", "2000000", "--eval-every", "300", "--out", run.string()};
+  t.signal = SIGINT;
+  t.signal_after = "steps      600";  // the first record after the initial population
+  t.guard_seconds = 120.0;
+  const Outcome r = runCrawler(t);
+  ASSERT_FALSE(r.hung);
+  EXPECT_TRUE(r.oneLineError(130, "interrupted at ")) << r.code << " " << r.err;
+  EXPECT_NE(r.err.find("continue it with the same command and --resume"), std::string::npos)
+      << r.err;
+  ASSERT_TRUE(fs::exists(run / "checkpoint.bin"));
+  const std::uint64_t saved = json::parse(slurp(run / "policy.json"))["env_steps"];
+  EXPECT_NE(r.err.find("interrupted at " + std::to_string(saved) + " of 2000000 env steps"),
+            std::string::npos)
+      << "the message and the saved run agree: " << r.err;
+  EXPECT_FALSE(anyTmp(run));
+  // resumed to a smaller total, it finishes
+  const Outcome resumed =
+      runCrawler({"train", "--toy", "--steps", std::to_string(saved + 400), "--eval-every", "300",
+                  "--out", run.string(), "--resume", "--quiet"});
+  EXPECT_TRUE(resumed.exited && resumed.code == 0) << resumed.err;
+}
+
+TEST(Help, FlagsReadPlainly) {
+  const Outcome r = runCrawler({"render", "--help"});
+  ASSERT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--no-labels "), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("{false}"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--force"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace crawler::testing
