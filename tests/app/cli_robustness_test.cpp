@@ -214,6 +214,28 @@ TEST(OutputFolder, AFolderOfTheUsersIsNeverClearedEvenWithForce) {
   EXPECT_FALSE(fs::exists(kWork / "no_run"));
 }
 
+TEST(OutputFolder, AnExperimentReRunWithFewerTrialsLeavesNoOldTrialBehind) {
+  const fs::path out = fresh("folder_experiment");
+  auto experiment = [&](const std::string& trials, bool force) {
+    std::vector<std::string> a{"experiment", "--preset", "quick", "--trials", trials, "--steps",
+                               "300", "--methods", "sga", "--jobs", "1", "--out", out.string()};
+    if (force) a.push_back("--force");
+    return runCrawler(a);
+  };
+  const Outcome first = experiment("2", false);
+  ASSERT_TRUE(first.exited && first.code == 0) << first.err;
+  EXPECT_NE(first.out.find(": 2 runs on 1 job in "), std::string::npos) << first.out;
+  EXPECT_TRUE(fs::exists(out / "sga" / "trial_1"));
+  const Outcome refused = experiment("1", false);
+  EXPECT_TRUE(refused.oneLineError(2, "holds the output of `crawler experiment`): pass --force"))
+      << refused.err;
+  EXPECT_TRUE(fs::exists(out / "sga" / "trial_1"));
+  const Outcome replaced = experiment("1", true);
+  ASSERT_TRUE(replaced.exited && replaced.code == 0) << replaced.err;
+  EXPECT_TRUE(fs::exists(out / "sga" / "trial_0"));
+  EXPECT_FALSE(fs::exists(out / "sga" / "trial_1")) << "an old trial beside the new summary";
+}
+
 // ---- 5. options.toml repeats its run, after --resume too, from any folder ----
 
 TEST(OptionsFile, AfterResumesItRepeatsTheWholeRunFromAnotherFolder) {
