@@ -371,13 +371,11 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   if (fig6) tasks.push_back({nullptr, 0});
   for (const auto& m : config.methods)
     for (int k = 0; k < config.trials; ++k) tasks.push_back({&m, k});
-  // longest first (long episodes overshoot the budget most), so the last task to finish is short
+  // longest first, so the last task to finish is short: every run spends the same budget (a
+  // hard cap), and GA-IS adds its importance-sampling valuation to the env steps
   auto cost = [&](const Task& t) {
     if (!t.method) return 0.0;
-    const auto& lc = t.method->config;
-    const double m = lc.method == learn::Method::Sga ? lc.sga.episode_steps : lc.ga.episode_steps;
-    const double first = lc.method == learn::Method::Sga ? m : m * lc.ga.population;
-    return std::max(static_cast<double>(config.steps), first);
+    return t.method->config.method == learn::Method::GaIs ? 2.0 : 1.0;
   };
   std::stable_sort(tasks.begin(), tasks.end(),
                    [&](const Task& a, const Task& b) { return cost(a) > cost(b); });
