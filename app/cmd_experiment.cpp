@@ -10,6 +10,9 @@
 
 #include "commands.hpp"
 #include "crawler/experiment/experiment.hpp"
+#ifdef CRAWLER_HAVE_MPI
+#include "crawler/experiment/mpi_transport.hpp"
+#endif
 
 #ifndef CRAWLER_ASSET_DIR
 #define CRAWLER_ASSET_DIR "assets"
@@ -102,17 +105,35 @@ void addExperimentCommand(CLI::App& app) {
       c.methods = kept;
     }
     c.validate();  // the overrides above, before the folder is touched
-    const bool created =
-        prepareOutputFolder(o->out, "experiment", false, false, o->force) != OutputFolder::Reused;
-    // DIR/options.toml: this command's options (the experiment itself is in DIR/config.json).
-    writeOptionsFile(o->out, *cmd);
+    // Under mpirun / srun the ranks share the runs (experiment::Transport); rank 0 owns the
+    // output folder and every message.
+    experiment::Transport* transport = nullptr;
+#ifdef CRAWLER_HAVE_MPI
+    std::unique_ptr<experiment::MpiTransport> mpi;
+    if (experiment::MpiTransport::launched()) {
+      mpi = std::make_unique<experiment::MpiTransport>();
+      if (mpi->size() > 1) transport = mpi.get();
+    }
+#endif
+    const bool root = !transport || transport->rank() == 0;
     const int jobs = o->jobs ? o->jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     const bool quiet = o->quiet;
+    bool created = false;
     const auto result = [&] {
       try {
-        return experiment::runExperiment(c, o->out, jobs, [quiet](const std::string& line) {
-          if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
-        });
+        if (root) {
+          created = prepareOutputFolder(o->out, "experiment", false, false, o->force) !=
+                    OutputFolder::Reused;
+          // DIR/options.toml: this command's options (the experiment itself is in
+          // DIR/config.json).
+          writeOptionsFile(o->out, *cmd);
+        }
+        return experiment::runExperiment(
+            c, o->out, jobs,
+            [quiet](const std::string& line) {
+              if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
+            },
+            transport);
       } catch (...) {
         // an experiment that failed before any run leaves no folder of its own behind
         std::error_code rm;
@@ -121,11 +142,37 @@ void addExperimentCommand(CLI::App& app) {
           for (const auto& e : fs::directory_iterator(o->out, rm)) n += e.path().filename() != "options.toml";
           if (n == 0) fs::remove_all(o->out, rm);
         }
+#ifdef CRAWLER_HAVE_MPI
+        if (transport) {
+          // the other ranks would wait for this one for ever: say why, then end them all
+          int code = 1;
+          std::string why = "unknown error";
+          try {
+            throw;
+          } catch (const InputError& e) {
+            code = 2;
+            why = e.what();
+          } catch (const std::invalid_argument& e) {
+            code = 2;
+            why = e.what();
+          } catch (const std::exception& e) {
+            why = e.what();
+          } catch (...) {
+          }
+          std::fprintf(stderr, "crawler: error: rank %d of %d: %s\n", transport->rank(),
+                       transport->size(), why.c_str());
+          std::fflush(stderr);
+          mpi->abort(code);
+        }
+#endif
         throw;
       }
     }();
-    std::printf("experiment %s: %zu runs on %d %s in %.1f s -> %s\n", path.c_str(),
-                result.runs.size(), result.jobs, result.jobs == 1 ? "job" : "jobs",
+    if (result.worker) return;  // rank > 0: its runs went to rank 0
+    const std::string ranks =
+        result.ranks > 1 ? " x " + std::to_string(result.ranks) + " ranks" : std::string();
+    std::printf("experiment %s: %zu runs on %d %s%s in %.1f s -> %s\n", path.c_str(),
+                result.runs.size(), result.jobs, result.jobs == 1 ? "job" : "jobs", ranks.c_str(),
                 result.wall_seconds, o->out.c_str());
     const char* unit = result.reference.unit.c_str();
     auto value = [](const std::optional<double>& v) { return v ? std::to_string(*v) : std::string("-"); };

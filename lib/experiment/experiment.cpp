@@ -325,25 +325,72 @@ Speedups computeSpeedups(const std::vector<RunResult>& runs, const Reference& re
   return out;
 }
 
+std::string serializeRuns(const std::vector<std::pair<std::size_t, RunResult>>& runs) {
+  learn::BinaryWriter w;
+  w.str("crawler-runs-1");
+  w.u64(runs.size());
+  for (const auto& [task, r] : runs) {
+    w.u64(task);
+    w.str(r.method);
+    w.i64(r.trial);
+    w.u64(r.seed);
+    w.f64(r.wall_seconds);
+    w.u64(r.records.size());
+    for (const learn::Record& rec : r.records) learn::writeRecord(w, rec);
+  }
+  return w.bytes();
+}
+
+std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& bytes,
+                                                         const std::string& source) {
+  learn::BinaryReader rd(bytes, source);
+  if (rd.str() != "crawler-runs-1") rd.fail("not a runs payload");
+  const std::uint64_t n = rd.u64();
+  if (n > bytes.size()) rd.fail("run count larger than the payload");
+  std::vector<std::pair<std::size_t, RunResult>> out;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    std::pair<std::size_t, RunResult> p;
+    p.first = static_cast<std::size_t>(rd.u64());
+    p.second.method = rd.str();
+    p.second.trial = rd.i32();
+    p.second.seed = rd.u64();
+    p.second.wall_seconds = rd.f64();
+    const std::uint64_t m = rd.u64();
+    if (m > bytes.size()) rd.fail("record count larger than the payload");
+    for (std::uint64_t j = 0; j < m; ++j) p.second.records.push_back(learn::readRecord(rd));
+    out.push_back(std::move(p));
+  }
+  if (!rd.atEnd()) rd.fail("trailing bytes");
+  return out;
+}
+
 ExperimentResult runExperiment(const ExperimentConfig& config, const std::string& out, int jobs,
-                               const Progress& progress) {
+                               const Progress& progress, Transport* transport) {
   config.validate();
   if (jobs < 1) throw std::invalid_argument("jobs must be >= 1");
+  const int rank = transport ? transport->rank() : 0;
+  const int ranks = transport ? transport->size() : 1;
   const auto start = Clock::now();
   std::mutex mutex;
   auto say = [&](const std::string& line) {
     std::lock_guard<std::mutex> lock(mutex);
-    if (progress) progress(line);
+    if (progress && rank == 0) progress(line);
   };
   const auto model =
       std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(config.urdf));
-  fs::create_directories(out);
 
   ExperimentResult result;
   result.jobs = jobs;
-  result.reference = measureReference(config, model);
+  result.ranks = ranks;
+  result.worker = rank > 0;
+  if (rank == 0) {
+    fs::create_directories(out);
+    result.reference = measureReference(config, model);
+  }
   if (config.threshold) {
     result.threshold = *config.threshold;
+  } else if (rank > 0) {
+    // only rank 0 measures the reference lines and aggregates
   } else if (const auto t = derivedThreshold(result.reference, config.threshold_fraction)) {
     result.threshold = *t;
   } else {
@@ -381,12 +428,22 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
                    [&](const Task& a, const Task& b) { return cost(a) > cost(b); });
   result.runs.resize(tasks.size());
   std::size_t done = 0;
+  // this process's share: the Figure-6 run on rank 0, the runs round-robin over the ranks
+  std::vector<std::size_t> mine;
+  for (std::size_t t = 0, k = 0; t < tasks.size(); ++t) {
+    if (!tasks[t].method) {
+      if (rank == 0) mine.push_back(t);
+      continue;
+    }
+    if (static_cast<int>(k++ % static_cast<std::size_t>(ranks)) == rank) mine.push_back(t);
+  }
 
   tbb::task_arena arena(jobs);
   arena.execute([&] {
     tbb::parallel_for(
-        std::size_t{0}, tasks.size(),
-        [&](std::size_t t) {
+        std::size_t{0}, mine.size(),
+        [&](std::size_t i) {
+          const std::size_t t = mine[i];
           const Task& task = tasks[t];
           const auto t0 = Clock::now();
           if (!task.method) {
@@ -412,10 +469,6 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           learner->run(e, config.steps);
           run.records = learner->records();
           run.wall_seconds = seconds(t0);
-          const fs::path dir =
-              fs::path(out) / run.method / ("trial_" + std::to_string(run.trial));
-          fs::create_directories(dir);
-          learn::writeCurveCsvFile((dir / "curve.csv").string(), run.records);
           std::lock_guard<std::mutex> lock(mutex);
           ++done;
           if (progress)
@@ -426,6 +479,30 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
         },
         tbb::simple_partitioner());
   });
+  if (rank > 0) {
+    std::vector<std::pair<std::size_t, RunResult>> share;
+    for (std::size_t t : mine) share.emplace_back(t, std::move(result.runs[t]));
+    transport->sendToRoot(serializeRuns(share));
+    result.runs.clear();
+    result.wall_seconds = seconds(start);
+    return result;
+  }
+  for (int r = 1; r < ranks; ++r) {
+    const std::string source = "the runs of rank " + std::to_string(r);
+    for (auto& [t, run] : parseRuns(transport->receiveFrom(r), source)) {
+      if (t >= tasks.size() || !tasks[t].method || !result.runs[t].method.empty() ||
+          run.method != tasks[t].method->name || run.trial != tasks[t].trial)
+        throw std::runtime_error(source + ": a run this rank was not given");
+      result.runs[t] = std::move(run);
+    }
+    say("received the runs of rank " + std::to_string(r));
+  }
+  for (const RunResult& run : result.runs) {
+    if (run.method.empty()) continue;
+    const fs::path dir = fs::path(out) / run.method / ("trial_" + std::to_string(run.trial));
+    fs::create_directories(dir);
+    learn::writeCurveCsvFile((dir / "curve.csv").string(), run.records);
+  }
   result.runs.erase(std::remove_if(result.runs.begin(), result.runs.end(),
                                    [](const RunResult& r) { return r.method.empty(); }),
                     result.runs.end());
@@ -501,7 +578,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
                           {"top", ref.ceiling_mean ? json("class_ceiling_mean")
                                   : ref.gait_mean  ? json("hand_gait_mean")
                                                    : json(nullptr)}};
-  json methods = json::object();
+  json methods = json::object(), timing_methods = json::object();
   for (const auto& s : result.methods) {
     json t = json::array();
     for (const auto& x : s.trial_steps_to_threshold) t.push_back(optionalSteps(x));
@@ -513,8 +590,8 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
                        {"trial_steps_to_threshold", t},
                        {"trials_reaching", s.trials_reaching},
                        {"final_eval_mean", s.final_eval_mean},
-                       {"final_eval_std", s.final_eval_std},
-                       {"mean_wall_seconds_per_trial", n ? wall / n : 0.0}};
+                       {"final_eval_std", s.final_eval_std}};
+    timing_methods[s.name] = {{"mean_wall_seconds_per_trial", n ? wall / n : 0.0}};
   }
   summary["methods"] = methods;
   summary["speedup_ga_is_vs_naive_ga_1"] =
@@ -544,9 +621,13 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
       "speedup_trials_reaching_both counts the pairs that reach it; speedup_by_fraction: the "
       "speedup rule at the threshold f of the way from the random policy to the top reference "
       "(null without one)";
-  summary["wall_seconds"] = result.wall_seconds;
-  summary["jobs"] = jobs;
-  summary["hardware_threads"] = std::thread::hardware_concurrency();
+  // what differs between two runs of one experiment, apart: summary.json is the same bytes
+  // whatever the jobs, ranks or machine
+  const json timing{{"wall_seconds", result.wall_seconds},
+                    {"jobs", jobs},
+                    {"ranks", ranks},
+                    {"hardware_threads", std::thread::hardware_concurrency()},
+                    {"methods", timing_methods}};
   // The effective experiment, in the config-file format: `crawler experiment --config
   // DIR/config.json` repeats it (paths made absolute, so they resolve from any folder).
   json cfg;
@@ -584,6 +665,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   cfg["methods"] = mj;
   summary["config"] = cfg;
   writeFileAtomic(fs::path(out) / "summary.json", summary.dump(2) + "\n");
+  writeFileAtomic(fs::path(out) / "timing.json", timing.dump(2) + "\n");
   writeFileAtomic(fs::path(out) / "config.json", cfg.dump(2) + "\n");
   if (result.figure6) {
     std::ostringstream f6;

@@ -130,15 +130,38 @@ struct ExperimentResult {
   std::optional<Figure6Data> figure6;
   double wall_seconds = 0.0;
   int jobs = 1;
+  int ranks = 1;        // processes the runs were shared among (Transport)
+  bool worker = false;  // this process was a rank > 0: it ran its share and wrote nothing
 };
 
 using Progress = std::function<void(const std::string& line)>;
 
-// Runs everything with `jobs` worker threads and writes into `out`:
-//   <method>/trial_<k>/curve.csv, curves.csv, summary.json, figure6.csv, config.json,
-//   figure5.png and figure6.png (when gnuplot is there; otherwise `progress` says so).
+// The runs of one experiment shared among processes (MPI ranks, lib/experiment/mpi_transport.hpp).
+// Tasks (method x trial, longest first) go round-robin over the ranks, the Figure-6 run to rank
+// 0; each rank runs its share on its own `jobs` threads; every rank > 0 sends its runs to rank 0
+// once, which writes every output. Results do not depend on who ran what (each run is seeded
+// by its trial), so the outputs are byte-identical to a one-process run.
+class Transport {
+ public:
+  virtual ~Transport() = default;
+  virtual int rank() const = 0;
+  virtual int size() const = 0;
+  virtual void sendToRoot(const std::string& bytes) = 0;  // rank > 0, once
+  virtual std::string receiveFrom(int rank) = 0;         // rank 0, once per rank > 0
+};
+
+// Runs everything with `jobs` worker threads (per process, with a Transport) and writes into
+// `out`: <method>/trial_<k>/curve.csv, curves.csv, summary.json, figure6.csv, config.json,
+// timing.json (wall times, jobs, ranks: all that differs between two runs of one experiment),
+// figure5.png and figure6.png (when gnuplot is there; otherwise `progress` says so).
 ExperimentResult runExperiment(const ExperimentConfig& config, const std::string& out, int jobs,
-                               const Progress& progress = {});
+                               const Progress& progress = {}, Transport* transport = nullptr);
+
+// A rank's runs as bytes and back (Transport payloads): task index and RunResult, records bit
+// for bit. parseRuns throws std::runtime_error naming `source` on a malformed payload.
+std::string serializeRuns(const std::vector<std::pair<std::size_t, RunResult>>& runs);
+std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& bytes,
+                                                         const std::string& source);
 
 // Aggregation, exposed for tests.
 struct CurvePoint {

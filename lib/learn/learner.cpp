@@ -23,6 +23,8 @@ void bad(const std::string& field, const std::string& what) {
   throw std::invalid_argument("LearnerConfig." + field + " " + what);
 }
 
+}  // namespace
+
 void writeRecord(BinaryWriter& w, const Record& r) {
   w.u64(r.env_steps);
   w.u64(r.eval_env_steps);
@@ -54,8 +56,6 @@ Record readRecord(BinaryReader& rd) {
   r.eval_faulted = rd.u64();
   return r;
 }
-
-}  // namespace
 
 const char* toString(Method m) {
   switch (m) {

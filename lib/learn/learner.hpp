@@ -202,6 +202,10 @@ std::unique_ptr<Learner> makeLearner(const LearnerConfig& config, policy::Policy
 std::uint64_t firstIterationSteps(const LearnerConfig& config);
 std::string describeFirstIteration(const LearnerConfig& config);
 
+// A record to/from the checkpoint payload (all fields, bit for bit).
+void writeRecord(BinaryWriter& w, const Record& r);
+Record readRecord(BinaryReader& r);
+
 // Configuration to/from the checkpoint payload (all fields).
 void writeConfig(BinaryWriter& w, const LearnerConfig& c);
 LearnerConfig readConfig(BinaryReader& r);

@@ -1,10 +1,13 @@
 #include "crawler/experiment/experiment.hpp"
 
 #include <cmath>
+#include <condition_variable>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -267,6 +270,99 @@ TEST(ExperimentConfig, ShippedPresetsSayWhatTheDocsSay) {
     per_decision += m.config.ga.estimator == learn::Estimator::PerDecision;
   EXPECT_EQ(el.methods.size(), 9u);
   EXPECT_EQ(per_decision, 3);
+}
+
+TEST(Transport, RunsRoundTripBitForBitAndAMalformedPayloadIsAnError) {
+  RunResult a;
+  a.method = "ga-is";
+  a.trial = 3;
+  a.seed = 0xfeedfacecafebeefULL;
+  a.wall_seconds = 1.0 / 3.0;
+  learn::Record rec;
+  rec.env_steps = 640;
+  rec.eval_mean = -0.1;
+  rec.ess_min = std::nan("");
+  rec.faulted_episodes = 2;
+  a.records = {rec, rec};
+  const std::string bytes = serializeRuns({{5, a}, {9, RunResult{}}});
+  const auto back = parseRuns(bytes, "test");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].first, 5u);
+  EXPECT_EQ(back[0].second.method, "ga-is");
+  EXPECT_EQ(back[0].second.trial, 3);
+  EXPECT_EQ(back[0].second.seed, a.seed);
+  EXPECT_EQ(back[0].second.wall_seconds, a.wall_seconds);
+  ASSERT_EQ(back[0].second.records.size(), 2u);
+  EXPECT_TRUE(back[0].second.records[1] == rec);  // bit for bit, NaN included
+  EXPECT_EQ(back[1].first, 9u);
+  EXPECT_THROW(parseRuns(bytes.substr(0, bytes.size() - 3), "test"), std::runtime_error);
+  EXPECT_THROW(parseRuns(bytes + "x", "test"), std::runtime_error);
+  EXPECT_THROW(parseRuns("garbage", "test"), std::runtime_error);
+}
+
+// Two ranks in one process (threads and a mailbox instead of MPI): the outputs are the bytes of
+// a one-process run, and rank 1 writes nothing.
+class Mailbox {
+ public:
+  void put(std::string s) {
+    std::lock_guard<std::mutex> l(m_);
+    box_ = std::move(s);
+    full_ = true;
+    cv_.notify_all();
+  }
+  std::string take() {
+    std::unique_lock<std::mutex> l(m_);
+    cv_.wait(l, [&] { return full_; });
+    return box_;
+  }
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::string box_;
+  bool full_ = false;
+};
+
+class ThreadTransport : public Transport {
+ public:
+  ThreadTransport(int rank, Mailbox& box) : rank_(rank), box_(box) {}
+  int rank() const override { return rank_; }
+  int size() const override { return 2; }
+  void sendToRoot(const std::string& bytes) override { box_.put(bytes); }
+  std::string receiveFrom(int) override { return box_.take(); }
+
+ private:
+  int rank_;
+  Mailbox& box_;
+};
+
+TEST(Transport, TwoRanksWriteTheBytesOfOneProcess) {
+  ExperimentConfig c = loadExperimentConfig(kSource + "/assets/experiments/quick.json");
+  c.trials = 1;
+  c.steps = 1800;
+  c.methods.erase(c.methods.begin() + 2, c.methods.end());  // ga-is, naive-ga-1
+  const fs::path base = fs::path(CRAWLER_BINARY_DIR) / "experiment_test_transport";
+  fs::remove_all(base);
+  const ExperimentResult one = runExperiment(c, (base / "one").string(), 1);
+  Mailbox box;
+  ThreadTransport r0(0, box), r1(1, box);
+  ExperimentResult worker;
+  std::thread t([&] { worker = runExperiment(c, (base / "rank1").string(), 1, {}, &r1); });
+  const ExperimentResult root = runExperiment(c, (base / "two").string(), 1, {}, &r0);
+  t.join();
+  EXPECT_TRUE(worker.worker);
+  EXPECT_FALSE(fs::exists(base / "rank1")) << "a rank > 0 wrote files";
+  EXPECT_EQ(root.ranks, 2);
+  ASSERT_EQ(root.runs.size(), one.runs.size());
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const char* f : {"summary.json", "curves.csv", "figure6.csv", "config.json",
+                        "ga-is/trial_0/curve.csv", "naive-ga-1/trial_0/curve.csv"})
+    EXPECT_EQ(slurp(base / "two" / f), slurp(base / "one" / f)) << f;
+  EXPECT_FALSE(slurp(base / "two" / "summary.json").empty());
+  fs::remove_all(base);
 }
 
 // The quick preset end to end (2 trials x 4 methods, 3000 steps): every promised file, the
