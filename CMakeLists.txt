@@ -9,8 +9,28 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(CRAWLER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(CRAWLER_WERROR "Treat warnings in our own code as errors" ON)
-option(CRAWLER_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# -Werror is for CI and developers (the README's commands and .ci/run turn it on), not for
+# users building the package with another compiler.
+option(CRAWLER_WERROR "Treat warnings in our own code as errors" OFF)
+# What to build. The core (crawler_core, env_core, policy, is, ga, learn) needs Eigen only.
+option(CRAWLER_BUILD_SIM "Build robot, sim, env (CrawlerEnv), io and experiment (Bullet, urdfdom, assimp, TBB, nlohmann-json)" ON)
+option(CRAWLER_BUILD_RENDER "Build the OSMesa renderer (needs CRAWLER_BUILD_SIM: it draws a RobotModel)" ON)
+option(CRAWLER_BUILD_APP "Build the crawler program (needs CRAWLER_BUILD_SIM and CRAWLER_BUILD_RENDER)" ON)
+option(CRAWLER_BUILD_TESTS "Build the tests (GoogleTest; need the full build)" ON)
+option(CRAWLER_BUILD_BENCH "Build the Google Benchmark programs (need the full build)" ON)
+option(CRAWLER_BUILD_PYTHON "Build the Python module (pybind11; needs CRAWLER_BUILD_SIM and CRAWLER_BUILD_RENDER)" ON)
+if(CRAWLER_BUILD_RENDER AND NOT CRAWLER_BUILD_SIM)
+  message(FATAL_ERROR "CRAWLER_BUILD_RENDER=ON needs CRAWLER_BUILD_SIM=ON (the renderer draws a RobotModel)")
+endif()
+if(CRAWLER_BUILD_APP AND NOT (CRAWLER_BUILD_SIM AND CRAWLER_BUILD_RENDER))
+  message(FATAL_ERROR "CRAWLER_BUILD_APP=ON needs CRAWLER_BUILD_SIM=ON and CRAWLER_BUILD_RENDER=ON (or pass -DCRAWLER_BUILD_APP=OFF)")
+endif()
+set(crawler_full_build OFF)
+if(CRAWLER_BUILD_SIM AND CRAWLER_BUILD_RENDER AND CRAWLER_BUILD_APP)
+  set(crawler_full_build ON)
+endif()
+# Static libraries that a shared object (the Python module, a user's plugin) can link.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(CRAWLER_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; see tests/fuzz/run.sh)" OFF)
 
@@ -35,14 +55,15 @@ if(CRAWLER_FUZZ)
   endif()
 endif()
 
-find_package(PkgConfig REQUIRED)
-# Bullet: the double-precision build, flags and libraries from ONE .pc file (DESIGN.md pitfall).
-pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(urdfdom REQUIRED)
-find_package(tinyxml2 REQUIRED)
-find_package(assimp REQUIRED)  # STL / OBJ meshes in URDFs
-find_package(GTest REQUIRED)
+if(CRAWLER_BUILD_SIM)
+  find_package(PkgConfig REQUIRED)
+  # Bullet: the double-precision build, flags and libraries from ONE .pc file (DESIGN.md pitfall).
+  pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+  find_package(urdfdom REQUIRED)
+  find_package(tinyxml2 REQUIRED)
+  find_package(assimp REQUIRED)  # STL / OBJ meshes in URDFs
+endif()
 
 # Warnings for our own targets only (third-party headers come in as SYSTEM).
 function(crawler_warnings target)
@@ -62,18 +83,84 @@ file(CREATE_LINK ${PROJECT_SOURCE_DIR}/lib ${CRAWLER_INCLUDE_DIR}/crawler SYMBOL
 
 enable_testing()
 
-# Modules in dependency order: robot <- sim <- env <- {policy, is, ga} <- learn <- experiment;
-# render <- robot. A module folder without a CMakeLists.txt is not built yet.
-set(CRAWLER_MODULES core robot sim env policy is ga learn render experiment)
+# Modules in dependency order: robot <- sim <- env <- {policy, is, ga} <- learn <- io,
+# experiment; render <- robot. A module folder without a CMakeLists.txt is not built yet.
+# lib/env builds crawler_env (Bullet) only with CRAWLER_BUILD_SIM.
+set(CRAWLER_MODULES core env policy is ga learn)
+if(CRAWLER_BUILD_SIM)
+  set(CRAWLER_MODULES core robot sim env policy is ga learn io experiment)
+endif()
+if(CRAWLER_BUILD_RENDER)
+  list(APPEND CRAWLER_MODULES render)
+endif()
+# crawler_add_library(MODULE SOURCES...): the library crawler_MODULE, exported and installed as
+# crawler::MODULE, with its headers under include/crawler/MODULE/.
+include(GNUInstallDirs)
+set(CRAWLER_EXPORTED_TARGETS)
+function(crawler_add_library module)
+  set(name crawler_${module})
+  add_library(${name} ${ARGN})
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${module})
+  add_library(crawler::${module} ALIAS ${name})
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CRAWLER_INCLUDE_DIR}>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  crawler_warnings(${name})
+  install(TARGETS ${name} EXPORT crawlerTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  set_property(GLOBAL APPEND PROPERTY CRAWLER_EXPORTED_TARGETS ${name})
+endfunction()
 foreach(module ${CRAWLER_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/${module}/CMakeLists.txt)
     add_subdirectory(lib/${module})
+    install(DIRECTORY lib/${module}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/crawler/${module}
+            FILES_MATCHING PATTERN "*.hpp")
   endif()
 endforeach()
 
-add_subdirectory(app)
-add_subdirectory(tests)
-if(CRAWLER_BUILD_BENCH)
+# What the program and the Python module read at run time: robots and assets, installed as
+# share/crawler/{robots,assets} (the experiment presets name ../../robots/crawler.urdf).
+set(CRAWLER_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/crawler)
+if(CRAWLER_BUILD_SIM)
+  install(DIRECTORY robots DESTINATION ${CRAWLER_INSTALL_DATADIR})
+  install(DIRECTORY assets/experiments assets/gaits assets/policies
+          DESTINATION ${CRAWLER_INSTALL_DATADIR}/assets)
+endif()
+
+if(CRAWLER_BUILD_APP)
+  add_subdirectory(app)
+endif()
+if(CRAWLER_BUILD_PYTHON)
+  if(NOT (CRAWLER_BUILD_SIM AND CRAWLER_BUILD_RENDER))
+    message(STATUS "crawler: Python module not built (it needs CRAWLER_BUILD_SIM and CRAWLER_BUILD_RENDER)")
+  elseif(CRAWLER_SANITIZE OR CRAWLER_FUZZ)
+    message(STATUS "crawler: Python module not built in a sanitizer build (python would need "
+                   "LD_PRELOAD of the ASan runtime to load it)")
+  else()
+    add_subdirectory(python)
+  endif()
+endif()
+if(CRAWLER_BUILD_TESTS)
+  if(crawler_full_build)
+    find_package(GTest REQUIRED)
+    add_subdirectory(tests)
+  else()
+    message(STATUS "crawler: tests not built (they need CRAWLER_BUILD_SIM, _RENDER and _APP)")
+  endif()
+endif()
+if(CRAWLER_BUILD_BENCH AND crawler_full_build)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# The CMake package: find_package(crawler) gives crawler::core, crawler::learn, crawler::env, ...
+include(CMakePackageConfigHelpers)
+set(CRAWLER_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/crawler)
+install(EXPORT crawlerTargets NAMESPACE crawler:: DESTINATION ${CRAWLER_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/crawlerConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/crawlerConfig.cmake
+                              INSTALL_DESTINATION ${CRAWLER_INSTALL_CMAKEDIR}
+                              PATH_VARS CRAWLER_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/crawlerConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/crawlerConfig.cmake ${PROJECT_BINARY_DIR}/crawlerConfigVersion.cmake
+        DESTINATION ${CRAWLER_INSTALL_CMAKEDIR})

@@ -147,11 +147,13 @@ void addEvalCommand(CLI::App& app) {
       "and max of its episode value (mean reward per step)");
   auto o = std::make_shared<EvalOptions>();
   cmd->add_option("--policy", o->policy, "policy file written by `crawler train` (DIR/policy.json)")
-      ->required();
+      ->required()
+      ->transform(dataFile());
   cmd->add_option(
       "--urdf", o->urdf,
       "URDF robot (default: the one the policy file names, as given to `crawler train`: "
-      "relative to the current folder, else to the policy file's folder)");
+      "relative to the current folder, else to the policy file's folder)")
+      ->transform(dataFile());
   cmd->add_option("--episodes", o->episodes, "K: episodes")
       ->check(inRange(1, 10000000))
       ->capture_default_str();

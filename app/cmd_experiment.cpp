@@ -11,23 +11,20 @@
 #include "commands.hpp"
 #include "crawler/experiment/experiment.hpp"
 
-#ifndef CRAWLER_ASSET_DIR
-#define CRAWLER_ASSET_DIR "assets"
-#endif
 
 namespace crawler::app {
 
 namespace fs = std::filesystem;
 
 // A preset NAME is assets/experiments/NAME.json, looked up from the current folder first, then
-// in the source tree the program was built from.
+// in the shipped assets (dataDir: the installed share/crawler, else the source tree).
 std::string presetPath(const std::string& name) {
-  for (const fs::path& dir : {fs::path("assets/experiments"), fs::path(CRAWLER_ASSET_DIR) / "experiments"}) {
+  for (const fs::path& dir : {fs::path("assets/experiments"), dataDir() / "assets" / "experiments"}) {
     const fs::path p = dir / (name + ".json");
     if (fs::exists(p)) return p.string();
   }
   std::string known;
-  for (const fs::path& dir : {fs::path("assets/experiments"), fs::path(CRAWLER_ASSET_DIR) / "experiments"}) {
+  for (const fs::path& dir : {fs::path("assets/experiments"), dataDir() / "assets" / "experiments"}) {
     if (!fs::is_directory(dir)) continue;
     for (const auto& e : fs::directory_iterator(dir))
       if (e.path().extension() == ".json") known += (known.empty() ? "" : ", ") + e.path().stem().string();
@@ -49,7 +46,8 @@ void addExperimentCommand(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   auto* preset = cmd->add_option("--preset", o->preset, "preset name in assets/experiments/ (figure5, quick, episode-length)");
-  cmd->add_option("--config", o->config, "experiment config file (JSON, as the presets; not the --options file)")->excludes(preset);
+  cmd->add_option("--config", o->config, "experiment config file (JSON, as the presets; not the --options file)")->excludes(preset)
+      ->transform(dataFile());
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_option("--trials", o->trials, "override the number of trials")->check(inRange(1, 10000));
   cmd->add_option("--steps", o->steps, "override the env-step budget per run")->check(inRange(1, 1099511627776.0));
@@ -57,11 +55,14 @@ void addExperimentCommand(CLI::App& app) {
   cmd->add_option("--methods", o->methods, "run only these methods of the preset");
   cmd->add_option("--urdf", o->urdf,
                   "another robot (sizes come from the URDF); its reference gait is --gait, else "
-                  "assets/gaits/NAME.gait when it exists");
-  cmd->add_option("--gait", o->gait, "override the hand-made reference gait (keyframe file)");
+                  "assets/gaits/NAME.gait when it exists")
+      ->transform(dataFile());
+  cmd->add_option("--gait", o->gait, "override the hand-made reference gait (keyframe file)")
+      ->transform(dataFile());
   cmd->add_option("--ceiling", o->ceiling,
                   "override the class-ceiling reference (policy.json of crawler search --space "
-                  "policy); the default threshold is then derived from it instead of the gait");
+                  "policy); the default threshold is then derived from it instead of the gait")
+      ->transform(dataFile());
   cmd->add_option("--threshold", o->threshold,
                   "override the threshold (default: derived from the random policy and the class "
                   "ceiling, else the gait)")
@@ -79,7 +80,7 @@ void addExperimentCommand(CLI::App& app) {
       c.urdf = o->urdf;
       c.gait.clear();  // the preset's gait and ceiling belong to the preset's robot
       c.ceiling.clear();
-      const fs::path own = fs::path(CRAWLER_ASSET_DIR) / "gaits" / (fs::path(o->urdf).stem().string() + ".gait");
+      const fs::path own = dataDir() / "assets" / "gaits" / (fs::path(o->urdf).stem().string() + ".gait");
       if (o->gait.empty() && fs::exists(own)) c.gait = own.string();
     }
     if (!o->gait.empty()) c.gait = o->gait;

@@ -26,9 +26,11 @@ void addGaitCommand(CLI::App& app) {
     bool trace = false;
   };
   auto o = std::make_shared<Options>();
-  cmd->add_option("--urdf", o->urdf, "URDF file")->capture_default_str();
+  cmd->add_option("--urdf", o->urdf, "URDF file")->capture_default_str()
+      ->transform(dataFile());
   cmd->add_option("--gait", o->gait, "keyframe file: one action per line, values in [0,1]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->transform(dataFile());
   cmd->add_option("--steps", o->steps, "environment steps (decisions)")
       ->capture_default_str()
       ->check(inRange(1, 1000000));
@@ -46,6 +48,7 @@ void addGaitCommand(CLI::App& app) {
   cmd->add_flag("--trace", o->trace,
                 "one line per step of the exact run: action, why it ended, observation, reward");
   cmd->callback([o] {
+    o->urdf = dataPath(o->urdf);  // the default robots/crawler.urdf from any folder
     auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(o->urdf));
     env::KeyframeGait gait = [&] {
       try {

@@ -15,7 +15,7 @@ void addInspectCommand(CLI::App& app) {
                                  "sensors and the sizes learning will use");
   auto path = std::make_shared<std::string>();
   auto packages = std::make_shared<std::vector<std::string>>();
-  cmd->add_option("urdf", *path, "URDF file")->required();
+  cmd->add_option("urdf", *path, "URDF file")->required()->transform(dataFile());
   cmd->add_option("--package-path", *packages,
                   "folder searched for package://NAME/... meshes (repeatable; searched before "
                   "CRAWLER_PACKAGE_PATH, colon-separated)");

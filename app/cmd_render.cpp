@@ -3,6 +3,8 @@
 //    sampled with --stochastic) and writes FRAMES/frame_0000.png ... at a fixed sim-time rate,
 //    plus FRAMES/filmstrip.png: one gait cycle (found from the joint trajectory) in one picture;
 //  - with --gait FILE: the same for a hand-made keyframe gait (assets/gaits/*.gait);
+//  - with --gif FILE: the same frames as a looping animated GIF too (render/gif_io.hpp: a fixed
+//    252-colour palette, dithered; frame delays in 1/100 s follow --fps, which is at most 50);
 //  - with --urdf only: the robot at rest, settled on the ground, in FRAMES/frame_0000.png and a
 //    filmstrip of four views (side, front, top, rear), for checking a new arm.
 // FRAMES/render.json records the effective settings and seed ("options": every option's
@@ -26,6 +28,7 @@
 #include "crawler/policy/gaussian_policy.hpp"
 #include "crawler/policy/random.hpp"
 #include "policy_file.hpp"
+#include "crawler/render/gif_io.hpp"
 #include "crawler/render/image.hpp"
 #include "crawler/render/png_io.hpp"
 #include "crawler/render/renderer.hpp"
@@ -39,7 +42,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 struct RenderCmdOptions {
-  std::string policy, urdf, gait, out;
+  std::string policy, urdf, gait, out, gif;
   int frames = 150;
   double fps = 30.0;
   int width = 640, height = 480;
@@ -165,6 +168,14 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   if (!o.policy.empty() && !o.gait.empty())
     throw InputError("render: --policy and --gait exclude each other");
   if (o.stochastic && o.policy.empty()) throw InputError("render: --stochastic needs --policy");
+  if (!o.gif.empty() && o.fps > render::kMaxGifFps) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "render: --gif needs --fps <= %g (GIF delays are whole 1/100 s and viewers "
+                  "slow delays under 2/100 s down), not %g",
+                  render::kMaxGifFps, o.fps);
+    throw InputError(buf);
+  }
   std::optional<PolicyFile> pf;
   if (!o.policy.empty()) pf = loadPolicyFile(o.policy);
   const std::string urdf = resolveUrdf(o, pf ? &*pf : nullptr);
@@ -260,14 +271,18 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   std::size_t written = 0;
   try {
     render::PngWriteQueue queue(render::PngOptions{}, 1, 4);
+    std::optional<render::GifWriter> gif;
+    if (!o.gif.empty()) gif.emplace(o.gif, o.width, o.height, o.fps);
     for (std::size_t i = 0; i < frames.size(); ++i) {
       render::Image img = renderer.render(frames[i].poses, camera);
       if (o.labels) label(img, timeLabel(frames[i].t), o.width >= 480 ? 2 : 1);
+      if (gif) gif->add(img);
       char name[32];
       std::snprintf(name, sizeof name, "frame_%04zu.png", i);
       queue.push((dir / name).string(), std::move(img));
     }
     queue.finish();
+    if (gif) gif->finish();
     written = queue.written();
   } catch (const render::RenderError& e) {
     throw InputError(e.what());
@@ -351,6 +366,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
       {"seed", o.seed},
       {"frames", frames.size()},
       {"fps", o.fps},
+      {"gif", o.gif.empty() ? json(nullptr) : json(o.gif)},
       {"env_steps", steps},
       {"sim_seconds", frames.back().t},
       {"body_moved_m", {moved.x(), moved.y(), moved.z()}},
@@ -391,6 +407,8 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
           "policy); --stochastic shows the sampled behaviour\n");
     std::printf("filmstrip %s (%s), settings %s, %.1f s wall\n", strip_path.string().c_str(),
                 caption.c_str(), (dir / "render.json").string().c_str(), secs);
+    if (!o.gif.empty())
+      std::printf("animation %s: %zu frames at %g fps, looping\n", o.gif.c_str(), written, o.fps);
   }
 }
 
@@ -403,12 +421,17 @@ void addRenderCommand(CLI::App& app) {
       "FRAMES/frame_NNNN.png and FRAMES/filmstrip.png; no display needed");
   auto o = std::make_shared<RenderCmdOptions>();
   cmd->add_option("--policy", o->policy,
-                  "policy file written by `crawler train` (DIR/policy.json)");
+                  "policy file written by `crawler train` (DIR/policy.json)")
+      ->transform(dataFile());
   cmd->add_option("--urdf", o->urdf,
                   "URDF robot (default: the one named in the policy file); alone: the robot at "
-                  "rest");
-  cmd->add_option("--gait", o->gait, "hand-made keyframe gait file instead of a policy");
+                  "rest")
+      ->transform(dataFile());
+  cmd->add_option("--gait", o->gait, "hand-made keyframe gait file instead of a policy")
+      ->transform(dataFile());
   cmd->add_option("--out", o->out, "output folder FRAMES")->required();
+  cmd->add_option("--gif", o->gif,
+                  "also write the frames as a looping animated GIF FILE (at --fps <= 50)");
   cmd->add_option("--frames", o->frames, "frames to write (one at rest)")
       ->check(inRange(1, 100000))
       ->capture_default_str();

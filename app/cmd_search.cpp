@@ -55,7 +55,7 @@ std::string num(double v) {
 
 void runSearch(const SearchOptions& o, const CLI::App& cmd) {
   const bool policy_space = o.space == "policy";  // else "gait" (CLI11 checks the choice)
-  auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(o.urdf));
+  auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(dataPath(o.urdf)));
   env::CrawlerEnv environment(model);
   const int S = environment.spaces().observation.size(), J = environment.spaces().action.size();
   const policy::PolicyShape shape{S, J};
@@ -195,7 +195,8 @@ void addSearchCommand(CLI::App& app) {
       "search", "Long direct search (cross-entropy method) over the policy class or over "
                 "keyframe gaits: the reference lines of the experiments");
   auto o = std::make_shared<SearchOptions>();
-  cmd->add_option("--urdf", o->urdf, "URDF file")->capture_default_str();
+  cmd->add_option("--urdf", o->urdf, "URDF file")->capture_default_str()
+      ->transform(dataFile());
   cmd->add_option("--space", o->space, "policy (the paper's policy class) or gait (keyframes)")
       ->capture_default_str()
       ->check(CLI::IsMember({"policy", "gait"}));

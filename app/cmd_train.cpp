@@ -50,62 +50,6 @@ struct TrainOptions {
   bool quiet = false;
 };
 
-json configJson(const learn::LearnerConfig& c) {
-  return json{{"method", learn::toString(c.method)},
-              {"ga",
-               {{"population", c.ga.population},
-                {"children", c.ga.children},
-                {"episode_steps", c.ga.episode_steps},
-                {"undx_alpha", c.ga.undx.alpha},
-                {"undx_beta", c.ga.undx.beta},
-                {"init_stddev", c.ga.init_stddev},
-                {"estimator", learn::toString(c.ga.estimator)}}},
-              {"sga",
-               {{"episode_steps", c.sga.episode_steps},
-                {"learning_rate", c.sga.learning_rate},
-                {"trace_decay", c.sga.trace_decay},
-                {"baseline_rate", c.sga.baseline_rate},
-                {"max_update_norm", c.sga.max_update_norm},
-                {"init_stddev", c.sga.init_stddev}}},
-              {"eval",
-               {{"every", c.eval.every},
-                {"episodes", c.eval.episodes},
-                {"episode_steps", c.eval.episode_steps}}}};
-}
-
-void writePolicyJson(const fs::path& path, const learn::Learner& l, const std::string& urdf,
-                     const std::string& env_description) {
-  const Eigen::VectorXd theta = l.bestParameters();
-  json params = json::array(), hex = json::array();
-  for (Eigen::Index k = 0; k < theta.size(); ++k) {
-    params.push_back(theta(k));
-    hex.push_back(hexDouble(theta(k)));
-  }
-  const double best = l.bestValue();
-  json j{{"format", "crawler-policy-1"},
-         {"policy",
-          "GaussianPolicy: features (x, 1-x, 1); theta is (2S+1) x J column-major, column i = "
-          "action i; mu_i = sigmoid(theta[0:2S, i] . (x, 1-x)), sigma_i = "
-          "sigmoid(theta[2S, i]) + 0.1; actions N(mu, sigma^2) truncated to [0,1]"},
-         {"observation_size", l.shape().observation_size},
-         {"action_size", l.shape().action_size},
-         {"parameters", params},
-         {"parameters_hex", hex},
-         {"best_value", std::isfinite(best) ? json(best) : json(nullptr)},
-         {"urdf", urdf},
-         {"env", env_description},
-         {"seed", l.seed()},
-         {"env_steps", l.envSteps()},
-         {"eval_env_steps", l.evalSteps()},
-         {"iterations", l.iterations()},
-         {"config", configJson(l.config())}};
-  if (!l.records().empty()) {
-    j["final_eval_mean"] = l.records().back().eval_mean;
-    j["final_eval_std"] = l.records().back().eval_std;
-  }
-  writeTextAtomic(path, j.dump(2) + "\n");
-}
-
 learn::LearnerConfig configFrom(const TrainOptions& o) {
   learn::LearnerConfig c;
   c.method = learn::parseMethod(o.method);
@@ -268,7 +212,7 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   auto saveAll = [&] {
     learner->save(ckpt.string());
     learn::writeCurveCsvFile(curve.string(), learner->records());
-    writePolicyJson(policy_json, *learner, urdf, env->describe());
+    io::writePolicyFile(policy_json, io::policyFileOf(*learner, urdf, env->describe()), learner.get());
   };
   const std::string unit = env->rewardUnit();
   ProgressLine progress(!o.quiet && ::isatty(STDOUT_FILENO) == 1, o.steps, learner->envSteps(),
@@ -306,7 +250,8 @@ void addTrainCommand(CLI::App& app) {
                          "Learn a policy with GA-IS, the naive GA or SGA; writes DIR/curve.csv, "
                          "DIR/policy.json and DIR/checkpoint.bin");
   auto o = std::make_shared<TrainOptions>();
-  cmd->add_option("--urdf", o->urdf, "URDF robot to train (Bullet crawler env)");
+  cmd->add_option("--urdf", o->urdf, "URDF robot to train (Bullet crawler env)")
+      ->transform(dataFile());
   cmd->add_flag("--toy", o->toy, "train on the analytic toy crawler instead of a URDF (testing)");
   cmd->add_option("--method", o->method, "learning method")
       ->check(CLI::IsMember({"ga-is", "naive-ga", "sga"}))

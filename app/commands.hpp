@@ -31,6 +31,15 @@ CLI::Validator inRange(double lo, double hi);
 // A whole number in [0, 2^64 - 1], given as digits (seeds).
 CLI::Validator unsignedInteger();
 
+// The folder of the shipped robots/ and assets/: PREFIX/share/crawler beside an installed
+// program, else the source tree the program was built from.
+const std::filesystem::path& dataDir();
+// `path` when it exists (or is absolute, or is not in dataDir() either), else dataDir()/path:
+// shipped files by their names in the source tree ("robots/crawler.urdf") from any folder.
+std::string dataPath(const std::string& path);
+// A transform applying dataPath to an option's value (--urdf, --gait, --policy, ...).
+CLI::Validator dataFile();
+
 void addInspectCommand(CLI::App& app);
 void addGaitCommand(CLI::App& app);
 void addTrainCommand(CLI::App& app);

@@ -1,100 +1,19 @@
 #include "policy_file.hpp"
 
-#include <algorithm>
-#include <cerrno>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
-#include <fstream>
-#include <stdexcept>
-#include <vector>
-
-#include <nlohmann/json.hpp>
+#include <filesystem>
 
 #include "commands.hpp"
-#include "crawler/core/input_file.hpp"
 
 namespace crawler::app {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 
 PolicyFile loadPolicyFile(const std::string& path) {
-  std::string f;
   try {
-    f = core::readInputFile(path, 16u << 20);
-  } catch (const core::InputFileError& e) {
-    throw InputError(path + ": " + e.what());
+    return io::loadPolicyFile(path);
+  } catch (const io::PolicyFileError& e) {
+    throw InputError(e.what());
   }
-  json j;
-  try {
-    j = json::parse(f);
-  } catch (const json::exception& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
-  }
-  auto bad = [&](const std::string& why) { return InputError(path + ": " + why); };
-  if (!j.is_object()) throw bad("not a policy file (expected a JSON object)");
-  if (j.contains("format") && j["format"] != "crawler-policy-1")
-    throw bad("unknown format " + j["format"].dump() + " (expected \"crawler-policy-1\")");
-  PolicyFile p;
-  for (const char* key : {"observation_size", "action_size"})
-    if (!j.contains(key) || !j[key].is_number_integer() || j[key].get<long long>() < 1 ||
-        j[key].get<long long>() > 10000)
-      throw bad(std::string("missing or bad '") + key + "' (an integer in [1, 10000])");
-  p.shape = {j["observation_size"].get<int>(), j["action_size"].get<int>()};
-  // One source, the other checked against it: "parameters" (decimal, what a person edits) is
-  // the policy; "parameters_hex" (exact, what `crawler train` writes beside it) must then hold
-  // the same values, or the file says which edit was not carried over.
-  if (j.contains("parameters") && !j["parameters"].is_array())
-    throw bad("'parameters' is not an array of numbers");
-  if (j.contains("parameters_hex") && !j["parameters_hex"].is_array())
-    throw bad("'parameters_hex' is not an array of strings");
-  std::vector<double> values, exact;
-  if (j.contains("parameters"))
-    for (const json& v : j["parameters"]) {
-      if (!v.is_number()) throw bad("'parameters' holds a non-number: " + v.dump());
-      values.push_back(v.get<double>());
-    }
-  if (j.contains("parameters_hex"))
-    for (const json& v : j["parameters_hex"]) {
-      if (!v.is_string()) throw bad("'parameters_hex' holds a non-string");
-      const std::string s = v.get<std::string>();
-      char* end = nullptr;
-      const double d = std::strtod(s.c_str(), &end);
-      if (end == s.c_str() || *end != '\0') throw bad("'parameters_hex' value '" + s + "'");
-      exact.push_back(d);
-    }
-  if (!j.contains("parameters") && !j.contains("parameters_hex")) throw bad("missing 'parameters'");
-  if (j.contains("parameters") && j.contains("parameters_hex")) {
-    if (values.size() != exact.size())
-      throw bad("'parameters' has " + std::to_string(values.size()) + " values, 'parameters_hex' " +
-                std::to_string(exact.size()) + ": edit both, or remove 'parameters_hex'");
-    for (std::size_t k = 0; k < values.size(); ++k)
-      // the decimal is JSON's shortest round-trip text of the exact value: equal to 1e-15
-      if (!(std::abs(values[k] - exact[k]) <= 1e-15 * std::max(1.0, std::abs(exact[k]))))
-        throw bad("'parameters' [" + std::to_string(k) + "] = " + json(values[k]).dump() +
-                  " but 'parameters_hex' holds " + json(exact[k]).dump() +
-                  ": edit both, or remove 'parameters_hex'");
-    values = exact;  // bit-exact
-  } else if (!j.contains("parameters")) {
-    values = exact;
-  }
-  if (static_cast<long long>(values.size()) != p.shape.parameterCount())
-    throw bad("has " + std::to_string(values.size()) +
-              " parameters, (2S+1)*J = " + std::to_string(p.shape.parameterCount()) +
-              " expected for S = " + std::to_string(p.shape.observation_size) +
-              ", J = " + std::to_string(p.shape.action_size));
-  p.theta =
-      Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
-  if (j.contains("urdf") && j["urdf"].is_string()) p.urdf = j["urdf"].get<std::string>();
-  if (j.contains("env") && j["env"].is_string()) p.env = j["env"].get<std::string>();
-  if (j.contains("seed") && j["seed"].is_number_unsigned()) p.seed = j["seed"].get<std::uint64_t>();
-  if (j.contains("final_eval_mean") && j["final_eval_mean"].is_number())
-    p.final_eval_mean = j["final_eval_mean"].get<double>();
-  if (j.contains("final_eval_std") && j["final_eval_std"].is_number())
-    p.final_eval_std = j["final_eval_std"].get<double>();
-  return p;
 }
 
 std::string resolvePolicyUrdf(const std::string& policy_path, const PolicyFile& pf,
@@ -107,6 +26,7 @@ std::string resolvePolicyUrdf(const std::string& policy_path, const PolicyFile& 
   if (fs::exists(named)) return named.string();
   const fs::path beside = fs::path(policy_path).parent_path() / named;
   if (named.is_relative() && fs::exists(beside)) return beside.string();
+  if (const std::string shipped = dataPath(pf.urdf); fs::exists(shipped)) return shipped;
   throw InputError(policy_path + ": names URDF " + pf.urdf +
                    ", which does not exist here; pass --urdf URDF");
 }
@@ -124,23 +44,6 @@ policy::GaussianPolicy policyForModel(const PolicyFile& pf, const std::string& p
   } catch (const std::invalid_argument& e) {
     throw InputError(policy_path + ": " + e.what());
   }
-}
-
-void writeTextAtomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) throw std::runtime_error(tmp.string() + ": write failed");
-  }
-  fs::rename(tmp, path);
-}
-
-std::string hexDouble(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%a", v);
-  return buf;
 }
 
 }  // namespace crawler::app

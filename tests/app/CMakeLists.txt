@@ -17,4 +17,9 @@ if(TARGET crawler)
   crawler_test(cli_exit_test SOURCES cli_exit_test.cpp LIBS util nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_exit_test PRIVATE CRAWLER_EXE="$<TARGET_FILE:crawler>")
   add_dependencies(cli_exit_test crawler)
+
+  # `crawler render --gif`: the GIF read back by a parser of its own; bad input
+  crawler_test(cli_gif_test SOURCES cli_gif_test.cpp)
+  target_compile_definitions(cli_gif_test PRIVATE CRAWLER_EXE="$<TARGET_FILE:crawler>")
+  add_dependencies(cli_gif_test crawler)
 endif()

@@ -11,7 +11,7 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${2:-$root/build-fuzz}
 mkdir -p "$build"
 cmake -S "$root" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCRAWLER_FUZZ=ON -DCRAWLER_BUILD_BENCH=OFF > "$build/configure.log" 2>&1 ||
+  -DCRAWLER_FUZZ=ON -DCRAWLER_WERROR=ON -DCRAWLER_BUILD_BENCH=OFF > "$build/configure.log" 2>&1 ||
   { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j2 --target urdf_fuzzer
 seeds=$build/fuzz-seeds

@@ -1,0 +1,190 @@
+#include "crawler/io/policy_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "crawler/core/input_file.hpp"
+
+namespace crawler::io {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+json configJson(const learn::LearnerConfig& c) {
+  return json{{"method", learn::toString(c.method)},
+              {"ga",
+               {{"population", c.ga.population},
+                {"children", c.ga.children},
+                {"episode_steps", c.ga.episode_steps},
+                {"undx_alpha", c.ga.undx.alpha},
+                {"undx_beta", c.ga.undx.beta},
+                {"init_stddev", c.ga.init_stddev},
+                {"estimator", learn::toString(c.ga.estimator)}}},
+              {"sga",
+               {{"episode_steps", c.sga.episode_steps},
+                {"learning_rate", c.sga.learning_rate},
+                {"trace_decay", c.sga.trace_decay},
+                {"baseline_rate", c.sga.baseline_rate},
+                {"max_update_norm", c.sga.max_update_norm},
+                {"init_stddev", c.sga.init_stddev}}},
+              {"eval",
+               {{"every", c.eval.every},
+                {"episodes", c.eval.episodes},
+                {"episode_steps", c.eval.episode_steps}}}};
+}
+
+}  // namespace
+
+PolicyFile loadPolicyFile(const std::string& path) {
+  std::string f;
+  try {
+    f = core::readInputFile(path, 16u << 20);
+  } catch (const core::InputFileError& e) {
+    throw PolicyFileError(path + ": " + e.what());
+  }
+  json j;
+  try {
+    j = json::parse(f);
+  } catch (const json::exception& e) {
+    throw PolicyFileError(path + ": not valid JSON: " + e.what());
+  }
+  auto bad = [&](const std::string& why) { return PolicyFileError(path + ": " + why); };
+  if (!j.is_object()) throw bad("not a policy file (expected a JSON object)");
+  if (j.contains("format") && j["format"] != "crawler-policy-1")
+    throw bad("unknown format " + j["format"].dump() + " (expected \"crawler-policy-1\")");
+  PolicyFile p;
+  for (const char* key : {"observation_size", "action_size"})
+    if (!j.contains(key) || !j[key].is_number_integer() || j[key].get<long long>() < 1 ||
+        j[key].get<long long>() > 10000)
+      throw bad(std::string("missing or bad '") + key + "' (an integer in [1, 10000])");
+  p.shape = {j["observation_size"].get<int>(), j["action_size"].get<int>()};
+  // One source, the other checked against it: "parameters" (decimal, what a person edits) is
+  // the policy; "parameters_hex" (exact, what `crawler train` writes beside it) must then hold
+  // the same values, or the file says which edit was not carried over.
+  if (j.contains("parameters") && !j["parameters"].is_array())
+    throw bad("'parameters' is not an array of numbers");
+  if (j.contains("parameters_hex") && !j["parameters_hex"].is_array())
+    throw bad("'parameters_hex' is not an array of strings");
+  std::vector<double> values, exact;
+  if (j.contains("parameters"))
+    for (const json& v : j["parameters"]) {
+      if (!v.is_number()) throw bad("'parameters' holds a non-number: " + v.dump());
+      values.push_back(v.get<double>());
+    }
+  if (j.contains("parameters_hex"))
+    for (const json& v : j["parameters_hex"]) {
+      if (!v.is_string()) throw bad("'parameters_hex' holds a non-string");
+      const std::string s = v.get<std::string>();
+      char* end = nullptr;
+      const double d = std::strtod(s.c_str(), &end);
+      if (end == s.c_str() || *end != '\0') throw bad("'parameters_hex' value '" + s + "'");
+      exact.push_back(d);
+    }
+  if (!j.contains("parameters") && !j.contains("parameters_hex")) throw bad("missing 'parameters'");
+  if (j.contains("parameters") && j.contains("parameters_hex")) {
+    if (values.size() != exact.size())
+      throw bad("'parameters' has " + std::to_string(values.size()) + " values, 'parameters_hex' " +
+                std::to_string(exact.size()) + ": edit both, or remove 'parameters_hex'");
+    for (std::size_t k = 0; k < values.size(); ++k)
+      // the decimal is JSON's shortest round-trip text of the exact value: equal to 1e-15
+      if (!(std::abs(values[k] - exact[k]) <= 1e-15 * std::max(1.0, std::abs(exact[k]))))
+        throw bad("'parameters' [" + std::to_string(k) + "] = " + json(values[k]).dump() +
+                  " but 'parameters_hex' holds " + json(exact[k]).dump() +
+                  ": edit both, or remove 'parameters_hex'");
+    values = exact;  // bit-exact
+  } else if (!j.contains("parameters")) {
+    values = exact;
+  }
+  if (static_cast<long long>(values.size()) != p.shape.parameterCount())
+    throw bad("has " + std::to_string(values.size()) +
+              " parameters, (2S+1)*J = " + std::to_string(p.shape.parameterCount()) +
+              " expected for S = " + std::to_string(p.shape.observation_size) +
+              ", J = " + std::to_string(p.shape.action_size));
+  p.theta =
+      Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  if (j.contains("urdf") && j["urdf"].is_string()) p.urdf = j["urdf"].get<std::string>();
+  if (j.contains("env") && j["env"].is_string()) p.env = j["env"].get<std::string>();
+  if (j.contains("seed") && j["seed"].is_number_unsigned()) p.seed = j["seed"].get<std::uint64_t>();
+  if (j.contains("final_eval_mean") && j["final_eval_mean"].is_number())
+    p.final_eval_mean = j["final_eval_mean"].get<double>();
+  if (j.contains("final_eval_std") && j["final_eval_std"].is_number())
+    p.final_eval_std = j["final_eval_std"].get<double>();
+  return p;
+}
+
+PolicyFile policyFileOf(const learn::Learner& l, const std::string& urdf,
+                        const std::string& env_description) {
+  PolicyFile p;
+  p.shape = l.shape();
+  p.theta = l.bestParameters();
+  p.urdf = urdf;
+  p.env = env_description;
+  p.seed = l.seed();
+  return p;
+}
+
+void writePolicyFile(const fs::path& path, const PolicyFile& p, const learn::Learner* l) {
+  if (p.theta.size() != p.shape.parameterCount())
+    throw std::invalid_argument("policy file: " + std::to_string(p.theta.size()) +
+                                " parameters, (2S+1)*J = " +
+                                std::to_string(p.shape.parameterCount()) + " expected");
+  json params = json::array(), hex = json::array();
+  for (Eigen::Index k = 0; k < p.theta.size(); ++k) {
+    params.push_back(p.theta(k));
+    hex.push_back(hexDouble(p.theta(k)));
+  }
+  json j{{"format", "crawler-policy-1"},
+         {"policy",
+          "GaussianPolicy: features (x, 1-x, 1); theta is (2S+1) x J column-major, column i = "
+          "action i; mu_i = sigmoid(theta[0:2S, i] . (x, 1-x)), sigma_i = "
+          "sigmoid(theta[2S, i]) + 0.1; actions N(mu, sigma^2) truncated to [0,1]"},
+         {"observation_size", p.shape.observation_size},
+         {"action_size", p.shape.action_size},
+         {"parameters", params},
+         {"parameters_hex", hex},
+         {"urdf", p.urdf},
+         {"env", p.env}};
+  if (p.seed) j["seed"] = *p.seed;
+  if (p.final_eval_mean) j["final_eval_mean"] = *p.final_eval_mean;
+  if (p.final_eval_std) j["final_eval_std"] = *p.final_eval_std;
+  if (l) {
+    const double best = l->bestValue();
+    j["best_value"] = std::isfinite(best) ? json(best) : json(nullptr);
+    j["env_steps"] = l->envSteps();
+    j["eval_env_steps"] = l->evalSteps();
+    j["iterations"] = l->iterations();
+    j["config"] = configJson(l->config());
+    if (!l->records().empty()) {
+      j["final_eval_mean"] = l->records().back().eval_mean;
+      j["final_eval_std"] = l->records().back().eval_std;
+    }
+  }
+  writeTextAtomic(path, j.dump(2) + "\n");
+}
+
+void writeTextAtomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    f << text;
+    f.flush();
+    if (!f) throw std::runtime_error(tmp.string() + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+
+std::string hexDouble(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%a", v);
+  return buf;
+}
+
+}  // namespace crawler::io

@@ -1,0 +1,55 @@
+// The policy file: DIR/policy.json as `crawler train` writes it (format "crawler-policy-1") and
+// `crawler eval`, `crawler render` and the Python module read it back. The parameters are stored
+// twice: "parameters" (decimal, what a person edits) and "parameters_hex" (exact, "%a"); a file
+// whose two lists disagree is refused, naming the first difference.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "crawler/learn/learner.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
+
+namespace crawler::io {
+
+// Bad policy file: one line naming the file and the problem.
+class PolicyFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct PolicyFile {
+  policy::PolicyShape shape;
+  Eigen::VectorXd theta;  // ((2S+1)*J); exact: from parameters_hex when present
+  std::string urdf;       // as recorded by `crawler train`; may be empty or "(toy)"
+  std::string env;        // the training env's one-line description ("" when absent)
+  std::optional<std::uint64_t> seed;
+  std::optional<double> final_eval_mean, final_eval_std;  // the last training evaluation
+  bool toy() const { return urdf == "(toy)"; }
+};
+
+// Reads a policy file; every problem is a PolicyFileError naming `path`.
+PolicyFile loadPolicyFile(const std::string& path);
+
+// Writes `p` (shape, theta, urdf, env, seed) to `path` atomically. With `learner`, also what
+// `crawler train` records of the run: the learner's own best value, its counters, its whole
+// configuration and the last evaluation. Throws std::runtime_error when the file cannot be
+// written, std::invalid_argument when theta's size does not match the shape.
+void writePolicyFile(const std::filesystem::path& path, const PolicyFile& p,
+                     const learn::Learner* learner = nullptr);
+// The file `crawler train` writes for `learner`'s best policy.
+PolicyFile policyFileOf(const learn::Learner& learner, const std::string& urdf,
+                        const std::string& env_description);
+
+// Writes `text` to path + ".tmp", then renames it over `path`: readers never see half a file.
+void writeTextAtomic(const std::filesystem::path& path, const std::string& text);
+
+// "%a": the exact value of a double as text.
+std::string hexDouble(double v);
+
+}  // namespace crawler::io

@@ -1,0 +1,29 @@
+# The Python module `crawler` (pybind11): build/python/crawler/ holds __init__.py and the
+# extension _crawler*.so; PYTHONPATH=build/python makes `import crawler` work.
+#
+# The interpreter: Debian's /usr/bin/python3 when it exists (where python3-numpy and
+# python3-pytest install), not whatever python3 comes first on PATH; pass
+# -DPython_EXECUTABLE=... to choose another (numpy and pybind11 must match it).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the crawler module")
+endif()
+find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+message(STATUS "crawler: Python module for ${Python_EXECUTABLE} (${Python_VERSION})")
+
+pybind11_add_module(crawler_python MODULE src/module.cpp)
+set_target_properties(crawler_python PROPERTIES OUTPUT_NAME _crawler
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/crawler)
+target_link_libraries(crawler_python PRIVATE crawler_env crawler_learn crawler_io crawler_render)
+crawler_warnings(crawler_python)
+# The package's pure-Python part beside the extension.
+add_custom_command(TARGET crawler_python POST_BUILD
+                   COMMAND ${CMAKE_COMMAND} -E copy_if_different
+                           ${CMAKE_CURRENT_SOURCE_DIR}/crawler/__init__.py
+                           ${PROJECT_BINARY_DIR}/python/crawler/__init__.py)
+set(CRAWLER_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
+
+# Installed as PREFIX/lib/python3/dist-packages/crawler (Debian's layout; PYTHONPATH=that).
+set(CRAWLER_INSTALL_PYTHONDIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/crawler)
+install(TARGETS crawler_python LIBRARY DESTINATION ${CRAWLER_INSTALL_PYTHONDIR})
+install(FILES crawler/__init__.py DESTINATION ${CRAWLER_INSTALL_PYTHONDIR})

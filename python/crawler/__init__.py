@@ -1,0 +1,160 @@
+"""crawler: teach a simulated URDF robot to walk with a GA and importance sampling.
+
+    import crawler
+    env = crawler.CrawlerEnv("robots/crawler.urdf")
+    obs, info = env.reset(seed=0)
+    obs, reward, terminated, truncated, info = env.step(env.action_space.high)
+
+The environment follows Gymnasium's API (reset/step, observation_space/action_space); when
+gymnasium is installed, CrawlerEnv is a gymnasium.Env and its spaces are gymnasium Boxes.
+train() runs GA-IS, the naive GA or SGA for a budget; Policy / load_policy() read and write
+policy.json in the format of `crawler train`; Renderer gives frames as H x W x 3 uint8 arrays.
+Bad input raises ValueError (TypeError for an unknown keyword option) with a one-line message.
+"""
+
+import numpy as _np
+
+from ._crawler import Policy, TrainResult, load_policy, read_png, write_gif, write_png
+from . import _crawler
+
+try:  # optional: the API has Gymnasium's shape either way
+    import gymnasium as _gym
+except ImportError:  # pragma: no cover - depends on the machine
+    _gym = None
+
+__all__ = ["Box", "CrawlerEnv", "Policy", "Renderer", "TrainResult", "load_policy", "train",
+           "read_png", "write_png", "write_gif", "METHODS"]
+
+METHODS = ("ga-is", "naive-ga", "sga")
+
+
+class Box:
+    """A box of float64 vectors: low <= x <= high (Gymnasium's Box without gymnasium)."""
+
+    def __init__(self, low, high):
+        self.low = _np.asarray(low, dtype=_np.float64)
+        self.high = _np.asarray(high, dtype=_np.float64)
+        self.shape = self.low.shape
+        self.dtype = _np.dtype(_np.float64)
+
+    def contains(self, x):
+        x = _np.asarray(x)
+        return x.shape == self.shape and bool(_np.all(x >= self.low) and _np.all(x <= self.high))
+
+    __contains__ = contains
+
+    def sample(self, rng=None):
+        rng = rng if rng is not None else _np.random.default_rng()
+        return rng.uniform(self.low, self.high)
+
+    def __repr__(self):
+        return f"Box({self.low.tolist()}, {self.high.tolist()}, shape={self.shape})"
+
+
+def _box(low, high):
+    if _gym is not None:
+        return _gym.spaces.Box(low=low, high=high, dtype=_np.float64)
+    return Box(low, high)
+
+
+_Base = _gym.Env if _gym is not None else object
+
+
+class CrawlerEnv(_Base):
+    """A URDF robot in Bullet (any URDF): observation = joint angles in [0,1] then touch bits,
+    action = servo targets in [0,1]. A step runs until the servos reach their targets, a touch
+    bit changes or 1 s passes; reward = forward travel [cm/step].
+
+    config: the fields of the C++ CrawlerEnvConfig (physics_hz, step_timeout, reward=
+    "displacement"|"speed", ...); max_episode_steps (default None) truncates episodes;
+    render_mode "rgb_array" makes render() return a frame (render_width/render_height).
+    info of a step: end ("reached", "touch", "timeout", "fault"), sim_seconds (of the step),
+    substeps, sim_time (since reset). terminated is True when the physics faulted.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
+
+    def __init__(self, urdf, render_mode=None, max_episode_steps=None, render_width=640,
+                 render_height=480, **config):
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"CrawlerEnv: render_mode {render_mode!r} (only 'rgb_array')")
+        self._env = _crawler._CrawlerEnv(str(urdf), config)
+        self.urdf = str(urdf)
+        self.render_mode = render_mode
+        self.max_episode_steps = max_episode_steps
+        self._render_size = (render_width, render_height)
+        self._renderer = None
+        self._steps = 0
+        self.observation_space = _box(self._env.observation_low, self._env.observation_high)
+        self.action_space = _box(self._env.action_low, self._env.action_high)
+
+    def reset(self, *, seed=None, options=None):
+        """Starts an episode; (observation, info). The env is deterministic: the seed changes
+        nothing but is accepted as Gymnasium's reset(seed=...) is."""
+        if _gym is not None:
+            super().reset(seed=seed)
+        self._steps = 0
+        if self._renderer is not None:
+            self._renderer.reset_camera()
+        return self._env.reset(0 if seed is None else int(seed)), {}
+
+    def step(self, action):
+        """(observation, reward, terminated, truncated, info)."""
+        out = self._env.step(action)
+        if self.max_episode_steps is not None:
+            self._steps += 1
+            if self._steps >= self.max_episode_steps:
+                out = (out[0], out[1], out[2], True, out[4])
+        return out
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        if self._renderer is None:
+            self._renderer = Renderer(self, *self._render_size)
+        return self._renderer.render(self)
+
+    def rollout(self, actions, seed=0):
+        """Resets, then steps through actions (n x J) in one C++ loop; the rewards (n)."""
+        return self._env.rollout(actions, seed)
+
+    def close(self):
+        self._renderer = None
+
+    # Read-only state, for plotting and tests.
+    sim_time = property(lambda self: self._env.sim_time)
+    body_position = property(lambda self: self._env.body_position)
+    joint_positions = property(lambda self: self._env.joint_positions)
+    reward_unit = property(lambda self: self._env.reward_unit)
+
+    def describe(self):
+        return self._env.describe()
+
+
+class Renderer:
+    """Off-screen frames (OSMesa, no display) of a CrawlerEnv: render(env) returns an
+    H x W x 3 uint8 array that owns its pixels (no copy). follow=True: the camera follows the
+    body from the side; False: fixed where the body is at the first frame."""
+
+    def __init__(self, env, width=640, height=480, samples=4, follow=True):
+        self._env = env
+        self._r = _crawler._Renderer(env._env, int(width), int(height), int(samples), bool(follow))
+
+    def render(self, env=None):
+        return self._r.render((env or self._env)._env)
+
+    def reset_camera(self):
+        self._r.reset_camera()
+
+
+def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, population=30,
+          children=10, episode_steps=20, estimator="shelton", eval_every=1000,
+          eval_episodes=10, eval_steps=20, init_stddev=2.0, sga_rate=0.01, env_config=None):
+    """Runs `crawler train`'s learner (method "ga-is", "naive-ga" or "sga") for `steps` charged
+    env steps on `urdf` (or the analytic toy task with toy=True). Returns a TrainResult:
+    .curve (dict of numpy arrays: env_steps, eval_mean, eval_std, ...), .best_parameters,
+    .policy (a Policy), .best_value, .save_policy(path) (policy.json as `crawler train`)."""
+    return _crawler._train(method, int(steps), int(seed), "" if urdf is None else str(urdf),
+                           bool(toy), population, children, episode_steps, estimator,
+                           int(eval_every), eval_episodes, eval_steps, float(init_stddev),
+                           float(sga_rate), dict(env_config or {}))

@@ -1,0 +1,490 @@
+// crawler._crawler: the C++ side of the Python module (python/crawler/__init__.py wraps it).
+//
+// Environment: _CrawlerEnv holds a CrawlerEnv; step() returns Gymnasium's 5-tuple directly.
+// Learning: train() runs one learner for a budget (the GIL released) and returns a TrainResult
+// with the curve and the best policy as numpy arrays. Policies: Policy, load_policy(),
+// Policy.save() and TrainResult.save_policy() read and write policy.json (crawler::io, the
+// format of `crawler train`). Rendering: Renderer.render() returns an H x W x 3 uint8 array
+// that owns the rendered image (no copy); write_png(), write_gif().
+//
+// Bad input raises ValueError (or TypeError for unknown keyword options) with the one-line
+// message the C++ code gives.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "crawler/core/input_file.hpp"
+#include "crawler/env/crawler_env.hpp"
+#include "crawler/env/toy_env.hpp"
+#include "crawler/io/policy_file.hpp"
+#include "crawler/learn/checkpoint.hpp"
+#include "crawler/learn/curve.hpp"
+#include "crawler/learn/learner.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/random.hpp"
+#include "crawler/render/gif_io.hpp"
+#include "crawler/render/png_io.hpp"
+#include "crawler/render/renderer.hpp"
+#include "crawler/robot/robot_model.hpp"
+
+namespace py = pybind11;
+using namespace crawler;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+Eigen::VectorXd toVector(const py::handle& h, const char* what) {
+  Array a;
+  try {
+    a = py::cast<Array>(h);
+  } catch (const py::cast_error&) {
+    throw py::value_error(std::string(what) + ": not an array of numbers");
+  } catch (const py::error_already_set&) {  // numpy's conversion failed ("ab")
+    throw py::value_error(std::string(what) + ": not an array of numbers");
+  }
+  if (a.ndim() > 1) throw py::value_error(std::string(what) + ": expected a 1-D array");
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
+}
+
+py::array_t<double> toArray(const Eigen::VectorXd& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.data(), v.data() + v.size(), a.mutable_data());
+  return a;
+}
+
+// ---- environment -------------------------------------------------------------------------
+
+env::CrawlerEnvConfig envConfig(const py::dict& kw) {
+  env::CrawlerEnvConfig c;
+  for (const auto& item : kw) {
+    const std::string key = py::cast<std::string>(item.first);
+    const py::handle v = item.second;
+    auto num = [&](double& field) { field = py::cast<double>(v); };
+    auto integer = [&](int& field) { field = py::cast<int>(v); };
+    try {
+      if (key == "reward") {
+        const std::string r = py::cast<std::string>(v);
+        if (r == "displacement") c.reward = env::RewardKind::Displacement;
+        else if (r == "speed") c.reward = env::RewardKind::Speed;
+        else throw py::value_error("CrawlerEnv: reward '" + r + "' (expected 'displacement' or 'speed')");
+      } else if (key == "physics_hz") num(c.physics_hz);
+      else if (key == "solver_iterations") integer(c.solver_iterations);
+      else if (key == "gravity") num(c.gravity);
+      else if (key == "ground_friction") num(c.ground_friction);
+      else if (key == "target_tolerance") num(c.target_tolerance);
+      else if (key == "step_timeout") num(c.step_timeout);
+      else if (key == "touch_debounce") integer(c.touch_debounce);
+      else if (key == "touch_distance") num(c.touch_distance);
+      else if (key == "min_reward_duration") num(c.min_reward_duration);
+      else if (key == "settle_time") num(c.settle_time);
+      else if (key == "drop_height") num(c.drop_height);
+      else if (key == "servo_gain") num(c.servo_gain);
+      else if (key == "fault_speed") num(c.fault_speed);
+      else
+        throw py::type_error(
+            "CrawlerEnv: unknown option '" + key +
+            "' (known: reward, physics_hz, solver_iterations, gravity, ground_friction, "
+            "target_tolerance, step_timeout, touch_debounce, touch_distance, "
+            "min_reward_duration, settle_time, drop_height, servo_gain, fault_speed)");
+    } catch (const py::cast_error&) {
+      throw py::value_error("CrawlerEnv: option '" + key + "' has the wrong type");
+    }
+  }
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+  return c;
+}
+
+std::shared_ptr<const robot::RobotModel> loadModel(const std::string& urdf) {
+  try {
+    return std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf));
+  } catch (const std::exception& e) {
+    throw py::value_error(e.what());
+  }
+}
+
+class PyEnv {
+ public:
+  PyEnv(const std::string& urdf, const py::dict& config)
+      : urdf_(urdf), model_(loadModel(urdf)) {
+    try {
+      env_ = std::make_unique<env::CrawlerEnv>(model_, envConfig(config));
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+  }
+
+  py::array_t<double> reset(std::uint64_t seed) {
+    reset_ = true;
+    return toArray(env_->reset(seed));
+  }
+
+  py::tuple step(const py::handle& action) {
+    if (!reset_) throw py::value_error("CrawlerEnv.step: call reset() first");
+    const Eigen::VectorXd a = toVector(action, "CrawlerEnv.step: action");
+    env::StepResult r;
+    try {
+      r = env_->step(a);
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+    const bool terminated = r.end == env::StepEnd::Fault;
+    if (terminated) reset_ = false;
+    py::dict info;
+    info["end"] = env::toString(r.end);
+    info["sim_seconds"] = r.sim_seconds;
+    info["substeps"] = r.substeps;
+    info["sim_time"] = env_->simTime();
+    return py::make_tuple(toArray(r.observation), r.reward, terminated, false, info);
+  }
+
+  // The same steps in one C++ loop: rewards (n), for the benchmark against Python's loop.
+  py::array_t<double> rollout(const py::array_t<double, py::array::c_style | py::array::forcecast>& actions,
+                              std::uint64_t seed) {
+    const int J = model_->actionSize();
+    if (actions.ndim() != 2 || actions.shape(1) != J)
+      throw py::value_error("CrawlerEnv.rollout: actions must be (n, " + std::to_string(J) + ")");
+    const auto n = actions.shape(0);
+    py::array_t<double> rewards(n);
+    const double* a = actions.data();
+    double* out = rewards.mutable_data();
+    {
+      py::gil_scoped_release release;
+      env_->reset(seed);
+      for (py::ssize_t i = 0; i < n; ++i) {
+        const env::StepResult r = env_->step(Eigen::Map<const Eigen::VectorXd>(a + i * J, J));
+        out[i] = r.reward;
+        if (r.end == env::StepEnd::Fault) env_->reset(seed);
+      }
+    }
+    reset_ = true;
+    return rewards;
+  }
+
+  env::CrawlerEnv& env() { return *env_; }
+  const std::string& urdf() const { return urdf_; }
+
+ private:
+  std::string urdf_;
+  std::shared_ptr<const robot::RobotModel> model_;
+  std::unique_ptr<env::CrawlerEnv> env_;
+  bool reset_ = false;
+};
+
+// ---- policies ----------------------------------------------------------------------------
+
+struct PyPolicy {
+  policy::GaussianPolicy policy;
+  std::string urdf;  // the robot it was trained on, as recorded ("" when unknown)
+
+  static PyPolicy make(int observation_size, int action_size, const py::object& parameters) {
+    const policy::PolicyShape shape{observation_size, action_size};
+    if (observation_size < 1 || action_size < 1)
+      throw py::value_error("Policy: observation_size and action_size must be >= 1");
+    Eigen::VectorXd theta = parameters.is_none()
+                                ? Eigen::VectorXd::Zero(shape.parameterCount())
+                                : toVector(parameters, "Policy: parameters");
+    try {
+      return PyPolicy{policy::GaussianPolicy(shape, theta), ""};
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+  }
+};
+
+PyPolicy loadPolicy(const std::string& path) {
+  try {
+    const io::PolicyFile f = io::loadPolicyFile(path);
+    return PyPolicy{policy::GaussianPolicy(f.shape, f.theta), f.urdf};
+  } catch (const std::exception& e) {
+    throw py::value_error(e.what());
+  }
+}
+
+void savePolicy(const PyPolicy& p, const std::string& path, const std::string& urdf) {
+  io::PolicyFile f;
+  f.shape = p.policy.shape();
+  f.theta = p.policy.parameters();
+  f.urdf = urdf.empty() ? p.urdf : urdf;
+  try {
+    io::writePolicyFile(path, f);
+  } catch (const std::exception& e) {
+    throw py::value_error(path + ": " + e.what());
+  }
+}
+
+// ---- learning ----------------------------------------------------------------------------
+
+struct TrainResult {
+  std::unique_ptr<learn::Learner> learner;
+  std::string urdf, env_description;
+};
+
+py::dict curveOf(const learn::Learner& l) {
+  const auto& rs = l.records();
+  const auto n = static_cast<py::ssize_t>(rs.size());
+  auto column = [&](auto get) {
+    py::array_t<double> a(n);
+    for (py::ssize_t i = 0; i < n; ++i) a.mutable_data()[i] = get(rs[static_cast<std::size_t>(i)]);
+    return a;
+  };
+  py::dict d;
+  d["env_steps"] = column([](const learn::Record& r) { return static_cast<double>(r.env_steps); });
+  d["eval_mean"] = column([](const learn::Record& r) { return r.eval_mean; });
+  d["eval_std"] = column([](const learn::Record& r) { return r.eval_std; });
+  d["eval_env_steps"] = column([](const learn::Record& r) { return static_cast<double>(r.eval_env_steps); });
+  d["iteration"] = column([](const learn::Record& r) { return static_cast<double>(r.iteration); });
+  d["best_value"] = column([](const learn::Record& r) { return r.best_value; });
+  d["population_mean"] = column([](const learn::Record& r) { return r.population_mean; });
+  d["ess_mean"] = column([](const learn::Record& r) { return r.ess_mean; });
+  d["ess_min"] = column([](const learn::Record& r) { return r.ess_min; });
+  return d;
+}
+
+std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t steps,
+                                   std::uint64_t seed, const std::string& urdf, bool toy,
+                                   int population, int children, int episode_steps,
+                                   const std::string& estimator, std::uint64_t eval_every,
+                                   int eval_episodes, int eval_steps, double init_stddev,
+                                   double sga_rate, const py::dict& env_config) {
+  if (steps < 1) throw py::value_error("train: steps must be >= 1");
+  if (toy == !urdf.empty())
+    throw py::value_error(toy ? "train: toy=True and urdf exclude each other"
+                              : "train: give urdf=PATH (or toy=True)");
+  learn::LearnerConfig c;
+  try {
+    c.method = learn::parseMethod(method);
+    c.ga.estimator = learn::parseEstimator(estimator);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+  c.ga.population = population;
+  c.ga.children = children;
+  c.ga.episode_steps = c.sga.episode_steps = episode_steps;
+  c.ga.init_stddev = c.sga.init_stddev = init_stddev;
+  c.sga.learning_rate = sga_rate;
+  c.eval.every = eval_every;
+  c.eval.episodes = eval_episodes;
+  c.eval.episode_steps = eval_steps;
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+  std::unique_ptr<env::Env> e;
+  if (toy) {
+    e = std::make_unique<env::ToyCrawlerEnv>();
+  } else {
+    const env::CrawlerEnvConfig ec = envConfig(env_config);
+    e = std::make_unique<env::CrawlerEnv>(loadModel(urdf), ec);
+  }
+  const policy::PolicyShape shape{e->spaces().observation.size(), e->spaces().action.size()};
+  auto result = std::make_shared<TrainResult>();
+  result->learner = learn::makeLearner(c, shape, seed);
+  result->urdf = toy ? "(toy)" : urdf;
+  result->env_description = e->describe();
+  {
+    py::gil_scoped_release release;
+    result->learner->run(*e, steps);
+  }
+  return result;
+}
+
+// ---- rendering ---------------------------------------------------------------------------
+
+// An H x W x 3 uint8 array that owns `img` (no copy of the pixels).
+py::array frameArray(render::Image&& img) {
+  auto* owned = new render::Image(std::move(img));
+  py::capsule base(owned, [](void* p) { delete static_cast<render::Image*>(p); });
+  const std::vector<py::ssize_t> shape{owned->height, owned->width, 3},
+      strides{static_cast<py::ssize_t>(owned->rowBytes()), 3, 1};
+  return py::array_t<std::uint8_t>(shape, strides, owned->rgb.data(), base);
+}
+
+render::Image imageOf(const py::handle& frame) {
+  if (!py::isinstance<py::array>(frame)) throw py::value_error("frame: not a numpy array");
+  const auto any = py::reinterpret_borrow<py::array>(frame);
+  if (!any.dtype().is(py::dtype::of<std::uint8_t>()))
+    throw py::value_error("frame: expected dtype uint8, not " + py::cast<std::string>(py::str(any.dtype())));
+  const auto a = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(frame);
+  if (!a || a.ndim() != 3 || a.shape(2) != 3 || a.shape(0) < 1 || a.shape(1) < 1)
+    throw py::value_error("frame: expected an H x W x 3 uint8 array");
+  render::Image img(static_cast<int>(a.shape(1)), static_cast<int>(a.shape(0)));
+  std::copy(a.data(), a.data() + a.size(), img.rgb.data());
+  return img;
+}
+
+class PyRenderer {
+ public:
+  PyRenderer(PyEnv& env, int width, int height, int samples, bool follow)
+      : model_(env.env().model()), follow_(follow) {
+    render::RenderOptions o;
+    o.width = width;
+    o.height = height;
+    o.samples = samples;
+    try {
+      renderer_ = std::make_unique<render::Renderer>(model_, o);
+    } catch (const std::exception& e) {
+      throw py::value_error(e.what());
+    }
+  }
+  py::array render(PyEnv& env) {
+    if (&env.env().model() != &model_)
+      throw py::value_error("Renderer.render: env is not the one this renderer was made for");
+    const render::LinkPoses poses = env.env().linkPoses();
+    if (!camera_) {
+      render::Camera base;
+      if (!follow_) base.mode = render::Camera::Mode::Fixed;
+      camera_ = render::frameRobot(model_, poses, base, follow_ ? 0.9 : 1.5);
+    }
+    render::Image img;
+    {
+      py::gil_scoped_release release;
+      img = renderer_->render(poses, *camera_);
+    }
+    return frameArray(std::move(img));
+  }
+  void resetCamera() { camera_.reset(); }
+
+ private:
+  const robot::RobotModel& model_;
+  bool follow_;
+  std::unique_ptr<render::Renderer> renderer_;
+  std::optional<render::Camera> camera_;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(_crawler, m) {
+  m.doc() = "crawler: a URDF robot in Bullet, policy learning by GA with importance sampling";
+
+  py::class_<PyEnv>(m, "_CrawlerEnv")
+      .def(py::init<const std::string&, const py::dict&>(), py::arg("urdf"), py::arg("config"))
+      .def("reset", &PyEnv::reset, py::arg("seed"))
+      .def("step", &PyEnv::step, py::arg("action"))
+      .def("rollout", &PyEnv::rollout, py::arg("actions"), py::arg("seed") = 0)
+      .def_property_readonly("observation_low", [](PyEnv& e) { return toArray(e.env().spaces().observation.low); })
+      .def_property_readonly("observation_high", [](PyEnv& e) { return toArray(e.env().spaces().observation.high); })
+      .def_property_readonly("action_low", [](PyEnv& e) { return toArray(e.env().spaces().action.low); })
+      .def_property_readonly("action_high", [](PyEnv& e) { return toArray(e.env().spaces().action.high); })
+      .def_property_readonly("urdf", &PyEnv::urdf)
+      .def("describe", [](PyEnv& e) { return e.env().describe(); })
+      .def_property_readonly("reward_unit", [](PyEnv& e) { return e.env().rewardUnit(); })
+      .def_property_readonly("sim_time", [](PyEnv& e) { return e.env().simTime(); })
+      .def_property_readonly("body_position", [](PyEnv& e) { return toArray(e.env().bodyPosition()); })
+      .def_property_readonly("joint_positions", [](PyEnv& e) { return toArray(e.env().jointPositions()); })
+      .def_property_readonly("total_steps", [](PyEnv& e) { return e.env().totalSteps(); })
+      .def_property_readonly("total_substeps", [](PyEnv& e) { return e.env().totalSubsteps(); });
+
+  py::class_<PyPolicy>(m, "Policy",
+                       "The paper's Gaussian policy: mu = sigmoid(W (x, 1-x)), sigma = "
+                       "sigmoid(.) + 0.1, actions truncated to [0,1]")
+      .def(py::init(&PyPolicy::make), py::arg("observation_size"), py::arg("action_size"),
+           py::arg("parameters") = py::none())
+      .def_property_readonly("observation_size", [](const PyPolicy& p) { return p.policy.shape().observation_size; })
+      .def_property_readonly("action_size", [](const PyPolicy& p) { return p.policy.shape().action_size; })
+      .def_property_readonly("parameters", [](const PyPolicy& p) { return toArray(p.policy.parameters()); })
+      .def_property_readonly("stddev", [](const PyPolicy& p) { return toArray(p.policy.stddev()); })
+      .def_readonly("urdf", &PyPolicy::urdf)
+      .def("mean", [](const PyPolicy& p, const py::handle& x) {
+             const Eigen::VectorXd v = toVector(x, "Policy.mean: observation");
+             if (v.size() != p.policy.shape().observation_size)
+               throw py::value_error("Policy.mean: observation size " + std::to_string(v.size()) +
+                                     " != " + std::to_string(p.policy.shape().observation_size));
+             return toArray(p.policy.mean(v));
+           }, py::arg("observation"))
+      .def("sample", [](const PyPolicy& p, const py::handle& x, std::uint64_t seed) {
+             const Eigen::VectorXd v = toVector(x, "Policy.sample: observation");
+             if (v.size() != p.policy.shape().observation_size)
+               throw py::value_error("Policy.sample: observation size " + std::to_string(v.size()) +
+                                     " != " + std::to_string(p.policy.shape().observation_size));
+             policy::Rng rng(seed);
+             return toArray(p.policy.sample(v, rng));
+           }, py::arg("observation"), py::arg("seed"))
+      .def("save", &savePolicy, py::arg("path"), py::arg("urdf") = "",
+           "Writes policy.json in the format of `crawler train` (read by crawler eval/render)");
+  m.def("load_policy", &loadPolicy, py::arg("path"), "Reads a policy.json (crawler train's format)");
+
+  py::class_<TrainResult, std::shared_ptr<TrainResult>>(m, "TrainResult")
+      .def_property_readonly("curve", [](const TrainResult& r) { return curveOf(*r.learner); },
+                             "dict of numpy arrays, one per curve.csv column")
+      .def_property_readonly("best_parameters", [](const TrainResult& r) { return toArray(r.learner->bestParameters()); })
+      .def_property_readonly("best_value", [](const TrainResult& r) { return r.learner->bestValue(); })
+      .def_property_readonly("env_steps", [](const TrainResult& r) { return r.learner->envSteps(); })
+      .def_property_readonly("eval_env_steps", [](const TrainResult& r) { return r.learner->evalSteps(); })
+      .def_property_readonly("iterations", [](const TrainResult& r) { return r.learner->iterations(); })
+      .def_property_readonly("method", [](const TrainResult& r) { return std::string(learn::toString(r.learner->method())); })
+      .def_property_readonly("seed", [](const TrainResult& r) { return r.learner->seed(); })
+      .def_property_readonly("policy", [](const TrainResult& r) {
+             return PyPolicy{policy::GaussianPolicy(r.learner->shape(), r.learner->bestParameters()), r.urdf};
+           })
+      .def("curve_csv", [](const TrainResult& r) {
+             std::ostringstream s;
+             learn::writeCurveCsv(s, r.learner->records());
+             return s.str();
+           }, "the curve as `crawler train` writes curve.csv")
+      .def("save_policy", [](const TrainResult& r, const std::string& path) {
+             try {
+               io::writePolicyFile(path, io::policyFileOf(*r.learner, r.urdf, r.env_description),
+                                   r.learner.get());
+             } catch (const std::exception& e) {
+               throw py::value_error(path + ": " + e.what());
+             }
+           }, py::arg("path"), "policy.json exactly as `crawler train` writes it");
+  m.def("_train", &train, py::arg("method"), py::arg("steps"), py::arg("seed"), py::arg("urdf"),
+        py::arg("toy"), py::arg("population"), py::arg("children"), py::arg("episode_steps"),
+        py::arg("estimator"), py::arg("eval_every"), py::arg("eval_episodes"),
+        py::arg("eval_steps"), py::arg("init_stddev"), py::arg("sga_rate"),
+        py::arg("env_config"));
+
+  py::class_<PyRenderer>(m, "_Renderer")
+      .def(py::init<PyEnv&, int, int, int, bool>(), py::arg("env"), py::arg("width"),
+           py::arg("height"), py::arg("samples"), py::arg("follow"))
+      .def("render", &PyRenderer::render, py::arg("env"))
+      .def("reset_camera", &PyRenderer::resetCamera);
+  m.def("write_png", [](const std::string& path, const py::handle& frame) {
+          const render::Image img = imageOf(frame);
+          try {
+            render::writePng(path, img);
+          } catch (const std::exception& e) {
+            throw py::value_error(e.what());
+          }
+        }, py::arg("path"), py::arg("frame"), "Writes an H x W x 3 uint8 array as a PNG");
+  m.def("read_png", [](const std::string& path) {
+          try {
+            return frameArray(render::readPng(path));
+          } catch (const std::exception& e) {
+            throw py::value_error(e.what());
+          }
+        }, py::arg("path"));
+  m.def("write_gif", [](const std::string& path, const py::sequence& frames, double fps) {
+          std::vector<render::Image> imgs;
+          for (const py::handle& f : frames) imgs.push_back(imageOf(f));
+          if (imgs.empty()) throw py::value_error(path + ": GIF has no frames");
+          for (const auto& i : imgs)
+            if (i.width != imgs[0].width || i.height != imgs[0].height)
+              throw py::value_error(path + ": frames of different sizes");
+          if (!(fps > 0.0 && fps <= render::kMaxGifFps))
+            throw py::value_error(path + ": fps must be in (0, 50] (GIF delays are 1/100 s)");
+          try {
+            render::writeGif(path, imgs, fps);
+          } catch (const std::exception& e) {
+            throw py::value_error(e.what());
+          }
+        }, py::arg("path"), py::arg("frames"), py::arg("fps") = 30.0,
+        "Writes frames (H x W x 3 uint8 arrays) as a looping animated GIF");
+}

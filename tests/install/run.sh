@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# The installed package, as a user gets it (ctest: install_test):
+#  1. `cmake --install BUILD --prefix WORK/prefix`: headers, libraries, program, robots, assets,
+#     crawlerConfig.cmake; a few files are checked;
+#  2. tests/install/consumer configured with find_package(crawler) against that prefix only,
+#     built, and run (GA-IS on the toy env and on robots/crawler.urdf);
+#  3. the installed program from another folder finds its robots and presets (share/crawler);
+#  4. unless CORE=0: the core alone (-DCRAWLER_BUILD_SIM=OFF ...: Eigen only) configured, built,
+#     installed and used by the same consumer (toy run only).
+# Usage: run.sh SOURCE_DIR BUILD_DIR WORK_DIR
+set -euo pipefail
+src=$1 build=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+prefix=$work/prefix
+step() { echo "install_test: $*"; }
+
+step "install $build -> $prefix"
+cmake --install "$build" --prefix "$prefix" > "$work/install.log"
+for f in include/crawler/learn/learner.hpp include/crawler/env/crawler_env.hpp \
+         include/crawler/io/policy_file.hpp lib/libcrawler_learn.a bin/crawler \
+         share/crawler/robots/crawler.urdf share/crawler/assets/experiments/quick.json \
+         lib/cmake/crawler/crawlerConfig.cmake lib/cmake/crawler/crawlerConfigVersion.cmake; do
+  [ -e "$prefix/$f" ] || { echo "install_test: $prefix/$f was not installed" >&2; exit 1; }
+done
+
+consumer() {  # consumer PREFIX DIR: configure, build and run the consumer against PREFIX
+  cmake -S "$src/tests/install/consumer" -B "$2" -DCMAKE_PREFIX_PATH="$1" -DCMAKE_BUILD_TYPE=Release > "$2.log"
+  cmake --build "$2" -j2 >> "$2.log" || { cat "$2.log"; exit 1; }
+  (cd "$2" && ./consumer)
+}
+step "consumer against the full package"
+consumer "$prefix" "$work/consumer"
+
+step "installed program from another folder"
+mkdir -p "$work/elsewhere"
+(cd "$work/elsewhere" &&
+  "$prefix/bin/crawler" inspect robots/crawler.urdf > inspect.txt &&
+  "$prefix/bin/crawler" train --urdf robots/crawler.urdf --steps 200 --eval-every 200 --quiet --out run &&
+  "$prefix/bin/crawler" eval --policy run/policy.json --episodes 2 > eval.txt)
+grep -q "robot crawler" "$work/elsewhere/inspect.txt"
+grep -q "share/crawler/robots/crawler.urdf" "$work/elsewhere/run/policy.json"
+
+if [ "${CORE:-1}" = 1 ]; then
+  step "core only (Eigen): configure, build, install"
+  cmake -S "$src" -B "$work/core-build" -DCMAKE_BUILD_TYPE=Release -DCRAWLER_WERROR=ON \
+    -DCRAWLER_BUILD_SIM=OFF -DCRAWLER_BUILD_RENDER=OFF -DCRAWLER_BUILD_APP=OFF \
+    -DCRAWLER_BUILD_TESTS=OFF -DCRAWLER_BUILD_BENCH=OFF -DCRAWLER_BUILD_PYTHON=OFF > "$work/core-configure.log"
+  cmake --build "$work/core-build" -j2 > "$work/core-build.log" || { cat "$work/core-build.log"; exit 1; }
+  cmake --install "$work/core-build" --prefix "$work/core-prefix" > /dev/null
+  if [ -e "$work/core-prefix/lib/libcrawler_sim.a" ]; then echo "install_test: the core build has crawler_sim" >&2; exit 1; fi
+  step "consumer against the core package"
+  consumer "$work/core-prefix" "$work/core-consumer"
+fi
+step "ok"

@@ -1,0 +1,123 @@
+"""crawler.train, Policy, policy.json round trips (the format of `crawler train`)."""
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import crawler
+
+URDF = "robots/crawler.urdf"
+TMP = os.environ.get("CRAWLER_TEST_TMP", "/tmp/crawler-python-test")
+
+
+@pytest.fixture(scope="module", autouse=True)
+def tmpdir_():
+    os.makedirs(TMP, exist_ok=True)
+
+
+@pytest.mark.parametrize("method", crawler.METHODS)
+def test_train_toy(method):
+    r = crawler.train(method, steps=3000, seed=1, toy=True, eval_every=1000)
+    assert r.method == method and r.seed == 1
+    c = r.curve
+    assert list(c["env_steps"][:1]) == [0]
+    assert c["env_steps"][-1] >= 3000 and r.env_steps >= 3000
+    assert len(c["eval_mean"]) == len(c["env_steps"]) >= 4
+    assert np.all(np.isfinite(c["eval_mean"]))
+    assert r.best_parameters.shape == (2 * (2 * 2 + 1),)
+    np.testing.assert_array_equal(r.policy.parameters, r.best_parameters)
+    # the curve is curve.csv's
+    csv = r.curve_csv().splitlines()
+    assert csv[0].startswith("env_steps,eval_mean") and len(csv) == 1 + len(c["env_steps"])
+
+
+def test_train_learns_on_toy():
+    r = crawler.train("ga-is", steps=20000, seed=0, toy=True, eval_every=5000)
+    assert r.curve["eval_mean"][-1] > r.curve["eval_mean"][0] + 0.1
+
+
+def test_train_deterministic():
+    a = crawler.train("ga-is", steps=400, seed=7, urdf=URDF, eval_every=200, eval_episodes=2)
+    b = crawler.train("ga-is", steps=400, seed=7, urdf=URDF, eval_every=200, eval_episodes=2)
+    np.testing.assert_array_equal(a.best_parameters, b.best_parameters)
+    np.testing.assert_array_equal(a.curve["eval_mean"], b.curve["eval_mean"])
+
+
+def test_same_as_crawler_train():
+    # the Python learner is `crawler train`: same seed and settings, same policy.json parameters
+    exe = os.environ.get("CRAWLER_EXE")
+    if not exe:
+        pytest.skip("CRAWLER_EXE (the crawler program) not set; ctest sets it")
+    out = os.path.join(TMP, "cli-train")
+    subprocess.run(["rm", "-rf", out], check=True)
+    subprocess.run([exe, "train", "--urdf", URDF, "--steps", "400", "--seed", "5", "--eval-every",
+                    "200", "--eval-episodes", "2", "--quiet", "--out", out], check=True)
+    r = crawler.train("ga-is", steps=400, seed=5, urdf=URDF, eval_every=200, eval_episodes=2)
+    path = os.path.join(TMP, "py-policy.json")
+    r.save_policy(path)
+    with open(os.path.join(out, "policy.json")) as f:
+        cli = json.load(f)
+    with open(path) as f:
+        py = json.load(f)
+    assert py == cli
+    # and curve.csv
+    with open(os.path.join(out, "curve.csv")) as f:
+        assert f.read() == r.curve_csv()
+
+
+def test_policy_save_load_round_trip():
+    theta = np.linspace(-2, 2, 14)
+    p = crawler.Policy(3, 2, theta)
+    path = os.path.join(TMP, "policy.json")
+    p.save(path, urdf=URDF)
+    q = crawler.load_policy(path)
+    np.testing.assert_array_equal(q.parameters, theta)  # exact: parameters_hex
+    assert (q.observation_size, q.action_size, q.urdf) == (3, 2, URDF)
+    x = np.array([0.2, 0.7, 1.0])
+    np.testing.assert_array_equal(p.mean(x), q.mean(x))
+    a = q.sample(x, seed=3)
+    assert a.shape == (2,) and np.all((a >= 0) & (a <= 1))
+    np.testing.assert_array_equal(a, q.sample(x, seed=3))
+
+
+def test_load_shipped_policy():
+    p = crawler.load_policy("assets/policies/crawler-ceiling.json")
+    assert p.parameters.shape == (14,)
+    env = crawler.CrawlerEnv(URDF)
+    obs, _ = env.reset(seed=0)
+    total = 0.0
+    for _ in range(20):
+        obs, r, *_ = env.step(p.mean(obs))
+        total += r
+    assert total / 20 > 3.0  # the class ceiling: 5.05 cm/step with its mean action
+
+
+@pytest.mark.parametrize("call, words", [
+    (lambda: crawler.train("cma", steps=10, toy=True), "cma"),
+    (lambda: crawler.train("ga-is", steps=10), "urdf"),
+    (lambda: crawler.train("ga-is", steps=10, toy=True, urdf=URDF), "exclude"),
+    (lambda: crawler.train("ga-is", steps=10, toy=True, population=1), "population"),
+    (lambda: crawler.train("ga-is", steps=10, urdf="missing.urdf"), "missing.urdf"),
+    (lambda: crawler.Policy(3, 2, np.zeros(5)), "14"),
+    (lambda: crawler.load_policy("missing.json"), "missing.json"),
+    (lambda: crawler.load_policy("README.md"), "README.md"),
+    (lambda: crawler.Policy(3, 2).mean([1.0]), "size"),
+])
+def test_bad_input(call, words):
+    with pytest.raises(ValueError) as e:
+        call()
+    assert words in str(e.value) and "\n" not in str(e.value)
+
+
+def test_bad_policy_file():
+    path = os.path.join(TMP, "edited.json")
+    crawler.Policy(3, 2, np.ones(14)).save(path)
+    with open(path) as f:
+        j = json.load(f)
+    j["parameters"][4] = 9.0  # edited without parameters_hex
+    with open(path, "w") as f:
+        json.dump(j, f)
+    with pytest.raises(ValueError, match=r"'parameters' \[4\]"):
+        crawler.load_policy(path)
