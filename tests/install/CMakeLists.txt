@@ -8,6 +8,6 @@ if(CRAWLER_SANITIZE OR CRAWLER_FUZZ)
 endif()
 add_test(NAME install_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
-                 ${PROJECT_BINARY_DIR}/install-test)
+                 ${PROJECT_BINARY_DIR}/install-test ${CRAWLER_PYTHON_EXECUTABLE})
 # Started first (it is the longest test) so it overlaps the others under ctest -j2.
 set_tests_properties(install_test PROPERTIES TIMEOUT 900 COST 10000)

@@ -7,9 +7,10 @@
 #  3. the installed program from another folder finds its robots and presets (share/crawler);
 #  4. unless CORE=0: the core alone (-DCRAWLER_BUILD_SIM=OFF ...: Eigen only) configured, built,
 #     installed and used by the same consumer (toy run only).
-# Usage: run.sh SOURCE_DIR BUILD_DIR WORK_DIR
+#  And, when PYTHON is given, the installed Python module imports and steps the installed robot.
+# Usage: run.sh SOURCE_DIR BUILD_DIR WORK_DIR [PYTHON]
 set -euo pipefail
-src=$1 build=$2 work=$3
+src=$1 build=$2 work=$3 python=${4:-}
 rm -rf "$work" && mkdir -p "$work"
 prefix=$work/prefix
 step() { echo "install_test: $*"; }
@@ -39,6 +40,16 @@ mkdir -p "$work/elsewhere"
   "$prefix/bin/crawler" eval --policy run/policy.json --episodes 2 > eval.txt)
 grep -q "robot crawler" "$work/elsewhere/inspect.txt"
 grep -q "share/crawler/robots/crawler.urdf" "$work/elsewhere/run/policy.json"
+
+if [ -n "$python" ]; then
+  step "installed Python module"
+  (cd "$work/elsewhere" && PYTHONPATH="$prefix/lib/python3/dist-packages" "$python" -c "
+import crawler, os
+assert os.path.dirname(crawler.__file__).startswith('$prefix'), crawler.__file__
+e = crawler.CrawlerEnv('$prefix/share/crawler/robots/crawler.urdf')
+e.reset(seed=0)
+print('installed module: reward', e.step(e.action_space.high)[1])")
+fi
 
 if [ "${CORE:-1}" = 1 ]; then
   step "core only (Eigen): configure, build, install"
