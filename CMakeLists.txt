@@ -112,8 +112,12 @@ endfunction()
 foreach(module ${CRAWLER_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/${module}/CMakeLists.txt)
     add_subdirectory(lib/${module})
+    set(exclude)
+    if(module STREQUAL "env" AND NOT CRAWLER_BUILD_SIM)
+      set(exclude PATTERN crawler_env.hpp EXCLUDE)  # CrawlerEnv is not in the core build
+    endif()
     install(DIRECTORY lib/${module}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/crawler/${module}
-            FILES_MATCHING PATTERN "*.hpp")
+            FILES_MATCHING PATTERN "*.hpp" ${exclude})
   endif()
 endforeach()
 

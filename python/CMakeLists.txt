@@ -11,7 +11,9 @@ find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 message(STATUS "crawler: Python module for ${Python_EXECUTABLE} (${Python_VERSION})")
 
-pybind11_add_module(crawler_python MODULE src/module.cpp)
+# NO_EXTRAS: no LTO (pybind11's default in Release; its link runs serially and the module only
+# forwards calls) and no stripping.
+pybind11_add_module(crawler_python MODULE NO_EXTRAS src/module.cpp)
 set_target_properties(crawler_python PROPERTIES OUTPUT_NAME _crawler
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/crawler)
 target_link_libraries(crawler_python PRIVATE crawler_env crawler_learn crawler_io crawler_render)

@@ -7,7 +7,7 @@ CrawlerEnv::step inside CrawlerEnv.rollout (one call, the GIL released). The rew
 identical; the ratio Python / C++ is the cost of the Python side. One run each, after a short
 warm-up of both.
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/python/rollout_bench.py [URDF] [N]
+    PYTHONPATH=build/python /usr/bin/python3 bench/python/rollout_bench.py [URDF] [N] [REPEAT]
 """
 import sys
 import time
@@ -20,6 +20,7 @@ import crawler
 def main():
     urdf = sys.argv[1] if len(sys.argv) > 1 else "robots/crawler.urdf"
     n = int(sys.argv[2]) if len(sys.argv) > 2 else 1000
+    repeat = int(sys.argv[3]) if len(sys.argv) > 3 else 1
     env = crawler.CrawlerEnv(urdf)
     actions = np.random.default_rng(0).uniform(size=(n, env.action_space.shape[0]))
 
@@ -28,20 +29,32 @@ def main():
     for a in actions[:100]:
         env.step(a)
 
-    t0 = time.perf_counter()
-    cpp = env.rollout(actions, seed=0)
-    t_cpp = time.perf_counter() - t0
+    def in_cpp():
+        t0 = time.perf_counter()
+        rewards = env.rollout(actions, seed=0)
+        return time.perf_counter() - t0, rewards
 
-    t0 = time.perf_counter()
-    env.reset(seed=0)
-    step = env.step
-    py = np.empty(n)
-    for i, a in enumerate(actions):
-        py[i] = step(a)[1]
-    t_py = time.perf_counter() - t0
+    def in_python():
+        t0 = time.perf_counter()
+        env.reset(seed=0)
+        step = env.step
+        rewards = np.empty(n)
+        for i, a in enumerate(actions):
+            rewards[i] = step(a)[1]
+        return time.perf_counter() - t0, rewards
+
+    # One run is one rollout each; with --repeat K the two alternate K times and the fastest of
+    # each counts (a shared machine's load then hits both alike).
+    times_cpp, times_py = [], []
+    for _ in range(repeat):
+        t, cpp = in_cpp()
+        times_cpp.append(t)
+        t, py = in_python()
+        times_py.append(t)
+    t_cpp, t_py = min(times_cpp), min(times_py)
 
     same = np.array_equal(cpp, py)
-    print(f"{urdf}: {n} steps, {env._env.total_substeps} substeps in total")
+    print(f"{urdf}: {n} steps per rollout, best of {repeat}")
     print(f"C++ rollout     {t_cpp * 1e3:8.1f} ms  ({n / t_cpp:,.0f} steps/s)")
     print(f"Python rollout  {t_py * 1e3:8.1f} ms  ({n / t_py:,.0f} steps/s)")
     print(f"ratio Python / C++: {t_py / t_cpp:.3f} ({100 * (t_py / t_cpp - 1):+.1f} %), "

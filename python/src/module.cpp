@@ -453,7 +453,8 @@ PYBIND11_MODULE(_crawler, m) {
 
   py::class_<PyRenderer>(m, "_Renderer")
       .def(py::init<PyEnv&, int, int, int, bool>(), py::arg("env"), py::arg("width"),
-           py::arg("height"), py::arg("samples"), py::arg("follow"))
+           py::arg("height"), py::arg("samples"), py::arg("follow"),
+           py::keep_alive<1, 2>())  // the renderer draws the env's model
       .def("render", &PyRenderer::render, py::arg("env"))
       .def("reset_camera", &PyRenderer::resetCamera);
   m.def("write_png", [](const std::string& path, const py::handle& frame) {

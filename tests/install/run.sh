@@ -58,7 +58,10 @@ if [ "${CORE:-1}" = 1 ]; then
     -DCRAWLER_BUILD_TESTS=OFF -DCRAWLER_BUILD_BENCH=OFF -DCRAWLER_BUILD_PYTHON=OFF > "$work/core-configure.log"
   cmake --build "$work/core-build" -j2 > "$work/core-build.log" || { cat "$work/core-build.log"; exit 1; }
   cmake --install "$work/core-build" --prefix "$work/core-prefix" > /dev/null
-  if [ -e "$work/core-prefix/lib/libcrawler_sim.a" ]; then echo "install_test: the core build has crawler_sim" >&2; exit 1; fi
+  for f in lib/libcrawler_sim.a lib/libcrawler_env.a include/crawler/env/crawler_env.hpp bin/crawler; do
+    if [ -e "$work/core-prefix/$f" ]; then echo "install_test: the core build installed $f" >&2; exit 1; fi
+  done
+  [ -e "$work/core-prefix/include/crawler/env/env.hpp" ] || { echo "install_test: the core build lacks env/env.hpp" >&2; exit 1; }
   step "consumer against the core package"
   consumer "$work/core-prefix" "$work/core-consumer"
 fi
