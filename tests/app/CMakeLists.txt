@@ -23,4 +23,9 @@ if(TARGET crawler)
                LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_robustness_test PRIVATE CRAWLER_EXE="$<TARGET_FILE:crawler>")
   add_dependencies(cli_robustness_test crawler)
+
+  # `crawler render --gif`: the GIF read back by a parser of its own; bad input
+  crawler_test(cli_gif_test SOURCES cli_gif_test.cpp)
+  target_compile_definitions(cli_gif_test PRIVATE CRAWLER_EXE="$<TARGET_FILE:crawler>")
+  add_dependencies(cli_gif_test crawler)
 endif()
