@@ -25,6 +25,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "run_crawler.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -38,12 +40,8 @@ const fs::path kWork =
 const std::string kUrdf = std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler.urdf";
 const std::string kArm3 = std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler_arm3.urdf";
 
-struct Outcome {
-  bool exited = false;  // by exit(), not by a signal or the hang guard
-  int code = -1;
-  bool hung = false;
-  std::string out, err;  // err is empty on a terminal (it shares out)
-};
+// exited, code, hung, out, err (err is empty on a terminal: it shares out)
+using crawler::testing::Outcome;
 
 std::vector<char*> argvOf(std::vector<std::string>& s) {
   std::vector<char*> v;
@@ -93,38 +91,14 @@ void reap(pid_t pid, bool hung, Outcome& r) {
   r.code = r.exited ? WEXITSTATUS(status) : -1;
 }
 
-// CRAWLER_EXE with `args`; stdout and stderr are pipes, stdin /dev/null.
+// CRAWLER_EXE with `args`; stdout and stderr are pipes, stdin /dev/null (run_crawler.hpp).
 Outcome crawler(const std::vector<std::string>& args, double guard_seconds = 300.0,
                 const fs::path& cwd = {}) {
-  std::vector<std::string> s{CRAWLER_EXE};
-  s.insert(s.end(), args.begin(), args.end());
-  std::vector<char*> argv = argvOf(s);
-  int out[2], err[2];
-  if (::pipe(out) != 0 || ::pipe(err) != 0) return {};
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int in = ::open("/dev/null", O_RDONLY);
-    ::dup2(in, 0);
-    ::dup2(out[1], 1);
-    ::dup2(err[1], 2);
-    ::close(out[0]);
-    ::close(err[0]);
-    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  ::close(out[1]);
-  ::close(err[1]);
-  Outcome r;
-  bool hung = false;
-  drain({{out[0], &r.out}, {err[0], &r.err}},
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                           std::chrono::duration<double>(guard_seconds)),
-        &hung);
-  ::close(out[0]);
-  ::close(err[0]);
-  reap(pid, hung, r);
-  return r;
+  crawler::testing::Invocation run;
+  run.args = args;
+  run.guard_seconds = guard_seconds;
+  run.cwd = cwd;
+  return crawler::testing::runCrawler(run);
 }
 
 // The same on a pseudo-terminal (stdin, stdout and stderr), 160 columns wide.
