@@ -1,5 +1,5 @@
 // The output-folder policy of every command that writes one (train, eval, render, search,
-// experiment) and the fault policy: see commands.hpp.
+// experiment): see commands.hpp.
 #include <filesystem>
 #include <string>
 #include <system_error>
@@ -76,18 +76,6 @@ OutputFolder prepareOutputFolder(const std::string& out, const std::string& comm
   fs::create_directories(dir, ec);
   if (ec) throw InputError(out + ": cannot create the output folder: " + ec.message());
   return existed ? OutputFolder::Reused : OutputFolder::Created;
-}
-
-bool mostFaulted(std::uint64_t faulted, std::uint64_t episodes) {
-  return episodes > 0 && 2 * faulted > episodes;
-}
-
-std::string faultMessage(const std::string& urdf, std::uint64_t faulted, std::uint64_t episodes,
-                         const std::string& what) {
-  return urdf + ": the physics blew up in " + std::to_string(faulted) + " of " +
-         std::to_string(episodes) + " " + what +
-         " (non-finite or runaway state; a faulted episode is worth 0): check the URDF's masses, "
-         "inertias, limits and efforts";
 }
 
 void addForceFlag(CLI::App& cmd, bool& force) {

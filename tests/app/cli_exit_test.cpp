@@ -42,6 +42,8 @@ const std::string kArm3 = std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler_arm
 
 // exited, code, hung, out, err (err is empty on a terminal: it shares out)
 using crawler::testing::Outcome;
+using crawler::testing::slurp;
+using crawler::testing::writeFile;
 
 std::vector<char*> argvOf(std::vector<std::string>& s) {
   std::vector<char*> v;
@@ -125,18 +127,6 @@ Outcome crawlerOnTerminal(const std::vector<std::string>& args, double guard_sec
   ::close(master);
   reap(pid, hung, r);
   return r;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void writeFile(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p) << text;
 }
 
 std::vector<std::string> lines(const std::string& text) {

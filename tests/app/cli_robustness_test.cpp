@@ -44,18 +44,6 @@ class RemoveWork : public ::testing::Environment {
 };
 const auto* const kRemoveWork = ::testing::AddGlobalTestEnvironment(new RemoveWork);
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void writeFile(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
-
 fs::path fresh(const std::string& name) {
   const fs::path d = kWork / name;
   fs::remove_all(d);

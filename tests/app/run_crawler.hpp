@@ -1,4 +1,5 @@
-// Runs the real `crawler` program (CRAWLER_EXE) as a child process for the tests in tests/app:
+// Runs the real `crawler` program (CRAWLER_EXE) as a child process for the tests in tests/app
+// (and reads and writes the files it works on):
 // stdout and stderr captured through pipes, stdin /dev/null, a hang guard (a generous kill
 // time, not a timing check), and the conditions a user meets that a test must create on
 // purpose: another working folder, a file-size limit (RLIMIT_FSIZE: every write past it fails
@@ -14,6 +15,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -107,6 +110,19 @@ inline Outcome runCrawler(const Invocation& run) {
   r.code = r.exited ? WEXITSTATUS(status) : -1;
   r.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
   return r;
+}
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// `text` into `p`, its folder created first.
+inline void writeFile(const std::filesystem::path& p, const std::string& text) {
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
 }
 
 inline Outcome runCrawler(std::vector<std::string> args) {

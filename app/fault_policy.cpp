@@ -1,0 +1,21 @@
+// The fault policy of train, eval and gait: see commands.hpp.
+#include <cstdint>
+#include <string>
+
+#include "commands.hpp"
+
+namespace crawler::app {
+
+bool mostFaulted(std::uint64_t faulted, std::uint64_t episodes) {
+  return episodes > 0 && 2 * faulted > episodes;
+}
+
+std::string faultMessage(const std::string& urdf, std::uint64_t faulted, std::uint64_t episodes,
+                         const std::string& what) {
+  return urdf + ": the physics blew up in " + std::to_string(faulted) + " of " +
+         std::to_string(episodes) + " " + what +
+         " (non-finite or runaway state; a faulted episode is worth 0): check the URDF's masses, "
+         "inertias, limits and efforts";
+}
+
+}  // namespace crawler::app
