@@ -19,7 +19,7 @@
 #include "crawler/env/toy_env.hpp"
 #include "crawler/learn/rollout.hpp"
 #include "crawler/policy/gaussian_policy.hpp"
-#include "crawler/policy/random.hpp"
+#include "crawler/core/random.hpp"
 #include "policy_file.hpp"
 
 namespace crawler::app {
@@ -28,8 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-constexpr std::uint64_t kEvalCommandStream = 0xE7A1;  // reset seeds and action noise
 
 struct EvalOptions {
   std::string policy, urdf, out;
@@ -74,7 +72,7 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
   if (!o.out.empty()) prepareOutputFolder(o.out, "eval", false, false, o.force);
 
   // The protocol of Learner::evaluate (learn::runEpisodes), on the command's own stream.
-  policy::Rng rng(policy::mixSeed(o.seed, kEvalCommandStream));
+  core::Rng rng(core::mixSeed(o.seed, core::stream::kEvalCommand));
   const learn::EpisodeValues run =
       learn::runEpisodes(*environment, *pol, o.episodes, o.steps, rng,
                          o.mean ? learn::Actions::Mean : learn::Actions::Sampled);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "crawler/core/stats.hpp"
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/env/keyframe_gait.hpp"
 #include "crawler/learn/search.hpp"
@@ -94,14 +95,12 @@ void addGaitCommand(CLI::App& app) {
                        " (non-finite or runaway state): the distance above means nothing; check "
                        "the URDF's masses, inertias, limits and efforts");
     if (o->noise > 0.0) {
-      policy::Rng rng(policy::mixSeed(o->seed, 0));
+      core::Rng rng(core::mixSeed(o->seed, core::stream::kGaitNoise));
       const learn::GaitValues noisy =
           learn::runGaitEpisodes(env, gait, o->episodes, o->steps, o->noise, rng);
-      double ss = 0.0;
-      for (double v : noisy.values) ss += (v - noisy.mean()) * (v - noisy.mean());
       std::printf("with noise sd %.3g on its targets: mean reward %.3f %s (sd %.3f over %d runs)\n",
                   o->noise, noisy.mean(), env.rewardUnit().c_str(),
-                  noisy.values.size() > 1 ? std::sqrt(ss / (static_cast<double>(noisy.values.size()) - 1.0)) : 0.0,
+                  core::sampleStddev(noisy.values, noisy.mean()),
                   o->episodes);
     }
   });

@@ -26,7 +26,7 @@
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/env/keyframe_gait.hpp"
 #include "crawler/policy/gaussian_policy.hpp"
-#include "crawler/policy/random.hpp"
+#include "crawler/core/random.hpp"
 #include "policy_file.hpp"
 #include "crawler/render/gif_io.hpp"
 #include "crawler/render/image.hpp"
@@ -217,7 +217,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
       next_t += dt;
     }
   });
-  policy::Rng rng(policy::mixSeed(o.seed, 7));
+  core::Rng rng(core::mixSeed(o.seed, core::stream::kRender));
   int steps = 0;
   bool faulted = false;
   while (static_cast<int>(frames.size()) < wanted) {

@@ -84,7 +84,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
 
   learn::SearchObjective objective;
   if (policy_space) {
-    objective = [&](const Eigen::VectorXd& x, policy::Rng& rng, std::uint64_t& steps, bool fin) {
+    objective = [&](const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps, bool fin) {
       const policy::GaussianPolicy p(shape, x);
       const auto r = learn::runEpisodes(environment, p, fin ? final_episodes : episodes,
                                         o.episode_steps, rng);
@@ -92,7 +92,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
       return r.mean();
     };
   } else {
-    objective = [&](const Eigen::VectorXd& x, policy::Rng& rng, std::uint64_t& steps, bool fin) {
+    objective = [&](const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps, bool fin) {
       const auto r = learn::runGaitEpisodes(environment, learn::gaitFromVector(x, J),
                                             fin ? final_episodes : episodes, o.episode_steps,
                                             o.noise, rng);
@@ -152,7 +152,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
             {"seed", o.seed},
             {"env_steps", result.env_steps}};
     writeTextAtomic(dir / "policy.json", pj.dump(2) + "\n");
-    policy::Rng rng(policy::mixSeed(o.seed, 3));
+    core::Rng rng(core::mixSeed(o.seed, core::stream::kSearchCheck));
     const policy::GaussianPolicy best(shape, result.best);
     const auto mean_run =
         learn::runEpisodes(environment, best, 1, o.episode_steps, rng, learn::Actions::Mean);
@@ -171,7 +171,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
     }
     writeTextAtomic(dir / "gait.gait", g.str());
     const env::KeyframeGait gait = learn::gaitFromVector(result.best, J);
-    policy::Rng rng(policy::mixSeed(o.seed, 3));
+    core::Rng rng(core::mixSeed(o.seed, core::stream::kSearchCheck));
     const auto noisy = learn::runGaitEpisodes(environment, gait, o.final_episodes,
                                               o.episode_steps, 0.1, rng);
     const auto exact = learn::runGaitEpisodes(environment, gait, 1, o.episode_steps, 0.0, rng);

@@ -17,11 +17,11 @@
 
 namespace {
 
-using crawler::env::Episode;
+using crawler::core::Episode;
 using crawler::is::LikelihoodCache;
 using crawler::policy::GaussianPolicy;
 using crawler::policy::PolicyShape;
-using crawler::policy::Rng;
+using crawler::core::Rng;
 
 const PolicyShape kShape{3, 2};
 constexpr int kSteps = 20;     // M
@@ -29,7 +29,7 @@ constexpr int kChildren = 10;  // C
 
 Eigen::VectorXd randomTheta(Rng& rng) {
   Eigen::VectorXd t(kShape.parameterCount());
-  for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = crawler::policy::standardNormal(rng);
+  for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = crawler::core::standardNormal(rng);
   return t;
 }
 
@@ -43,11 +43,11 @@ Episode syntheticEpisode(const Eigen::VectorXd& theta, Rng& rng) {
   e.rewards.resize(kSteps);
   for (int t = 0; t < kSteps; ++t) {
     Eigen::VectorXd x(3);
-    x << crawler::policy::uniform01(rng), crawler::policy::uniform01(rng),
-        crawler::policy::uniform01(rng) < 0.5 ? 0.0 : 1.0;
+    x << crawler::core::uniform01(rng), crawler::core::uniform01(rng),
+        crawler::core::uniform01(rng) < 0.5 ? 0.0 : 1.0;
     e.observations.col(t) = x;
     e.actions.col(t) = p.sample(x, rng);
-    e.rewards(t) = crawler::policy::uniform01(rng);
+    e.rewards(t) = crawler::core::uniform01(rng);
   }
   return e;
 }

@@ -1,6 +1,6 @@
 # crawler_env_core: the Env interface and Episode record, all that learning code may see.
 crawler_add_library(env_core env.cpp keyframe_gait.cpp toy_env.cpp)
-target_link_libraries(crawler_env_core PUBLIC Eigen3::Eigen PRIVATE crawler_core)
+target_link_libraries(crawler_env_core PUBLIC crawler_core Eigen3::Eigen)
 
 # crawler_env: CrawlerEnv, the Bullet crawler behind the Env interface.
 if(CRAWLER_BUILD_SIM)

@@ -19,7 +19,8 @@
 #include "crawler/learn/curve.hpp"
 #include "crawler/learn/ga_is.hpp"
 #include "crawler/learn/rollout.hpp"
-#include "crawler/policy/random.hpp"
+#include "crawler/core/random.hpp"
+#include "crawler/core/stats.hpp"
 
 namespace crawler::experiment {
 namespace {
@@ -28,10 +29,6 @@ namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
-// Seed streams of the experiment itself (the learners derive their own from their seed).
-constexpr std::uint64_t kRandomReferenceStream = 7001;
-constexpr std::uint64_t kFigure6Stream = 7002;
-constexpr std::uint64_t kCeilingReferenceStream = 7003;
 // speedup_by_fraction: thresholds these fractions of the way from the random policy to the top
 constexpr double kSpeedupFractions[] = {0.25, 0.5, 0.75};
 
@@ -54,23 +51,8 @@ std::string fmt(double v) {
 json optionalSteps(const std::optional<std::uint64_t>& s) { return s ? json(*s) : json(nullptr); }
 json optionalValue(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-struct MeanStd {
-  double mean = 0.0, std = 0.0, min = 0.0, max = 0.0;
-};
-
-MeanStd stats(const std::vector<double>& v) {
-  MeanStd s;
-  if (v.empty()) return s;
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  s.mean = sum / static_cast<double>(v.size());
-  double ss = 0.0;
-  for (double x : v) ss += (x - s.mean) * (x - s.mean);
-  s.std = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
-  s.min = *std::min_element(v.begin(), v.end());
-  s.max = *std::max_element(v.begin(), v.end());
-  return s;
-}
+using MeanStd = core::Summary;
+const auto stats = core::summarize;
 
 policy::PolicyShape shapeOf(const env::Env& e) {
   return policy::PolicyShape{e.spaces().observation.size(), e.spaces().action.size()};
@@ -86,12 +68,12 @@ Reference measureReference(const ExperimentConfig& c,
                            const std::shared_ptr<const robot::RobotModel>& model) {
   env::CrawlerEnv e(model, c.env);
   const policy::PolicyShape shape = shapeOf(e);
-  policy::Rng rng(policy::mixSeed(c.seed, kRandomReferenceStream));
+  core::Rng rng(core::mixSeed(c.seed, core::stream::kRandomReference));
   std::vector<double> values;
   const double sd = initStddev(c);
   for (int p = 0; p < c.random_policies; ++p) {
     Eigen::VectorXd theta(shape.parameterCount());
-    for (Eigen::Index i = 0; i < theta.size(); ++i) theta[i] = sd * policy::standardNormal(rng);
+    for (Eigen::Index i = 0; i < theta.size(); ++i) theta[i] = sd * core::standardNormal(rng);
     const policy::GaussianPolicy pol(shape, theta);
     const auto run = learn::runEpisodes(e, pol, c.eval.episodes, c.eval.episode_steps, rng);
     values.insert(values.end(), run.values.begin(), run.values.end());
@@ -109,7 +91,7 @@ Reference measureReference(const ExperimentConfig& c,
   if (!c.ceiling.empty()) {
     // random_policies x eval.episodes episodes, so its standard error is small
     const policy::GaussianPolicy ceiling = loadCeilingPolicy(c.ceiling, shape, c.urdf);
-    policy::Rng crng(policy::mixSeed(c.seed, kCeilingReferenceStream));
+    core::Rng crng(core::mixSeed(c.seed, core::stream::kCeilingReference));
     r.ceiling_mean = learn::runEpisodes(e, ceiling, c.random_policies * c.eval.episodes,
                                         c.eval.episode_steps, crng)
                          .mean();
@@ -130,7 +112,7 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   env::CrawlerEnv e(model, c.env);
   learn::LearnerConfig lc = spec.config;
   lc.eval = c.eval;
-  learn::GaIsLearner learner(lc, shapeOf(e), policy::mixSeed(c.seed, 0));  // = trial 0's seed
+  learn::GaIsLearner learner(lc, shapeOf(e), core::mixSeed(c.seed, 0));  // = trial 0's seed
   std::optional<learn::GenerationInfo> captured;
   learner.setGenerationObserver([&](const learn::GenerationInfo& g) {
     if (!captured && g.env_steps >= c.figure6.steps) captured = g;
@@ -144,7 +126,7 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   Figure6Data out;
   out.generation = captured->generation;
   out.env_steps = captured->env_steps;
-  policy::Rng rng(policy::mixSeed(c.seed, kFigure6Stream));
+  core::Rng rng(core::mixSeed(c.seed, core::stream::kFigure6));
   for (std::size_t i = 0; i < captured->children.size(); ++i) {
     const policy::GaussianPolicy pol(shapeOf(e), captured->children[i]);
     const MeanStd s =
@@ -464,7 +446,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           RunResult& run = result.runs[t];
           run.method = task.method->name;
           run.trial = task.trial;
-          run.seed = policy::mixSeed(config.seed, static_cast<std::uint64_t>(task.trial));
+          run.seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(task.trial));
           auto learner = learn::makeLearner(lc, shapeOf(e), run.seed);
           learner->run(e, config.steps);
           run.records = learner->records();

@@ -7,20 +7,20 @@
 
 namespace crawler::ga {
 
-std::array<int, 3> pickParents(int n, policy::Rng& rng) {
+std::array<int, 3> pickParents(int n, core::Rng& rng) {
   if (n < 3) throw std::invalid_argument("pickParents: need a population of at least 3");
   const auto un = static_cast<std::uint64_t>(n);
-  const int a = static_cast<int>(policy::uniformIndex(rng, un));
-  int b = static_cast<int>(policy::uniformIndex(rng, un - 1));
+  const int a = static_cast<int>(core::uniformIndex(rng, un));
+  int b = static_cast<int>(core::uniformIndex(rng, un - 1));
   if (b >= a) ++b;
   int lo = std::min(a, b), hi = std::max(a, b);
-  int c = static_cast<int>(policy::uniformIndex(rng, un - 2));
+  int c = static_cast<int>(core::uniformIndex(rng, un - 2));
   if (c >= lo) ++c;
   if (c >= hi) ++c;
   return {a, b, c};
 }
 
-int roulette(const std::vector<double>& weights, policy::Rng& rng) {
+int roulette(const std::vector<double>& weights, core::Rng& rng) {
   double total = 0.0;
   for (double w : weights) {
     if (!(w >= 0.0) || !std::isfinite(w))
@@ -28,7 +28,7 @@ int roulette(const std::vector<double>& weights, policy::Rng& rng) {
     total += w;
   }
   if (!(total > 0.0)) throw std::invalid_argument("roulette: weights sum to zero");
-  const double u = policy::uniform01(rng) * total;
+  const double u = core::uniform01(rng) * total;
   double acc = 0.0;
   for (std::size_t i = 0; i < weights.size(); ++i) {
     acc += weights[i];
@@ -60,7 +60,7 @@ double linearRankWeight(int rank, int n) {
   return rank <= 1 ? 0.0 : double(n + 2 - rank);
 }
 
-Survivors selectSurvivors(const std::vector<double>& values, policy::Rng& rng) {
+Survivors selectSurvivors(const std::vector<double>& values, core::Rng& rng) {
   const int n = static_cast<int>(values.size());
   if (n < 2) throw std::invalid_argument("selectSurvivors: the family needs at least 2 members");
   const std::vector<int> order = rankOrder(values);

@@ -14,15 +14,15 @@
 #include <array>
 #include <vector>
 
-#include "crawler/policy/random.hpp"
+#include "crawler/core/random.hpp"
 
 namespace crawler::ga {
 
 // Three distinct indices in [0, n), n >= 3: {primary 1, primary 2, secondary}.
-std::array<int, 3> pickParents(int n, policy::Rng& rng);
+std::array<int, 3> pickParents(int n, core::Rng& rng);
 
 // Roulette over `weights` (>= 0, positive sum): index i with probability w_i / sum w.
-int roulette(const std::vector<double>& weights, policy::Rng& rng);
+int roulette(const std::vector<double>& weights, core::Rng& rng);
 
 // Family indices sorted best first (stable: ties keep family order).
 std::vector<int> rankOrder(const std::vector<double>& values);
@@ -36,6 +36,6 @@ struct Survivors {
   int second = -1;  // family index of survivor 2 (never equal to best)
 };
 // values: the family's values (n >= 2). NaN counts as worse than any number.
-Survivors selectSurvivors(const std::vector<double>& values, policy::Rng& rng);
+Survivors selectSurvivors(const std::vector<double>& values, core::Rng& rng);
 
 }  // namespace crawler::ga

@@ -13,7 +13,7 @@ void UndxConfig::validate() const {
 }
 
 Eigen::VectorXd undx(const Eigen::VectorXd& p1, const Eigen::VectorXd& p2,
-                     const Eigen::VectorXd& p3, const UndxConfig& config, policy::Rng& rng) {
+                     const Eigen::VectorXd& p3, const UndxConfig& config, core::Rng& rng) {
   const Eigen::Index n = p1.size();
   if (n < 1 || p2.size() != n || p3.size() != n)
     throw std::invalid_argument("undx: parents must have one non-zero size");
@@ -32,16 +32,16 @@ Eigen::VectorXd undx(const Eigen::VectorXd& p1, const Eigen::VectorXd& p2,
   }
   const double sd_cross = config.beta * dist / std::sqrt(static_cast<double>(n));
   Eigen::VectorXd t(n);
-  for (Eigen::Index k = 0; k < n; ++k) t(k) = sd_cross * policy::standardNormal(rng);
+  for (Eigen::Index k = 0; k < n; ++k) t(k) = sd_cross * core::standardNormal(rng);
   if (degenerate) return m + t;
   t -= t.dot(e1) * e1;
-  const double z = config.alpha * dn * policy::standardNormal(rng);
+  const double z = config.alpha * dn * core::standardNormal(rng);
   return m + t + z * e1;
 }
 
 std::vector<Eigen::VectorXd> undxChildren(const Eigen::VectorXd& p1, const Eigen::VectorXd& p2,
                                           const Eigen::VectorXd& p3, int count,
-                                          const UndxConfig& config, policy::Rng& rng) {
+                                          const UndxConfig& config, core::Rng& rng) {
   std::vector<Eigen::VectorXd> out;
   out.reserve(std::size_t(std::max(count, 0)));
   for (int c = 0; c < count; ++c) out.push_back(undx(p1, p2, p3, config, rng));

@@ -14,7 +14,7 @@
 
 #include <Eigen/Core>
 
-#include "crawler/policy/random.hpp"
+#include "crawler/core/random.hpp"
 
 namespace crawler::ga {
 
@@ -25,10 +25,10 @@ struct UndxConfig {
 };
 
 Eigen::VectorXd undx(const Eigen::VectorXd& p1, const Eigen::VectorXd& p2,
-                     const Eigen::VectorXd& p3, const UndxConfig& config, policy::Rng& rng);
+                     const Eigen::VectorXd& p3, const UndxConfig& config, core::Rng& rng);
 
 std::vector<Eigen::VectorXd> undxChildren(const Eigen::VectorXd& p1, const Eigen::VectorXd& p2,
                                           const Eigen::VectorXd& p3, int count,
-                                          const UndxConfig& config, policy::Rng& rng);
+                                          const UndxConfig& config, core::Rng& rng);
 
 }  // namespace crawler::ga

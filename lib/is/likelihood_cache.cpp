@@ -15,7 +15,7 @@ constexpr double kCancelFraction = 0.25;
 LikelihoodCache::LikelihoodCache(policy::PolicyShape shape) : shape_(shape) {}
 
 void LikelihoodCache::reset(std::vector<Eigen::VectorXd> thetas,
-                            std::vector<env::Episode> episodes) {
+                            std::vector<core::Episode> episodes) {
   if (thetas.size() != episodes.size())
     throw std::invalid_argument("LikelihoodCache::reset: thetas and episodes differ in number");
   policies_.clear();
@@ -73,7 +73,7 @@ void LikelihoodCache::updateRowEntry(int i, double old_value, double new_value) 
   row_sum_(i) = s;
 }
 
-void LikelihoodCache::replace(int slot, Eigen::VectorXd theta, env::Episode episode) {
+void LikelihoodCache::replace(int slot, Eigen::VectorXd theta, core::Episode episode) {
   const int n = size();
   if (slot < 0 || slot >= n) throw std::out_of_range("LikelihoodCache::replace: bad slot");
   policies_[std::size_t(slot)] = policy::GaussianPolicy(shape_, std::move(theta));
@@ -89,7 +89,7 @@ void LikelihoodCache::replace(int slot, Eigen::VectorXd theta, env::Episode epis
     updateRowEntry(i, old_value, new_value);
   }
   // row: the new episode under every policy (itself included)
-  const env::Episode& h = episodes_[std::size_t(slot)];
+  const core::Episode& h = episodes_[std::size_t(slot)];
   for (int j = 0; j < n; ++j) log_lik_(slot, j) = policies_[std::size_t(j)].logProbEpisode(h);
   resumRow(slot);
 }

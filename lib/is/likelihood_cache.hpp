@@ -19,7 +19,7 @@
 
 #include <Eigen/Core>
 
-#include "crawler/env/episode.hpp"
+#include "crawler/core/episode.hpp"
 #include "crawler/is/estimators.hpp"
 #include "crawler/policy/gaussian_policy.hpp"
 
@@ -30,15 +30,15 @@ class LikelihoodCache {
   explicit LikelihoodCache(policy::PolicyShape shape);
 
   // Fills the cache from scratch: O(N^2 M). thetas and episodes pair up by index.
-  void reset(std::vector<Eigen::VectorXd> thetas, std::vector<env::Episode> episodes);
+  void reset(std::vector<Eigen::VectorXd> thetas, std::vector<core::Episode> episodes);
   // Puts a new policy and its episode in `slot`, dropping the old pair: O(N M).
-  void replace(int slot, Eigen::VectorXd theta, env::Episode episode);
+  void replace(int slot, Eigen::VectorXd theta, core::Episode episode);
 
   int size() const { return static_cast<int>(policies_.size()); }
   const policy::PolicyShape& shape() const { return shape_; }
   const Eigen::VectorXd& theta(int j) const { return policies_.at(std::size_t(j)).parameters(); }
   const policy::GaussianPolicy& policy(int j) const { return policies_.at(std::size_t(j)); }
-  const env::Episode& episode(int i) const { return episodes_.at(std::size_t(i)); }
+  const core::Episode& episode(int i) const { return episodes_.at(std::size_t(i)); }
   const Eigen::VectorXd& returns() const { return returns_; }         // R_i (N)
   const Eigen::MatrixXd& logLikelihoods() const { return log_lik_; }  // L (N x N)
 
@@ -61,7 +61,7 @@ class LikelihoodCache {
   // for bit).
   struct State {
     std::vector<Eigen::VectorXd> thetas;
-    std::vector<env::Episode> episodes;
+    std::vector<core::Episode> episodes;
     Eigen::MatrixXd log_lik;
     Eigen::VectorXd row_ref, row_sum, row_peak;
     std::vector<int> row_updates;
@@ -77,7 +77,7 @@ class LikelihoodCache {
 
   policy::PolicyShape shape_;
   std::vector<policy::GaussianPolicy> policies_;
-  std::vector<env::Episode> episodes_;
+  std::vector<core::Episode> episodes_;
   Eigen::VectorXd returns_;
   Eigen::MatrixXd log_lik_;
   Eigen::VectorXd row_ref_, row_sum_, row_peak_;

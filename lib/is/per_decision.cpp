@@ -10,7 +10,7 @@ PerDecisionMixture::PerDecisionMixture(const LikelihoodCache& pool) : pool_(pool
   log_den_.resize(std::size_t(n));
   rewards_.resize(std::size_t(n));
   for (int i = 0; i < n; ++i) {
-    const env::Episode& ep = pool.episode(i);
+    const core::Episode& ep = pool.episode(i);
     auto& rows = step_logp_[std::size_t(i)];
     rows.reserve(std::size_t(n));
     for (int j = 0; j < n; ++j) rows.push_back(pool.policy(j).stepLogProbs(ep));

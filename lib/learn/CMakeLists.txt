@@ -3,4 +3,4 @@
 crawler_add_library(learn checkpoint.cpp rollout.cpp learner.cpp ga_is.cpp naive_ga.cpp sga.cpp
                           curve.cpp search.cpp)
 target_link_libraries(crawler_learn PUBLIC crawler_ga crawler_is crawler_policy crawler_env_core
-                                           Eigen3::Eigen PRIVATE crawler_core)
+                                           Eigen3::Eigen crawler_core)

@@ -79,7 +79,7 @@ std::uint64_t GaIsLearner::nextIterationSteps() const {
 void GaIsLearner::iterate(env::Env& env) {
   const GaConfig& g = config().ga;
   if (!initialised_) {
-    std::vector<env::Episode> episodes;
+    std::vector<core::Episode> episodes;
     for (const auto& theta : initial_) episodes.push_back(rollout(env, theta, g.episode_steps));
     pool_.reset(initial_, std::move(episodes));
     initial_.clear();
@@ -130,8 +130,8 @@ void GaIsLearner::iterate(env::Env& env) {
   };
   const Eigen::VectorXd s1 = member(info.survivors.best);
   const Eigen::VectorXd s2 = member(info.survivors.second);
-  env::Episode e1 = rollout(env, s1, g.episode_steps);
-  env::Episode e2 = rollout(env, s2, g.episode_steps);
+  core::Episode e1 = rollout(env, s1, g.episode_steps);
+  core::Episode e2 = rollout(env, s2, g.episode_steps);
   pool_.replace(info.parents[0], s1, std::move(e1));
   pool_.replace(info.parents[1], s2, std::move(e2));
 }

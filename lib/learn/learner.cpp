@@ -4,6 +4,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "crawler/core/stats.hpp"
 #include "crawler/learn/ga_is.hpp"
 #include "crawler/learn/naive_ga.hpp"
 #include "crawler/learn/rollout.hpp"
@@ -13,7 +14,6 @@ namespace crawler::learn {
 
 namespace {
 
-constexpr std::uint64_t kEvalStream = 1;
 
 bool sameBits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
@@ -120,11 +120,11 @@ bool Record::operator==(const Record& o) const {
 }
 
 Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed)
-    : rng_(policy::mixSeed(seed, 0)),
+    : rng_(core::mixSeed(seed, core::stream::kLearner)),
       config_(config),
       shape_(shape),
       seed_(seed),
-      eval_rng_(policy::mixSeed(seed, kEvalStream)) {
+      eval_rng_(core::mixSeed(seed, core::stream::kEvaluation)) {
   config_.validate();
   if (shape_.observation_size < 1 || shape_.action_size < 1)
     throw std::invalid_argument("Learner: policy shape needs S >= 1 and J >= 1");
@@ -167,14 +167,12 @@ void Learner::evaluate(env::Env& env, const RecordSink& sink) {
   const EpisodeValues run = runEpisodes(env, p, e, config_.eval.episode_steps, eval_rng_);
   eval_steps_ += run.env_steps;
   const double mean = run.mean();
-  double sum_sq = 0.0;
-  for (double v : run.values) sum_sq += (v - mean) * (v - mean);
   Record r;
   r.env_steps = env_steps_;
   r.eval_env_steps = eval_steps_;
   r.iteration = iterations_;
   r.eval_mean = mean;
-  r.eval_std = e > 1 ? std::sqrt(sum_sq / (e - 1)) : 0.0;
+  r.eval_std = core::sampleStddev(run.values, mean);
   r.best_value = bestValue();
   const Diagnostics d = diagnostics();
   r.population_mean = d.population_mean;
@@ -187,10 +185,10 @@ void Learner::evaluate(env::Env& env, const RecordSink& sink) {
   if (sink) sink(r);
 }
 
-env::Episode Learner::rollout(env::Env& env, const Eigen::VectorXd& theta, int steps) {
+core::Episode Learner::rollout(env::Env& env, const Eigen::VectorXd& theta, int steps) {
   const policy::GaussianPolicy p(shape_, theta);
   const std::uint64_t reset_seed = rng_();
-  env::Episode e = runEpisode(env, p, steps, reset_seed, rng_);
+  core::Episode e = runEpisode(env, p, steps, reset_seed, rng_);
   charge(std::uint64_t(e.length()));
   countEpisode(e.faulted);
   return e;
@@ -198,7 +196,7 @@ env::Episode Learner::rollout(env::Env& env, const Eigen::VectorXd& theta, int s
 
 Eigen::VectorXd Learner::randomParameters(double stddev) {
   Eigen::VectorXd t(shape_.parameterCount());
-  for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = stddev * policy::standardNormal(rng_);
+  for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = stddev * core::standardNormal(rng_);
   return t;
 }
 

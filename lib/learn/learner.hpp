@@ -170,7 +170,7 @@ class Learner {
   virtual void loadState(BinaryReader& r) = 0;
 
   // One training episode, charged to the budget, randomness from the learner stream.
-  env::Episode rollout(env::Env& env, const Eigen::VectorXd& theta, int steps);
+  core::Episode rollout(env::Env& env, const Eigen::VectorXd& theta, int steps);
   Eigen::VectorXd randomParameters(double stddev);
   void charge(std::uint64_t steps) { env_steps_ += steps; }
   // Counts one charged training episode (rollout() does it for its own).
@@ -179,7 +179,7 @@ class Learner {
     faulted_episodes_ += faulted ? 1 : 0;
   }
 
-  policy::Rng rng_;  // the learner's stream: parents, crossover, actions, reset seeds
+  core::Rng rng_;  // the learner's stream: parents, crossover, actions, reset seeds
 
  private:
   void evaluate(env::Env& env, const RecordSink& sink);
@@ -187,7 +187,7 @@ class Learner {
   LearnerConfig config_;
   policy::PolicyShape shape_;
   std::uint64_t seed_;
-  policy::Rng eval_rng_;  // evaluation stream
+  core::Rng eval_rng_;  // evaluation stream
   std::uint64_t env_steps_ = 0, eval_steps_ = 0, iterations_ = 0, next_eval_ = 0;
   std::uint64_t episodes_ = 0, faulted_episodes_ = 0;
   std::vector<Record> records_;

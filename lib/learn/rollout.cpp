@@ -1,17 +1,19 @@
 #include "crawler/learn/rollout.hpp"
 
+#include "crawler/core/stats.hpp"
+
 #include <limits>
 #include <stdexcept>
 
 namespace crawler::learn {
 
-env::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int steps,
-                        std::uint64_t reset_seed, policy::Rng& rng, Actions actions) {
+core::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int steps,
+                        std::uint64_t reset_seed, core::Rng& rng, Actions actions) {
   const int s = policy.shape().observation_size, j = policy.shape().action_size;
   if (env.spaces().observation.size() != s || env.spaces().action.size() != j)
     throw std::invalid_argument("runEpisode: the policy's shape does not match the env (" +
                                 env.describe() + ")");
-  env::Episode e;
+  core::Episode e;
   e.observations.resize(s, steps);
   e.actions.resize(j, steps);
   e.rewards.resize(steps);
@@ -40,18 +42,15 @@ env::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int
 }
 
 double EpisodeValues::mean() const {
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  return sum / static_cast<double>(values.size());
+  return core::mean(values);
 }
 
 EpisodeValues runEpisodes(env::Env& env, const policy::GaussianPolicy& policy, int episodes,
-                          int steps, policy::Rng& rng, Actions actions) {
+                          int steps, core::Rng& rng, Actions actions) {
   EpisodeValues out;
   for (int k = 0; k < episodes; ++k) {
     const std::uint64_t reset_seed = rng();
-    const env::Episode ep = runEpisode(env, policy, steps, reset_seed, rng, actions);
+    const core::Episode ep = runEpisode(env, policy, steps, reset_seed, rng, actions);
     out.values.push_back(ep.meanReward());
     out.env_steps += static_cast<std::uint64_t>(ep.length());
     out.faulted += ep.faulted ? 1 : 0;

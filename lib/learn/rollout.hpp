@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "crawler/env/env.hpp"
-#include "crawler/env/episode.hpp"
+#include "crawler/core/episode.hpp"
 #include "crawler/policy/gaussian_policy.hpp"
 
 namespace crawler::learn {
@@ -18,8 +18,8 @@ enum class Actions { Sampled, Mean };  // drawn from the policy, or its mean (rn
 // is worth 0, whatever its steps earned before the physics blew up (exploding physics throws
 // the body about, which would otherwise read as fast crawling). Every learner, evaluation and
 // `crawler eval` values episodes through here.
-env::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int steps,
-                        std::uint64_t reset_seed, policy::Rng& rng,
+core::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int steps,
+                        std::uint64_t reset_seed, core::Rng& rng,
                         Actions actions = Actions::Sampled);
 
 // `episodes` episodes of one policy, the evaluation protocol of every learner and command: per
@@ -31,6 +31,6 @@ struct EpisodeValues {
   double mean() const;          // of values (NaN when empty)
 };
 EpisodeValues runEpisodes(env::Env& env, const policy::GaussianPolicy& policy, int episodes,
-                          int steps, policy::Rng& rng, Actions actions = Actions::Sampled);
+                          int steps, core::Rng& rng, Actions actions = Actions::Sampled);
 
 }  // namespace crawler::learn

@@ -1,5 +1,7 @@
 #include "crawler/learn/search.hpp"
 
+#include "crawler/core/stats.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -28,8 +30,8 @@ CemResult crossEntropySearch(const CemConfig& c, const Eigen::VectorXd& init_mea
   c.validate();
   const Eigen::Index d = init_mean.size();
   if (d < 1) throw std::invalid_argument("crossEntropySearch: empty search space");
-  policy::Rng sample_rng(policy::mixSeed(seed, 1));  // candidates
-  policy::Rng value_rng(policy::mixSeed(seed, 2));   // episodes
+  core::Rng sample_rng(core::mixSeed(seed, core::stream::kSearchCandidates));
+  core::Rng value_rng(core::mixSeed(seed, core::stream::kSearchEpisodes));
   auto clip = [&](Eigen::VectorXd x) {
     if (c.lower) x = x.cwiseMax(*c.lower);
     if (c.upper) x = x.cwiseMin(*c.upper);
@@ -50,7 +52,7 @@ CemResult crossEntropySearch(const CemConfig& c, const Eigen::VectorXd& init_mea
     for (int k = 0; k < c.population; ++k) {
       Eigen::VectorXd x(d);
       for (Eigen::Index i = 0; i < d; ++i)
-        x[i] = m[i] + std::sqrt(s[i] * s[i] + extra * extra) * policy::standardNormal(sample_rng);
+        x[i] = m[i] + std::sqrt(s[i] * s[i] + extra * extra) * core::standardNormal(sample_rng);
       cand[static_cast<std::size_t>(k)] = clip(std::move(x));
       value[static_cast<std::size_t>(k)] =
           objective(cand[static_cast<std::size_t>(k)], value_rng, out.env_steps, false);
@@ -108,12 +110,11 @@ env::KeyframeGait gaitFromVector(const Eigen::VectorXd& x, int action_size) {
 }
 
 double GaitValues::mean() const {
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+  return core::mean(values);
 }
 
 GaitValues runGaitEpisodes(env::Env& env, const env::KeyframeGait& gait_in, int episodes,
-                           int steps, double noise, policy::Rng& rng) {
+                           int steps, double noise, core::Rng& rng) {
   if (gait_in.keyframes()[0].size() != env.spaces().action.size())
     throw std::invalid_argument("gait: keyframe size does not match the robot's action size " +
                                 std::to_string(env.spaces().action.size()));

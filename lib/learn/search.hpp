@@ -26,7 +26,7 @@
 #include "crawler/env/env.hpp"
 #include "crawler/env/keyframe_gait.hpp"
 #include "crawler/policy/gaussian_policy.hpp"
-#include "crawler/policy/random.hpp"
+#include "crawler/core/random.hpp"
 
 namespace crawler::learn {
 
@@ -60,7 +60,7 @@ struct CemResult {
 // Value of a candidate: it runs episodes in an env with randomness from `rng` and adds the env
 // steps it took to `steps`. `final_pass` asks for the (larger) final re-valuation.
 using SearchObjective =
-    std::function<double(const Eigen::VectorXd& x, policy::Rng& rng, std::uint64_t& steps,
+    std::function<double(const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps,
                          bool final_pass)>;
 using RoundSink = std::function<void(const CemRound&)>;
 
@@ -82,6 +82,6 @@ struct GaitValues {
   double mean() const;
 };
 GaitValues runGaitEpisodes(env::Env& env, const env::KeyframeGait& gait, int episodes, int steps,
-                           double noise, policy::Rng& rng);
+                           double noise, core::Rng& rng);
 
 }  // namespace crawler::learn

@@ -49,7 +49,7 @@ Eigen::VectorXd GaussianPolicy::mean(const Eigen::VectorXd& x) const {
   return u;
 }
 
-Eigen::VectorXd GaussianPolicy::sample(const Eigen::VectorXd& x, Rng& rng, int* fallbacks) const {
+Eigen::VectorXd GaussianPolicy::sample(const Eigen::VectorXd& x, core::Rng& rng, int* fallbacks) const {
   const Eigen::VectorXd mu = mean(x);
   Eigen::VectorXd a(shape_.action_size);
   for (int i = 0; i < shape_.action_size; ++i) {
@@ -83,7 +83,7 @@ Eigen::VectorXd GaussianPolicy::gradLogProb(const Eigen::VectorXd& x,
   return g;
 }
 
-Eigen::VectorXd GaussianPolicy::stepLogProbs(const env::Episode& episode) const {
+Eigen::VectorXd GaussianPolicy::stepLogProbs(const core::Episode& episode) const {
   const int m = episode.length();
   const int s = shape_.observation_size;
   if (episode.observations.rows() != s || episode.actions.rows() != shape_.action_size ||
@@ -103,7 +103,7 @@ Eigen::VectorXd GaussianPolicy::stepLogProbs(const env::Episode& episode) const 
   return out;
 }
 
-double GaussianPolicy::logProbEpisode(const env::Episode& episode) const {
+double GaussianPolicy::logProbEpisode(const core::Episode& episode) const {
   return stepLogProbs(episode).sum();
 }
 

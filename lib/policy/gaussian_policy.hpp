@@ -9,8 +9,8 @@
 
 #include <Eigen/Core>
 
-#include "crawler/env/episode.hpp"
-#include "crawler/policy/random.hpp"
+#include "crawler/core/episode.hpp"
+#include "crawler/core/random.hpp"
 
 namespace crawler::policy {
 
@@ -41,7 +41,7 @@ class GaussianPolicy {
 
   // Draws an action in [0,1]^J; `fallbacks` (optional) counts dimensions that needed the
   // inverse-CDF fallback of sampleTruncNormal.
-  Eigen::VectorXd sample(const Eigen::VectorXd& x, Rng& rng, int* fallbacks = nullptr) const;
+  Eigen::VectorXd sample(const Eigen::VectorXd& x, core::Rng& rng, int* fallbacks = nullptr) const;
 
   double logProb(const Eigen::VectorXd& x, const Eigen::VectorXd& a) const;
   // d logProb / d theta (P), normaliser term included.
@@ -49,9 +49,9 @@ class GaussianPolicy {
 
   // log Pr of the episode's actions given its observations: sum over steps (the action part of
   // log Pr(h | theta); the dynamics cancel in every importance ratio).
-  double logProbEpisode(const env::Episode& episode) const;
+  double logProbEpisode(const core::Episode& episode) const;
   // Per-step terms of logProbEpisode (M).
-  Eigen::VectorXd stepLogProbs(const env::Episode& episode) const;
+  Eigen::VectorXd stepLogProbs(const core::Episode& episode) const;
 
  private:
   PolicyShape shape_;

@@ -155,16 +155,16 @@ double truncQuantile(double u, double mu, double sigma) {
   return std::clamp(mu + sigma * z, 0.0, 1.0);
 }
 
-double sampleTruncNormal(double mu, double sigma, Rng& rng, int max_tries, bool* used_fallback) {
+double sampleTruncNormal(double mu, double sigma, core::Rng& rng, int max_tries, bool* used_fallback) {
   for (int t = 0; t < max_tries; ++t) {
-    const double x = mu + sigma * standardNormal(rng);
+    const double x = mu + sigma * core::standardNormal(rng);
     if (x >= 0.0 && x <= 1.0) {
       if (used_fallback) *used_fallback = false;
       return x;
     }
   }
   if (used_fallback) *used_fallback = true;
-  return truncQuantile(uniform01(rng), mu, sigma);
+  return truncQuantile(core::uniform01(rng), mu, sigma);
 }
 
 }  // namespace crawler::policy

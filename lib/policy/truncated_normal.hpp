@@ -4,7 +4,7 @@
 // stays accurate (relative error ~1e-15) when the interval lies far in a tail.
 #pragma once
 
-#include "crawler/policy/random.hpp"
+#include "crawler/core/random.hpp"
 
 namespace crawler::policy {
 
@@ -42,7 +42,7 @@ TruncMoments truncMoments(double mu, double sigma);
 // [0, 1], at most `max_tries` times (the paper's method); if every try falls outside, by exact
 // inversion of the truncated CDF. Both paths sample the same distribution, so
 // truncLogDensity is the exact density of what this returns. `used_fallback` reports the path.
-double sampleTruncNormal(double mu, double sigma, Rng& rng, int max_tries = 64,
+double sampleTruncNormal(double mu, double sigma, core::Rng& rng, int max_tries = 64,
                          bool* used_fallback = nullptr);
 
 // The inverse-CDF sampler alone (what the fallback uses): u in [0, 1) -> value in [0, 1].

@@ -32,7 +32,7 @@
 #include "crawler/learn/curve.hpp"
 #include "crawler/learn/learner.hpp"
 #include "crawler/policy/gaussian_policy.hpp"
-#include "crawler/policy/random.hpp"
+#include "crawler/core/random.hpp"
 #include "crawler/render/gif_io.hpp"
 #include "crawler/render/png_io.hpp"
 #include "crawler/render/renderer.hpp"
@@ -414,7 +414,7 @@ PYBIND11_MODULE(_crawler, m) {
              if (v.size() != p.policy.shape().observation_size)
                throw py::value_error("Policy.sample: observation size " + std::to_string(v.size()) +
                                      " != " + std::to_string(p.policy.shape().observation_size));
-             policy::Rng rng(seed);
+             core::Rng rng(seed);
              return toArray(p.policy.sample(v, rng));
            }, py::arg("observation"), py::arg("seed"))
       .def("save", &savePolicy, py::arg("path"), py::arg("urdf") = "",

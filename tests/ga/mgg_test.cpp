@@ -24,7 +24,7 @@ TEST(Mgg, BestAlwaysSurvivesAndSecondFollowsLinearRanking) {
   const std::vector<int> order = rankOrder(values);
   std::vector<int> rank_of(static_cast<std::size_t>(n));
   for (int r = 0; r < n; ++r) rank_of[std::size_t(order[std::size_t(r)])] = r + 1;
-  policy::Rng rng(41);
+  core::Rng rng(41);
   const int draws = 120000;
   std::vector<int> counts(std::size_t(n + 1), 0);
   for (int k = 0; k < draws; ++k) {
@@ -45,7 +45,7 @@ TEST(Mgg, BestAlwaysSurvivesAndSecondFollowsLinearRanking) {
 
 TEST(Mgg, RouletteFrequencies) {
   const std::vector<double> w = {1.0, 0.0, 3.0, 6.0};
-  policy::Rng rng(42);
+  core::Rng rng(42);
   const int draws = 100000;
   std::vector<int> counts(4, 0);
   for (int k = 0; k < draws; ++k) ++counts[std::size_t(roulette(w, rng))];
@@ -60,7 +60,7 @@ TEST(Mgg, RouletteFrequencies) {
 }
 
 TEST(Mgg, ParentsAreDistinctAndUniform) {
-  policy::Rng rng(43);
+  core::Rng rng(43);
   const int n = 10, draws = 60000;
   std::vector<int> counts(std::size_t(n), 0);
   for (int k = 0; k < draws; ++k) {

@@ -14,7 +14,7 @@ struct Stats {
 
 Stats sampleStats(const Eigen::VectorXd& p1, const Eigen::VectorXd& p2, const Eigen::VectorXd& p3,
                   int n, std::uint64_t seed) {
-  policy::Rng rng(seed);
+  core::Rng rng(seed);
   const Eigen::Index d = p1.size();
   Eigen::VectorXd s = Eigen::VectorXd::Zero(d);
   Eigen::MatrixXd ss = Eigen::MatrixXd::Zero(d, d);
@@ -69,7 +69,7 @@ TEST(Undx, DegenerateEqualPrimaryParents) {
     EXPECT_NEAR(st.mean(k), p1(k), 5.0 * std::sqrt(var / n));
     EXPECT_NEAR(st.cov(k, k) / var, 1.0, 0.03);
   }
-  policy::Rng rng(1);
+  core::Rng rng(1);
   const Eigen::VectorXd c = undx(p1, p1, p1, UndxConfig{}, rng);  // all equal: the child is m
   EXPECT_EQ(c, p1);
   EXPECT_TRUE(undx(p1, p1, p3, UndxConfig{}, rng).allFinite());
@@ -78,7 +78,7 @@ TEST(Undx, DegenerateEqualPrimaryParents) {
 TEST(Undx, SameSeedSameChildrenAndValidation) {
   Eigen::VectorXd p1 = Eigen::VectorXd::Zero(3), p2 = Eigen::VectorXd::Ones(3),
                   p3 = Eigen::VectorXd::Unit(3, 0);
-  policy::Rng a(0), b(0);
+  core::Rng a(0), b(0);
   const auto ca = undxChildren(p1, p2, p3, 10, UndxConfig{}, a);
   const auto cb = undxChildren(p1, p2, p3, 10, UndxConfig{}, b);
   ASSERT_EQ(ca.size(), 10u);

@@ -14,7 +14,7 @@ namespace {
 
 using policy::GaussianPolicy;
 using policy::PolicyShape;
-using policy::Rng;
+using core::Rng;
 
 const PolicyShape kShape{1, 1};
 
@@ -25,8 +25,8 @@ Eigen::VectorXd theta(double w0, double w1, double w2) {
   return t;
 }
 
-env::Episode rollout(env::TargetEnv& e, const GaussianPolicy& p, int m, Rng& rng) {
-  env::Episode ep;
+core::Episode rollout(env::TargetEnv& e, const GaussianPolicy& p, int m, Rng& rng) {
+  core::Episode ep;
   ep.observations.resize(1, m);
   ep.actions.resize(1, m);
   ep.rewards.resize(m);
@@ -75,7 +75,7 @@ TEST(Estimators, LogSpaceAgreesWithDirectProductsForShortEpisodes) {
   const int n = 50, m = 5;
   Eigen::VectorXd log_w(n), w(n), ret(n);
   for (int i = 0; i < n; ++i) {
-    const env::Episode ep = rollout(e, b, m, rng);
+    const core::Episode ep = rollout(e, b, m, rng);
     double prod = 1.0;
     for (int k = 0; k < m; ++k) {
       const Eigen::VectorXd x = ep.observations.col(k), a = ep.actions.col(k);
@@ -105,10 +105,10 @@ TEST(Estimators, LogSpaceStaysFiniteWhereDirectProductsUnderflow) {
   // the weighted estimate is invariant to a constant factor c per step: direct products of
   // c * ratio stay in range and give a reference
   const double log_c = 7.0;
-  std::vector<env::Episode> eps;
+  std::vector<core::Episode> eps;
   for (int i = 0; i < n; ++i) eps.push_back(rollout(e, b, m, rng));
   for (int i = 0; i < n; ++i) {
-    const env::Episode& ep = eps[std::size_t(i)];
+    const core::Episode& ep = eps[std::size_t(i)];
     double prod = 1.0, prod_scaled = 1.0;
     for (int k = 0; k < m; ++k) {
       const Eigen::VectorXd x = ep.observations.col(k), a = ep.actions.col(k);
@@ -143,7 +143,7 @@ TEST(Estimators, OrdinaryIsIsUnbiased) {
     Eigen::VectorXd log_w(n), ret(n);
     std::vector<Eigen::VectorXd> prefix, rewards;
     for (int i = 0; i < n; ++i) {
-      const env::Episode ep = rollout(e, b, m, rng);
+      const core::Episode ep = rollout(e, b, m, rng);
       log_w(i) = t.logProbEpisode(ep) - b.logProbEpisode(ep);
       ret(i) = ep.meanReward();
       prefix.push_back(prefixLogRatios(t.stepLogProbs(ep), b.stepLogProbs(ep)));
@@ -172,7 +172,7 @@ TEST(Estimators, WeightedAndPerDecisionWeightedConverge) {
   Eigen::VectorXd log_w(n), ret(n);
   std::vector<Eigen::VectorXd> prefix, rewards;
   for (int i = 0; i < n; ++i) {
-    const env::Episode ep = rollout(e, b, m, rng);
+    const core::Episode ep = rollout(e, b, m, rng);
     log_w(i) = t.logProbEpisode(ep) - b.logProbEpisode(ep);
     ret(i) = ep.meanReward();
     prefix.push_back(prefixLogRatios(t.stepLogProbs(ep), b.stepLogProbs(ep)));
@@ -202,7 +202,7 @@ TEST(Estimators, SheltonMultiPolicyConverges) {
   int i = 0;
   for (const auto& b : behaviours) {
     for (int k = 0; k < per; ++k, ++i) {
-      const env::Episode ep = rollout(e, b, m, rng);
+      const core::Episode ep = rollout(e, b, m, rng);
       Eigen::VectorXd lb(Eigen::Index(behaviours.size()));
       std::vector<Eigen::VectorXd> steps;
       for (std::size_t j = 0; j < behaviours.size(); ++j) {

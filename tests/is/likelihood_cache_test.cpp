@@ -11,17 +11,17 @@ namespace crawler::is {
 namespace {
 
 using policy::GaussianPolicy;
-using policy::Rng;
+using core::Rng;
 
 const policy::PolicyShape kShape{2, 2};
 
 Eigen::VectorXd randomTheta(Rng& rng, double scale) {
   Eigen::VectorXd t(kShape.parameterCount());
-  for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = scale * policy::standardNormal(rng);
+  for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = scale * core::standardNormal(rng);
   return t;
 }
 
-env::Episode rollout(env::Env& e, const Eigen::VectorXd& theta, int m, Rng& rng) {
+core::Episode rollout(env::Env& e, const Eigen::VectorXd& theta, int m, Rng& rng) {
   return testing::rollout(e, GaussianPolicy(kShape, theta), m, rng);
 }
 
@@ -41,7 +41,7 @@ TEST(LikelihoodCache, UpdatesMatchFullRecomputationAfterManyReplacements) {
   Rng rng(21);
   const int n = 12, m = 20;
   std::vector<Eigen::VectorXd> thetas;
-  std::vector<env::Episode> eps;
+  std::vector<core::Episode> eps;
   for (int j = 0; j < n; ++j) {
     thetas.push_back(randomTheta(rng, 1.0));
     eps.push_back(rollout(e, thetas.back(), m, rng));
@@ -50,7 +50,7 @@ TEST(LikelihoodCache, UpdatesMatchFullRecomputationAfterManyReplacements) {
   c.reset(thetas, eps);
   expectMatchesRecomputation(c);
   for (int k = 0; k < 500; ++k) {
-    const int slot = static_cast<int>(policy::uniformIndex(rng, n));
+    const int slot = static_cast<int>(core::uniformIndex(rng, n));
     // mixed scales: near-deterministic policies (sigma -> 0.1) make rows span hundreds of nats
     const double scale = (k % 7 == 0) ? 8.0 : 1.0;
     const Eigen::VectorXd t = randomTheta(rng, scale);
@@ -66,7 +66,7 @@ TEST(LikelihoodCache, RemovingDominantTermsStaysAccurate) {
   Rng rng(22);
   const int n = 6, m = 20;
   std::vector<Eigen::VectorXd> thetas;
-  std::vector<env::Episode> eps;
+  std::vector<core::Episode> eps;
   for (int j = 0; j < n; ++j) {
     thetas.push_back(randomTheta(rng, 0.5));
     eps.push_back(rollout(e, thetas.back(), m, rng));
@@ -90,7 +90,7 @@ TEST(LikelihoodCache, SheltonOfAMemberEqualsItsColumn) {
   Rng rng(23);
   const int n = 8, m = 10;
   std::vector<Eigen::VectorXd> thetas;
-  std::vector<env::Episode> eps;
+  std::vector<core::Episode> eps;
   for (int j = 0; j < n; ++j) {
     thetas.push_back(randomTheta(rng, 1.0));
     eps.push_back(rollout(e, thetas.back(), m, rng));
@@ -111,7 +111,7 @@ TEST(LikelihoodCache, StateRestoreContinuesIdentically) {
   Rng rng(24);
   const int n = 5, m = 10;
   std::vector<Eigen::VectorXd> thetas;
-  std::vector<env::Episode> eps;
+  std::vector<core::Episode> eps;
   for (int j = 0; j < n; ++j) {
     thetas.push_back(randomTheta(rng, 1.0));
     eps.push_back(rollout(e, thetas.back(), m, rng));
@@ -126,7 +126,7 @@ TEST(LikelihoodCache, StateRestoreContinuesIdentically) {
   b.restore(a.state());
   for (int k = 0; k < 20; ++k) {
     const Eigen::VectorXd t = randomTheta(rng, 2.0);
-    const env::Episode ep = rollout(e, t, m, rng);
+    const core::Episode ep = rollout(e, t, m, rng);
     a.replace(k % n, t, ep);
     b.replace(k % n, t, ep);
     for (int i = 0; i < n; ++i) ASSERT_EQ(a.logMixture(i), b.logMixture(i));

@@ -15,19 +15,19 @@ namespace crawler::is {
 namespace {
 
 using policy::GaussianPolicy;
-using policy::Rng;
+using core::Rng;
 using testing::rollout;
 
 Eigen::VectorXd randomTheta(const policy::PolicyShape& s, Rng& rng, double scale) {
   Eigen::VectorXd t(s.parameterCount());
-  for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = scale * policy::standardNormal(rng);
+  for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = scale * core::standardNormal(rng);
   return t;
 }
 
 LikelihoodCache makePool(env::Env& e, const policy::PolicyShape& shape, int n, int m,
                          double scale, Rng& rng) {
   std::vector<Eigen::VectorXd> thetas;
-  std::vector<env::Episode> eps;
+  std::vector<core::Episode> eps;
   for (int j = 0; j < n; ++j) {
     thetas.push_back(randomTheta(shape, rng, scale));
     eps.push_back(rollout(e, GaussianPolicy(shape, thetas.back()), m, rng));
@@ -80,7 +80,7 @@ TEST(PerDecisionMixture, EqualPoliciesGiveThePlainMean) {
   Rng rng(32);
   const Eigen::VectorXd theta = randomTheta(shape, rng, 1.0);
   std::vector<Eigen::VectorXd> thetas(6, theta);
-  std::vector<env::Episode> eps;
+  std::vector<core::Episode> eps;
   double sum = 0.0;
   for (int j = 0; j < 6; ++j) {
     eps.push_back(rollout(e, GaussianPolicy(shape, theta), 15, rng));

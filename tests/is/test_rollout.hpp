@@ -3,14 +3,14 @@
 #pragma once
 
 #include "crawler/env/env.hpp"
-#include "crawler/env/episode.hpp"
+#include "crawler/core/episode.hpp"
 #include "crawler/policy/gaussian_policy.hpp"
 
 namespace crawler::is::testing {
 
-inline env::Episode rollout(env::Env& e, const policy::GaussianPolicy& p, int m,
-                            policy::Rng& rng) {
-  env::Episode ep;
+inline core::Episode rollout(env::Env& e, const policy::GaussianPolicy& p, int m,
+                            core::Rng& rng) {
+  core::Episode ep;
   ep.observations.resize(e.spaces().observation.size(), m);
   ep.actions.resize(e.spaces().action.size(), m);
   ep.rewards.resize(m);

@@ -37,10 +37,10 @@ TEST(Checkpoint, RoundTripIsBitExact) {
   Eigen::MatrixXd m(2, 3);
   m << 1, 2, 3, 4, 5, 6;
   w.mat(m);
-  policy::Rng rng(77);
+  core::Rng rng(77);
   rng.discard(13);
   w.rng(rng);
-  env::Episode e;
+  core::Episode e;
   e.observations = Eigen::MatrixXd::Random(3, 4);
   e.actions = Eigen::MatrixXd::Random(2, 4);
   e.rewards = Eigen::VectorXd::Random(4);
@@ -58,10 +58,10 @@ TEST(Checkpoint, RoundTripIsBitExact) {
   EXPECT_EQ(r.str(), "hello");
   EXPECT_EQ(r.vec(), v);
   EXPECT_EQ(r.mat(), m);
-  policy::Rng back;
+  core::Rng back;
   r.rng(back);
   EXPECT_EQ(back(), rng());
-  const env::Episode e2 = r.episode();
+  const core::Episode e2 = r.episode();
   EXPECT_EQ(e2.observations, e.observations);
   EXPECT_EQ(e2.actions, e.actions);
   EXPECT_EQ(e2.rewards, e.rewards);

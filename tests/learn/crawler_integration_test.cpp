@@ -15,7 +15,7 @@ namespace {
 // True value of a policy: mean of `episodes` 20-step episode values on a separate stream.
 double trueValue(env::Env& e, const policy::PolicyShape& shape, const Eigen::VectorXd& theta,
                  int episodes, std::uint64_t seed) {
-  policy::Rng rng(seed);
+  core::Rng rng(seed);
   const policy::GaussianPolicy p(shape, theta);
   return runEpisodes(e, p, episodes, 20, rng).mean();
 }

@@ -26,16 +26,16 @@ class FaultyEnv : public env::ToyCrawlerEnv {
 TEST(Rollout, RecordsObservationsActionsRewards) {
   env::ToyCrawlerEnv e;
   const policy::GaussianPolicy p({2, 2}, Eigen::VectorXd::Zero(10));
-  policy::Rng rng(3);
-  const env::Episode ep = runEpisode(e, p, 20, 99, rng);
+  core::Rng rng(3);
+  const core::Episode ep = runEpisode(e, p, 20, 99, rng);
   ASSERT_EQ(ep.length(), 20);
   EXPECT_EQ(ep.observations.cols(), 20);
   EXPECT_EQ(ep.actions.rows(), 2);
   EXPECT_FALSE(ep.faulted);
   // the state of the toy crawler is the previous action
   for (int t = 1; t < 20; ++t) EXPECT_EQ(ep.observations.col(t), ep.actions.col(t - 1));
-  policy::Rng rng2(3);
-  const env::Episode again = runEpisode(e, p, 20, 99, rng2);
+  core::Rng rng2(3);
+  const core::Episode again = runEpisode(e, p, 20, 99, rng2);
   EXPECT_EQ(again.actions, ep.actions);
   EXPECT_EQ(again.rewards, ep.rewards);
 }
@@ -43,8 +43,8 @@ TEST(Rollout, RecordsObservationsActionsRewards) {
 TEST(Rollout, FaultEndsTheEpisodeEarly) {
   FaultyEnv e;
   const policy::GaussianPolicy p({2, 2}, Eigen::VectorXd::Zero(10));
-  policy::Rng rng(4);
-  const env::Episode ep = runEpisode(e, p, 20, 1, rng);
+  core::Rng rng(4);
+  const core::Episode ep = runEpisode(e, p, 20, 1, rng);
   EXPECT_TRUE(ep.faulted);
   EXPECT_EQ(ep.length(), 3);
   EXPECT_EQ(ep.actions.cols(), 3);
@@ -53,7 +53,7 @@ TEST(Rollout, FaultEndsTheEpisodeEarly) {
 TEST(Rollout, ShapeMismatchIsAnError) {
   env::ToyCrawlerEnv e;
   const policy::GaussianPolicy p({3, 2}, Eigen::VectorXd::Zero(14));
-  policy::Rng rng(5);
+  core::Rng rng(5);
   EXPECT_THROW(runEpisode(e, p, 5, 1, rng), std::invalid_argument);
 }
 

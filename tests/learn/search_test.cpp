@@ -14,10 +14,10 @@ namespace {
 
 // -|x - c|^2 plus N(0, noise^2), one "env step" per call (ten in the final pass).
 SearchObjective noisyQuadratic(const Eigen::VectorXd& c, double noise) {
-  return [c, noise](const Eigen::VectorXd& x, policy::Rng& rng, std::uint64_t& steps, bool fin) {
+  return [c, noise](const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps, bool fin) {
     const int n = fin ? 10 : 1;
     double v = 0.0;
-    for (int k = 0; k < n; ++k) v += -(x - c).squaredNorm() + noise * policy::standardNormal(rng);
+    for (int k = 0; k < n; ++k) v += -(x - c).squaredNorm() + noise * core::standardNormal(rng);
     steps += static_cast<std::uint64_t>(n);
     return v / n;
   };
@@ -59,7 +59,7 @@ TEST(Cem, BoxBoundsHold) {
   cfg.init_stddev = 0.3;
   const Eigen::VectorXd c(Eigen::Vector2d(1.5, 0.25));  // first optimum outside the box
   std::uint64_t outside = 0;
-  const SearchObjective f = [&](const Eigen::VectorXd& x, policy::Rng& rng, std::uint64_t& steps,
+  const SearchObjective f = [&](const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps,
                                 bool fin) {
     if (x.minCoeff() < 0.0 || x.maxCoeff() > 1.0) ++outside;
     return noisyQuadratic(c, 0.0)(x, rng, steps, fin);
@@ -86,7 +86,7 @@ TEST(GaitEpisodes, WithoutNoiseTheyAreTheGaitRunWithNoiseTheyVary) {
   const env::KeyframeGait gait({Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1), Eigen::Vector2d(0, 1),
                                 Eigen::Vector2d(0, 0)});
   const double exact = env::runGait(e, gait, 40, 5).mean_reward;
-  policy::Rng rng(5);
+  core::Rng rng(5);
   // the toy env's reset state comes from the seed, so compare runs from the same reset
   const GaitValues v = runGaitEpisodes(e, gait, 3, 40, 0.0, rng);
   ASSERT_EQ(v.values.size(), 3u);
@@ -108,7 +108,7 @@ TEST(GaitSearch, FindsTheToyCrawlersBestCycle) {
   cfg.upper = 1.0;
   cfg.init_stddev = 0.3;
   cfg.extra_stddev = 0.05;
-  const SearchObjective f = [&](const Eigen::VectorXd& x, policy::Rng& rng, std::uint64_t& steps,
+  const SearchObjective f = [&](const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps,
                                 bool) {
     const GaitValues v = runGaitEpisodes(e, gaitFromVector(x, 2), 2, 20, 0.0, rng);
     steps += v.env_steps;
@@ -125,7 +125,7 @@ TEST(PolicySearch, LearnsTheToyCrawler) {
   const policy::PolicyShape shape{2, 2};
   CemConfig cfg;
   cfg.init_stddev = 5.0;
-  const SearchObjective f = [&](const Eigen::VectorXd& x, policy::Rng& rng, std::uint64_t& steps,
+  const SearchObjective f = [&](const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps,
                                 bool fin) {
     const EpisodeValues v = runEpisodes(e, policy::GaussianPolicy(shape, x), fin ? 50 : 5, 20, rng);
     steps += v.env_steps;

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "crawler/policy/random.hpp"
+#include "crawler/core/random.hpp"
 
 namespace crawler::env {
 namespace {
@@ -14,11 +14,11 @@ TEST(ToyEnv, TargetRewardAndExpectedReward) {
   EXPECT_DOUBLE_EQ(e.step(Eigen::Vector2d(0.8, 0.1)).reward, 1.0);
   EXPECT_DOUBLE_EQ(e.step(Eigen::Vector2d(0.0, 0.1)).reward, 1.0 - 0.64 / 2);
   // Monte Carlo of uniform actions: mean 0.5, variance 1/12 per dimension
-  policy::Rng rng(1);
+  core::Rng rng(1);
   double s = 0.0;
   const int n = 200000;
   for (int i = 0; i < n; ++i)
-    s += e.reward(Eigen::Vector2d(policy::uniform01(rng), policy::uniform01(rng)));
+    s += e.reward(Eigen::Vector2d(core::uniform01(rng), core::uniform01(rng)));
   const double truth =
       e.expectedReward(Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d::Constant(1.0 / 12));
   EXPECT_NEAR(s / n, truth, 0.002);

@@ -9,9 +9,9 @@
 namespace crawler::policy {
 namespace {
 
-Eigen::VectorXd randomTheta(int p, Rng& rng, double scale = 1.0) {
+Eigen::VectorXd randomTheta(int p, core::Rng& rng, double scale = 1.0) {
   Eigen::VectorXd t(p);
-  for (int k = 0; k < p; ++k) t(k) = scale * standardNormal(rng);
+  for (int k = 0; k < p; ++k) t(k) = scale * core::standardNormal(rng);
   return t;
 }
 
@@ -43,14 +43,14 @@ TEST(GaussianPolicy, MeanAndSigmaFollowThePaper) {
 }
 
 TEST(GaussianPolicy, GradientMatchesFiniteDifferences) {
-  Rng rng(5);
+  core::Rng rng(5);
   const PolicyShape shape{3, 2};
   const double h = 1e-6;
   for (int trial = 0; trial < 10; ++trial) {
     const Eigen::VectorXd theta = randomTheta(shape.parameterCount(), rng, 1.5);
     const GaussianPolicy p(shape, theta);
     Eigen::VectorXd x(3);
-    x << uniform01(rng), uniform01(rng), trial % 2;
+    x << core::uniform01(rng), core::uniform01(rng), trial % 2;
     const Eigen::VectorXd a = p.sample(x, rng);
     const Eigen::VectorXd g = p.gradLogProb(x, a);
     for (int k = 0; k < shape.parameterCount(); ++k) {
@@ -66,10 +66,10 @@ TEST(GaussianPolicy, GradientMatchesFiniteDifferences) {
 }
 
 TEST(GaussianPolicy, EpisodeLogProbIsTheSumOfSteps) {
-  Rng rng(6);
+  core::Rng rng(6);
   const PolicyShape shape{2, 3};
   const GaussianPolicy p(shape, randomTheta(shape.parameterCount(), rng));
-  env::Episode e;
+  core::Episode e;
   const int m = 9;
   e.observations.resize(2, m);
   e.actions.resize(3, m);
@@ -77,7 +77,7 @@ TEST(GaussianPolicy, EpisodeLogProbIsTheSumOfSteps) {
   double total = 0.0;
   for (int t = 0; t < m; ++t) {
     Eigen::VectorXd x(2);
-    x << uniform01(rng), uniform01(rng);
+    x << core::uniform01(rng), core::uniform01(rng);
     const Eigen::VectorXd a = p.sample(x, rng);
     e.observations.col(t) = x;
     e.actions.col(t) = a;
@@ -88,7 +88,7 @@ TEST(GaussianPolicy, EpisodeLogProbIsTheSumOfSteps) {
 }
 
 TEST(GaussianPolicy, SamplesHaveTheTruncatedMean) {
-  Rng rng(8);
+  core::Rng rng(8);
   const PolicyShape shape{1, 2};
   Eigen::VectorXd theta(6);
   theta << 2.0, -1.0, -3.0, 0.5, 1.0, 0.0;  // mu_0 high, sigma_0 large; mu_1 mid, sigma_1 ~0.6
@@ -107,9 +107,9 @@ TEST(GaussianPolicy, SamplesHaveTheTruncatedMean) {
 
 TEST(GaussianPolicy, SameSeedSameActions) {
   const PolicyShape shape{3, 2};
-  Rng r0(99);
+  core::Rng r0(99);
   const GaussianPolicy p(shape, randomTheta(14, r0));
-  Rng a(1), b(1);
+  core::Rng a(1), b(1);
   const Eigen::VectorXd x = Eigen::VectorXd::Constant(3, 0.3);
   for (int i = 0; i < 50; ++i) EXPECT_EQ(p.sample(x, a), p.sample(x, b));
 }

@@ -125,7 +125,7 @@ double ksStatistic(std::vector<double> x, double mu, double sigma) {
 }
 
 TEST(TruncatedNormal, ResamplingSamplerPassesKolmogorovSmirnov) {
-  Rng rng(11);
+  core::Rng rng(11);
   const int n = 10000;
   for (double mu : {0.05, 0.5, 0.97}) {
     for (double sigma : {0.1, 0.6, 1.1}) {
@@ -146,7 +146,7 @@ TEST(TruncatedNormal, ResamplingSamplerPassesKolmogorovSmirnov) {
 }
 
 TEST(TruncatedNormal, InverseCdfFallbackPassesKolmogorovSmirnovInTails) {
-  Rng rng(12);
+  core::Rng rng(12);
   const int n = 10000;
   // (mu, sigma): centre, lower tail, deep upper tail where resampling would never succeed
   for (auto [mu, sigma] :

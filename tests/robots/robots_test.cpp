@@ -88,7 +88,7 @@ TEST_P(ShippedRobot, ShippedGaitCrawlsForward) {
 // Mean value of `episodes` 20-step episodes of a policy, on its own stream.
 double trueValue(Env& e, const policy::PolicyShape& shape, const Eigen::VectorXd& theta,
                  int episodes, std::uint64_t seed) {
-  policy::Rng rng(seed);
+  core::Rng rng(seed);
   const policy::GaussianPolicy p(shape, theta);
   return learn::runEpisodes(e, p, episodes, 20, rng).mean();
 }

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-namespace crawler::env {
+namespace crawler::core {
 
 struct Episode {
   Eigen::MatrixXd observations;  // observation before each decision (S x M)
@@ -18,4 +18,4 @@ struct Episode {
   double meanReward() const { return length() > 0 ? rewards.mean() : 0.0; }
 };
 
-}  // namespace crawler::env
+}  // namespace crawler::core

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <random>
 
-namespace crawler::policy {
+namespace crawler::core {
 
 using Rng = std::mt19937_64;
 
@@ -45,4 +45,23 @@ inline std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t stream) {
   return z ^ (z >> 31);
 }
 
-}  // namespace crawler::policy
+// The named random streams: Rng(mixSeed(user_seed, stream)). Each consumer of randomness has
+// its own stream, so adding draws to one never shifts another's. The values are fixed forever:
+// changing one changes every result that depends on it. (Experiment trial k of a method uses the
+// learner seed mixSeed(experiment seed, k), a derivation rather than a stream.)
+namespace stream {
+constexpr std::uint64_t kLearner = 0;            // a learner's own draws: initial population,
+                                                 // parents, crossover, reset seeds, actions
+constexpr std::uint64_t kEvaluation = 1;         // a learner's evaluation episodes
+constexpr std::uint64_t kGaitNoise = 0;          // `crawler gait --noise`: noisy episodes
+constexpr std::uint64_t kSearchCandidates = 1;   // policy search: candidate parameters
+constexpr std::uint64_t kSearchEpisodes = 2;     // policy search: its valuation episodes
+constexpr std::uint64_t kSearchCheck = 3;        // `crawler search`: the re-valuation episodes
+constexpr std::uint64_t kRender = 7;             // `crawler render`: reset seed, sampled actions
+constexpr std::uint64_t kEvalCommand = 0xE7A1;   // `crawler eval`: reset seeds, action noise
+constexpr std::uint64_t kRandomReference = 7001;   // experiment: the random-policy reference
+constexpr std::uint64_t kFigure6 = 7002;           // experiment: Figure 6's real episodes
+constexpr std::uint64_t kCeilingReference = 7003;  // experiment: the class ceiling's reference
+}  // namespace stream
+
+}  // namespace crawler::core

@@ -1,4 +1,4 @@
-#include "crawler/policy/random.hpp"
+#include "crawler/core/random.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,13 @@
 
 #include <gtest/gtest.h>
 
-#include "crawler/policy/truncated_normal.hpp"
-
-namespace crawler::policy {
+namespace crawler::core {
 namespace {
+
+// Standard normal CDF (the test's own, so core's test needs no other module).
+double normalCdf(double z) {
+  return 0.5 * std::erfc(-z / std::sqrt(2.0));
+}
 
 TEST(Random, StandardNormalMoments) {
   Rng rng(0);  // seed 0 is an ordinary seed
@@ -82,4 +85,4 @@ TEST(Random, MixSeedSeparatesStreams) {
 }
 
 }  // namespace
-}  // namespace crawler::policy
+}  // namespace crawler::core
