@@ -8,6 +8,7 @@
 
 #include <csignal>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,8 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <variant>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +25,7 @@
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/env/toy_env.hpp"
 #include "crawler/learn/curve.hpp"
+#include "crawler/io/settings_json.hpp"
 #include "crawler/learn/learner.hpp"
 #include "policy_file.hpp"
 
@@ -36,38 +40,73 @@ struct TrainOptions {
   std::string urdf;
   bool toy = false;
   std::string method = "ga-is";
-  std::string estimator = "shelton";
-  int episode_steps = 20;
   std::uint64_t steps = 0;
   std::uint64_t seed = 0;
   std::string out;
   bool resume = false;
   bool force = false;
-  int population = 30;
-  int children = 10;
   std::uint64_t eval_every = 1000;
   int eval_episodes = 10;
   int eval_steps = 20;
-  double sga_rate = learn::SgaConfig{}.learning_rate;
-  double init_stddev = learn::GaConfig{}.init_stddev;
   bool quiet = false;
+  // The methods' settings (learn/settings.hpp): one flag per setting name, the union over the
+  // methods; the value as given (empty: the method's default).
+  struct SettingFlag {
+    std::string name;  // the setting's name (the flag is --name with '-' for '_')
+    std::string value;
+    CLI::Option* option = nullptr;
+  };
+  std::vector<SettingFlag> settings;
 };
 
+std::string flagOf(const std::string& setting) {
+  std::string f = "--" + setting;
+  for (char& c : f)
+    if (c == '_') c = '-';
+  return f;
+}
+
 learn::LearnerConfig configFrom(const TrainOptions& o) {
-  learn::LearnerConfig c;
-  c.method = learn::parseMethod(o.method);
-  c.ga.population = o.population;
-  c.ga.children = o.children;
-  c.ga.episode_steps = o.episode_steps;
-  c.ga.estimator = learn::parseEstimator(o.estimator);
-  c.sga.episode_steps = o.episode_steps;
-  c.sga.learning_rate = o.sga_rate;
-  c.ga.init_stddev = c.sga.init_stddev = o.init_stddev;
+  learn::LearnerConfig c(o.method);
+  std::vector<std::string> own;
+  for (const learn::Setting& s : learn::listSettings(c.settings())) own.push_back(s.spec.name);
+  for (const TrainOptions::SettingFlag& f : o.settings) {
+    if (f.option->count() == 0 && f.value.empty()) continue;
+    if (std::find(own.begin(), own.end(), f.name) == own.end()) {
+      std::string list;
+      for (const std::string& n : own) list += (list.empty() ? "" : ", ") + flagOf(n);
+      throw InputError(flagOf(f.name) + " is not a setting of --method " + o.method + " (its " +
+                       "settings: " + list + ")");
+    }
+    try {
+      learn::assignSettingText(c.settings(), f.name, f.value);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(flagOf(f.name) + ": " + e.what());
+    }
+  }
   c.eval.every = o.eval_every;
   c.eval.episodes = o.eval_episodes;
   c.eval.episode_steps = o.eval_steps;
   c.validate();
   return c;
+}
+
+// What makes the first iteration smaller: " or a smaller --population / --episode-steps".
+std::string smallerFirstIteration(const learn::LearnerConfig& c) {
+  std::string flags;
+  for (const learn::Setting& s : learn::listSettings(c.settings()))
+    for (const char* name : {"population", "episode_steps"})
+      if (std::string(s.spec.name) == name) flags += (flags.empty() ? "" : " / ") + flagOf(name);
+  return flags.empty() ? std::string() : " or a smaller " + flags;
+}
+
+// options.toml shows the effective value of every setting of the method (its default when not
+// given); the other methods' settings stay "(not set)".
+void showEffectiveSettings(const TrainOptions& o, const learn::LearnerConfig& c) {
+  for (const learn::Setting& s : learn::listSettings(c.settings()))
+    for (const TrainOptions::SettingFlag& f : o.settings)
+      if (f.name == s.spec.name && f.option->count() == 0)
+        f.option->default_str(learn::settingText(s.value));
 }
 
 std::string fmt(double v, const char* f = "%.4f") {
@@ -123,7 +162,7 @@ class ProgressLine {
         "steps %llu/%llu (%.0f%%)  %s %llu  best(own) %s  eval %s %s  %s elapsed  ETA %s",
         static_cast<unsigned long long>(steps), static_cast<unsigned long long>(budget_),
         std::min(100.0, 100.0 * static_cast<double>(steps) / static_cast<double>(budget_)),
-        l.method() == learn::Method::Sga ? "episode" : "gen",
+        l.method().iteration == "generation" ? "gen" : l.method().iteration.c_str(),
         static_cast<unsigned long long>(l.iterations()),
         std::isfinite(best) ? fmt(best).c_str() : "-", fmt(last_eval).c_str(), unit_,
         clockTime(elapsed).c_str(), eta.c_str());
@@ -156,19 +195,19 @@ class ProgressLine {
 // "--population 30 in the checkpoint, 40 now; --seed 0 in the checkpoint, 1 now".
 std::string configDifferences(const learn::Learner& saved, const learn::LearnerConfig& now,
                               std::uint64_t seed) {
-  // JSON pointer -> the flag that sets it
-  const std::pair<const char*, const char*> flags[] = {
-      {"/method", "--method"},          {"/ga/population", "--population"},
-      {"/ga/children", "--children"},   {"/ga/episode_steps", "--episode-steps"},
-      {"/ga/init_stddev", "--init-stddev"}, {"/ga/estimator", "--estimator"},
-      {"/sga/learning_rate", "--sga-rate"}, {"/eval/every", "--eval-every"},
-      {"/eval/episodes", "--eval-episodes"}, {"/eval/episode_steps", "--eval-steps"}};
+  // JSON pointer -> the flag that sets it (settings: /settings/NAME -> --NAME)
+  const std::pair<const char*, const char*> flags[] = {{"/method", "--method"},
+                                                       {"/eval/every", "--eval-every"},
+                                                       {"/eval/episodes", "--eval-episodes"},
+                                                       {"/eval/episode_steps", "--eval-steps"}};
   std::string out;
   auto add = [&](const std::string& name, const std::string& then, const std::string& given) {
     out += (out.empty() ? "" : "; ") + name + " " + then + " in the checkpoint, " + given + " now";
   };
   for (const io::ConfigDifference& d : io::configDifferences(saved.config(), now)) {
-    std::string flag = d.pointer;  // a field no flag sets: named as in policy.json's "config"
+    std::string flag = d.pointer;
+    const std::string prefix = "/settings/";
+    if (d.pointer.compare(0, prefix.size(), prefix) == 0) flag = flagOf(d.pointer.substr(prefix.size()));
     for (const auto& [pointer, name] : flags)
       if (d.pointer == pointer) flag = name;
     add(flag, d.a, d.b);
@@ -187,9 +226,7 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
     throw InputError("--steps " + std::to_string(o.steps) + " does not cover " +
                      learn::describeFirstIteration(config) + ": give --steps >= " +
                      std::to_string(learn::firstIterationSteps(config)) +
-                     (config.method == learn::Method::Sga
-                          ? std::string(" or a smaller --episode-steps")
-                          : std::string(" or a smaller --population / --episode-steps")));
+                     smallerFirstIteration(config));
 
   std::unique_ptr<env::Env> env;
   if (o.toy) {
@@ -248,11 +285,12 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
     learner = learn::makeLearner(config, shape, o.seed);
     prepareOutputFolder(o.out, "train", true, false, o.force);
   }
+  showEffectiveSettings(o, config);
   writeOptionsFile(dir, cmd);
 
   if (!o.quiet)
     std::printf("train %s on %s, seed %llu, budget %llu env steps -> %s\n",
-                learn::toString(config.method), env->describe().c_str(),
+                config.method().c_str(), env->describe().c_str(),
                 static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.steps),
                 dir.string().c_str());
   auto saveAll = [&] {
@@ -309,6 +347,43 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
 
 }  // namespace
 
+// One flag per setting name over all methods, its help naming the methods that have it and
+// their defaults; checked as the setting is (range, choices) when given.
+void addSettingFlags(CLI::App& cmd, TrainOptions& o) {
+  struct Seen {
+    learn::Setting setting;
+    std::string defaults;  // "ga-is 30, naive-ga 30"
+  };
+  std::vector<Seen> seen;
+  for (const learn::MethodInfo& m : learn::methods())
+    for (const learn::Setting& s : learn::listSettings(*m.defaults())) {
+      auto it = std::find_if(seen.begin(), seen.end(), [&](const Seen& x) {
+        return std::string(x.setting.spec.name) == s.spec.name;
+      });
+      const std::string d = m.name + " " + learn::settingText(s.value);
+      if (it == seen.end())
+        seen.push_back({s, d});
+      else
+        it->defaults += ", " + d;
+    }
+  o.settings.reserve(seen.size());  // the options keep pointers into it
+  for (const Seen& x : seen) {
+    o.settings.push_back({x.setting.spec.name, "", nullptr});
+    TrainOptions::SettingFlag& f = o.settings.back();
+    const learn::SettingSpec& spec = x.setting.spec;
+    CLI::Option* opt = cmd.add_option(flagOf(spec.name), f.value,
+                                      std::string(spec.help) + " [default: " + x.defaults + "]");
+    if (std::holds_alternative<std::string>(x.setting.value)) {
+      opt->type_name("TEXT");
+      if (!spec.choices.empty()) opt->check(CLI::IsMember(spec.choices));
+    } else {
+      opt->type_name(std::holds_alternative<int>(x.setting.value) ? "INT" : "FLOAT");
+      opt->check(inRange(spec.min, spec.max));
+    }
+    f.option = opt;
+  }
+}
+
 void addTrainCommand(CLI::App& app) {
   auto* cmd =
       app.add_subcommand("train",
@@ -319,16 +394,7 @@ void addTrainCommand(CLI::App& app) {
       ->transform(dataFile());
   cmd->add_flag("--toy", o->toy, "train on the analytic toy crawler instead of a URDF (testing)");
   cmd->add_option("--method", o->method, "learning method")
-      ->check(CLI::IsMember({"ga-is", "naive-ga", "sga"}))
-      ->capture_default_str();
-  cmd->add_option("--estimator", o->estimator,
-                  "GA-IS valuation: shelton (whole-episode weights, the paper) or per-decision "
-                  "(step-prefix weights)")
-      ->check(CLI::IsMember({"shelton", "per-decision"}))
-      ->capture_default_str();
-  cmd->add_option("--episode-steps", o->episode_steps,
-                  "M: steps per training episode (20 = paper; naive-GA-2 uses 600)")
-      ->check(inRange(1, 1000000))
+      ->check(CLI::IsMember(learn::methodNames()))
       ->capture_default_str();
   cmd->add_option("--steps", o->steps, "budget of charged env steps")
       ->required()
@@ -342,12 +408,6 @@ void addTrainCommand(CLI::App& app) {
                 "was started: its options.toml)")
       ->configurable(false);  // an action, not a setting: options.toml repeats the whole run
   addForceFlag(*cmd, o->force);
-  cmd->add_option("--population", o->population, "N: GA population")
-      ->check(inRange(3, 100000))
-      ->capture_default_str();
-  cmd->add_option("--children", o->children, "C: children per generation")
-      ->check(inRange(1, 100000))
-      ->capture_default_str();
   cmd->add_option("--eval-every", o->eval_every, "env steps between evaluation records")
       ->check(inRange(1, 1099511627776.0))
       ->capture_default_str();
@@ -357,14 +417,7 @@ void addTrainCommand(CLI::App& app) {
   cmd->add_option("--eval-steps", o->eval_steps, "steps per evaluation episode")
       ->check(inRange(1, 1000000))
       ->capture_default_str();
-  cmd->add_option("--init-stddev", o->init_stddev,
-                  "initial policy parameters ~ N(0, s^2) each (population, or SGA's start)")
-      ->capture_default_str()
-      ->check(inRange(0.0, 100.0));
-  cmd->add_option("--sga-rate", o->sga_rate,
-                  "SGA learning rate (0.01 measured best on the default crawler; 0.1 on the toy task)")
-      ->capture_default_str()
-      ->check(inRange(1e-12, 1e6));
+  addSettingFlags(*cmd, *o);
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o, cmd] { runTrain(*o, *cmd); });
 }

@@ -8,6 +8,7 @@
 #include "crawler/core/input_file.hpp"
 
 #include "crawler/experiment/experiment.hpp"
+#include "crawler/io/settings_json.hpp"
 
 namespace crawler::experiment {
 namespace {
@@ -94,73 +95,6 @@ policy::GaussianPolicy loadCeilingPolicy(const std::string& path, const policy::
   } catch (const std::invalid_argument& e) {
     fail(path, e.what());
   }
-}
-
-learn::LearnerConfig methodFromJson(const std::string& where, const json& j) {
-  onlyKeys(where, j,
-           {"method", "episode_steps", "population", "children", "init_stddev", "undx_alpha",
-            "undx_beta", "sga_rate", "sga_trace_decay", "sga_baseline_rate",
-            "sga_max_update_norm", "estimator"});
-  learn::LearnerConfig c;
-  std::string method;
-  get(where, j, "method", method);
-  if (method.empty()) fail(where, "needs \"method\" (ga-is, naive-ga or sga)");
-  try {
-    c.method = learn::parseMethod(method);
-  } catch (const std::invalid_argument& e) {
-    fail(where, e.what());
-  }
-  int m = -1;
-  get(where, j, "episode_steps", m);
-  if (m != -1) c.ga.episode_steps = c.sga.episode_steps = m;
-  get(where, j, "population", c.ga.population);
-  get(where, j, "children", c.ga.children);
-  double init = std::nan("");
-  get(where, j, "init_stddev", init);
-  if (!std::isnan(init)) c.ga.init_stddev = c.sga.init_stddev = init;
-  get(where, j, "undx_alpha", c.ga.undx.alpha);
-  get(where, j, "undx_beta", c.ga.undx.beta);
-  std::string estimator;
-  get(where, j, "estimator", estimator);
-  if (!estimator.empty()) {
-    try {
-      c.ga.estimator = learn::parseEstimator(estimator);
-    } catch (const std::invalid_argument& e) {
-      fail(where, e.what());
-    }
-  }
-  get(where, j, "sga_rate", c.sga.learning_rate);
-  get(where, j, "sga_trace_decay", c.sga.trace_decay);
-  get(where, j, "sga_baseline_rate", c.sga.baseline_rate);
-  get(where, j, "sga_max_update_norm", c.sga.max_update_norm);
-  try {
-    c.validate();
-  } catch (const std::invalid_argument& e) {
-    fail(where, e.what());
-  }
-  return c;
-}
-
-json methodToJson(const learn::LearnerConfig& c) {
-  json j;
-  j["method"] = learn::toString(c.method);
-  if (c.method == learn::Method::Sga) {
-    j["episode_steps"] = c.sga.episode_steps;
-    j["init_stddev"] = c.sga.init_stddev;
-    j["sga_rate"] = c.sga.learning_rate;
-    j["sga_trace_decay"] = c.sga.trace_decay;
-    j["sga_baseline_rate"] = c.sga.baseline_rate;
-    j["sga_max_update_norm"] = c.sga.max_update_norm;
-  } else {
-    j["episode_steps"] = c.ga.episode_steps;
-    j["population"] = c.ga.population;
-    j["children"] = c.ga.children;
-    j["init_stddev"] = c.ga.init_stddev;
-    j["undx_alpha"] = c.ga.undx.alpha;
-    j["undx_beta"] = c.ga.undx.beta;
-    if (c.method == learn::Method::GaIs) j["estimator"] = learn::toString(c.ga.estimator);
-  }
-  return j;
 }
 
 void ExperimentConfig::validate() const {
@@ -273,7 +207,8 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
   }
   if (!j.contains("methods") || !j["methods"].is_object()) fail(path, "needs \"methods\": {name: options}");
   for (auto it = j["methods"].begin(); it != j["methods"].end(); ++it)
-    c.methods.push_back({it.key(), methodFromJson(path + ": methods." + it.key(), it.value())});
+    c.methods.push_back(
+        {it.key(), io::methodFromJson(path + ": methods." + it.key(), it.value())});
   c.validate();
   return c;
 }

@@ -16,8 +16,9 @@
 
 #include "crawler/env/keyframe_gait.hpp"
 #include "crawler/experiment/plot.hpp"
+#include "crawler/io/settings_json.hpp"
 #include "crawler/learn/curve.hpp"
-#include "crawler/learn/ga_is.hpp"
+#include "crawler/learn/methods/mgg_ga.hpp"
 #include "crawler/learn/rollout.hpp"
 #include "crawler/core/random.hpp"
 #include "crawler/core/stats.hpp"
@@ -58,10 +59,13 @@ policy::PolicyShape shapeOf(const env::Env& e) {
   return policy::PolicyShape{e.spaces().observation.size(), e.spaces().action.size()};
 }
 
+// The random-policy reference draws its policies as the first method with an init_stddev
+// setting draws its initial ones (2, the default, when none has one).
 double initStddev(const ExperimentConfig& c) {
   for (const auto& m : c.methods)
-    if (m.config.method != learn::Method::Sga) return m.config.ga.init_stddev;
-  return c.methods.front().config.sga.init_stddev;
+    for (const learn::Setting& s : learn::listSettings(m.config.settings()))
+      if (std::string(s.spec.name) == "init_stddev") return std::get<double>(s.value);
+  return learn::GaSettings{}.init_stddev;
 }
 
 Reference measureReference(const ExperimentConfig& c,
@@ -103,7 +107,7 @@ const MethodSpec* gaIsMethod(const ExperimentConfig& c) {
   for (const auto& m : c.methods)
     if (m.name == "ga-is") return &m;
   for (const auto& m : c.methods)
-    if (m.config.method == learn::Method::GaIs) return &m;
+    if (m.config.method() == "ga-is") return &m;
   return nullptr;
 }
 
@@ -112,12 +116,18 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   env::CrawlerEnv e(model, c.env);
   learn::LearnerConfig lc = spec.config;
   lc.eval = c.eval;
-  learn::GaIsLearner learner(lc, shapeOf(e), core::mixSeed(c.seed, 0));  // = trial 0's seed
+  learn::Learner learner(lc, shapeOf(e), core::mixSeed(c.seed, 0));  // = trial 0's seed
   std::optional<learn::GenerationInfo> captured;
-  learner.setGenerationObserver([&](const learn::GenerationInfo& g) {
-    if (!captured && g.env_steps >= c.figure6.steps) captured = g;
+  std::uint64_t captured_steps = 0;
+  // called while the children are valued: the learner's env steps are theirs
+  learner.algorithmAs<learn::MggGa>().setGenerationObserver([&](const learn::GenerationInfo& g) {
+    if (!captured && learner.envSteps() >= c.figure6.steps) {
+      captured = g;
+      captured_steps = learner.envSteps();
+    }
   });
-  const std::uint64_t per_generation = 2 * static_cast<std::uint64_t>(lc.ga.episode_steps);
+  const int episode_steps = lc.settingsAs<learn::GaSettings>().episode_steps;
+  const std::uint64_t per_generation = 2 * static_cast<std::uint64_t>(episode_steps);
   std::uint64_t budget = c.figure6.steps;
   while (!captured) {
     budget += per_generation;
@@ -125,12 +135,12 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   }
   Figure6Data out;
   out.generation = captured->generation;
-  out.env_steps = captured->env_steps;
+  out.env_steps = captured_steps;
   core::Rng rng(core::mixSeed(c.seed, core::stream::kFigure6));
   for (std::size_t i = 0; i < captured->children.size(); ++i) {
     const policy::GaussianPolicy pol(shapeOf(e), captured->children[i]);
     const MeanStd s =
-        stats(learn::runEpisodes(e, pol, c.figure6.episodes, lc.ga.episode_steps, rng).values);
+        stats(learn::runEpisodes(e, pol, c.figure6.episodes, episode_steps, rng).values);
     out.children.push_back({captured->child_estimates[i].value, captured->child_estimates[i].ess,
                             s.mean, s.std, s.min, s.max});
   }
@@ -404,7 +414,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   // hard cap), and GA-IS adds its importance-sampling valuation to the env steps
   auto cost = [&](const Task& t) {
     if (!t.method) return 0.0;
-    return t.method->config.method == learn::Method::GaIs ? 2.0 : 1.0;
+    return t.method->config.method() == "ga-is" ? 2.0 : 1.0;
   };
   std::stable_sort(tasks.begin(), tasks.end(),
                    [&](const Task& a, const Task& b) { return cost(a) > cost(b); });
@@ -643,7 +653,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
                 {"settle_time", ec.settle_time},
                 {"servo_gain", ec.servo_gain}};
   json mj = json::object();
-  for (const auto& m : config.methods) mj[m.name] = methodToJson(m.config);
+  for (const auto& m : config.methods) mj[m.name] = io::methodToJson(m.config);
   cfg["methods"] = mj;
   summary["config"] = cfg;
   writeFileAtomic(fs::path(out) / "summary.json", summary.dump(2) + "\n");

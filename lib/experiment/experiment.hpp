@@ -60,9 +60,6 @@ ExperimentConfig loadExperimentConfig(const std::string& path);
 // mismatch included, is a one-line std::invalid_argument naming `path`.
 policy::GaussianPolicy loadCeilingPolicy(const std::string& path, const policy::PolicyShape& shape,
                                          const std::string& urdf);
-// The method options of `crawler train` as JSON keys (method, episode_steps, population, ...).
-learn::LearnerConfig methodFromJson(const std::string& where, const nlohmann::ordered_json& j);
-nlohmann::ordered_json methodToJson(const learn::LearnerConfig& c);
 
 struct RunResult {
   std::string method;

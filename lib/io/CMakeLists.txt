@@ -1,6 +1,6 @@
 find_package(nlohmann_json REQUIRED)
 # crawler_io: the policy file (policy.json) that `crawler train` writes and `eval`, `render` and
-# the Python module read, and atomic text writes.
-crawler_add_library(io policy_file.cpp)
+# the Python module read, learner configurations as JSON, and atomic text writes.
+crawler_add_library(io policy_file.cpp settings_json.cpp)
 target_link_libraries(crawler_io PUBLIC crawler_learn crawler_policy Eigen3::Eigen
-                                 PRIVATE crawler_core nlohmann_json::nlohmann_json)
+                                 nlohmann_json::nlohmann_json PRIVATE crawler_core)

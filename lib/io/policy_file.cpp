@@ -11,49 +11,12 @@
 
 #include "crawler/core/input_file.hpp"
 #include "crawler/core/output_file.hpp"
+#include "crawler/io/settings_json.hpp"
 
 namespace crawler::io {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-namespace {
-
-json configJson(const learn::LearnerConfig& c) {
-  return json{{"method", learn::toString(c.method)},
-              {"ga",
-               {{"population", c.ga.population},
-                {"children", c.ga.children},
-                {"episode_steps", c.ga.episode_steps},
-                {"undx_alpha", c.ga.undx.alpha},
-                {"undx_beta", c.ga.undx.beta},
-                {"init_stddev", c.ga.init_stddev},
-                {"estimator", learn::toString(c.ga.estimator)}}},
-              {"sga",
-               {{"episode_steps", c.sga.episode_steps},
-                {"learning_rate", c.sga.learning_rate},
-                {"trace_decay", c.sga.trace_decay},
-                {"baseline_rate", c.sga.baseline_rate},
-                {"max_update_norm", c.sga.max_update_norm},
-                {"init_stddev", c.sga.init_stddev}}},
-              {"eval",
-               {{"every", c.eval.every},
-                {"episodes", c.eval.episodes},
-                {"episode_steps", c.eval.episode_steps}}}};
-}
-
-}  // namespace
-
-std::vector<ConfigDifference> configDifferences(const learn::LearnerConfig& a,
-                                                const learn::LearnerConfig& b) {
-  const json fa = configJson(a).flatten(), fb = configJson(b).flatten();
-  std::vector<ConfigDifference> out;
-  for (const auto& [pointer, value] : fa.items())
-    if (!fb.contains(pointer) || fb[pointer] != value)
-      out.push_back({pointer, value.dump(), fb.value(pointer, json()).dump()});
-  return out;
-}
-
 
 PolicyFile loadPolicyFile(const std::string& path) {
   std::string f;
@@ -173,7 +136,7 @@ void writePolicyFile(const fs::path& path, const PolicyFile& p, const learn::Lea
     j["env_steps"] = l->envSteps();
     j["eval_env_steps"] = l->evalSteps();
     j["iterations"] = l->iterations();
-    j["config"] = configJson(l->config());
+    j["config"] = learnerConfigJson(l->config());
     if (!l->records().empty()) {
       j["final_eval_mean"] = l->records().back().eval_mean;
       j["final_eval_std"] = l->records().back().eval_std;

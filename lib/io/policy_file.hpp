@@ -47,14 +47,6 @@ void writePolicyFile(const std::filesystem::path& path, const PolicyFile& p,
 PolicyFile policyFileOf(const learn::Learner& learner, const std::string& urdf,
                         const std::string& env_description);
 
-// The fields in which two learner configurations differ, as policy.json's "config" object
-// names them: {"/ga/population", "30", "40"} (JSON pointer, a's value, b's value).
-struct ConfigDifference {
-  std::string pointer, a, b;
-};
-std::vector<ConfigDifference> configDifferences(const learn::LearnerConfig& a,
-                                                const learn::LearnerConfig& b);
-
 // Writes `text` atomically (core::writeFileAtomic): readers never see half a file, a failed
 // write leaves no .tmp and names the system's reason.
 void writeTextAtomic(const std::filesystem::path& path, const std::string& text);

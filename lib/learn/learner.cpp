@@ -5,10 +5,7 @@
 #include <stdexcept>
 
 #include "crawler/core/stats.hpp"
-#include "crawler/learn/ga_is.hpp"
-#include "crawler/learn/naive_ga.hpp"
 #include "crawler/learn/rollout.hpp"
-#include "crawler/learn/sga.hpp"
 
 namespace crawler::learn {
 
@@ -57,57 +54,38 @@ Record readRecord(BinaryReader& rd) {
   return r;
 }
 
-const char* toString(Method m) {
-  switch (m) {
-    case Method::GaIs:
-      return "ga-is";
-    case Method::NaiveGa:
-      return "naive-ga";
-    case Method::Sga:
-      return "sga";
+LearnerConfig::LearnerConfig() : LearnerConfig("ga-is") {}
+
+LearnerConfig::LearnerConfig(const std::string& method)
+    : method_(method), settings_(findMethod(method).defaults()) {}
+
+LearnerConfig::LearnerConfig(const LearnerConfig& o)
+    : eval(o.eval), method_(o.method_), settings_(o.settings_->clone()) {}
+
+LearnerConfig& LearnerConfig::operator=(const LearnerConfig& o) {
+  if (this != &o) {
+    eval = o.eval;
+    method_ = o.method_;
+    settings_ = o.settings_->clone();
   }
-  return "?";
+  return *this;
 }
 
-Method parseMethod(const std::string& name) {
-  if (name == "ga-is") return Method::GaIs;
-  if (name == "naive-ga") return Method::NaiveGa;
-  if (name == "sga") return Method::Sga;
-  throw std::invalid_argument("unknown method '" + name + "' (expected ga-is, naive-ga or sga)");
-}
+LearnerConfig::~LearnerConfig() = default;
 
-const char* toString(Estimator e) {
-  return e == Estimator::PerDecision ? "per-decision" : "shelton";
-}
-
-Estimator parseEstimator(const std::string& name) {
-  if (name == "shelton") return Estimator::Shelton;
-  if (name == "per-decision") return Estimator::PerDecision;
-  throw std::invalid_argument("unknown estimator '" + name +
-                              "' (expected shelton or per-decision)");
+const MethodInfo& LearnerConfig::info() const {
+  return findMethod(method_);
 }
 
 void LearnerConfig::validate() const {
   if (eval.every < 1) bad("eval.every", "must be >= 1");
   if (eval.episodes < 1) bad("eval.episodes", "must be >= 1");
   if (eval.episode_steps < 1) bad("eval.episode_steps", "must be >= 1");
-  if (ga.population < 3) bad("ga.population", "must be >= 3");
-  if (ga.children < 1) bad("ga.children", "must be >= 1");
-  if (ga.episode_steps < 1) bad("ga.episode_steps", "must be >= 1");
-  if (!(ga.init_stddev >= 0.0 && std::isfinite(ga.init_stddev)))
-    bad("ga.init_stddev", "must be finite and >= 0");
-  ga.undx.validate();
-  if (sga.episode_steps < 1) bad("sga.episode_steps", "must be >= 1");
-  if (!(sga.learning_rate > 0.0 && std::isfinite(sga.learning_rate)))
-    bad("sga.learning_rate", "must be finite and > 0");
-  if (!(sga.trace_decay >= 0.0 && sga.trace_decay < 1.0))
-    bad("sga.trace_decay", "must be in [0, 1)");
-  if (!(sga.baseline_rate > 0.0 && sga.baseline_rate <= 1.0))
-    bad("sga.baseline_rate", "must be in (0, 1]");
-  if (!(sga.max_update_norm >= 0.0 && std::isfinite(sga.max_update_norm)))
-    bad("sga.max_update_norm", "must be finite and >= 0");
-  if (!(sga.init_stddev >= 0.0 && std::isfinite(sga.init_stddev)))
-    bad("sga.init_stddev", "must be finite and >= 0");
+  try {
+    validateSettings(*settings_);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("LearnerConfig: " + method_ + " " + e.what());
+  }
 }
 
 bool Record::operator==(const Record& o) const {
@@ -120,14 +98,15 @@ bool Record::operator==(const Record& o) const {
 }
 
 Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed)
-    : rng_(core::mixSeed(seed, core::stream::kLearner)),
-      config_(config),
+    : config_(config),
       shape_(shape),
       seed_(seed),
+      rng_(core::mixSeed(seed, core::stream::kLearner)),
       eval_rng_(core::mixSeed(seed, core::stream::kEvaluation)) {
   config_.validate();
   if (shape_.observation_size < 1 || shape_.action_size < 1)
     throw std::invalid_argument("Learner: policy shape needs S >= 1 and J >= 1");
+  algorithm_ = config_.info().make(config_.settings(), shape_, rng_);
 }
 
 bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
@@ -161,10 +140,25 @@ bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
   return finished;
 }
 
+void Learner::iterate(env::Env& env) {
+  std::vector<EpisodeRequest> requests = algorithm_->ask(rng_);
+  std::vector<core::Episode> episodes;
+  episodes.reserve(requests.size());
+  for (const EpisodeRequest& q : requests) {
+    const std::uint64_t reset_seed = rng_();
+    core::Episode e = runRequest(env, shape_, q, reset_seed, rng_);
+    env_steps_ += std::uint64_t(e.length());
+    ++episodes_;
+    faulted_episodes_ += e.faulted ? 1 : 0;
+    episodes.push_back(std::move(e));
+  }
+  algorithm_->tell(std::move(episodes), rng_);
+}
+
 void Learner::evaluate(env::Env& env, const RecordSink& sink) {
   const policy::GaussianPolicy p(shape_, bestParameters());
-  const int e = config_.eval.episodes;
-  const EpisodeValues run = runEpisodes(env, p, e, config_.eval.episode_steps, eval_rng_);
+  const EpisodeValues run =
+      runEpisodes(env, p, config_.eval.episodes, config_.eval.episode_steps, eval_rng_);
   eval_steps_ += run.env_steps;
   const double mean = run.mean();
   Record r;
@@ -174,7 +168,7 @@ void Learner::evaluate(env::Env& env, const RecordSink& sink) {
   r.eval_mean = mean;
   r.eval_std = core::sampleStddev(run.values, mean);
   r.best_value = bestValue();
-  const Diagnostics d = diagnostics();
+  const Diagnostics d = algorithm_->diagnostics();
   r.population_mean = d.population_mean;
   r.ess_mean = d.ess_mean;
   r.ess_min = d.ess_min;
@@ -185,82 +179,34 @@ void Learner::evaluate(env::Env& env, const RecordSink& sink) {
   if (sink) sink(r);
 }
 
-core::Episode Learner::rollout(env::Env& env, const Eigen::VectorXd& theta, int steps) {
-  const policy::GaussianPolicy p(shape_, theta);
-  const std::uint64_t reset_seed = rng_();
-  core::Episode e = runEpisode(env, p, steps, reset_seed, rng_);
-  charge(std::uint64_t(e.length()));
-  countEpisode(e.faulted);
-  return e;
-}
-
-Eigen::VectorXd Learner::randomParameters(double stddev) {
-  Eigen::VectorXd t(shape_.parameterCount());
-  for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = stddev * core::standardNormal(rng_);
-  return t;
-}
-
 std::uint64_t firstIterationSteps(const LearnerConfig& c) {
-  if (c.method == Method::Sga) return std::uint64_t(c.sga.episode_steps);
-  return std::uint64_t(c.ga.population) * std::uint64_t(c.ga.episode_steps);
+  return c.info().first_iteration_steps(c.settings());
 }
 
 std::string describeFirstIteration(const LearnerConfig& c) {
-  if (c.method == Method::Sga)
-    return "the first episode (" + std::to_string(c.sga.episode_steps) + " env steps)";
-  return "the first generation (" + std::to_string(c.ga.population) + " x " +
-         std::to_string(c.ga.episode_steps) + " = " + std::to_string(firstIterationSteps(c)) +
-         " env steps)";
+  return c.info().describe_first_iteration(c.settings());
 }
 
 void writeConfig(BinaryWriter& w, const LearnerConfig& c) {
-  w.str(toString(c.method));
+  w.str(c.method());
   w.u64(c.eval.every);
   w.i64(c.eval.episodes);
   w.i64(c.eval.episode_steps);
-  w.i64(c.ga.population);
-  w.i64(c.ga.children);
-  w.i64(c.ga.episode_steps);
-  w.f64(c.ga.undx.alpha);
-  w.f64(c.ga.undx.beta);
-  w.f64(c.ga.init_stddev);
-  w.i64(c.sga.episode_steps);
-  w.f64(c.sga.learning_rate);
-  w.f64(c.sga.trace_decay);
-  w.f64(c.sga.baseline_rate);
-  w.f64(c.sga.max_update_norm);
-  w.f64(c.sga.init_stddev);
-  w.str(toString(c.ga.estimator));
+  writeSettings(w, c.settings());
 }
 
 LearnerConfig readConfig(BinaryReader& r) {
-  LearnerConfig c;
+  std::unique_ptr<LearnerConfig> c;
   try {
-    c.method = parseMethod(r.str());
+    c = std::make_unique<LearnerConfig>(r.str());
   } catch (const std::invalid_argument& e) {
     r.fail(e.what());
   }
-  c.eval.every = r.u64();
-  c.eval.episodes = r.i32();
-  c.eval.episode_steps = r.i32();
-  c.ga.population = r.i32();
-  c.ga.children = r.i32();
-  c.ga.episode_steps = r.i32();
-  c.ga.undx.alpha = r.f64();
-  c.ga.undx.beta = r.f64();
-  c.ga.init_stddev = r.f64();
-  c.sga.episode_steps = r.i32();
-  c.sga.learning_rate = r.f64();
-  c.sga.trace_decay = r.f64();
-  c.sga.baseline_rate = r.f64();
-  c.sga.max_update_norm = r.f64();
-  c.sga.init_stddev = r.f64();
-  try {
-    c.ga.estimator = parseEstimator(r.str());
-  } catch (const std::invalid_argument& e) {
-    r.fail(e.what());
-  }
-  return c;
+  c->eval.every = r.u64();
+  c->eval.episodes = r.i32();
+  c->eval.episode_steps = r.i32();
+  readSettings(r, c->settings());
+  return *c;
 }
 
 bool sameConfig(const LearnerConfig& a, const LearnerConfig& b) {
@@ -286,7 +232,7 @@ std::string Learner::serialize() const {
   w.u64(faulted_episodes_);
   w.u64(records_.size());
   for (const Record& r : records_) writeRecord(w, r);
-  saveState(w);
+  algorithm_->save(w);
   return w.bytes();
 }
 
@@ -322,7 +268,7 @@ std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const st
   if (n > bytes.size()) r.fail("record count larger than the file");
   for (std::uint64_t k = 0; k < n; ++k) l->records_.push_back(readRecord(r));
   try {
-    l->loadState(r);
+    l->algorithm_->load(r);
   } catch (const std::invalid_argument& e) {
     r.fail(e.what());
   }
@@ -336,15 +282,7 @@ std::unique_ptr<Learner> Learner::load(const std::string& path) {
 
 std::unique_ptr<Learner> makeLearner(const LearnerConfig& config, policy::PolicyShape shape,
                                      std::uint64_t seed) {
-  switch (config.method) {
-    case Method::GaIs:
-      return std::make_unique<GaIsLearner>(config, shape, seed);
-    case Method::NaiveGa:
-      return std::make_unique<NaiveGaLearner>(config, shape, seed);
-    case Method::Sga:
-      return std::make_unique<SgaLearner>(config, shape, seed);
-  }
-  throw std::invalid_argument("makeLearner: unknown method");
+  return std::make_unique<Learner>(config, shape, seed);
 }
 
 }  // namespace crawler::learn

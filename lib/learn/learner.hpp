@@ -1,11 +1,13 @@
-// Learner: the one interface of every policy-learning method (GA-IS, naive GA, SGA).
+// Learner: the driver that runs any learning method (an ask/tell learn::Algorithm, chosen by
+// name from learn/method.hpp) against an Env, and owns for every method at once the budget, the
+// evaluation protocol, the records, fault counts and checkpoints.
 //
-// A learner is built from a configuration, the policy shape (from the Env's spaces) and a seed;
-// run() spends a budget of environment steps in an Env and emits Records. Records are data:
-// the CSV writer, the progress line and the experiment module all consume them.
+// One iteration: algorithm.ask(learner stream) names the episodes to run; each runs with a reset
+// seed drawn from the learner stream and actions from the same stream (learn/rollout.hpp: a
+// faulted episode is worth 0), is charged to the budget, and algorithm.tell() gets them back.
 //
 // Evaluation: at env step 0 and whenever the charged env steps cross a multiple of
-// EvalConfig::every, the learner's current best policy (best by its own value estimate) runs
+// EvalConfig::every, the algorithm's current best policy (best by its own value estimate) runs
 // EvalConfig::episodes episodes of EvalConfig::episode_steps steps. Those steps are counted in
 // Record::eval_env_steps, never charged to the budget, and draw from a separate random stream
 // (seeded from the user seed), so evaluating does not change what the learner does.
@@ -17,9 +19,9 @@
 // (GA: the initial population, N M env steps) is refused by run().
 //
 // Determinism: the same configuration and seed give the same records bit for bit. The full
-// state (population, pool, likelihood matrix, engines, counters, records) is checkpointed by
-// save(); load() + run() continues exactly as if never interrupted. Env state does not need
-// saving: every episode starts with Env::reset(seed drawn from the learner's stream).
+// state (the algorithm's, engines, counters, records) is checkpointed by save(); load() + run()
+// continues exactly as if never interrupted. Env state does not need saving: every episode
+// starts with Env::reset(seed drawn from the learner stream).
 //
 // Threads: a learner owns all its mutable state; run many learners in parallel threads, each
 // with its own Env.
@@ -29,29 +31,20 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "crawler/env/env.hpp"
-#include "crawler/ga/undx.hpp"
+#include "crawler/learn/algorithm.hpp"
 #include "crawler/learn/checkpoint.hpp"
+#include "crawler/learn/method.hpp"
+#include "crawler/learn/settings.hpp"
 #include "crawler/policy/gaussian_policy.hpp"
 
 namespace crawler::learn {
-
-enum class Method { GaIs, NaiveGa, Sga };
-const char* toString(Method m);               // "ga-is", "naive-ga", "sga"
-Method parseMethod(const std::string& name);  // throws std::invalid_argument
-
-// How GA-IS values children and parents from the pool (paper 3.2):
-//   Shelton: multi-policy weighted IS of the episode value, one weight per whole episode;
-//   PerDecision: the same mixture weights per step prefix (is::PerDecisionMixture): the reward of
-//     step t is weighted by the likelihood ratio of steps 0..t only.
-enum class Estimator { Shelton, PerDecision };
-const char* toString(Estimator e);                  // "shelton", "per-decision"
-Estimator parseEstimator(const std::string& name);  // throws std::invalid_argument
 
 struct EvalConfig {
   std::uint64_t every = 1000;  // charged env steps between evaluations (>= 1)
@@ -59,39 +52,46 @@ struct EvalConfig {
   int episode_steps = 20;      // decisions per evaluation episode (>= 1)
 };
 
-// GA-IS and naive GA (paper 4.3 defaults).
-struct GaConfig {
-  int population = 30;       // N (>= 3)
-  int children = 10;         // C per generation (>= 1)
-  int episode_steps = 20;    // M: steps of every training episode
-  ga::UndxConfig undx;       // alpha = 0.5, beta = 0.35
-  // initial parameters ~ N(0, init_stddev^2) each. The paper gives no value; 2 measured best on
-  // the default crawler (README, "What limited learning"): with 1 the initial policies are all
-  // near-uniform noise (sigma ~ 0.6, means ~ 0.5) and the naive GA never leaves the random level.
-  double init_stddev = 2.0;
-  Estimator estimator = Estimator::Shelton;  // GA-IS only
-};
+// A method and its settings (learn/settings.hpp), and the evaluation protocol. Copies are
+// deep: a copy's settings are its own.
+class LearnerConfig {
+ public:
+  LearnerConfig();                                 // GA-IS with its defaults
+  explicit LearnerConfig(const std::string& method);  // that method with its defaults; throws
+                                                   // std::invalid_argument for an unknown name
+  LearnerConfig(const LearnerConfig& o);
+  LearnerConfig& operator=(const LearnerConfig& o);
+  LearnerConfig(LearnerConfig&&) noexcept = default;
+  LearnerConfig& operator=(LearnerConfig&&) noexcept = default;
+  ~LearnerConfig();
 
-// Kimura's stochastic gradient ascent, per-step updates:
-//   e_t = grad log pi(a_t | x_t), D_t = e_t + trace_decay D_{t-1} (D reset per episode),
-//   theta += learning_rate (r_t - b) D_t  (the step clipped to norm max_update_norm if > 0),
-//   b += baseline_rate (r_t - b)          (running reward baseline, starts at the first reward).
-struct SgaConfig {
-  int episode_steps = 20;        // steps per episode (the trace is reset at each reset)
-  double learning_rate = 0.01;   // alpha (measured on the default crawler: 0.003 / 0.01 / 0.03 /
-                                 // 0.1 end at 3.2 / 3.2 / 0.05 / 0.2 cm/step; see the README)
-  double trace_decay = 0.9;      // gamma in [0, 1)
-  double baseline_rate = 0.05;   // in (0, 1]
-  double max_update_norm = 1.0;  // per-step clip of |delta theta|; 0 disables
-  double init_stddev = 2.0;      // initial parameters ~ N(0, init_stddev^2) each (as GaConfig)
-};
+  const std::string& method() const { return method_; }
+  const MethodInfo& info() const;
+  MethodSettings& settings() { return *settings_; }
+  const MethodSettings& settings() const { return *settings_; }
+  // The settings as the method's own struct (GaSettings, SgaSettings, ...); throws
+  // std::invalid_argument when they are of another type.
+  template <class S>
+  S& settingsAs() {
+    return const_cast<S&>(static_cast<const LearnerConfig&>(*this).settingsAs<S>());
+  }
+  template <class S>
+  const S& settingsAs() const {
+    if (const S* s = dynamic_cast<const S*>(settings_.get())) return *s;
+    throw std::invalid_argument("LearnerConfig: method " + method_ +
+                                " has settings of another type");
+  }
+  // One setting by name (learn::assignSetting).
+  void set(const std::string& name, const SettingValue& value) {
+    assignSetting(*settings_, name, value);
+  }
 
-struct LearnerConfig {
-  Method method = Method::GaIs;
-  GaConfig ga;
-  SgaConfig sga;
   EvalConfig eval;
   void validate() const;  // throws std::invalid_argument naming the field
+
+ private:
+  std::string method_;
+  std::unique_ptr<MethodSettings> settings_;
 };
 
 struct Record {
@@ -116,12 +116,11 @@ using RecordSink = std::function<void(const Record&)>;
 class Learner {
  public:
   Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed);
-  virtual ~Learner() = default;
   Learner(const Learner&) = delete;
   Learner& operator=(const Learner&) = delete;
 
-  Method method() const { return config_.method; }
   const LearnerConfig& config() const { return config_; }
+  const MethodInfo& method() const { return config_.info(); }
   const policy::PolicyShape& shape() const { return shape_; }
   std::uint64_t seed() const { return seed_; }
 
@@ -135,7 +134,7 @@ class Learner {
   std::uint64_t envSteps() const { return env_steps_; }
   // The most env steps the next iteration will charge (GA: N M for the initial population, then
   // C M per naive-GA generation, 2 M per GA-IS generation; SGA: M).
-  virtual std::uint64_t nextIterationSteps() const = 0;
+  std::uint64_t nextIterationSteps() const { return algorithm_->nextIterationSteps(); }
   // Whether the next iteration fits in `budget`.
   bool nextIterationFits(std::uint64_t budget) const {
     return env_steps_ <= budget && nextIterationSteps() <= budget - env_steps_;
@@ -147,9 +146,23 @@ class Learner {
   std::uint64_t faultedEpisodes() const { return faulted_episodes_; }
   const std::vector<Record>& records() const { return records_; }
 
-  // The best policy by the learner's own value, and that value.
-  virtual Eigen::VectorXd bestParameters() const = 0;
-  virtual double bestValue() const = 0;
+  // The best policy by the algorithm's own value, and that value.
+  Eigen::VectorXd bestParameters() const { return algorithm_->best(); }
+  double bestValue() const { return algorithm_->bestValue(); }
+
+  Algorithm& algorithm() { return *algorithm_; }
+  const Algorithm& algorithm() const { return *algorithm_; }
+  // The algorithm as its own class (MggGa, Sga, ...); throws std::invalid_argument otherwise.
+  template <class A>
+  A& algorithmAs() {
+    if (A* a = dynamic_cast<A*>(algorithm_.get())) return *a;
+    throw std::invalid_argument("Learner: the " + config_.method() +
+                                " algorithm is of another class");
+  }
+  template <class A>
+  const A& algorithmAs() const {
+    return const_cast<Learner&>(*this).algorithmAs<A>();
+  }
 
   // Full state to a checkpoint file (atomic) and back. load() throws CheckpointError naming the
   // file when it is unreadable, truncated or corrupt.
@@ -158,42 +171,22 @@ class Learner {
   static std::unique_ptr<Learner> load(const std::string& path);
   static std::unique_ptr<Learner> deserialize(const std::string& bytes, const std::string& source);
 
- protected:
-  struct Diagnostics {
-    double population_mean = std::numeric_limits<double>::quiet_NaN();
-    double ess_mean = std::numeric_limits<double>::quiet_NaN();
-    double ess_min = std::numeric_limits<double>::quiet_NaN();
-  };
-  virtual void iterate(env::Env& env) = 0;  // one generation or episode; charges its steps
-  virtual Diagnostics diagnostics() const = 0;
-  virtual void saveState(BinaryWriter& w) const = 0;
-  virtual void loadState(BinaryReader& r) = 0;
-
-  // One training episode, charged to the budget, randomness from the learner stream.
-  core::Episode rollout(env::Env& env, const Eigen::VectorXd& theta, int steps);
-  Eigen::VectorXd randomParameters(double stddev);
-  void charge(std::uint64_t steps) { env_steps_ += steps; }
-  // Counts one charged training episode (rollout() does it for its own).
-  void countEpisode(bool faulted) {
-    ++episodes_;
-    faulted_episodes_ += faulted ? 1 : 0;
-  }
-
-  core::Rng rng_;  // the learner's stream: parents, crossover, actions, reset seeds
-
  private:
+  void iterate(env::Env& env);
   void evaluate(env::Env& env, const RecordSink& sink);
 
   LearnerConfig config_;
   policy::PolicyShape shape_;
   std::uint64_t seed_;
+  core::Rng rng_;       // the learner stream: the algorithm's draws, reset seeds, actions
   core::Rng eval_rng_;  // evaluation stream
+  std::unique_ptr<Algorithm> algorithm_;
   std::uint64_t env_steps_ = 0, eval_steps_ = 0, iterations_ = 0, next_eval_ = 0;
   std::uint64_t episodes_ = 0, faulted_episodes_ = 0;
   std::vector<Record> records_;
 };
 
-// A fresh learner of config.method.
+// A fresh learner (the same as constructing one).
 std::unique_ptr<Learner> makeLearner(const LearnerConfig& config, policy::PolicyShape shape,
                                      std::uint64_t seed);
 
@@ -206,7 +199,8 @@ std::string describeFirstIteration(const LearnerConfig& config);
 void writeRecord(BinaryWriter& w, const Record& r);
 Record readRecord(BinaryReader& r);
 
-// Configuration to/from the checkpoint payload (all fields).
+// Configuration to/from the checkpoint payload: the method's name, the evaluation protocol, then
+// the method's settings in field order.
 void writeConfig(BinaryWriter& w, const LearnerConfig& c);
 LearnerConfig readConfig(BinaryReader& r);
 bool sameConfig(const LearnerConfig& a, const LearnerConfig& b);

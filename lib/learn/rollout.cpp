@@ -7,9 +7,14 @@
 
 namespace crawler::learn {
 
-core::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int steps,
-                        std::uint64_t reset_seed, core::Rng& rng, Actions actions) {
-  const int s = policy.shape().observation_size, j = policy.shape().action_size;
+namespace {
+
+// The one episode loop. `act(x)` gives the action in observation x; `after(x, a, reward)` is
+// called after each step.
+template <class Act, class After>
+core::Episode episodeLoop(env::Env& env, const policy::PolicyShape& shape, int steps,
+                          std::uint64_t reset_seed, Act&& act, After&& after) {
+  const int s = shape.observation_size, j = shape.action_size;
   if (env.spaces().observation.size() != s || env.spaces().action.size() != j)
     throw std::invalid_argument("runEpisode: the policy's shape does not match the env (" +
                                 env.describe() + ")");
@@ -20,11 +25,12 @@ core::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, in
   Eigen::VectorXd x = env.reset(reset_seed);
   int t = 0;
   for (; t < steps; ++t) {
-    const Eigen::VectorXd a = actions == Actions::Mean ? policy.mean(x) : policy.sample(x, rng);
+    const Eigen::VectorXd a = act(x);
     e.observations.col(t) = x;
     e.actions.col(t) = a;
     const env::StepResult r = env.step(a);
     e.rewards(t) = r.reward;
+    after(x, a, r.reward);
     x = r.observation;
     if (r.end == env::StepEnd::Fault) {
       e.faulted = true;
@@ -39,6 +45,34 @@ core::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, in
   }
   if (e.faulted) e.rewards.setZero();  // a faulted episode is worth 0 (rollout.hpp)
   return e;
+}
+
+}  // namespace
+
+core::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int steps,
+                         std::uint64_t reset_seed, core::Rng& rng, Actions actions) {
+  return episodeLoop(
+      env, policy.shape(), steps, reset_seed,
+      [&](const Eigen::VectorXd& x) {
+        return actions == Actions::Mean ? policy.mean(x) : policy.sample(x, rng);
+      },
+      [](const Eigen::VectorXd&, const Eigen::VectorXd&, double) {});
+}
+
+core::Episode runRequest(env::Env& env, const policy::PolicyShape& shape,
+                         const EpisodeRequest& request, std::uint64_t reset_seed,
+                         core::Rng& rng) {
+  if (!request.after_step)
+    return runEpisode(env, policy::GaussianPolicy(shape, request.parameters), request.steps,
+                      reset_seed, rng);
+  // An online learner: the acting policy changes after every step.
+  policy::GaussianPolicy current(shape, request.parameters);
+  return episodeLoop(
+      env, shape, request.steps, reset_seed,
+      [&](const Eigen::VectorXd& x) { return current.sample(x, rng); },
+      [&](const Eigen::VectorXd& x, const Eigen::VectorXd& a, double reward) {
+        current = policy::GaussianPolicy(shape, request.after_step(x, a, reward));
+      });
 }
 
 double EpisodeValues::mean() const {

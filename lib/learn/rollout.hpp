@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "crawler/env/env.hpp"
+#include "crawler/learn/algorithm.hpp"
 #include "crawler/core/episode.hpp"
 #include "crawler/policy/gaussian_policy.hpp"
 
@@ -21,6 +22,12 @@ enum class Actions { Sampled, Mean };  // drawn from the policy, or its mean (rn
 core::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int steps,
                         std::uint64_t reset_seed, core::Rng& rng,
                         Actions actions = Actions::Sampled);
+
+// One episode an algorithm asked for (learn/algorithm.hpp), actions sampled from `rng`; an
+// online learner's after_step hook is called after every step and its parameters act next.
+core::Episode runRequest(env::Env& env, const policy::PolicyShape& shape,
+                         const EpisodeRequest& request, std::uint64_t reset_seed,
+                         core::Rng& rng);
 
 // `episodes` episodes of one policy, the evaluation protocol of every learner and command: per
 // episode a reset seed rng(), then its actions from the same rng.

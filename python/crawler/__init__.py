@@ -7,7 +7,7 @@
 
 The environment follows Gymnasium's API (reset/step, observation_space/action_space); when
 gymnasium is installed, CrawlerEnv is a gymnasium.Env and its spaces are gymnasium Boxes.
-train() runs GA-IS, the naive GA or SGA for a budget; Policy / load_policy() read and write
+train() runs any learning method (METHODS) for a budget; Policy / load_policy() read and write
 policy.json in the format of `crawler train`; Renderer gives frames as H x W x 3 uint8 arrays.
 Bad input raises ValueError (TypeError for an unknown keyword option) with a one-line message.
 """
@@ -23,9 +23,9 @@ except ImportError:  # pragma: no cover - depends on the machine
     _gym = None
 
 __all__ = ["Box", "CrawlerEnv", "Policy", "Renderer", "TrainResult", "load_policy", "train",
-           "read_png", "write_png", "write_gif", "METHODS"]
+           "read_png", "write_png", "write_gif", "METHODS", "method_settings"]
 
-METHODS = ("ga-is", "naive-ga", "sga")
+METHODS = tuple(_crawler._methods())
 
 
 class Box:
@@ -147,14 +147,20 @@ class Renderer:
         self._r.reset_camera()
 
 
-def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, population=30,
-          children=10, episode_steps=20, estimator="shelton", eval_every=1000,
-          eval_episodes=10, eval_steps=20, init_stddev=2.0, sga_rate=0.01, env_config=None):
-    """Runs `crawler train`'s learner (method "ga-is", "naive-ga" or "sga") for `steps` charged
-    env steps on `urdf` (or the analytic toy task with toy=True). Returns a TrainResult:
-    .curve (dict of numpy arrays: env_steps, eval_mean, eval_std, ...), .best_parameters,
-    .policy (a Policy), .best_value, .save_policy(path) (policy.json as `crawler train`)."""
+def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=1000,
+          eval_episodes=10, eval_steps=20, env_config=None, **settings):
+    """Runs `crawler train`'s learner (a method of METHODS) for `steps` charged env steps on
+    `urdf` (or the analytic toy task with toy=True). The method's settings are keyword
+    arguments by name, as `crawler train`'s flags (population=30, episode_steps=20,
+    sga_rate=0.01, ...; method_settings(method) lists them with their defaults); a setting the
+    method does not have is a ValueError. Returns a TrainResult: .curve (dict of numpy arrays:
+    env_steps, eval_mean, eval_std, ...), .best_parameters, .policy (a Policy), .best_value,
+    .save_policy(path) (policy.json as `crawler train`)."""
     return _crawler._train(method, int(steps), int(seed), "" if urdf is None else str(urdf),
-                           bool(toy), population, children, episode_steps, estimator,
-                           int(eval_every), eval_episodes, eval_steps, float(init_stddev),
-                           float(sga_rate), dict(env_config or {}))
+                           bool(toy), dict(settings), int(eval_every), eval_episodes,
+                           eval_steps, dict(env_config or {}))
+
+
+def method_settings(method):
+    """The settings of `method` (one of METHODS) and their defaults, as a dict."""
+    return _crawler._method_settings(method)

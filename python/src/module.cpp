@@ -258,26 +258,35 @@ py::dict curveOf(const learn::Learner& l) {
 
 std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t steps,
                                    std::uint64_t seed, const std::string& urdf, bool toy,
-                                   int population, int children, int episode_steps,
-                                   const std::string& estimator, std::uint64_t eval_every,
-                                   int eval_episodes, int eval_steps, double init_stddev,
-                                   double sga_rate, const py::dict& env_config) {
+                                   const py::dict& settings, std::uint64_t eval_every,
+                                   int eval_episodes, int eval_steps, const py::dict& env_config) {
   if (steps < 1) throw py::value_error("train: steps must be >= 1");
   if (toy == !urdf.empty())
     throw py::value_error(toy ? "train: toy=True and urdf exclude each other"
                               : "train: give urdf=PATH (or toy=True)");
-  learn::LearnerConfig c;
+  std::unique_ptr<learn::LearnerConfig> config;
   try {
-    c.method = learn::parseMethod(method);
-    c.ga.estimator = learn::parseEstimator(estimator);
+    config = std::make_unique<learn::LearnerConfig>(method);
+    // the method's settings by name (learn/settings.hpp): population=30, sga_rate=0.01, ...
+    for (const auto& [key, value] : settings) {
+      const std::string name = py::str(key);
+      learn::SettingValue v;
+      if (py::isinstance<py::bool_>(value))
+        throw py::type_error("train: " + name + " must be a number or text, not a bool");
+      if (py::isinstance<py::int_>(value))
+        v = value.cast<int>();
+      else if (py::isinstance<py::float_>(value))
+        v = value.cast<double>();
+      else if (py::isinstance<py::str>(value))
+        v = value.cast<std::string>();
+      else
+        throw py::type_error("train: " + name + " must be a number or text");
+      config->set(name, v);
+    }
   } catch (const std::invalid_argument& e) {
-    throw py::value_error(e.what());
+    throw py::value_error(std::string("train: ") + e.what());
   }
-  c.ga.population = population;
-  c.ga.children = children;
-  c.ga.episode_steps = c.sga.episode_steps = episode_steps;
-  c.ga.init_stddev = c.sga.init_stddev = init_stddev;
-  c.sga.learning_rate = sga_rate;
+  learn::LearnerConfig& c = *config;
   c.eval.every = eval_every;
   c.eval.episodes = eval_episodes;
   c.eval.episode_steps = eval_steps;
@@ -429,7 +438,7 @@ PYBIND11_MODULE(_crawler, m) {
       .def_property_readonly("env_steps", [](const TrainResult& r) { return r.learner->envSteps(); })
       .def_property_readonly("eval_env_steps", [](const TrainResult& r) { return r.learner->evalSteps(); })
       .def_property_readonly("iterations", [](const TrainResult& r) { return r.learner->iterations(); })
-      .def_property_readonly("method", [](const TrainResult& r) { return std::string(learn::toString(r.learner->method())); })
+      .def_property_readonly("method", [](const TrainResult& r) { return r.learner->config().method(); })
       .def_property_readonly("seed", [](const TrainResult& r) { return r.learner->seed(); })
       .def_property_readonly("policy", [](const TrainResult& r) {
              return PyPolicy{policy::GaussianPolicy(r.learner->shape(), r.learner->bestParameters()), r.urdf};
@@ -448,10 +457,22 @@ PYBIND11_MODULE(_crawler, m) {
              }
            }, py::arg("path"), "policy.json exactly as `crawler train` writes it");
   m.def("_train", &train, py::arg("method"), py::arg("steps"), py::arg("seed"), py::arg("urdf"),
-        py::arg("toy"), py::arg("population"), py::arg("children"), py::arg("episode_steps"),
-        py::arg("estimator"), py::arg("eval_every"), py::arg("eval_episodes"),
-        py::arg("eval_steps"), py::arg("init_stddev"), py::arg("sga_rate"),
-        py::arg("env_config"));
+        py::arg("toy"), py::arg("settings"), py::arg("eval_every"), py::arg("eval_episodes"),
+        py::arg("eval_steps"), py::arg("env_config"));
+  m.def("_methods", [] { return learn::methodNames(); }, "the learning methods' names");
+  m.def(
+      "_method_settings",
+      [](const std::string& method) {
+        py::dict d;
+        try {
+          for (const learn::Setting& s : learn::listSettings(*learn::findMethod(method).defaults()))
+            std::visit([&](const auto& v) { d[py::str(s.spec.name)] = v; }, s.value);
+        } catch (const std::invalid_argument& e) {
+          throw py::value_error(e.what());
+        }
+        return d;
+      },
+      py::arg("method"), "a method's settings and their defaults");
 
   py::class_<PyRenderer>(m, "_Renderer")
       .def(py::init<PyEnv&, int, int, int, bool>(), py::arg("env"), py::arg("width"),

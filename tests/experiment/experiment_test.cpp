@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "crawler/learn/methods/mgg_ga.hpp"
 #include "crawler/robot/robot_model.hpp"
 
 namespace crawler::experiment {
@@ -248,15 +249,15 @@ TEST(ExperimentConfig, ShippedPresetsSayWhatTheDocsSay) {
   ASSERT_EQ(f5.methods.size(), 4u);
   for (const MethodSpec& m : f5.methods) {
     if (m.name == "ga-is") {
-      EXPECT_EQ(m.config.method, learn::Method::GaIs);
-      EXPECT_EQ(m.config.ga.population, 30);
-      EXPECT_EQ(m.config.ga.children, 10);
-      EXPECT_EQ(m.config.ga.episode_steps, 20);
+      EXPECT_EQ(m.config.method(), "ga-is");
+      EXPECT_EQ(m.config.settingsAs<learn::GaSettings>().population, 30);
+      EXPECT_EQ(m.config.settingsAs<learn::GaSettings>().children, 10);
+      EXPECT_EQ(m.config.settingsAs<learn::GaSettings>().episode_steps, 20);
     } else if (m.name == "naive-ga-1") {
-      EXPECT_EQ(m.config.ga.episode_steps, 20);
+      EXPECT_EQ(m.config.settingsAs<learn::GaSettings>().episode_steps, 20);
     } else if (m.name == "naive-ga-2") {
-      EXPECT_EQ(m.config.method, learn::Method::NaiveGa);
-      EXPECT_EQ(m.config.ga.episode_steps, 600);
+      EXPECT_EQ(m.config.method(), "naive-ga");
+      EXPECT_EQ(m.config.settingsAs<learn::GaSettings>().episode_steps, 600);
     } else {
       EXPECT_EQ(m.name, "sga");
     }
@@ -267,7 +268,8 @@ TEST(ExperimentConfig, ShippedPresetsSayWhatTheDocsSay) {
   const ExperimentConfig el = loadExperimentConfig(dir + "episode-length.json");
   int per_decision = 0;
   for (const MethodSpec& m : el.methods)
-    per_decision += m.config.ga.estimator == learn::Estimator::PerDecision;
+    per_decision += m.config.method() == "ga-is" &&
+                    m.config.settingsAs<learn::GaIsSettings>().estimator == "per-decision";
   EXPECT_EQ(el.methods.size(), 9u);
   EXPECT_EQ(per_decision, 3);
 }

@@ -1,10 +1,12 @@
-#include "crawler/learn/ga_is.hpp"
+// GA-IS: MggGa with the pool valuation (Shelton or per-decision importance sampling).
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
 #include "crawler/env/toy_env.hpp"
 #include "crawler/is/per_decision.hpp"
-#include "crawler/learn/naive_ga.hpp"
+#include "crawler/learn/learner.hpp"
+#include "crawler/learn/methods/mgg_ga.hpp"
 #include "test_util.hpp"
 
 namespace crawler::learn {
@@ -13,15 +15,22 @@ namespace {
 using testing::toyConfig;
 const policy::PolicyShape kToy{2, 2};
 
+MggGa& gaOf(Learner& l) {
+  return l.algorithmAs<MggGa>();
+}
+const PoolValuation& poolOf(Learner& l) {
+  return gaOf(l).valuationAs<PoolValuation>();
+}
+
 TEST(GaIs, GenerationChargesTwoEpisodesAndReportsChildren) {
-  const LearnerConfig c = toyConfig(Method::GaIs);
-  GaIsLearner l(c, kToy, 5);
+  const LearnerConfig c = toyConfig("ga-is");
+  Learner l(c, kToy, 5);
   std::vector<GenerationInfo> gens;
-  l.setGenerationObserver([&](const GenerationInfo& g) { gens.push_back(g); });
+  gaOf(l).setGenerationObserver([&](const GenerationInfo& g) { gens.push_back(g); });
   env::ToyCrawlerEnv e;
   l.run(e, 600, {}, 1);  // initialisation: N episodes of M steps
   EXPECT_EQ(l.envSteps(), 600u);
-  EXPECT_TRUE(l.initialised());
+  EXPECT_TRUE(gaOf(l).initialised());
   l.run(e, 10000, {}, 4);
   EXPECT_EQ(l.envSteps(), 600u + 4 * 2 * 20);
   ASSERT_EQ(gens.size(), 4u);
@@ -38,49 +47,54 @@ TEST(GaIs, GenerationChargesTwoEpisodesAndReportsChildren) {
   }
   // the accessor a Figure-6 experiment uses reproduces the generation's IS values while the
   // pool is unchanged: check on a fresh valuation of the current population
-  const auto members = l.memberEstimates();
-  for (int j = 0; j < l.pool().size(); ++j)
-    EXPECT_EQ(l.estimate(l.pool().theta(j)).value, members[std::size_t(j)].value);
+  const auto members = gaOf(l).memberEstimates();
+  for (int j = 0; j < poolOf(l).pool().size(); ++j)
+    EXPECT_EQ(poolOf(l).estimate(poolOf(l).pool().theta(j)).value, members[std::size_t(j)].value);
 }
 
 TEST(GaIs, PoolMatchesFullRecomputationAfterARun) {
-  GaIsLearner l(toyConfig(Method::GaIs), kToy, 6);
+  Learner l(toyConfig("ga-is"), kToy, 6);
   env::ToyCrawlerEnv e;
   l.run(e, 4000);
-  const Eigen::MatrixXd full = l.pool().recomputeMatrix();
-  EXPECT_EQ(l.pool().logLikelihoods(), full);
-  const Eigen::VectorXd mix = l.pool().recomputeLogMixtures();
-  for (int i = 0; i < l.pool().size(); ++i)
-    EXPECT_NEAR(l.pool().logMixture(i), mix(i), 1e-12 * std::max(1.0, std::abs(mix(i))));
+  const Eigen::MatrixXd full = poolOf(l).pool().recomputeMatrix();
+  EXPECT_EQ(poolOf(l).pool().logLikelihoods(), full);
+  const Eigen::VectorXd mix = poolOf(l).pool().recomputeLogMixtures();
+  for (int i = 0; i < poolOf(l).pool().size(); ++i)
+    EXPECT_NEAR(poolOf(l).pool().logMixture(i), mix(i), 1e-12 * std::max(1.0, std::abs(mix(i))));
   // every slot's episode was produced by its own policy: the diagonal is finite
-  for (int i = 0; i < l.pool().size(); ++i) EXPECT_TRUE(std::isfinite(full(i, i)));
+  for (int i = 0; i < poolOf(l).pool().size(); ++i) EXPECT_TRUE(std::isfinite(full(i, i)));
 }
 
-TEST(GaIs, ImprovesTheToyCrawlerFromARandomStart) {
-  double gain = 0.0;
+TEST(GaIs, BeatsRandomSearchWithTheSameBudgetOnTheToyCrawler) {
+  // the true values (50 episodes) of the learner's best and of the best of random search with
+  // the same budget (learn/test_util.hpp), averaged over seeds
+  double learnt = 0.0, random = 0.0;
   for (std::uint64_t seed = 0; seed < 3; ++seed) {
-    GaIsLearner l(toyConfig(Method::GaIs), kToy, seed);
+    Learner l(toyConfig("ga-is"), kToy, seed);
     env::ToyCrawlerEnv e;
     l.run(e, 7000);
-    gain += l.records().back().eval_mean - l.records().front().eval_mean;
+    learnt += testing::trueValue(e, kToy, l.bestParameters(), 50, 20, 100 + seed) / 3;
+    const Eigen::VectorXd r = testing::randomSearchBest(e, kToy, 7000, 20, 2.0, 200 + seed);
+    random += testing::trueValue(e, kToy, r, 50, 20, 300 + seed) / 3;
   }
-  // random policies earn ~0; the best 4-step gait 0.5. Measured gain per seed 0.08-0.24.
-  EXPECT_GT(gain / 3, 0.06);
+  std::printf("  toy crawler: random search %.3f, learnt %.3f (true values, mean of seeds)\n",
+              random, learnt);
+  EXPECT_GT(learnt, random) << "random search " << random << ", learnt " << learnt;
 }
 
 LearnerConfig perDecisionConfig() {
-  LearnerConfig c = toyConfig(Method::GaIs);
-  c.ga.estimator = Estimator::PerDecision;
+  LearnerConfig c = toyConfig("ga-is");
+  c.set("estimator", "per-decision");
   return c;
 }
 
 TEST(GaIs, PerDecisionValuesChildrenWithThePerDecisionMixture) {
-  GaIsLearner l(perDecisionConfig(), kToy, 8);
+  Learner l(perDecisionConfig(), kToy, 8);
   std::vector<GenerationInfo> gens;
   std::vector<std::vector<is::Estimate>> recomputed;
-  l.setGenerationObserver([&](const GenerationInfo& g) {
+  gaOf(l).setGenerationObserver([&](const GenerationInfo& g) {
     gens.push_back(g);
-    const is::PerDecisionMixture pd(l.pool());  // the pool before the survivors' episodes
+    const is::PerDecisionMixture pd(poolOf(l).pool());  // the pool before the survivors' episodes
     std::vector<is::Estimate> v;
     for (const auto& c : g.children) v.push_back(pd.estimate(c));
     recomputed.push_back(v);
@@ -94,37 +108,40 @@ TEST(GaIs, PerDecisionValuesChildrenWithThePerDecisionMixture) {
       // a different estimator than the whole-episode one
       EXPECT_TRUE(std::isfinite(gens[k].child_estimates[c].value));
     }
-  const auto members = l.memberEstimates();
-  const is::PerDecisionMixture pd(l.pool());
-  for (int j = 0; j < l.pool().size(); ++j) {
+  const auto members = gaOf(l).memberEstimates();
+  const is::PerDecisionMixture pd(poolOf(l).pool());
+  for (int j = 0; j < poolOf(l).pool().size(); ++j) {
     EXPECT_EQ(members[std::size_t(j)].value, pd.member(j).value);
-    EXPECT_NE(members[std::size_t(j)].value, l.pool().sheltonMember(j).value);
+    EXPECT_NE(members[std::size_t(j)].value, poolOf(l).pool().sheltonMember(j).value);
   }
 }
 
 TEST(GaIs, PerDecisionResumesExactlyAndImprovesTheToyCrawler) {
   const LearnerConfig c = perDecisionConfig();
   env::ToyCrawlerEnv e1, e2, e3;
-  GaIsLearner whole(c, kToy, 9);
+  Learner whole(c, kToy, 9);
   whole.run(e1, 7000);
   auto first = makeLearner(c, kToy, 9);
   first->run(e2, 7000, {}, 40);
   const std::string path = testing::tempPath("per_decision_resume.ckpt");
   first->save(path);
   auto resumed = Learner::load(path);
-  EXPECT_EQ(resumed->config().ga.estimator, Estimator::PerDecision);
+  EXPECT_EQ(resumed->config().settingsAs<GaIsSettings>().estimator, "per-decision");
   resumed->run(e3, 7000);
   EXPECT_EQ(whole.serialize(), resumed->serialize());
-  EXPECT_GT(whole.records().back().eval_mean - whole.records().front().eval_mean, 0.06);
+  // and it learns: above random search with the same budget (true values)
+  const Eigen::VectorXd r = testing::randomSearchBest(e1, kToy, 7000, 20, 2.0, 10);
+  EXPECT_GT(testing::trueValue(e1, kToy, whole.bestParameters(), 50, 20, 11),
+            testing::trueValue(e1, kToy, r, 50, 20, 12));
 }
 
 TEST(GaIs, NeedsFewerEnvStepsThanNaiveGa) {
   // same GA, same seeds, same threshold; GA-IS values children without env steps
   double ga_is = 0.0, naive = 0.0;
   for (std::uint64_t seed = 0; seed < 3; ++seed) {
-    LearnerConfig ci = toyConfig(Method::GaIs), cn = toyConfig(Method::NaiveGa);
-    GaIsLearner li(ci, kToy, seed);
-    NaiveGaLearner ln(cn, kToy, seed);
+    LearnerConfig ci = toyConfig("ga-is"), cn = toyConfig("naive-ga");
+    Learner li(ci, kToy, seed);
+    Learner ln(cn, kToy, seed);
     env::ToyCrawlerEnv ei, en;
     // env steps of the first record at or above the threshold; 2x the steps run if none
     auto first = [](const Learner& l, double thr) {

@@ -5,23 +5,22 @@
 #include <gtest/gtest.h>
 
 #include "crawler/env/toy_env.hpp"
-#include "crawler/learn/ga_is.hpp"
+#include "crawler/learn/methods/mgg_ga.hpp"
+#include "crawler/learn/methods/sga.hpp"
 #include "test_util.hpp"
 
 namespace crawler::learn {
-
-void PrintTo(Method m, std::ostream* os) { *os << toString(m); }
-
 namespace {
 
 using testing::toyConfig;
 
 const policy::PolicyShape kToy{2, 2};
 
-class AllMethods : public ::testing::TestWithParam<Method> {};
+// Every registered method (learn/method.hpp): a new method gets these tests by registering.
+class AllMethods : public ::testing::TestWithParam<std::string> {};
 
-std::uint64_t budgetFor(Method m) {
-  return m == Method::GaIs ? 1800 : 2000;
+std::uint64_t budgetFor(const std::string& m) {
+  return m == "ga-is" ? 1800 : 2000;
 }
 
 TEST_P(AllMethods, SameSeedSameRecordsBitForBit) {
@@ -52,7 +51,7 @@ TEST_P(AllMethods, ResumedRunEqualsUninterruptedRun) {
 
   auto first = makeLearner(c, kToy, 42);
   EXPECT_FALSE(first->run(e2, budget, {}, 3));  // interrupted after 3 iterations
-  const std::string path = testing::tempPath(std::string(toString(GetParam())) + "_resume.ckpt");
+  const std::string path = testing::tempPath(GetParam() + "_resume.ckpt");
   first->save(path);
   first.reset();
   auto resumed = Learner::load(path);
@@ -97,7 +96,11 @@ TEST_P(AllMethods, EvaluationStepsAreNotCharged) {
 TEST_P(AllMethods, TheBudgetIsAHardCapAndTheFirstIterationMustFitInIt) {
   const LearnerConfig c = toyConfig(GetParam());
   const std::uint64_t first = firstIterationSteps(c);
-  EXPECT_EQ(first, GetParam() == Method::Sga ? 20u : 30u * 20u);
+  if (GetParam() == "sga") {
+    EXPECT_EQ(first, 20u);
+  } else if (GetParam() == "ga-is" || GetParam() == "naive-ga") {
+    EXPECT_EQ(first, 30u * 20u);
+  }
   {
     env::ToyCrawlerEnv e;
     auto l = makeLearner(c, kToy, 5);
@@ -127,9 +130,9 @@ TEST_P(AllMethods, TheBudgetIsAHardCapAndTheFirstIterationMustFitInIt) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Learners, AllMethods,
-                         ::testing::Values(Method::GaIs, Method::NaiveGa, Method::Sga),
+                         ::testing::ValuesIn(methodNames()),
                          [](const auto& param_info) {
-                           std::string s = toString(param_info.param);
+                           std::string s = param_info.param;
                            for (char& ch : s)
                              if (ch == '-') ch = '_';
                            return s;
@@ -137,30 +140,39 @@ INSTANTIATE_TEST_SUITE_P(Learners, AllMethods,
 
 TEST(Learner, ConfigErrorsNameTheField) {
   LearnerConfig c;
-  c.ga.population = 2;
+  c.settingsAs<GaSettings>().population = 2;
   try {
     c.validate();
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("ga.population"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("population must be in [3, 100000]"), std::string::npos)
+        << e.what();
   }
-  c = LearnerConfig{};
-  c.sga.trace_decay = 1.0;
+  try {
+    c.set("population", 2);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("population"), std::string::npos) << e.what();
+  }
+  c = LearnerConfig("sga");
+  c.settingsAs<SgaSettings>().trace_decay = 1.0;
   EXPECT_THROW(c.validate(), std::invalid_argument);
   EXPECT_THROW(makeLearner(c, kToy, 0), std::invalid_argument);
-  EXPECT_EQ(parseMethod("naive-ga"), Method::NaiveGa);
-  EXPECT_THROW(parseMethod("cmaes"), std::invalid_argument);
+  EXPECT_THROW(c.set("population", 30), std::invalid_argument) << "not an SGA setting";
+  EXPECT_THROW(c.set("sga_rate", "fast"), std::invalid_argument) << "wrong type";
+  EXPECT_THROW(LearnerConfig("cma"), std::invalid_argument);
+  EXPECT_THROW(c.settingsAs<GaSettings>(), std::invalid_argument);
 }
 
 TEST(Learner, EnvShapeMismatchIsAnError) {
   env::TargetEnv e(Eigen::VectorXd::Constant(3, 0.5), Eigen::VectorXd::Constant(2, 0.5));
-  auto l = makeLearner(toyConfig(Method::Sga), kToy, 0);
+  auto l = makeLearner(toyConfig("sga"), kToy, 0);
   EXPECT_THROW(l->run(e, 100), std::invalid_argument);
 }
 
 TEST(Learner, CorruptCheckpointIsACheckpointError) {
   env::ToyCrawlerEnv e;
-  auto l = makeLearner(toyConfig(Method::GaIs), kToy, 0);
+  auto l = makeLearner(toyConfig("ga-is"), kToy, 0);
   l->run(e, 700);
   const std::string path = testing::tempPath("learner_corrupt.ckpt");
   l->save(path);

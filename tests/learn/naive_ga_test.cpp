@@ -1,7 +1,10 @@
-#include "crawler/learn/naive_ga.hpp"
+// The naive GA: MggGa with the episode valuation.
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
+#include "crawler/learn/learner.hpp"
+#include "crawler/learn/methods/mgg_ga.hpp"
 #include "crawler/env/toy_env.hpp"
 #include "test_util.hpp"
 
@@ -12,40 +15,46 @@ using testing::toyConfig;
 const policy::PolicyShape kToy{2, 2};
 
 TEST(NaiveGa, EveryChildRunsItsOwnEpisode) {
-  LearnerConfig c = toyConfig(Method::NaiveGa);
-  NaiveGaLearner l(c, kToy, 1);
+  LearnerConfig c = toyConfig("naive-ga");
+  Learner l(c, kToy, 1);
   env::ToyCrawlerEnv e;
   l.run(e, 600, {}, 1);
   EXPECT_EQ(l.envSteps(), 30u * 20u);  // N initial episodes
   l.run(e, 100000, {}, 3);
   EXPECT_EQ(l.envSteps(), 600u + 3u * 10u * 20u);  // C*M per generation
-  for (double v : l.values()) EXPECT_TRUE(std::isfinite(v));
+  for (const is::Estimate& v : l.algorithmAs<MggGa>().memberEstimates()) EXPECT_TRUE(std::isfinite(v.value));
   // naive-GA-2: longer episodes
-  c.ga.episode_steps = 600;
-  NaiveGaLearner l2(c, kToy, 1);
+  c.set("episode_steps", 600);
+  Learner l2(c, kToy, 1);
   l2.run(e, 100000, {}, 2);
   EXPECT_EQ(l2.envSteps(), 30u * 600u + 10u * 600u);
 }
 
 TEST(NaiveGa, BestIsTheHighestOwnValue) {
-  NaiveGaLearner l(toyConfig(Method::NaiveGa), kToy, 2);
+  Learner l(toyConfig("naive-ga"), kToy, 2);
   env::ToyCrawlerEnv e;
   l.run(e, 2000);
   double best = -1e300;
-  for (double v : l.values()) best = std::max(best, v);
+  for (const is::Estimate& v : l.algorithmAs<MggGa>().memberEstimates())
+    best = std::max(best, v.value);
   EXPECT_EQ(l.bestValue(), best);
 }
 
-TEST(NaiveGa, ImprovesTheToyCrawlerFromARandomStart) {
-  double gain = 0.0;
+TEST(NaiveGa, BeatsRandomSearchWithTheSameBudgetOnTheToyCrawler) {
+  // the true values (50 episodes) of the learner's best and of the best of random search with
+  // the same budget (learn/test_util.hpp), averaged over seeds
+  double learnt = 0.0, random = 0.0;
   for (std::uint64_t seed = 0; seed < 3; ++seed) {
-    NaiveGaLearner l(toyConfig(Method::NaiveGa), kToy, seed);
+    Learner l(toyConfig("naive-ga"), kToy, seed);
     env::ToyCrawlerEnv e;
     l.run(e, 40000);
-    gain += l.records().back().eval_mean - l.records().front().eval_mean;
+    learnt += testing::trueValue(e, kToy, l.bestParameters(), 50, 20, 100 + seed) / 3;
+    const Eigen::VectorXd r = testing::randomSearchBest(e, kToy, 40000, 20, 2.0, 200 + seed);
+    random += testing::trueValue(e, kToy, r, 50, 20, 300 + seed) / 3;
   }
-  // measured per-seed gains 0.05-0.3 at 40000 steps
-  EXPECT_GT(gain / 3, 0.04);
+  std::printf("  toy crawler: random search %.3f, learnt %.3f (true values, mean of seeds)\n",
+              random, learnt);
+  EXPECT_GT(learnt, random) << "random search " << random << ", learnt " << learnt;
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
-#include "crawler/learn/sga.hpp"
+#include "crawler/learn/methods/sga.hpp"
+
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
 #include "crawler/env/toy_env.hpp"
+#include "crawler/learn/learner.hpp"
 #include "test_util.hpp"
 
 namespace crawler::learn {
@@ -12,42 +15,48 @@ using testing::toyConfig;
 const policy::PolicyShape kToy{2, 2};
 
 TEST(Sga, OneIterationIsOneEpisode) {
-  SgaLearner l(toyConfig(Method::Sga), kToy, 1);
+  Learner l(toyConfig("sga"), kToy, 1);
   env::ToyCrawlerEnv e;
-  const Eigen::VectorXd before = l.parameters();
+  const Eigen::VectorXd before = l.algorithmAs<Sga>().parameters();
   l.run(e, 1000, {}, 5);
   EXPECT_EQ(l.envSteps(), 5u * 20u);
-  EXPECT_NE(l.parameters(), before);
-  EXPECT_TRUE(l.parameters().allFinite());
+  EXPECT_NE(l.algorithmAs<Sga>().parameters(), before);
+  EXPECT_TRUE(l.algorithmAs<Sga>().parameters().allFinite());
 }
 
 TEST(Sga, StepSizeIsClipped) {
-  LearnerConfig c = toyConfig(Method::Sga);
-  c.sga.learning_rate = 1e6;  // absurd: every step is clipped to max_update_norm
-  c.sga.max_update_norm = 0.01;
-  SgaLearner l(c, kToy, 2);
+  LearnerConfig c = toyConfig("sga");
+  c.set("sga_rate", 1e6);  // absurd: every step is clipped to max_update_norm
+  c.set("sga_max_update_norm", 0.01);
+  Learner l(c, kToy, 2);
   env::ToyCrawlerEnv e;
-  const Eigen::VectorXd before = l.parameters();
+  const Eigen::VectorXd before = l.algorithmAs<Sga>().parameters();
   l.run(e, 1000, {}, 1);
-  EXPECT_LE((l.parameters() - before).norm(), 20 * 0.01 + 1e-12);
+  EXPECT_LE((l.algorithmAs<Sga>().parameters() - before).norm(), 20 * 0.01 + 1e-12);
 }
 
-TEST(Sga, ImprovesTheToyCrawlerFromARandomStart) {
-  double gain = 0.0;
+TEST(Sga, BeatsRandomSearchWithTheSameBudgetOnTheToyCrawler) {
+  // the true values (50 episodes) of the learner's best and of the best of random search with
+  // the same budget (learn/test_util.hpp), averaged over seeds
+  double learnt = 0.0, random = 0.0;
   for (std::uint64_t seed = 0; seed < 4; ++seed) {
-    SgaLearner l(toyConfig(Method::Sga), kToy, seed);
+    Learner l(toyConfig("sga"), kToy, seed);
     env::ToyCrawlerEnv e;
     l.run(e, 10000);
-    gain += l.records().back().eval_mean - l.records().front().eval_mean;
+    learnt += testing::trueValue(e, kToy, l.bestParameters(), 50, 20, 100 + seed) / 4;
+    const Eigen::VectorXd r = testing::randomSearchBest(e, kToy, 10000, 20, 2.0, 200 + seed);
+    random += testing::trueValue(e, kToy, r, 50, 20, 300 + seed) / 4;
   }
-  EXPECT_GT(gain / 4, 0.06);
+  std::printf("  toy crawler: random search %.3f, learnt %.3f (true values, mean of seeds)\n",
+              random, learnt);
+  EXPECT_GT(learnt, random) << "random search " << random << ", learnt " << learnt;
 }
 
 TEST(Sga, ClimbsTheTargetTask) {
   // one-state task: the gradient points at the target; SGA must get close
   env::TargetEnv e(Eigen::VectorXd::Constant(1, 0.5), Eigen::VectorXd::Constant(1, 0.9));
-  LearnerConfig c = toyConfig(Method::Sga);
-  SgaLearner l(c, {1, 1}, 3);
+  LearnerConfig c = toyConfig("sga");
+  Learner l(c, {1, 1}, 3);
   l.run(e, 6000);
   EXPECT_GT(l.records().back().eval_mean, l.records().front().eval_mean);
   EXPECT_GT(l.records().back().eval_mean, 0.97);

@@ -4,18 +4,51 @@
 #include <cstdio>
 #include <string>
 
+#include <limits>
+
 #include "crawler/learn/learner.hpp"
+#include "crawler/learn/rollout.hpp"
 
 namespace crawler::learn::testing {
 
 // Small, fast configuration on the toy crawler.
-inline LearnerConfig toyConfig(Method m) {
-  LearnerConfig c;
-  c.method = m;
+inline LearnerConfig toyConfig(const std::string& method) {
+  LearnerConfig c(method);
   c.eval.every = 500;
   c.eval.episodes = 5;
-  c.sga.learning_rate = 0.1;  // tuned for the toy tasks (rewards in [0, 1]; the crawler's: 0.01)
+  if (method == "sga") c.set("sga_rate", 0.1);  // tuned for the toy tasks (rewards in [0, 1];
+                                                // the crawler's: 0.01)
   return c;
+}
+
+// Random search with a learner's budget, the baseline a learner must beat to have learnt
+// anything: policies drawn as the GA draws its initial population (parameters ~ N(0, s^2)), one
+// episode of `steps` steps each until `budget` env steps are spent; the best by its episode's
+// value. (Best-of-N beats the population mean with no learning at all, so that is no baseline.)
+inline Eigen::VectorXd randomSearchBest(env::Env& env, const policy::PolicyShape& shape,
+                                        std::uint64_t budget, int steps, double init_stddev,
+                                        std::uint64_t seed) {
+  core::Rng rng(seed);
+  Eigen::VectorXd best;
+  double best_value = -std::numeric_limits<double>::infinity();
+  for (std::uint64_t used = 0; used + std::uint64_t(steps) <= budget;) {
+    Eigen::VectorXd theta(shape.parameterCount());
+    for (Eigen::Index k = 0; k < theta.size(); ++k) theta(k) = init_stddev * core::standardNormal(rng);
+    const core::Episode e = runEpisode(env, policy::GaussianPolicy(shape, theta), steps, rng(), rng);
+    used += std::uint64_t(e.length());
+    if (e.meanReward() > best_value) {
+      best_value = e.meanReward();
+      best = theta;
+    }
+  }
+  return best;
+}
+
+// The true value of a policy: the mean of `episodes` episodes on a stream of its own.
+inline double trueValue(env::Env& env, const policy::PolicyShape& shape,
+                        const Eigen::VectorXd& theta, int episodes, int steps, std::uint64_t seed) {
+  core::Rng rng(seed);
+  return runEpisodes(env, policy::GaussianPolicy(shape, theta), episodes, steps, rng).mean();
 }
 
 inline std::string tempPath(const std::string& name) {

@@ -12,8 +12,10 @@
 
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/env/keyframe_gait.hpp"
-#include "crawler/learn/ga_is.hpp"
+#include "crawler/learn/learner.hpp"
+#include "crawler/learn/methods/mgg_ga.hpp"
 #include "crawler/learn/rollout.hpp"
+#include "learn/test_util.hpp"
 #include "crawler/render/renderer.hpp"
 
 namespace crawler::env {
@@ -22,6 +24,11 @@ namespace {
 struct Robot {
   std::string name;
   int J, T;
+  // the learning test's budget and seeds: at 3000 steps GA-IS on crawler_arm3 (3 joints, 27
+  // parameters) is still below random search with the same budget (measured: random search
+  // 1.17, GA-IS 0.66 cm/step, 2 seeds); at 10000 it is well above (GA-IS 1.52 and 1.80)
+  std::uint64_t budget = 3000;
+  int seeds = 2;
 };
 
 void PrintTo(const Robot& r, std::ostream* os) {
@@ -85,35 +92,29 @@ TEST_P(ShippedRobot, ShippedGaitCrawlsForward) {
   EXPECT_LT(backward.x(), 0.5 * forward.x());
 }
 
-// Mean value of `episodes` 20-step episodes of a policy, on its own stream.
-double trueValue(Env& e, const policy::PolicyShape& shape, const Eigen::VectorXd& theta,
-                 int episodes, std::uint64_t seed) {
-  core::Rng rng(seed);
-  const policy::GaussianPolicy p(shape, theta);
-  return learn::runEpisodes(e, p, episodes, 20, rng).mean();
-}
-
 // Sizes from the model only: nothing here names a link or a joint.
-TEST_P(ShippedRobot, ShortGaIsRunBeatsItsInitialPopulation) {
+TEST_P(ShippedRobot, ShortGaIsRunBeatsRandomSearchWithTheSameBudget) {
   CrawlerEnv env(load(GetParam().name));
   const policy::PolicyShape shape{env.spaces().observation.size(), env.spaces().action.size()};
   EXPECT_EQ(shape.parameterCount(), (2 * (GetParam().J + GetParam().T) + 1) * GetParam().J);
   learn::LearnerConfig c;  // paper defaults: N = 30, M = 20, C = 10
   c.eval.every = 1u << 30;
   c.eval.episodes = 1;
-  double initial = 0.0, best = 0.0;
-  const int seeds = 2;  // one seed's 3000 steps are noisy (crawler seed 0: 0.64 -> 0.62)
+  const std::uint64_t budget = GetParam().budget;
+  double random = 0.0, best = 0.0;
+  const int seeds = GetParam().seeds;  // one seed's 3000 steps are noisy
   for (int seed = 0; seed < seeds; ++seed) {
-    learn::GaIsLearner l(c, shape, std::uint64_t(seed));
-    double pop = 0.0;
-    for (const auto& theta : l.population()) pop += trueValue(env, shape, theta, 2, 100 + seed);
-    initial += pop / double(l.population().size()) / seeds;
-    l.run(env, 3000);
-    best += trueValue(env, shape, l.bestParameters(), 30, 200 + seed) / seeds;
+    learn::Learner l(c, shape, std::uint64_t(seed));
+    l.run(env, budget);
+    best += learn::testing::trueValue(env, shape, l.bestParameters(), 30, 20, 200 + seed) / seeds;
+    const Eigen::VectorXd r =
+        learn::testing::randomSearchBest(env, shape, budget, 20, 2.0, 300 + std::uint64_t(seed));
+    random += learn::testing::trueValue(env, shape, r, 30, 20, 400 + seed) / seeds;
   }
-  std::printf("  %s: initial population %.3f, best after 3000 steps %.3f %s (mean of %d seeds)\n",
-              GetParam().name.c_str(), initial, best, env.rewardUnit().c_str(), seeds);
-  EXPECT_GT(best, initial + 0.05 * std::abs(initial));
+  std::printf("  %s: random search %.3f, GA-IS %.3f %s after %llu steps (mean of %d seeds)\n",
+              GetParam().name.c_str(), random, best, env.rewardUnit().c_str(),
+              static_cast<unsigned long long>(budget), seeds);
+  EXPECT_GT(best, random);
 }
 
 // Flat colours (no lighting, no fog): every link's visual colour covers some pixels of a
@@ -149,7 +150,7 @@ TEST_P(ShippedRobot, RendersAtRestWithEveryVisualColour) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, ShippedRobot,
-                         ::testing::Values(Robot{"crawler", 2, 1}, Robot{"crawler_arm3", 3, 1},
+                         ::testing::Values(Robot{"crawler", 2, 1}, Robot{"crawler_arm3", 3, 1, 10000, 1},
                                            Robot{"crawler_cylinder", 2, 1},
                                            Robot{"crawler_twin", 4, 2},
                                            Robot{"crawler_mesh", 2, 1}),

@@ -1,0 +1,38 @@
+// A learner configuration as JSON, from its one field list (learn/settings.hpp): the experiment
+// config's method entries, policy.json's "config", summaries and the Python module all go
+// through here, so a setting has one spelling everywhere: its name.
+#pragma once
+
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "crawler/learn/learner.hpp"
+
+namespace crawler::io {
+
+// {"name": value, ...} in field order.
+nlohmann::ordered_json settingsToJson(const learn::MethodSettings& s);
+// Sets every key of `j` except those in `skip` as a setting; throws std::invalid_argument
+// "WHERE: ..." for a key that is not a setting, or a value of the wrong type or out of range.
+void settingsFromJson(const std::string& where, const nlohmann::ordered_json& j,
+                      learn::MethodSettings& s, const std::set<std::string>& skip = {});
+
+// A method entry of an experiment config: {"method": NAME, setting: value, ...}.
+nlohmann::ordered_json methodToJson(const learn::LearnerConfig& c);
+// The same read back (the method's defaults for settings not given; eval left default).
+learn::LearnerConfig methodFromJson(const std::string& where, const nlohmann::ordered_json& j);
+
+// policy.json's "config": {"method": NAME, "settings": {...}, "eval": {...}}.
+nlohmann::ordered_json learnerConfigJson(const learn::LearnerConfig& c);
+
+// The fields in which two learner configurations differ, as learnerConfigJson names them:
+// {"/settings/population", "30", "40"} (JSON pointer, a's value, b's value).
+struct ConfigDifference {
+  std::string pointer, a, b;
+};
+std::vector<ConfigDifference> configDifferences(const learn::LearnerConfig& a,
+                                                const learn::LearnerConfig& b);
+
+}  // namespace crawler::io

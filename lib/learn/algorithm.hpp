@@ -1,0 +1,65 @@
+// Algorithm: a learning method as an ask/tell optimiser of policy parameters. The driver
+// (learn::Learner) runs any Algorithm against an Env: it asks for the episodes of the next
+// iteration, runs them, tells the algorithm what they gave, and owns everything else once for
+// every method: the budget, evaluation records, fault counts, progress and checkpoints.
+//
+// An Algorithm never sees an Env and owns no random engine: ask() and tell() draw from the
+// learner stream the driver passes in (the same stream the driver draws each episode's reset
+// seed and actions from), so a run is a deterministic function of the seed.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "crawler/core/binary_io.hpp"
+#include "crawler/core/episode.hpp"
+#include "crawler/core/random.hpp"
+
+namespace crawler::learn {
+
+// One episode an algorithm wants run: its policy's parameters for `steps` decisions (fewer when
+// the physics faults: the episode then ends at the faulting step and is worth 0).
+struct EpisodeRequest {
+  Eigen::VectorXd parameters;
+  int steps = 0;
+  // Online methods (SGA) learn during the episode: called after every step with the observation
+  // the action was chosen in, the action and the step's reward (as the env gave it); returns the
+  // parameters that act from the next step on. Empty for methods that learn between episodes.
+  std::function<const Eigen::VectorXd&(const Eigen::VectorXd& x, const Eigen::VectorXd& a,
+                                       double reward)>
+      after_step;
+};
+
+// What a record shows of an algorithm's state (NaN where it does not apply).
+struct Diagnostics {
+  double population_mean = std::numeric_limits<double>::quiet_NaN();  // mean own member value
+  double ess_mean = std::numeric_limits<double>::quiet_NaN();  // children's ESS, last generation
+  double ess_min = std::numeric_limits<double>::quiet_NaN();
+};
+
+class Algorithm {
+ public:
+  virtual ~Algorithm() = default;
+
+  // The episodes of the next iteration (a generation, an episode), in the order they are run.
+  // Each ask() is followed by exactly one tell() with their episodes, in the same order.
+  virtual std::vector<EpisodeRequest> ask(core::Rng& rng) = 0;
+  virtual void tell(std::vector<core::Episode> episodes, core::Rng& rng) = 0;
+
+  // The best policy by the algorithm's own value, and that value (NaN while it has none).
+  virtual Eigen::VectorXd best() const = 0;
+  virtual double bestValue() const = 0;
+  // The most env steps the next ask() will request (the budget admits an iteration only whole).
+  virtual std::uint64_t nextIterationSteps() const = 0;
+  virtual Diagnostics diagnostics() const { return {}; }
+
+  // The whole state, for checkpoints: load(save()) continues bit for bit.
+  virtual void save(core::BinaryWriter& w) const = 0;
+  virtual void load(core::BinaryReader& r) = 0;  // r.fail() on an inconsistent state
+};
+
+}  // namespace crawler::learn

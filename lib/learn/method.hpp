@@ -1,0 +1,42 @@
+// The learning methods: each one is a MethodInfo (its name, settings and how to build its
+// Algorithm), defined in its own file under lib/learn/methods/ and registered by one line in
+// lib/learn/methods/method_list.inc. Everything else (the `crawler train --method` choices and
+// flags, experiment configs, policy.json, checkpoints, Python) takes the list from here.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "crawler/core/random.hpp"
+#include "crawler/learn/algorithm.hpp"
+#include "crawler/learn/settings.hpp"
+#include "crawler/policy/gaussian_policy.hpp"
+
+namespace crawler::learn {
+
+struct MethodInfo {
+  std::string name;         // "ga-is": --method, JSON "method", checkpoints
+  std::string description;  // one line
+  std::string iteration;    // what one iteration is called: "generation", "episode"
+  std::function<std::unique_ptr<MethodSettings>()> defaults;
+  // A fresh algorithm; its initial draws (an initial population) come from `rng`, the learner
+  // stream. `settings` are validated and of the method's own type.
+  std::function<std::unique_ptr<Algorithm>(const MethodSettings& settings,
+                                           const policy::PolicyShape& shape, core::Rng& rng)>
+      make;
+  // The env steps of a fresh algorithm's first iteration, and the same in words: "the first
+  // generation (30 x 20 = 600 env steps)".
+  std::function<std::uint64_t(const MethodSettings& settings)> first_iteration_steps;
+  std::function<std::string(const MethodSettings& settings)> describe_first_iteration;
+};
+
+// Every method, in registration order.
+const std::vector<MethodInfo>& methods();
+// The method called `name`; throws std::invalid_argument listing the known names.
+const MethodInfo& findMethod(const std::string& name);
+std::vector<std::string> methodNames();
+
+}  // namespace crawler::learn

@@ -1,0 +1,5 @@
+// The registered learning methods, one line each: CRAWLER_METHOD(f) names the function
+// (defined in the method's own file in this folder) that returns its learn::MethodInfo.
+CRAWLER_METHOD(gaIsMethod)
+CRAWLER_METHOD(naiveGaMethod)
+CRAWLER_METHOD(sgaMethod)

@@ -1,0 +1,212 @@
+// MggGa: the paper's real-coded GA (UNDX crossover, MGG generation alternation), with the way
+// a generation's family is valued as a strategy (FamilyValuation). One generation step serves
+// both of the paper's methods:
+//
+//   ga-is (3.3), PoolValuation: children and both parents are valued by importance sampling
+//     over the episodes the population already ran (Shelton's multi-policy weighted IS, one
+//     weight per whole episode, or the same mixture weights per step prefix,
+//     is::PerDecisionMixture). The two survivors then run one fresh episode each (2 M env steps
+//     per generation), so every pool slot's episode comes from its own policy.
+//   naive-ga (2.2, Figure 1), EpisodeValuation: every child runs one M-step episode and is valued
+//     by its mean reward per step (C M env steps per generation); parents keep the value of the
+//     episode they were valued by.
+//
+// Iteration 0 runs the N random initial policies (parameters ~ N(0, init_stddev^2)) one episode
+// each. A generation: pick parents p1, p2 and secondary p3; UNDX makes C children; the family
+// (p1, p2, children) is valued; MGG keeps the best of the family and a linear-ranking roulette
+// pick of the rest, which replace p1 and p2. The best policy is the member with the highest
+// current value.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "crawler/ga/mgg.hpp"
+#include "crawler/ga/undx.hpp"
+#include "crawler/is/likelihood_cache.hpp"
+#include "crawler/learn/algorithm.hpp"
+#include "crawler/learn/method.hpp"
+#include "crawler/learn/settings.hpp"
+
+namespace crawler::learn {
+
+// naive-ga's settings (paper 4.3 defaults); ga-is adds its estimator.
+struct GaSettings : SettingsBase<GaSettings> {
+  int population = 30;     // N
+  int children = 10;       // C per generation
+  int episode_steps = 20;  // M: steps of every training episode
+  // initial parameters ~ N(0, init_stddev^2) each. The paper gives no value; 2 measured best on
+  // the default crawler (README, "What limited learning"): with 1 the initial policies are all
+  // near-uniform noise (sigma ~ 0.6, means ~ 0.5) and the naive GA never leaves the random level.
+  double init_stddev = 2.0;
+  ga::UndxConfig undx;  // alpha = 0.5, beta = 0.35
+  void fields(SettingVisitor& v) override;
+};
+
+struct GaIsSettings : GaSettings {
+  std::string estimator = "shelton";  // "shelton" or "per-decision"
+  std::unique_ptr<MethodSettings> clone() const override {
+    return std::make_unique<GaIsSettings>(*this);
+  }
+  void fields(SettingVisitor& v) override;
+};
+
+// One generation as the GA saw it: for the Figure-6 experiment (children's IS values against
+// actually running them) and for diagnostics.
+struct GenerationInfo {
+  std::uint64_t generation = 0;  // 1 for the first generation after initialisation
+  std::array<int, 3> parents{};  // pool slots: primary 1, primary 2, secondary
+  std::array<Eigen::VectorXd, 2> parent_parameters;
+  std::array<is::Estimate, 2> parent_estimates;  // naive GA: their stored values (no ESS)
+  std::vector<Eigen::VectorXd> children;
+  std::vector<is::Estimate> child_estimates;  // IS value and ESS (naive GA: episode value)
+  ga::Survivors survivors;                    // family indices: 0, 1 = parents, 2.. = children
+};
+using GenerationObserver = std::function<void(const GenerationInfo&)>;
+
+// How a generation's family is valued, and what the population keeps to value it with.
+class FamilyValuation {
+ public:
+  virtual ~FamilyValuation() = default;
+  // True: children are valued by running them, one episode each (their episodes come to
+  // valueFamily). False: they are valued from stored experience, and the survivors then run a
+  // fresh episode each (they come to replace).
+  virtual bool runsChildren() const = 0;
+  // The initial population and its episodes.
+  virtual void initialise(std::vector<Eigen::VectorXd> members,
+                          std::vector<core::Episode> episodes) = 0;
+  virtual int size() const = 0;
+  virtual const Eigen::VectorXd& member(int j) const = 0;
+  // The current value of every member.
+  virtual std::vector<is::Estimate> memberEstimates() const = 0;
+  // The values of the family: parents (slots) first, then the children; `child_episodes` holds
+  // the children's episodes when runsChildren().
+  virtual std::vector<is::Estimate> valueFamily(
+      const std::array<int, 2>& parents, const std::vector<Eigen::VectorXd>& children,
+      const std::vector<core::Episode>* child_episodes) const = 0;
+  // A survivor takes `slot`: its value in the family and, unless runsChildren(), its fresh
+  // episode.
+  virtual void replace(int slot, Eigen::VectorXd theta, const is::Estimate& value,
+                       core::Episode* fresh_episode) = 0;
+  // The member with the highest current value, and that value.
+  virtual std::pair<int, double> best() const = 0;
+  virtual void save(core::BinaryWriter& w) const = 0;
+  virtual void load(core::BinaryReader& r, int population, Eigen::Index parameters) = 0;
+};
+
+// The naive GA's: a member's value is the mean reward of the one episode it was valued by.
+class EpisodeValuation : public FamilyValuation {
+ public:
+  bool runsChildren() const override { return true; }
+  void initialise(std::vector<Eigen::VectorXd> members,
+                  std::vector<core::Episode> episodes) override;
+  int size() const override { return static_cast<int>(members_.size()); }
+  const Eigen::VectorXd& member(int j) const override { return members_.at(std::size_t(j)); }
+  std::vector<is::Estimate> memberEstimates() const override;
+  std::vector<is::Estimate> valueFamily(
+      const std::array<int, 2>& parents, const std::vector<Eigen::VectorXd>& children,
+      const std::vector<core::Episode>* child_episodes) const override;
+  void replace(int slot, Eigen::VectorXd theta, const is::Estimate& value,
+               core::Episode* fresh_episode) override;
+  std::pair<int, double> best() const override;  // ga::rankOrder's first
+  void save(core::BinaryWriter& w) const override;
+  void load(core::BinaryReader& r, int population, Eigen::Index parameters) override;
+
+ private:
+  std::vector<Eigen::VectorXd> members_;
+  std::vector<double> values_;
+};
+
+// GA-IS's: values are importance-sampling estimates over the pool of the members' own episodes
+// (is::LikelihoodCache; one new column per child, O(C N M)).
+class PoolValuation : public FamilyValuation {
+ public:
+  enum class Estimator { Shelton, PerDecision };
+  PoolValuation(policy::PolicyShape shape, Estimator estimator)
+      : estimator_(estimator), pool_(shape) {}
+  bool runsChildren() const override { return false; }
+  void initialise(std::vector<Eigen::VectorXd> members,
+                  std::vector<core::Episode> episodes) override;
+  int size() const override { return pool_.size(); }
+  const Eigen::VectorXd& member(int j) const override { return pool_.theta(j); }
+  std::vector<is::Estimate> memberEstimates() const override;
+  std::vector<is::Estimate> valueFamily(
+      const std::array<int, 2>& parents, const std::vector<Eigen::VectorXd>& children,
+      const std::vector<core::Episode>* child_episodes) const override;
+  void replace(int slot, Eigen::VectorXd theta, const is::Estimate& value,
+               core::Episode* fresh_episode) override;
+  std::pair<int, double> best() const override;  // the first of the highest
+  void save(core::BinaryWriter& w) const override;
+  void load(core::BinaryReader& r, int population, Eigen::Index parameters) override;
+
+  Estimator estimator() const { return estimator_; }
+  const is::LikelihoodCache& pool() const { return pool_; }
+  // The IS value of any policy against the pool.
+  is::Estimate estimate(const Eigen::VectorXd& theta) const;
+
+ private:
+  Estimator estimator_;
+  is::LikelihoodCache pool_;
+};
+
+class MggGa : public Algorithm {
+ public:
+  // The initial population is drawn from `rng`.
+  MggGa(const GaSettings& settings, std::unique_ptr<FamilyValuation> valuation,
+        policy::PolicyShape shape, core::Rng& rng);
+
+  std::vector<EpisodeRequest> ask(core::Rng& rng) override;
+  void tell(std::vector<core::Episode> episodes, core::Rng& rng) override;
+  Eigen::VectorXd best() const override;
+  double bestValue() const override;
+  std::uint64_t nextIterationSteps() const override;
+  Diagnostics diagnostics() const override;
+  void save(core::BinaryWriter& w) const override;
+  void load(core::BinaryReader& r) override;
+
+  // Called after each generation's valuation and selection, before the survivors' episodes.
+  void setGenerationObserver(GenerationObserver observer) { observer_ = std::move(observer); }
+
+  bool initialised() const { return initialised_; }
+  std::vector<Eigen::VectorXd> population() const;
+  // The members' current values (empty before initialisation).
+  std::vector<is::Estimate> memberEstimates() const;
+  const FamilyValuation& valuation() const { return *valuation_; }
+  // The valuation as its own class; throws std::invalid_argument otherwise.
+  template <class V>
+  const V& valuationAs() const {
+    if (const V* v = dynamic_cast<const V*>(valuation_.get())) return *v;
+    throw std::invalid_argument("MggGa: the valuation is of another class");
+  }
+
+ private:
+  std::vector<EpisodeRequest> requests(const std::vector<Eigen::VectorXd>& thetas) const;
+  // Values the family, selects the survivors and, for a valuation that runs its children, puts
+  // them in place (the others get theirs when their fresh episodes come back).
+  void valueAndSelect(const std::vector<core::Episode>* child_episodes, core::Rng& rng);
+  const Eigen::VectorXd& familyMember(int family_index) const;
+
+  GaSettings settings_;
+  std::unique_ptr<FamilyValuation> valuation_;
+  policy::PolicyShape shape_;
+  bool initialised_ = false;
+  std::uint64_t generation_ = 0;
+  double last_ess_mean_, last_ess_min_;
+  std::vector<Eigen::VectorXd> initial_;  // population before iteration 0
+  // The generation between ask() and tell() (never checkpointed: checkpoints are taken between
+  // iterations).
+  GenerationInfo pending_;
+  std::vector<is::Estimate> pending_values_;
+  GenerationObserver observer_;
+};
+
+// The methods' MethodInfo (methods/method_list.inc).
+MethodInfo gaIsMethod();
+MethodInfo naiveGaMethod();
+
+}  // namespace crawler::learn
