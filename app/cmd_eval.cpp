@@ -18,7 +18,7 @@
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/env/toy_env.hpp"
 #include "crawler/learn/rollout.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/core/random.hpp"
 #include "policy_file.hpp"
 
@@ -46,7 +46,7 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
 
   std::unique_ptr<env::Env> environment;
   std::string urdf;
-  std::optional<policy::GaussianPolicy> pol;
+  std::optional<policy::SigmoidGaussianPolicy> pol;
   if (pf.toy() && o.urdf.empty()) {
     environment = std::make_unique<env::ToyCrawlerEnv>();
     urdf = "(toy)";

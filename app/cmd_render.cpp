@@ -25,7 +25,7 @@
 #include "commands.hpp"
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/env/keyframe_gait.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/core/random.hpp"
 #include "policy_file.hpp"
 #include "crawler/render/gif_io.hpp"
@@ -182,7 +182,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   const std::string urdf = resolveUrdf(o, pf ? &*pf : nullptr);
   auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf));
 
-  std::optional<policy::GaussianPolicy> pol;
+  std::optional<policy::SigmoidGaussianPolicy> pol;
   if (pf) pol.emplace(policyForModel(*pf, o.policy, *model, urdf));
   std::optional<env::KeyframeGait> gait;
   if (!o.gait.empty()) {

@@ -1,7 +1,7 @@
 // `crawler search`: the long direct searches behind the reference lines of Figure 5, seeded and
 // budgeted like `crawler train`.
 //   --space policy: the cross-entropy method over the paper's policy class (theta of a
-//     GaussianPolicy), each candidate valued by the evaluation protocol (sampled actions, E
+//     SigmoidGaussianPolicy), each candidate valued by the evaluation protocol (sampled actions, E
 //     episodes of M steps from reset): its best is the class ceiling. Writes DIR/policy.json
 //     (the format of `crawler train`, so `eval` and `render` take it).
 //   --space gait: the cross-entropy method over K keyframes of J targets in [0,1], each candidate
@@ -22,6 +22,7 @@
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/learn/rollout.hpp"
 #include "crawler/learn/search.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 #include "policy_file.hpp"
 
 namespace crawler::app {
@@ -85,7 +86,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
   learn::SearchObjective objective;
   if (policy_space) {
     objective = [&](const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps, bool fin) {
-      const policy::GaussianPolicy p(shape, x);
+      const policy::SigmoidGaussianPolicy p(shape, x);
       const auto r = learn::runEpisodes(environment, p, fin ? final_episodes : episodes,
                                         o.episode_steps, rng);
       steps += r.env_steps;
@@ -141,7 +142,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
   }
   if (policy_space) {
     json pj{{"format", "crawler-policy-1"},
-            {"policy", "GaussianPolicy (see crawler train's policy.json), found by crawler search"},
+            {"policy", "SigmoidGaussianPolicy (see crawler train's policy.json), found by crawler search"},
             {"observation_size", S},
             {"action_size", J},
             {"parameters", params},
@@ -153,7 +154,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
             {"env_steps", result.env_steps}};
     writeTextAtomic(dir / "policy.json", pj.dump(2) + "\n");
     core::Rng rng(core::mixSeed(o.seed, core::stream::kSearchCheck));
-    const policy::GaussianPolicy best(shape, result.best);
+    const policy::SigmoidGaussianPolicy best(shape, result.best);
     const auto mean_run =
         learn::runEpisodes(environment, best, 1, o.episode_steps, rng, learn::Actions::Mean);
     summary["mean_action_value"] = mean_run.mean();

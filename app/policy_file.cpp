@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 
 namespace crawler::app {
 
@@ -31,7 +32,7 @@ std::string resolvePolicyUrdf(const std::string& policy_path, const PolicyFile& 
                    ", which does not exist here; pass --urdf URDF");
 }
 
-policy::GaussianPolicy policyForModel(const PolicyFile& pf, const std::string& policy_path,
+policy::SigmoidGaussianPolicy policyForModel(const PolicyFile& pf, const std::string& policy_path,
                                       const robot::RobotModel& model, const std::string& urdf) {
   const policy::PolicyShape model_shape{model.observationSize(), model.actionSize()};
   if (!(pf.shape == model_shape))
@@ -40,7 +41,7 @@ policy::GaussianPolicy policyForModel(const PolicyFile& pf, const std::string& p
                      " has S = " + std::to_string(model_shape.observation_size) +
                      ", J = " + std::to_string(model_shape.action_size));
   try {
-    return policy::GaussianPolicy(pf.shape, pf.theta);
+    return policy::SigmoidGaussianPolicy(pf.shape, pf.theta);
   } catch (const std::invalid_argument& e) {
     throw InputError(policy_path + ": " + e.what());
   }

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "crawler/io/policy_file.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/robot/robot_model.hpp"
 
 namespace crawler::app {
@@ -27,7 +27,7 @@ std::string resolvePolicyUrdf(const std::string& policy_path, const PolicyFile& 
 
 // The policy for `model`; InputError naming `policy_path` when its sizes do not match the
 // robot's (S = J + T observations, J actions).
-policy::GaussianPolicy policyForModel(const PolicyFile& pf, const std::string& policy_path,
+policy::SigmoidGaussianPolicy policyForModel(const PolicyFile& pf, const std::string& policy_path,
                                       const robot::RobotModel& model, const std::string& urdf);
 
 }  // namespace crawler::app

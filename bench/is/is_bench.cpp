@@ -13,13 +13,13 @@
 #include <benchmark/benchmark.h>
 
 #include "crawler/is/likelihood_cache.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 
 namespace {
 
 using crawler::core::Episode;
 using crawler::is::LikelihoodCache;
-using crawler::policy::GaussianPolicy;
+using crawler::policy::SigmoidGaussianPolicy;
 using crawler::policy::PolicyShape;
 using crawler::core::Rng;
 
@@ -36,7 +36,7 @@ Eigen::VectorXd randomTheta(Rng& rng) {
 // Observations uniform in [0,1]^2 x {0,1}; actions from the policy (the env does not matter to
 // the likelihood work).
 Episode syntheticEpisode(const Eigen::VectorXd& theta, Rng& rng) {
-  const GaussianPolicy p(kShape, theta);
+  const SigmoidGaussianPolicy p(kShape, theta);
   Episode e;
   e.observations.resize(3, kSteps);
   e.actions.resize(2, kSteps);

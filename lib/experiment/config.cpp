@@ -8,7 +8,9 @@
 #include "crawler/core/input_file.hpp"
 
 #include "crawler/experiment/experiment.hpp"
+#include "crawler/io/policy_file.hpp"
 #include "crawler/io/settings_json.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 
 namespace crawler::experiment {
 namespace {
@@ -39,62 +41,23 @@ constexpr std::uintmax_t kMaxInputBytes = 16u << 20;  // experiment configs and 
 
 }  // namespace
 
-policy::GaussianPolicy loadCeilingPolicy(const std::string& path, const policy::PolicyShape& shape,
-                                         const std::string& urdf) {
-  std::string in;
+policy::SigmoidGaussianPolicy loadCeilingPolicy(const std::string& path,
+                                               const policy::PolicyShape& shape,
+                                               const std::string& urdf) {
+  io::PolicyFile f;
   try {
-    in = core::readInputFile(path, kMaxInputBytes);
-  } catch (const core::InputFileError& e) {
-    fail(path, std::string("class-ceiling policy file ") + e.what());
+    f = io::loadPolicyFile(path);  // "PATH: problem"
+  } catch (const io::PolicyFileError& e) {
+    throw std::invalid_argument(std::string("class-ceiling policy ") + e.what());
   }
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    fail(path, std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.is_object()) fail(path, "not a policy file (expected a JSON object)");
-  if (j.contains("format") && j["format"] != "crawler-policy-1")
-    fail(path, "unknown format " + j["format"].dump() + " (expected \"crawler-policy-1\")");
-  for (const char* key : {"observation_size", "action_size"})
-    if (!j.contains(key) || !j[key].is_number_integer() || j[key].get<long long>() < 1 ||
-        j[key].get<long long>() > 10000)
-      fail(path, std::string("missing or bad '") + key + "' (an integer in [1, 10000])");
-  const policy::PolicyShape own{j["observation_size"].get<int>(), j["action_size"].get<int>()};
-  if (!(own == shape))
-    fail(path, "policy for S = " + std::to_string(own.observation_size) +
-                   ", J = " + std::to_string(own.action_size) + ", but " + urdf +
-                   " has S = " + std::to_string(shape.observation_size) +
+  if (!(f.shape == shape))
+    fail(path, std::string("a ") + f.shape.policy_class->name() + " policy for S = " +
+                   std::to_string(f.shape.observation_size) +
+                   ", J = " + std::to_string(f.shape.action_size) + ", but " + urdf +
+                   " needs a " + shape.policy_class->name() + " policy for S = " +
+                   std::to_string(shape.observation_size) +
                    ", J = " + std::to_string(shape.action_size));
-  std::vector<double> values;
-  if (j.contains("parameters_hex") && j["parameters_hex"].is_array()) {
-    // exact: the hex floats next to the decimal ones
-    for (const json& v : j["parameters_hex"]) {
-      if (!v.is_string()) fail(path, "'parameters_hex' holds a non-string");
-      const std::string t = v.get<std::string>();
-      char* end = nullptr;
-      const double d = std::strtod(t.c_str(), &end);
-      if (end == t.c_str() || *end != '\0') fail(path, "'parameters_hex' value '" + t + "'");
-      values.push_back(d);
-    }
-  } else if (j.contains("parameters") && j["parameters"].is_array()) {
-    for (const json& v : j["parameters"]) {
-      if (!v.is_number()) fail(path, "'parameters' holds a non-number");
-      values.push_back(v.get<double>());
-    }
-  } else {
-    fail(path, "missing 'parameters'");
-  }
-  if (static_cast<long long>(values.size()) != own.parameterCount())
-    fail(path, "has " + std::to_string(values.size()) + " parameters, (2S+1)*J = " +
-                   std::to_string(own.parameterCount()) + " expected");
-  try {
-    return policy::GaussianPolicy(
-        own, Eigen::Map<const Eigen::VectorXd>(values.data(),
-                                               static_cast<Eigen::Index>(values.size())));
-  } catch (const std::invalid_argument& e) {
-    fail(path, e.what());
-  }
+  return policy::SigmoidGaussianPolicy(f.shape, f.theta);
 }
 
 void ExperimentConfig::validate() const {

@@ -22,6 +22,7 @@
 #include "crawler/learn/rollout.hpp"
 #include "crawler/core/random.hpp"
 #include "crawler/core/stats.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 
 namespace crawler::experiment {
 namespace {
@@ -78,7 +79,7 @@ Reference measureReference(const ExperimentConfig& c,
   for (int p = 0; p < c.random_policies; ++p) {
     Eigen::VectorXd theta(shape.parameterCount());
     for (Eigen::Index i = 0; i < theta.size(); ++i) theta[i] = sd * core::standardNormal(rng);
-    const policy::GaussianPolicy pol(shape, theta);
+    const policy::SigmoidGaussianPolicy pol(shape, theta);
     const auto run = learn::runEpisodes(e, pol, c.eval.episodes, c.eval.episode_steps, rng);
     values.insert(values.end(), run.values.begin(), run.values.end());
   }
@@ -94,7 +95,7 @@ Reference measureReference(const ExperimentConfig& c,
   }
   if (!c.ceiling.empty()) {
     // random_policies x eval.episodes episodes, so its standard error is small
-    const policy::GaussianPolicy ceiling = loadCeilingPolicy(c.ceiling, shape, c.urdf);
+    const policy::SigmoidGaussianPolicy ceiling = loadCeilingPolicy(c.ceiling, shape, c.urdf);
     core::Rng crng(core::mixSeed(c.seed, core::stream::kCeilingReference));
     r.ceiling_mean = learn::runEpisodes(e, ceiling, c.random_policies * c.eval.episodes,
                                         c.eval.episode_steps, crng)
@@ -138,7 +139,7 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   out.env_steps = captured_steps;
   core::Rng rng(core::mixSeed(c.seed, core::stream::kFigure6));
   for (std::size_t i = 0; i < captured->children.size(); ++i) {
-    const policy::GaussianPolicy pol(shapeOf(e), captured->children[i]);
+    const policy::SigmoidGaussianPolicy pol(shapeOf(e), captured->children[i]);
     const MeanStd s =
         stats(learn::runEpisodes(e, pol, c.figure6.episodes, episode_steps, rng).values);
     out.children.push_back({captured->child_estimates[i].value, captured->child_estimates[i].ess,

@@ -20,6 +20,7 @@
 
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/learn/learner.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 
 namespace crawler::experiment {
 
@@ -58,7 +59,7 @@ ExperimentConfig loadExperimentConfig(const std::string& path);
 // The class-ceiling policy (format crawler-policy-1: observation_size, action_size,
 // parameters_hex or parameters) for a robot of `shape` (from `urdf`). Every problem, a size
 // mismatch included, is a one-line std::invalid_argument naming `path`.
-policy::GaussianPolicy loadCeilingPolicy(const std::string& path, const policy::PolicyShape& shape,
+policy::SigmoidGaussianPolicy loadCeilingPolicy(const std::string& path, const policy::PolicyShape& shape,
                                          const std::string& urdf);
 
 struct RunResult {

@@ -12,6 +12,7 @@
 #include "crawler/core/input_file.hpp"
 #include "crawler/core/output_file.hpp"
 #include "crawler/io/settings_json.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 
 namespace crawler::io {
 
@@ -41,6 +42,16 @@ PolicyFile loadPolicyFile(const std::string& path) {
         j[key].get<long long>() > 10000)
       throw bad(std::string("missing or bad '") + key + "' (an integer in [1, 10000])");
   p.shape = {j["observation_size"].get<int>(), j["action_size"].get<int>()};
+  // "kind" names the policy class (absent in files from before there was more than one: the
+  // sigmoid-Gaussian)
+  if (j.contains("kind")) {
+    if (!j["kind"].is_string()) throw bad("'kind' is not a policy class name");
+    try {
+      p.shape.policy_class = &policy::findPolicyClass(j["kind"].get<std::string>());
+    } catch (const std::invalid_argument& e) {
+      throw bad(e.what());
+    }
+  }
   // One source, the other checked against it: "parameters" (decimal, what a person edits) is
   // the policy; "parameters_hex" (exact, what `crawler train` writes beside it) must then hold
   // the same values, or the file says which edit was not carried over.
@@ -79,9 +90,10 @@ PolicyFile loadPolicyFile(const std::string& path) {
     values = exact;
   }
   if (static_cast<long long>(values.size()) != p.shape.parameterCount())
-    throw bad("has " + std::to_string(values.size()) +
-              " parameters, (2S+1)*J = " + std::to_string(p.shape.parameterCount()) +
-              " expected for S = " + std::to_string(p.shape.observation_size) +
+    throw bad("has " + std::to_string(values.size()) + " parameters, " +
+              std::to_string(p.shape.parameterCount()) + " expected of a " +
+              p.shape.policy_class->name() + " policy for S = " +
+              std::to_string(p.shape.observation_size) +
               ", J = " + std::to_string(p.shape.action_size));
   p.theta =
       Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
@@ -117,10 +129,8 @@ void writePolicyFile(const fs::path& path, const PolicyFile& p, const learn::Lea
     hex.push_back(hexDouble(p.theta(k)));
   }
   json j{{"format", "crawler-policy-1"},
-         {"policy",
-          "GaussianPolicy: features (x, 1-x, 1); theta is (2S+1) x J column-major, column i = "
-          "action i; mu_i = sigmoid(theta[0:2S, i] . (x, 1-x)), sigma_i = "
-          "sigmoid(theta[2S, i]) + 0.1; actions N(mu, sigma^2) truncated to [0,1]"},
+         {"kind", p.shape.policy_class->name()},
+         {"policy", p.shape.policy_class->description()},
          {"observation_size", p.shape.observation_size},
          {"action_size", p.shape.action_size},
          {"parameters", params},

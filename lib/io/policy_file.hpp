@@ -14,7 +14,7 @@
 #include <Eigen/Core>
 
 #include "crawler/learn/learner.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 
 namespace crawler::io {
 

@@ -19,7 +19,7 @@ void LikelihoodCache::reset(std::vector<Eigen::VectorXd> thetas,
   if (thetas.size() != episodes.size())
     throw std::invalid_argument("LikelihoodCache::reset: thetas and episodes differ in number");
   policies_.clear();
-  for (auto& t : thetas) policies_.emplace_back(shape_, std::move(t));
+  for (auto& t : thetas) policies_.push_back(shape_.make(std::move(t)));
   episodes_ = std::move(episodes);
   const int n = size();
   returns_.resize(n);
@@ -36,7 +36,7 @@ Eigen::MatrixXd LikelihoodCache::recomputeMatrix() const {
   const int n = size();
   Eigen::MatrixXd m(n, n);
   for (int j = 0; j < n; ++j) {
-    const policy::GaussianPolicy& pj = policies_[std::size_t(j)];
+    const policy::Policy& pj = *policies_[std::size_t(j)];
     for (int i = 0; i < n; ++i) m(i, j) = pj.logProbEpisode(episodes_[std::size_t(i)]);
   }
   return m;
@@ -76,11 +76,11 @@ void LikelihoodCache::updateRowEntry(int i, double old_value, double new_value) 
 void LikelihoodCache::replace(int slot, Eigen::VectorXd theta, core::Episode episode) {
   const int n = size();
   if (slot < 0 || slot >= n) throw std::out_of_range("LikelihoodCache::replace: bad slot");
-  policies_[std::size_t(slot)] = policy::GaussianPolicy(shape_, std::move(theta));
+  policies_[std::size_t(slot)] = shape_.make(std::move(theta));
   episodes_[std::size_t(slot)] = std::move(episode);
   returns_(slot) = episodes_[std::size_t(slot)].meanReward();
   // column: every other episode under the new policy
-  const policy::GaussianPolicy& p_new = policies_[std::size_t(slot)];
+  const policy::Policy& p_new = *policies_[std::size_t(slot)];
   for (int i = 0; i < n; ++i) {
     if (i == slot) continue;
     const double old_value = log_lik_(i, slot);
@@ -90,7 +90,7 @@ void LikelihoodCache::replace(int slot, Eigen::VectorXd theta, core::Episode epi
   }
   // row: the new episode under every policy (itself included)
   const core::Episode& h = episodes_[std::size_t(slot)];
-  for (int j = 0; j < n; ++j) log_lik_(slot, j) = policies_[std::size_t(j)].logProbEpisode(h);
+  for (int j = 0; j < n; ++j) log_lik_(slot, j) = policies_[std::size_t(j)]->logProbEpisode(h);
   resumRow(slot);
 }
 
@@ -106,9 +106,9 @@ Eigen::VectorXd LikelihoodCache::logMixtures() const {
 }
 
 Eigen::VectorXd LikelihoodCache::logLikelihoodsUnder(const Eigen::VectorXd& theta) const {
-  const policy::GaussianPolicy p(shape_, theta);
+  const std::unique_ptr<policy::Policy> p = shape_.make(theta);
   Eigen::VectorXd out(size());
-  for (int i = 0; i < size(); ++i) out(i) = p.logProbEpisode(episodes_[std::size_t(i)]);
+  for (int i = 0; i < size(); ++i) out(i) = p->logProbEpisode(episodes_[std::size_t(i)]);
   return out;
 }
 
@@ -122,7 +122,7 @@ Estimate LikelihoodCache::sheltonMember(int j) const {
 
 LikelihoodCache::State LikelihoodCache::state() const {
   State s{{}, episodes_, log_lik_, row_ref_, row_sum_, row_peak_, row_updates_};
-  for (const auto& p : policies_) s.thetas.push_back(p.parameters());
+  for (const auto& p : policies_) s.thetas.push_back(p->parameters());
   return s;
 }
 
@@ -133,8 +133,8 @@ void LikelihoodCache::restore(State s) {
       s.row_ref.size() != ni || s.row_sum.size() != ni || s.row_peak.size() != ni ||
       s.row_updates.size() != n)
     throw std::invalid_argument("LikelihoodCache::restore: inconsistent sizes");
-  std::vector<policy::GaussianPolicy> policies;
-  for (auto& t : s.thetas) policies.emplace_back(shape_, std::move(t));  // validates sizes
+  std::vector<std::shared_ptr<const policy::Policy>> policies;
+  for (auto& t : s.thetas) policies.push_back(shape_.make(std::move(t)));  // validates sizes
   policies_ = std::move(policies);
   episodes_ = std::move(s.episodes);
   log_lik_ = std::move(s.log_lik);

@@ -15,13 +15,14 @@
 // Episode values R_i are Episode::meanReward (the paper's V).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "crawler/core/episode.hpp"
 #include "crawler/is/estimators.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/policy.hpp"
 
 namespace crawler::is {
 
@@ -36,8 +37,8 @@ class LikelihoodCache {
 
   int size() const { return static_cast<int>(policies_.size()); }
   const policy::PolicyShape& shape() const { return shape_; }
-  const Eigen::VectorXd& theta(int j) const { return policies_.at(std::size_t(j)).parameters(); }
-  const policy::GaussianPolicy& policy(int j) const { return policies_.at(std::size_t(j)); }
+  const Eigen::VectorXd& theta(int j) const { return policies_.at(std::size_t(j))->parameters(); }
+  const policy::Policy& policy(int j) const { return *policies_.at(std::size_t(j)); }
   const core::Episode& episode(int i) const { return episodes_.at(std::size_t(i)); }
   const Eigen::VectorXd& returns() const { return returns_; }         // R_i (N)
   const Eigen::MatrixXd& logLikelihoods() const { return log_lik_; }  // L (N x N)
@@ -76,7 +77,7 @@ class LikelihoodCache {
   void updateRowEntry(int i, double old_value, double new_value);
 
   policy::PolicyShape shape_;
-  std::vector<policy::GaussianPolicy> policies_;
+  std::vector<std::shared_ptr<const policy::Policy>> policies_;
   std::vector<core::Episode> episodes_;
   Eigen::VectorXd returns_;
   Eigen::MatrixXd log_lik_;

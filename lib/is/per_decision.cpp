@@ -46,10 +46,10 @@ Estimate PerDecisionMixture::fromTargetSteps(
 }
 
 Estimate PerDecisionMixture::estimate(const Eigen::VectorXd& theta) const {
-  const policy::GaussianPolicy target(pool_.shape(), theta);
+  const std::unique_ptr<policy::Policy> target = pool_.shape().make(theta);
   std::vector<Eigen::VectorXd> steps;
   steps.reserve(std::size_t(pool_.size()));
-  for (int i = 0; i < pool_.size(); ++i) steps.push_back(target.stepLogProbs(pool_.episode(i)));
+  for (int i = 0; i < pool_.size(); ++i) steps.push_back(target->stepLogProbs(pool_.episode(i)));
   return fromTargetSteps(steps);
 }
 

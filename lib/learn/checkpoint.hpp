@@ -19,8 +19,9 @@ using CheckpointError = core::CorruptDataError;
 using core::BinaryReader;
 using core::BinaryWriter;
 
-// 2: GaConfig::estimator; 3: episode and fault counts (Learner and Record)
-constexpr std::uint32_t kCheckpointVersion = 3;
+// 2: GaConfig::estimator; 3: episode and fault counts (Learner and Record); 4: the method's own
+// settings (learn/settings.hpp) instead of every method's configuration
+constexpr std::uint32_t kCheckpointVersion = 4;
 
 // Wraps the payload (magic, version, size, checksum) and writes it atomically.
 void writeCheckpointFile(const std::string& path, const std::string& payload);

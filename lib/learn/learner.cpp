@@ -156,9 +156,8 @@ void Learner::iterate(env::Env& env) {
 }
 
 void Learner::evaluate(env::Env& env, const RecordSink& sink) {
-  const policy::GaussianPolicy p(shape_, bestParameters());
   const EpisodeValues run =
-      runEpisodes(env, p, config_.eval.episodes, config_.eval.episode_steps, eval_rng_);
+      runEpisodes(env, *shape_.make(bestParameters()), config_.eval.episodes, config_.eval.episode_steps, eval_rng_);
   eval_steps_ += run.env_steps;
   const double mean = run.mean();
   Record r;
@@ -219,6 +218,7 @@ bool sameConfig(const LearnerConfig& a, const LearnerConfig& b) {
 std::string Learner::serialize() const {
   BinaryWriter w;
   writeConfig(w, config_);
+  w.str(shape_.policy_class->name());
   w.i64(shape_.observation_size);
   w.i64(shape_.action_size);
   w.u64(seed_);
@@ -244,6 +244,11 @@ std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const st
   BinaryReader r(bytes, source);
   const LearnerConfig config = readConfig(r);
   policy::PolicyShape shape;
+  try {
+    shape.policy_class = &policy::findPolicyClass(r.str());
+  } catch (const std::invalid_argument& e) {
+    r.fail(e.what());
+  }
   shape.observation_size = r.i32();
   shape.action_size = r.i32();
   if (shape.observation_size < 1 || shape.observation_size > 100000 || shape.action_size < 1 ||

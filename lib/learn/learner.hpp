@@ -42,7 +42,7 @@
 #include "crawler/learn/checkpoint.hpp"
 #include "crawler/learn/method.hpp"
 #include "crawler/learn/settings.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/policy.hpp"
 
 namespace crawler::learn {
 

@@ -13,7 +13,7 @@
 #include "crawler/core/random.hpp"
 #include "crawler/learn/algorithm.hpp"
 #include "crawler/learn/settings.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/policy.hpp"
 
 namespace crawler::learn {
 

@@ -49,7 +49,7 @@ core::Episode episodeLoop(env::Env& env, const policy::PolicyShape& shape, int s
 
 }  // namespace
 
-core::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int steps,
+core::Episode runEpisode(env::Env& env, const policy::Policy& policy, int steps,
                          std::uint64_t reset_seed, core::Rng& rng, Actions actions) {
   return episodeLoop(
       env, policy.shape(), steps, reset_seed,
@@ -63,15 +63,14 @@ core::Episode runRequest(env::Env& env, const policy::PolicyShape& shape,
                          const EpisodeRequest& request, std::uint64_t reset_seed,
                          core::Rng& rng) {
   if (!request.after_step)
-    return runEpisode(env, policy::GaussianPolicy(shape, request.parameters), request.steps,
-                      reset_seed, rng);
+    return runEpisode(env, *shape.make(request.parameters), request.steps, reset_seed, rng);
   // An online learner: the acting policy changes after every step.
-  policy::GaussianPolicy current(shape, request.parameters);
+  std::unique_ptr<policy::Policy> current = shape.make(request.parameters);
   return episodeLoop(
       env, shape, request.steps, reset_seed,
-      [&](const Eigen::VectorXd& x) { return current.sample(x, rng); },
+      [&](const Eigen::VectorXd& x) { return current->sample(x, rng); },
       [&](const Eigen::VectorXd& x, const Eigen::VectorXd& a, double reward) {
-        current = policy::GaussianPolicy(shape, request.after_step(x, a, reward));
+        current = shape.make(request.after_step(x, a, reward));
       });
 }
 
@@ -79,7 +78,7 @@ double EpisodeValues::mean() const {
   return core::mean(values);
 }
 
-EpisodeValues runEpisodes(env::Env& env, const policy::GaussianPolicy& policy, int episodes,
+EpisodeValues runEpisodes(env::Env& env, const policy::Policy& policy, int episodes,
                           int steps, core::Rng& rng, Actions actions) {
   EpisodeValues out;
   for (int k = 0; k < episodes; ++k) {

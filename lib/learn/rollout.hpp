@@ -1,4 +1,4 @@
-// Rollout: one episode of a Gaussian policy in an Env, recorded as an Episode.
+// Rollout: one episode of a policy in an Env, recorded as an Episode.
 #pragma once
 
 #include <cstdint>
@@ -7,7 +7,7 @@
 #include "crawler/env/env.hpp"
 #include "crawler/learn/algorithm.hpp"
 #include "crawler/core/episode.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/policy.hpp"
 
 namespace crawler::learn {
 
@@ -19,7 +19,7 @@ enum class Actions { Sampled, Mean };  // drawn from the policy, or its mean (rn
 // is worth 0, whatever its steps earned before the physics blew up (exploding physics throws
 // the body about, which would otherwise read as fast crawling). Every learner, evaluation and
 // `crawler eval` values episodes through here.
-core::Episode runEpisode(env::Env& env, const policy::GaussianPolicy& policy, int steps,
+core::Episode runEpisode(env::Env& env, const policy::Policy& policy, int steps,
                         std::uint64_t reset_seed, core::Rng& rng,
                         Actions actions = Actions::Sampled);
 
@@ -37,7 +37,7 @@ struct EpisodeValues {
   int faulted = 0;              // episodes ended by a Fault
   double mean() const;          // of values (NaN when empty)
 };
-EpisodeValues runEpisodes(env::Env& env, const policy::GaussianPolicy& policy, int episodes,
+EpisodeValues runEpisodes(env::Env& env, const policy::Policy& policy, int episodes,
                           int steps, core::Rng& rng, Actions actions = Actions::Sampled);
 
 }  // namespace crawler::learn

@@ -2,7 +2,7 @@
 // method (CEM) over a real vector, with a noisy objective measured in env steps.
 //
 // Two search spaces use it:
-//   - the paper's policy class: theta of a GaussianPolicy, valued by the evaluation protocol
+//   - the paper's policy class: theta of a SigmoidGaussianPolicy, valued by the evaluation protocol
 //     (episodes of sampled actions from reset): the best found is the class ceiling;
 //   - keyframe gaits: K keyframes of J servo targets in [0,1], valued by running the gait
 //     (optionally with truncated-normal noise on its targets): the best found is the hand gait.
@@ -25,7 +25,7 @@
 
 #include "crawler/env/env.hpp"
 #include "crawler/env/keyframe_gait.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/core/random.hpp"
 
 namespace crawler::learn {

@@ -31,7 +31,7 @@
 #include "crawler/learn/checkpoint.hpp"
 #include "crawler/learn/curve.hpp"
 #include "crawler/learn/learner.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/core/random.hpp"
 #include "crawler/render/gif_io.hpp"
 #include "crawler/render/png_io.hpp"
@@ -189,7 +189,7 @@ class PyEnv {
 // ---- policies ----------------------------------------------------------------------------
 
 struct PyPolicy {
-  policy::GaussianPolicy policy;
+  policy::SigmoidGaussianPolicy policy;
   std::string urdf;  // the robot it was trained on, as recorded ("" when unknown)
 
   static PyPolicy make(int observation_size, int action_size, const py::object& parameters) {
@@ -200,7 +200,7 @@ struct PyPolicy {
                                 ? Eigen::VectorXd::Zero(shape.parameterCount())
                                 : toVector(parameters, "Policy: parameters");
     try {
-      return PyPolicy{policy::GaussianPolicy(shape, theta), ""};
+      return PyPolicy{policy::SigmoidGaussianPolicy(shape, theta), ""};
     } catch (const std::invalid_argument& e) {
       throw py::value_error(e.what());
     }
@@ -210,7 +210,7 @@ struct PyPolicy {
 PyPolicy loadPolicy(const std::string& path) {
   try {
     const io::PolicyFile f = io::loadPolicyFile(path);
-    return PyPolicy{policy::GaussianPolicy(f.shape, f.theta), f.urdf};
+    return PyPolicy{policy::SigmoidGaussianPolicy(f.shape, f.theta), f.urdf};
   } catch (const std::exception& e) {
     throw py::value_error(e.what());
   }
@@ -441,7 +441,7 @@ PYBIND11_MODULE(_crawler, m) {
       .def_property_readonly("method", [](const TrainResult& r) { return r.learner->config().method(); })
       .def_property_readonly("seed", [](const TrainResult& r) { return r.learner->seed(); })
       .def_property_readonly("policy", [](const TrainResult& r) {
-             return PyPolicy{policy::GaussianPolicy(r.learner->shape(), r.learner->bestParameters()), r.urdf};
+             return PyPolicy{policy::SigmoidGaussianPolicy(r.learner->shape(), r.learner->bestParameters()), r.urdf};
            })
       .def("curve_csv", [](const TrainResult& r) {
              std::ostringstream s;

@@ -464,11 +464,14 @@ TEST(Experiment, MissingUrdfIsNotFoundAndAFailedExperimentLeavesNoFolder) {
                      "/nonexistent.urdf: URDF file not found", "missing urdf");
   EXPECT_FALSE(fs::exists(out));
   const fs::path bad = kWork / ("ceiling_for_another_robot_" + std::to_string(::getpid()) + ".json");
+  std::string zeros = "0";  // (2 * 4 + 1) * 3 = 27 parameters: a valid policy, of another robot
+  for (int k = 1; k < 27; ++k) zeros += ", 0";
   writeFile(bad, "{\"format\": \"crawler-policy-1\", \"observation_size\": 4, "
-                 "\"action_size\": 3, \"parameters\": [0]}");
+                 "\"action_size\": 3, \"parameters\": [" + zeros + "]}");
   expectOneLineError(crawler({"experiment", "--preset", "quick", "--ceiling", bad.string(),
                               "--out", out.string()}),
-                     bad.string() + ": policy for S = 4, J = 3", "ceiling of another robot");
+                     bad.string() + ": a sigmoid-gaussian policy for S = 4, J = 3, but",
+                     "ceiling of another robot");
   EXPECT_FALSE(fs::exists(out)) << "only options.toml would be in it";
   fs::remove(bad);
 }

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "crawler/learn/methods/mgg_ga.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/robot/robot_model.hpp"
 
 namespace crawler::experiment {
@@ -191,7 +192,7 @@ void expectCeilingError(const std::string& path, const std::string& needle) {
 }
 
 TEST(CeilingPolicy, LoadsExactlyAndErrorsNameTheFile) {
-  const policy::GaussianPolicy p =
+  const policy::SigmoidGaussianPolicy p =
       loadCeilingPolicy(writeTemp("ceiling_ok.json", policyJson(3, 2, 14)), {3, 2}, "robot.urdf");
   ASSERT_EQ(p.parameters().size(), 14);
   EXPECT_EQ(p.parameters()[13], 0.125);

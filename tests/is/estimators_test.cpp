@@ -6,13 +6,13 @@
 #include <gtest/gtest.h>
 
 #include "crawler/env/toy_env.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/policy/truncated_normal.hpp"
 
 namespace crawler::is {
 namespace {
 
-using policy::GaussianPolicy;
+using policy::SigmoidGaussianPolicy;
 using policy::PolicyShape;
 using core::Rng;
 
@@ -25,7 +25,7 @@ Eigen::VectorXd theta(double w0, double w1, double w2) {
   return t;
 }
 
-core::Episode rollout(env::TargetEnv& e, const GaussianPolicy& p, int m, Rng& rng) {
+core::Episode rollout(env::TargetEnv& e, const SigmoidGaussianPolicy& p, int m, Rng& rng) {
   core::Episode ep;
   ep.observations.resize(1, m);
   ep.actions.resize(1, m);
@@ -42,7 +42,7 @@ core::Episode rollout(env::TargetEnv& e, const GaussianPolicy& p, int m, Rng& rn
   return ep;
 }
 
-double trueValue(const env::TargetEnv& e, const GaussianPolicy& p) {
+double trueValue(const env::TargetEnv& e, const SigmoidGaussianPolicy& p) {
   const Eigen::VectorXd mu = p.mean(e.x0());
   Eigen::VectorXd m(mu.size()), v(mu.size());
   for (Eigen::Index i = 0; i < mu.size(); ++i) {
@@ -71,7 +71,7 @@ TEST(Estimators, LogSumExpAndEss) {
 TEST(Estimators, LogSpaceAgreesWithDirectProductsForShortEpisodes) {
   env::TargetEnv e = makeEnv();
   Rng rng(1);
-  const GaussianPolicy b(kShape, theta(0.5, -0.2, 0.0)), t(kShape, theta(1.5, 0.3, -1.0));
+  const SigmoidGaussianPolicy b(kShape, theta(0.5, -0.2, 0.0)), t(kShape, theta(1.5, 0.3, -1.0));
   const int n = 50, m = 5;
   Eigen::VectorXd log_w(n), w(n), ret(n);
   for (int i = 0; i < n; ++i) {
@@ -98,7 +98,7 @@ TEST(Estimators, LogSpaceStaysFiniteWhereDirectProductsUnderflow) {
   env::TargetEnv e = makeEnv();
   Rng rng(2);
   // target far from behaviour: per-step ratios ~1e-3, 200 steps -> products ~1e-600
-  const GaussianPolicy b(kShape, theta(0.0, 0.0, -3.0)), t(kShape, theta(4.0, 4.0, -3.0));
+  const SigmoidGaussianPolicy b(kShape, theta(0.0, 0.0, -3.0)), t(kShape, theta(4.0, 4.0, -3.0));
   const int n = 40, m = 200;
   Eigen::VectorXd log_w(n), ret(n), scaled(n);
   double direct_sum = 0.0;
@@ -135,7 +135,7 @@ TEST(Estimators, LogSpaceStaysFiniteWhereDirectProductsUnderflow) {
 TEST(Estimators, OrdinaryIsIsUnbiased) {
   env::TargetEnv e = makeEnv();
   Rng rng(3);
-  const GaussianPolicy b(kShape, theta(0.2, 0.2, 0.5)), t(kShape, theta(1.2, 0.8, -0.5));
+  const SigmoidGaussianPolicy b(kShape, theta(0.2, 0.2, 0.5)), t(kShape, theta(1.2, 0.8, -0.5));
   const double truth = trueValue(e, t);
   const int reps = 3000, n = 10, m = 3;
   double s = 0.0, s2 = 0.0, spd = 0.0, spd2 = 0.0;
@@ -166,7 +166,7 @@ TEST(Estimators, OrdinaryIsIsUnbiased) {
 TEST(Estimators, WeightedAndPerDecisionWeightedConverge) {
   env::TargetEnv e = makeEnv();
   Rng rng(4);
-  const GaussianPolicy b(kShape, theta(0.2, 0.2, 0.5)), t(kShape, theta(1.2, 0.8, -0.5));
+  const SigmoidGaussianPolicy b(kShape, theta(0.2, 0.2, 0.5)), t(kShape, theta(1.2, 0.8, -0.5));
   const double truth = trueValue(e, t);
   const int n = 20000, m = 3;
   Eigen::VectorXd log_w(n), ret(n);
@@ -190,10 +190,10 @@ TEST(Estimators, WeightedAndPerDecisionWeightedConverge) {
 TEST(Estimators, SheltonMultiPolicyConverges) {
   env::TargetEnv e = makeEnv();
   Rng rng(5);
-  std::vector<GaussianPolicy> behaviours = {
-      GaussianPolicy(kShape, theta(-0.5, 0.0, 0.0)), GaussianPolicy(kShape, theta(0.5, 1.0, 0.5)),
-      GaussianPolicy(kShape, theta(2.0, 0.5, -1.0)), GaussianPolicy(kShape, theta(0.0, -1.0, 1.0))};
-  const GaussianPolicy t(kShape, theta(1.0, 1.0, -0.5));
+  std::vector<SigmoidGaussianPolicy> behaviours = {
+      SigmoidGaussianPolicy(kShape, theta(-0.5, 0.0, 0.0)), SigmoidGaussianPolicy(kShape, theta(0.5, 1.0, 0.5)),
+      SigmoidGaussianPolicy(kShape, theta(2.0, 0.5, -1.0)), SigmoidGaussianPolicy(kShape, theta(0.0, -1.0, 1.0))};
+  const SigmoidGaussianPolicy t(kShape, theta(1.0, 1.0, -0.5));
   const double truth = trueValue(e, t);
   const int per = 4000, m = 4;
   const int n = per * int(behaviours.size());

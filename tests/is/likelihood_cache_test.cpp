@@ -5,12 +5,13 @@
 #include <gtest/gtest.h>
 
 #include "crawler/env/toy_env.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 #include "test_rollout.hpp"
 
 namespace crawler::is {
 namespace {
 
-using policy::GaussianPolicy;
+using policy::SigmoidGaussianPolicy;
 using core::Rng;
 
 const policy::PolicyShape kShape{2, 2};
@@ -22,7 +23,7 @@ Eigen::VectorXd randomTheta(Rng& rng, double scale) {
 }
 
 core::Episode rollout(env::Env& e, const Eigen::VectorXd& theta, int m, Rng& rng) {
-  return testing::rollout(e, GaussianPolicy(kShape, theta), m, rng);
+  return testing::rollout(e, SigmoidGaussianPolicy(kShape, theta), m, rng);
 }
 
 void expectMatchesRecomputation(const LikelihoodCache& c) {

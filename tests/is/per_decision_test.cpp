@@ -8,13 +8,14 @@
 #include <gtest/gtest.h>
 
 #include "crawler/env/toy_env.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/policy/truncated_normal.hpp"
 #include "test_rollout.hpp"
 
 namespace crawler::is {
 namespace {
 
-using policy::GaussianPolicy;
+using policy::SigmoidGaussianPolicy;
 using core::Rng;
 using testing::rollout;
 
@@ -30,7 +31,7 @@ LikelihoodCache makePool(env::Env& e, const policy::PolicyShape& shape, int n, i
   std::vector<core::Episode> eps;
   for (int j = 0; j < n; ++j) {
     thetas.push_back(randomTheta(shape, rng, scale));
-    eps.push_back(rollout(e, GaussianPolicy(shape, thetas.back()), m, rng));
+    eps.push_back(rollout(e, SigmoidGaussianPolicy(shape, thetas.back()), m, rng));
   }
   LikelihoodCache c(shape);
   c.reset(thetas, eps);
@@ -40,7 +41,7 @@ LikelihoodCache makePool(env::Env& e, const policy::PolicyShape& shape, int n, i
 // The definition, term by term: mixture prefix ratios of every episode, then the per-step
 // weighted estimate.
 Estimate direct(const LikelihoodCache& c, const Eigen::VectorXd& theta) {
-  const GaussianPolicy target(c.shape(), theta);
+  const SigmoidGaussianPolicy target(c.shape(), theta);
   std::vector<Eigen::VectorXd> prefix, rewards;
   for (int i = 0; i < c.size(); ++i) {
     std::vector<Eigen::VectorXd> behaviour;
@@ -58,7 +59,7 @@ TEST(PerDecisionMixture, MatchesTheDefinitionAfterReplacements) {
   LikelihoodCache c = makePool(e, shape, 10, 25, 1.0, rng);
   for (int k = 0; k < 30; ++k) {
     const Eigen::VectorXd t = randomTheta(shape, rng, 1.5);
-    c.replace(k % c.size(), t, rollout(e, GaussianPolicy(shape, t), 25, rng));
+    c.replace(k % c.size(), t, rollout(e, SigmoidGaussianPolicy(shape, t), 25, rng));
   }
   const PerDecisionMixture pd(c);
   for (int j = 0; j < c.size(); ++j) {
@@ -83,7 +84,7 @@ TEST(PerDecisionMixture, EqualPoliciesGiveThePlainMean) {
   std::vector<core::Episode> eps;
   double sum = 0.0;
   for (int j = 0; j < 6; ++j) {
-    eps.push_back(rollout(e, GaussianPolicy(shape, theta), 15, rng));
+    eps.push_back(rollout(e, SigmoidGaussianPolicy(shape, theta), 15, rng));
     sum += eps.back().meanReward();
   }
   LikelihoodCache c(shape);
@@ -105,7 +106,7 @@ TEST(PerDecisionMixture, LongEpisodesHaveSmallerErrorThanWholeEpisodeWeights) {
   double se_pd = 0.0, se_sh = 0.0, ess_pd = 0.0, ess_sh = 0.0;
   for (int k = 0; k < pools; ++k) {
     const LikelihoodCache c = makePool(e, shape, n, m, 1.0, rng);
-    const GaussianPolicy target(shape, randomTheta(shape, rng, 1.0));
+    const SigmoidGaussianPolicy target(shape, randomTheta(shape, rng, 1.0));
     const Eigen::VectorXd mu = target.mean(e.x0());
     const policy::TruncMoments tm = policy::truncMoments(mu(0), target.stddev()(0));
     const double truth = e.expectedReward(Eigen::VectorXd::Constant(1, tm.mean),

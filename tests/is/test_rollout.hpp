@@ -4,11 +4,11 @@
 
 #include "crawler/env/env.hpp"
 #include "crawler/core/episode.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 
 namespace crawler::is::testing {
 
-inline core::Episode rollout(env::Env& e, const policy::GaussianPolicy& p, int m,
+inline core::Episode rollout(env::Env& e, const policy::SigmoidGaussianPolicy& p, int m,
                             core::Rng& rng) {
   core::Episode ep;
   ep.observations.resize(e.spaces().observation.size(), m);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "crawler/env/toy_env.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 
 namespace crawler::learn {
 namespace {
@@ -25,7 +26,7 @@ class FaultyEnv : public env::ToyCrawlerEnv {
 
 TEST(Rollout, RecordsObservationsActionsRewards) {
   env::ToyCrawlerEnv e;
-  const policy::GaussianPolicy p({2, 2}, Eigen::VectorXd::Zero(10));
+  const policy::SigmoidGaussianPolicy p({2, 2}, Eigen::VectorXd::Zero(10));
   core::Rng rng(3);
   const core::Episode ep = runEpisode(e, p, 20, 99, rng);
   ASSERT_EQ(ep.length(), 20);
@@ -42,7 +43,7 @@ TEST(Rollout, RecordsObservationsActionsRewards) {
 
 TEST(Rollout, FaultEndsTheEpisodeEarly) {
   FaultyEnv e;
-  const policy::GaussianPolicy p({2, 2}, Eigen::VectorXd::Zero(10));
+  const policy::SigmoidGaussianPolicy p({2, 2}, Eigen::VectorXd::Zero(10));
   core::Rng rng(4);
   const core::Episode ep = runEpisode(e, p, 20, 1, rng);
   EXPECT_TRUE(ep.faulted);
@@ -52,7 +53,7 @@ TEST(Rollout, FaultEndsTheEpisodeEarly) {
 
 TEST(Rollout, ShapeMismatchIsAnError) {
   env::ToyCrawlerEnv e;
-  const policy::GaussianPolicy p({3, 2}, Eigen::VectorXd::Zero(14));
+  const policy::SigmoidGaussianPolicy p({3, 2}, Eigen::VectorXd::Zero(14));
   core::Rng rng(5);
   EXPECT_THROW(runEpisode(e, p, 5, 1, rng), std::invalid_argument);
 }

@@ -8,6 +8,7 @@
 
 #include "crawler/env/toy_env.hpp"
 #include "crawler/learn/rollout.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 
 namespace crawler::learn {
 namespace {
@@ -127,7 +128,7 @@ TEST(PolicySearch, LearnsTheToyCrawler) {
   cfg.init_stddev = 5.0;
   const SearchObjective f = [&](const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps,
                                 bool fin) {
-    const EpisodeValues v = runEpisodes(e, policy::GaussianPolicy(shape, x), fin ? 50 : 5, 20, rng);
+    const EpisodeValues v = runEpisodes(e, policy::SigmoidGaussianPolicy(shape, x), fin ? 50 : 5, 20, rng);
     steps += v.env_steps;
     return v.mean();
   };

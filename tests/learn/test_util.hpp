@@ -8,6 +8,7 @@
 
 #include "crawler/learn/learner.hpp"
 #include "crawler/learn/rollout.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 
 namespace crawler::learn::testing {
 
@@ -34,7 +35,7 @@ inline Eigen::VectorXd randomSearchBest(env::Env& env, const policy::PolicyShape
   for (std::uint64_t used = 0; used + std::uint64_t(steps) <= budget;) {
     Eigen::VectorXd theta(shape.parameterCount());
     for (Eigen::Index k = 0; k < theta.size(); ++k) theta(k) = init_stddev * core::standardNormal(rng);
-    const core::Episode e = runEpisode(env, policy::GaussianPolicy(shape, theta), steps, rng(), rng);
+    const core::Episode e = runEpisode(env, policy::SigmoidGaussianPolicy(shape, theta), steps, rng(), rng);
     used += std::uint64_t(e.length());
     if (e.meanReward() > best_value) {
       best_value = e.meanReward();
@@ -48,7 +49,7 @@ inline Eigen::VectorXd randomSearchBest(env::Env& env, const policy::PolicyShape
 inline double trueValue(env::Env& env, const policy::PolicyShape& shape,
                         const Eigen::VectorXd& theta, int episodes, int steps, std::uint64_t seed) {
   core::Rng rng(seed);
-  return runEpisodes(env, policy::GaussianPolicy(shape, theta), episodes, steps, rng).mean();
+  return runEpisodes(env, policy::SigmoidGaussianPolicy(shape, theta), episodes, steps, rng).mean();
 }
 
 inline std::string tempPath(const std::string& name) {

@@ -45,7 +45,7 @@ std::vector<EpisodeRequest> Sga::ask(core::Rng&) {
 
 const Eigen::VectorXd& Sga::update(const Eigen::VectorXd& x, const Eigen::VectorXd& a,
                                    double reward) {
-  const Eigen::VectorXd grad = policy::GaussianPolicy(shape_, theta_).gradLogProb(x, a);
+  const Eigen::VectorXd grad = shape_.make(theta_)->gradLogProb(x, a);
   if (!has_baseline_) {
     baseline_ = reward;
     has_baseline_ = true;

@@ -10,7 +10,7 @@
 #include "crawler/learn/algorithm.hpp"
 #include "crawler/learn/method.hpp"
 #include "crawler/learn/settings.hpp"
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/policy.hpp"
 
 namespace crawler::learn {
 

@@ -1,4 +1,4 @@
-#include "crawler/policy/gaussian_policy.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
 
 #include <cmath>
 
@@ -15,19 +15,53 @@ Eigen::VectorXd randomTheta(int p, core::Rng& rng, double scale = 1.0) {
   return t;
 }
 
-TEST(GaussianPolicy, CrawlerHasFourteenParameters) {
+TEST(SigmoidGaussianPolicy, CrawlerHasFourteenParameters) {
   const PolicyShape shape{3, 2};
-  EXPECT_EQ(shape.featureCount(), 7);
   EXPECT_EQ(shape.parameterCount(), 14);
-  EXPECT_THROW(GaussianPolicy(shape, Eigen::VectorXd::Zero(13)), std::invalid_argument);
+  EXPECT_EQ(shape.policy_class, &sigmoidGaussianClass());
+  EXPECT_EQ(&findPolicyClass("sigmoid-gaussian"), &sigmoidGaussianClass());
+  EXPECT_THROW(findPolicyClass("gaussian"), std::invalid_argument);
+  EXPECT_THROW(SigmoidGaussianPolicy(shape, Eigen::VectorXd::Zero(13)), std::invalid_argument);
 }
 
-TEST(GaussianPolicy, MeanAndSigmaFollowThePaper) {
+TEST(SigmoidGaussianPolicy, SigmaParametersSitApartFromTheMeanWeights) {
+  const PolicyShape shape{3, 2};
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(14);
+  theta(SigmoidGaussianPolicy::sigmaIndex(3, 1)) = 2.0;               // s_1
+  theta(SigmoidGaussianPolicy::meanWeightIndex(3, 5, 0)) = 1.5;       // w(5, 0): feature 1 - x_3
+  const SigmoidGaussianPolicy p(shape, theta);
+  EXPECT_DOUBLE_EQ(p.stddev()(0), 0.5 + 0.1);
+  EXPECT_DOUBLE_EQ(p.stddev()(1), sigmoid(2.0) + 0.1);
+  const Eigen::Vector3d x(0.2, 0.4, 0.0);
+  EXPECT_DOUBLE_EQ(p.mean(x)(0), sigmoid(1.5));  // 1 - x_3 = 1
+  EXPECT_DOUBLE_EQ(p.mean(x)(1), 0.5);
+}
+
+TEST(SigmoidGaussianPolicy, TheInterfacesPerStepTermsAgreeWithTheBatchedOnes) {
+  // Policy::stepLogProbs' generic per-step loop against the class's one-matrix-product version
+  const PolicyShape shape{3, 2};
+  core::Rng rng(4);
+  const SigmoidGaussianPolicy p(shape, randomTheta(14, rng));
+  core::Episode e;
+  e.observations = Eigen::MatrixXd::Random(3, 6).cwiseAbs();
+  e.actions.resize(2, 6);
+  e.rewards = Eigen::VectorXd::Zero(6);
+  for (int t = 0; t < 6; ++t) e.actions.col(t) = p.sample(e.observations.col(t), rng);
+  const Eigen::VectorXd batched = p.stepLogProbs(e);
+  for (int t = 0; t < 6; ++t)
+    EXPECT_NEAR(batched(t), p.logProb(e.observations.col(t), e.actions.col(t)), 1e-12);
+  EXPECT_NEAR(p.logProbEpisode(e), batched.sum(), 1e-12);
+  const std::unique_ptr<Policy> q = shape.make(p.parameters());
+  EXPECT_EQ(q->parameters(), p.parameters());
+  EXPECT_EQ(q->stepLogProbs(e), batched);
+}
+
+TEST(SigmoidGaussianPolicy, MeanAndSigmaFollowThePaper) {
   const PolicyShape shape{3, 2};
   Eigen::VectorXd theta(14);
   theta << 1, -2, 0.5, 0.3, 0.1, -0.7, 0.4,  // action 0: 6 mean weights, sigma weight
       -1, 0.2, 0.9, 1.1, -0.3, 0.6, -2.0;    // action 1
-  const GaussianPolicy p(shape, theta);
+  const SigmoidGaussianPolicy p(shape, theta);
   Eigen::VectorXd x(3);
   x << 0.2, 0.7, 1.0;
   const Eigen::VectorXd f = p.features(x);
@@ -42,13 +76,13 @@ TEST(GaussianPolicy, MeanAndSigmaFollowThePaper) {
   }
 }
 
-TEST(GaussianPolicy, GradientMatchesFiniteDifferences) {
+TEST(SigmoidGaussianPolicy, GradientMatchesFiniteDifferences) {
   core::Rng rng(5);
   const PolicyShape shape{3, 2};
   const double h = 1e-6;
   for (int trial = 0; trial < 10; ++trial) {
     const Eigen::VectorXd theta = randomTheta(shape.parameterCount(), rng, 1.5);
-    const GaussianPolicy p(shape, theta);
+    const SigmoidGaussianPolicy p(shape, theta);
     Eigen::VectorXd x(3);
     x << core::uniform01(rng), core::uniform01(rng), trial % 2;
     const Eigen::VectorXd a = p.sample(x, rng);
@@ -58,17 +92,17 @@ TEST(GaussianPolicy, GradientMatchesFiniteDifferences) {
       tp(k) += h;
       tm(k) -= h;
       const double fd =
-          (GaussianPolicy(shape, tp).logProb(x, a) - GaussianPolicy(shape, tm).logProb(x, a)) /
+          (SigmoidGaussianPolicy(shape, tp).logProb(x, a) - SigmoidGaussianPolicy(shape, tm).logProb(x, a)) /
           (2 * h);
       EXPECT_NEAR(g(k), fd, 1e-6 * std::max(1.0, std::abs(fd))) << "parameter " << k;
     }
   }
 }
 
-TEST(GaussianPolicy, EpisodeLogProbIsTheSumOfSteps) {
+TEST(SigmoidGaussianPolicy, EpisodeLogProbIsTheSumOfSteps) {
   core::Rng rng(6);
   const PolicyShape shape{2, 3};
-  const GaussianPolicy p(shape, randomTheta(shape.parameterCount(), rng));
+  const SigmoidGaussianPolicy p(shape, randomTheta(shape.parameterCount(), rng));
   core::Episode e;
   const int m = 9;
   e.observations.resize(2, m);
@@ -87,12 +121,12 @@ TEST(GaussianPolicy, EpisodeLogProbIsTheSumOfSteps) {
   EXPECT_EQ(p.stepLogProbs(e).size(), m);
 }
 
-TEST(GaussianPolicy, SamplesHaveTheTruncatedMean) {
+TEST(SigmoidGaussianPolicy, SamplesHaveTheTruncatedMean) {
   core::Rng rng(8);
   const PolicyShape shape{1, 2};
   Eigen::VectorXd theta(6);
   theta << 2.0, -1.0, -3.0, 0.5, 1.0, 0.0;  // mu_0 high, sigma_0 large; mu_1 mid, sigma_1 ~0.6
-  const GaussianPolicy p(shape, theta);
+  const SigmoidGaussianPolicy p(shape, theta);
   const Eigen::VectorXd x = Eigen::VectorXd::Constant(1, 0.6);
   const Eigen::VectorXd mu = p.mean(x);
   const int n = 40000;
@@ -105,10 +139,10 @@ TEST(GaussianPolicy, SamplesHaveTheTruncatedMean) {
   }
 }
 
-TEST(GaussianPolicy, SameSeedSameActions) {
+TEST(SigmoidGaussianPolicy, SameSeedSameActions) {
   const PolicyShape shape{3, 2};
   core::Rng r0(99);
-  const GaussianPolicy p(shape, randomTheta(14, r0));
+  const SigmoidGaussianPolicy p(shape, randomTheta(14, r0));
   core::Rng a(1), b(1);
   const Eigen::VectorXd x = Eigen::VectorXd::Constant(3, 0.3);
   for (int i = 0; i < 50; ++i) EXPECT_EQ(p.sample(x, a), p.sample(x, b));
