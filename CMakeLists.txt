@@ -12,7 +12,8 @@ option(CRAWLER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # -Werror is for CI and developers (the README's commands and .ci/run turn it on), not for
 # users building the package with another compiler.
 option(CRAWLER_WERROR "Treat warnings in our own code as errors" OFF)
-# What to build. The core (crawler_core, env_core, policy, is, ga, learn) needs Eigen only.
+# What to build. The core (crawler_core, env_core, policy, is, ga, peers, learn) needs Eigen,
+# and pagmo for peers.
 option(CRAWLER_BUILD_SIM "Build robot, sim, env (CrawlerEnv), io and experiment (Bullet, urdfdom, assimp, TBB, nlohmann-json)" ON)
 option(CRAWLER_BUILD_RENDER "Build the OSMesa renderer (needs CRAWLER_BUILD_SIM: it draws a RobotModel)" ON)
 option(CRAWLER_BUILD_APP "Build the crawler program (needs CRAWLER_BUILD_SIM and CRAWLER_BUILD_RENDER)" ON)
@@ -56,6 +57,7 @@ if(CRAWLER_FUZZ)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Pagmo REQUIRED)  # lib/peers: CMA-ES and xNES (Debian 12: pagmo 2.18)
 if(CRAWLER_BUILD_SIM)
   find_package(PkgConfig REQUIRED)
   # Bullet: the double-precision build, flags and libraries from ONE .pc file (DESIGN.md pitfall).
@@ -84,11 +86,12 @@ file(CREATE_LINK ${PROJECT_SOURCE_DIR}/lib ${CRAWLER_INCLUDE_DIR}/crawler SYMBOL
 enable_testing()
 
 # Modules in dependency order: robot <- sim <- env <- {policy, is, ga} <- learn <- io,
-# experiment; render <- robot. A module folder without a CMakeLists.txt is not built yet.
+# experiment; render <- robot; peers (pagmo) depends on no other module. A module folder
+# without a CMakeLists.txt is not built yet.
 # lib/env builds crawler_env (Bullet) only with CRAWLER_BUILD_SIM.
-set(CRAWLER_MODULES core env policy is ga learn)
+set(CRAWLER_MODULES core env policy is ga peers learn)
 if(CRAWLER_BUILD_SIM)
-  set(CRAWLER_MODULES core robot sim env policy is ga learn io experiment)
+  set(CRAWLER_MODULES core robot sim env policy is ga peers learn io experiment)
 endif()
 if(CRAWLER_BUILD_RENDER)
   list(APPEND CRAWLER_MODULES render)
