@@ -35,9 +35,15 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(CRAWLER_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; see tests/fuzz/run.sh)" OFF)
 
+# Under ASan, Eigen stops trusting malloc's 16-byte alignment and switches to its own aligned
+# allocator, whose blocks plain free() cannot release. libpagmo (not instrumented) allocates and
+# frees the Eigen members of its CMA-ES and xNES with plain malloc and free, while our code copies
+# and destroys them inline (lib/peers): every side must use pagmo's scheme. ASan's malloc is
+# 16-byte aligned on x86-64 (glibc's is too: that is what Eigen assumes without ASan).
 if(CRAWLER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12's ASan instrumentation makes -Wmaybe-uninitialized report false positives inside
     # libstdc++ (std::function in <regex>, tests/app/cli_exit_test.cpp), fatal with -Werror;
@@ -53,6 +59,7 @@ if(CRAWLER_FUZZ)
     add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                         -fno-sanitize-recover=undefined)
     add_link_options(-fsanitize=address,undefined)
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)  # as for CRAWLER_SANITIZE
   endif()
 endif()
 

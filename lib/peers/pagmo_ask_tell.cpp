@@ -138,6 +138,18 @@ std::uint64_t getLe(const std::string& in, std::size_t pos, int bytes) {
   return v;
 }
 
+// What Boost writes at the start of every binary archive of this build (signature, library
+// version, type sizes). A payload must start with it, so that Boost never takes a length from
+// bytes that are not its own (a wild string length would be allocated before anything fails).
+const std::string& archiveHeader() {
+  static const std::string header = [] {
+    std::ostringstream os;
+    { boost::archive::binary_oarchive ar(os); }
+    return os.str();
+  }();
+  return header;
+}
+
 unsigned foldSeed(std::uint64_t seed) {
   return static_cast<unsigned>(seed) ^ static_cast<unsigned>(seed >> 32);
 }
@@ -399,6 +411,10 @@ PagmoAskTell PagmoAskTell::deserialize(const std::string& bytes) {
   const char* payload = bytes.data() + kHeaderSize;
   if (fnv1a64(payload, std::size_t(size)) != getLe(bytes, kHeaderSize + std::size_t(size), 8))
     throw std::invalid_argument(fail("checksum mismatch (corrupt bytes)"));
+
+  if (size < archiveHeader().size() ||
+      std::memcmp(payload, archiveHeader().data(), archiveHeader().size()) != 0)
+    throw std::invalid_argument(fail("the payload is not an archive of this build"));
 
   auto s = std::make_unique<State>();
   try {

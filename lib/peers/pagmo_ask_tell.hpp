@@ -108,8 +108,10 @@ class PagmoAskTell {
   std::string serialize() const;
   // Throws std::invalid_argument on anything that is not such bytes: a bad header, size or
   // checksum (every truncation and every single-byte change is caught before the archive is
-  // read), an archive that does not load, or a state that fails the constructor's checks.
-  // The checksum guards against accidents, not against bytes forged with a valid checksum.
+  // read), a payload that does not start as this build's archives do, an archive that does not
+  // load, or a state that fails the constructor's checks. The checksum guards against
+  // accidents, not against forgery: bytes crafted with a valid checksum and archive header can
+  // still make Boost allocate what a length field in them says before failing.
   static PagmoAskTell deserialize(const std::string& bytes);
 
  private:

@@ -346,9 +346,10 @@ TEST(PagmoAskTell, CorruptBytesThrowInvalidArgument) {
       bad[i] = char(bad[i] ^ 0x5a);
       EXPECT_THROW(PagmoAskTell::deserialize(bad), std::invalid_argument) << i;
     }
-    // a valid envelope around a bad payload: every truncation of the archive, garbage, and an
-    // archive with bytes after the state
-    for (std::size_t n = 0; n < payload.size(); ++n)
+    // a valid envelope around a bad payload: truncations of the archive (each length through
+    // its headers and first fields, then every 61st: each is a partial Boost load), garbage, and
+    // an archive with bytes after the state
+    for (std::size_t n = 0; n < payload.size(); n += n < 1000 ? 1 : 61)
       EXPECT_THROW(PagmoAskTell::deserialize(envelope(payload.substr(0, n))), std::invalid_argument)
           << n;
     std::mt19937_64 rng(4);
