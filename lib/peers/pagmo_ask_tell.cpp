@@ -203,8 +203,11 @@ pagmo::algorithm makeAlgorithm(PeerAlgorithm algorithm, const PeerSettings& s,
   // step size, covariance, evolution paths) carries over between evolve calls; pagmo resets it
   // only at the first call (CMA-ES: when lambda or dim differ from the remembered ones).
   // ftol = xtol = 0: pagmo ends evolve early when |best f - worst f| < ftol or a step's norm is
-  // < xtol; neither can be < 0, so a generation is never cut short (a cut would break the
-  // replay and silently stall the search). force_bounds: candidates are clamped into the box.
+  // < xtol; neither can be < 0, so a generation is never cut short. (A cut CMA-ES generation
+  // returns before evaluating anything, which would break the replay; a cut xNES generation
+  // returns after evaluating but before updating, which would silently skip the update, and
+  // pagmo's default ftol 1e-6 cuts as soon as the told values are flat.) force_bounds:
+  // candidates are clamped into the box.
   // The learning rates (cc, cs, c1, cmu; eta_mu, eta_sigma, eta_b) are pagmo's defaults (-1).
   constexpr double kNever = 0.0;
   const unsigned s32 = foldSeed(seed);

@@ -13,7 +13,12 @@
 // This is exact because, in one pagmo 2.18 generation of either algorithm, no random draw and no
 // sampled vector depends on a fitness value of that generation: CMA-ES samples all lambda
 // vectors and then evaluates them; xNES evaluates each right after sampling it, but only
-// updates its distribution after the last one. Both read fitness values only to update.
+// updates its distribution after the last one. Neither reads this generation's fitness values
+// but to update (and for its ftol stop, which is set never to fire). The replay is checked
+// against pagmo's own callback-driven evolve(gen = N) in the tests: the same vectors, bit for
+// bit, when lambda * dim is even (with an odd count pagmo's evolve-local normal distribution
+// drops a spare draw at the end of each gen = 1 call, so the run differs from a gen = N one, but
+// is as valid and as deterministic).
 //
 // Generation 0 is `initial` (given by the caller, not sampled). Its told values form pagmo's
 // population, and the first evolve sets the search distribution from it: mean = the best

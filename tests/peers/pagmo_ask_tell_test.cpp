@@ -477,8 +477,9 @@ TEST(PagmoAskTell, BestIsTheFirstBestToldCandidate) {
   }
 }
 
-// pagmo's default ftol (1e-6) would end evolve before evaluating anything once the told values
-// are flat; with the settings used the search goes on sampling new candidates.
+// pagmo's default ftol (1e-6) would cut every generation once the told values are flat (CMA-ES
+// before evaluating, xNES before updating); with the settings used the search goes on sampling
+// new candidates, and the best stays the first of the equal values.
 TEST(PagmoAskTell, FlatValuesDoNotStopTheSearch) {
   for (PeerAlgorithm a : kBoth) {
     SCOPED_TRACE(toString(a));
