@@ -3,7 +3,7 @@
 #  1. `cmake --install BUILD --prefix WORK/prefix`: headers, libraries, program, robots, assets,
 #     crawlerConfig.cmake; a few files are checked;
 #  2. tests/install/consumer configured with find_package(crawler) against that prefix only,
-#     built, and run (GA-IS on the toy env and on robots/crawler.urdf);
+#     built, and run (GA-IS on the toy env and on robots/crawler.urdf, CMA-ES via crawler::peers);
 #  3. the installed program from another folder finds its robots and presets (share/crawler);
 #  4. unless CORE=0: the core alone (-DCRAWLER_BUILD_SIM=OFF ...: Eigen only) configured, built,
 #     installed and used by the same consumer (toy run only).
