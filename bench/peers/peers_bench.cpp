@@ -79,10 +79,18 @@ void evolve(benchmark::State& state, PeerAlgorithm a) {
   for (auto _ : state) p = algo.evolve(p);
 }
 
-void BM_AskTell_Cmaes(benchmark::State& s) { askTell(s, PeerAlgorithm::Cmaes); }
-void BM_Evolve_Cmaes(benchmark::State& s) { evolve(s, PeerAlgorithm::Cmaes); }
-void BM_AskTell_Xnes(benchmark::State& s) { askTell(s, PeerAlgorithm::Xnes); }
-void BM_Evolve_Xnes(benchmark::State& s) { evolve(s, PeerAlgorithm::Xnes); }
+void BM_AskTell_Cmaes(benchmark::State& s) {
+  askTell(s, PeerAlgorithm::Cmaes);
+}
+void BM_Evolve_Cmaes(benchmark::State& s) {
+  evolve(s, PeerAlgorithm::Cmaes);
+}
+void BM_AskTell_Xnes(benchmark::State& s) {
+  askTell(s, PeerAlgorithm::Xnes);
+}
+void BM_Evolve_Xnes(benchmark::State& s) {
+  evolve(s, PeerAlgorithm::Xnes);
+}
 
 }  // namespace
 

@@ -83,11 +83,14 @@ class ScriptedProblem {
   }
 
   // The script lives only within one evolve, so it is not part of the state.
+  // (clang-format would format Boost's `ar & x` like a reference declaration)
+  // clang-format off
   template <class Archive>
   void serialize(Archive& ar, unsigned) {
     ar & dim_;
     ar & bound_;
   }
+  // clang-format on
 
  private:
   enum class Mode { Idle, Record, Replay };
@@ -154,7 +157,9 @@ unsigned foldSeed(std::uint64_t seed) {
   return static_cast<unsigned>(seed) ^ static_cast<unsigned>(seed >> 32);
 }
 
-std::string fail(const std::string& what) { return "PagmoAskTell: " + what; }
+std::string fail(const std::string& what) {
+  return "PagmoAskTell: " + what;
+}
 
 void validate(PeerAlgorithm algorithm, const PeerSettings& s, int dim) {
   if (algorithm != PeerAlgorithm::Cmaes && algorithm != PeerAlgorithm::Xnes)
@@ -165,8 +170,8 @@ void validate(PeerAlgorithm algorithm, const PeerSettings& s, int dim) {
                                      std::to_string(min_pop) + " for " + toString(algorithm) +
                                      ", got " + std::to_string(s.population)));
   if (!(s.sigma0 > 0.0 && s.sigma0 <= 1.0))
-    throw std::invalid_argument(fail("sigma0 (a fraction of the box width) must be in (0, 1], got " +
-                                     std::to_string(s.sigma0)));
+    throw std::invalid_argument(fail(
+        "sigma0 (a fraction of the box width) must be in (0, 1], got " + std::to_string(s.sigma0)));
   // 2 * bound must be finite too: it is the box width pagmo scales the steps by
   if (!(s.bound >= kMinBound && std::isfinite(2.0 * s.bound)))
     throw std::invalid_argument(
@@ -183,13 +188,12 @@ void validate(PeerAlgorithm algorithm, const PeerSettings& s, int dim) {
 void validateCandidates(const std::vector<Eigen::VectorXd>& xs, const PeerSettings& s, int dim) {
   if (xs.size() != std::size_t(s.population))
     throw std::invalid_argument(fail("got " + std::to_string(xs.size()) +
-                                     " candidates, population is " +
-                                     std::to_string(s.population)));
+                                     " candidates, population is " + std::to_string(s.population)));
   for (std::size_t i = 0; i < xs.size(); ++i) {
     if (xs[i].size() != dim)
       throw std::invalid_argument(fail("candidate " + std::to_string(i) + " has " +
-                                       std::to_string(xs[i].size()) + " elements, candidate 0 has " +
-                                       std::to_string(dim)));
+                                       std::to_string(xs[i].size()) +
+                                       " elements, candidate 0 has " + std::to_string(dim)));
     if (!((xs[i].array() >= -s.bound).all() && (xs[i].array() <= s.bound).all()))
       throw std::invalid_argument(fail("candidate " + std::to_string(i) +
                                        " is not finite and inside [-bound, bound] (bound " +
@@ -197,8 +201,7 @@ void validateCandidates(const std::vector<Eigen::VectorXd>& xs, const PeerSettin
   }
 }
 
-pagmo::algorithm makeAlgorithm(PeerAlgorithm algorithm, const PeerSettings& s,
-                               std::uint64_t seed) {
+pagmo::algorithm makeAlgorithm(PeerAlgorithm algorithm, const PeerSettings& s, std::uint64_t seed) {
   // gen = 1: one generation per evolve, i.e. per tell. memory = true: the distribution (mean,
   // step size, covariance, evolution paths) carries over between evolve calls; pagmo resets it
   // only at the first call (CMA-ES: when lambda or dim differ from the remembered ones).
@@ -251,7 +254,9 @@ PeerAlgorithm parsePeerAlgorithm(const std::string& name) {
   throw std::invalid_argument("unknown peer algorithm '" + name + "' (cmaes, xnes)");
 }
 
-int minimumPopulation(PeerAlgorithm a) { return a == PeerAlgorithm::Cmaes ? 5 : 4; }
+int minimumPopulation(PeerAlgorithm a) {
+  return a == PeerAlgorithm::Cmaes ? 5 : 4;
+}
 
 int defaultPopulation(PeerAlgorithm a, int dim) {
   if (dim < 1) throw std::invalid_argument("defaultPopulation: dim must be >= 1");
@@ -284,6 +289,7 @@ struct PagmoAskTell::State {
     return xs;
   }
 
+  // clang-format off
   template <class Archive>
   void serialize(Archive& ar, unsigned) {
     ar & algorithm;
@@ -301,6 +307,7 @@ struct PagmoAskTell::State {
     ar & asked_raw;
     if constexpr (Archive::is_loading::value) asked = toEigen(asked_raw);
   }
+  // clang-format on
 };
 
 PagmoAskTell::PagmoAskTell(PeerAlgorithm algorithm, PeerSettings settings,
@@ -314,15 +321,13 @@ PagmoAskTell::PagmoAskTell(PeerAlgorithm algorithm, PeerSettings settings,
   s->dim = dim;
   s->seed = seed;
   s->algo = makeAlgorithm(algorithm, settings, seed);
-  s->pop = pagmo::population(ScriptedProblem(std::size_t(dim), settings.bound), 0u,
-                             foldSeed(seed));
+  s->pop = pagmo::population(ScriptedProblem(std::size_t(dim), settings.bound), 0u, foldSeed(seed));
   s->asked = std::move(initial);
   s_ = std::move(s);
 }
 
 PagmoAskTell::PagmoAskTell(std::unique_ptr<State> state) : s_(std::move(state)) {}
-PagmoAskTell::PagmoAskTell(const PagmoAskTell& other)
-    : s_(std::make_unique<State>(*other.s_)) {}
+PagmoAskTell::PagmoAskTell(const PagmoAskTell& other) : s_(std::make_unique<State>(*other.s_)) {}
 PagmoAskTell& PagmoAskTell::operator=(const PagmoAskTell& other) {
   if (this != &other) s_ = std::make_unique<State>(*other.s_);
   return *this;
@@ -331,14 +336,15 @@ PagmoAskTell::PagmoAskTell(PagmoAskTell&&) noexcept = default;
 PagmoAskTell& PagmoAskTell::operator=(PagmoAskTell&&) noexcept = default;
 PagmoAskTell::~PagmoAskTell() = default;
 
-const std::vector<Eigen::VectorXd>& PagmoAskTell::ask() const { return s_->asked; }
+const std::vector<Eigen::VectorXd>& PagmoAskTell::ask() const {
+  return s_->asked;
+}
 
 void PagmoAskTell::tell(const std::vector<double>& values) {
   State& s = *s_;
   if (values.size() != s.asked.size())
-    throw std::invalid_argument(fail("tell got " + std::to_string(values.size()) +
-                                     " values for " + std::to_string(s.asked.size()) +
-                                     " candidates"));
+    throw std::invalid_argument(fail("tell got " + std::to_string(values.size()) + " values for " +
+                                     std::to_string(s.asked.size()) + " candidates"));
   std::vector<double> fitness(values.size());
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i]))
@@ -361,8 +367,8 @@ void PagmoAskTell::tell(const std::vector<double>& values) {
     pop = algo.evolve(pop);
     scripted(pop).finish();
   }
-  State next{s.algorithm, s.settings, s.dim, s.seed, s.generations + 1, std::move(algo),
-             std::move(pop), {}};
+  State next{s.algorithm,       s.settings,      s.dim,          s.seed,
+             s.generations + 1, std::move(algo), std::move(pop), {}};
   next.asked = next.sample();
   s = std::move(next);
 }
@@ -378,10 +384,18 @@ double PagmoAskTell::bestValue() const {
   return -s_->pop.champion_f()[0];  // negation is exact: the told value, bit for bit
 }
 
-std::uint64_t PagmoAskTell::generations() const { return s_->generations; }
-PeerAlgorithm PagmoAskTell::algorithm() const { return s_->algorithm; }
-const PeerSettings& PagmoAskTell::settings() const { return s_->settings; }
-int PagmoAskTell::dimension() const { return s_->dim; }
+std::uint64_t PagmoAskTell::generations() const {
+  return s_->generations;
+}
+PeerAlgorithm PagmoAskTell::algorithm() const {
+  return s_->algorithm;
+}
+const PeerSettings& PagmoAskTell::settings() const {
+  return s_->settings;
+}
+int PagmoAskTell::dimension() const {
+  return s_->dim;
+}
 
 std::string PagmoAskTell::serialize() const {
   // Binary archive: doubles as their bit patterns; pagmo stores its Mersenne twisters as their
@@ -433,9 +447,8 @@ PagmoAskTell PagmoAskTell::deserialize(const std::string& bytes) {
   }
   validate(s->algorithm, s->settings, s->dim);
   validateCandidates(s->asked, s->settings, s->dim);
-  const bool right_algorithm = s->algorithm == PeerAlgorithm::Cmaes
-                                   ? s->algo.is<pagmo::cmaes>()
-                                   : s->algo.is<pagmo::xnes>();
+  const bool right_algorithm =
+      s->algorithm == PeerAlgorithm::Cmaes ? s->algo.is<pagmo::cmaes>() : s->algo.is<pagmo::xnes>();
   const ScriptedProblem* problem = s->pop.get_problem().extract<ScriptedProblem>();
   const std::size_t pop_size = s->generations == 0 ? 0 : std::size_t(s->settings.population);
   if (!right_algorithm || problem == nullptr || problem->dim() != std::size_t(s->dim) ||

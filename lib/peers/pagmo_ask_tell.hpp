@@ -44,7 +44,7 @@
 namespace crawler::peers {
 
 enum class PeerAlgorithm { Cmaes, Xnes };
-const char* toString(PeerAlgorithm a);                     // "cmaes", "xnes"
+const char* toString(PeerAlgorithm a);                      // "cmaes", "xnes"
 PeerAlgorithm parsePeerAlgorithm(const std::string& name);  // throws std::invalid_argument
 
 struct PeerSettings {
@@ -74,8 +74,8 @@ class PagmoAskTell {
   // because pagmo 2.18's xNES with memory skips its initialisation when dim == 1), finite and
   // inside the box. They are not clamped: a vector outside the box is refused, so that ask()
   // returns exactly `initial`. Throws std::invalid_argument on bad settings or vectors.
-  PagmoAskTell(PeerAlgorithm algorithm, PeerSettings settings,
-               std::vector<Eigen::VectorXd> initial, std::uint64_t seed);
+  PagmoAskTell(PeerAlgorithm algorithm, PeerSettings settings, std::vector<Eigen::VectorXd> initial,
+               std::uint64_t seed);
   PagmoAskTell(const PagmoAskTell& other);
   PagmoAskTell& operator=(const PagmoAskTell& other);
   // A moved-from object may only be assigned to or destroyed.

@@ -69,7 +69,9 @@ std::vector<std::vector<Vec>> asksOf(PagmoAskTell& o, const Objective& f, int ge
   return asks;
 }
 
-double sphere(const Vec& x) { return -x.squaredNorm(); }
+double sphere(const Vec& x) {
+  return -x.squaredNorm();
+}
 
 // The shifted ellipsoid -sum_i 10^(3 i / (dim - 1)) (x_i - c_i)^2, c_i = 2 sin(i + 1): maximum 0
 // at c, axes scaled 1 to 1000 (condition number 1e3 in value).
@@ -82,7 +84,8 @@ double shiftedEllipsoid(const Vec& x) {
   const int dim = int(x.size());
   const Vec c = ellipsoidCentre(dim);
   double v = 0.0;
-  for (int i = 0; i < dim; ++i) v -= std::pow(10.0, 3.0 * i / (dim - 1)) * (x(i) - c(i)) * (x(i) - c(i));
+  for (int i = 0; i < dim; ++i)
+    v -= std::pow(10.0, 3.0 * i / (dim - 1)) * (x(i) - c(i)) * (x(i) - c(i));
   return v;
 }
 
@@ -128,8 +131,7 @@ TEST(PagmoAskTell, ReachesTheOptimumOfSphereAndShiftedEllipsoid) {
     SCOPED_TRACE(std::string(toString(c.algorithm)) + " " + c.name);
     const int pop = defaultPopulation(c.algorithm, dim);
     ASSERT_EQ(pop, 10);
-    PagmoAskTell o(c.algorithm, settings(pop, 0.2, 5.0), uniformVectors(pop, dim, -5, 5, 7),
-                   12345);
+    PagmoAskTell o(c.algorithm, settings(pop, 0.2, 5.0), uniformVectors(pop, dim, -5, 5, 7), 12345);
     o.tell(evaluate(o, c.f));
     const double initial_best = o.bestValue();
     for (int g = 1; g < c.generations; ++g) o.tell(evaluate(o, c.f));
@@ -193,7 +195,8 @@ TEST(PagmoAskTell, AsksWhatPagmosOwnEvolveEvaluates) {
     for (const Vec& x : initial) p.push_back(pagmo::vector_double(x.data(), x.data() + dim));
     const pagmo::algorithm algo =
         a == PeerAlgorithm::Cmaes
-            ? pagmo::algorithm{pagmo::cmaes(gens, -1, -1, -1, -1, s.sigma0, 0, 0, false, true, seed)}
+            ? pagmo::algorithm{pagmo::cmaes(gens, -1, -1, -1, -1, s.sigma0, 0, 0, false, true,
+                                            seed)}
             : pagmo::algorithm{pagmo::xnes(gens, -1, -1, -1, s.sigma0, 0, 0, false, true, seed)};
     algo.evolve(p);
     ASSERT_EQ(log->size(), std::size_t(pop * (gens + 1)));
@@ -202,8 +205,8 @@ TEST(PagmoAskTell, AsksWhatPagmosOwnEvolveEvaluates) {
     const auto asks = asksOf(o, shiftedEllipsoid, gens + 1);
     for (int g = 0; g <= gens; ++g)
       for (int i = 0; i < pop; ++i)
-        ASSERT_TRUE(sameBits(asks[std::size_t(g)][std::size_t(i)],
-                             (*log)[std::size_t(g * pop + i)]))
+        ASSERT_TRUE(
+            sameBits(asks[std::size_t(g)][std::size_t(i)], (*log)[std::size_t(g * pop + i)]))
             << "generation " << g << " candidate " << i;
   }
 }
