@@ -61,8 +61,8 @@ struct PeerSettings {
   double bound = 10.0;
 };
 
-// The smallest population pagmo 2.18 accepts: CMA-ES 5 (it recombines the best lambda / 2,
-// which must be >= 2), xNES 4.
+// The smallest population pagmo 2.18's evolve accepts: CMA-ES 5, xNES 4 (its message says 5,
+// its check is < 4).
 int minimumPopulation(PeerAlgorithm a);
 // Hansen's default lambda for `dim` parameters, 4 + floor(3 ln dim), at least
 // minimumPopulation(a).
@@ -110,6 +110,8 @@ class PagmoAskTell {
   // Layout: magic "CRWLPEER" (8 bytes), format version (u32), payload size (u64), payload (a
   // Boost binary archive), FNV-1a 64 checksum of the payload (u64); integers little-endian.
   // The archive is for the same build of pagmo and Boost on the same platform, not portable.
+  // Equal states need not give equal bytes: pagmo's CMA-ES archives a buffer it allocates
+  // uninitialised and never reads (cmaes::variation). Compare states by their asks.
   std::string serialize() const;
   // Throws std::invalid_argument on anything that is not such bytes: a bad header, size or
   // checksum (every truncation and every single-byte change is caught before the archive is
