@@ -12,7 +12,8 @@ option(CRAWLER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # -Werror is for CI and developers (the README's commands and .ci/run turn it on), not for
 # users building the package with another compiler.
 option(CRAWLER_WERROR "Treat warnings in our own code as errors" OFF)
-# What to build. The core (crawler_core, env_core, policy, is, ga, learn) needs Eigen only.
+# What to build. The core (crawler_core, env_core, policy, is, ga, peers, learn) needs Eigen,
+# and pagmo for peers.
 option(CRAWLER_BUILD_SIM "Build robot, sim, env (CrawlerEnv), io and experiment (Bullet, urdfdom, assimp, TBB, nlohmann-json)" ON)
 option(CRAWLER_BUILD_RENDER "Build the OSMesa renderer (needs CRAWLER_BUILD_SIM: it draws a RobotModel)" ON)
 option(CRAWLER_BUILD_APP "Build the crawler program (needs CRAWLER_BUILD_SIM and CRAWLER_BUILD_RENDER)" ON)
@@ -34,9 +35,15 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(CRAWLER_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; see tests/fuzz/run.sh)" OFF)
 
+# Under ASan, Eigen stops trusting malloc's 16-byte alignment and switches to its own aligned
+# allocator, whose blocks plain free() cannot release. libpagmo (not instrumented) allocates and
+# frees the Eigen members of its CMA-ES and xNES with plain malloc and free, while our code copies
+# and destroys them inline (lib/peers): every side must use pagmo's scheme. ASan's malloc is
+# 16-byte aligned on x86-64 (glibc's is too: that is what Eigen assumes without ASan).
 if(CRAWLER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12's ASan instrumentation makes -Wmaybe-uninitialized report false positives inside
     # libstdc++ (std::function in <regex>, tests/app/cli_exit_test.cpp), fatal with -Werror;
@@ -52,10 +59,12 @@ if(CRAWLER_FUZZ)
     add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                         -fno-sanitize-recover=undefined)
     add_link_options(-fsanitize=address,undefined)
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)  # as for CRAWLER_SANITIZE
   endif()
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Pagmo REQUIRED)  # lib/peers: CMA-ES and xNES (Debian 12: pagmo 2.18)
 if(CRAWLER_BUILD_SIM)
   find_package(PkgConfig REQUIRED)
   # Bullet: the double-precision build, flags and libraries from ONE .pc file (DESIGN.md pitfall).
@@ -84,11 +93,12 @@ file(CREATE_LINK ${PROJECT_SOURCE_DIR}/lib ${CRAWLER_INCLUDE_DIR}/crawler SYMBOL
 enable_testing()
 
 # Modules in dependency order: robot <- sim <- env <- {policy, is, ga} <- learn <- io,
-# experiment; render <- robot. A module folder without a CMakeLists.txt is not built yet.
+# experiment; render <- robot; peers (pagmo) depends on no other module. A module folder
+# without a CMakeLists.txt is not built yet.
 # lib/env builds crawler_env (Bullet) only with CRAWLER_BUILD_SIM.
-set(CRAWLER_MODULES core env policy is ga learn)
+set(CRAWLER_MODULES core env policy is ga peers learn)
 if(CRAWLER_BUILD_SIM)
-  set(CRAWLER_MODULES core robot sim env policy is ga learn io experiment)
+  set(CRAWLER_MODULES core robot sim env policy is ga peers learn io experiment)
 endif()
 if(CRAWLER_BUILD_RENDER)
   list(APPEND CRAWLER_MODULES render)
