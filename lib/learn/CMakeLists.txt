@@ -5,4 +5,4 @@ file(GLOB crawler_method_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/m
 crawler_add_library(learn checkpoint.cpp rollout.cpp settings.cpp method.cpp learner.cpp
                           curve.cpp search.cpp ${crawler_method_sources})
 target_link_libraries(crawler_learn PUBLIC crawler_ga crawler_is crawler_policy crawler_env_core
-                                           Eigen3::Eigen crawler_core)
+                                           Eigen3::Eigen crawler_core PRIVATE crawler_peers)

@@ -63,7 +63,19 @@ TEST_P(AllMethods, ResumedRunEqualsUninterruptedRun) {
     EXPECT_TRUE(whole->records()[i] == resumed->records()[i]) << "record " << i;
   EXPECT_EQ(whole->bestParameters(), resumed->bestParameters());
   EXPECT_EQ(whole->envSteps(), resumed->envSteps());
-  EXPECT_EQ(whole->serialize(), resumed->serialize());  // the whole state, bit for bit
+  // the whole state, bit for bit; CMA-ES's bytes are not canonical (pagmo archives a buffer
+  // it allocates uninitialised and never reads: peers/pagmo_ask_tell.hpp), so there the state is
+  // compared by what it does next
+  if (GetParam() != "cmaes") {
+    EXPECT_EQ(whole->serialize(), resumed->serialize());
+  }
+  env::ToyCrawlerEnv e4, e5;
+  whole->run(e4, 2 * budget);
+  resumed->run(e5, 2 * budget);
+  ASSERT_EQ(whole->records().size(), resumed->records().size());
+  for (std::size_t i = 0; i < whole->records().size(); ++i)
+    EXPECT_TRUE(whole->records()[i] == resumed->records()[i]) << "record " << i << " after more";
+  EXPECT_EQ(whole->bestParameters(), resumed->bestParameters());
 }
 
 TEST_P(AllMethods, EvaluationStepsAreNotCharged) {

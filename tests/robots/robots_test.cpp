@@ -117,6 +117,32 @@ TEST_P(ShippedRobot, ShortGaIsRunBeatsRandomSearchWithTheSameBudget) {
   EXPECT_GT(best, random);
 }
 
+// Every registered method (learn/method.hpp) runs on every robot, and a run checkpointed after
+// its first iteration and resumed gives the records of the uninterrupted run, bit for bit.
+TEST_P(ShippedRobot, EveryMethodRunsAndResumesExactly) {
+  CrawlerEnv env(load(GetParam().name));
+  const policy::PolicyShape shape{env.spaces().observation.size(), env.spaces().action.size()};
+  for (const std::string& method : learn::methodNames()) {
+    learn::LearnerConfig c(method);
+    c.eval.every = 1u << 30;
+    c.eval.episodes = 2;
+    learn::Learner whole(c, shape, 7);
+    const std::uint64_t budget = 2 * whole.nextIterationSteps() + 40;  // two or three iterations
+    whole.run(env, budget);
+    learn::Learner first(c, shape, 7);
+    first.run(env, budget, {}, 1);
+    const std::unique_ptr<learn::Learner> resumed =
+        learn::Learner::deserialize(first.serialize(), method + " on " + GetParam().name);
+    resumed->run(env, budget);
+    EXPECT_GE(whole.iterations(), 2u) << method;
+    ASSERT_EQ(whole.records().size(), resumed->records().size()) << method;
+    for (std::size_t i = 0; i < whole.records().size(); ++i)
+      EXPECT_TRUE(whole.records()[i] == resumed->records()[i]) << method << " record " << i;
+    EXPECT_EQ(whole.bestParameters(), resumed->bestParameters()) << method;
+    EXPECT_EQ(whole.faultedEpisodes(), 0u) << method;
+  }
+}
+
 // Flat colours (no lighting, no fog): every link's visual colour covers some pixels of a
 // picture of the robot at rest framed by frameRobot, and the corners show sky or ground.
 TEST_P(ShippedRobot, RendersAtRestWithEveryVisualColour) {

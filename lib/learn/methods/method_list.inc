@@ -3,3 +3,5 @@
 CRAWLER_METHOD(gaIsMethod)
 CRAWLER_METHOD(naiveGaMethod)
 CRAWLER_METHOD(sgaMethod)
+CRAWLER_METHOD(cmaesMethod)
+CRAWLER_METHOD(xnesMethod)
