@@ -1,5 +1,5 @@
-// `crawler train`: learn a policy for a URDF robot (or the toy crawler) with GA-IS, the naive GA
-// or SGA, writing DIR/curve.csv, DIR/policy.json and DIR/checkpoint.bin. A checkpoint is saved
+// `crawler train`: learn a policy for a URDF robot (or the toy crawler) with any registered
+// method (learn/method.hpp), writing DIR/curve.csv, DIR/policy.json and DIR/checkpoint.bin. A checkpoint is saved
 // at every evaluation record, so `--resume` continues an interrupted run exactly. DIR/options.toml
 // holds every option's effective value (crawler --options DIR/options.toml train repeats the run).
 // On a terminal, a progress line updated in place sits below the record lines.
@@ -69,7 +69,7 @@ std::string flagOf(const std::string& setting) {
 learn::LearnerConfig configFrom(const TrainOptions& o) {
   learn::LearnerConfig c(o.method);
   std::vector<std::string> own;
-  for (const learn::Setting& s : learn::listSettings(c.settings())) own.push_back(s.spec.name);
+  for (const core::Field& s : core::listFields(c.settings())) own.push_back(s.spec.name);
   for (const TrainOptions::SettingFlag& f : o.settings) {
     if (f.option->count() == 0 && f.value.empty()) continue;
     if (std::find(own.begin(), own.end(), f.name) == own.end()) {
@@ -79,7 +79,7 @@ learn::LearnerConfig configFrom(const TrainOptions& o) {
                        "settings: " + list + ")");
     }
     try {
-      learn::assignSettingText(c.settings(), f.name, f.value);
+      core::assignFieldText(c.settings(), f.name, f.value);
     } catch (const std::invalid_argument& e) {
       throw InputError(flagOf(f.name) + ": " + e.what());
     }
@@ -94,7 +94,7 @@ learn::LearnerConfig configFrom(const TrainOptions& o) {
 // What makes the first iteration smaller: " or a smaller --population / --episode-steps".
 std::string smallerFirstIteration(const learn::LearnerConfig& c) {
   std::string flags;
-  for (const learn::Setting& s : learn::listSettings(c.settings()))
+  for (const core::Field& s : core::listFields(c.settings()))
     for (const char* name : {"population", "episode_steps"})
       if (std::string(s.spec.name) == name) flags += (flags.empty() ? "" : " / ") + flagOf(name);
   return flags.empty() ? std::string() : " or a smaller " + flags;
@@ -103,10 +103,10 @@ std::string smallerFirstIteration(const learn::LearnerConfig& c) {
 // options.toml shows the effective value of every setting of the method (its default when not
 // given); the other methods' settings stay "(not set)".
 void showEffectiveSettings(const TrainOptions& o, const learn::LearnerConfig& c) {
-  for (const learn::Setting& s : learn::listSettings(c.settings()))
+  for (const core::Field& s : core::listFields(c.settings()))
     for (const TrainOptions::SettingFlag& f : o.settings)
       if (f.name == s.spec.name && f.option->count() == 0)
-        f.option->default_str(learn::settingText(s.value));
+        f.option->default_str(core::fieldText(s.value));
 }
 
 std::string fmt(double v, const char* f = "%.4f") {
@@ -351,16 +351,16 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
 // their defaults; checked as the setting is (range, choices) when given.
 void addSettingFlags(CLI::App& cmd, TrainOptions& o) {
   struct Seen {
-    learn::Setting setting;
+    core::Field setting;
     std::string defaults;  // "ga-is 30, naive-ga 30"
   };
   std::vector<Seen> seen;
   for (const learn::MethodInfo& m : learn::methods())
-    for (const learn::Setting& s : learn::listSettings(*m.defaults())) {
+    for (const core::Field& s : core::listFields(*m.defaults())) {
       auto it = std::find_if(seen.begin(), seen.end(), [&](const Seen& x) {
         return std::string(x.setting.spec.name) == s.spec.name;
       });
-      const std::string d = m.name + " " + learn::settingText(s.value);
+      const std::string d = m.name + " " + core::fieldText(s.value);
       if (it == seen.end())
         seen.push_back({s, d});
       else
@@ -370,7 +370,7 @@ void addSettingFlags(CLI::App& cmd, TrainOptions& o) {
   for (const Seen& x : seen) {
     o.settings.push_back({x.setting.spec.name, "", nullptr});
     TrainOptions::SettingFlag& f = o.settings.back();
-    const learn::SettingSpec& spec = x.setting.spec;
+    const core::FieldSpec& spec = x.setting.spec;
     CLI::Option* opt = cmd.add_option(flagOf(spec.name), f.value,
                                       std::string(spec.help) + " [default: " + x.defaults + "]");
     if (std::holds_alternative<std::string>(x.setting.value)) {
@@ -387,8 +387,8 @@ void addSettingFlags(CLI::App& cmd, TrainOptions& o) {
 void addTrainCommand(CLI::App& app) {
   auto* cmd =
       app.add_subcommand("train",
-                         "Learn a policy with GA-IS, the naive GA or SGA; writes DIR/curve.csv, "
-                         "DIR/policy.json and DIR/checkpoint.bin");
+                         "Learn a policy (GA-IS, the naive GA, SGA, or the stock CMA-ES and xNES); "
+                         "writes DIR/curve.csv, DIR/policy.json and DIR/checkpoint.bin");
   auto o = std::make_shared<TrainOptions>();
   cmd->add_option("--urdf", o->urdf, "URDF robot to train (Bullet crawler env)")
       ->transform(dataFile());

@@ -62,6 +62,37 @@ void CrawlerEnvConfig::validate() const {
   if (!(fault_speed > 0.0)) bad("fault_speed", "must be > 0");
 }
 
+void CrawlerEnvConfig::fields(core::FieldVisitor& v) {
+  // the reward kind as its name (a text field with two choices)
+  std::string r = reward == RewardKind::Speed ? "speed" : "displacement";
+  v.visit({"reward", "displacement (cm per step) or speed (cm per simulated second)", 0, 0,
+           {"displacement", "speed"}},
+          r);
+  reward = r == "speed" ? RewardKind::Speed : RewardKind::Displacement;
+  v.visit({"physics_hz", "fixed physics rate [Hz]", 30, 100000}, physics_hz);
+  v.visit({"solver_iterations", "Bullet constraint solver iterations", 1, 100000},
+          solver_iterations);
+  v.visit({"gravity", "[m/s^2]", 0, 1000}, gravity);
+  v.visit({"ground_friction", "multiplied with each link's lateral friction", 0, 1000},
+          ground_friction);
+  v.visit({"target_tolerance", "fraction of each joint's range counted as reached, (0, 0.5)", 0,
+           0.5},
+          target_tolerance);
+  v.visit({"step_timeout", "longest step [s], > 0", 0, 1e6}, step_timeout);
+  v.visit({"touch_debounce", "substeps a changed touch bit must persist", 1, 100000},
+          touch_debounce);
+  v.visit({"touch_distance", "contact points closer than this count as touch [m]", 0, 1},
+          touch_distance);
+  v.visit({"min_reward_duration", "speed reward: floor of the denominator [s]", 0, 1e6},
+          min_reward_duration);
+  v.visit({"settle_time", "settling once at construction [s]", 0, 1e6}, settle_time);
+  v.visit({"drop_height", "gap under the lowest collider at reset [m]", 0, 100}, drop_height);
+  v.visit({"servo_gain", "servo speed command per rad of error [1/s], > 0", 0, 1e6}, servo_gain);
+  v.visit({"fault_speed", "base or joint speed above this is a blow-up [m/s, rad/s], > 0", 0,
+           1e9},
+          fault_speed);
+}
+
 struct CrawlerEnv::Impl {
   sim::WorldConfig world_config;
   std::unique_ptr<sim::World> world;

@@ -26,6 +26,7 @@
 #include <memory>
 #include <string>
 
+#include "crawler/core/fields.hpp"
 #include "crawler/env/env.hpp"
 #include "crawler/robot/robot_model.hpp"
 
@@ -33,7 +34,9 @@ namespace crawler::env {
 
 enum class RewardKind { Displacement, Speed };
 
-struct CrawlerEnvConfig {
+// A field list (core/fields.hpp): the experiment config's "env" object, config.json and the
+// Python module's CrawlerEnv(**config) all take their keys from fields().
+struct CrawlerEnvConfig : core::FieldList {
   RewardKind reward = RewardKind::Displacement;
   double physics_hz = 240.0;          // fixed physics rate [Hz]
   int solver_iterations = 10;         // Bullet constraint solver iterations
@@ -49,6 +52,8 @@ struct CrawlerEnvConfig {
   double servo_gain = 20.0;           // servo speed command per rad of error [1/s]
   double fault_speed = 50.0;          // base or joint speed above this [m/s, rad/s]: blow-up
   void validate() const;              // throws std::invalid_argument naming the field
+  void fields(core::FieldVisitor& v) override;
+  void validateMore() const override { validate(); }
 };
 
 // Pose of every link frame (URDF link frame, not the inertial one) in world coordinates,

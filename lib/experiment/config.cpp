@@ -145,28 +145,11 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
     get(where, j["figure6"], "episodes", c.figure6.episodes);
   }
   if (j.contains("env")) {
-    const std::string where = path + ": env";
-    const json& e = j["env"];
-    onlyKeys(where, e,
-             {"reward", "physics_hz", "solver_iterations", "ground_friction", "target_tolerance",
-              "step_timeout", "touch_debounce", "touch_distance", "min_reward_duration",
-              "settle_time", "servo_gain"});
-    std::string reward;
-    get(where, e, "reward", reward);
-    if (reward == "speed")
-      c.env.reward = env::RewardKind::Speed;
-    else if (!reward.empty() && reward != "displacement")
-      fail(where, "reward must be \"displacement\" or \"speed\", not \"" + reward + "\"");
-    get(where, e, "physics_hz", c.env.physics_hz);
-    get(where, e, "solver_iterations", c.env.solver_iterations);
-    get(where, e, "ground_friction", c.env.ground_friction);
-    get(where, e, "target_tolerance", c.env.target_tolerance);
-    get(where, e, "step_timeout", c.env.step_timeout);
-    get(where, e, "touch_debounce", c.env.touch_debounce);
-    get(where, e, "touch_distance", c.env.touch_distance);
-    get(where, e, "min_reward_duration", c.env.min_reward_duration);
-    get(where, e, "settle_time", c.env.settle_time);
-    get(where, e, "servo_gain", c.env.servo_gain);
+    try {
+      io::fieldsFromJson(path + ": env", j["env"], c.env);  // the keys of CrawlerEnvConfig::fields
+    } catch (const std::invalid_argument& e) {
+      fail(path, std::string("env: ") + e.what());
+    }
   }
   if (!j.contains("methods") || !j["methods"].is_object()) fail(path, "needs \"methods\": {name: options}");
   for (auto it = j["methods"].begin(); it != j["methods"].end(); ++it)

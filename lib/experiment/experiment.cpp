@@ -64,7 +64,7 @@ policy::PolicyShape shapeOf(const env::Env& e) {
 // setting draws its initial ones (2, the default, when none has one).
 double initStddev(const ExperimentConfig& c) {
   for (const auto& m : c.methods)
-    for (const learn::Setting& s : learn::listSettings(m.config.settings()))
+    for (const core::Field& s : core::listFields(m.config.settings()))
       if (std::string(s.spec.name) == "init_stddev") return std::get<double>(s.value);
   return learn::GaSettings{}.init_stddev;
 }
@@ -642,17 +642,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   cfg["figure6"] = {{"enabled", config.figure6.enabled}, {"steps", config.figure6.steps},
                     {"episodes", config.figure6.episodes}};
   const env::CrawlerEnvConfig& ec = config.env;
-  cfg["env"] = {{"reward", ec.reward == env::RewardKind::Speed ? "speed" : "displacement"},
-                {"physics_hz", ec.physics_hz},
-                {"solver_iterations", ec.solver_iterations},
-                {"ground_friction", ec.ground_friction},
-                {"target_tolerance", ec.target_tolerance},
-                {"step_timeout", ec.step_timeout},
-                {"touch_debounce", ec.touch_debounce},
-                {"touch_distance", ec.touch_distance},
-                {"min_reward_duration", ec.min_reward_duration},
-                {"settle_time", ec.settle_time},
-                {"servo_gain", ec.servo_gain}};
+  cfg["env"] = io::fieldsToJson(ec);
   json mj = json::object();
   for (const auto& m : config.methods) mj[m.name] = io::methodToJson(m.config);
   cfg["methods"] = mj;

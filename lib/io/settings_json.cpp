@@ -6,20 +6,20 @@ namespace crawler::io {
 
 using json = nlohmann::ordered_json;
 
-json settingsToJson(const learn::MethodSettings& s) {
+json fieldsToJson(const core::FieldList& s) {
   json j = json::object();
-  for (const learn::Setting& x : learn::listSettings(s))
+  for (const core::Field& x : core::listFields(s))
     std::visit([&](const auto& v) { j[x.spec.name] = v; }, x.value);
   return j;
 }
 
-void settingsFromJson(const std::string& where, const json& j, learn::MethodSettings& s,
-                      const std::set<std::string>& skip) {
+void fieldsFromJson(const std::string& where, const json& j, core::FieldList& s,
+                    const std::set<std::string>& skip) {
   if (!j.is_object()) throw std::invalid_argument(where + ": must be a JSON object");
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (skip.count(it.key())) continue;
     const json& v = it.value();
-    learn::SettingValue value;
+    core::FieldValue value;
     if (v.is_number_integer() && v.get<long long>() >= -2147483647LL &&
         v.get<long long>() <= 2147483647LL)
       value = v.get<int>();
@@ -30,7 +30,7 @@ void settingsFromJson(const std::string& where, const json& j, learn::MethodSett
     else
       throw std::invalid_argument(where + ": key '" + it.key() + "' has the wrong type");
     try {
-      learn::assignSetting(s, it.key(), value);
+      core::assignField(s, it.key(), value);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(where + ": " + e.what());
     }
@@ -40,7 +40,7 @@ void settingsFromJson(const std::string& where, const json& j, learn::MethodSett
 json methodToJson(const learn::LearnerConfig& c) {
   json j;
   j["method"] = c.method();
-  const json settings = settingsToJson(c.settings());
+  const json settings = fieldsToJson(c.settings());
   for (auto it = settings.begin(); it != settings.end(); ++it) j[it.key()] = it.value();
   return j;
 }
@@ -59,14 +59,14 @@ learn::LearnerConfig methodFromJson(const std::string& where, const json& j) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(where + ": " + e.what());
   }
-  settingsFromJson(where, j, c->settings(), {"method"});
+  fieldsFromJson(where, j, c->settings(), {"method"});
   return *c;
 }
 
 json learnerConfigJson(const learn::LearnerConfig& c) {
   json j;
   j["method"] = c.method();
-  j["settings"] = settingsToJson(c.settings());
+  j["settings"] = fieldsToJson(c.settings());
   j["eval"] = {{"every", c.eval.every},
                {"episodes", c.eval.episodes},
                {"episode_steps", c.eval.episode_steps}};

@@ -12,12 +12,12 @@
 
 namespace crawler::io {
 
-// {"name": value, ...} in field order.
-nlohmann::ordered_json settingsToJson(const learn::MethodSettings& s);
-// Sets every key of `j` except those in `skip` as a setting; throws std::invalid_argument
-// "WHERE: ..." for a key that is not a setting, or a value of the wrong type or out of range.
-void settingsFromJson(const std::string& where, const nlohmann::ordered_json& j,
-                      learn::MethodSettings& s, const std::set<std::string>& skip = {});
+// Any field list (core/fields.hpp) as {"name": value, ...} in field order, and back: every key of
+// `j` except those in `skip` is set as a field; throws std::invalid_argument "WHERE: ..." for a
+// key that is not a field, or a value of the wrong type or out of range.
+nlohmann::ordered_json fieldsToJson(const core::FieldList& s);
+void fieldsFromJson(const std::string& where, const nlohmann::ordered_json& j, core::FieldList& s,
+                    const std::set<std::string>& skip = {});
 
 // A method entry of an experiment config: {"method": NAME, setting: value, ...}.
 nlohmann::ordered_json methodToJson(const learn::LearnerConfig& c);

@@ -82,7 +82,7 @@ void LearnerConfig::validate() const {
   if (eval.episodes < 1) bad("eval.episodes", "must be >= 1");
   if (eval.episode_steps < 1) bad("eval.episode_steps", "must be >= 1");
   try {
-    validateSettings(*settings_);
+    core::validateFields(*settings_);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("LearnerConfig: " + method_ + " " + e.what());
   }
@@ -191,7 +191,7 @@ void writeConfig(BinaryWriter& w, const LearnerConfig& c) {
   w.u64(c.eval.every);
   w.i64(c.eval.episodes);
   w.i64(c.eval.episode_steps);
-  writeSettings(w, c.settings());
+  core::writeFields(w, c.settings());
 }
 
 LearnerConfig readConfig(BinaryReader& r) {
@@ -204,7 +204,7 @@ LearnerConfig readConfig(BinaryReader& r) {
   c->eval.every = r.u64();
   c->eval.episodes = r.i32();
   c->eval.episode_steps = r.i32();
-  readSettings(r, c->settings());
+  core::readFields(r, c->settings());
   return *c;
 }
 

@@ -81,9 +81,9 @@ class LearnerConfig {
     throw std::invalid_argument("LearnerConfig: method " + method_ +
                                 " has settings of another type");
   }
-  // One setting by name (learn::assignSetting).
-  void set(const std::string& name, const SettingValue& value) {
-    assignSetting(*settings_, name, value);
+  // One setting by name (core::assignField).
+  void set(const std::string& name, const core::FieldValue& value) {
+    core::assignField(*settings_, name, value);
   }
 
   EvalConfig eval;

@@ -66,40 +66,33 @@ py::array_t<double> toArray(const Eigen::VectorXd& v) {
 
 // ---- environment -------------------------------------------------------------------------
 
+// A Python value as a field value (core/fields.hpp): int, float or str.
+core::FieldValue fieldValue(const std::string& where, const std::string& key, py::handle v) {
+  if (py::isinstance<py::bool_>(v))
+    throw py::type_error(where + ": " + key + " must be a number or text, not a bool");
+  if (py::isinstance<py::int_>(v)) return v.cast<int>();
+  if (py::isinstance<py::float_>(v)) return v.cast<double>();
+  if (py::isinstance<py::str>(v)) return v.cast<std::string>();
+  throw py::type_error(where + ": " + key + " must be a number or text");
+}
+
+// The keyword options of CrawlerEnv: the fields of CrawlerEnvConfig, by name.
 env::CrawlerEnvConfig envConfig(const py::dict& kw) {
   env::CrawlerEnvConfig c;
   for (const auto& item : kw) {
     const std::string key = py::cast<std::string>(item.first);
-    const py::handle v = item.second;
-    auto num = [&](double& field) { field = py::cast<double>(v); };
-    auto integer = [&](int& field) { field = py::cast<int>(v); };
+    bool known = false;
+    std::string names;
+    for (const core::Field& f : core::listFields(c)) {
+      known = known || key == f.spec.name;
+      names += (names.empty() ? "" : ", ") + std::string(f.spec.name);
+    }
+    if (!known)
+      throw py::type_error("CrawlerEnv: unknown option '" + key + "' (known: " + names + ")");
     try {
-      if (key == "reward") {
-        const std::string r = py::cast<std::string>(v);
-        if (r == "displacement") c.reward = env::RewardKind::Displacement;
-        else if (r == "speed") c.reward = env::RewardKind::Speed;
-        else throw py::value_error("CrawlerEnv: reward '" + r + "' (expected 'displacement' or 'speed')");
-      } else if (key == "physics_hz") num(c.physics_hz);
-      else if (key == "solver_iterations") integer(c.solver_iterations);
-      else if (key == "gravity") num(c.gravity);
-      else if (key == "ground_friction") num(c.ground_friction);
-      else if (key == "target_tolerance") num(c.target_tolerance);
-      else if (key == "step_timeout") num(c.step_timeout);
-      else if (key == "touch_debounce") integer(c.touch_debounce);
-      else if (key == "touch_distance") num(c.touch_distance);
-      else if (key == "min_reward_duration") num(c.min_reward_duration);
-      else if (key == "settle_time") num(c.settle_time);
-      else if (key == "drop_height") num(c.drop_height);
-      else if (key == "servo_gain") num(c.servo_gain);
-      else if (key == "fault_speed") num(c.fault_speed);
-      else
-        throw py::type_error(
-            "CrawlerEnv: unknown option '" + key +
-            "' (known: reward, physics_hz, solver_iterations, gravity, ground_friction, "
-            "target_tolerance, step_timeout, touch_debounce, touch_distance, "
-            "min_reward_duration, settle_time, drop_height, servo_gain, fault_speed)");
-    } catch (const py::cast_error&) {
-      throw py::value_error("CrawlerEnv: option '" + key + "' has the wrong type");
+      core::assignField(c, key, fieldValue("CrawlerEnv", key, item.second));
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(std::string("CrawlerEnv: ") + e.what());
     }
   }
   try {
@@ -270,18 +263,7 @@ std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t step
     // the method's settings by name (learn/settings.hpp): population=30, sga_rate=0.01, ...
     for (const auto& [key, value] : settings) {
       const std::string name = py::str(key);
-      learn::SettingValue v;
-      if (py::isinstance<py::bool_>(value))
-        throw py::type_error("train: " + name + " must be a number or text, not a bool");
-      if (py::isinstance<py::int_>(value))
-        v = value.cast<int>();
-      else if (py::isinstance<py::float_>(value))
-        v = value.cast<double>();
-      else if (py::isinstance<py::str>(value))
-        v = value.cast<std::string>();
-      else
-        throw py::type_error("train: " + name + " must be a number or text");
-      config->set(name, v);
+      config->set(name, fieldValue("train", name, value));
     }
   } catch (const std::invalid_argument& e) {
     throw py::value_error(std::string("train: ") + e.what());
@@ -465,7 +447,7 @@ PYBIND11_MODULE(_crawler, m) {
       [](const std::string& method) {
         py::dict d;
         try {
-          for (const learn::Setting& s : learn::listSettings(*learn::findMethod(method).defaults()))
+          for (const core::Field& s : core::listFields(*learn::findMethod(method).defaults()))
             std::visit([&](const auto& v) { d[py::str(s.spec.name)] = v; }, s.value);
         } catch (const std::invalid_argument& e) {
           throw py::value_error(e.what());

@@ -176,8 +176,11 @@ class KillResume : public ::testing::Test {
 
   // `kills` times: runs `flags` in kWork/NAME_killK, kills it at a seeded random moment after
   // its first checkpoint, checks the folder, resumes it and compares with the reference.
+  // `canonical_checkpoint`: whether equal states give equal checkpoint bytes (not for CMA-ES,
+  // whose pagmo archive holds a buffer it allocates uninitialised and never reads; its records
+  // and policy are still compared byte for byte).
   void killAndResume(const std::string& name, const std::vector<std::string>& flags,
-                     std::uint64_t rng_seed, int kills) {
+                     std::uint64_t rng_seed, int kills, bool canonical_checkpoint = true) {
     const Reference ref = reference(name, flags);
     if (HasFailure()) return;
     std::mt19937_64 rng(rng_seed);
@@ -295,7 +298,9 @@ class KillResume : public ::testing::Test {
       // (a) byte for byte the uninterrupted run
       EXPECT_EQ(slurp(dir / "curve.csv"), ref.curve);
       EXPECT_EQ(slurp(dir / "policy.json"), ref.policy);
-      EXPECT_TRUE(slurp(dir / "checkpoint.bin") == ref.checkpoint) << "checkpoint.bin differs";
+      if (canonical_checkpoint) {
+        EXPECT_TRUE(slurp(dir / "checkpoint.bin") == ref.checkpoint) << "checkpoint.bin differs";
+      }
       // (c) no temporary file survives into the completed run
       EXPECT_EQ(names(dir), kRunFiles);
       if (!HasFailure()) fs::remove_all(dir);
@@ -318,6 +323,15 @@ TEST_F(KillResume, CrawlerUrdfRunKilledAtFourMomentsResumesExactly) {
                 {"train", "--urdf", std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler.urdf",
                  "--steps", "2000", "--eval-every", "250", "--seed", "6"},
                 /*rng_seed=*/6002, /*kills=*/4);
+}
+
+// The stock peers resume exactly too (pagmo's state is in the checkpoint).
+TEST_F(KillResume, CmaesAndXnesRunsKilledResumeExactly) {
+  for (const std::string method : {"cmaes", "xnes"})
+    killAndResume("urdf_" + method,
+                  {"train", "--urdf", std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler.urdf",
+                   "--method", method, "--steps", "2000", "--eval-every", "250", "--seed", "6"},
+                  /*rng_seed=*/6003, /*kills=*/2, /*canonical_checkpoint=*/method != "cmaes");
 }
 
 }  // namespace

@@ -247,7 +247,7 @@ TEST(ExperimentConfig, ShippedPresetsSayWhatTheDocsSay) {
   const ExperimentConfig f5 = loadExperimentConfig(dir + "figure5.json");
   EXPECT_EQ(f5.trials, 10);
   EXPECT_EQ(f5.steps, 30000u);
-  ASSERT_EQ(f5.methods.size(), 4u);
+  ASSERT_EQ(f5.methods.size(), 6u);
   for (const MethodSpec& m : f5.methods) {
     if (m.name == "ga-is") {
       EXPECT_EQ(m.config.method(), "ga-is");
@@ -259,6 +259,8 @@ TEST(ExperimentConfig, ShippedPresetsSayWhatTheDocsSay) {
     } else if (m.name == "naive-ga-2") {
       EXPECT_EQ(m.config.method(), "naive-ga");
       EXPECT_EQ(m.config.settingsAs<learn::GaSettings>().episode_steps, 600);
+    } else if (m.name == "cmaes" || m.name == "xnes") {
+      EXPECT_EQ(m.config.method(), m.name);  // the stock peers, their defaults
     } else {
       EXPECT_EQ(m.name, "sga");
     }

@@ -23,8 +23,10 @@ def test_train_toy(method):
     assert r.method == method and r.seed == 1
     c = r.curve
     assert list(c["env_steps"][:1]) == [0]
-    # the budget is a hard cap: every method's iterations fit 3000 exactly here
-    assert c["env_steps"][-1] == 3000 and r.env_steps == 3000
+    # the budget is a hard cap: the run ends at the last whole iteration that fits (the GAs' and
+    # SGA's fit 3000 exactly; a CMA-ES / xNES generation is 14 x 20 = 280 steps: 2800)
+    expected = 2800 if method in ("cmaes", "xnes") else 3000
+    assert c["env_steps"][-1] == expected and r.env_steps == expected
     assert len(c["eval_mean"]) == len(c["env_steps"]) >= 4
     assert np.all(np.isfinite(c["eval_mean"]))
     assert r.best_parameters.shape == (2 * (2 * 2 + 1),)
@@ -32,6 +34,17 @@ def test_train_toy(method):
     # the curve is curve.csv's
     csv = r.curve_csv().splitlines()
     assert csv[0].startswith("env_steps,eval_mean") and len(csv) == 1 + len(c["env_steps"])
+
+
+def test_method_settings_are_keyword_arguments():
+    assert crawler.method_settings("sga")["sga_rate"] == 0.01
+    assert crawler.method_settings("cmaes")["population"] == 14
+    r = crawler.train("cmaes", steps=1200, seed=2, toy=True, eval_every=600, population=20)
+    assert r.env_steps == 1200  # 3 generations of 20 x 20
+    with pytest.raises(ValueError, match="sga_rate"):
+        crawler.train("ga-is", steps=1000, toy=True, sga_rate=0.1)  # not a GA-IS setting
+    with pytest.raises(ValueError, match="unknown method 'cma'"):
+        crawler.method_settings("cma")
 
 
 def test_train_learns_on_toy():

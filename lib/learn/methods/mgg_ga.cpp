@@ -21,7 +21,7 @@ is::Estimate valueOnly(double v) {
   return e;
 }
 
-void gaFields(GaSettings& s, SettingVisitor& v) {
+void gaFields(GaSettings& s, core::FieldVisitor& v) {
   v.visit({"episode_steps", "M: steps per training episode (20 = paper; naive-GA-2 uses 600)", 1,
            1000000},
           s.episode_steps);
@@ -48,11 +48,11 @@ std::string gaDescribeFirst(const GaSettings& g) {
 
 }  // namespace
 
-void GaSettings::fields(SettingVisitor& v) {
+void GaSettings::fields(core::FieldVisitor& v) {
   gaFields(*this, v);
 }
 
-void GaIsSettings::fields(SettingVisitor& v) {
+void GaIsSettings::fields(core::FieldVisitor& v) {
   gaFields(*this, v);
   v.visit({"estimator",
            "GA-IS valuation: shelton (whole-episode weights, the paper) or per-decision "

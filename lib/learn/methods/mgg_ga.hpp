@@ -45,7 +45,7 @@ struct GaSettings : SettingsBase<GaSettings> {
   // near-uniform noise (sigma ~ 0.6, means ~ 0.5) and the naive GA never leaves the random level.
   double init_stddev = 2.0;
   ga::UndxConfig undx;  // alpha = 0.5, beta = 0.35
-  void fields(SettingVisitor& v) override;
+  void fields(core::FieldVisitor& v) override;
 };
 
 struct GaIsSettings : GaSettings {
@@ -53,7 +53,7 @@ struct GaIsSettings : GaSettings {
   std::unique_ptr<MethodSettings> clone() const override {
     return std::make_unique<GaIsSettings>(*this);
   }
-  void fields(SettingVisitor& v) override;
+  void fields(core::FieldVisitor& v) override;
 };
 
 // One generation as the GA saw it: for the Figure-6 experiment (children's IS values against

@@ -31,7 +31,7 @@ struct PeerSearchSettings : SettingsBase<PeerSearchSettings> {
   double init_stddev = 2.0;
   double sigma0 = 0.1;
   double bound = 10.0;
-  void fields(SettingVisitor& v) override {
+  void fields(core::FieldVisitor& v) override {
     v.visit({"population", "lambda: candidates per generation (CMA-ES >= 5, xNES >= 4)", 4,
              100000},
             population);

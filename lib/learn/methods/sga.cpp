@@ -5,7 +5,7 @@
 
 namespace crawler::learn {
 
-void SgaSettings::fields(SettingVisitor& v) {
+void SgaSettings::fields(core::FieldVisitor& v) {
   v.visit({"episode_steps", "M: steps per training episode", 1, 1000000}, episode_steps);
   v.visit({"init_stddev", "initial policy parameters ~ N(0, s^2) each", 0, 100}, init_stddev);
   v.visit({"sga_rate",

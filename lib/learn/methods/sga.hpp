@@ -22,7 +22,7 @@ struct SgaSettings : SettingsBase<SgaSettings> {
   double trace_decay = 0.9;      // gamma in [0, 1)
   double baseline_rate = 0.05;   // in (0, 1]
   double max_update_norm = 1.0;  // per-step clip of |delta theta|; 0 disables
-  void fields(SettingVisitor& v) override;
+  void fields(core::FieldVisitor& v) override;
   void validateMore() const override;
 };
 

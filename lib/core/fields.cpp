@@ -1,4 +1,4 @@
-#include "crawler/learn/settings.hpp"
+#include "crawler/core/fields.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -6,43 +6,43 @@
 #include <cstdlib>
 #include <stdexcept>
 
-namespace crawler::learn {
+namespace crawler::core {
 
 namespace {
 
 // The visitors see non-const fields; the readers below never write through them.
-MethodSettings& mutableSettings(const MethodSettings& s) {
-  return const_cast<MethodSettings&>(s);
+FieldList& mutableFields(const FieldList& s) {
+  return const_cast<FieldList&>(s);
 }
 
-class Lister : public SettingVisitor {
+class Lister : public FieldVisitor {
  public:
-  std::vector<Setting> out;
+  std::vector<Field> out;
   // (emplace of a built Setting: GCC 12 reports a false maybe-uninitialized on the brace form)
-  void visit(const SettingSpec& spec, int& v) override { add(spec, SettingValue(v)); }
-  void visit(const SettingSpec& spec, double& v) override { add(spec, SettingValue(v)); }
-  void visit(const SettingSpec& spec, std::string& v) override { add(spec, SettingValue(v)); }
+  void visit(const FieldSpec& spec, int& v) override { add(spec, FieldValue(v)); }
+  void visit(const FieldSpec& spec, double& v) override { add(spec, FieldValue(v)); }
+  void visit(const FieldSpec& spec, std::string& v) override { add(spec, FieldValue(v)); }
 
  private:
-  void add(const SettingSpec& spec, SettingValue value) {
-    Setting s;
+  void add(const FieldSpec& spec, FieldValue value) {
+    Field s;
     s.spec = spec;
     s.value = std::move(value);
     out.push_back(std::move(s));
   }
 };
 
-std::string rangeText(const SettingSpec& spec) {
-  return "[" + settingText(spec.min) + ", " + settingText(spec.max) + "]";
+std::string rangeText(const FieldSpec& spec) {
+  return "[" + fieldText(spec.min) + ", " + fieldText(spec.max) + "]";
 }
 
-void checkNumber(const SettingSpec& spec, double v) {
+void checkNumber(const FieldSpec& spec, double v) {
   if (!std::isfinite(v) || v < spec.min || v > spec.max)
     throw std::invalid_argument(std::string(spec.name) + " must be in " + rangeText(spec) +
-                                ", not " + settingText(v));
+                                ", not " + fieldText(v));
 }
 
-void checkChoice(const SettingSpec& spec, const std::string& v) {
+void checkChoice(const FieldSpec& spec, const std::string& v) {
   if (spec.choices.empty()) return;
   std::string list;
   for (const std::string& c : spec.choices) {
@@ -53,11 +53,11 @@ void checkChoice(const SettingSpec& spec, const std::string& v) {
                               "'");
 }
 
-class Assigner : public SettingVisitor {
+class Assigner : public FieldVisitor {
  public:
-  Assigner(const std::string& name, const SettingValue& value) : name_(name), value_(value) {}
+  Assigner(const std::string& name, const FieldValue& value) : name_(name), value_(value) {}
   bool found = false;
-  void visit(const SettingSpec& spec, int& v) override {
+  void visit(const FieldSpec& spec, int& v) override {
     if (name_ != spec.name) return;
     found = true;
     if (const int* i = std::get_if<int>(&value_)) {
@@ -67,7 +67,7 @@ class Assigner : public SettingVisitor {
     }
     throw std::invalid_argument(name_ + " must be an integer");
   }
-  void visit(const SettingSpec& spec, double& v) override {
+  void visit(const FieldSpec& spec, double& v) override {
     if (name_ != spec.name) return;
     found = true;
     double d;
@@ -80,7 +80,7 @@ class Assigner : public SettingVisitor {
     checkNumber(spec, d);
     v = d;
   }
-  void visit(const SettingSpec& spec, std::string& v) override {
+  void visit(const FieldSpec& spec, std::string& v) override {
     if (name_ != spec.name) return;
     found = true;
     const std::string* s = std::get_if<std::string>(&value_);
@@ -91,33 +91,33 @@ class Assigner : public SettingVisitor {
 
  private:
   std::string name_;
-  SettingValue value_;
+  FieldValue value_;
 };
 
-class Validator : public SettingVisitor {
+class Validator : public FieldVisitor {
  public:
-  void visit(const SettingSpec& spec, int& v) override { checkNumber(spec, v); }
-  void visit(const SettingSpec& spec, double& v) override { checkNumber(spec, v); }
-  void visit(const SettingSpec& spec, std::string& v) override { checkChoice(spec, v); }
+  void visit(const FieldSpec& spec, int& v) override { checkNumber(spec, v); }
+  void visit(const FieldSpec& spec, double& v) override { checkNumber(spec, v); }
+  void visit(const FieldSpec& spec, std::string& v) override { checkChoice(spec, v); }
 };
 
-class Writer : public SettingVisitor {
+class Writer : public FieldVisitor {
  public:
   explicit Writer(core::BinaryWriter& w) : w_(w) {}
-  void visit(const SettingSpec&, int& v) override { w_.i64(v); }
-  void visit(const SettingSpec&, double& v) override { w_.f64(v); }
-  void visit(const SettingSpec&, std::string& v) override { w_.str(v); }
+  void visit(const FieldSpec&, int& v) override { w_.i64(v); }
+  void visit(const FieldSpec&, double& v) override { w_.f64(v); }
+  void visit(const FieldSpec&, std::string& v) override { w_.str(v); }
 
  private:
   core::BinaryWriter& w_;
 };
 
-class Reader : public SettingVisitor {
+class Reader : public FieldVisitor {
  public:
   explicit Reader(core::BinaryReader& r) : r_(r) {}
-  void visit(const SettingSpec&, int& v) override { v = r_.i32(); }
-  void visit(const SettingSpec&, double& v) override { v = r_.f64(); }
-  void visit(const SettingSpec&, std::string& v) override { v = r_.str(); }
+  void visit(const FieldSpec&, int& v) override { v = r_.i32(); }
+  void visit(const FieldSpec&, double& v) override { v = r_.f64(); }
+  void visit(const FieldSpec&, std::string& v) override { v = r_.str(); }
 
  private:
   core::BinaryReader& r_;
@@ -125,49 +125,49 @@ class Reader : public SettingVisitor {
 
 }  // namespace
 
-std::vector<Setting> listSettings(const MethodSettings& s) {
+std::vector<Field> listFields(const FieldList& s) {
   Lister l;
-  mutableSettings(s).fields(l);
+  mutableFields(s).fields(l);
   return l.out;
 }
 
-void assignSetting(MethodSettings& s, const std::string& name, const SettingValue& value) {
+void assignField(FieldList& s, const std::string& name, const FieldValue& value) {
   Assigner a(name, value);
   s.fields(a);
   if (!a.found) {
     std::string names;
-    for (const Setting& x : listSettings(s)) names += (names.empty() ? "" : ", ") + std::string(x.spec.name);
-    throw std::invalid_argument("'" + name + "' is not one of its settings (" + names + ")");
+    for (const Field& x : listFields(s)) names += (names.empty() ? "" : ", ") + std::string(x.spec.name);
+    throw std::invalid_argument("'" + name + "' is not one of its fields (" + names + ")");
   }
 }
 
-void assignSettingText(MethodSettings& s, const std::string& name, const std::string& text) {
-  for (const Setting& x : listSettings(s)) {
+void assignFieldText(FieldList& s, const std::string& name, const std::string& text) {
+  for (const Field& x : listFields(s)) {
     if (name != x.spec.name) continue;
-    if (std::holds_alternative<std::string>(x.value)) return assignSetting(s, name, text);
+    if (std::holds_alternative<std::string>(x.value)) return assignField(s, name, text);
     errno = 0;
     char* end = nullptr;
     if (std::holds_alternative<int>(x.value)) {
       const long long v = std::strtoll(text.c_str(), &end, 10);
       if (text.empty() || *end != '\0' || errno == ERANGE || v < -2147483647LL || v > 2147483647LL)
         throw std::invalid_argument(name + " must be an integer, not '" + text + "'");
-      return assignSetting(s, name, static_cast<int>(v));
+      return assignField(s, name, static_cast<int>(v));
     }
     const double v = std::strtod(text.c_str(), &end);
     if (text.empty() || *end != '\0')
       throw std::invalid_argument(name + " must be a number, not '" + text + "'");
-    return assignSetting(s, name, v);
+    return assignField(s, name, v);
   }
-  assignSetting(s, name, text);  // not a setting: the error names them
+  assignField(s, name, text);  // not a setting: the error names them
 }
 
-void validateSettings(const MethodSettings& s) {
+void validateFields(const FieldList& s) {
   Validator v;
-  mutableSettings(s).fields(v);
+  mutableFields(s).fields(v);
   s.validateMore();
 }
 
-std::string settingText(const SettingValue& v) {
+std::string fieldText(const FieldValue& v) {
   if (const int* i = std::get_if<int>(&v)) return std::to_string(*i);
   if (const std::string* s = std::get_if<std::string>(&v)) return *s;
   const double d = std::get<double>(v);
@@ -184,14 +184,14 @@ std::string settingText(const SettingValue& v) {
   return buf;
 }
 
-void writeSettings(core::BinaryWriter& w, const MethodSettings& s) {
+void writeFields(core::BinaryWriter& w, const FieldList& s) {
   Writer wr(w);
-  mutableSettings(s).fields(wr);
+  mutableFields(s).fields(wr);
 }
 
-void readSettings(core::BinaryReader& r, MethodSettings& s) {
+void readFields(core::BinaryReader& r, FieldList& s) {
   Reader rd(r);
   s.fields(rd);
 }
 
-}  // namespace crawler::learn
+}  // namespace crawler::core
