@@ -1,8 +1,9 @@
 // `crawler train`: learn a policy for a URDF robot (or the toy crawler) with any registered
-// method (learn/method.hpp), writing DIR/curve.csv, DIR/policy.json and DIR/checkpoint.bin. A checkpoint is saved
-// at every evaluation record, so `--resume` continues an interrupted run exactly. DIR/options.toml
-// holds every option's effective value (crawler --options DIR/options.toml train repeats the run).
-// On a terminal, a progress line updated in place sits below the record lines.
+// method (learn/method.hpp), writing DIR/curve.csv, DIR/policy.json and DIR/checkpoint.bin. A
+// checkpoint is saved at every evaluation record, so `--resume` continues an interrupted run
+// exactly. DIR/options.toml holds every option's effective value (crawler --options
+// DIR/options.toml train repeats the run). On a terminal, a progress line updated in place sits
+// below the record lines.
 #include <sys/ioctl.h>
 #include <unistd.h>
 
@@ -24,8 +25,8 @@
 #include "commands.hpp"
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/env/toy_env.hpp"
-#include "crawler/learn/curve.hpp"
 #include "crawler/io/settings_json.hpp"
+#include "crawler/learn/curve.hpp"
 #include "crawler/learn/learner.hpp"
 #include "policy_file.hpp"
 
@@ -207,7 +208,8 @@ std::string configDifferences(const learn::Learner& saved, const learn::LearnerC
   for (const io::ConfigDifference& d : io::configDifferences(saved.config(), now)) {
     std::string flag = d.pointer;
     const std::string prefix = "/settings/";
-    if (d.pointer.compare(0, prefix.size(), prefix) == 0) flag = flagOf(d.pointer.substr(prefix.size()));
+    if (d.pointer.compare(0, prefix.size(), prefix) == 0)
+      flag = flagOf(d.pointer.substr(prefix.size()));
     for (const auto& [pointer, name] : flags)
       if (d.pointer == pointer) flag = name;
     add(flag, d.a, d.b);
@@ -224,8 +226,8 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   // cannot hold the first iteration.
   if (!o.resume && learn::firstIterationSteps(config) > o.steps)
     throw InputError("--steps " + std::to_string(o.steps) + " does not cover " +
-                     learn::describeFirstIteration(config) + ": give --steps >= " +
-                     std::to_string(learn::firstIterationSteps(config)) +
+                     learn::describeFirstIteration(config) +
+                     ": give --steps >= " + std::to_string(learn::firstIterationSteps(config)) +
                      smallerFirstIteration(config));
 
   std::unique_ptr<env::Env> env;
@@ -254,10 +256,10 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
     }
     if (!(learner->shape() == shape))
       throw InputError(ckpt.string() + ": the checkpoint's policy has S = " +
-                       std::to_string(learner->shape().observation_size) + ", J = " +
-                       std::to_string(learner->shape().action_size) + ", this robot S = " +
-                       std::to_string(shape.observation_size) + ", J = " +
-                       std::to_string(shape.action_size));
+                       std::to_string(learner->shape().observation_size) +
+                       ", J = " + std::to_string(learner->shape().action_size) +
+                       ", this robot S = " + std::to_string(shape.observation_size) +
+                       ", J = " + std::to_string(shape.action_size));
     if (!learn::sameConfig(learner->config(), config) || learner->seed() != o.seed)
       throw InputError(ckpt.string() + ": the run was made with other settings (" +
                        configDifferences(*learner, config, o.seed) +
@@ -272,8 +274,8 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
         std::ifstream f(policy_json);
         const json prev = json::parse(f);
         const std::string prev_urdf = prev.value("urdf", urdf);
-        const bool same = o.toy ? prev_urdf == urdf
-                                : fs::absolute(prev_urdf).lexically_normal().string() == urdf;
+        const bool same =
+            o.toy ? prev_urdf == urdf : fs::absolute(prev_urdf).lexically_normal().string() == urdf;
         if (!same)
           throw InputError(ckpt.string() + ": the run was trained on " + prev_urdf + ", not " +
                            urdf);
@@ -289,14 +291,14 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   writeOptionsFile(dir, cmd);
 
   if (!o.quiet)
-    std::printf("train %s on %s, seed %llu, budget %llu env steps -> %s\n",
-                config.method().c_str(), env->describe().c_str(),
-                static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.steps),
-                dir.string().c_str());
+    std::printf("train %s on %s, seed %llu, budget %llu env steps -> %s\n", config.method().c_str(),
+                env->describe().c_str(), static_cast<unsigned long long>(o.seed),
+                static_cast<unsigned long long>(o.steps), dir.string().c_str());
   auto saveAll = [&] {
     learner->save(ckpt.string());
     learn::writeCurveCsvFile(curve.string(), learner->records());
-    io::writePolicyFile(policy_json, io::policyFileOf(*learner, urdf, env->describe()), learner.get());
+    io::writePolicyFile(policy_json, io::policyFileOf(*learner, urdf, env->describe()),
+                        learner.get());
   };
   const std::string unit = env->rewardUnit();
   ProgressLine progress(!o.quiet && ::isatty(STDOUT_FILENO) == 1, o.steps, learner->envSteps(),
@@ -319,13 +321,12 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   catchInterrupts();
   while (!learner->run(*env, o.steps, sink, 1)) {
     progress.update(*learner);
-    if (learner->episodes() >= 10 &&
-        mostFaulted(learner->faultedEpisodes(), learner->episodes())) {
+    if (learner->episodes() >= 10 && mostFaulted(learner->faultedEpisodes(), learner->episodes())) {
       saveAll();
       progress.finish();
-      throw InputError(faultMessage(urdf, learner->faultedEpisodes(), learner->episodes(),
-                                    "training episodes") +
-                       "; the run so far is in " + o.out);
+      throw InputError(
+          faultMessage(urdf, learner->faultedEpisodes(), learner->episodes(), "training episodes") +
+          "; the run so far is in " + o.out);
     }
     if (const int sig = interruptSignal()) {
       saveAll();

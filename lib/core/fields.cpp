@@ -136,7 +136,8 @@ void assignField(FieldList& s, const std::string& name, const FieldValue& value)
   s.fields(a);
   if (!a.found) {
     std::string names;
-    for (const Field& x : listFields(s)) names += (names.empty() ? "" : ", ") + std::string(x.spec.name);
+    for (const Field& x : listFields(s))
+      names += (names.empty() ? "" : ", ") + std::string(x.spec.name);
     throw std::invalid_argument("'" + name + "' is not one of its fields (" + names + ")");
   }
 }

@@ -11,7 +11,6 @@ namespace crawler::learn {
 
 namespace {
 
-
 bool sameBits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
@@ -156,8 +155,8 @@ void Learner::iterate(env::Env& env) {
 }
 
 void Learner::evaluate(env::Env& env, const RecordSink& sink) {
-  const EpisodeValues run =
-      runEpisodes(env, *shape_.make(bestParameters()), config_.eval.episodes, config_.eval.episode_steps, eval_rng_);
+  const EpisodeValues run = runEpisodes(env, *shape_.make(bestParameters()), config_.eval.episodes,
+                                        config_.eval.episode_steps, eval_rng_);
   eval_steps_ += run.env_steps;
   const double mean = run.mean();
   Record r;

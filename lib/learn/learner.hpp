@@ -56,9 +56,9 @@ struct EvalConfig {
 // deep: a copy's settings are its own.
 class LearnerConfig {
  public:
-  LearnerConfig();                                 // GA-IS with its defaults
+  LearnerConfig();                                    // GA-IS with its defaults
   explicit LearnerConfig(const std::string& method);  // that method with its defaults; throws
-                                                   // std::invalid_argument for an unknown name
+                                                      // std::invalid_argument for an unknown name
   LearnerConfig(const LearnerConfig& o);
   LearnerConfig& operator=(const LearnerConfig& o);
   LearnerConfig(LearnerConfig&&) noexcept = default;

@@ -60,8 +60,7 @@ core::Episode runEpisode(env::Env& env, const policy::Policy& policy, int steps,
 }
 
 core::Episode runRequest(env::Env& env, const policy::PolicyShape& shape,
-                         const EpisodeRequest& request, std::uint64_t reset_seed,
-                         core::Rng& rng) {
+                         const EpisodeRequest& request, std::uint64_t reset_seed, core::Rng& rng) {
   if (!request.after_step)
     return runEpisode(env, *shape.make(request.parameters), request.steps, reset_seed, rng);
   // An online learner: the acting policy changes after every step.
@@ -78,8 +77,8 @@ double EpisodeValues::mean() const {
   return core::mean(values);
 }
 
-EpisodeValues runEpisodes(env::Env& env, const policy::Policy& policy, int episodes,
-                          int steps, core::Rng& rng, Actions actions) {
+EpisodeValues runEpisodes(env::Env& env, const policy::Policy& policy, int episodes, int steps,
+                          core::Rng& rng, Actions actions) {
   EpisodeValues out;
   for (int k = 0; k < episodes; ++k) {
     const std::uint64_t reset_seed = rng();

@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "crawler/core/episode.hpp"
 #include "crawler/env/env.hpp"
 #include "crawler/learn/algorithm.hpp"
-#include "crawler/core/episode.hpp"
 #include "crawler/policy/policy.hpp"
 
 namespace crawler::learn {
@@ -20,14 +20,13 @@ enum class Actions { Sampled, Mean };  // drawn from the policy, or its mean (rn
 // the body about, which would otherwise read as fast crawling). Every learner, evaluation and
 // `crawler eval` values episodes through here.
 core::Episode runEpisode(env::Env& env, const policy::Policy& policy, int steps,
-                        std::uint64_t reset_seed, core::Rng& rng,
-                        Actions actions = Actions::Sampled);
+                         std::uint64_t reset_seed, core::Rng& rng,
+                         Actions actions = Actions::Sampled);
 
 // One episode an algorithm asked for (learn/algorithm.hpp), actions sampled from `rng`; an
 // online learner's after_step hook is called after every step and its parameters act next.
 core::Episode runRequest(env::Env& env, const policy::PolicyShape& shape,
-                         const EpisodeRequest& request, std::uint64_t reset_seed,
-                         core::Rng& rng);
+                         const EpisodeRequest& request, std::uint64_t reset_seed, core::Rng& rng);
 
 // `episodes` episodes of one policy, the evaluation protocol of every learner and command: per
 // episode a reset seed rng(), then its actions from the same rng.
@@ -37,7 +36,7 @@ struct EpisodeValues {
   int faulted = 0;              // episodes ended by a Fault
   double mean() const;          // of values (NaN when empty)
 };
-EpisodeValues runEpisodes(env::Env& env, const policy::Policy& policy, int episodes,
-                          int steps, core::Rng& rng, Actions actions = Actions::Sampled);
+EpisodeValues runEpisodes(env::Env& env, const policy::Policy& policy, int episodes, int steps,
+                          core::Rng& rng, Actions actions = Actions::Sampled);
 
 }  // namespace crawler::learn

@@ -16,8 +16,7 @@ Eigen::VectorXd Policy::stepLogProbs(const core::Episode& episode) const {
     throw std::invalid_argument(std::string(shape().policy_class->name()) +
                                 ": episode does not match the policy's shape");
   Eigen::VectorXd out(m);
-  for (int t = 0; t < m; ++t)
-    out(t) = logProb(episode.observations.col(t), episode.actions.col(t));
+  for (int t = 0; t < m; ++t) out(t) = logProb(episode.observations.col(t), episode.actions.col(t));
   return out;
 }
 

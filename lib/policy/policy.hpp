@@ -60,9 +60,7 @@ struct PolicyShape {
   int action_size = 0;       // J
   const PolicyClass* policy_class = &sigmoidGaussianClass();
 
-  int parameterCount() const {
-    return policy_class->parameterCount(observation_size, action_size);
-  }
+  int parameterCount() const { return policy_class->parameterCount(observation_size, action_size); }
   std::unique_ptr<Policy> make(Eigen::VectorXd theta) const {
     return policy_class->make(*this, std::move(theta));
   }

@@ -22,10 +22,11 @@ SigmoidGaussianPolicy::SigmoidGaussianPolicy(PolicyShape shape, Eigen::VectorXd 
     throw std::invalid_argument(std::string("SigmoidGaussianPolicy: the shape is of class ") +
                                 shape_.policy_class->name());
   if (theta_.size() != shape_.parameterCount())
-    throw std::invalid_argument("SigmoidGaussianPolicy: theta has " + std::to_string(theta_.size()) +
-                                " parameters, shape needs " +
+    throw std::invalid_argument("SigmoidGaussianPolicy: theta has " +
+                                std::to_string(theta_.size()) + " parameters, shape needs " +
                                 std::to_string(shape_.parameterCount()));
-  if (!theta_.allFinite()) throw std::invalid_argument("SigmoidGaussianPolicy: theta is not finite");
+  if (!theta_.allFinite())
+    throw std::invalid_argument("SigmoidGaussianPolicy: theta is not finite");
   const int f = 2 * shape_.observation_size + 1;
   const Eigen::Map<const Eigen::MatrixXd> th(theta_.data(), f, shape_.action_size);
   w_mu_ = th.topRows(f - 1);
@@ -52,7 +53,8 @@ Eigen::VectorXd SigmoidGaussianPolicy::mean(const Eigen::VectorXd& x) const {
   return u;
 }
 
-Eigen::VectorXd SigmoidGaussianPolicy::sample(const Eigen::VectorXd& x, core::Rng& rng, int* fallbacks) const {
+Eigen::VectorXd SigmoidGaussianPolicy::sample(const Eigen::VectorXd& x, core::Rng& rng,
+                                              int* fallbacks) const {
   const Eigen::VectorXd mu = mean(x);
   Eigen::VectorXd a(shape_.action_size);
   for (int i = 0; i < shape_.action_size; ++i) {
@@ -71,7 +73,7 @@ double SigmoidGaussianPolicy::logProb(const Eigen::VectorXd& x, const Eigen::Vec
 }
 
 Eigen::VectorXd SigmoidGaussianPolicy::gradLogProb(const Eigen::VectorXd& x,
-                                            const Eigen::VectorXd& a) const {
+                                                   const Eigen::VectorXd& a) const {
   const int f = 2 * shape_.observation_size + 1;
   const Eigen::VectorXd feat = features(x);
   const Eigen::VectorXd mu = mean(x);

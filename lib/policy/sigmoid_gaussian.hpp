@@ -40,9 +40,9 @@ class SigmoidGaussianPolicy : public Policy {
   const PolicyShape& shape() const override { return shape_; }
   const Eigen::VectorXd& parameters() const override { return theta_; }
 
-  Eigen::VectorXd features(const Eigen::VectorXd& x) const;         // (x, 1-x, 1): 2S+1
-  Eigen::VectorXd mean(const Eigen::VectorXd& x) const override;    // mu (J)
-  const Eigen::VectorXd& stddev() const { return sigma_; }          // sigma (J), state-independent
+  Eigen::VectorXd features(const Eigen::VectorXd& x) const;       // (x, 1-x, 1): 2S+1
+  Eigen::VectorXd mean(const Eigen::VectorXd& x) const override;  // mu (J)
+  const Eigen::VectorXd& stddev() const { return sigma_; }        // sigma (J), state-independent
 
   Eigen::VectorXd sample(const Eigen::VectorXd& x, core::Rng& rng) const override {
     return sample(x, rng, nullptr);

@@ -137,8 +137,7 @@ std::set<std::string> names(const fs::path& dir) {
 
 // What a finished run folder holds: the three results and options.toml (the effective
 // options, which name the folder and --resume, so it is not compared between runs).
-const std::set<std::string> kRunFiles{"checkpoint.bin", "curve.csv", "options.toml",
-                                      "policy.json"};
+const std::set<std::string> kRunFiles{"checkpoint.bin", "curve.csv", "options.toml", "policy.json"};
 
 bool isTmp(const std::string& n) {
   return n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0;
@@ -189,9 +188,9 @@ class KillResume : public ::testing::Test {
       // the first kill right at the first checkpoint (it may land in the first curve/policy
       // write), the others at random moments of the run's remaining time, one in each of
       // kills-1 equal slices of its first 90 %
-      double delay = k == 0 ? 0.0
-                            : 0.9 * (k - 1 + unit(rng)) / (kills - 1) *
-                                  ref.seconds_after_first_checkpoint;
+      double delay =
+          k == 0 ? 0.0
+                 : 0.9 * (k - 1 + unit(rng)) / (kills - 1) * ref.seconds_after_first_checkpoint;
       const std::string tag = name + "_kill" + std::to_string(k);
       SCOPED_TRACE(tag);
       const fs::path dir = kWork / tag;
@@ -240,11 +239,13 @@ class KillResume : public ::testing::Test {
       }
       const auto& records = ckpt->records();
       ASSERT_FALSE(records.empty());
-      ASSERT_LT(records.size(), ref.curve_lines.size()) << "checkpoint has more records than the run";
+      ASSERT_LT(records.size(), ref.curve_lines.size())
+          << "checkpoint has more records than the run";
       // the checkpoint was taken at a record, and its records are the uninterrupted run's
       EXPECT_EQ(ckpt->envSteps(), records.back().env_steps);
       for (std::size_t i = 0; i < records.size(); ++i)
-        EXPECT_EQ(crawler::learn::curveCsvRow(records[i]), ref.curve_lines[i + 1]) << "record " << i;
+        EXPECT_EQ(crawler::learn::curveCsvRow(records[i]), ref.curve_lines[i + 1])
+            << "record " << i;
       if (after_kill.count("curve.csv")) {
         const std::string text = slurp(dir / "curve.csv");
         ASSERT_FALSE(text.empty());
@@ -272,11 +273,11 @@ class KillResume : public ::testing::Test {
       std::string tmp_files;
       for (const std::string& n : after_kill)
         if (isTmp(n)) tmp_files += " " + n;
-      std::printf("%s: killed %.3f s after the first checkpoint; checkpoint at %llu env steps "
-                  "(%zu of %zu records); left:%s\n",
-                  tag.c_str(), delay, static_cast<unsigned long long>(ckpt->envSteps()),
-                  records.size(), ref.curve_lines.size() - 1,
-                  tmp_files.empty() ? " no .tmp" : tmp_files.c_str());
+      std::printf(
+          "%s: killed %.3f s after the first checkpoint; checkpoint at %llu env steps "
+          "(%zu of %zu records); left:%s\n",
+          tag.c_str(), delay, static_cast<unsigned long long>(ckpt->envSteps()), records.size(),
+          ref.curve_lines.size() - 1, tmp_files.empty() ? " no .tmp" : tmp_files.c_str());
       // (b) nothing the killed run reported is newer than its checkpoint (a kill right at the
       // first checkpoint may come before the first progress line)
       const std::vector<std::uint64_t> reported = reportedSteps(slurp(c.out));
@@ -313,8 +314,7 @@ class KillResume : public ::testing::Test {
 };
 
 TEST_F(KillResume, ToyRunKilledAtFourMomentsResumesExactly) {
-  killAndResume("toy",
-                {"train", "--toy", "--steps", "30000", "--eval-every", "500", "--seed", "6"},
+  killAndResume("toy", {"train", "--toy", "--steps", "30000", "--eval-every", "500", "--seed", "6"},
                 /*rng_seed=*/6001, /*kills=*/4);
 }
 

@@ -129,7 +129,8 @@ TEST_P(AllMethods, TheBudgetIsAHardCapAndTheFirstIterationMustFitInIt) {
   }
   // budgets that are and are not multiples of an iteration's cost: never passed, and stopped
   // only when the next iteration would pass it
-  for (std::uint64_t budget : {first, first + 1, first + 39, first + 40, first + 999, 5000 + first}) {
+  for (std::uint64_t budget :
+       {first, first + 1, first + 39, first + 40, first + 999, 5000 + first}) {
     env::ToyCrawlerEnv e;
     auto l = makeLearner(c, kToy, 5);
     while (!l->run(e, budget, {}, 1)) {
@@ -141,8 +142,7 @@ TEST_P(AllMethods, TheBudgetIsAHardCapAndTheFirstIterationMustFitInIt) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Learners, AllMethods,
-                         ::testing::ValuesIn(methodNames()),
+INSTANTIATE_TEST_SUITE_P(Learners, AllMethods, ::testing::ValuesIn(methodNames()),
                          [](const auto& param_info) {
                            std::string s = param_info.param;
                            for (char& ch : s)

@@ -17,8 +17,9 @@ inline LearnerConfig toyConfig(const std::string& method) {
   LearnerConfig c(method);
   c.eval.every = 500;
   c.eval.episodes = 5;
-  if (method == "sga") c.set("sga_rate", 0.1);  // tuned for the toy tasks (rewards in [0, 1];
-                                                // the crawler's: 0.01)
+  if (method == "sga")
+    c.set("sga_rate", 0.1);  // tuned for the toy tasks (rewards in [0, 1];
+                             // the crawler's: 0.01)
   return c;
 }
 
@@ -34,8 +35,10 @@ inline Eigen::VectorXd randomSearchBest(env::Env& env, const policy::PolicyShape
   double best_value = -std::numeric_limits<double>::infinity();
   for (std::uint64_t used = 0; used + std::uint64_t(steps) <= budget;) {
     Eigen::VectorXd theta(shape.parameterCount());
-    for (Eigen::Index k = 0; k < theta.size(); ++k) theta(k) = init_stddev * core::standardNormal(rng);
-    const core::Episode e = runEpisode(env, policy::SigmoidGaussianPolicy(shape, theta), steps, rng(), rng);
+    for (Eigen::Index k = 0; k < theta.size(); ++k)
+      theta(k) = init_stddev * core::standardNormal(rng);
+    const core::Episode e =
+        runEpisode(env, policy::SigmoidGaussianPolicy(shape, theta), steps, rng(), rng);
     used += std::uint64_t(e.length());
     if (e.meanReward() > best_value) {
       best_value = e.meanReward();

@@ -27,8 +27,8 @@ TEST(SigmoidGaussianPolicy, CrawlerHasFourteenParameters) {
 TEST(SigmoidGaussianPolicy, SigmaParametersSitApartFromTheMeanWeights) {
   const PolicyShape shape{3, 2};
   Eigen::VectorXd theta = Eigen::VectorXd::Zero(14);
-  theta(SigmoidGaussianPolicy::sigmaIndex(3, 1)) = 2.0;               // s_1
-  theta(SigmoidGaussianPolicy::meanWeightIndex(3, 5, 0)) = 1.5;       // w(5, 0): feature 1 - x_3
+  theta(SigmoidGaussianPolicy::sigmaIndex(3, 1)) = 2.0;          // s_1
+  theta(SigmoidGaussianPolicy::meanWeightIndex(3, 5, 0)) = 1.5;  // w(5, 0): feature 1 - x_3
   const SigmoidGaussianPolicy p(shape, theta);
   EXPECT_DOUBLE_EQ(p.stddev()(0), 0.5 + 0.1);
   EXPECT_DOUBLE_EQ(p.stddev()(1), sigmoid(2.0) + 0.1);
@@ -91,9 +91,9 @@ TEST(SigmoidGaussianPolicy, GradientMatchesFiniteDifferences) {
       Eigen::VectorXd tp = theta, tm = theta;
       tp(k) += h;
       tm(k) -= h;
-      const double fd =
-          (SigmoidGaussianPolicy(shape, tp).logProb(x, a) - SigmoidGaussianPolicy(shape, tm).logProb(x, a)) /
-          (2 * h);
+      const double fd = (SigmoidGaussianPolicy(shape, tp).logProb(x, a) -
+                         SigmoidGaussianPolicy(shape, tm).logProb(x, a)) /
+                        (2 * h);
       EXPECT_NEAR(g(k), fd, 1e-6 * std::max(1.0, std::abs(fd))) << "parameter " << k;
     }
   }

@@ -28,11 +28,11 @@ void gaFields(GaSettings& s, core::FieldVisitor& v) {
   v.visit({"population", "N: GA population", 3, 100000}, s.population);
   v.visit({"children", "C: children per generation", 1, 100000}, s.children);
   v.visit({"init_stddev", "initial policy parameters ~ N(0, s^2) each", 0, 100}, s.init_stddev);
-  v.visit({"undx_alpha", "UNDX: sd of the step along the parents' axis, in units of its length",
-           0, 100},
+  v.visit({"undx_alpha", "UNDX: sd of the step along the parents' axis, in units of its length", 0,
+           100},
           s.undx.alpha);
-  v.visit({"undx_beta", "UNDX: sd across the axis times sqrt(n), in units of the distance to p3",
-           0, 100},
+  v.visit({"undx_beta", "UNDX: sd across the axis times sqrt(n), in units of the distance to p3", 0,
+           100},
           s.undx.beta);
 }
 
@@ -42,8 +42,7 @@ std::uint64_t gaFirstSteps(const GaSettings& g) {
 
 std::string gaDescribeFirst(const GaSettings& g) {
   return "the first generation (" + std::to_string(g.population) + " x " +
-         std::to_string(g.episode_steps) + " = " + std::to_string(gaFirstSteps(g)) +
-         " env steps)";
+         std::to_string(g.episode_steps) + " = " + std::to_string(gaFirstSteps(g)) + " env steps)";
 }
 
 }  // namespace
@@ -57,7 +56,9 @@ void GaIsSettings::fields(core::FieldVisitor& v) {
   v.visit({"estimator",
            "GA-IS valuation: shelton (whole-episode weights, the paper) or per-decision "
            "(step-prefix weights)",
-           0, 0, {"shelton", "per-decision"}},
+           0,
+           0,
+           {"shelton", "per-decision"}},
           estimator);
 }
 
@@ -138,9 +139,9 @@ std::vector<is::Estimate> PoolValuation::memberEstimates() const {
   return out;
 }
 
-std::vector<is::Estimate> PoolValuation::valueFamily(
-    const std::array<int, 2>& parents, const std::vector<Eigen::VectorXd>& children,
-    const std::vector<core::Episode>*) const {
+std::vector<is::Estimate> PoolValuation::valueFamily(const std::array<int, 2>& parents,
+                                                     const std::vector<Eigen::VectorXd>& children,
+                                                     const std::vector<core::Episode>*) const {
   std::vector<is::Estimate> out;
   if (estimator_ == Estimator::PerDecision) {
     const is::PerDecisionMixture pd(pool_);  // once per generation: O(N^2 M)
@@ -274,10 +275,9 @@ std::vector<EpisodeRequest> MggGa::ask(core::Rng& rng) {
   pending_.parents = ga::pickParents(valuation_->size(), rng);
   pending_.parent_parameters = {valuation_->member(pending_.parents[0]),
                                 valuation_->member(pending_.parents[1])};
-  pending_.children = ga::undxChildren(pending_.parent_parameters[0],
-                                       pending_.parent_parameters[1],
-                                       valuation_->member(pending_.parents[2]),
-                                       settings_.children, settings_.undx, rng);
+  pending_.children = ga::undxChildren(pending_.parent_parameters[0], pending_.parent_parameters[1],
+                                       valuation_->member(pending_.parents[2]), settings_.children,
+                                       settings_.undx, rng);
   if (valuation_->runsChildren()) return requests(pending_.children);
   valueAndSelect(nullptr, rng);
   return requests({familyMember(pending_.survivors.best), familyMember(pending_.survivors.second)});

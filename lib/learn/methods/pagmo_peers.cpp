@@ -32,8 +32,7 @@ struct PeerSearchSettings : SettingsBase<PeerSearchSettings> {
   double sigma0 = 0.1;
   double bound = 10.0;
   void fields(core::FieldVisitor& v) override {
-    v.visit({"population", "lambda: candidates per generation (CMA-ES >= 5, xNES >= 4)", 4,
-             100000},
+    v.visit({"population", "lambda: candidates per generation (CMA-ES >= 5, xNES >= 4)", 4, 100000},
             population);
     v.visit({"episode_steps", "M: steps of the one episode that values a candidate", 1, 1000000},
             episode_steps);
@@ -50,7 +49,9 @@ class PeerSearch : public Algorithm {
  public:
   PeerSearch(peers::PeerAlgorithm algorithm, const PeerSearchSettings& s,
              const policy::PolicyShape& shape, core::Rng& rng)
-      : settings_(s), parameters_(shape.parameterCount()), adapter_(make(algorithm, s, shape, rng)) {}
+      : settings_(s),
+        parameters_(shape.parameterCount()),
+        adapter_(make(algorithm, s, shape, rng)) {}
 
   std::vector<EpisodeRequest> ask(core::Rng&) override {
     std::vector<EpisodeRequest> out;
@@ -91,7 +92,8 @@ class PeerSearch : public Algorithm {
     } catch (const std::invalid_argument& e) {
       r.fail(std::string("optimiser state: ") + e.what());
     }
-    if (adapter_.dimension() != parameters_ || adapter_.settings().population != settings_.population)
+    if (adapter_.dimension() != parameters_ ||
+        adapter_.settings().population != settings_.population)
       r.fail("optimiser state of another configuration");
     const std::uint64_t n = r.u64();
     if (n > std::uint64_t(settings_.population)) r.fail("too many values");
@@ -132,8 +134,9 @@ MethodInfo peerMethod(peers::PeerAlgorithm algorithm, const char* description) {
                        core::Rng& rng) -> std::unique_ptr<Algorithm> {
     const auto& p = dynamic_cast<const PeerSearchSettings&>(s);
     if (p.population < peers::minimumPopulation(algorithm))
-      throw std::invalid_argument(std::string(peers::toString(algorithm)) + " needs population >= " +
-                                  std::to_string(peers::minimumPopulation(algorithm)));
+      throw std::invalid_argument(
+          std::string(peers::toString(algorithm)) +
+          " needs population >= " + std::to_string(peers::minimumPopulation(algorithm)));
     return std::make_unique<PeerSearch>(algorithm, p, shape, rng);
   };
   m.first_iteration_steps = [](const MethodSettings& s) {
