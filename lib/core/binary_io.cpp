@@ -7,6 +7,7 @@ namespace crawler::core {
 
 namespace {
 constexpr std::uint64_t kMaxElements = std::uint64_t(1) << 32;
+}  // namespace
 
 void putLe(std::string& out, std::uint64_t v, int bytes) {
   for (int i = 0; i < bytes; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
@@ -17,7 +18,6 @@ std::uint64_t getLe(const std::string& in, std::size_t pos, int bytes) {
     v |= std::uint64_t(static_cast<unsigned char>(in[pos + std::size_t(i)])) << (8 * i);
   return v;
 }
-}  // namespace
 
 std::uint64_t fnv1a64(const std::string& bytes) {
   std::uint64_t h = 0xcbf29ce484222325ULL;

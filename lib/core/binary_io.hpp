@@ -59,6 +59,11 @@ class BinaryReader {
   std::size_t pos_ = 0;
 };
 
+// `bytes` (1..8) low bytes of v, little-endian, appended to `out`; and read back from `in` at
+// `pos` (the caller checks that in holds pos + bytes).
+void putLe(std::string& out, std::uint64_t v, int bytes);
+std::uint64_t getLe(const std::string& in, std::size_t pos, int bytes);
+
 // FNV-1a 64 of `bytes` (checksums of stored payloads).
 std::uint64_t fnv1a64(const std::string& bytes);
 

@@ -10,17 +10,10 @@
 namespace crawler::learn {
 
 namespace {
+using core::getLe;
+using core::putLe;
 constexpr char kMagic[8] = {'C', 'R', 'W', 'L', 'C', 'K', 'P', 'T'};
 
-void putLe(std::string& out, std::uint64_t v, int bytes) {
-  for (int i = 0; i < bytes; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
-}
-std::uint64_t getLe(const std::string& in, std::size_t pos, int bytes) {
-  std::uint64_t v = 0;
-  for (int i = 0; i < bytes; ++i)
-    v |= std::uint64_t(static_cast<unsigned char>(in[pos + std::size_t(i)])) << (8 * i);
-  return v;
-}
 }  // namespace
 
 void writeCheckpointFile(const std::string& path, const std::string& payload) {

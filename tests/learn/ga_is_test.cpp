@@ -1,6 +1,4 @@
 // GA-IS: MggGa with the pool valuation (Shelton or per-decision importance sampling).
-#include <cstdio>
-
 #include <gtest/gtest.h>
 
 #include "crawler/env/toy_env.hpp"
@@ -68,17 +66,7 @@ TEST(GaIs, PoolMatchesFullRecomputationAfterARun) {
 TEST(GaIs, BeatsRandomSearchWithTheSameBudgetOnTheToyCrawler) {
   // the true values (50 episodes) of the learner's best and of the best of random search with
   // the same budget (learn/test_util.hpp), averaged over seeds
-  double learnt = 0.0, random = 0.0;
-  for (std::uint64_t seed = 0; seed < 3; ++seed) {
-    Learner l(toyConfig("ga-is"), kToy, seed);
-    env::ToyCrawlerEnv e;
-    l.run(e, 7000);
-    learnt += testing::trueValue(e, kToy, l.bestParameters(), 50, 20, 100 + seed) / 3;
-    const Eigen::VectorXd r = testing::randomSearchBest(e, kToy, 7000, 20, 2.0, 200 + seed);
-    random += testing::trueValue(e, kToy, r, 50, 20, 300 + seed) / 3;
-  }
-  std::printf("  toy crawler: random search %.3f, learnt %.3f (true values, mean of seeds)\n",
-              random, learnt);
+  const auto [learnt, random] = testing::learntAndRandomOnToy(toyConfig("ga-is"), kToy, 7000, 3);
   EXPECT_GT(learnt, random) << "random search " << random << ", learnt " << learnt;
 }
 

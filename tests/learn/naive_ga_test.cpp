@@ -1,6 +1,4 @@
 // The naive GA: MggGa with the episode valuation.
-#include <cstdio>
-
 #include <gtest/gtest.h>
 
 #include "crawler/learn/learner.hpp"
@@ -43,17 +41,7 @@ TEST(NaiveGa, BestIsTheHighestOwnValue) {
 TEST(NaiveGa, BeatsRandomSearchWithTheSameBudgetOnTheToyCrawler) {
   // the true values (50 episodes) of the learner's best and of the best of random search with
   // the same budget (learn/test_util.hpp), averaged over seeds
-  double learnt = 0.0, random = 0.0;
-  for (std::uint64_t seed = 0; seed < 3; ++seed) {
-    Learner l(toyConfig("naive-ga"), kToy, seed);
-    env::ToyCrawlerEnv e;
-    l.run(e, 40000);
-    learnt += testing::trueValue(e, kToy, l.bestParameters(), 50, 20, 100 + seed) / 3;
-    const Eigen::VectorXd r = testing::randomSearchBest(e, kToy, 40000, 20, 2.0, 200 + seed);
-    random += testing::trueValue(e, kToy, r, 50, 20, 300 + seed) / 3;
-  }
-  std::printf("  toy crawler: random search %.3f, learnt %.3f (true values, mean of seeds)\n",
-              random, learnt);
+  const auto [learnt, random] = testing::learntAndRandomOnToy(toyConfig("naive-ga"), kToy, 40000, 3);
   EXPECT_GT(learnt, random) << "random search " << random << ", learnt " << learnt;
 }
 

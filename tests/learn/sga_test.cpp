@@ -1,7 +1,5 @@
 #include "crawler/learn/methods/sga.hpp"
 
-#include <cstdio>
-
 #include <gtest/gtest.h>
 
 #include "crawler/env/toy_env.hpp"
@@ -38,17 +36,7 @@ TEST(Sga, StepSizeIsClipped) {
 TEST(Sga, BeatsRandomSearchWithTheSameBudgetOnTheToyCrawler) {
   // the true values (50 episodes) of the learner's best and of the best of random search with
   // the same budget (learn/test_util.hpp), averaged over seeds
-  double learnt = 0.0, random = 0.0;
-  for (std::uint64_t seed = 0; seed < 4; ++seed) {
-    Learner l(toyConfig("sga"), kToy, seed);
-    env::ToyCrawlerEnv e;
-    l.run(e, 10000);
-    learnt += testing::trueValue(e, kToy, l.bestParameters(), 50, 20, 100 + seed) / 4;
-    const Eigen::VectorXd r = testing::randomSearchBest(e, kToy, 10000, 20, 2.0, 200 + seed);
-    random += testing::trueValue(e, kToy, r, 50, 20, 300 + seed) / 4;
-  }
-  std::printf("  toy crawler: random search %.3f, learnt %.3f (true values, mean of seeds)\n",
-              random, learnt);
+  const auto [learnt, random] = testing::learntAndRandomOnToy(toyConfig("sga"), kToy, 10000, 4);
   EXPECT_GT(learnt, random) << "random search " << random << ", learnt " << learnt;
 }
 

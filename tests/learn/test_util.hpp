@@ -5,7 +5,9 @@
 #include <string>
 
 #include <limits>
+#include <utility>
 
+#include "crawler/env/toy_env.hpp"
 #include "crawler/learn/learner.hpp"
 #include "crawler/learn/rollout.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
@@ -53,6 +55,26 @@ inline double trueValue(env::Env& env, const policy::PolicyShape& shape,
                         const Eigen::VectorXd& theta, int episodes, int steps, std::uint64_t seed) {
   core::Rng rng(seed);
   return runEpisodes(env, policy::SigmoidGaussianPolicy(shape, theta), episodes, steps, rng).mean();
+}
+
+// A method against random search on the toy crawler, both with `budget` env steps (20-step
+// episodes), averaged over seeds 0..seeds-1: {learnt, random}, true values over 50 episodes.
+// Prints both.
+inline std::pair<double, double> learntAndRandomOnToy(const LearnerConfig& c,
+                                                      const policy::PolicyShape& shape,
+                                                      std::uint64_t budget, int seeds) {
+  double learnt = 0.0, random = 0.0;
+  for (std::uint64_t seed = 0; seed < std::uint64_t(seeds); ++seed) {
+    Learner l(c, shape, seed);
+    env::ToyCrawlerEnv e;
+    l.run(e, budget);
+    learnt += trueValue(e, shape, l.bestParameters(), 50, 20, 100 + seed) / seeds;
+    const Eigen::VectorXd r = randomSearchBest(e, shape, budget, 20, 2.0, 200 + seed);
+    random += trueValue(e, shape, r, 50, 20, 300 + seed) / seeds;
+  }
+  std::printf("  toy crawler: random search %.3f, learnt %.3f (true values, mean of seeds)\n",
+              random, learnt);
+  return {learnt, random};
 }
 
 inline std::string tempPath(const std::string& name) {
