@@ -1,5 +1,6 @@
 #include "crawler/is/likelihood_cache.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -12,7 +13,17 @@ constexpr double kRebaseNats = 300.0;
 constexpr double kCancelFraction = 0.25;
 }  // namespace
 
-LikelihoodCache::LikelihoodCache(policy::PolicyShape shape) : shape_(shape) {}
+LikelihoodCache::LikelihoodCache(policy::PolicyShape shape, int capacity) : shape_(shape) {
+  if (capacity < 0) throw std::invalid_argument("LikelihoodCache: negative capacity");
+  store_.resize(capacity, capacity);
+}
+
+void LikelihoodCache::reserveSlots(int n) {
+  if (n <= store_.rows()) return;
+  Eigen::MatrixXd grown(n, n);
+  grown.topLeftCorner(size(), size()) = logLikelihoods();  // before size() changes
+  store_.swap(grown);
+}
 
 void LikelihoodCache::reset(std::vector<Eigen::VectorXd> thetas,
                             std::vector<core::Episode> episodes) {
@@ -24,7 +35,9 @@ void LikelihoodCache::reset(std::vector<Eigen::VectorXd> thetas,
   const int n = size();
   returns_.resize(n);
   for (int i = 0; i < n; ++i) returns_(i) = episodes_[std::size_t(i)].meanReward();
-  log_lik_ = recomputeMatrix();
+  const Eigen::MatrixXd full = recomputeMatrix();
+  if (store_.rows() < n) store_.resize(n, n);  // the old entries are not needed
+  lik() = full;
   row_ref_.resize(n);
   row_sum_.resize(n);
   row_peak_.resize(n);
@@ -44,14 +57,15 @@ Eigen::MatrixXd LikelihoodCache::recomputeMatrix() const {
 
 Eigen::VectorXd LikelihoodCache::recomputeLogMixtures() const {
   Eigen::VectorXd out(size());
-  for (int i = 0; i < size(); ++i) out(i) = logSumExp(log_lik_.row(i).transpose());
+  for (int i = 0; i < size(); ++i) out(i) = logSumExp(logLikelihoods().row(i).transpose());
   return out;
 }
 
 void LikelihoodCache::resumRow(int i) {
-  const double ref = log_lik_.row(i).maxCoeff();
+  const auto row = logLikelihoods().row(i);
+  const double ref = row.maxCoeff();
   row_ref_(i) = ref;
-  row_sum_(i) = ref == kNegInf ? 0.0 : (log_lik_.row(i).array() - ref).exp().sum();
+  row_sum_(i) = ref == kNegInf ? 0.0 : (row.array() - ref).exp().sum();
   row_peak_(i) = row_sum_(i);
   row_updates_[std::size_t(i)] = 0;
   ++row_resums_;
@@ -74,23 +88,59 @@ void LikelihoodCache::updateRowEntry(int i, double old_value, double new_value) 
 }
 
 void LikelihoodCache::replace(int slot, Eigen::VectorXd theta, core::Episode episode) {
-  const int n = size();
-  if (slot < 0 || slot >= n) throw std::out_of_range("LikelihoodCache::replace: bad slot");
-  policies_[std::size_t(slot)] = shape_.make(std::move(theta));
-  episodes_[std::size_t(slot)] = std::move(episode);
+  if (slot < 0 || slot >= size()) throw std::out_of_range("LikelihoodCache::replace: bad slot");
+  put(slot, std::move(theta), std::move(episode), nullptr);
+}
+
+void LikelihoodCache::replace(int slot, Eigen::VectorXd theta, core::Episode episode,
+                              const Eigen::VectorXd& column) {
+  if (slot < 0 || slot >= size()) throw std::out_of_range("LikelihoodCache::replace: bad slot");
+  if (column.size() != size()) throw std::invalid_argument("LikelihoodCache: column size");
+  put(slot, std::move(theta), std::move(episode), &column);
+}
+
+void LikelihoodCache::append(Eigen::VectorXd theta, core::Episode episode) {
+  put(size(), std::move(theta), std::move(episode), nullptr);
+}
+
+void LikelihoodCache::append(Eigen::VectorXd theta, core::Episode episode,
+                             const Eigen::VectorXd& column) {
+  if (column.size() != size()) throw std::invalid_argument("LikelihoodCache: column size");
+  put(size(), std::move(theta), std::move(episode), &column);
+}
+
+// slot == size(): a new slot. The old pair's terms leave the rows' sums, the new policy's enter.
+void LikelihoodCache::put(int slot, Eigen::VectorXd theta, core::Episode episode,
+                          const Eigen::VectorXd* column) {
+  const int old_n = size();
+  const bool grow = slot == old_n;
+  if (grow) {
+    if (old_n + 1 > store_.rows()) reserveSlots(std::max(2 * old_n, old_n + 1));
+    policies_.push_back(shape_.make(std::move(theta)));
+    episodes_.push_back(std::move(episode));
+    returns_.conservativeResize(old_n + 1);
+    row_ref_.conservativeResize(old_n + 1);
+    row_sum_.conservativeResize(old_n + 1);
+    row_peak_.conservativeResize(old_n + 1);
+    row_updates_.push_back(0);
+  } else {
+    policies_[std::size_t(slot)] = shape_.make(std::move(theta));
+    episodes_[std::size_t(slot)] = std::move(episode);
+  }
   returns_(slot) = episodes_[std::size_t(slot)].meanReward();
   // column: every other episode under the new policy
   const policy::Policy& p_new = *policies_[std::size_t(slot)];
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < old_n; ++i) {
     if (i == slot) continue;
-    const double old_value = log_lik_(i, slot);
-    const double new_value = p_new.logProbEpisode(episodes_[std::size_t(i)]);
-    log_lik_(i, slot) = new_value;
+    const double old_value = grow ? kNegInf : store_(i, slot);
+    const double new_value =
+        column ? (*column)(i) : p_new.logProbEpisode(episodes_[std::size_t(i)]);
+    store_(i, slot) = new_value;
     updateRowEntry(i, old_value, new_value);
   }
   // row: the new episode under every policy (itself included)
   const core::Episode& h = episodes_[std::size_t(slot)];
-  for (int j = 0; j < n; ++j) log_lik_(slot, j) = policies_[std::size_t(j)]->logProbEpisode(h);
+  for (int j = 0; j < size(); ++j) store_(slot, j) = policies_[std::size_t(j)]->logProbEpisode(h);
   resumRow(slot);
 }
 
@@ -117,11 +167,11 @@ Estimate LikelihoodCache::shelton(const Eigen::VectorXd& theta) const {
 }
 
 Estimate LikelihoodCache::sheltonMember(int j) const {
-  return sheltonIs(log_lik_.col(j), logMixtures(), returns_);
+  return sheltonIs(logLikelihoods().col(j), logMixtures(), returns_);
 }
 
 LikelihoodCache::State LikelihoodCache::state() const {
-  State s{{}, episodes_, log_lik_, row_ref_, row_sum_, row_peak_, row_updates_};
+  State s{{}, episodes_, logLikelihoods(), row_ref_, row_sum_, row_peak_, row_updates_};
   for (const auto& p : policies_) s.thetas.push_back(p->parameters());
   return s;
 }
@@ -137,11 +187,12 @@ void LikelihoodCache::restore(State s) {
   for (auto& t : s.thetas) policies.push_back(shape_.make(std::move(t)));  // validates sizes
   policies_ = std::move(policies);
   episodes_ = std::move(s.episodes);
-  log_lik_ = std::move(s.log_lik);
+  if (store_.rows() < ni) store_.resize(ni, ni);
   row_ref_ = std::move(s.row_ref);
   row_sum_ = std::move(s.row_sum);
   row_peak_ = std::move(s.row_peak);
   row_updates_ = std::move(s.row_updates);
+  lik() = s.log_lik;
   returns_.resize(ni);
   for (std::size_t i = 0; i < n; ++i) returns_(Eigen::Index(i)) = episodes_[i].meanReward();
 }

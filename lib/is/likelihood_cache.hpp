@@ -12,6 +12,10 @@
 // when a new entry exceeds the row's reference by 300 nats. Amortised cost per replacement stays
 // O(N*M + N), and the denominators agree with a full recomputation to ~1e-12 relative.
 //
+// The pool can also grow (append(), for an experience archive that keeps more episodes than the
+// living population): storage for `capacity` slots is reserved at construction, so appending is
+// O(N*M) too (one row and one column), never a copy of the matrix.
+//
 // Episode values R_i are Episode::meanReward (the paper's V).
 #pragma once
 
@@ -28,12 +32,20 @@ namespace crawler::is {
 
 class LikelihoodCache {
  public:
-  explicit LikelihoodCache(policy::PolicyShape shape);
+  // Room for `capacity` slots without reallocating (reset() with more episodes makes more room).
+  explicit LikelihoodCache(policy::PolicyShape shape, int capacity = 0);
 
   // Fills the cache from scratch: O(N^2 M). thetas and episodes pair up by index.
   void reset(std::vector<Eigen::VectorXd> thetas, std::vector<core::Episode> episodes);
   // Puts a new policy and its episode in `slot`, dropping the old pair: O(N M).
   void replace(int slot, Eigen::VectorXd theta, core::Episode episode);
+  // Adds a new slot (index size()): O(N M) when it fits in the capacity.
+  void append(Eigen::VectorXd theta, core::Episode episode);
+  // The same, given the new policy's column as logLikelihoodsUnder(theta) returned it before
+  // the call (entry `slot` is not used): half the likelihood work.
+  void replace(int slot, Eigen::VectorXd theta, core::Episode episode,
+               const Eigen::VectorXd& column);
+  void append(Eigen::VectorXd theta, core::Episode episode, const Eigen::VectorXd& column);
 
   int size() const { return static_cast<int>(policies_.size()); }
   const policy::PolicyShape& shape() const { return shape_; }
@@ -41,7 +53,10 @@ class LikelihoodCache {
   const policy::Policy& policy(int j) const { return *policies_.at(std::size_t(j)); }
   const core::Episode& episode(int i) const { return episodes_.at(std::size_t(i)); }
   const Eigen::VectorXd& returns() const { return returns_; }         // R_i (N)
-  const Eigen::MatrixXd& logLikelihoods() const { return log_lik_; }  // L (N x N)
+  using MatrixView = Eigen::Block<const Eigen::MatrixXd>;
+  MatrixView logLikelihoods() const {  // L (N x N)
+    return store_.topLeftCorner(size(), size());
+  }
 
   double logMixture(int i) const;       // log sum_j Pr(h_i | theta_j)
   Eigen::VectorXd logMixtures() const;  // (N)
@@ -75,12 +90,15 @@ class LikelihoodCache {
  private:
   void resumRow(int i);
   void updateRowEntry(int i, double old_value, double new_value);
+  void reserveSlots(int n);  // storage for n slots, keeping the current entries
+  void put(int slot, Eigen::VectorXd theta, core::Episode episode, const Eigen::VectorXd* column);
+  Eigen::Block<Eigen::MatrixXd> lik() { return store_.topLeftCorner(size(), size()); }
 
   policy::PolicyShape shape_;
   std::vector<std::shared_ptr<const policy::Policy>> policies_;
   std::vector<core::Episode> episodes_;
   Eigen::VectorXd returns_;
-  Eigen::MatrixXd log_lik_;
+  Eigen::MatrixXd store_;  // capacity x capacity; L is its top-left N x N block
   Eigen::VectorXd row_ref_, row_sum_, row_peak_;
   std::vector<int> row_updates_;
   std::uint64_t row_resums_ = 0;

@@ -39,6 +39,8 @@ struct Diagnostics {
   double population_mean = std::numeric_limits<double>::quiet_NaN();  // mean own member value
   double ess_mean = std::numeric_limits<double>::quiet_NaN();  // children's ESS, last generation
   double ess_min = std::numeric_limits<double>::quiet_NaN();
+  int experience = 0;                // GA-IS: episodes its estimates use (pool or archive)
+  std::uint64_t guard_excluded = 0;  // GA-IS: children the ESS guard kept out, so far
 };
 
 class Algorithm {

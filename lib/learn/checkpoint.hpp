@@ -20,8 +20,9 @@ using core::BinaryReader;
 using core::BinaryWriter;
 
 // 2: GaConfig::estimator; 3: episode and fault counts (Learner and Record); 4: the method's own
-// settings (learn/settings.hpp) instead of every method's configuration
-constexpr std::uint32_t kCheckpointVersion = 4;
+// settings (learn/settings.hpp) instead of every method's configuration; 5: GA-IS experience
+// archive and ESS guard (settings, state, Record::experience and guard_excluded)
+constexpr std::uint32_t kCheckpointVersion = 5;
 
 // Wraps the payload (magic, version, size, checksum) and writes it atomically.
 void writeCheckpointFile(const std::string& path, const std::string& payload);

@@ -20,14 +20,15 @@ std::string num(double v) {
 
 std::string curveCsvHeader() {
   return "env_steps,eval_mean,eval_std,eval_env_steps,iteration,best_value,population_mean,"
-         "ess_mean,ess_min,episodes,faulted_episodes,eval_faulted";
+         "ess_mean,ess_min,experience,guard_excluded,episodes,faulted_episodes,eval_faulted";
 }
 
 std::string curveCsvRow(const Record& r) {
   return std::to_string(r.env_steps) + "," + num(r.eval_mean) + "," + num(r.eval_std) + "," +
          std::to_string(r.eval_env_steps) + "," + std::to_string(r.iteration) + "," +
          num(r.best_value) + "," + num(r.population_mean) + "," + num(r.ess_mean) + "," +
-         num(r.ess_min) + "," + std::to_string(r.episodes) + "," +
+         num(r.ess_min) + "," + std::to_string(r.experience) + "," +
+         std::to_string(r.guard_excluded) + "," + std::to_string(r.episodes) + "," +
          std::to_string(r.faulted_episodes) + "," + std::to_string(r.eval_faulted);
 }
 

@@ -31,6 +31,8 @@ void writeRecord(BinaryWriter& w, const Record& r) {
   w.f64(r.population_mean);
   w.f64(r.ess_mean);
   w.f64(r.ess_min);
+  w.u64(r.experience);
+  w.u64(r.guard_excluded);
   w.u64(r.episodes);
   w.u64(r.faulted_episodes);
   w.u64(r.eval_faulted);
@@ -47,6 +49,8 @@ Record readRecord(BinaryReader& rd) {
   r.population_mean = rd.f64();
   r.ess_mean = rd.f64();
   r.ess_min = rd.f64();
+  r.experience = rd.u64();
+  r.guard_excluded = rd.u64();
   r.episodes = rd.u64();
   r.faulted_episodes = rd.u64();
   r.eval_faulted = rd.u64();
@@ -92,7 +96,8 @@ bool Record::operator==(const Record& o) const {
          iteration == o.iteration && sameBits(eval_mean, o.eval_mean) &&
          sameBits(eval_std, o.eval_std) && sameBits(best_value, o.best_value) &&
          sameBits(population_mean, o.population_mean) && sameBits(ess_mean, o.ess_mean) &&
-         sameBits(ess_min, o.ess_min) && episodes == o.episodes &&
+         sameBits(ess_min, o.ess_min) && experience == o.experience &&
+         guard_excluded == o.guard_excluded && episodes == o.episodes &&
          faulted_episodes == o.faulted_episodes && eval_faulted == o.eval_faulted;
 }
 
@@ -170,6 +175,8 @@ void Learner::evaluate(env::Env& env, const RecordSink& sink) {
   r.population_mean = d.population_mean;
   r.ess_mean = d.ess_mean;
   r.ess_min = d.ess_min;
+  r.experience = std::uint64_t(d.experience);
+  r.guard_excluded = d.guard_excluded;
   r.episodes = episodes_;
   r.faulted_episodes = faulted_episodes_;
   r.eval_faulted = static_cast<std::uint64_t>(run.faulted);

@@ -104,6 +104,8 @@ struct Record {
   double population_mean = std::numeric_limits<double>::quiet_NaN();  // GA: mean own value
   double ess_mean = std::numeric_limits<double>::quiet_NaN();  // GA-IS: children's ESS, last gen
   double ess_min = std::numeric_limits<double>::quiet_NaN();
+  std::uint64_t experience = 0;      // GA-IS: episodes its estimates use (pool or archive)
+  std::uint64_t guard_excluded = 0;  // GA-IS: children the ESS guard kept out, so far
   // Faults (learn/rollout.hpp: a faulted episode is worth 0): training episodes so far and how
   // many of them faulted, and the faulted episodes of this record's evaluation.
   std::uint64_t episodes = 0;

@@ -5,7 +5,19 @@
 namespace crawler::policy {
 
 double Policy::logProbEpisode(const core::Episode& episode) const {
-  return stepLogProbs(episode).sum();
+  const int m = episode.length();
+  if (episode.observations.cols() < m || episode.actions.cols() < m)
+    throw std::invalid_argument(std::string(shape().policy_class->name()) +
+                                ": episode does not match the policy's shape");
+  return logProbSum(episode.observations, episode.actions, m);
+}
+
+double Policy::logProbSum(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                          const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                          Eigen::Index steps) const {
+  Eigen::VectorXd out(steps);
+  stepLogProbs(observations, actions, out);
+  return out.sum();
 }
 
 Eigen::VectorXd Policy::stepLogProbs(const core::Episode& episode) const {
@@ -16,8 +28,15 @@ Eigen::VectorXd Policy::stepLogProbs(const core::Episode& episode) const {
     throw std::invalid_argument(std::string(shape().policy_class->name()) +
                                 ": episode does not match the policy's shape");
   Eigen::VectorXd out(m);
-  for (int t = 0; t < m; ++t) out(t) = logProb(episode.observations.col(t), episode.actions.col(t));
+  stepLogProbs(episode.observations.leftCols(m), episode.actions.leftCols(m), out);
   return out;
+}
+
+void Policy::stepLogProbs(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                          const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                          Eigen::Ref<Eigen::VectorXd> out) const {
+  for (Eigen::Index t = 0; t < out.size(); ++t)
+    out(t) = logProb(observations.col(t), actions.col(t));
 }
 
 const std::vector<const PolicyClass*>& policyClasses() {

@@ -36,7 +36,18 @@ class Policy {
   // log Pr of the episode's actions given its observations (the action part of
   // log Pr(h | theta): the dynamics cancel in every importance ratio), and its per-step terms.
   double logProbEpisode(const core::Episode& episode) const;
-  virtual Eigen::VectorXd stepLogProbs(const core::Episode& episode) const;
+  Eigen::VectorXd stepLogProbs(const core::Episode& episode) const;
+  // log pi(a_t | x_t) for the columns of `observations` (S x T) and `actions` (J x T) at once,
+  // into `out` (T): the batch form every likelihood above goes through (the default calls
+  // logProb column by column).
+  virtual void stepLogProbs(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                            const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                            Eigen::Ref<Eigen::VectorXd> out) const;
+  // The sum of the first `steps` step terms (what logProbEpisode returns; equal to the sum of
+  // stepLogProbs up to rounding). The default sums stepLogProbs.
+  virtual double logProbSum(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                            const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                            Eigen::Index steps) const;
 };
 
 class PolicyClass {

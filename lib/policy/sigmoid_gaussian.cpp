@@ -1,6 +1,7 @@
 #include "crawler/policy/sigmoid_gaussian.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -32,6 +33,11 @@ SigmoidGaussianPolicy::SigmoidGaussianPolicy(PolicyShape shape, Eigen::VectorXd 
   w_mu_ = th.topRows(f - 1);
   sigma_.resize(shape_.action_size);
   for (int i = 0; i < shape_.action_size; ++i) sigma_(i) = sigmoid(th(f - 1, i)) + kSigmaFloor;
+  const int s = shape_.observation_size;
+  w_x_ = w_mu_.topRows(s) - w_mu_.bottomRows(s);
+  bias_ = w_mu_.bottomRows(s).colwise().sum().transpose();
+  log_sigma_norm_ = (sigma_.array().log() + kLogSqrt2Pi).matrix();
+  inv_sigma_ = sigma_.cwiseInverse();
 }
 
 Eigen::VectorXd SigmoidGaussianPolicy::features(const Eigen::VectorXd& x) const {
@@ -66,9 +72,8 @@ Eigen::VectorXd SigmoidGaussianPolicy::sample(const Eigen::VectorXd& x, core::Rn
 }
 
 double SigmoidGaussianPolicy::logProb(const Eigen::VectorXd& x, const Eigen::VectorXd& a) const {
-  const Eigen::VectorXd mu = mean(x);
   double lp = 0.0;
-  for (int i = 0; i < shape_.action_size; ++i) lp += truncLogDensity(a(i), mu(i), sigma_(i));
+  stepLogProbs(x, a, Eigen::Map<Eigen::VectorXd>(&lp, 1));
   return lp;
 }
 
@@ -88,24 +93,60 @@ Eigen::VectorXd SigmoidGaussianPolicy::gradLogProb(const Eigen::VectorXd& x,
   return g;
 }
 
-Eigen::VectorXd SigmoidGaussianPolicy::stepLogProbs(const core::Episode& episode) const {
-  const int m = episode.length();
+// Calls step(t, quadratic, keep) for every step t < steps: quadratic = sum over the action
+// dimensions of -z^2/2 - log(sigma sqrt(2 pi)), keep = the product over them of Z (the mass of
+// N(mu, sigma^2) inside [0, 1]), or quadratic = -inf when an action is outside [0, 1]. Scalar
+// loops in a fixed order, so a step's value has the same bits however many steps are evaluated
+// together (Eigen's packet math would round the tail of a batch differently).
+template <class Step>
+void SigmoidGaussianPolicy::forEachStep(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                                        const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                                        Eigen::Index steps, Step&& step) const {
   const int s = shape_.observation_size;
-  if (episode.observations.rows() != s || episode.actions.rows() != shape_.action_size ||
-      episode.observations.cols() < m || episode.actions.cols() < m)
-    throw std::invalid_argument("SigmoidGaussianPolicy: episode does not match the policy's shape");
-  Eigen::MatrixXd feat(2 * s, m);
-  feat.topRows(s) = episode.observations.leftCols(m);
-  feat.bottomRows(s) = (1.0 - episode.observations.leftCols(m).array()).matrix();
-  const Eigen::MatrixXd u = w_mu_.transpose() * feat;  // J x M
-  Eigen::VectorXd out(m);
-  for (int t = 0; t < m; ++t) {
-    double lp = 0.0;
-    for (int i = 0; i < shape_.action_size; ++i)
-      lp += truncLogDensity(episode.actions(i, t), sigmoid(u(i, t)), sigma_(i));
-    out(t) = lp;
+  if (observations.rows() != s || actions.rows() != shape_.action_size ||
+      observations.cols() < steps || actions.cols() < steps)
+    throw std::invalid_argument("SigmoidGaussianPolicy: steps do not match the policy's shape");
+  for (Eigen::Index t = 0; t < steps; ++t) {
+    double quadratic = 0.0, keep = 1.0;
+    for (int i = 0; i < shape_.action_size; ++i) {
+      double u = bias_(i);
+      for (int k = 0; k < s; ++k) u += w_x_(k, i) * observations(k, t);
+      const double mu = 1.0 / (1.0 + std::exp(-u));  // 0 when e^-u overflows
+      const double a = actions(i, t);
+      if (!(a >= 0.0 && a <= 1.0)) quadratic = -std::numeric_limits<double>::infinity();
+      const double z = (a - mu) * inv_sigma_(i);
+      quadratic += -0.5 * z * z - log_sigma_norm_(i);
+      // Z = 1 - Q(mu / sigma) - Q((1 - mu) / sigma) for 0 <= mu <= 1 (truncLogNormaliserInside)
+      keep *= 1.0 - (normalUpperTailFast(mu * inv_sigma_(i)) +
+                     normalUpperTailFast((1.0 - mu) * inv_sigma_(i)));
+    }
+    step(t, quadratic, keep);
   }
-  return out;
+}
+
+void SigmoidGaussianPolicy::stepLogProbs(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                                         Eigen::Ref<Eigen::VectorXd> out) const {
+  forEachStep(observations, actions, out.size(), [&](Eigen::Index t, double quadratic, double keep) {
+    out(t) = quadratic - std::log(keep);
+  });
+}
+
+double SigmoidGaussianPolicy::logProbSum(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                                         Eigen::Index steps) const {
+  // Each step's Z is at least Z(0, 1.1) = 0.32 per action dimension; folding the product into
+  // the sum below 1e-250 keeps it far from underflow for any episode length.
+  double sum = 0.0, product = 1.0;
+  forEachStep(observations, actions, steps, [&](Eigen::Index, double quadratic, double keep) {
+    sum += quadratic;
+    product *= keep;
+    if (product < 1e-250) {
+      sum -= std::log(product);
+      product = 1.0;
+    }
+  });
+  return sum - std::log(product);
 }
 
 namespace {

@@ -54,14 +54,33 @@ class SigmoidGaussianPolicy : public Policy {
   double logProb(const Eigen::VectorXd& x, const Eigen::VectorXd& a) const override;
   // d logProb / d theta (P), normaliser term included.
   Eigen::VectorXd gradLogProb(const Eigen::VectorXd& x, const Eigen::VectorXd& a) const override;
-  // All steps at once (one matrix product).
-  Eigen::VectorXd stepLogProbs(const core::Episode& episode) const override;
+  // All steps at once: one matrix product for the means, the exponentials and logarithms as
+  // array operations, the normaliser from truncLogNormaliserInside. logProb is this on one
+  // column, so both give the same bits.
+  using Policy::stepLogProbs;
+  void stepLogProbs(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                    const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                    Eigen::Ref<Eigen::VectorXd> out) const override;
+  // The same summed without a logarithm per step: the normalisers' factors 1 - (mass outside
+  // [0, 1]) are multiplied (folded into the sum before they could underflow) and logged once.
+  double logProbSum(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                    const Eigen::Ref<const Eigen::MatrixXd>& actions,
+                    Eigen::Index steps) const override;
 
  private:
   PolicyShape shape_;
   Eigen::VectorXd theta_;
   Eigen::MatrixXd w_mu_;   // first 2S rows of theta (2S x J)
   Eigen::VectorXd sigma_;  // (J)
+  // the mean's argument as w_x . x + b: w_x = w(0:S) - w(S:2S) (S x J), b = sum of w(S:2S)
+  Eigen::MatrixXd w_x_;
+  Eigen::VectorXd bias_;
+  Eigen::VectorXd log_sigma_norm_;  // log sigma_i + log sqrt(2 pi)
+  Eigen::VectorXd inv_sigma_;       // 1 / sigma_i
+  template <class Step>
+  void forEachStep(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                   const Eigen::Ref<const Eigen::MatrixXd>& actions, Eigen::Index steps,
+                   Step&& step) const;
 };
 
 double sigmoid(double v);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace crawler::policy {
 
@@ -95,6 +96,26 @@ double truncLogNormaliser(double mu, double sigma) {
   // interval straddles the mean: Z = 1 - Phi(a) - (1 - Phi(b))
   return std::log1p(-(0.5 * std::erfc(-a * kInvSqrt2) + 0.5 * std::erfc(b * kInvSqrt2)));
 }
+
+namespace {
+
+std::vector<detail::TailNode> makeTailNodes() {
+  const int n = static_cast<int>(detail::kTailEnd) * detail::kTailPerUnit + 1;
+  const double h = 1.0 / detail::kTailPerUnit;
+  std::vector<detail::TailNode> nodes(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const double x = k * h;
+    nodes[std::size_t(k)] = {0.5 * std::erfc(x * kInvSqrt2), -h * std::exp(logPhiDensity(x))};
+  }
+  return nodes;
+}
+
+const std::vector<detail::TailNode> kTailTable = makeTailNodes();
+
+}  // namespace
+
+const detail::TailNode* const detail::kTailNodes = kTailTable.data();
+
 
 LogNormaliserGrad truncLogNormaliserGrad(double mu, double sigma) {
   const double a = -mu / sigma;

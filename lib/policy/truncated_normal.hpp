@@ -4,6 +4,9 @@
 // stays accurate (relative error ~1e-15) when the interval lies far in a tail.
 #pragma once
 
+#include <cmath>
+#include <cstddef>
+
 #include "crawler/core/random.hpp"
 
 namespace crawler::policy {
@@ -17,6 +20,43 @@ double normalQuantile(double p);  // Phi^{-1}(p), p in (0, 1); relative error ~1
 
 // log Z(mu, sigma) over [0, 1], sigma > 0.
 double truncLogNormaliser(double mu, double sigma);
+
+// Q(x) = 1 - Phi(x) for x >= 0 from a table (cubic Hermite on a grid of 1/512 over [0, 9], with
+// Q' = -phi exact at the nodes; 0 beyond 9, where Q < 1.2e-19 vanishes against 1 in every use
+// here): absolute error below 1e-13, about 3 ns instead of erfc's 15-20.
+inline double normalUpperTailFast(double x);
+// log Z(mu, sigma) for a mean inside the interval, 0 <= mu <= 1 (the sigmoid-Gaussian's means):
+// log(1 - Q(mu/sigma) - Q((1-mu)/sigma)) from normalUpperTailFast, within 1e-13 of
+// truncLogNormaliser. The importance-sampling likelihoods evaluate it for every step of every
+// stored episode under every policy they value.
+inline double truncLogNormaliserInside(double mu, double sigma);
+
+namespace detail {
+struct TailNode {
+  double q, hdq;  // Q(x_k) and h Q'(x_k) = -h phi(x_k), x_k = k h
+};
+constexpr int kTailPerUnit = 512;  // 1 / h
+constexpr double kTailEnd = 9.0;
+extern const TailNode* const kTailNodes;  // (kTailEnd kTailPerUnit + 1) nodes
+}  // namespace detail
+
+inline double normalUpperTailFast(double x) {
+  if (!(x >= 0.0 && x < detail::kTailEnd)) return x >= detail::kTailEnd ? 0.0 : normalCdf(-x);
+  const double s = x * detail::kTailPerUnit;
+  const auto k = static_cast<std::size_t>(s);
+  const double t = s - double(k), t2 = t * t, t3 = t2 * t;
+  const detail::TailNode& a = detail::kTailNodes[k];
+  const detail::TailNode& b = detail::kTailNodes[k + 1];
+  // cubic Hermite basis h00, h10, h01, h11
+  return (2 * t3 - 3 * t2 + 1) * a.q + (t3 - 2 * t2 + t) * a.hdq + (3 * t2 - 2 * t3) * b.q +
+         (t3 - t2) * b.hdq;
+}
+
+inline double truncLogNormaliserInside(double mu, double sigma) {
+  if (!(mu >= 0.0 && mu <= 1.0)) return truncLogNormaliser(mu, sigma);
+  return std::log(1.0 -
+                  (normalUpperTailFast(mu / sigma) + normalUpperTailFast((1.0 - mu) / sigma)));
+}
 
 // d log Z / d mu and d log Z / d sigma.
 struct LogNormaliserGrad {

@@ -62,6 +62,44 @@ TEST(LikelihoodCache, UpdatesMatchFullRecomputationAfterManyReplacements) {
   for (int i = 0; i < n; ++i) EXPECT_EQ(c.returns()(i), c.episode(i).meanReward());
 }
 
+TEST(LikelihoodCache, GrowsPastItsCapacityAndAKnownColumnGivesTheSameBits) {
+  // an archive's use: append beyond the reserved room (the storage grows), then replace the
+  // oldest slot in turn; a twin cache is given each new policy's column instead of computing it
+  env::ToyCrawlerEnv e;
+  Rng rng(23);
+  const int m = 20;
+  std::vector<Eigen::VectorXd> thetas;
+  std::vector<core::Episode> eps;
+  for (int j = 0; j < 5; ++j) {
+    thetas.push_back(randomTheta(rng, 1.0));
+    eps.push_back(rollout(e, thetas.back(), m, rng));
+  }
+  LikelihoodCache c(kShape, 8), twin(kShape, 8);
+  c.reset(thetas, eps);
+  twin.reset(thetas, eps);
+  for (int k = 0; k < 60; ++k) {
+    const Eigen::VectorXd t = randomTheta(rng, k % 5 == 0 ? 6.0 : 1.0);
+    core::Episode h = rollout(e, t, m, rng);
+    const Eigen::VectorXd column = twin.logLikelihoodsUnder(t);
+    if (c.size() < 20) {
+      c.append(t, h);
+      twin.append(t, h, column);
+    } else {
+      c.replace(k % 20, t, h);
+      twin.replace(k % 20, t, h, column);
+    }
+    ASSERT_EQ(c.logLikelihoods(), twin.logLikelihoods()) << "step " << k;
+    if (k % 10 == 0) expectMatchesRecomputation(c);
+  }
+  EXPECT_EQ(c.size(), 20);
+  expectMatchesRecomputation(c);
+  for (int i = 0; i < c.size(); ++i) {
+    EXPECT_EQ(c.returns()(i), c.episode(i).meanReward());
+    EXPECT_EQ(c.logMixture(i), twin.logMixture(i));
+  }
+  EXPECT_THROW(twin.append(thetas[0], eps[0], Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
+
 TEST(LikelihoodCache, RemovingDominantTermsStaysAccurate) {
   env::ToyCrawlerEnv e;
   Rng rng(22);

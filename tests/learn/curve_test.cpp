@@ -20,6 +20,8 @@ TEST(Curve, HeaderAndRowsRoundTrip) {
   r.best_value = -2.5;
   r.ess_mean = 4.25;
   r.ess_min = 1.0;
+  r.experience = 600;
+  r.guard_excluded = 7;
   r.episodes = 90;
   r.faulted_episodes = 3;
   r.eval_faulted = 1;
@@ -35,12 +37,14 @@ TEST(Curve, HeaderAndRowsRoundTrip) {
   std::string cell;
   std::vector<std::string> cells;
   while (std::getline(s, cell, ',')) cells.push_back(cell);
-  ASSERT_EQ(cells.size(), 12u);
+  ASSERT_EQ(cells.size(), 14u);
   EXPECT_EQ(header.substr(header.rfind(",ess_min,")),
-            ",ess_min,episodes,faulted_episodes,eval_faulted");
-  EXPECT_EQ(cells[9], "90");
-  EXPECT_EQ(cells[10], "3");
-  EXPECT_EQ(cells[11], "1");
+            ",ess_min,experience,guard_excluded,episodes,faulted_episodes,eval_faulted");
+  EXPECT_EQ(cells[9], "600");
+  EXPECT_EQ(cells[10], "7");
+  EXPECT_EQ(cells[11], "90");
+  EXPECT_EQ(cells[12], "3");
+  EXPECT_EQ(cells[13], "1");
   EXPECT_EQ(cells[0], "1200");
   EXPECT_EQ(std::stod(cells[2]), 1.0 / 3.0);  // 17 digits: exact round trip
   EXPECT_EQ(cells[6], "nan");                 // population_mean unset

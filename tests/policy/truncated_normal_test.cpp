@@ -54,6 +54,29 @@ TEST(TruncatedNormal, NormaliserMatchesHighPrecisionIncludingTails) {
   }
 }
 
+TEST(TruncatedNormal, TabulatedTailAndInsideNormaliserAgreeWithErfc) {
+  // the cubic Hermite table against erfc: a dense sweep including the nodes and the end at 9
+  double worst_q = 0.0;
+  for (int k = 0; k <= 200000; ++k) {
+    const double x = 10.0 * k / 200000.0;
+    const double exact = 0.5 * std::erfc(x / std::sqrt(2.0));
+    worst_q = std::max(worst_q, std::abs(normalUpperTailFast(x) - exact));
+  }
+  EXPECT_LT(worst_q, 1e-13);
+  EXPECT_EQ(normalUpperTailFast(-1.0), normalCdf(1.0));  // below 0: the exact value
+  EXPECT_TRUE(std::isnan(normalUpperTailFast(std::nan(""))));
+  // log Z for means inside [0, 1] and the policy's sigmas, 0.1 to 1.1
+  double worst = 0.0;
+  for (int i = 0; i <= 400; ++i)
+    for (double sigma : {0.1, 0.1001, 0.137, 0.25, 0.5, 0.8, 1.1}) {
+      const double mu = i / 400.0;
+      worst = std::max(worst, std::abs(truncLogNormaliserInside(mu, sigma) -
+                                       truncLogNormaliser(mu, sigma)));
+    }
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_EQ(truncLogNormaliserInside(1.5, 0.1), truncLogNormaliser(1.5, 0.1));  // outside: exact
+}
+
 TEST(TruncatedNormal, DensityIntegratesToOne) {
   for (double mu : {-0.5, 0.0, 0.2, 0.5, 0.9, 1.3}) {
     for (double sigma : {0.1, 0.3, 1.1}) {

@@ -60,6 +60,14 @@ void GaIsSettings::fields(core::FieldVisitor& v) {
            0,
            {"shelton", "per-decision"}},
           estimator);
+  v.visit({"archive",
+           "experience archive: 0 = the paper's pool (the living population's own episodes); K = "
+           "value everything over the last K episodes run (K >= population; shelton only)",
+           0, 1000000},
+          archive);
+  v.visit({"ess_guard", "a child whose ESS is below this may not replace a parent (0 = off)", 0,
+           1000000},
+          ess_guard);
 }
 
 // ---- EpisodeValuation ----
@@ -299,7 +307,22 @@ void MggGa::valueAndSelect(const std::vector<core::Episode>* child_episodes, cor
     last_ess_mean_ = ess_sum / double(pending_.child_estimates.size());
     last_ess_min_ = ess_min;
   }
-  pending_.survivors = ga::selectSurvivors(values, rng);
+  // The parents and every child the valuation lets replace a parent (the ESS guard) compete.
+  std::vector<int> eligible = {0, 1};
+  for (std::size_t k = 0; k < pending_.child_estimates.size(); ++k) {
+    if (valuation_->mayReplace(pending_.child_estimates[k]))
+      eligible.push_back(int(k) + 2);
+    else
+      ++guard_excluded_;
+  }
+  if (eligible.size() == values.size()) {
+    pending_.survivors = ga::selectSurvivors(values, rng);
+  } else {
+    std::vector<double> competing;
+    for (int f : eligible) competing.push_back(values[std::size_t(f)]);
+    const ga::Survivors s = ga::selectSurvivors(competing, rng);
+    pending_.survivors = {eligible[std::size_t(s.best)], eligible[std::size_t(s.second)]};
+  }
   ++generation_;
   if (observer_) observer_(pending_);
 }
@@ -333,7 +356,9 @@ Diagnostics MggGa::diagnostics() const {
   Diagnostics d;
   d.ess_mean = last_ess_mean_;
   d.ess_min = last_ess_min_;
+  d.guard_excluded = guard_excluded_;
   if (initialised_) {
+    d.experience = valuation_->experience();
     std::vector<double> v;
     for (const is::Estimate& e : valuation_->memberEstimates()) v.push_back(e.value);
     d.population_mean = core::mean(v);
@@ -346,6 +371,7 @@ void MggGa::save(core::BinaryWriter& w) const {
   w.u64(generation_);
   w.f64(last_ess_mean_);
   w.f64(last_ess_min_);
+  w.u64(guard_excluded_);
   w.u64(initial_.size());
   for (const auto& t : initial_) w.vec(t);
   valuation_->save(w);
@@ -356,6 +382,7 @@ void MggGa::load(core::BinaryReader& r) {
   generation_ = r.u64();
   last_ess_mean_ = r.f64();
   last_ess_min_ = r.f64();
+  guard_excluded_ = r.u64();
   const std::uint64_t ni = r.u64();
   if (ni > std::uint64_t(settings_.population)) r.fail("initial population too large");
   initial_.clear();
@@ -379,10 +406,21 @@ MethodInfo gaIsMethod() {
   m.defaults = [] { return std::make_unique<GaIsSettings>(); };
   m.make = [](const MethodSettings& s, const policy::PolicyShape& shape, core::Rng& rng) {
     const auto& g = dynamic_cast<const GaIsSettings&>(s);
-    const auto estimator = g.estimator == "per-decision" ? PoolValuation::Estimator::PerDecision
-                                                         : PoolValuation::Estimator::Shelton;
-    return std::make_unique<MggGa>(g, std::make_unique<PoolValuation>(shape, estimator), shape,
-                                   rng);
+    std::unique_ptr<FamilyValuation> valuation;
+    if (g.archive > 0 && g.archive < g.population)
+      throw std::invalid_argument("ga-is: archive " + std::to_string(g.archive) +
+                                  " must hold at least the population (" +
+                                  std::to_string(g.population) + " episodes)");
+    if (g.archive > 0 && g.estimator != "shelton")
+      throw std::invalid_argument("ga-is: the archive works with estimator shelton only");
+    if (g.archive > 0) {
+      valuation = std::make_unique<ArchiveValuation>(shape, g.archive, g.ess_guard);
+    } else {
+      const auto estimator = g.estimator == "per-decision" ? PoolValuation::Estimator::PerDecision
+                                                           : PoolValuation::Estimator::Shelton;
+      valuation = std::make_unique<PoolValuation>(shape, estimator, g.ess_guard);
+    }
+    return std::make_unique<MggGa>(g, std::move(valuation), shape, rng);
   };
   m.first_iteration_steps = [](const MethodSettings& s) {
     return gaFirstSteps(dynamic_cast<const GaSettings&>(s));

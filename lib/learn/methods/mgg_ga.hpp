@@ -50,6 +50,12 @@ struct GaSettings : SettingsBase<GaSettings> {
 
 struct GaIsSettings : GaSettings {
   std::string estimator = "shelton";  // "shelton" or "per-decision"
+  // Experience archive (ArchiveValuation): 0 = the paper's pool, the living population's own
+  // episodes; K >= population keeps the last K episodes the GA ran (every generation's
+  // survivors'), and every member and child is valued over all of them.
+  int archive = 0;
+  // ESS guard: a child whose ESS is below this may not replace a parent (0 = off).
+  double ess_guard = 0.0;
   std::unique_ptr<MethodSettings> clone() const override {
     return std::make_unique<GaIsSettings>(*this);
   }
@@ -95,6 +101,10 @@ class FamilyValuation {
                        core::Episode* fresh_episode) = 0;
   // The member with the highest current value, and that value.
   virtual std::pair<int, double> best() const = 0;
+  // Whether a child valued `child` may replace a parent (the ESS guard).
+  virtual bool mayReplace(const is::Estimate& /*child*/) const { return true; }
+  // Episodes the valuation holds (diagnostics).
+  virtual int experience() const { return size(); }
   virtual void save(core::BinaryWriter& w) const = 0;
   virtual void load(core::BinaryReader& r, int population, Eigen::Index parameters) = 0;
 };
@@ -127,8 +137,8 @@ class EpisodeValuation : public FamilyValuation {
 class PoolValuation : public FamilyValuation {
  public:
   enum class Estimator { Shelton, PerDecision };
-  PoolValuation(policy::PolicyShape shape, Estimator estimator)
-      : estimator_(estimator), pool_(shape) {}
+  PoolValuation(policy::PolicyShape shape, Estimator estimator, double ess_guard = 0.0)
+      : estimator_(estimator), ess_guard_(ess_guard), pool_(shape) {}
   bool runsChildren() const override { return false; }
   void initialise(std::vector<Eigen::VectorXd> members,
                   std::vector<core::Episode> episodes) override;
@@ -141,6 +151,7 @@ class PoolValuation : public FamilyValuation {
   void replace(int slot, Eigen::VectorXd theta, const is::Estimate& value,
                core::Episode* fresh_episode) override;
   std::pair<int, double> best() const override;  // the first of the highest
+  bool mayReplace(const is::Estimate& child) const override { return !(child.ess < ess_guard_); }
   void save(core::BinaryWriter& w) const override;
   void load(core::BinaryReader& r, int population, Eigen::Index parameters) override;
 
@@ -151,7 +162,66 @@ class PoolValuation : public FamilyValuation {
 
  private:
   Estimator estimator_;
+  double ess_guard_;
   is::LikelihoodCache pool_;
+};
+
+// GA-IS with an experience archive: the last `capacity` episodes the GA ran (the initial
+// population's, then every generation's survivors'), each with the policy that ran it, in an
+// is::LikelihoodCache used as a ring (a new episode replaces the oldest once it is full). Every
+// value, children's and members' alike, is Shelton's estimate over the whole archive: the
+// weight of episode i under a policy is Pr(h_i | theta) / sum_k Pr(h_i | theta_k), the sum over
+// the archive's behaviour policies (the balance heuristic over everything that produced the
+// data). A member is re-valued as the archive changes, so a lucky episode of its own stops
+// protecting it once its neighbours' episodes say otherwise. The members' log-likelihoods of the
+// archive's episodes are kept as columns (one entry per new episode and member, O(N M)); a
+// child costs one column, O(K M); a new episode one row and one column of the archive, O(K M).
+class ArchiveValuation : public FamilyValuation {
+ public:
+  ArchiveValuation(policy::PolicyShape shape, int capacity, double ess_guard);
+  bool runsChildren() const override { return false; }
+  void initialise(std::vector<Eigen::VectorXd> members,
+                  std::vector<core::Episode> episodes) override;
+  int size() const override { return static_cast<int>(members_.size()); }
+  const Eigen::VectorXd& member(int j) const override;
+  std::vector<is::Estimate> memberEstimates() const override;
+  std::vector<is::Estimate> valueFamily(
+      const std::array<int, 2>& parents, const std::vector<Eigen::VectorXd>& children,
+      const std::vector<core::Episode>* child_episodes) const override;
+  void replace(int slot, Eigen::VectorXd theta, const is::Estimate& value,
+               core::Episode* fresh_episode) override;
+  std::pair<int, double> best() const override;  // the first of the highest
+  bool mayReplace(const is::Estimate& child) const override { return !(child.ess < ess_guard_); }
+  int experience() const override { return archive_.size(); }
+  void save(core::BinaryWriter& w) const override;
+  void load(core::BinaryReader& r, int population, Eigen::Index parameters) override;
+
+  const is::LikelihoodCache& archive() const { return archive_; }
+  int capacity() const { return capacity_; }
+  // log Pr(h_i | member j) for the archive's episodes i (its size).
+  Eigen::VectorXd memberLogLikelihoods(int j) const;
+  // The IS value of any policy against the archive.
+  is::Estimate estimate(const Eigen::VectorXd& theta) const;
+
+ private:
+  // `column`: log Pr(h_i | theta) over the archive as it is.
+  void addEpisode(const Eigen::VectorXd& theta, core::Episode episode,
+                  const Eigen::VectorXd& column);
+  is::Estimate valueOfColumn(const Eigen::VectorXd& log_target,
+                             const Eigen::VectorXd& log_mixture) const;
+
+  policy::PolicyShape shape_;
+  int capacity_;
+  double ess_guard_;
+  is::LikelihoodCache archive_;
+  int oldest_ = 0;  // the slot the next episode replaces once the archive is full
+  std::vector<std::unique_ptr<policy::Policy>> members_;
+  Eigen::MatrixXd member_lik_;  // capacity x N: (i, j) = log Pr(h_i | member j)
+  // The last family's children and their columns, so a child that survives is not evaluated
+  // again, and the archive slots changed since (their entries are refreshed). Never saved: a
+  // column recomputed after a resume has the same bits.
+  mutable std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> valued_;
+  mutable std::vector<int> changed_;
 };
 
 class MggGa : public Algorithm {
@@ -197,6 +267,7 @@ class MggGa : public Algorithm {
   bool initialised_ = false;
   std::uint64_t generation_ = 0;
   double last_ess_mean_, last_ess_min_;
+  std::uint64_t guard_excluded_ = 0;  // children the ESS guard kept out of selection
   std::vector<Eigen::VectorXd> initial_;  // population before iteration 0
   // The generation between ask() and tell() (never checkpointed: checkpoints are taken between
   // iterations).

@@ -1,0 +1,184 @@
+// ArchiveValuation (declared in mgg_ga.hpp): GA-IS valued over an experience archive.
+#include <limits>
+#include <stdexcept>
+
+#include "crawler/learn/methods/mgg_ga.hpp"
+
+namespace crawler::learn {
+
+ArchiveValuation::ArchiveValuation(policy::PolicyShape shape, int capacity, double ess_guard)
+    : shape_(shape), capacity_(capacity), ess_guard_(ess_guard), archive_(shape, capacity) {
+  if (capacity < 1) throw std::invalid_argument("ArchiveValuation: capacity must be >= 1");
+}
+
+void ArchiveValuation::initialise(std::vector<Eigen::VectorXd> members,
+                                  std::vector<core::Episode> episodes) {
+  if (int(members.size()) > capacity_)
+    throw std::invalid_argument("ArchiveValuation: the archive (" + std::to_string(capacity_) +
+                                " episodes) must hold the initial population (" +
+                                std::to_string(members.size()) + ")");
+  members_.clear();
+  for (const Eigen::VectorXd& t : members) members_.push_back(shape_.make(t));
+  archive_.reset(std::move(members), std::move(episodes));
+  oldest_ = 0;
+  const int n = archive_.size();
+  member_lik_.resize(capacity_, n);
+  member_lik_.topRows(n) = archive_.logLikelihoods();  // member j ran episode j
+}
+
+const Eigen::VectorXd& ArchiveValuation::member(int j) const {
+  return members_.at(std::size_t(j))->parameters();
+}
+
+Eigen::VectorXd ArchiveValuation::memberLogLikelihoods(int j) const {
+  return member_lik_.col(j).head(archive_.size());
+}
+
+is::Estimate ArchiveValuation::valueOfColumn(const Eigen::VectorXd& log_target,
+                                             const Eigen::VectorXd& log_mixture) const {
+  return is::sheltonIs(log_target, log_mixture, archive_.returns());
+}
+
+std::vector<is::Estimate> ArchiveValuation::memberEstimates() const {
+  std::vector<is::Estimate> out;
+  if (archive_.size() == 0) return out;
+  const Eigen::VectorXd mix = archive_.logMixtures();
+  for (int j = 0; j < size(); ++j) out.push_back(valueOfColumn(memberLogLikelihoods(j), mix));
+  return out;
+}
+
+std::vector<is::Estimate> ArchiveValuation::valueFamily(
+    const std::array<int, 2>& parents, const std::vector<Eigen::VectorXd>& children,
+    const std::vector<core::Episode>*) const {
+  const Eigen::VectorXd mix = archive_.logMixtures();
+  std::vector<is::Estimate> out;
+  for (int p : parents) out.push_back(valueOfColumn(memberLogLikelihoods(p), mix));
+  valued_.clear();
+  changed_.clear();
+  for (const Eigen::VectorXd& c : children) {
+    valued_.emplace_back(c, archive_.logLikelihoodsUnder(c));
+    out.push_back(valueOfColumn(valued_.back().second, mix));
+  }
+  return out;
+}
+
+void ArchiveValuation::addEpisode(const Eigen::VectorXd& theta, core::Episode episode,
+                                  const Eigen::VectorXd& column) {
+  int slot;
+  if (archive_.size() < capacity_) {
+    slot = archive_.size();
+    archive_.append(theta, std::move(episode), column);
+  } else {
+    slot = oldest_;
+    archive_.replace(slot, theta, std::move(episode), column);
+    oldest_ = (oldest_ + 1) % capacity_;
+  }
+  const core::Episode& h = archive_.episode(slot);
+  for (int j = 0; j < size(); ++j) member_lik_(slot, j) = members_[std::size_t(j)]->logProbEpisode(h);
+  changed_.push_back(slot);
+}
+
+void ArchiveValuation::replace(int slot, Eigen::VectorXd theta, const is::Estimate&,
+                               core::Episode* fresh_episode) {
+  if (slot < 0 || slot >= size()) throw std::out_of_range("ArchiveValuation::replace: bad slot");
+  const int n = archive_.size();
+  Eigen::VectorXd column;
+  if (members_[std::size_t(slot)]->parameters() == theta) {
+    column = member_lik_.col(slot).head(n);  // a parent that stays: its column is current
+  } else {
+    for (const auto& [child, child_column] : valued_) {
+      if (child.size() != theta.size() || child != theta) continue;
+      column = child_column;
+      column.conservativeResize(n);  // the archive may have grown since
+      const std::unique_ptr<policy::Policy> p = shape_.make(theta);
+      for (int i : changed_) column(i) = p->logProbEpisode(archive_.episode(i));
+      break;
+    }
+    if (column.size() == 0) column = archive_.logLikelihoodsUnder(theta);
+  }
+  member_lik_.col(slot).head(n) = column;
+  members_[std::size_t(slot)] = shape_.make(theta);
+  addEpisode(theta, std::move(*fresh_episode), column);
+}
+
+std::pair<int, double> ArchiveValuation::best() const {
+  const std::vector<is::Estimate> est = memberEstimates();
+  std::size_t best = 0;
+  double best_v = -std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < est.size(); ++j) {
+    if (est[j].value > best_v) {
+      best_v = est[j].value;
+      best = j;
+    }
+  }
+  return {static_cast<int>(best), est.at(best).value};
+}
+
+is::Estimate ArchiveValuation::estimate(const Eigen::VectorXd& theta) const {
+  if (archive_.size() == 0) return is::Estimate{};
+  return archive_.shelton(theta);
+}
+
+void ArchiveValuation::save(core::BinaryWriter& w) const {
+  w.u64(members_.size());
+  for (const auto& m : members_) w.vec(m->parameters());
+  const is::LikelihoodCache::State s = archive_.state();
+  w.u64(s.thetas.size());
+  for (std::size_t i = 0; i < s.thetas.size(); ++i) {
+    w.vec(s.thetas[i]);
+    w.episode(s.episodes[i]);
+    w.u64(std::uint64_t(s.row_updates[i]));
+  }
+  w.mat(s.log_lik);
+  w.vec(s.row_ref);
+  w.vec(s.row_sum);
+  w.vec(s.row_peak);
+  w.u64(std::uint64_t(oldest_));
+  w.mat(member_lik_.topRows(archive_.size()));
+}
+
+void ArchiveValuation::load(core::BinaryReader& r, int population, Eigen::Index parameters) {
+  const std::uint64_t n = r.u64();
+  if (n != 0 && n != std::uint64_t(population)) r.fail("population size differs from config");
+  std::vector<std::unique_ptr<policy::Policy>> members;
+  for (std::uint64_t j = 0; j < n; ++j) {
+    Eigen::VectorXd t = r.vec();
+    if (t.size() != parameters) r.fail("parameter vector of the wrong size");
+    try {
+      members.push_back(shape_.make(std::move(t)));
+    } catch (const std::invalid_argument& e) {
+      r.fail(e.what());
+    }
+  }
+  is::LikelihoodCache::State s;
+  const std::uint64_t k = r.u64();
+  if (k > std::uint64_t(capacity_)) r.fail("archive larger than its capacity");
+  if ((k == 0) != (n == 0)) r.fail("archive and population disagree");
+  for (std::uint64_t i = 0; i < k; ++i) {
+    s.thetas.push_back(r.vec());
+    if (s.thetas.back().size() != parameters) r.fail("parameter vector of the wrong size");
+    s.episodes.push_back(r.episode());
+    s.row_updates.push_back(r.i32());
+  }
+  s.log_lik = r.mat();
+  s.row_ref = r.vec();
+  s.row_sum = r.vec();
+  s.row_peak = r.vec();
+  const std::uint64_t oldest = r.u64();
+  if (oldest >= std::uint64_t(capacity_) || (oldest != 0 && k < std::uint64_t(capacity_)))
+    r.fail("archive ring position out of range");
+  Eigen::MatrixXd lik = r.mat();
+  if (lik.rows() != Eigen::Index(k) || lik.cols() != Eigen::Index(n))
+    r.fail("member likelihoods of the wrong size");
+  try {
+    archive_.restore(std::move(s));
+  } catch (const std::invalid_argument& e) {
+    r.fail(e.what());
+  }
+  members_ = std::move(members);
+  oldest_ = int(oldest);
+  member_lik_.resize(capacity_, Eigen::Index(n));
+  member_lik_.topRows(Eigen::Index(k)) = lik;
+}
+
+}  // namespace crawler::learn

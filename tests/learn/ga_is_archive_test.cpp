@@ -1,0 +1,154 @@
+// GA-IS with an experience archive (ArchiveValuation) and the ESS guard.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "crawler/env/toy_env.hpp"
+#include "crawler/is/estimators.hpp"
+#include "crawler/learn/learner.hpp"
+#include "crawler/learn/methods/mgg_ga.hpp"
+#include "test_util.hpp"
+
+namespace crawler::learn {
+namespace {
+
+using testing::toyConfig;
+const policy::PolicyShape kToy{2, 2};
+
+LearnerConfig archiveConfig(int archive, double guard = 0.0, int children = 10) {
+  LearnerConfig c = toyConfig("ga-is");
+  c.set("archive", archive);
+  c.set("ess_guard", guard);
+  c.set("children", children);
+  return c;
+}
+
+const ArchiveValuation& archiveOf(Learner& l) {
+  return l.algorithmAs<MggGa>().valuationAs<ArchiveValuation>();
+}
+
+// Shelton's estimator written out over the archive, from the stored episodes and behaviour
+// policies alone: w_i = Pr(h_i | theta) / sum_k Pr(h_i | theta_k), value = sum w_i R_i / sum w_i.
+is::Estimate direct(const is::LikelihoodCache& archive, const Eigen::VectorXd& theta) {
+  const int n = archive.size();
+  const auto target = kToy.make(theta);
+  Eigen::VectorXd log_w(n), returns(n);
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd behaviour(n);
+    for (int k = 0; k < n; ++k) behaviour(k) = archive.policy(k).logProbEpisode(archive.episode(i));
+    log_w(i) = target->logProbEpisode(archive.episode(i)) - is::logSumExp(behaviour);
+    returns(i) = archive.episode(i).meanReward();
+  }
+  return is::weightedIs(log_w, returns);
+}
+
+TEST(GaIsArchive, KeepsTheLastKEpisodesAndValuesEveryoneOverAllOfThem) {
+  Learner l(archiveConfig(50), kToy, 3);
+  env::ToyCrawlerEnv e;
+  l.run(e, 600, {}, 1);  // the initial population: 30 episodes
+  EXPECT_EQ(archiveOf(l).archive().size(), 30);
+  l.run(e, 600 + 5 * 40);  // 5 generations: 2 fresh episodes each
+  EXPECT_EQ(archiveOf(l).archive().size(), 40);
+  l.run(e, 600 + 40 * 40);  // full: the oldest are replaced
+  const ArchiveValuation& v = archiveOf(l);
+  ASSERT_EQ(v.archive().size(), 50);
+  EXPECT_EQ(l.records().back().experience, 50u);
+  // the archive matrix and every member's column against recomputation (same arithmetic)
+  EXPECT_EQ(v.archive().logLikelihoods(), v.archive().recomputeMatrix());
+  const std::vector<is::Estimate> members = v.memberEstimates();
+  ASSERT_EQ(members.size(), 30u);
+  for (int j = 0; j < v.size(); ++j) {
+    const auto p = kToy.make(v.member(j));
+    const Eigen::VectorXd col = v.memberLogLikelihoods(j);
+    for (int i = 0; i < v.archive().size(); ++i)
+      ASSERT_EQ(col(i), p->logProbEpisode(v.archive().episode(i))) << "member " << j << " ep " << i;
+    // a member's value is Shelton's estimate over the whole archive, re-estimated as it changes
+    const is::Estimate d = direct(v.archive(), v.member(j));
+    EXPECT_NEAR(members[std::size_t(j)].value, d.value, 1e-9 * std::max(1.0, std::abs(d.value)));
+    EXPECT_NEAR(members[std::size_t(j)].ess, d.ess, 1e-9 * d.ess);
+    EXPECT_NEAR(v.estimate(v.member(j)).value, d.value, 1e-9 * std::max(1.0, std::abs(d.value)));
+  }
+  // the learner's best is the member with the highest archive value
+  double top = -1e300;
+  for (const auto& m : members) top = std::max(top, m.value);
+  EXPECT_EQ(l.bestValue(), top);
+}
+
+TEST(GaIsArchive, ChildrensValuesUseTheWholeArchiveAndTheirEssCanExceedThePopulation) {
+  Learner l(archiveConfig(200), kToy, 4);
+  std::vector<GenerationInfo> gens;
+  l.algorithmAs<MggGa>().setGenerationObserver(
+      [&](const GenerationInfo& g) { gens.push_back(g); });
+  env::ToyCrawlerEnv e;
+  l.run(e, 600 + 120 * 40);
+  ASSERT_EQ(gens.size(), 120u);
+  double max_ess = 0.0;
+  for (const GenerationInfo& g : gens)
+    for (const auto& c : g.child_estimates) {
+      EXPECT_GE(c.ess, 1.0 - 1e-9);
+      EXPECT_LE(c.ess, 200.0 + 1e-9);
+      max_ess = std::max(max_ess, c.ess);
+    }
+  EXPECT_GT(max_ess, 30.0);  // more effective episodes than the paper's pool can hold
+  // the last generation's children, valued again now: the archive has changed since by the two
+  // survivors' episodes, so the values are recomputed from it, matching the written-out form
+  const ArchiveValuation& v = archiveOf(l);
+  for (const Eigen::VectorXd& c : gens.back().children) {
+    const is::Estimate d = direct(v.archive(), c);
+    EXPECT_NEAR(v.estimate(c).value, d.value, 1e-9 * std::max(1.0, std::abs(d.value)));
+  }
+}
+
+TEST(GaIsArchive, TheEssGuardKeepsLowEssChildrenFromReplacingParents) {
+  const double guard = 4.0;
+  Learner l(archiveConfig(100, guard), kToy, 5);
+  std::uint64_t excluded = 0, survivors_from_children = 0;
+  l.algorithmAs<MggGa>().setGenerationObserver([&](const GenerationInfo& g) {
+    for (const auto& c : g.child_estimates) excluded += c.ess < guard ? 1 : 0;
+    for (int f : {g.survivors.best, g.survivors.second}) {
+      if (f < 2) continue;  // a parent stays
+      ++survivors_from_children;
+      EXPECT_GE(g.child_estimates[std::size_t(f - 2)].ess, guard);
+    }
+  });
+  env::ToyCrawlerEnv e;
+  l.run(e, 600 + 150 * 40);
+  EXPECT_GT(excluded, 0u);                // the guard fired
+  EXPECT_GT(survivors_from_children, 0u);  // and children still got in
+  EXPECT_EQ(l.records().back().guard_excluded, excluded);
+  EXPECT_EQ(l.algorithm().diagnostics().guard_excluded, excluded);
+}
+
+TEST(GaIsArchive, ResumesExactlyFromACheckpoint) {
+  const LearnerConfig c = archiveConfig(60, 2.0, 15);
+  env::ToyCrawlerEnv e1, e2, e3;
+  Learner whole(c, kToy, 9);
+  whole.run(e1, 5000);
+  auto first = makeLearner(c, kToy, 9);
+  first->run(e2, 5000, {}, 45);  // past the point where the archive is full
+  ASSERT_EQ(archiveOf(*first).archive().size(), 60);
+  const std::string path = testing::tempPath("archive_resume.ckpt");
+  first->save(path);
+  auto resumed = Learner::load(path);
+  EXPECT_EQ(resumed->config().settingsAs<GaIsSettings>().archive, 60);
+  resumed->run(e3, 5000);
+  EXPECT_EQ(whole.serialize(), resumed->serialize());
+  EXPECT_EQ(whole.records(), resumed->records());
+}
+
+TEST(GaIsArchive, RefusesAnArchiveSmallerThanThePopulationOrWithPerDecision) {
+  EXPECT_THROW(Learner(archiveConfig(29), kToy, 1), std::invalid_argument);
+  LearnerConfig pd = archiveConfig(100);
+  pd.set("estimator", "per-decision");
+  EXPECT_THROW(Learner(pd, kToy, 1), std::invalid_argument);
+  EXPECT_NO_THROW(Learner(archiveConfig(30), kToy, 1));
+}
+
+TEST(GaIsArchive, BeatsRandomSearchWithTheSameBudgetOnTheToyCrawler) {
+  const auto [learnt, random] =
+      testing::learntAndRandomOnToy(archiveConfig(300, 0.0, 30), kToy, 7000, 3);
+  EXPECT_GT(learnt, random) << "random search " << random << ", learnt " << learnt;
+}
+
+}  // namespace
+}  // namespace crawler::learn
