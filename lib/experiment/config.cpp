@@ -66,6 +66,17 @@ void ExperimentConfig::validate() const {
   if (steps < 1) fail(name, "steps must be >= 1");
   if (random_policies < 1) fail(name, "random_policies must be >= 1");
   if (figure6.episodes < 1) fail(name, "figure6.episodes must be >= 1");
+  if (figure6.trials < 1) fail(name, "figure6.trials must be >= 1");
+  std::set<std::string> examined;
+  for (const std::string& f : figure6.methods) {
+    const MethodSpec* spec = nullptr;
+    for (const auto& m : methods)
+      if (m.name == f) spec = &m;
+    if (!spec) fail(name, "figure6.methods: '" + f + "' is not one of the methods");
+    if (spec->config.method() != "ga-is")
+      fail(name, "figure6.methods: '" + f + "' is not a ga-is method");
+    if (!examined.insert(f).second) fail(name, "figure6.methods: '" + f + "' given twice");
+  }
   std::set<std::string> names;
   for (const auto& m : methods) {
     if (m.name.empty() || m.name.find('/') != std::string::npos || m.name[0] == '.')
@@ -139,10 +150,12 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
   }
   if (j.contains("figure6")) {
     const std::string where = path + ": figure6";
-    onlyKeys(where, j["figure6"], {"enabled", "steps", "episodes"});
+    onlyKeys(where, j["figure6"], {"enabled", "steps", "episodes", "methods", "trials"});
     get(where, j["figure6"], "enabled", c.figure6.enabled);
     get(where, j["figure6"], "steps", c.figure6.steps);
     get(where, j["figure6"], "episodes", c.figure6.episodes);
+    if (j["figure6"].contains("methods")) get(where, j["figure6"], "methods", c.figure6.methods);
+    if (j["figure6"].contains("trials")) get(where, j["figure6"], "trials", c.figure6.trials);
   }
   if (j.contains("env")) {
     try {

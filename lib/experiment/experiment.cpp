@@ -104,20 +104,28 @@ Reference measureReference(const ExperimentConfig& c,
   return r;
 }
 
-const MethodSpec* gaIsMethod(const ExperimentConfig& c) {
+// The methods Figure 6 examines: those named in figure6.methods, else "ga-is" or the first
+// ga-is method (none when disabled or there is none).
+std::vector<const MethodSpec*> figure6Methods(const ExperimentConfig& c) {
+  std::vector<const MethodSpec*> out;
+  if (!c.figure6.enabled) return out;
+  for (const std::string& name : c.figure6.methods)
+    for (const auto& m : c.methods)
+      if (m.name == name) out.push_back(&m);
+  if (!c.figure6.methods.empty()) return out;
   for (const auto& m : c.methods)
-    if (m.name == "ga-is") return &m;
+    if (m.name == "ga-is") return {&m};
   for (const auto& m : c.methods)
-    if (m.config.method() == "ga-is") return &m;
-  return nullptr;
+    if (m.config.method() == "ga-is") return {&m};
+  return out;
 }
 
 Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
-                       const std::shared_ptr<const robot::RobotModel>& model) {
+                       const std::shared_ptr<const robot::RobotModel>& model, int trial) {
   env::CrawlerEnv e(model, c.env);
   learn::LearnerConfig lc = spec.config;
   lc.eval = c.eval;
-  learn::Learner learner(lc, shapeOf(e), core::mixSeed(c.seed, 0));  // = trial 0's seed
+  learn::Learner learner(lc, shapeOf(e), core::mixSeed(c.seed, std::uint64_t(trial)));  // = the trial's
   std::optional<learn::GenerationInfo> captured;
   std::uint64_t captured_steps = 0;
   // called while the children are valued: the learner's env steps are theirs
@@ -135,9 +143,12 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
     learner.run(e, budget);
   }
   Figure6Data out;
+  out.method = spec.name;
+  out.trial = trial;
   out.generation = captured->generation;
   out.env_steps = captured_steps;
-  core::Rng rng(core::mixSeed(c.seed, core::stream::kFigure6));
+  const std::uint64_t stream = core::mixSeed(c.seed, core::stream::kFigure6);
+  core::Rng rng(trial == 0 ? stream : core::mixSeed(stream, std::uint64_t(trial)));
   for (std::size_t i = 0; i < captured->children.size(); ++i) {
     const policy::SigmoidGaussianPolicy pol(shapeOf(e), captured->children[i]);
     const MeanStd s =
@@ -191,11 +202,12 @@ std::string figure5Script(const ExperimentResult& r, const ExperimentConfig& c) 
   return g.str();
 }
 
-std::string figure6Script(const Figure6Data& f, const std::string& unit) {
+std::string figure6Script(const Figure6Data& f, const std::string& unit, const std::string& base) {
   std::ostringstream g;
   g << "set terminal pngcairo size 900,550 font 'DejaVu Sans,11'\n"
-       "set output 'figure6.png.tmp'\n"
-       "set title \"GA-IS generation " << f.generation << " at " << f.env_steps
+       "set output '" << base << ".png.tmp'\n"
+       "set title \"" << f.method << " (trial " << f.trial << ") generation " << f.generation
+    << " at " << f.env_steps
     << " env steps: children's IS values vs real episodes\"\n"
        "set xlabel 'child'\n"
        "set ylabel 'mean reward per step [" << unit << "]'\n"
@@ -204,13 +216,73 @@ std::string figure6Script(const Figure6Data& f, const std::string& unit) {
        "set grid ytics\n"
        "set key outside right top box\n"
        "set datafile separator ','\n"
-       "plot 'figure6.csv' using 1:5:7:8 with yerrorbars lw 1.5 pt 7 lc rgb '#1f5fbf' "
+       "plot '" << base << ".csv' using 1:5:7:8 with yerrorbars lw 1.5 pt 7 lc rgb '#1f5fbf' "
        "title 'real episodes: mean, min-max', \\\n"
        "     '' using 1:2 with points pt 4 ps 2.2 lw 2 lc rgb '#d62728' title 'IS estimate'\n";
   return g.str();
 }
 
+// What a record series says about an importance-sampling learner (null for the others).
+json isDiagnostics(const std::vector<const RunResult*>& runs) {
+  std::vector<double> early, late, gap, all;
+  double lowest = std::numeric_limits<double>::infinity();
+  std::uint64_t excluded = 0, at_least_10 = 0, with_ess = 0;
+  std::uint64_t last = 0;
+  for (const RunResult* r : runs) {
+    for (const learn::Record& rec : r->records) last = std::max(last, rec.env_steps);
+    if (!r->records.empty()) excluded += r->records.back().guard_excluded;
+  }
+  for (const RunResult* r : runs)
+    for (const learn::Record& rec : r->records) {
+      if (rec.env_steps > 0) gap.push_back(rec.best_value - rec.eval_mean);
+      if (std::isnan(rec.ess_mean)) continue;
+      ++with_ess;
+      at_least_10 += rec.ess_mean >= 10.0 ? 1 : 0;
+      all.push_back(rec.ess_mean);
+      lowest = std::min(lowest, rec.ess_mean);
+      if (rec.env_steps <= 5000) early.push_back(rec.ess_mean);
+      if (last >= 5000 && rec.env_steps >= last - 5000) late.push_back(rec.ess_mean);
+    }
+  if (with_ess == 0) return nullptr;
+  auto meanOr = [](const std::vector<double>& v) { return v.empty() ? json(nullptr) : json(core::mean(v)); };
+  return {{"children_ess_mean", meanOr(all)},
+          {"children_ess_mean_first_5000_steps", meanOr(early)},
+          {"children_ess_mean_last_5000_steps", meanOr(late)},
+          {"children_ess_lowest_record", lowest},
+          {"records_with_children_ess_at_least_10", double(at_least_10) / double(with_ess)},
+          {"own_value_minus_eval_mean", meanOr(gap)},
+          {"guard_excluded_per_trial", double(excluded) / double(runs.size())}};
+}
+
 }  // namespace
+
+Figure6Accuracy figure6Accuracy(const std::vector<Figure6Data>& trials) {
+  std::vector<double> is, real, ess;
+  for (const Figure6Data& f : trials)
+    for (const Figure6Child& c : f.children) {
+      is.push_back(c.is_value);
+      real.push_back(c.real_mean);
+      ess.push_back(c.ess);
+    }
+  Figure6Accuracy a;
+  a.children = static_cast<int>(is.size());
+  if (is.empty()) return a;
+  const double mi = core::mean(is), mr = core::mean(real);
+  double sxy = 0.0, sxx = 0.0, syy = 0.0, bias = 0.0, abs_err = 0.0;
+  for (std::size_t k = 0; k < is.size(); ++k) {
+    sxy += (is[k] - mi) * (real[k] - mr);
+    sxx += (is[k] - mi) * (is[k] - mi);
+    syy += (real[k] - mr) * (real[k] - mr);
+    bias += is[k] - real[k];
+    abs_err += std::abs(is[k] - real[k]);
+  }
+  a.correlation = sxx > 0.0 && syy > 0.0 ? sxy / std::sqrt(sxx * syy)
+                                         : std::numeric_limits<double>::quiet_NaN();
+  a.mean_bias = bias / double(is.size());
+  a.mean_abs_error = abs_err / double(is.size());
+  a.mean_ess = core::mean(ess);
+  return a;
+}
 
 std::vector<CurvePoint> aggregate(const std::vector<const RunResult*>& runs, std::uint64_t every,
                                   std::uint64_t budget) {
@@ -403,12 +475,15 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
 
   // every method x trial, plus the Figure-6 run, as independent tasks
   struct Task {
-    const MethodSpec* method = nullptr;  // null: the Figure-6 task
+    const MethodSpec* method = nullptr;  // null: a Figure-6 task
     int trial = 0;
+    std::size_t figure6 = 0;  // a Figure-6 task's slot in `figure6`
   };
   std::vector<Task> tasks;
-  const MethodSpec* fig6 = config.figure6.enabled ? gaIsMethod(config) : nullptr;
-  if (fig6) tasks.push_back({nullptr, 0});
+  const std::vector<const MethodSpec*> fig6 = figure6Methods(config);
+  std::vector<Figure6Data> figure6(fig6.size() * std::size_t(config.figure6.trials));
+  for (std::size_t k = 0; k < figure6.size(); ++k)
+    tasks.push_back({nullptr, int(k % std::size_t(config.figure6.trials)), k});
   for (const auto& m : config.methods)
     for (int k = 0; k < config.trials; ++k) tasks.push_back({&m, k});
   // longest first, so the last task to finish is short: every run spends the same budget (a
@@ -440,15 +515,18 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           const Task& task = tasks[t];
           const auto t0 = Clock::now();
           if (!task.method) {
-            Figure6Data f = runFigure6(config, *fig6, model);
+            const MethodSpec& spec =
+                *fig6[task.figure6 / std::size_t(config.figure6.trials)];
+            Figure6Data f = runFigure6(config, spec, model, task.trial);
             std::lock_guard<std::mutex> lock(mutex);
-            result.figure6 = std::move(f);
+            const std::string what = std::to_string(f.children.size()) + " children at " +
+                                     std::to_string(f.env_steps) + " env steps";
+            figure6[task.figure6] = std::move(f);
             ++done;
             if (progress)
               progress("[" + std::to_string(done) + "/" + std::to_string(tasks.size()) +
-                       "] figure 6: " + std::to_string(result.figure6->children.size()) +
-                       " children at " + std::to_string(result.figure6->env_steps) +
-                       " env steps (" + fmt(seconds(t0)) + " s)");
+                       "] figure 6, " + spec.name + " trial " + std::to_string(task.trial) +
+                       ": " + what + " (" + fmt(seconds(t0)) + " s)");
             return;
           }
           env::CrawlerEnv e(model, config.env);
@@ -472,6 +550,10 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
         },
         tbb::simple_partitioner());
   });
+  if (!figure6.empty() && rank == 0) {
+    result.figure6 = figure6.front();
+    result.figure6_trials = std::move(figure6);
+  }
   if (rank > 0) {
     std::vector<std::pair<std::size_t, RunResult>> share;
     for (std::size_t t : mine) share.emplace_back(t, std::move(result.runs[t]));
@@ -584,9 +666,32 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
                        {"trials_reaching", s.trials_reaching},
                        {"final_eval_mean", s.final_eval_mean},
                        {"final_eval_std", s.final_eval_std}};
+    std::vector<const RunResult*> runs;
+    for (const auto& r : result.runs)
+      if (r.method == s.name) runs.push_back(&r);
+    const json diag = isDiagnostics(runs);
+    if (!diag.is_null()) methods[s.name]["importance_sampling"] = diag;
     timing_methods[s.name] = {{"mean_wall_seconds_per_trial", n ? wall / n : 0.0}};
   }
   summary["methods"] = methods;
+  if (!result.figure6_trials.empty()) {
+    json f6 = json::object();
+    for (const MethodSpec* m : fig6) {
+      std::vector<Figure6Data> examined;
+      for (const Figure6Data& f : result.figure6_trials)
+        if (f.method == m->name) examined.push_back(f);
+      const Figure6Accuracy a = figure6Accuracy(examined);
+      f6[m->name] = {{"trials", examined.size()},
+                     {"env_steps", config.figure6.steps},
+                     {"children", a.children},
+                     {"correlation_is_vs_real_mean",
+                      std::isnan(a.correlation) ? json(nullptr) : json(a.correlation)},
+                     {"mean_bias_is_minus_real", a.mean_bias},
+                     {"mean_abs_error", a.mean_abs_error},
+                     {"children_ess_mean", a.mean_ess}};
+    }
+    summary["figure6"] = f6;
+  }
   summary["speedup_ga_is_vs_naive_ga_1"] =
       result.speedup_ga_is_vs_naive_ga_1 ? json(*result.speedup_ga_is_vs_naive_ga_1) : json(nullptr);
   summary["speedup_lower_bound"] =
@@ -641,6 +746,8 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   cfg["random_policies"] = config.random_policies;
   cfg["figure6"] = {{"enabled", config.figure6.enabled}, {"steps", config.figure6.steps},
                     {"episodes", config.figure6.episodes}};
+  if (!config.figure6.methods.empty()) cfg["figure6"]["methods"] = config.figure6.methods;
+  if (config.figure6.trials != 1) cfg["figure6"]["trials"] = config.figure6.trials;
   const env::CrawlerEnvConfig& ec = config.env;
   cfg["env"] = io::fieldsToJson(ec);
   json mj = json::object();
@@ -650,22 +757,47 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   writeFileAtomic(fs::path(out) / "summary.json", summary.dump(2) + "\n");
   writeFileAtomic(fs::path(out) / "timing.json", timing.dump(2) + "\n");
   writeFileAtomic(fs::path(out) / "config.json", cfg.dump(2) + "\n");
-  if (result.figure6) {
+  // figure6.csv / .png: the first method's trial 0; figure6-<name>.csv / .png: the others'
+  auto figureName = [&](const std::string& method, const char* ext) {
+    return (fig6.empty() || method == fig6.front()->name ? std::string("figure6")
+                                                         : "figure6-" + method) +
+           ext;
+  };
+  std::vector<const Figure6Data*> figures;
+  for (const Figure6Data& f : result.figure6_trials)
+    if (f.trial == 0) figures.push_back(&f);
+  for (const Figure6Data* f : figures) {
     std::ostringstream f6;
     f6 << "child,is_value,is_ess,episodes,real_mean,real_std,real_min,real_max\n";
     int i = 1;
-    for (const auto& c : result.figure6->children)
+    for (const auto& c : f->children)
       f6 << i++ << ',' << fmt(c.is_value) << ',' << fmt(c.ess) << ',' << config.figure6.episodes
          << ',' << fmt(c.real_mean) << ',' << fmt(c.real_std) << ',' << fmt(c.real_min) << ','
          << fmt(c.real_max) << '\n';
-    writeFileAtomic(fs::path(out) / "figure6.csv", f6.str());
+    writeFileAtomic(fs::path(out) / figureName(f->method, ".csv"), f6.str());
+  }
+  if (!result.figure6_trials.empty()) {
+    std::ostringstream all;
+    all << "method,trial,generation,env_steps,child,is_value,is_ess,episodes,real_mean,real_std,"
+           "real_min,real_max\n";
+    for (const Figure6Data& f : result.figure6_trials) {
+      int k = 1;
+      for (const auto& c : f.children)
+        all << f.method << ',' << f.trial << ',' << f.generation << ',' << f.env_steps << ',' << k++ << ','
+            << fmt(c.is_value) << ',' << fmt(c.ess) << ',' << config.figure6.episodes << ','
+            << fmt(c.real_mean) << ',' << fmt(c.real_std) << ',' << fmt(c.real_min) << ','
+            << fmt(c.real_max) << '\n';
+    }
+    writeFileAtomic(fs::path(out) / "figure6_trials.csv", all.str());
   }
   std::string why = runGnuplot(out, "figure5.gp", figure5Script(result, config), "figure5.png");
   if (!why.empty()) say("figure5.png not drawn: " + why + " (the CSV files are written)");
-  if (result.figure6) {
-    why = runGnuplot(out, "figure6.gp", figure6Script(*result.figure6, result.reference.unit),
-                     "figure6.png");
-    if (!why.empty()) say("figure6.png not drawn: " + why + " (figure6.csv is written)");
+  for (const Figure6Data* f : figures) {
+    const std::string png = figureName(f->method, ".png");
+    why = runGnuplot(out, figureName(f->method, ".gp"),
+                     figure6Script(*f, result.reference.unit, figureName(f->method, "")), png);
+    if (!why.empty())
+      say(png + " not drawn: " + why + " (" + figureName(f->method, ".csv") + " is written)");
   }
   return result;
 }

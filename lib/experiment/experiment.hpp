@@ -33,6 +33,11 @@ struct Figure6Spec {
   bool enabled = true;
   std::uint64_t steps = 3000;  // env steps of the GA-IS run at which its children are examined
   int episodes = 30;           // real episodes run per child
+  // The GA-IS methods examined (empty: "ga-is", else the first ga-is method). figure6.png and
+  // figure6.csv show the first one's trial 0, figure6-<name>.png/.csv the others'.
+  std::vector<std::string> methods;
+  int trials = 1;  // trials 0..trials-1 of each are examined; the summary's accuracy figures
+                   // pool every trial's children
 };
 
 struct ExperimentConfig {
@@ -85,9 +90,21 @@ struct Figure6Child {
 };
 
 struct Figure6Data {
+  std::string method;
+  int trial = 0;
   std::uint64_t generation = 0, env_steps = 0;
   std::vector<Figure6Child> children;
 };
+
+// How well the IS values predicted the real means, over the children of every examined trial.
+struct Figure6Accuracy {
+  int children = 0;
+  double correlation = 0.0;  // Pearson, IS value vs real mean (NaN when either is constant)
+  double mean_bias = 0.0;    // mean of IS value - real mean
+  double mean_abs_error = 0.0;
+  double mean_ess = 0.0;
+};
+Figure6Accuracy figure6Accuracy(const std::vector<Figure6Data>& trials);
 
 struct MethodSummary {
   std::string name;
@@ -125,7 +142,8 @@ struct ExperimentResult {
   std::optional<double> speedup_ga_is_vs_naive_ga_1;  // = speedups.speedup
   std::optional<double> speedup_lower_bound;          // = speedups.lower_bound
   Speedups speedups;
-  std::optional<Figure6Data> figure6;
+  std::optional<Figure6Data> figure6;     // the first method's trial 0 (the figure)
+  std::vector<Figure6Data> figure6_trials;  // every examined method and trial, in that order
   double wall_seconds = 0.0;
   int jobs = 1;
   int ranks = 1;        // processes the runs were shared among (Transport)

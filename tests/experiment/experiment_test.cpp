@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -230,6 +231,42 @@ TEST(ExperimentConfig, ErrorsNameTheFileAndTheKey) {
   expectError(R"({"methods": {"g": {"method": "ga-is", "estimator": "magic"}}})", "magic");
   expectError(R"({"threshold_fraction": 1.5, )" + ok_methods + "}", "threshold_fraction");
   expectError(R"({"methods": {}})", "no methods");
+  expectError(R"({"figure6": {"methods": ["h"]}, )" + ok_methods + "}", "'h' is not one of");
+  expectError(R"({"figure6": {"methods": ["n"]}, "methods": {"n": {"method": "naive-ga"}}})",
+              "not a ga-is method");
+  expectError(R"({"figure6": {"methods": "g"}, )" + ok_methods + "}", "methods");
+  expectError(R"({"figure6": {"trials": 0}, )" + ok_methods + "}", "figure6.trials");
+  expectError(R"({"methods": {"g": {"method": "ga-is", "archive": -1}}})", "archive");
+}
+
+TEST(Figure6Accuracy, CorrelationBiasAndErrorOverEveryTrialsChildren) {
+  // two trials' children: IS values = real means + 0.1, so correlation 1, bias 0.1
+  Figure6Data a, b;
+  for (int k = 0; k < 4; ++k) {
+    Figure6Child c;
+    c.real_mean = 0.5 * k;
+    c.is_value = c.real_mean + 0.1;
+    c.ess = 2.0 + k;
+    (k < 2 ? a : b).children.push_back(c);
+  }
+  const Figure6Accuracy acc = figure6Accuracy({a, b});
+  EXPECT_EQ(acc.children, 4);
+  EXPECT_NEAR(acc.correlation, 1.0, 1e-12);
+  EXPECT_NEAR(acc.mean_bias, 0.1, 1e-12);
+  EXPECT_NEAR(acc.mean_abs_error, 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(acc.mean_ess, 3.5);
+  // anti-correlated, zero-mean error: is = 1.5 - real
+  for (auto* f : {&a, &b})
+    for (auto& c : f->children) c.is_value = 1.5 - c.real_mean;
+  const Figure6Accuracy anti = figure6Accuracy({a, b});
+  EXPECT_NEAR(anti.correlation, -1.0, 1e-12);
+  EXPECT_NEAR(anti.mean_bias, 0.0, 1e-12);
+  EXPECT_NEAR(anti.mean_abs_error, (1.5 + 0.5 + 0.5 + 1.5) / 4, 1e-12);
+  // constant IS values: no correlation to speak of
+  for (auto* f : {&a, &b})
+    for (auto& c : f->children) c.is_value = 1.0;
+  EXPECT_TRUE(std::isnan(figure6Accuracy({a, b}).correlation));
+  EXPECT_EQ(figure6Accuracy({}).children, 0);
 }
 
 TEST(ExperimentConfig, CeilingResolvesAgainstTheConfigFile) {
@@ -275,6 +312,26 @@ TEST(ExperimentConfig, ShippedPresetsSayWhatTheDocsSay) {
                     m.config.settingsAs<learn::GaIsSettings>().estimator == "per-decision";
   EXPECT_EQ(el.methods.size(), 9u);
   EXPECT_EQ(per_decision, 3);
+  const ExperimentConfig iv = loadExperimentConfig(dir + "is-variants.json");
+  EXPECT_EQ(iv.trials, 10);
+  EXPECT_EQ(iv.steps, 30000u);
+  int archives = 0, guards = 0;
+  for (const MethodSpec& m : iv.methods) {
+    if (m.config.method() != "ga-is") continue;
+    const auto& g = m.config.settingsAs<learn::GaIsSettings>();
+    if (m.name == "ga-is") {
+      EXPECT_EQ(g.archive, 0);  // the paper's estimator
+      EXPECT_EQ(g.children, 10);
+    } else {
+      EXPECT_EQ(g.archive, 1000);
+      ++archives;
+    }
+    guards += g.ess_guard > 0.0;
+  }
+  EXPECT_EQ(archives, 4);
+  EXPECT_EQ(guards, 1);
+  EXPECT_EQ(iv.figure6.trials, 10);
+  EXPECT_EQ(iv.figure6.methods, (std::vector<std::string>{"ga-is", "ga-is-archive-c50"}));
 }
 
 TEST(Transport, RunsRoundTripBitForBitAndAMalformedPayloadIsAnError) {
@@ -454,6 +511,59 @@ TEST(ExperimentIntegration, QuickPresetWritesEveryOutput) {
   int children = 0;
   for (std::string line; std::getline(f6, line);) ++children;
   EXPECT_EQ(children - 1, 10);
+}
+
+// Figure 6 for two GA-IS methods over two trials each: a figure per method, every child in
+// figure6_trials.csv, the accuracy figures in summary.json (recomputed here from the CSV).
+TEST(ExperimentIntegration, Figure6ExaminesSeveralMethodsAndTrials) {
+  ExperimentConfig c = loadExperimentConfig(kSource + "/assets/experiments/quick.json");
+  c.trials = 1;
+  c.steps = 1000;
+  c.eval = {500, 2, 20};
+  c.random_policies = 2;
+  std::vector<MethodSpec> kept;
+  for (const MethodSpec& m : c.methods)
+    if (m.name == "ga-is") kept.push_back(m);
+  MethodSpec archive = kept.front();
+  archive.name = "archive";
+  archive.config.set("archive", 100);
+  kept.push_back(archive);
+  c.methods = kept;
+  c.figure6 = {true, 700, 3, {"ga-is", "archive"}, 2};
+  const fs::path out = fs::path(CRAWLER_BINARY_DIR) / "figure6_methods_out";
+  fs::remove_all(out);
+  const ExperimentResult r = runExperiment(c, out.string(), 2);
+  ASSERT_EQ(r.figure6_trials.size(), 4u);
+  ASSERT_TRUE(r.figure6);
+  EXPECT_EQ(r.figure6->method, "ga-is");
+  EXPECT_EQ(r.figure6->trial, 0);
+  for (const char* f : {"figure6.csv", "figure6-archive.csv", "figure6_trials.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream all(out / "figure6_trials.csv");
+  std::string line;
+  std::getline(all, line);
+  EXPECT_EQ(line.rfind("method,trial,", 0), 0u);
+  std::map<std::string, std::vector<std::pair<double, double>>> rows;  // (is, real) per method
+  while (std::getline(all, line)) {
+    std::vector<std::string> cell;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) cell.push_back(x);
+    ASSERT_EQ(cell.size(), 12u);
+    rows[cell[0]].emplace_back(std::stod(cell[5]), std::stod(cell[8]));
+  }
+  EXPECT_EQ(rows["ga-is"].size(), 20u);  // 10 children x 2 trials
+  EXPECT_EQ(rows["archive"].size(), 20u);
+  std::ifstream sf(out / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(sf);
+  for (const auto& [method, v] : rows) {
+    double bias = 0.0;
+    for (const auto& [is, real] : v) bias += is - real;
+    EXPECT_NEAR(summary["figure6"][method]["mean_bias_is_minus_real"].get<double>(),
+                bias / double(v.size()), 1e-8)
+        << method;
+    EXPECT_EQ(summary["figure6"][method]["children"].get<int>(), 20);
+  }
+  EXPECT_TRUE(summary["methods"]["archive"].contains("importance_sampling"));
 }
 
 // A ceiling in a tiny experiment: measured, the top of the threshold rule, in summary.json,

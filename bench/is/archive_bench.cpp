@@ -1,0 +1,153 @@
+// Archive benchmark: the importance-sampling work of one GA-IS generation with an experience
+// archive of K episodes (learn::ArchiveValuation: value the two parents and C children over the
+// archive, then the two survivors' fresh episodes enter it), against the env work of the same
+// generation (its 2 episodes of M = 20 steps in the default crawler), measured in one run.
+// Episodes are real crawler episodes of random policies (parameters ~ N(0, 2^2), as the GA's
+// initial population), reused cyclically for the larger archives.
+//   env:     2 episodes of 20 steps (CrawlerEnv, reset included)
+//   archive: valueFamily + 2 replace() with K = 30 ... 3000, C = 10 and 30
+// After the Google Benchmark output a table prints, per K and C, the IS time, its share of the
+// generation (IS / (IS + env)) and the IS time per archive episode (flat = linear in K).
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "crawler/env/crawler_env.hpp"
+#include "crawler/learn/methods/mgg_ga.hpp"
+#include "crawler/learn/rollout.hpp"
+#include "crawler/robot/robot_model.hpp"
+
+namespace {
+
+using crawler::core::Episode;
+using crawler::core::Rng;
+constexpr int kSteps = 20;       // M
+constexpr int kPopulation = 30;  // N
+
+std::shared_ptr<const crawler::robot::RobotModel> model() {
+  static const auto m = std::make_shared<const crawler::robot::RobotModel>(
+      crawler::robot::loadUrdfFile(std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler.urdf"));
+  return m;
+}
+
+crawler::policy::PolicyShape shape() {
+  static crawler::env::CrawlerEnv e(model());
+  return {e.spaces().observation.size(), e.spaces().action.size()};
+}
+
+Eigen::VectorXd randomTheta(Rng& rng) {
+  Eigen::VectorXd t(shape().parameterCount());
+  for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = 2.0 * crawler::core::standardNormal(rng);
+  return t;
+}
+
+// 240 policies and one real episode of each.
+const std::vector<std::pair<Eigen::VectorXd, Episode>>& experience() {
+  static const auto all = [] {
+    std::vector<std::pair<Eigen::VectorXd, Episode>> out;
+    crawler::env::CrawlerEnv e(model());
+    Rng rng(11);
+    for (int k = 0; k < 240; ++k) {
+      Eigen::VectorXd t = randomTheta(rng);
+      const auto p = shape().make(t);
+      Episode h = crawler::learn::runEpisode(e, *p, kSteps, rng(), rng);
+      out.emplace_back(std::move(t), std::move(h));
+    }
+    return out;
+  }();
+  return all;
+}
+
+void BM_EnvGeneration(benchmark::State& state) {
+  crawler::env::CrawlerEnv e(model());
+  Rng rng(3);
+  const auto& ex = experience();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    for (int s = 0; s < 2; ++s, ++k) {
+      const auto p = shape().make(ex[k % ex.size()].first);
+      benchmark::DoNotOptimize(crawler::learn::runEpisode(e, *p, kSteps, rng(), rng));
+    }
+  }
+}
+
+void BM_ArchiveGeneration(benchmark::State& state) {
+  const int capacity = static_cast<int>(state.range(0));
+  const int children = static_cast<int>(state.range(1));
+  const auto& ex = experience();
+  crawler::learn::ArchiveValuation v(shape(), capacity, 0.0);
+  std::vector<Eigen::VectorXd> members;
+  std::vector<Episode> episodes;
+  for (int j = 0; j < kPopulation; ++j) {
+    members.push_back(ex[std::size_t(j)].first);
+    episodes.push_back(ex[std::size_t(j)].second);
+  }
+  v.initialise(members, episodes);
+  std::size_t k = kPopulation;
+  while (v.archive().size() < capacity) {  // fill the archive (outside the timed loop)
+    Episode h = ex[k % ex.size()].second;
+    v.replace(int(k % kPopulation), ex[k % ex.size()].first, {}, &h);
+    ++k;
+  }
+  Rng rng(5);
+  std::vector<Eigen::VectorXd> kids;
+  for (int c = 0; c < children; ++c) kids.push_back(randomTheta(rng));
+  for (auto _ : state) {
+    const auto values = v.valueFamily({0, 1}, kids, nullptr);
+    benchmark::DoNotOptimize(values.data());
+    for (int s = 0; s < 2; ++s, ++k) {  // two survivors: children, with fresh episodes
+      Episode h = ex[k % ex.size()].second;
+      v.replace(s, kids[std::size_t(s)], values[std::size_t(2 + s)], &h);
+    }
+  }
+}
+
+BENCHMARK(BM_EnvGeneration)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ArchiveGeneration)
+    ->ArgsProduct({{30, 100, 300, 1000, 3000}, {10, 30}})
+    ->Unit(benchmark::kMicrosecond);
+
+class TableReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& r : runs) {
+      if (r.run_type != Run::RT_Iteration) continue;
+      const std::string name = r.benchmark_name();  // "BM_ArchiveGeneration/300/10"
+      if (name.rfind("BM_EnvGeneration", 0) == 0) {
+        env_us = r.GetAdjustedRealTime();
+        continue;
+      }
+      const auto a = name.find('/'), b = name.find('/', a + 1);
+      is_us[{std::stoi(name.substr(a + 1, b - a - 1)), std::stoi(name.substr(b + 1))}] =
+          r.GetAdjustedRealTime();
+    }
+  }
+  double env_us = 0.0;
+  std::map<std::pair<int, int>, double> is_us;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  experience();  // the episodes, before any timing
+  TableReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  std::printf("\nOne GA-IS generation with an archive of K episodes: N = %d, M = %d; env = its 2 "
+              "episodes in the default crawler: %.3f ms\n",
+              kPopulation, kSteps, reporter.env_us / 1000.0);
+  std::printf("%6s  %4s  %10s  %22s  %18s\n", "K", "C", "IS [ms]", "IS share of generation",
+              "IS / K [us]");
+  for (const auto& [kc, us] : reporter.is_us)
+    std::printf("%6d  %4d  %10.3f  %21.1f%%  %18.3f\n", kc.first, kc.second, us / 1000.0,
+                reporter.env_us > 0 ? 100.0 * us / (us + reporter.env_us) : 0.0, us / kc.first);
+  return 0;
+}
