@@ -102,16 +102,7 @@ void ArchiveValuation::replace(int slot, Eigen::VectorXd theta, const is::Estima
 }
 
 std::pair<int, double> ArchiveValuation::best() const {
-  const std::vector<is::Estimate> est = memberEstimates();
-  std::size_t best = 0;
-  double best_v = -std::numeric_limits<double>::infinity();
-  for (std::size_t j = 0; j < est.size(); ++j) {
-    if (est[j].value > best_v) {
-      best_v = est[j].value;
-      best = j;
-    }
-  }
-  return {static_cast<int>(best), est.at(best).value};
+  return firstOfHighest(memberEstimates());
 }
 
 is::Estimate ArchiveValuation::estimate(const Eigen::VectorXd& theta) const {
@@ -122,17 +113,7 @@ is::Estimate ArchiveValuation::estimate(const Eigen::VectorXd& theta) const {
 void ArchiveValuation::save(core::BinaryWriter& w) const {
   w.u64(members_.size());
   for (const auto& m : members_) w.vec(m->parameters());
-  const is::LikelihoodCache::State s = archive_.state();
-  w.u64(s.thetas.size());
-  for (std::size_t i = 0; i < s.thetas.size(); ++i) {
-    w.vec(s.thetas[i]);
-    w.episode(s.episodes[i]);
-    w.u64(std::uint64_t(s.row_updates[i]));
-  }
-  w.mat(s.log_lik);
-  w.vec(s.row_ref);
-  w.vec(s.row_sum);
-  w.vec(s.row_peak);
+  writeCache(w, archive_);
   w.u64(std::uint64_t(oldest_));
   w.mat(member_lik_.topRows(archive_.size()));
 }
@@ -150,20 +131,9 @@ void ArchiveValuation::load(core::BinaryReader& r, int population, Eigen::Index 
       r.fail(e.what());
     }
   }
-  is::LikelihoodCache::State s;
-  const std::uint64_t k = r.u64();
-  if (k > std::uint64_t(capacity_)) r.fail("archive larger than its capacity");
+  is::LikelihoodCache::State s = readCache(r, std::uint64_t(capacity_), parameters);
+  const std::uint64_t k = s.thetas.size();
   if ((k == 0) != (n == 0)) r.fail("archive and population disagree");
-  for (std::uint64_t i = 0; i < k; ++i) {
-    s.thetas.push_back(r.vec());
-    if (s.thetas.back().size() != parameters) r.fail("parameter vector of the wrong size");
-    s.episodes.push_back(r.episode());
-    s.row_updates.push_back(r.i32());
-  }
-  s.log_lik = r.mat();
-  s.row_ref = r.vec();
-  s.row_sum = r.vec();
-  s.row_peak = r.vec();
   const std::uint64_t oldest = r.u64();
   if (oldest >= std::uint64_t(capacity_) || (oldest != 0 && k < std::uint64_t(capacity_)))
     r.fail("archive ring position out of range");

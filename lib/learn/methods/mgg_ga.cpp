@@ -170,8 +170,7 @@ void PoolValuation::replace(int slot, Eigen::VectorXd theta, const is::Estimate&
   pool_.replace(slot, std::move(theta), std::move(*fresh_episode));
 }
 
-std::pair<int, double> PoolValuation::best() const {
-  const std::vector<is::Estimate> est = memberEstimates();  // once: O(N^2 M) per-decision
+std::pair<int, double> firstOfHighest(const std::vector<is::Estimate>& est) {
   std::size_t best = 0;
   double best_v = -std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < est.size(); ++j) {
@@ -180,7 +179,11 @@ std::pair<int, double> PoolValuation::best() const {
       best = j;
     }
   }
-  return {static_cast<int>(best), est[best].value};
+  return {static_cast<int>(best), est.at(best).value};
+}
+
+std::pair<int, double> PoolValuation::best() const {
+  return firstOfHighest(memberEstimates());  // once: O(N^2 M) per-decision
 }
 
 is::Estimate PoolValuation::estimate(const Eigen::VectorXd& theta) const {
@@ -189,8 +192,8 @@ is::Estimate PoolValuation::estimate(const Eigen::VectorXd& theta) const {
   return pool_.shelton(theta);
 }
 
-void PoolValuation::save(core::BinaryWriter& w) const {
-  const is::LikelihoodCache::State s = pool_.state();
+void writeCache(core::BinaryWriter& w, const is::LikelihoodCache& cache) {
+  const is::LikelihoodCache::State s = cache.state();
   w.u64(s.thetas.size());
   for (std::size_t i = 0; i < s.thetas.size(); ++i) {
     w.vec(s.thetas[i]);
@@ -203,10 +206,11 @@ void PoolValuation::save(core::BinaryWriter& w) const {
   w.vec(s.row_peak);
 }
 
-void PoolValuation::load(core::BinaryReader& r, int population, Eigen::Index parameters) {
+is::LikelihoodCache::State readCache(core::BinaryReader& r, std::uint64_t max_slots,
+                                     Eigen::Index parameters) {
   is::LikelihoodCache::State s;
   const std::uint64_t n = r.u64();
-  if (n > std::uint64_t(population)) r.fail("pool larger than the population");
+  if (n > max_slots) r.fail("pool larger than its room (" + std::to_string(max_slots) + ")");
   for (std::uint64_t i = 0; i < n; ++i) {
     s.thetas.push_back(r.vec());
     if (s.thetas.back().size() != parameters) r.fail("parameter vector of the wrong size");
@@ -217,7 +221,15 @@ void PoolValuation::load(core::BinaryReader& r, int population, Eigen::Index par
   s.row_ref = r.vec();
   s.row_sum = r.vec();
   s.row_peak = r.vec();
-  pool_.restore(std::move(s));
+  return s;
+}
+
+void PoolValuation::save(core::BinaryWriter& w) const {
+  writeCache(w, pool_);
+}
+
+void PoolValuation::load(core::BinaryReader& r, int population, Eigen::Index parameters) {
+  pool_.restore(readCache(r, std::uint64_t(population), parameters));
 }
 
 // ---- MggGa ----

@@ -276,6 +276,15 @@ class MggGa : public Algorithm {
   GenerationObserver observer_;
 };
 
+// The first member with the highest value, and that value (est not empty).
+std::pair<int, double> firstOfHighest(const std::vector<is::Estimate>& est);
+
+// A pool's whole state in a checkpoint (both IS valuations), and back: readCache fails `r` on
+// more than `max_slots` slots or a parameter vector of another size.
+void writeCache(core::BinaryWriter& w, const is::LikelihoodCache& cache);
+is::LikelihoodCache::State readCache(core::BinaryReader& r, std::uint64_t max_slots,
+                                     Eigen::Index parameters);
+
 // The methods' MethodInfo (methods/method_list.inc).
 MethodInfo gaIsMethod();
 MethodInfo naiveGaMethod();
