@@ -49,7 +49,9 @@ void addExperimentCommand(CLI::App& app) {
     bool force = false;
   };
   auto o = std::make_shared<Options>();
-  auto* preset = cmd->add_option("--preset", o->preset, "preset name in assets/experiments/ (figure5, quick, episode-length, is-variants)");
+  auto* preset = cmd->add_option(
+      "--preset", o->preset,
+      "preset name in assets/experiments/ (figure5, quick, episode-length, is-variants)");
   cmd->add_option("--config", o->config, "experiment config file (JSON, as the presets; not the --options file)")->excludes(preset)
       ->transform(dataFile());
   cmd->add_option("--out", o->out, "output folder")->required();

@@ -141,9 +141,10 @@ int main(int argc, char** argv) {
   TableReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
-  std::printf("\nOne GA-IS generation with an archive of K episodes: N = %d, M = %d; env = its 2 "
-              "episodes in the default crawler: %.3f ms\n",
-              kPopulation, kSteps, reporter.env_us / 1000.0);
+  std::printf(
+      "\nOne GA-IS generation with an archive of K episodes: N = %d, M = %d; env = its 2 "
+      "episodes in the default crawler: %.3f ms\n",
+      kPopulation, kSteps, reporter.env_us / 1000.0);
   std::printf("%6s  %4s  %10s  %22s  %18s\n", "K", "C", "IS [ms]", "IS share of generation",
               "IS / K [us]");
   for (const auto& [kc, us] : reporter.is_us)

@@ -125,7 +125,8 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   env::CrawlerEnv e(model, c.env);
   learn::LearnerConfig lc = spec.config;
   lc.eval = c.eval;
-  learn::Learner learner(lc, shapeOf(e), core::mixSeed(c.seed, std::uint64_t(trial)));  // = the trial's
+  learn::Learner learner(lc, shapeOf(e),
+                         core::mixSeed(c.seed, std::uint64_t(trial)));  // = the trial's
   std::optional<learn::GenerationInfo> captured;
   std::uint64_t captured_steps = 0;
   // called while the children are valued: the learner's env steps are theirs
@@ -205,18 +206,26 @@ std::string figure5Script(const ExperimentResult& r, const ExperimentConfig& c) 
 std::string figure6Script(const Figure6Data& f, const std::string& unit, const std::string& base) {
   std::ostringstream g;
   g << "set terminal pngcairo size 900,550 font 'DejaVu Sans,11'\n"
-       "set output '" << base << ".png.tmp'\n"
-       "set title \"" << f.method << " (trial " << f.trial << ") generation " << f.generation
-    << " at " << f.env_steps
+       "set output '"
+    << base
+    << ".png.tmp'\n"
+       "set title \""
+    << f.method << " (trial " << f.trial << ") generation " << f.generation << " at " << f.env_steps
     << " env steps: children's IS values vs real episodes\"\n"
        "set xlabel 'child'\n"
-       "set ylabel 'mean reward per step [" << unit << "]'\n"
-       "set xrange [0:" << f.children.size() + 1 << "]\n"
+       "set ylabel 'mean reward per step ["
+    << unit
+    << "]'\n"
+       "set xrange [0:"
+    << f.children.size() + 1
+    << "]\n"
        "set xtics 1\n"
        "set grid ytics\n"
        "set key outside right top box\n"
        "set datafile separator ','\n"
-       "plot '" << base << ".csv' using 1:5:7:8 with yerrorbars lw 1.5 pt 7 lc rgb '#1f5fbf' "
+       "plot '"
+    << base
+    << ".csv' using 1:5:7:8 with yerrorbars lw 1.5 pt 7 lc rgb '#1f5fbf' "
        "title 'real episodes: mean, min-max', \\\n"
        "     '' using 1:2 with points pt 4 ps 2.2 lw 2 lc rgb '#d62728' title 'IS estimate'\n";
   return g.str();
@@ -244,7 +253,9 @@ json isDiagnostics(const std::vector<const RunResult*>& runs) {
       if (last >= 5000 && rec.env_steps >= last - 5000) late.push_back(rec.ess_mean);
     }
   if (with_ess == 0) return nullptr;
-  auto meanOr = [](const std::vector<double>& v) { return v.empty() ? json(nullptr) : json(core::mean(v)); };
+  auto meanOr = [](const std::vector<double>& v) {
+    return v.empty() ? json(nullptr) : json(core::mean(v));
+  };
   return {{"children_ess_mean", meanOr(all)},
           {"children_ess_mean_first_5000_steps", meanOr(early)},
           {"children_ess_mean_last_5000_steps", meanOr(late)},
@@ -515,8 +526,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           const Task& task = tasks[t];
           const auto t0 = Clock::now();
           if (!task.method) {
-            const MethodSpec& spec =
-                *fig6[task.figure6 / std::size_t(config.figure6.trials)];
+            const MethodSpec& spec = *fig6[task.figure6 / std::size_t(config.figure6.trials)];
             Figure6Data f = runFigure6(config, spec, model, task.trial);
             std::lock_guard<std::mutex> lock(mutex);
             const std::string what = std::to_string(f.children.size()) + " children at " +
@@ -525,8 +535,8 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
             ++done;
             if (progress)
               progress("[" + std::to_string(done) + "/" + std::to_string(tasks.size()) +
-                       "] figure 6, " + spec.name + " trial " + std::to_string(task.trial) +
-                       ": " + what + " (" + fmt(seconds(t0)) + " s)");
+                       "] figure 6, " + spec.name + " trial " + std::to_string(task.trial) + ": " +
+                       what + " (" + fmt(seconds(t0)) + " s)");
             return;
           }
           env::CrawlerEnv e(model, config.env);
@@ -783,8 +793,8 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     for (const Figure6Data& f : result.figure6_trials) {
       int k = 1;
       for (const auto& c : f.children)
-        all << f.method << ',' << f.trial << ',' << f.generation << ',' << f.env_steps << ',' << k++ << ','
-            << fmt(c.is_value) << ',' << fmt(c.ess) << ',' << config.figure6.episodes << ','
+        all << f.method << ',' << f.trial << ',' << f.generation << ',' << f.env_steps << ',' << k++
+            << ',' << fmt(c.is_value) << ',' << fmt(c.ess) << ',' << config.figure6.episodes << ','
             << fmt(c.real_mean) << ',' << fmt(c.real_std) << ',' << fmt(c.real_min) << ','
             << fmt(c.real_max) << '\n';
     }

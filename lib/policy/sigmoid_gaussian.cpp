@@ -127,9 +127,9 @@ void SigmoidGaussianPolicy::forEachStep(const Eigen::Ref<const Eigen::MatrixXd>&
 void SigmoidGaussianPolicy::stepLogProbs(const Eigen::Ref<const Eigen::MatrixXd>& observations,
                                          const Eigen::Ref<const Eigen::MatrixXd>& actions,
                                          Eigen::Ref<Eigen::VectorXd> out) const {
-  forEachStep(observations, actions, out.size(), [&](Eigen::Index t, double quadratic, double keep) {
-    out(t) = quadratic - std::log(keep);
-  });
+  forEachStep(
+      observations, actions, out.size(),
+      [&](Eigen::Index t, double quadratic, double keep) { out(t) = quadratic - std::log(keep); });
 }
 
 double SigmoidGaussianPolicy::logProbSum(const Eigen::Ref<const Eigen::MatrixXd>& observations,

@@ -116,7 +116,6 @@ const std::vector<detail::TailNode> kTailTable = makeTailNodes();
 
 const detail::TailNode* const detail::kTailNodes = kTailTable.data();
 
-
 LogNormaliserGrad truncLogNormaliserGrad(double mu, double sigma) {
   const double a = -mu / sigma;
   const double b = (1.0 - mu) / sigma;

@@ -246,7 +246,8 @@ py::dict curveOf(const learn::Learner& l) {
   d["population_mean"] = column([](const learn::Record& r) { return r.population_mean; });
   d["ess_mean"] = column([](const learn::Record& r) { return r.ess_mean; });
   d["ess_min"] = column([](const learn::Record& r) { return r.ess_min; });
-  d["experience"] = column([](const learn::Record& r) { return static_cast<double>(r.experience); });
+  d["experience"] =
+      column([](const learn::Record& r) { return static_cast<double>(r.experience); });
   d["guard_excluded"] =
       column([](const learn::Record& r) { return static_cast<double>(r.guard_excluded); });
   return d;

@@ -77,8 +77,7 @@ TEST(GaIsArchive, KeepsTheLastKEpisodesAndValuesEveryoneOverAllOfThem) {
 TEST(GaIsArchive, ChildrensValuesUseTheWholeArchiveAndTheirEssCanExceedThePopulation) {
   Learner l(archiveConfig(200), kToy, 4);
   std::vector<GenerationInfo> gens;
-  l.algorithmAs<MggGa>().setGenerationObserver(
-      [&](const GenerationInfo& g) { gens.push_back(g); });
+  l.algorithmAs<MggGa>().setGenerationObserver([&](const GenerationInfo& g) { gens.push_back(g); });
   env::ToyCrawlerEnv e;
   l.run(e, 600 + 120 * 40);
   ASSERT_EQ(gens.size(), 120u);
@@ -113,7 +112,7 @@ TEST(GaIsArchive, TheEssGuardKeepsLowEssChildrenFromReplacingParents) {
   });
   env::ToyCrawlerEnv e;
   l.run(e, 600 + 150 * 40);
-  EXPECT_GT(excluded, 0u);                // the guard fired
+  EXPECT_GT(excluded, 0u);                 // the guard fired
   EXPECT_GT(survivors_from_children, 0u);  // and children still got in
   EXPECT_EQ(l.records().back().guard_excluded, excluded);
   EXPECT_EQ(l.algorithm().diagnostics().guard_excluded, excluded);

@@ -70,8 +70,8 @@ TEST(TruncatedNormal, TabulatedTailAndInsideNormaliserAgreeWithErfc) {
   for (int i = 0; i <= 400; ++i)
     for (double sigma : {0.1, 0.1001, 0.137, 0.25, 0.5, 0.8, 1.1}) {
       const double mu = i / 400.0;
-      worst = std::max(worst, std::abs(truncLogNormaliserInside(mu, sigma) -
-                                       truncLogNormaliser(mu, sigma)));
+      worst = std::max(
+          worst, std::abs(truncLogNormaliserInside(mu, sigma) - truncLogNormaliser(mu, sigma)));
     }
   EXPECT_LT(worst, 1e-13);
   EXPECT_EQ(truncLogNormaliserInside(1.5, 0.1), truncLogNormaliser(1.5, 0.1));  // outside: exact

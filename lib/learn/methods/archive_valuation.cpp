@@ -74,7 +74,8 @@ void ArchiveValuation::addEpisode(const Eigen::VectorXd& theta, core::Episode ep
     oldest_ = (oldest_ + 1) % capacity_;
   }
   const core::Episode& h = archive_.episode(slot);
-  for (int j = 0; j < size(); ++j) member_lik_(slot, j) = members_[std::size_t(j)]->logProbEpisode(h);
+  for (int j = 0; j < size(); ++j)
+    member_lik_(slot, j) = members_[std::size_t(j)]->logProbEpisode(h);
   changed_.push_back(slot);
 }
 

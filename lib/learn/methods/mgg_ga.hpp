@@ -267,7 +267,7 @@ class MggGa : public Algorithm {
   bool initialised_ = false;
   std::uint64_t generation_ = 0;
   double last_ess_mean_, last_ess_min_;
-  std::uint64_t guard_excluded_ = 0;  // children the ESS guard kept out of selection
+  std::uint64_t guard_excluded_ = 0;      // children the ESS guard kept out of selection
   std::vector<Eigen::VectorXd> initial_;  // population before iteration 0
   // The generation between ask() and tell() (never checkpointed: checkpoints are taken between
   // iterations).
