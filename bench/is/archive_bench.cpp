@@ -5,7 +5,7 @@
 // Episodes are real crawler episodes of random policies (parameters ~ N(0, 2^2), as the GA's
 // initial population), reused cyclically for the larger archives.
 //   env:     2 episodes of 20 steps (CrawlerEnv, reset included)
-//   archive: valueFamily + 2 replace() with K = 30 ... 3000, C = 10 and 30
+//   archive: valueFamily + 2 replace() with K = 30 ... 3000, C = 10, 30 and 50
 // After the Google Benchmark output a table prints, per K and C, the IS time, its share of the
 // generation (IS / (IS + env)) and the IS time per archive episode (flat = linear in K).
 #include <cstdio>
@@ -109,7 +109,7 @@ void BM_ArchiveGeneration(benchmark::State& state) {
 
 BENCHMARK(BM_EnvGeneration)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ArchiveGeneration)
-    ->ArgsProduct({{30, 100, 300, 1000, 3000}, {10, 30}})
+    ->ArgsProduct({{30, 100, 300, 1000, 3000}, {10, 30, 50}})
     ->Unit(benchmark::kMicrosecond);
 
 class TableReporter : public benchmark::ConsoleReporter {
