@@ -116,9 +116,7 @@ void SigmoidGaussianPolicy::forEachStep(const Eigen::Ref<const Eigen::MatrixXd>&
       if (!(a >= 0.0 && a <= 1.0)) quadratic = -std::numeric_limits<double>::infinity();
       const double z = (a - mu) * inv_sigma_(i);
       quadratic += -0.5 * z * z - log_sigma_norm_(i);
-      // Z = 1 - Q(mu / sigma) - Q((1 - mu) / sigma) for 0 <= mu <= 1 (truncLogNormaliserInside)
-      keep *= 1.0 - (normalUpperTailFast(mu * inv_sigma_(i)) +
-                     normalUpperTailFast((1.0 - mu) * inv_sigma_(i)));
+      keep *= truncMassInside(mu, inv_sigma_(i));  // 0 <= mu <= 1
     }
     step(t, quadratic, keep);
   }

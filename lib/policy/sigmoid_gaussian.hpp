@@ -54,8 +54,8 @@ class SigmoidGaussianPolicy : public Policy {
   double logProb(const Eigen::VectorXd& x, const Eigen::VectorXd& a) const override;
   // d logProb / d theta (P), normaliser term included.
   Eigen::VectorXd gradLogProb(const Eigen::VectorXd& x, const Eigen::VectorXd& a) const override;
-  // All steps at once: one matrix product for the means, the exponentials and logarithms as
-  // array operations, the normaliser from truncLogNormaliserInside. logProb is this on one
+  // All steps at once, in scalar loops of a fixed order (a step's bits do not depend on how many
+  // are evaluated together), the normaliser from truncMassInside. logProb is this on one
   // column, so both give the same bits.
   using Policy::stepLogProbs;
   void stepLogProbs(const Eigen::Ref<const Eigen::MatrixXd>& observations,

@@ -23,8 +23,12 @@ double truncLogNormaliser(double mu, double sigma);
 
 // Q(x) = 1 - Phi(x) for x >= 0 from a table (cubic Hermite on a grid of 1/512 over [0, 9], with
 // Q' = -phi exact at the nodes; 0 beyond 9, where Q < 1.2e-19 vanishes against 1 in every use
-// here): absolute error below 1e-13, about 3 ns instead of erfc's 15-20.
+// here): absolute error below 1e-13 (tested), a table lookup instead of an erfc.
 inline double normalUpperTailFast(double x);
+// Z(mu, sigma), the mass of N(mu, sigma^2) inside [0, 1], for 0 <= mu <= 1, given 1 / sigma:
+// 1 - Q(mu / sigma) - Q((1 - mu) / sigma) from normalUpperTailFast. The sigmoid-Gaussian's
+// likelihood kernel multiplies these and takes one logarithm per episode.
+inline double truncMassInside(double mu, double inv_sigma);
 // log Z(mu, sigma) for a mean inside the interval, 0 <= mu <= 1 (the sigmoid-Gaussian's means):
 // log(1 - Q(mu/sigma) - Q((1-mu)/sigma)) from normalUpperTailFast, within 1e-13 of
 // truncLogNormaliser. The importance-sampling likelihoods evaluate it for every step of every
@@ -52,10 +56,13 @@ inline double normalUpperTailFast(double x) {
          (t3 - t2) * b.hdq;
 }
 
+inline double truncMassInside(double mu, double inv_sigma) {
+  return 1.0 - (normalUpperTailFast(mu * inv_sigma) + normalUpperTailFast((1.0 - mu) * inv_sigma));
+}
+
 inline double truncLogNormaliserInside(double mu, double sigma) {
   if (!(mu >= 0.0 && mu <= 1.0)) return truncLogNormaliser(mu, sigma);
-  return std::log(1.0 -
-                  (normalUpperTailFast(mu / sigma) + normalUpperTailFast((1.0 - mu) / sigma)));
+  return std::log(truncMassInside(mu, 1.0 / sigma));
 }
 
 // d log Z / d mu and d log Z / d sigma.

@@ -1,5 +1,4 @@
 // ArchiveValuation (declared in mgg_ga.hpp): GA-IS valued over an experience archive.
-#include <limits>
 #include <stdexcept>
 
 #include "crawler/learn/methods/mgg_ga.hpp"
