@@ -13,7 +13,7 @@ option(CRAWLER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # users building the package with another compiler.
 option(CRAWLER_WERROR "Treat warnings in our own code as errors" OFF)
 # What to build. The core (crawler_core, env_core, policy, is, ga, peers, learn) needs Eigen,
-# and pagmo for peers.
+# pagmo for peers and TBB for learn.
 option(CRAWLER_BUILD_SIM "Build robot, sim, env (CrawlerEnv), io and experiment (Bullet, urdfdom, assimp, TBB, nlohmann-json)" ON)
 option(CRAWLER_BUILD_RENDER "Build the OSMesa renderer (needs CRAWLER_BUILD_SIM: it draws a RobotModel)" ON)
 option(CRAWLER_BUILD_APP "Build the crawler program (needs CRAWLER_BUILD_SIM and CRAWLER_BUILD_RENDER)" ON)
@@ -65,6 +65,7 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Pagmo REQUIRED)  # lib/peers: CMA-ES and xNES (Debian 12: pagmo 2.18)
+find_package(TBB REQUIRED)    # lib/learn: parallel episodes (pagmo depends on it too)
 if(CRAWLER_BUILD_SIM)
   find_package(PkgConfig REQUIRED)
   # Bullet: the double-precision build, flags and libraries from ONE .pc file (DESIGN.md pitfall).

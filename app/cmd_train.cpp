@@ -49,6 +49,7 @@ struct TrainOptions {
   std::uint64_t eval_every = 1000;
   int eval_episodes = 10;
   int eval_steps = 20;
+  int threads = 1;
   bool quiet = false;
   // The methods' settings (learn/settings.hpp): one flag per setting name, the union over the
   // methods; the value as given (empty: the method's default).
@@ -230,13 +231,14 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
                      ": give --steps >= " + std::to_string(learn::firstIterationSteps(config)) +
                      smallerFirstIteration(config));
 
-  std::unique_ptr<env::Env> env;
-  if (o.toy) {
-    env = std::make_unique<env::ToyCrawlerEnv>();
-  } else {
+  // one env per worker thread, all of one kind (the model is shared, read-only)
+  env::EnvFactory makeEnv = [] { return std::make_unique<env::ToyCrawlerEnv>(); };
+  if (!o.toy) {
     auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(o.urdf));
-    env = std::make_unique<env::CrawlerEnv>(model);
+    makeEnv = [model] { return std::make_unique<env::CrawlerEnv>(model); };
   }
+  const std::unique_ptr<env::Env> env = makeEnv();
+  learn::EnvPool pool(*env, makeEnv, o.threads);
   const policy::PolicyShape shape{env->spaces().observation.size(), env->spaces().action.size()};
   // policy.json names its robot by absolute path: eval and render find it from any folder
   const std::string urdf =
@@ -319,7 +321,7 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   // One iteration per call (the same iterations and records as one call) so the progress line
   // can follow them, and Ctrl-C stops between two iterations with everything saved.
   catchInterrupts();
-  while (!learner->run(*env, o.steps, sink, 1)) {
+  while (!learner->run(pool, o.steps, sink, 1)) {
     progress.update(*learner);
     if (learner->episodes() >= 10 && mostFaulted(learner->faultedEpisodes(), learner->episodes())) {
       saveAll();
@@ -417,6 +419,11 @@ void addTrainCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--eval-steps", o->eval_steps, "steps per evaluation episode")
       ->check(inRange(1, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--threads", o->threads,
+                  "worker threads for the episodes of a generation and of an evaluation (the "
+                  "results are the same for every value)")
+      ->check(inRange(1, 1024))
       ->capture_default_str();
   addSettingFlags(*cmd, *o);
   cmd->add_flag("--quiet", o->quiet, "no progress lines");

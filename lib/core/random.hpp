@@ -51,7 +51,8 @@ inline std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t stream) {
 // learner seed mixSeed(experiment seed, k), a derivation rather than a stream.)
 namespace stream {
 constexpr std::uint64_t kLearner = 0;            // a learner's own draws: initial population,
-                                                 // parents, crossover, reset seeds, actions
+                                                 // parents, crossover, episode seeds (reset,
+                                                 // actions: learn/rollout.hpp)
 constexpr std::uint64_t kEvaluation = 1;         // a learner's evaluation episodes
 constexpr std::uint64_t kGaitNoise = 0;          // `crawler gait --noise`: noisy episodes
 constexpr std::uint64_t kSearchCandidates = 1;   // policy search: candidate parameters

@@ -69,9 +69,17 @@ double initStddev(const ExperimentConfig& c) {
   return learn::GaSettings{}.init_stddev;
 }
 
+// Envs for a run's pool: more of the one kind, from the shared model.
+env::EnvFactory envFactory(const ExperimentConfig& c,
+                           const std::shared_ptr<const robot::RobotModel>& model) {
+  return [model, ec = c.env] { return std::make_unique<env::CrawlerEnv>(model, ec); };
+}
+
+// Called inside the experiment's arena: the episodes spread over its workers.
 Reference measureReference(const ExperimentConfig& c,
                            const std::shared_ptr<const robot::RobotModel>& model) {
   env::CrawlerEnv e(model, c.env);
+  learn::EnvPool pool(e, envFactory(c, model), learn::EnvPool::kShared);
   const policy::PolicyShape shape = shapeOf(e);
   core::Rng rng(core::mixSeed(c.seed, core::stream::kRandomReference));
   std::vector<double> values;
@@ -80,7 +88,7 @@ Reference measureReference(const ExperimentConfig& c,
     Eigen::VectorXd theta(shape.parameterCount());
     for (Eigen::Index i = 0; i < theta.size(); ++i) theta[i] = sd * core::standardNormal(rng);
     const policy::SigmoidGaussianPolicy pol(shape, theta);
-    const auto run = learn::runEpisodes(e, pol, c.eval.episodes, c.eval.episode_steps, rng);
+    const auto run = learn::runEpisodes(pool, pol, c.eval.episodes, c.eval.episode_steps, rng);
     values.insert(values.end(), run.values.begin(), run.values.end());
   }
   Reference r;
@@ -97,7 +105,7 @@ Reference measureReference(const ExperimentConfig& c,
     // random_policies x eval.episodes episodes, so its standard error is small
     const policy::SigmoidGaussianPolicy ceiling = loadCeilingPolicy(c.ceiling, shape, c.urdf);
     core::Rng crng(core::mixSeed(c.seed, core::stream::kCeilingReference));
-    r.ceiling_mean = learn::runEpisodes(e, ceiling, c.random_policies * c.eval.episodes,
+    r.ceiling_mean = learn::runEpisodes(pool, ceiling, c.random_policies * c.eval.episodes,
                                         c.eval.episode_steps, crng)
                          .mean();
   }
@@ -115,6 +123,7 @@ const MethodSpec* gaIsMethod(const ExperimentConfig& c) {
 Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
                        const std::shared_ptr<const robot::RobotModel>& model) {
   env::CrawlerEnv e(model, c.env);
+  learn::EnvPool pool(e, envFactory(c, model), learn::EnvPool::kShared);
   learn::LearnerConfig lc = spec.config;
   lc.eval = c.eval;
   learn::Learner learner(lc, shapeOf(e), core::mixSeed(c.seed, 0));  // = trial 0's seed
@@ -132,7 +141,7 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   std::uint64_t budget = c.figure6.steps;
   while (!captured) {
     budget += per_generation;
-    learner.run(e, budget);
+    learner.run(pool, budget);
   }
   Figure6Data out;
   out.generation = captured->generation;
@@ -141,7 +150,7 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   for (std::size_t i = 0; i < captured->children.size(); ++i) {
     const policy::SigmoidGaussianPolicy pol(shapeOf(e), captured->children[i]);
     const MeanStd s =
-        stats(learn::runEpisodes(e, pol, c.figure6.episodes, episode_steps, rng).values);
+        stats(learn::runEpisodes(pool, pol, c.figure6.episodes, episode_steps, rng).values);
     out.children.push_back({captured->child_estimates[i].value, captured->child_estimates[i].ess,
                             s.mean, s.std, s.min, s.max});
   }
@@ -376,9 +385,10 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   result.jobs = jobs;
   result.ranks = ranks;
   result.worker = rank > 0;
+  tbb::task_arena arena(jobs);  // every parallel loop below, nested ones included, runs here
   if (rank == 0) {
     fs::create_directories(out);
-    result.reference = measureReference(config, model);
+    arena.execute([&] { result.reference = measureReference(config, model); });
   }
   if (config.threshold) {
     result.threshold = *config.threshold;
@@ -431,7 +441,6 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     if (static_cast<int>(k++ % static_cast<std::size_t>(ranks)) == rank) mine.push_back(t);
   }
 
-  tbb::task_arena arena(jobs);
   arena.execute([&] {
     tbb::parallel_for(
         std::size_t{0}, mine.size(),
@@ -452,6 +461,8 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
             return;
           }
           env::CrawlerEnv e(model, config.env);
+          // the run's episodes on this arena's workers too: a long generation is not one task
+          learn::EnvPool pool(e, envFactory(config, model), learn::EnvPool::kShared);
           learn::LearnerConfig lc = task.method->config;
           lc.eval = config.eval;
           RunResult& run = result.runs[t];
@@ -459,7 +470,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           run.trial = task.trial;
           run.seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(task.trial));
           auto learner = learn::makeLearner(lc, shapeOf(e), run.seed);
-          learner->run(e, config.steps);
+          learner->run(pool, config.steps);
           run.records = learner->records();
           run.wall_seconds = seconds(t0);
           std::lock_guard<std::mutex> lock(mutex);

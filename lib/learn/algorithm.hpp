@@ -5,7 +5,8 @@
 //
 // An Algorithm never sees an Env and owns no random engine: ask() and tell() draw from the
 // learner stream the driver passes in (the same stream the driver draws each episode's reset
-// seed and actions from), so a run is a deterministic function of the seed.
+// and action seeds from, between ask() and the episodes: learn/rollout.hpp), so a run is a
+// deterministic function of the seed.
 #pragma once
 
 #include <cstdint>

@@ -36,6 +36,11 @@ std::string readCheckpointFile(const std::string& path) {
   if (std::memcmp(all.data(), kMagic, sizeof kMagic) != 0)
     throw CheckpointError(path + ": not a crawler checkpoint (bad magic)");
   const std::uint64_t version = getLe(all, sizeof kMagic, 4);
+  if (version < kCheckpointVersion)
+    throw CheckpointError(path + ": checkpoint format version " + std::to_string(version) +
+                          " was written by an older program (this one reads version " +
+                          std::to_string(kCheckpointVersion) +
+                          "), whose runs this one cannot continue exactly: start the run again");
   if (version != kCheckpointVersion)
     throw CheckpointError(path + ": checkpoint format version " + std::to_string(version) +
                           ", this program reads version " + std::to_string(kCheckpointVersion));

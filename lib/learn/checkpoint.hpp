@@ -20,8 +20,11 @@ using core::BinaryReader;
 using core::BinaryWriter;
 
 // 2: GaConfig::estimator; 3: episode and fault counts (Learner and Record); 4: the method's own
-// settings (learn/settings.hpp) instead of every method's configuration
-constexpr std::uint32_t kCheckpointVersion = 4;
+// settings (learn/settings.hpp) instead of every method's configuration; 5: the episode seeds
+// of a generation drawn before it runs, each episode's actions on its own stream
+// (learn/rollout.hpp): the stored engine states mean something else, so a version-4 run would
+// resume differently from how it began, and is refused
+constexpr std::uint32_t kCheckpointVersion = 5;
 
 // Wraps the payload (magic, version, size, checksum) and writes it atomically.
 void writeCheckpointFile(const std::string& path, const std::string& payload);

@@ -1,5 +1,6 @@
 #include "crawler/learn/learner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -110,6 +111,13 @@ Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::ui
 
 bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
                   std::uint64_t max_iterations) {
+  EnvPool serial(env);
+  return run(serial, budget, sink, max_iterations);
+}
+
+bool Learner::run(EnvPool& pool, std::uint64_t budget, const RecordSink& sink,
+                  std::uint64_t max_iterations) {
+  const env::Env& env = pool.first();
   if (env.spaces().observation.size() != shape_.observation_size ||
       env.spaces().action.size() != shape_.action_size)
     throw std::invalid_argument(
@@ -120,11 +128,11 @@ bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
                                 " env steps does not cover " + describeFirstIteration(config_));
   if (records_.empty()) {
     next_eval_ = config_.eval.every;
-    evaluate(env, sink);
+    evaluate(pool, sink);
   }
   std::uint64_t done = 0;
   while (done < max_iterations && nextIterationFits(budget)) {
-    iterate(env);
+    iterate(pool);
     ++iterations_;
     ++done;
     bool due = false;
@@ -132,30 +140,40 @@ bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
       next_eval_ += config_.eval.every;
       due = true;
     }
-    if (due) evaluate(env, sink);
+    if (due) evaluate(pool, sink);
   }
   const bool finished = !nextIterationFits(budget);
-  if (finished && records_.back().env_steps != env_steps_) evaluate(env, sink);
+  if (finished && records_.back().env_steps != env_steps_) evaluate(pool, sink);
   return finished;
 }
 
-void Learner::iterate(env::Env& env) {
-  std::vector<EpisodeRequest> requests = algorithm_->ask(rng_);
-  std::vector<core::Episode> episodes;
-  episodes.reserve(requests.size());
-  for (const EpisodeRequest& q : requests) {
-    const std::uint64_t reset_seed = rng_();
-    core::Episode e = runRequest(env, shape_, q, reset_seed, rng_);
+void Learner::iterate(EnvPool& pool) {
+  const std::vector<EpisodeRequest> requests = algorithm_->ask(rng_);
+  // every episode's seeds before any runs (learn/rollout.hpp), so the threads change nothing
+  const std::vector<EpisodeSeeds> seeds = drawEpisodeSeeds(rng_, static_cast<int>(requests.size()));
+  std::vector<core::Episode> episodes(requests.size());
+  auto one = [&](env::Env& env, std::size_t k) {
+    core::Rng action_rng(seeds[k].actions);
+    episodes[k] = runRequest(env, shape_, requests[k], seeds[k].reset, action_rng);
+  };
+  const bool online = std::any_of(requests.begin(), requests.end(),
+                                  [](const EpisodeRequest& q) { return bool(q.after_step); });
+  if (online) {
+    // an after_step hook changes the learner as the episode runs: one at a time, in order
+    for (std::size_t k = 0; k < requests.size(); ++k) one(pool.first(), k);
+  } else {
+    pool.forEach(requests.size(), one);
+  }
+  for (const core::Episode& e : episodes) {
     env_steps_ += std::uint64_t(e.length());
     ++episodes_;
     faulted_episodes_ += e.faulted ? 1 : 0;
-    episodes.push_back(std::move(e));
   }
   algorithm_->tell(std::move(episodes), rng_);
 }
 
-void Learner::evaluate(env::Env& env, const RecordSink& sink) {
-  const EpisodeValues run = runEpisodes(env, *shape_.make(bestParameters()), config_.eval.episodes,
+void Learner::evaluate(EnvPool& pool, const RecordSink& sink) {
+  const EpisodeValues run = runEpisodes(pool, *shape_.make(bestParameters()), config_.eval.episodes,
                                         config_.eval.episode_steps, eval_rng_);
   eval_steps_ += run.env_steps;
   const double mean = run.mean();

@@ -2,15 +2,20 @@
 // name from learn/method.hpp) against an Env, and owns for every method at once the budget, the
 // evaluation protocol, the records, fault counts and checkpoints.
 //
-// One iteration: algorithm.ask(learner stream) names the episodes to run; each runs with a reset
-// seed drawn from the learner stream and actions from the same stream (learn/rollout.hpp: a
-// faulted episode is worth 0), is charged to the budget, and algorithm.tell() gets them back.
+// One iteration: algorithm.ask(learner stream) names the episodes to run; then, for each episode
+// in order, its reset seed and its action seed are drawn from the learner stream (the layout of
+// learn/rollout.hpp), before any of them runs; the episodes run (at once on a parallel EnvPool;
+// one at a time, in order, when a request has an after_step hook: SGA), each on its own action
+// stream (a faulted episode is worth 0), are charged to the budget in request order, and
+// algorithm.tell() gets them back in request order. So a run is bit-identical for every number
+// of threads.
 //
 // Evaluation: at env step 0 and whenever the charged env steps cross a multiple of
 // EvalConfig::every, the algorithm's current best policy (best by its own value estimate) runs
 // EvalConfig::episodes episodes of EvalConfig::episode_steps steps. Those steps are counted in
 // Record::eval_env_steps, never charged to the budget, and draw from a separate random stream
-// (seeded from the user seed), so evaluating does not change what the learner does.
+// (seeded from the user seed), so evaluating does not change what the learner does. Evaluation
+// episodes follow the same layout (learn::runEpisodes) and run at once on a parallel pool.
 // The budget is a hard cap. Iterations (a generation, an episode) are never cut, and one runs
 // only when its steps fit in what is left of the budget (nextIterationSteps(), an upper bound:
 // an episode that faults ends early): a run ends at the last iteration that fits, at most one
@@ -24,7 +29,9 @@
 // starts with Env::reset(seed drawn from the learner stream).
 //
 // Threads: a learner owns all its mutable state; run many learners in parallel threads, each
-// with its own Env.
+// with its own Env or EnvPool. Within one run, run(EnvPool&) runs a generation's episodes and
+// the evaluation episodes on the pool's threads (learn/env_pool.hpp), with the same results as
+// run(Env&).
 #pragma once
 
 #include <cstdint>
@@ -40,6 +47,7 @@
 #include "crawler/env/env.hpp"
 #include "crawler/learn/algorithm.hpp"
 #include "crawler/learn/checkpoint.hpp"
+#include "crawler/learn/env_pool.hpp"
 #include "crawler/learn/method.hpp"
 #include "crawler/learn/settings.hpp"
 #include "crawler/policy/policy.hpp"
@@ -130,6 +138,9 @@ class Learner {
   // no iteration was done yet and the first does not fit in the budget.
   bool run(env::Env& env, std::uint64_t budget, const RecordSink& sink = {},
            std::uint64_t max_iterations = std::numeric_limits<std::uint64_t>::max());
+  // The same on a pool of Envs: the same records and state bit for bit, episodes at once.
+  bool run(EnvPool& pool, std::uint64_t budget, const RecordSink& sink = {},
+           std::uint64_t max_iterations = std::numeric_limits<std::uint64_t>::max());
 
   std::uint64_t envSteps() const { return env_steps_; }
   // The most env steps the next iteration will charge (GA: N M for the initial population, then
@@ -172,13 +183,13 @@ class Learner {
   static std::unique_ptr<Learner> deserialize(const std::string& bytes, const std::string& source);
 
  private:
-  void iterate(env::Env& env);
-  void evaluate(env::Env& env, const RecordSink& sink);
+  void iterate(EnvPool& pool);
+  void evaluate(EnvPool& pool, const RecordSink& sink);
 
   LearnerConfig config_;
   policy::PolicyShape shape_;
   std::uint64_t seed_;
-  core::Rng rng_;       // the learner stream: the algorithm's draws, reset seeds, actions
+  core::Rng rng_;       // the learner stream: the algorithm's draws, episode seeds
   core::Rng eval_rng_;  // evaluation stream
   std::unique_ptr<Algorithm> algorithm_;
   std::uint64_t env_steps_ = 0, eval_steps_ = 0, iterations_ = 0, next_eval_ = 0;

@@ -2,6 +2,7 @@
 
 #include "crawler/core/stats.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -77,17 +78,47 @@ double EpisodeValues::mean() const {
   return core::mean(values);
 }
 
-EpisodeValues runEpisodes(env::Env& env, const policy::Policy& policy, int episodes, int steps,
+EpisodeSeeds drawEpisodeSeeds(core::Rng& rng) {
+  EpisodeSeeds s;
+  s.reset = rng();
+  s.actions = rng();
+  return s;
+}
+
+std::vector<EpisodeSeeds> drawEpisodeSeeds(core::Rng& rng, int episodes) {
+  std::vector<EpisodeSeeds> seeds;
+  seeds.reserve(static_cast<std::size_t>(std::max(episodes, 0)));
+  for (int k = 0; k < episodes; ++k) seeds.push_back(drawEpisodeSeeds(rng));
+  return seeds;
+}
+
+EpisodeValues runEpisodes(EnvPool& pool, const policy::Policy& policy, int episodes, int steps,
                           core::Rng& rng, Actions actions) {
+  const std::vector<EpisodeSeeds> seeds = drawEpisodeSeeds(rng, episodes);
+  struct One {
+    double value = 0.0;
+    int length = 0;
+    bool faulted = false;
+  };
+  std::vector<One> runs(seeds.size());
+  pool.forEach(seeds.size(), [&](env::Env& env, std::size_t k) {
+    core::Rng action_rng(seeds[k].actions);
+    const core::Episode ep = runEpisode(env, policy, steps, seeds[k].reset, action_rng, actions);
+    runs[k] = {ep.meanReward(), ep.length(), ep.faulted};
+  });
   EpisodeValues out;
-  for (int k = 0; k < episodes; ++k) {
-    const std::uint64_t reset_seed = rng();
-    const core::Episode ep = runEpisode(env, policy, steps, reset_seed, rng, actions);
-    out.values.push_back(ep.meanReward());
-    out.env_steps += static_cast<std::uint64_t>(ep.length());
-    out.faulted += ep.faulted ? 1 : 0;
+  for (const One& r : runs) {
+    out.values.push_back(r.value);
+    out.env_steps += static_cast<std::uint64_t>(r.length);
+    out.faulted += r.faulted ? 1 : 0;
   }
   return out;
+}
+
+EpisodeValues runEpisodes(env::Env& env, const policy::Policy& policy, int episodes, int steps,
+                          core::Rng& rng, Actions actions) {
+  EnvPool serial(env);
+  return runEpisodes(serial, policy, episodes, steps, rng, actions);
 }
 
 }  // namespace crawler::learn

@@ -1,4 +1,12 @@
 // Rollout: one episode of a policy in an Env, recorded as an Episode.
+//
+// The stream layout, one for every learner, evaluation and command: a caller that runs K
+// episodes from one engine `rng` first draws, for each episode k = 0..K-1 in order, its reset
+// seed rng() and then its action seed rng() (drawEpisodeSeeds), before any episode runs; episode
+// k then resets with its reset seed and samples its actions from its own core::Rng(action seed).
+// So the episodes are independent of one another and of the order they run in: they can run at
+// once (learn/env_pool.hpp), and `rng` ends in the same state whatever ran. (Mean actions draw
+// nothing from the action stream; the action seed is drawn all the same.)
 #pragma once
 
 #include <cstdint>
@@ -7,11 +15,22 @@
 #include "crawler/core/episode.hpp"
 #include "crawler/env/env.hpp"
 #include "crawler/learn/algorithm.hpp"
+#include "crawler/learn/env_pool.hpp"
 #include "crawler/policy/policy.hpp"
 
 namespace crawler::learn {
 
 enum class Actions { Sampled, Mean };  // drawn from the policy, or its mean (rng unused)
+
+// One episode's seeds (the layout above).
+struct EpisodeSeeds {
+  std::uint64_t reset = 0;    // Env::reset(reset)
+  std::uint64_t actions = 0;  // its actions are drawn from core::Rng(actions)
+};
+// reset = rng(), then actions = rng().
+EpisodeSeeds drawEpisodeSeeds(core::Rng& rng);
+// The seeds of `episodes` episodes, drawn in order.
+std::vector<EpisodeSeeds> drawEpisodeSeeds(core::Rng& rng, int episodes);
 
 // Resets `env` with `reset_seed` and takes up to `steps` decisions, actions drawn from `rng`
 // (or the mean action). A Fault ends the episode early: the faulting step is kept (its action
@@ -28,15 +47,19 @@ core::Episode runEpisode(env::Env& env, const policy::Policy& policy, int steps,
 core::Episode runRequest(env::Env& env, const policy::PolicyShape& shape,
                          const EpisodeRequest& request, std::uint64_t reset_seed, core::Rng& rng);
 
-// `episodes` episodes of one policy, the evaluation protocol of every learner and command: per
-// episode a reset seed rng(), then its actions from the same rng.
+// `episodes` episodes of one policy, the evaluation protocol of every learner and command: the
+// seeds of every episode drawn from `rng` first (the layout above), then the episodes run, on
+// the pool's Envs at once when it is parallel; the values come back in episode order, so the
+// result is the same for every pool.
 struct EpisodeValues {
   std::vector<double> values;   // Episode::meanReward of each episode
   std::uint64_t env_steps = 0;  // decisions taken in all
   int faulted = 0;              // episodes ended by a Fault
   double mean() const;          // of values (NaN when empty)
 };
-EpisodeValues runEpisodes(env::Env& env, const policy::Policy& policy, int episodes, int steps,
+EpisodeValues runEpisodes(EnvPool& pool, const policy::Policy& policy, int episodes, int steps,
                           core::Rng& rng, Actions actions = Actions::Sampled);
+EpisodeValues runEpisodes(env::Env& env, const policy::Policy& policy, int episodes, int steps,
+                          core::Rng& rng, Actions actions = Actions::Sampled);  // serial
 
 }  // namespace crawler::learn

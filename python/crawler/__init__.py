@@ -148,17 +148,19 @@ class Renderer:
 
 
 def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=1000,
-          eval_episodes=10, eval_steps=20, env_config=None, **settings):
+          eval_episodes=10, eval_steps=20, env_config=None, threads=1, **settings):
     """Runs `crawler train`'s learner (a method of METHODS) for `steps` charged env steps on
     `urdf` (or the analytic toy task with toy=True). The method's settings are keyword
     arguments by name, as `crawler train`'s flags (population=30, episode_steps=20,
     sga_rate=0.01, ...; method_settings(method) lists them with their defaults); a setting the
     method does not have is a ValueError. Returns a TrainResult: .curve (dict of numpy arrays:
     env_steps, eval_mean, eval_std, ...), .best_parameters, .policy (a Policy), .best_value,
-    .save_policy(path) (policy.json as `crawler train`)."""
+    .save_policy(path) (policy.json as `crawler train`). `threads` runs the episodes of a
+    generation and of an evaluation at once (`crawler train --threads`): the same result for
+    every value."""
     return _crawler._train(method, int(steps), int(seed), "" if urdf is None else str(urdf),
                            bool(toy), dict(settings), int(eval_every), eval_episodes,
-                           eval_steps, dict(env_config or {}))
+                           eval_steps, dict(env_config or {}), int(threads))
 
 
 def method_settings(method):

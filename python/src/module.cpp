@@ -252,8 +252,10 @@ py::dict curveOf(const learn::Learner& l) {
 std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t steps,
                                    std::uint64_t seed, const std::string& urdf, bool toy,
                                    const py::dict& settings, std::uint64_t eval_every,
-                                   int eval_episodes, int eval_steps, const py::dict& env_config) {
+                                   int eval_episodes, int eval_steps, const py::dict& env_config,
+                                   int threads) {
   if (steps < 1) throw py::value_error("train: steps must be >= 1");
+  if (threads < 1 || threads > 1024) throw py::value_error("train: threads must be in [1, 1024]");
   if (toy == !urdf.empty())
     throw py::value_error(toy ? "train: toy=True and urdf exclude each other"
                               : "train: give urdf=PATH (or toy=True)");
@@ -277,13 +279,14 @@ std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t step
   } catch (const std::invalid_argument& e) {
     throw py::value_error(e.what());
   }
-  std::unique_ptr<env::Env> e;
-  if (toy) {
-    e = std::make_unique<env::ToyCrawlerEnv>();
-  } else {
+  // one env per worker thread, all of one kind (the model is shared, read-only)
+  env::EnvFactory makeEnv = [] { return std::make_unique<env::ToyCrawlerEnv>(); };
+  if (!toy) {
     const env::CrawlerEnvConfig ec = envConfig(env_config);
-    e = std::make_unique<env::CrawlerEnv>(loadModel(urdf), ec);
+    makeEnv = [model = loadModel(urdf), ec] { return std::make_unique<env::CrawlerEnv>(model, ec); };
   }
+  const std::unique_ptr<env::Env> e = makeEnv();
+  learn::EnvPool pool(*e, makeEnv, threads);
   const policy::PolicyShape shape{e->spaces().observation.size(), e->spaces().action.size()};
   auto result = std::make_shared<TrainResult>();
   result->learner = learn::makeLearner(c, shape, seed);
@@ -292,7 +295,7 @@ std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t step
   result->env_description = e->describe();
   {
     py::gil_scoped_release release;
-    result->learner->run(*e, steps);
+    result->learner->run(pool, steps);
   }
   return result;
 }
@@ -440,7 +443,7 @@ PYBIND11_MODULE(_crawler, m) {
            }, py::arg("path"), "policy.json exactly as `crawler train` writes it");
   m.def("_train", &train, py::arg("method"), py::arg("steps"), py::arg("seed"), py::arg("urdf"),
         py::arg("toy"), py::arg("settings"), py::arg("eval_every"), py::arg("eval_episodes"),
-        py::arg("eval_steps"), py::arg("env_config"));
+        py::arg("eval_steps"), py::arg("env_config"), py::arg("threads"));
   m.def("_methods", [] { return learn::methodNames(); }, "the learning methods' names");
   m.def(
       "_method_settings",

@@ -108,6 +108,23 @@ TEST(Checkpoint, CorruptTruncatedAndForeignFilesAreClearErrors) {
   expectErrorNamingFile(testing::tempPath("does_not_exist.ckpt"), "cannot open");
 }
 
+// A checkpoint of an older format (version 4: its episodes drew their seeds as they ran) would
+// resume with other semantics: refused, saying so, not continued differently.
+TEST(Checkpoint, AnOlderVersionIsRefusedSayingWhy) {
+  const std::string path = testing::tempPath("old_version.ckpt");
+  writeCheckpointFile(path, std::string(100, 'x'));
+  std::string bytes = readAll(path);
+  ASSERT_EQ(std::uint8_t(bytes[8]), kCheckpointVersion);
+  bytes[8] = char(kCheckpointVersion - 1);
+  writeAll(path, bytes);
+  expectErrorNamingFile(path, "version " + std::to_string(kCheckpointVersion - 1) +
+                                  " was written by an older program");
+  expectErrorNamingFile(path, "start the run again");
+  bytes[8] = char(kCheckpointVersion + 1);
+  writeAll(path, bytes);
+  expectErrorNamingFile(path, "this program reads version " + std::to_string(kCheckpointVersion));
+}
+
 TEST(Checkpoint, ReaderRejectsOversizedLengths) {
   BinaryWriter w;
   w.u64(std::uint64_t(1) << 40);  // a vector "length" far beyond the payload

@@ -40,5 +40,30 @@ TEST(CrawlerIntegration, ShortGaIsRunBeatsRandomSearchWithTheSameBudget) {
   EXPECT_GT(final_best, random_best) << "random search " << random_best << ", GA-IS " << final_best;
 }
 
+// Every method on the Bullet crawler, its episodes on 1 and on 2 threads: the same run bit for
+// bit (every CrawlerEnv of the pool built from the one shared model).
+TEST(CrawlerIntegration, EveryMethodIsBitIdenticalOnOneAndTwoThreads) {
+  auto model = std::make_shared<const robot::RobotModel>(
+      robot::loadUrdfFile(std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler.urdf"));
+  const env::EnvFactory make = [model] { return std::make_unique<env::CrawlerEnv>(model); };
+  for (const std::string& method : methodNames()) {
+    LearnerConfig c(method);
+    c.eval.every = 400;
+    c.eval.episodes = 4;
+    const std::uint64_t budget = 800;
+    env::CrawlerEnv e1(model), e2(model);
+    const policy::PolicyShape shape{e1.spaces().observation.size(), e1.spaces().action.size()};
+    Learner serial(c, shape, 3), parallel(c, shape, 3);
+    serial.run(e1, budget);
+    EnvPool pool(e2, make, 2);
+    parallel.run(pool, budget);
+    ASSERT_EQ(serial.records().size(), parallel.records().size()) << method;
+    for (std::size_t i = 0; i < serial.records().size(); ++i)
+      EXPECT_TRUE(serial.records()[i] == parallel.records()[i]) << method << " record " << i;
+    EXPECT_EQ(serial.bestParameters(), parallel.bestParameters()) << method;
+    EXPECT_GT(serial.iterations(), 1u) << method;
+  }
+}
+
 }  // namespace
 }  // namespace crawler::learn

@@ -78,6 +78,47 @@ TEST_P(AllMethods, ResumedRunEqualsUninterruptedRun) {
   EXPECT_EQ(whole->bestParameters(), resumed->bestParameters());
 }
 
+// A run on a pool of threads is the serial run, bit for bit (seeds drawn before the parallel
+// region, episodes written back and charged in request order), and a run checkpointed on one
+// thread count resumes exactly on another.
+TEST_P(AllMethods, ThreadsChangeNothing) {
+  const LearnerConfig c = toyConfig(GetParam());
+  const std::uint64_t budget = budgetFor(GetParam());
+  env::ToyCrawlerEnv e1;
+  auto serial = makeLearner(c, kToy, 9);
+  serial->run(e1, budget);
+  auto toyFactory = [] { return std::make_unique<env::ToyCrawlerEnv>(); };
+  for (int threads : {2, 3}) {
+    env::ToyCrawlerEnv e2;
+    EnvPool pool(e2, toyFactory, threads);
+    auto parallel = makeLearner(c, kToy, 9);
+    parallel->run(pool, budget);
+    ASSERT_EQ(serial->records().size(), parallel->records().size()) << threads;
+    for (std::size_t i = 0; i < serial->records().size(); ++i)
+      EXPECT_TRUE(serial->records()[i] == parallel->records()[i]) << "record " << i;
+    EXPECT_EQ(serial->bestParameters(), parallel->bestParameters());
+    EXPECT_EQ(serial->envSteps(), parallel->envSteps());
+    EXPECT_EQ(serial->episodes(), parallel->episodes());
+    if (GetParam() != "cmaes") {
+      EXPECT_EQ(serial->serialize(), parallel->serialize());
+    }
+  }
+  // interrupted with 2 threads, resumed with 1: the serial run
+  env::ToyCrawlerEnv e3;
+  EnvPool pool(e3, toyFactory, 2);
+  auto first = makeLearner(c, kToy, 9);
+  EXPECT_FALSE(first->run(pool, budget, {}, 3));
+  const std::string path = testing::tempPath(GetParam() + "_threads.ckpt");
+  first->save(path);
+  auto resumed = Learner::load(path);
+  env::ToyCrawlerEnv e4;
+  EXPECT_TRUE(resumed->run(e4, budget));
+  ASSERT_EQ(serial->records().size(), resumed->records().size());
+  for (std::size_t i = 0; i < serial->records().size(); ++i)
+    EXPECT_TRUE(serial->records()[i] == resumed->records()[i]) << "record " << i;
+  EXPECT_EQ(serial->bestParameters(), resumed->bestParameters());
+}
+
 TEST_P(AllMethods, EvaluationStepsAreNotCharged) {
   LearnerConfig c = toyConfig(GetParam());
   env::ToyCrawlerEnv e;

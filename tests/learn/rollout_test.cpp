@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <thread>
+
 #include "crawler/env/toy_env.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 
@@ -56,6 +59,74 @@ TEST(Rollout, ShapeMismatchIsAnError) {
   const policy::SigmoidGaussianPolicy p({3, 2}, Eigen::VectorXd::Zero(14));
   core::Rng rng(5);
   EXPECT_THROW(runEpisode(e, p, 5, 1, rng), std::invalid_argument);
+}
+
+// The stream layout of rollout.hpp, spelt out: every episode's reset seed and action seed first,
+// in order, then each episode on its own action stream.
+TEST(Rollout, RunEpisodesDrawsEverySeedFirstThenEachEpisodeOnItsOwnStream) {
+  env::ToyCrawlerEnv e;
+  Eigen::VectorXd theta(10);
+  for (Eigen::Index i = 0; i < theta.size(); ++i) theta(i) = 0.3 * double(i) - 1.0;
+  const policy::SigmoidGaussianPolicy p({2, 2}, theta);
+  core::Rng rng(11);
+  const EpisodeValues v = runEpisodes(e, p, 4, 7, rng);
+
+  core::Rng expect(11);
+  std::uint64_t seeds[4][2];
+  for (auto& s : seeds) {
+    s[0] = expect();
+    s[1] = expect();
+  }
+  ASSERT_EQ(v.values.size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    core::Rng actions(seeds[k][1]);
+    EXPECT_EQ(v.values[std::size_t(k)], runEpisode(e, p, 7, seeds[k][0], actions).meanReward());
+  }
+  EXPECT_EQ(rng(), expect()) << "the caller's stream moves by two draws per episode";
+  EXPECT_EQ(v.env_steps, 28u);
+}
+
+// A pool of any size gives the values of the serial loop, in episode order.
+TEST(Rollout, EnvPoolsOfEveryThreadCountGiveTheSameValues) {
+  const policy::SigmoidGaussianPolicy p({2, 2}, Eigen::VectorXd::LinSpaced(10, -2.0, 2.0));
+  env::ToyCrawlerEnv serial_env;
+  core::Rng r0(5);
+  const EpisodeValues serial = runEpisodes(serial_env, p, 23, 20, r0);
+  const std::uint64_t after = r0();
+  for (int threads : {1, 2, 3, 8}) {
+    env::ToyCrawlerEnv first;
+    std::atomic<int> made{0};
+    EnvPool pool(
+        first,
+        [&] {
+          ++made;
+          return std::make_unique<env::ToyCrawlerEnv>();
+        },
+        threads);
+    EXPECT_EQ(pool.parallel(), threads > 1);
+    core::Rng r(5);
+    const EpisodeValues v = runEpisodes(pool, p, 23, 20, r);
+    EXPECT_EQ(v.values, serial.values) << threads << " threads";
+    EXPECT_EQ(v.env_steps, serial.env_steps);
+    EXPECT_EQ(r(), after);
+    EXPECT_LE(made.load(), std::max(threads - 1, 0)) << "at most one env per worker";
+  }
+}
+
+TEST(Rollout, EnvPoolRethrowsAJobsException) {
+  env::ToyCrawlerEnv first;
+  EnvPool pool(
+      first, [] { return std::make_unique<env::ToyCrawlerEnv>(); }, 2);
+  EXPECT_THROW(pool.forEach(10,
+                            [](env::Env&, std::size_t i) {
+                              if (i == 7) throw std::runtime_error("job 7");
+                            }),
+               std::runtime_error);
+  // and stays usable
+  std::atomic<int> n{0};
+  pool.forEach(10, [&](env::Env&, std::size_t) { ++n; });
+  EXPECT_EQ(n.load(), 10);
+  EXPECT_THROW(EnvPool(first, {}, -1), std::invalid_argument);
 }
 
 }  // namespace

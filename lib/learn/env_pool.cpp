@@ -1,0 +1,80 @@
+#include "crawler/learn/env_pool.hpp"
+
+#include <stdexcept>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+namespace crawler::learn {
+
+struct EnvPool::Arena {
+  explicit Arena(int threads) : arena(threads) {}
+  tbb::task_arena arena;
+};
+
+EnvPool::EnvPool(env::Env& env) : first_(env) {
+  free_.push_back(&first_);
+}
+
+EnvPool::EnvPool(env::Env& env, env::EnvFactory make, int threads)
+    : first_(env), make_(std::move(make)), threads_(threads) {
+  if (threads < 0) throw std::invalid_argument("EnvPool: threads must be >= 0");
+  parallel_ = make_ && threads != 1;
+  if (!parallel_) threads_ = 1;
+  if (parallel_ && threads_ >= 2) arena_ = std::make_unique<Arena>(threads_);
+  free_.push_back(&first_);
+}
+
+EnvPool::~EnvPool() = default;
+
+env::Env* EnvPool::acquire() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!free_.empty()) {
+      env::Env* e = free_.back();
+      free_.pop_back();
+      return e;
+    }
+  }
+  std::unique_ptr<env::Env> e = make_();  // outside the lock: building a world takes a while
+  if (!e) throw std::runtime_error("EnvPool: the env factory returned no env");
+  env::Env* p = e.get();
+  std::lock_guard<std::mutex> lock(mutex_);
+  made_.push_back(std::move(e));
+  return p;
+}
+
+void EnvPool::release(env::Env* e) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  free_.push_back(e);
+}
+
+void EnvPool::forEach(std::size_t n, const std::function<void(env::Env&, std::size_t)>& job) {
+  if (!parallel_ || n <= 1) {
+    for (std::size_t i = 0; i < n; ++i) job(first_, i);
+    return;
+  }
+  auto body = [&] {
+    tbb::this_task_arena::isolate([&] {
+      tbb::parallel_for(
+          std::size_t{0}, n,
+          [&](std::size_t i) {
+            env::Env* e = acquire();
+            try {
+              job(*e, i);
+            } catch (...) {
+              release(e);
+              throw;
+            }
+            release(e);
+          },
+          tbb::simple_partitioner());
+    });
+  };
+  if (arena_)
+    arena_->arena.execute(body);
+  else
+    body();
+}
+
+}  // namespace crawler::learn
