@@ -47,6 +47,7 @@ void addExperimentCommand(CLI::App& app) {
     std::vector<std::string> methods;
     bool quiet = false;
     bool force = false;
+    bool resume = false;
   };
   auto o = std::make_shared<Options>();
   auto* preset = cmd->add_option("--preset", o->preset, "preset name in assets/experiments/ (figure5, quick, episode-length)");
@@ -72,9 +73,14 @@ void addExperimentCommand(CLI::App& app) {
                   "ceiling, else the gait)")
       ->check(inRange(-1e12, 1e12));
   addForceFlag(*cmd, o->force);
+  cmd->add_flag("--resume", o->resume,
+                "continue the experiment in --out (the same preset and flags, or --config "
+                "OUT/config.json): its finished runs are reused, only the missing ones run")
+      ->configurable(false);  // an action, not a setting
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o, cmd] {
     if (o->preset.empty() && o->config.empty()) throw InputError("give --preset NAME or --config FILE");
+    if (o->resume && o->force) throw InputError("--resume and --force exclude each other");
     const std::string path = o->config.empty() ? presetPath(o->preset) : o->config;
     experiment::ExperimentConfig c = experiment::loadExperimentConfig(path);
     if (o->trials) c.trials = o->trials;
@@ -123,8 +129,8 @@ void addExperimentCommand(CLI::App& app) {
     const auto result = [&] {
       try {
         if (root) {
-          created = prepareOutputFolder(o->out, "experiment", false, false, o->force) !=
-                    OutputFolder::Reused;
+          created = prepareOutputFolder(o->out, "experiment", true, o->resume, o->force) ==
+                    OutputFolder::Created;
           // DIR/options.toml: this command's options (the experiment itself is in
           // DIR/config.json).
           writeOptionsFile(o->out, *cmd);
@@ -134,7 +140,7 @@ void addExperimentCommand(CLI::App& app) {
             [quiet](const std::string& line) {
               if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
             },
-            transport);
+            transport, o->resume);
       } catch (...) {
         // an experiment that failed before any run leaves no folder of its own behind
         std::error_code rm;

@@ -17,6 +17,7 @@
 #include "crawler/env/keyframe_gait.hpp"
 #include "crawler/experiment/plot.hpp"
 #include "crawler/io/settings_json.hpp"
+#include "crawler/learn/checkpoint.hpp"
 #include "crawler/learn/curve.hpp"
 #include "crawler/learn/methods/mgg_ga.hpp"
 #include "crawler/learn/rollout.hpp"
@@ -366,8 +367,162 @@ std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& byte
   return out;
 }
 
+namespace {
+
+// A finished run's folder: curve.csv, then run.bin (the run bit for bit, in a checkpoint
+// container: magic, version, checksum) written last, each atomically. So a folder holding a
+// readable run.bin is complete; anything else is a run to do again.
+constexpr const char* kRunFile = "run.bin";
+constexpr const char* kFigure6File = "figure6.bin";  // Figure 6's data, in the output folder
+
+fs::path runFolder(const fs::path& out, const std::string& method, int trial) {
+  return out / method / ("trial_" + std::to_string(trial));
+}
+
+void writeRunFolder(const fs::path& out, const RunResult& run) {
+  const fs::path dir = runFolder(out, run.method, run.trial);
+  fs::create_directories(dir);
+  learn::writeCurveCsvFile((dir / "curve.csv").string(), run.records);
+  learn::writeCheckpointFile((dir / kRunFile).string(), serializeRuns({{0, run}}));
+}
+
+// The run in `dir` when it is complete and is the one expected; else why not (one line naming
+// the file), and nullopt.
+std::optional<RunResult> readRunFolder(const fs::path& dir, const std::string& method, int trial,
+                                       std::uint64_t seed, std::string& why) {
+  const fs::path file = dir / kRunFile;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) {
+    if (fs::exists(dir, ec)) why = file.string() + ": missing (the run did not finish)";
+    return std::nullopt;
+  }
+  try {
+    auto runs = parseRuns(learn::readCheckpointFile(file.string()), file.string());
+    if (runs.size() != 1 || runs[0].second.records.empty()) {
+      why = file.string() + ": holds no finished run";
+      return std::nullopt;
+    }
+    RunResult& r = runs[0].second;
+    if (r.method != method || r.trial != trial || r.seed != seed) {
+      why = file.string() + ": holds " + r.method + " trial " + std::to_string(r.trial) +
+            " (seed " + std::to_string(r.seed) + "), not this experiment's " + method +
+            " trial " + std::to_string(trial) + " (seed " + std::to_string(seed) + ")";
+      return std::nullopt;
+    }
+    return std::move(r);
+  } catch (const std::exception& e) {
+    why = e.what();
+    return std::nullopt;
+  }
+}
+
+std::string serializeFigure6(const Figure6Data& f) {
+  learn::BinaryWriter w;
+  w.str("crawler-figure6-1");
+  w.u64(f.generation);
+  w.u64(f.env_steps);
+  w.u64(f.children.size());
+  for (const Figure6Child& c : f.children)
+    for (double v : {c.is_value, c.ess, c.real_mean, c.real_std, c.real_min, c.real_max}) w.f64(v);
+  return w.bytes();
+}
+
+std::optional<Figure6Data> readFigure6(const fs::path& file, std::string& why) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return std::nullopt;
+  try {
+    const std::string bytes = learn::readCheckpointFile(file.string());
+    learn::BinaryReader rd(bytes, file.string());
+    if (rd.str() != "crawler-figure6-1") rd.fail("not Figure 6's data");
+    Figure6Data f;
+    f.generation = rd.u64();
+    f.env_steps = rd.u64();
+    const std::uint64_t n = rd.u64();
+    if (n > bytes.size()) rd.fail("child count larger than the file");
+    for (std::uint64_t k = 0; k < n; ++k) {
+      Figure6Child c;
+      for (double* v : {&c.is_value, &c.ess, &c.real_mean, &c.real_std, &c.real_min, &c.real_max})
+        *v = rd.f64();
+      f.children.push_back(c);
+    }
+    if (!rd.atEnd()) rd.fail("trailing bytes");
+    return f;
+  } catch (const std::exception& e) {
+    why = e.what();
+    return std::nullopt;
+  }
+}
+
+// The effective experiment, in the config-file format: `crawler experiment --config
+// DIR/config.json` repeats it (paths made absolute, so they resolve from any folder).
+json effectiveConfig(const ExperimentConfig& config) {
+  json cfg;
+  auto absolute = [](const std::string& p) {
+    return p.empty() ? p : fs::absolute(p).lexically_normal().string();
+  };
+  cfg["description"] = "effective configuration of " + config.name;
+  cfg["urdf"] = absolute(config.urdf);
+  cfg["gait"] = absolute(config.gait);
+  cfg["ceiling"] = absolute(config.ceiling);
+  cfg["trials"] = config.trials;
+  cfg["steps"] = config.steps;
+  cfg["seed"] = config.seed;
+  cfg["eval"] = {{"every", config.eval.every},
+                 {"episodes", config.eval.episodes},
+                 {"episode_steps", config.eval.episode_steps}};
+  cfg["threshold"] = config.threshold ? json(*config.threshold) : json(nullptr);
+  cfg["threshold_fraction"] = config.threshold_fraction;
+  cfg["random_policies"] = config.random_policies;
+  cfg["figure6"] = {{"enabled", config.figure6.enabled},
+                    {"steps", config.figure6.steps},
+                    {"episodes", config.figure6.episodes}};
+  const env::CrawlerEnvConfig& ec = config.env;
+  cfg["env"] = io::fieldsToJson(ec);
+  json mj = json::object();
+  for (const auto& m : config.methods) mj[m.name] = io::methodToJson(m.config);
+  cfg["methods"] = mj;
+  return cfg;
+}
+
+// --resume: the folder's config.json must be this experiment's (its description aside: a
+// preset and `--config DIR/config.json` are the same experiment).
+void checkResumable(const fs::path& out, const json& now) {
+  const fs::path file = out / "config.json";
+  json then;
+  try {
+    std::ifstream in(file);
+    if (!in) throw std::invalid_argument("missing: " + out.string() + " holds no experiment to resume");
+    then = json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(file.string() + ": unreadable: " + std::string(e.what()));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file.string() + ": " + e.what());
+  }
+  json a = then, b = now;
+  a.erase("description");
+  b.erase("description");
+  if (a == b) return;
+  const json patch = json::diff(a, b);
+  std::string where = patch.empty() ? std::string("?") : patch[0].value("path", std::string("?"));
+  std::string was = "-", is = "-";
+  try {
+    was = a.at(json::json_pointer(where)).dump();
+  } catch (const json::exception&) {
+  }
+  try {
+    is = b.at(json::json_pointer(where)).dump();
+  } catch (const json::exception&) {
+  }
+  throw std::invalid_argument(file.string() + ": the experiment was started with another "
+                              "configuration (" + where + ": " + was + " there, " + is +
+                              " now): resume it with the flags it was started with, or with "
+                              "--config " + file.string());
+}
+
+}  // namespace
+
 ExperimentResult runExperiment(const ExperimentConfig& config, const std::string& out, int jobs,
-                               const Progress& progress, Transport* transport) {
+                               const Progress& progress, Transport* transport, bool resume) {
   config.validate();
   if (jobs < 1) throw std::invalid_argument("jobs must be >= 1");
   const int rank = transport ? transport->rank() : 0;
@@ -386,9 +541,13 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   result.ranks = ranks;
   result.worker = rank > 0;
   tbb::task_arena arena(jobs);  // every parallel loop below, nested ones included, runs here
+  const json cfg = effectiveConfig(config);
   if (rank == 0) {
     fs::create_directories(out);
+    if (resume) checkResumable(out, cfg);
     arena.execute([&] { result.reference = measureReference(config, model); });
+    // at the start, so that an interrupted experiment says what it was (--resume checks it)
+    if (!resume) writeFileAtomic(fs::path(out) / "config.json", cfg.dump(2) + "\n");
   }
   if (config.threshold) {
     result.threshold = *config.threshold;
@@ -431,9 +590,42 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
                    [&](const Task& a, const Task& b) { return cost(a) > cost(b); });
   result.runs.resize(tasks.size());
   std::size_t done = 0;
-  // this process's share: the Figure-6 run on rank 0, the runs round-robin over the ranks
+  // --resume: rank 0 reads what the folder holds; a finished run is taken as it is (every run
+  // is a function of its seed), a missing or unreadable one is run again
+  std::string finished(tasks.size(), '0');  // '1': already in the output folder
+  if (resume && rank == 0) {
+    std::size_t reused = 0;
+    for (std::size_t t = 0; t < tasks.size(); ++t) {
+      std::string why;
+      if (!tasks[t].method) {
+        if (auto f = readFigure6(fs::path(out) / kFigure6File, why)) {
+          result.figure6 = std::move(*f);
+          finished[t] = '1';
+        }
+      } else {
+        const std::uint64_t seed =
+            core::mixSeed(config.seed, static_cast<std::uint64_t>(tasks[t].trial));
+        if (auto r = readRunFolder(runFolder(out, tasks[t].method->name, tasks[t].trial),
+                                   tasks[t].method->name, tasks[t].trial, seed, why)) {
+          result.runs[t] = std::move(*r);
+          finished[t] = '1';
+        }
+      }
+      if (finished[t] == '1') ++reused;
+      if (!why.empty()) say(why + ": running it again");
+    }
+    say("resume: " + std::to_string(reused) + " of " + std::to_string(tasks.size()) +
+        " runs already in " + out + ", running " + std::to_string(tasks.size() - reused));
+  }
+  if (resume && transport) finished = transport->broadcastFromRoot(finished);
+  if (finished.size() != tasks.size())
+    throw std::runtime_error("the task list of rank 0 differs from this rank's");
+  for (std::size_t t = 0; t < tasks.size(); ++t) done += finished[t] == '1';
+  // this process's share of what is left: the Figure-6 run on rank 0, the runs round-robin over
+  // the ranks
   std::vector<std::size_t> mine;
   for (std::size_t t = 0, k = 0; t < tasks.size(); ++t) {
+    if (finished[t] == '1') continue;
     if (!tasks[t].method) {
       if (rank == 0) mine.push_back(t);
       continue;
@@ -450,6 +642,8 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           const auto t0 = Clock::now();
           if (!task.method) {
             Figure6Data f = runFigure6(config, *fig6, model);
+            learn::writeCheckpointFile((fs::path(out) / kFigure6File).string(),
+                                       serializeFigure6(f));
             std::lock_guard<std::mutex> lock(mutex);
             result.figure6 = std::move(f);
             ++done;
@@ -473,6 +667,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           learner->run(pool, config.steps);
           run.records = learner->records();
           run.wall_seconds = seconds(t0);
+          if (rank == 0) writeRunFolder(out, run);  // at once: --resume reuses it
           std::lock_guard<std::mutex> lock(mutex);
           ++done;
           if (progress)
@@ -498,14 +693,9 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           run.method != tasks[t].method->name || run.trial != tasks[t].trial)
         throw std::runtime_error(source + ": a run this rank was not given");
       result.runs[t] = std::move(run);
+      writeRunFolder(out, result.runs[t]);
     }
     say("received the runs of rank " + std::to_string(r));
-  }
-  for (const RunResult& run : result.runs) {
-    if (run.method.empty()) continue;
-    const fs::path dir = fs::path(out) / run.method / ("trial_" + std::to_string(run.trial));
-    fs::create_directories(dir);
-    learn::writeCurveCsvFile((dir / "curve.csv").string(), run.records);
   }
   result.runs.erase(std::remove_if(result.runs.begin(), result.runs.end(),
                                    [](const RunResult& r) { return r.method.empty(); }),
@@ -632,31 +822,6 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
                     {"ranks", ranks},
                     {"hardware_threads", std::thread::hardware_concurrency()},
                     {"methods", timing_methods}};
-  // The effective experiment, in the config-file format: `crawler experiment --config
-  // DIR/config.json` repeats it (paths made absolute, so they resolve from any folder).
-  json cfg;
-  auto absolute = [](const std::string& p) {
-    return p.empty() ? p : fs::absolute(p).lexically_normal().string();
-  };
-  cfg["description"] = "effective configuration of " + config.name;
-  cfg["urdf"] = absolute(config.urdf);
-  cfg["gait"] = absolute(config.gait);
-  cfg["ceiling"] = absolute(config.ceiling);
-  cfg["trials"] = config.trials;
-  cfg["steps"] = config.steps;
-  cfg["seed"] = config.seed;
-  cfg["eval"] = {{"every", config.eval.every}, {"episodes", config.eval.episodes},
-                 {"episode_steps", config.eval.episode_steps}};
-  cfg["threshold"] = config.threshold ? json(*config.threshold) : json(nullptr);
-  cfg["threshold_fraction"] = config.threshold_fraction;
-  cfg["random_policies"] = config.random_policies;
-  cfg["figure6"] = {{"enabled", config.figure6.enabled}, {"steps", config.figure6.steps},
-                    {"episodes", config.figure6.episodes}};
-  const env::CrawlerEnvConfig& ec = config.env;
-  cfg["env"] = io::fieldsToJson(ec);
-  json mj = json::object();
-  for (const auto& m : config.methods) mj[m.name] = io::methodToJson(m.config);
-  cfg["methods"] = mj;
   summary["config"] = cfg;
   writeFileAtomic(fs::path(out) / "summary.json", summary.dump(2) + "\n");
   writeFileAtomic(fs::path(out) / "timing.json", timing.dump(2) + "\n");

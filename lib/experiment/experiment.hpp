@@ -2,9 +2,11 @@
 // steps-to-threshold and speedup summarised, the paper's Figures 5 and 6 reproduced.
 //
 // A method is a named preset of `crawler train` options (e.g. naive-ga-1 = the naive GA with
-// M = 20, naive-ga-2 = with M = 600). Every run is independent: its own CrawlerEnv built from
+// M = 20, naive-ga-2 = with M = 600). Every run is independent: its own CrawlerEnvs built from
 // the one shared immutable RobotModel, its own learner and seed, so results do not depend on
-// the number of jobs. Reference lines: a random policy (parameters from the learners' initial
+// the number of jobs. The runs and, nested in them, the episodes of each generation and
+// evaluation (learn::EnvPool in the caller's arena) share one TBB arena of `jobs` threads, so
+// one long generation (naive-GA-2's first: N episodes of 600 steps) does not hold up the end. Reference lines: a random policy (parameters from the learners' initial
 // distribution), the hand-made keyframe gait and, when configured, the class ceiling (the best
 // policy of the paper's class found by `crawler search --space policy`), measured on the
 // evaluation protocol.
@@ -146,14 +148,27 @@ class Transport {
   virtual int size() const = 0;
   virtual void sendToRoot(const std::string& bytes) = 0;  // rank > 0, once
   virtual std::string receiveFrom(int rank) = 0;         // rank 0, once per rank > 0
+  // Every rank calls it at the same point (--resume: which runs are already done); returns
+  // rank 0's `bytes` on every rank.
+  virtual std::string broadcastFromRoot(const std::string& bytes) = 0;
 };
 
 // Runs everything with `jobs` worker threads (per process, with a Transport) and writes into
 // `out`: <method>/trial_<k>/curve.csv, curves.csv, summary.json, figure6.csv, config.json,
 // timing.json (wall times, jobs, ranks: all that differs between two runs of one experiment),
 // figure5.png and figure6.png (when gnuplot is there; otherwise `progress` says so).
+//
+// config.json is written before the first run, and each run's folder <method>/trial_<k>/ as
+// soon as the run is done (by rank 0): curve.csv, then run.bin last (the run bit for bit,
+// checksummed), each file atomically, so a folder with a readable run.bin is complete (Figure
+// 6's data likewise in figure6.bin). `resume`: `out` must hold this experiment (its config.json,
+// the description aside; else std::invalid_argument naming the file and the first difference);
+// rank 0 takes every complete run from the folder and says, naming the file, which folder is
+// incomplete or corrupt; only the other runs are run (shared among the ranks), and every output
+// is the same bytes as a run from scratch (timing.json aside).
 ExperimentResult runExperiment(const ExperimentConfig& config, const std::string& out, int jobs,
-                               const Progress& progress = {}, Transport* transport = nullptr);
+                               const Progress& progress = {}, Transport* transport = nullptr,
+                               bool resume = false);
 
 // A rank's runs as bytes and back (Transport payloads): task index and RunResult, records bit
 // for bit. parseRuns throws std::runtime_error naming `source` on a malformed payload.

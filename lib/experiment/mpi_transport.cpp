@@ -50,6 +50,16 @@ std::string MpiTransport::receiveFrom(int rank) {
   return bytes;
 }
 
+std::string MpiTransport::broadcastFromRoot(const std::string& bytes) {
+  unsigned long long size = bytes.size();
+  MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  if (size > static_cast<unsigned long long>(INT_MAX))
+    throw std::runtime_error("rank 0: broadcast too large");
+  std::string out = rank_ == 0 ? bytes : std::string(static_cast<std::size_t>(size), '\0');
+  MPI_Bcast(out.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+  return out;
+}
+
 void MpiTransport::abort(int code) {
   MPI_Abort(MPI_COMM_WORLD, code);
   std::_Exit(code);  // MPI_Abort does not return; in case it does

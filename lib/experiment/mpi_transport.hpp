@@ -13,7 +13,7 @@ class MpiTransport : public Transport {
   // True when this process was started by an MPI launcher (mpirun, mpiexec, srun): only then
   // is MPI initialised, so a plain `crawler experiment` never touches MPI.
   static bool launched();
-  MpiTransport();   // MPI_Init
+  MpiTransport();            // MPI_Init
   ~MpiTransport() override;  // MPI_Finalize
   MpiTransport(const MpiTransport&) = delete;
   MpiTransport& operator=(const MpiTransport&) = delete;
@@ -22,6 +22,7 @@ class MpiTransport : public Transport {
   int size() const override { return size_; }
   void sendToRoot(const std::string& bytes) override;
   std::string receiveFrom(int rank) override;
+  std::string broadcastFromRoot(const std::string& bytes) override;
   // Ends every rank (MPI_Abort) with `code`: a rank that fails must not leave the others
   // waiting for it.
   [[noreturn]] void abort(int code);

@@ -59,7 +59,7 @@ TEST(ThresholdRule, TopIsTheClassCeilingWhenThereIsOneElseTheHandGait) {
   r.random_mean = 1.0;
   EXPECT_EQ(derivedThreshold(r, 0.5), std::nullopt);  // no top reference
   r.gait_mean = 5.0;
-  EXPECT_DOUBLE_EQ(*derivedThreshold(r, 0.5), 3.0);   // 1 + 0.5 (5 - 1)
+  EXPECT_DOUBLE_EQ(*derivedThreshold(r, 0.5), 3.0);  // 1 + 0.5 (5 - 1)
   r.ceiling_mean = 9.0;
   EXPECT_DOUBLE_EQ(*r.top(), 9.0);
   EXPECT_DOUBLE_EQ(*derivedThreshold(r, 0.5), 5.0);   // 1 + 0.5 (9 - 1)
@@ -196,16 +196,16 @@ TEST(CeilingPolicy, LoadsExactlyAndErrorsNameTheFile) {
       loadCeilingPolicy(writeTemp("ceiling_ok.json", policyJson(3, 2, 14)), {3, 2}, "robot.urdf");
   ASSERT_EQ(p.parameters().size(), 14);
   EXPECT_EQ(p.parameters()[13], 0.125);
-  expectCeilingError((fs::path(CRAWLER_BINARY_DIR) / "experiment_test_no_such_ceiling.json").string(),
-                     "cannot open");
+  expectCeilingError(
+      (fs::path(CRAWLER_BINARY_DIR) / "experiment_test_no_such_ceiling.json").string(),
+      "cannot open");
   expectCeilingError(writeTemp("ceiling_bad.json", "{ not json"), "not valid JSON");
   // sizes of another robot: the message names both
   expectCeilingError(writeTemp("ceiling_sizes.json", policyJson(4, 2, 18)), "robot.urdf");
   expectCeilingError(writeTemp("ceiling_count.json", policyJson(3, 2, 13)), "13 parameters");
   expectCeilingError(writeTemp("ceiling_format.json", R"({"format": "crawler-policy-9"})"),
                      "format");
-  expectCeilingError(writeTemp("ceiling_nosize.json", R"({"action_size": 2})"),
-                     "observation_size");
+  expectCeilingError(writeTemp("ceiling_nosize.json", R"({"action_size": 2})"), "observation_size");
 }
 
 void expectError(const std::string& text, const std::string& needle) {
@@ -237,8 +237,9 @@ TEST(ExperimentConfig, CeilingResolvesAgainstTheConfigFile) {
       writeTemp("ceiling_config.json", R"({"ceiling": "results/best/policy.json", "methods": )"
                                        R"({"g": {"method": "ga-is"}}})");
   const ExperimentConfig c = loadExperimentConfig(path);
-  EXPECT_EQ(c.ceiling,
-            (fs::path(CRAWLER_BINARY_DIR) / "results/best/policy.json").lexically_normal().string());
+  EXPECT_EQ(
+      c.ceiling,
+      (fs::path(CRAWLER_BINARY_DIR) / "results/best/policy.json").lexically_normal().string());
   expectError(R"({"ceiling": 3, "methods": {"g": {"method": "ga-is"}}})", "ceiling");
 }
 
@@ -330,15 +331,21 @@ class Mailbox {
 
 class ThreadTransport : public Transport {
  public:
-  ThreadTransport(int rank, Mailbox& box) : rank_(rank), box_(box) {}
+  ThreadTransport(int rank, Mailbox& box, Mailbox& broadcast)
+      : rank_(rank), box_(box), broadcast_(broadcast) {}
   int rank() const override { return rank_; }
   int size() const override { return 2; }
   void sendToRoot(const std::string& bytes) override { box_.put(bytes); }
   std::string receiveFrom(int) override { return box_.take(); }
+  std::string broadcastFromRoot(const std::string& bytes) override {
+    if (rank_ == 0) broadcast_.put(bytes);
+    return broadcast_.take();
+  }
 
  private:
   int rank_;
   Mailbox& box_;
+  Mailbox& broadcast_;
 };
 
 TEST(Transport, TwoRanksWriteTheBytesOfOneProcess) {
@@ -349,8 +356,8 @@ TEST(Transport, TwoRanksWriteTheBytesOfOneProcess) {
   const fs::path base = fs::path(CRAWLER_BINARY_DIR) / "experiment_test_transport";
   fs::remove_all(base);
   const ExperimentResult one = runExperiment(c, (base / "one").string(), 1);
-  Mailbox box;
-  ThreadTransport r0(0, box), r1(1, box);
+  Mailbox box, broadcast;
+  ThreadTransport r0(0, box, broadcast), r1(1, box, broadcast);
   ExperimentResult worker;
   std::thread t([&] { worker = runExperiment(c, (base / "rank1").string(), 1, {}, &r1); });
   const ExperimentResult root = runExperiment(c, (base / "two").string(), 1, {}, &r0);
@@ -367,6 +374,99 @@ TEST(Transport, TwoRanksWriteTheBytesOfOneProcess) {
                         "ga-is/trial_0/curve.csv", "naive-ga-1/trial_0/curve.csv"})
     EXPECT_EQ(slurp(base / "two" / f), slurp(base / "one" / f)) << f;
   EXPECT_FALSE(slurp(base / "two" / "summary.json").empty());
+  fs::remove_all(base);
+}
+
+std::string slurpFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// --resume: finished runs are taken from the folder, incomplete and corrupt ones are run again
+// (saying so, naming the file), and the outputs are the bytes of a run from scratch; on one
+// process and on two ranks (rank 0 decides what is missing).
+TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
+  ExperimentConfig c = loadExperimentConfig(kSource + "/assets/experiments/quick.json");
+  c.trials = 2;
+  c.steps = 1200;
+  c.methods.erase(c.methods.begin() + 2, c.methods.end());  // ga-is, naive-ga-1
+  c.figure6.steps = 700;
+  const fs::path base = fs::path(CRAWLER_BINARY_DIR) / "experiment_test_resume";
+  fs::remove_all(base);
+  const ExperimentResult scratch = runExperiment(c, (base / "scratch").string(), 2);
+  for (const char* f : {"ga-is/trial_0/run.bin", "naive-ga-1/trial_1/run.bin", "figure6.bin"})
+    EXPECT_TRUE(fs::exists(base / "scratch" / f)) << f;
+
+  // what a killed experiment leaves: some runs whole, one without its run.bin (killed between
+  // its two files), one corrupt, one never started, no summary
+  auto damaged = [&](const std::string& name) {
+    const fs::path d = base / name;
+    fs::copy(base / "scratch", d, fs::copy_options::recursive);
+    fs::remove(d / "naive-ga-1/trial_0/run.bin");
+    std::string bytes = slurpFile(d / "ga-is/trial_1/run.bin");
+    bytes[bytes.size() / 2] ^= 0x5a;
+    std::ofstream(d / "ga-is/trial_1/run.bin", std::ios::binary) << bytes;
+    fs::remove_all(d / "naive-ga-1/trial_1");
+    for (const char* f : {"summary.json", "curves.csv", "figure6.csv", "timing.json"})
+      fs::remove(d / f);
+    return d;
+  };
+  auto expectSameOutputs = [&](const fs::path& d) {
+    for (const char* f : {"summary.json", "curves.csv", "figure6.csv", "config.json",
+                          "ga-is/trial_0/curve.csv", "ga-is/trial_1/curve.csv",
+                          "naive-ga-1/trial_0/curve.csv", "naive-ga-1/trial_1/curve.csv"})
+      EXPECT_EQ(slurpFile(d / f), slurpFile(base / "scratch" / f)) << d << " " << f;
+    EXPECT_FALSE(slurpFile(d / "summary.json").empty());
+    EXPECT_TRUE(fs::exists(d / "naive-ga-1/trial_1/run.bin"));  // (it holds a wall time)
+  };
+
+  const fs::path one = damaged("one");
+  std::vector<std::string> lines;
+  const ExperimentResult r = runExperiment(
+      c, one.string(), 2, [&](const std::string& l) { lines.push_back(l); }, nullptr, true);
+  expectSameOutputs(one);
+  auto said = [&](const std::string& what) {
+    for (const std::string& l : lines)
+      if (l.find(what) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(said((one / "ga-is/trial_1/run.bin").string() +
+                   ": corrupt checkpoint (checksum mismatch): running it again"));
+  EXPECT_TRUE(said((one / "naive-ga-1/trial_0/run.bin").string() +
+                   ": missing (the run did not finish): running it again"));
+  EXPECT_TRUE(said("resume: 2 of 5 runs already in"));
+  // a reused run is the stored one (its wall time too), not run again
+  auto wallOf = [](const ExperimentResult& x) {
+    for (const RunResult& run : x.runs)
+      if (run.method == "ga-is" && run.trial == 0) return run.wall_seconds;
+    return -1.0;
+  };
+  EXPECT_EQ(wallOf(r), wallOf(scratch));
+  EXPECT_GT(wallOf(r), 0.0);
+
+  // two ranks: rank 0 reads the folder and tells rank 1 what is left
+  const fs::path two = damaged("two");
+  Mailbox box, broadcast;
+  ThreadTransport r0(0, box, broadcast), r1(1, box, broadcast);
+  std::thread t([&] { runExperiment(c, (base / "rank1").string(), 1, {}, &r1, true); });
+  runExperiment(c, two.string(), 1, {}, &r0, true);
+  t.join();
+  expectSameOutputs(two);
+  EXPECT_FALSE(fs::exists(base / "rank1")) << "a rank > 0 wrote files";
+
+  // another experiment in the folder, or none: refused, naming config.json and the difference
+  ExperimentConfig other = c;
+  other.steps = 1400;
+  try {
+    runExperiment(other, one.string(), 1, {}, nullptr, true);
+    ADD_FAILURE() << "resumed with another budget";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find((one / "config.json").string()), std::string::npos) << what;
+    EXPECT_NE(what.find("/steps: 1200 there, 1400 now"), std::string::npos) << what;
+  }
+  EXPECT_THROW(runExperiment(c, (base / "empty").string(), 1, {}, nullptr, true),
+               std::invalid_argument);
   fs::remove_all(base);
 }
 
@@ -405,8 +505,8 @@ TEST(ExperimentIntegration, QuickPresetWritesEveryOutput) {
   EXPECT_NEAR(r.threshold,
               r.reference.random_mean + c.threshold_fraction * (top - r.reference.random_mean),
               1e-12);
-  for (const char* k : {"speedup_lower_bound", "speedup_trials", "speedup_trials_median",
-                        "speedup_by_fraction"})
+  for (const char* k :
+       {"speedup_lower_bound", "speedup_trials", "speedup_trials_median", "speedup_by_fraction"})
     EXPECT_TRUE(s.contains(k)) << k;
   EXPECT_EQ(s["speedup_trials"].size(), std::size_t(c.trials));
   for (const char* f : {"0.25", "0.5", "0.75"})

@@ -10,7 +10,8 @@ rm -rf "$work"
 mkdir -p "$work"
 # this machine runs CI as root; 2 ranks on a 2-core machine (or fewer) need --oversubscribe
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-args=(experiment --preset quick --trials 2 --steps 1800 --jobs 1 --quiet)
+base=(experiment --preset quick --trials 2 --steps 1800 --jobs 1)
+args=("${base[@]}" --quiet)
 
 mpirun -np 2 "$exe" "${args[@]}" --out "$work/mpi" > "$work/mpi.out"
 "$exe" "${args[@]}" --out "$work/one" > "$work/one.out"
@@ -27,6 +28,17 @@ for c in "$work"/one/*/trial_*/curve.csv; do
 done
 [ "$n" -eq 8 ] || { echo "FAIL: $n run curves, expected 8"; exit 1; }
 
+# --resume on 2 ranks: rank 0 finds the runs that are missing or incomplete (one folder gone,
+# one without its run.bin) and the ranks run only those; the outputs are the same bytes again
+rm -rf "$work/mpi/ga-is/trial_1" "$work/mpi/naive-ga-1/trial_0/run.bin" "$work/mpi/summary.json" "$work/mpi/curves.csv"
+mpirun -np 2 "$exe" "${base[@]}" --out "$work/mpi" --resume > "$work/resume.out" 2> "$work/resume.err"
+grep -q "resume: 7 of 9 runs already in" "$work/resume.err" || { echo "FAIL: resume did not reuse 7 runs:"; cat "$work/resume.err"; exit 1; }
+grep -q "naive-ga-1/trial_0/run.bin: missing (the run did not finish): running it again" "$work/resume.err" ||
+  { echo "FAIL: the incomplete run was not named:"; cat "$work/resume.err"; exit 1; }
+for f in summary.json curves.csv figure6.csv config.json ga-is/trial_1/curve.csv naive-ga-1/trial_0/curve.csv; do
+  cmp "$work/mpi/$f" "$work/one/$f" || { echo "FAIL: $f differs after --resume"; exit 1; }
+done
+
 # a budget no method can start with: every rank refuses it, the job fails, nothing is left
 set +e
 mpirun -np 2 "$exe" experiment --preset quick --steps 500 --out "$work/refused" --quiet \
@@ -37,4 +49,4 @@ set -e
 grep -q "^crawler: error: .*does not fit in the budget of 500 steps" "$work/refused.err" ||
   { echo "FAIL: no one-line error:"; cat "$work/refused.err"; exit 1; }
 [ ! -e "$work/refused" ] || { echo "FAIL: a refused experiment left $work/refused"; exit 1; }
-echo "mpi: 2 ranks = 1 process, byte for byte ($n runs); a refused experiment fails every rank"
+echo "mpi: 2 ranks = 1 process, byte for byte ($n runs), also after --resume; a refused experiment fails every rank"
