@@ -59,6 +59,16 @@ def test_train_deterministic():
     np.testing.assert_array_equal(a.curve["eval_mean"], b.curve["eval_mean"])
 
 
+def test_threads_change_nothing():
+    a = crawler.train("naive-ga", steps=800, seed=3, urdf=URDF, eval_every=400, eval_episodes=4)
+    b = crawler.train("naive-ga", steps=800, seed=3, urdf=URDF, eval_every=400, eval_episodes=4,
+                      threads=2)
+    np.testing.assert_array_equal(a.best_parameters, b.best_parameters)
+    assert a.curve_csv() == b.curve_csv()
+    with pytest.raises(ValueError, match="threads"):
+        crawler.train("ga-is", steps=1000, toy=True, threads=0)
+
+
 def test_same_as_crawler_train():
     # the Python learner is `crawler train`: same seed and settings, same policy.json parameters
     exe = os.environ.get("CRAWLER_EXE")
