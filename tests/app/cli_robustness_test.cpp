@@ -76,8 +76,8 @@ std::uint64_t lastRecordSteps(const fs::path& curve) {
 }
 
 std::vector<std::string> toyTrain(const fs::path& out, const std::string& steps) {
-  return {"train", "--toy", "--steps", steps, "--eval-every", "300", "--out", out.string(),
-          "--quiet"};
+  return {"train", "--toy", "--steps",    steps,    "--eval-every",
+          "300",   "--out", out.string(), "--quiet"};
 }
 
 // ---- 2. the budget is a budget ----
@@ -85,8 +85,9 @@ std::vector<std::string> toyTrain(const fs::path& out, const std::string& steps)
 TEST(Budget, ABudgetBelowTheFirstGenerationIsRefusedBeforeAnyWork) {
   const fs::path out = fresh("budget_small");
   const Outcome r = runCrawler(toyTrain(out, "100"));
-  EXPECT_TRUE(r.oneLineError(2, "--steps 100 does not cover the first generation (30 x 20 = 600 "
-                                "env steps)"))
+  EXPECT_TRUE(r.oneLineError(2,
+                             "--steps 100 does not cover the first generation (30 x 20 = 600 "
+                             "env steps)"))
       << r.code << " " << r.err;
   EXPECT_FALSE(fs::exists(out)) << "a refused run left a folder";
 }
@@ -118,8 +119,8 @@ TEST(Budget, ARunStopsAtTheLastGenerationThatFitsAndNeverPassesTheBudget) {
   EXPECT_EQ(json::parse(slurp(out / "policy.json"))["env_steps"], 1000u);
   // SGA: 20-step episodes; 1010 holds 50 of them
   const fs::path sga = fresh("budget_cap_sga");
-  const Outcome s = runCrawler({"train", "--toy", "--method", "sga", "--steps", "1010", "--out",
-                                sga.string(), "--quiet"});
+  const Outcome s = runCrawler(
+      {"train", "--toy", "--method", "sga", "--steps", "1010", "--out", sga.string(), "--quiet"});
   ASSERT_TRUE(s.exited && s.code == 0) << s.err;
   EXPECT_EQ(lastRecordSteps(sga / "curve.csv"), 1000u);
 }
@@ -128,8 +129,9 @@ TEST(Budget, AnExperimentWhoseMethodCannotStartIsRefused) {
   const fs::path out = fresh("budget_experiment");
   const Outcome r = runCrawler(
       {"experiment", "--preset", "quick", "--steps", "500", "--out", out.string(), "--quiet"});
-  EXPECT_TRUE(r.oneLineError(2, "the first generation (30 x 20 = 600 env steps) does not fit in "
-                                "the budget of 500 steps"))
+  EXPECT_TRUE(r.oneLineError(2,
+                             "the first generation (30 x 20 = 600 env steps) does not fit in "
+                             "the budget of 500 steps"))
       << r.err;
   EXPECT_FALSE(fs::exists(out));
 }
@@ -144,8 +146,8 @@ TEST(OutputFolder, ATrainingFolderIsNeverOverwrittenByAnotherCommand) {
   const Outcome again = runCrawler(toyTrain(run, "600"));
   EXPECT_TRUE(again.oneLineError(2, "holds the output of `crawler train`): pass --resume"))
       << again.err;
-  const Outcome eval = runCrawler({"eval", "--policy", (run / "policy.json").string(),
-                                   "--episodes", "1", "--out", run.string()});
+  const Outcome eval = runCrawler({"eval", "--policy", (run / "policy.json").string(), "--episodes",
+                                   "1", "--out", run.string()});
   EXPECT_TRUE(eval.oneLineError(2, run.string() + ": the folder is not empty")) << eval.err;
   const Outcome render = runCrawler({"render", "--urdf", kUrdf, "--out", run.string()});
   EXPECT_TRUE(render.oneLineError(2, "pass --force to replace it")) << render.err;
@@ -158,9 +160,9 @@ TEST(OutputFolder, ATrainingFolderIsNeverOverwrittenByAnotherCommand) {
 TEST(OutputFolder, ForceReplacesCrawlerOutputSoNoOldFileSurvives) {
   const fs::path frames = fresh("folder_render");
   auto render = [&](const std::string& n, bool force) {
-    std::vector<std::string> a{"render", "--urdf", kUrdf, "--gait", kGait, "--frames", n,
-                               "--width", "64", "--height", "48", "--out", frames.string(),
-                               "--quiet"};
+    std::vector<std::string> a{"render",   "--urdf", kUrdf,           "--gait", kGait,
+                               "--frames", n,        "--width",       "64",     "--height",
+                               "48",       "--out",  frames.string(), "--quiet"};
     if (force) a.push_back("--force");
     return runCrawler(a);
   };
@@ -192,8 +194,8 @@ TEST(OutputFolder, AFolderOfTheUsersIsNeverClearedEvenWithForce) {
                         "--out", ev.string(), "--quiet"})
                 .code,
             0);
-  const Outcome into_eval = runCrawler({"train", "--toy", "--steps", "600", "--out", ev.string(),
-                                        "--resume", "--quiet"});
+  const Outcome into_eval =
+      runCrawler({"train", "--toy", "--steps", "600", "--out", ev.string(), "--resume", "--quiet"});
   EXPECT_TRUE(into_eval.oneLineError(2, "holds the output of `crawler eval`, not of train"))
       << into_eval.err;
   const Outcome nothing = runCrawler(
@@ -205,8 +207,9 @@ TEST(OutputFolder, AFolderOfTheUsersIsNeverClearedEvenWithForce) {
 TEST(OutputFolder, AnExperimentReRunWithFewerTrialsLeavesNoOldTrialBehind) {
   const fs::path out = fresh("folder_experiment");
   auto experiment = [&](const std::string& trials, bool force) {
-    std::vector<std::string> a{"experiment", "--preset", "quick", "--trials", trials, "--steps",
-                               "300", "--methods", "sga", "--jobs", "1", "--out", out.string()};
+    std::vector<std::string> a{"experiment", "--preset", "quick",     "--trials", trials,
+                               "--steps",    "300",      "--methods", "sga",      "--jobs",
+                               "1",          "--out",    out.string()};
     if (force) a.push_back("--force");
     return runCrawler(a);
   };
@@ -215,13 +218,63 @@ TEST(OutputFolder, AnExperimentReRunWithFewerTrialsLeavesNoOldTrialBehind) {
   EXPECT_NE(first.out.find(": 2 runs on 1 job in "), std::string::npos) << first.out;
   EXPECT_TRUE(fs::exists(out / "sga" / "trial_1"));
   const Outcome refused = experiment("1", false);
-  EXPECT_TRUE(refused.oneLineError(2, "holds the output of `crawler experiment`): pass --force"))
+  EXPECT_TRUE(refused.oneLineError(
+      2,
+      "holds the output of `crawler experiment`): pass --resume to continue that run, pass "
+      "--force"))
       << refused.err;
   EXPECT_TRUE(fs::exists(out / "sga" / "trial_1"));
   const Outcome replaced = experiment("1", true);
   ASSERT_TRUE(replaced.exited && replaced.code == 0) << replaced.err;
   EXPECT_TRUE(fs::exists(out / "sga" / "trial_0"));
   EXPECT_FALSE(fs::exists(out / "sga" / "trial_1")) << "an old trial beside the new summary";
+}
+
+TEST(OutputFolder, AnExperimentResumedReusesItsRunsAndWritesTheSameSummary) {
+  const fs::path out = fresh("resume_experiment");
+  auto experiment = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> a{"experiment", "--preset", "quick",     "--trials", "2",
+                               "--steps",    "300",      "--methods", "sga",      "--jobs",
+                               "1",          "--out",    out.string()};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return runCrawler(a);
+  };
+  const Outcome first = experiment({});
+  ASSERT_TRUE(first.exited && first.code == 0) << first.err;
+  const std::string summary = slurp(out / "summary.json"), curves = slurp(out / "curves.csv");
+  fs::remove(out / "sga" / "trial_1" / "run.bin");  // as if killed before its last file
+  fs::remove(out / "summary.json");
+  const Outcome resumed = experiment({"--resume"});
+  ASSERT_TRUE(resumed.exited && resumed.code == 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resume: 1 of 2 runs already in"), std::string::npos) << resumed.err;
+  EXPECT_NE(resumed.err.find("trial_1/run.bin: missing (the run did not finish): running it again"),
+            std::string::npos)
+      << resumed.err;
+  EXPECT_EQ(slurp(out / "summary.json"), summary);
+  EXPECT_EQ(slurp(out / "curves.csv"), curves);
+  const Outcome both = experiment({"--resume", "--force"});
+  EXPECT_TRUE(both.oneLineError(2, "--resume and --force exclude each other")) << both.err;
+  const Outcome other = runCrawler({"experiment", "--preset", "quick", "--trials", "3", "--steps",
+                                    "300", "--methods", "sga", "--out", out.string(), "--resume"});
+  EXPECT_TRUE(other.oneLineError(2, "/trials: 2 there, 3 now")) << other.err;
+  const Outcome none = runCrawler(
+      {"experiment", "--preset", "quick", "--out", (kWork / "no_experiment").string(), "--resume"});
+  EXPECT_TRUE(none.oneLineError(2, "nothing to resume")) << none.err;
+}
+
+TEST(Threads, TrainOnTwoThreadsWritesTheBytesOfOneThread) {
+  auto train = [&](const std::string& threads) {
+    const fs::path out = fresh("threads_" + threads);
+    const Outcome r = runCrawler({"train", "--urdf", kUrdf, "--steps", "900", "--eval-every", "300",
+                                  "--eval-episodes", "4", "--threads", threads, "--out",
+                                  out.string(), "--quiet"});
+    EXPECT_TRUE(r.exited && r.code == 0) << r.err;
+    return out;
+  };
+  const fs::path one = train("1"), two = train("2");
+  for (const char* f : {"curve.csv", "checkpoint.bin", "policy.json"})
+    EXPECT_EQ(slurp(two / f), slurp(one / f)) << f;
+  EXPECT_NE(slurp(two / "options.toml").find("\nthreads = 2\n"), std::string::npos);
 }
 
 // ---- 5. options.toml repeats its run, after --resume too, from any folder ----
@@ -233,8 +286,9 @@ TEST(OptionsFile, AfterResumesItRepeatsTheWholeRunFromAnotherFolder) {
   auto train = [&](const std::string& steps, bool resume) {
     Invocation run;
     run.cwd = work / "a";  // relative --urdf and --out
-    run.args = {"train", "--urdf", "robot.urdf", "--steps", steps, "--population", "10",
-                "--children", "4", "--eval-every", "200", "--out", "run", "--quiet"};
+    run.args = {"train",        "--urdf", "robot.urdf", "--steps", steps,
+                "--population", "10",     "--children", "4",       "--eval-every",
+                "200",          "--out",  "run",        "--quiet"};
     if (resume) run.args.push_back("--resume");
     return runCrawler(run);
   };
@@ -273,8 +327,8 @@ TEST(OptionsFile, AResumeWithOtherSettingsNamesThoseThatDiffer) {
                         "--out", run.string(), "--quiet"})
                 .code,
             0);
-  const Outcome r = runCrawler({"train", "--toy", "--steps", "1200", "--population", "13",
-                                "--seed", "3", "--out", run.string(), "--resume", "--quiet"});
+  const Outcome r = runCrawler({"train", "--toy", "--steps", "1200", "--population", "13", "--seed",
+                                "3", "--out", run.string(), "--resume", "--quiet"});
   EXPECT_TRUE(r.oneLineError(2, "(--population 12 in the checkpoint, 13 now)")) << r.err;
   EXPECT_EQ(r.err.find("seed"), std::string::npos) << "the seed matched: " << r.err;
 }
@@ -307,8 +361,9 @@ fs::path explodingUrdf() {
   std::string u = slurp(kUrdf);
   u = std::regex_replace(u, std::regex(R"re(<mass value="0\.(10|08|02)"/>)re"),
                          "<mass value=\"1e-5\"/>");
-  u = std::regex_replace(u, std::regex(R"re(ixx="[^"]+" ixy="0" ixz="0" iyy="[^"]+" iyz="0" izz="[^"]+")re"),
-                         "ixx=\"1e-11\" ixy=\"0\" ixz=\"0\" iyy=\"1e-11\" iyz=\"0\" izz=\"1e-11\"");
+  u = std::regex_replace(
+      u, std::regex(R"re(ixx="[^"]+" ixy="0" ixz="0" iyy="[^"]+" iyz="0" izz="[^"]+")re"),
+      "ixx=\"1e-11\" ixy=\"0\" ixz=\"0\" iyy=\"1e-11\" iyz=\"0\" izz=\"1e-11\"");
   u = std::regex_replace(u, std::regex(R"re(effort="[0-9.]+")re"), "effort=\"1e4\"");
   u = std::regex_replace(u, std::regex(R"re(velocity="[0-9.]+")re"), "velocity=\"1e4\"");
   const fs::path p = kWork / "exploding.urdf";
@@ -327,8 +382,8 @@ TEST(Faults, TrainEvalAndGaitStopWithExitTwoWhenMostEpisodesFault) {
   ASSERT_TRUE(fs::exists(run / "policy.json"));
   const std::string curve = slurp(run / "curve.csv");
   EXPECT_NE(curve.find(",episodes,faulted_episodes,eval_faulted\n"), std::string::npos) << curve;
-  EXPECT_NE(curve.find(",0,0,10\n"), std::string::npos) << "10 of 10 evaluation episodes: "
-                                                         << curve;
+  EXPECT_NE(curve.find(",0,0,10\n"), std::string::npos)
+      << "10 of 10 evaluation episodes: " << curve;
 
   const fs::path ev = fresh("faults_eval");
   const Outcome e = runCrawler({"eval", "--policy", (run / "policy.json").string(), "--episodes",
@@ -339,15 +394,14 @@ TEST(Faults, TrainEvalAndGaitStopWithExitTwoWhenMostEpisodesFault) {
   EXPECT_EQ(j["mean"], 0.0) << "a faulted episode is worth 0";
   EXPECT_EQ(j["max"], 0.0);
 
-  const Outcome g =
-      runCrawler({"gait", "--urdf", urdf.string(), "--gait", kGait, "--steps", "40"});
+  const Outcome g = runCrawler({"gait", "--urdf", urdf.string(), "--gait", kGait, "--steps", "40"});
   EXPECT_TRUE(g.oneLineError(2, "the physics blew up at step 1 of 40")) << g.err;
 }
 
 TEST(Faults, AnOrdinaryRunCountsNoFaults) {
   const fs::path run = fresh("faults_none");
-  ASSERT_EQ(runCrawler({"train", "--urdf", kUrdf, "--steps", "600", "--eval-every", "600",
-                        "--out", run.string(), "--quiet"})
+  ASSERT_EQ(runCrawler({"train", "--urdf", kUrdf, "--steps", "600", "--eval-every", "600", "--out",
+                        run.string(), "--quiet"})
                 .code,
             0);
   const std::string curve = slurp(run / "curve.csv");
@@ -359,8 +413,8 @@ TEST(Faults, AnOrdinaryRunCountsNoFaults) {
 TEST(GaitFile, AGaitForAnotherRobotOrForNoneIsRefused) {
   const std::string cylinder = kSource + "/assets/gaits/crawler_cylinder.gait";
   const Outcome r = runCrawler({"gait", "--urdf", kUrdf, "--gait", cylinder});
-  EXPECT_TRUE(r.oneLineError(2, cylinder + ": a gait for robot 'crawler_cylinder', but " + kUrdf +
-                                    " is robot 'crawler'"))
+  EXPECT_TRUE(r.oneLineError(
+      2, cylinder + ": a gait for robot 'crawler_cylinder', but " + kUrdf + " is robot 'crawler'"))
       << r.err;
   EXPECT_TRUE(r.out.empty()) << "no distance printed: " << r.out;
   const fs::path headless = kWork / "headless.gait";
@@ -396,8 +450,8 @@ TEST(FullDisk, AFailedWriteSaysWhyExitsOneAndLeavesNoTmpFile) {
 
   const fs::path frames = fresh("full_render");
   Invocation f;
-  f.args = {"render", "--urdf", kUrdf, "--gait", kGait, "--frames", "3", "--out",
-            frames.string(), "--quiet"};
+  f.args = {"render",   "--urdf", kUrdf,   "--gait",        kGait,
+            "--frames", "3",      "--out", frames.string(), "--quiet"};
   f.file_size_limit = 4096;  // a 640 x 480 frame is larger
   const Outcome fr = runCrawler(f);
   EXPECT_TRUE(fr.oneLineError(1, "write failed: File too large")) << fr.code << " " << fr.err;
