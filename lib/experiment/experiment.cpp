@@ -14,6 +14,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "crawler/core/random.hpp"
+#include "crawler/core/stats.hpp"
 #include "crawler/env/keyframe_gait.hpp"
 #include "crawler/experiment/plot.hpp"
 #include "crawler/io/settings_json.hpp"
@@ -21,8 +23,6 @@
 #include "crawler/learn/curve.hpp"
 #include "crawler/learn/methods/mgg_ga.hpp"
 #include "crawler/learn/rollout.hpp"
-#include "crawler/core/random.hpp"
-#include "crawler/core/stats.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 
 namespace crawler::experiment {
@@ -405,8 +405,8 @@ std::optional<RunResult> readRunFolder(const fs::path& dir, const std::string& m
     RunResult& r = runs[0].second;
     if (r.method != method || r.trial != trial || r.seed != seed) {
       why = file.string() + ": holds " + r.method + " trial " + std::to_string(r.trial) +
-            " (seed " + std::to_string(r.seed) + "), not this experiment's " + method +
-            " trial " + std::to_string(trial) + " (seed " + std::to_string(seed) + ")";
+            " (seed " + std::to_string(r.seed) + "), not this experiment's " + method + " trial " +
+            std::to_string(trial) + " (seed " + std::to_string(seed) + ")";
       return std::nullopt;
     }
     return std::move(r);
@@ -491,7 +491,8 @@ void checkResumable(const fs::path& out, const json& now) {
   json then;
   try {
     std::ifstream in(file);
-    if (!in) throw std::invalid_argument("missing: " + out.string() + " holds no experiment to resume");
+    if (!in)
+      throw std::invalid_argument("missing: " + out.string() + " holds no experiment to resume");
     then = json::parse(in);
   } catch (const json::exception& e) {
     throw std::invalid_argument(file.string() + ": unreadable: " + std::string(e.what()));
@@ -513,10 +514,10 @@ void checkResumable(const fs::path& out, const json& now) {
     is = b.at(json::json_pointer(where)).dump();
   } catch (const json::exception&) {
   }
-  throw std::invalid_argument(file.string() + ": the experiment was started with another "
-                              "configuration (" + where + ": " + was + " there, " + is +
-                              " now): resume it with the flags it was started with, or with "
-                              "--config " + file.string());
+  const std::string difference = where + ": " + was + " there, " + is + " now";
+  throw std::invalid_argument(file.string() + ": the experiment was started with another " +
+                              "configuration (" + difference + "): resume it with the flags " +
+                              "it was started with, or with --config " + file.string());
 }
 
 }  // namespace

@@ -6,10 +6,10 @@
 // the one shared immutable RobotModel, its own learner and seed, so results do not depend on
 // the number of jobs. The runs and, nested in them, the episodes of each generation and
 // evaluation (learn::EnvPool in the caller's arena) share one TBB arena of `jobs` threads, so
-// one long generation (naive-GA-2's first: N episodes of 600 steps) does not hold up the end. Reference lines: a random policy (parameters from the learners' initial
-// distribution), the hand-made keyframe gait and, when configured, the class ceiling (the best
-// policy of the paper's class found by `crawler search --space policy`), measured on the
-// evaluation protocol.
+// one long generation (naive-GA-2's first: N episodes of 600 steps) does not hold up the end.
+// Reference lines: a random policy (parameters from the learners' initial distribution), the
+// hand-made keyframe gait and, when configured, the class ceiling (the best policy of the paper's
+// class found by `crawler search --space policy`), measured on the evaluation protocol.
 #pragma once
 
 #include <cstdint>

@@ -283,7 +283,9 @@ std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t step
   env::EnvFactory makeEnv = [] { return std::make_unique<env::ToyCrawlerEnv>(); };
   if (!toy) {
     const env::CrawlerEnvConfig ec = envConfig(env_config);
-    makeEnv = [model = loadModel(urdf), ec] { return std::make_unique<env::CrawlerEnv>(model, ec); };
+    makeEnv = [model = loadModel(urdf), ec] {
+      return std::make_unique<env::CrawlerEnv>(model, ec);
+    };
   }
   const std::unique_ptr<env::Env> e = makeEnv();
   learn::EnvPool pool(*e, makeEnv, threads);
