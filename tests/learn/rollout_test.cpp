@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 #include "crawler/env/toy_env.hpp"
@@ -111,6 +112,28 @@ TEST(Rollout, EnvPoolsOfEveryThreadCountGiveTheSameValues) {
     EXPECT_EQ(r(), after);
     EXPECT_LE(made.load(), std::max(threads - 1, 0)) << "at most one env per worker";
   }
+}
+
+// Two jobs of a 2-thread pool are in flight at once, on two Envs: each waits (up to 20 s, for a
+// loaded machine) until the other has started.
+TEST(Rollout, EnvPoolRunsJobsAtOnceOnEnvsOfTheirOwn) {
+  env::ToyCrawlerEnv first;
+  EnvPool pool(first, [] { return std::make_unique<env::ToyCrawlerEnv>(); }, 2);
+  std::atomic<int> started{0};
+  std::atomic<bool> together{true};
+  env::Env* used[2] = {nullptr, nullptr};
+  pool.forEach(2, [&](env::Env& e, std::size_t i) {
+    used[i] = &e;
+    ++started;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (started.load() < 2)
+      if (std::chrono::steady_clock::now() > until) {
+        together = false;
+        return;
+      }
+  });
+  EXPECT_TRUE(together.load()) << "the second job did not start while the first ran";
+  EXPECT_NE(used[0], used[1]);
 }
 
 TEST(Rollout, EnvPoolRethrowsAJobsException) {
