@@ -293,9 +293,10 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   writeOptionsFile(dir, cmd);
 
   if (!o.quiet)
-    std::printf("train %s on %s, seed %llu, budget %llu env steps -> %s\n", config.method().c_str(),
-                env->describe().c_str(), static_cast<unsigned long long>(o.seed),
-                static_cast<unsigned long long>(o.steps), dir.string().c_str());
+    std::printf("train %s on %s, seed %llu, budget %llu env steps, %d thread%s -> %s\n",
+                config.method().c_str(), env->describe().c_str(),
+                static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.steps),
+                o.threads, o.threads == 1 ? "" : "s", dir.string().c_str());
   auto saveAll = [&] {
     learner->save(ckpt.string());
     learn::writeCurveCsvFile(curve.string(), learner->records());
