@@ -837,13 +837,23 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
          << fmt(c.real_max) << '\n';
     writeFileAtomic(fs::path(out) / "figure6.csv", f6.str());
   }
-  std::string why = runGnuplot(out, "figure5.gp", figure5Script(result, config), "figure5.png");
+  // the two gnuplot processes at once (they write different files)
+  std::string why6;
+  std::thread figure6_plot;
+  if (result.figure6)
+    figure6_plot = std::thread([&] {
+      try {
+        why6 = runGnuplot(out, "figure6.gp",
+                          figure6Script(*result.figure6, result.reference.unit), "figure6.png");
+      } catch (const std::exception& e) {
+        why6 = e.what();
+      }
+    });
+  const std::string why =
+      runGnuplot(out, "figure5.gp", figure5Script(result, config), "figure5.png");
+  if (figure6_plot.joinable()) figure6_plot.join();
   if (!why.empty()) say("figure5.png not drawn: " + why + " (the CSV files are written)");
-  if (result.figure6) {
-    why = runGnuplot(out, "figure6.gp", figure6Script(*result.figure6, result.reference.unit),
-                     "figure6.png");
-    if (!why.empty()) say("figure6.png not drawn: " + why + " (figure6.csv is written)");
-  }
+  if (!why6.empty()) say("figure6.png not drawn: " + why6 + " (figure6.csv is written)");
   return result;
 }
 
