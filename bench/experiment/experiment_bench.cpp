@@ -1,9 +1,11 @@
 // Wall time of `crawler experiment --preset quick` (8 runs: 4 methods x 2 trials, the reference
 // lines and Figure 6) with 1, 2, ... jobs, in one process, and the speedup over 1 job. The runs
 // are independent and seeded, so every job count produces the same curves: the benchmark checks
-// that too. Usage: crawler_experiment_bench [--benchmark_filter=...] (default jobs 1 and 2).
+// that too (summary.json and curves.csv byte for byte). Usage: crawler_experiment_bench [--benchmark_filter=...] (default jobs 1 and 2).
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -18,6 +20,12 @@ namespace {
 namespace fs = std::filesystem;
 std::map<int, double> g_wall;                    // jobs -> wall seconds of the experiment
 std::map<int, std::vector<double>> g_finals;     // jobs -> final_eval_mean per method
+std::map<int, std::string> g_bytes;              // jobs -> summary.json + curves.csv
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 void BM_QuickPreset(benchmark::State& state) {
   const int jobs = static_cast<int>(state.range(0));
@@ -30,6 +38,7 @@ void BM_QuickPreset(benchmark::State& state) {
     g_wall[jobs] = r.wall_seconds;
     g_finals[jobs].clear();
     for (const auto& m : r.methods) g_finals[jobs].push_back(m.final_eval_mean);
+    g_bytes[jobs] = slurp(out / "summary.json") + slurp(out / "curves.csv");
     state.SetIterationTime(r.wall_seconds);
   }
   fs::remove_all(out);
@@ -52,10 +61,12 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   std::printf("\nexperiment --preset quick on %u hardware threads\n",
               std::thread::hardware_concurrency());
-  std::printf("%5s  %10s  %8s  %s\n", "jobs", "wall [s]", "speedup", "same results as 1 job");
+  std::printf("%5s  %10s  %8s  %s\n", "jobs", "wall [s]", "speedup",
+              "same summary.json and curves.csv bytes as 1 job");
   const auto one = g_wall.find(1);
   for (const auto& [jobs, wall] : g_wall) {
-    const bool same = g_finals.count(1) && g_finals[jobs] == g_finals[1];
+    const bool same = g_finals.count(1) && g_finals[jobs] == g_finals[1] &&
+                      g_bytes[jobs] == g_bytes[1] && !g_bytes[1].empty();
     std::printf("%5d  %10.2f  %8.2f  %s\n", jobs, wall,
                 one != g_wall.end() ? one->second / wall : 0.0, same ? "yes" : "NO");
   }
