@@ -1,7 +1,8 @@
 // Wall time of `crawler experiment --preset quick` (8 runs: 4 methods x 2 trials, the reference
 // lines and Figure 6) with 1, 2, ... jobs, in one process, and the speedup over 1 job. The runs
 // are independent and seeded, so every job count produces the same curves: the benchmark checks
-// that too (summary.json and curves.csv byte for byte). Usage: crawler_experiment_bench [--benchmark_filter=...] (default jobs 1 and 2).
+// that too (summary.json and curves.csv byte for byte). Usage: crawler_experiment_bench
+// [--benchmark_filter=...] (default jobs 1 and 2).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
