@@ -319,26 +319,33 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
     }
     std::fflush(stdout);
   };
-  // One iteration per call (the same iterations and records as one call) so the progress line
-  // can follow them, and Ctrl-C stops between two iterations with everything saved.
+  // One call for the whole run (an evaluation's episodes then run beside the next iterations),
+  // asked after every iteration whether to go on, so the progress line can follow the
+  // iterations, and Ctrl-C stops between two iterations with everything saved.
   catchInterrupts();
-  while (!learner->run(pool, o.steps, sink, 1)) {
+  bool faulted = false;
+  int sig = 0;
+  const bool finished = learner->run(pool, o.steps, sink, [&] {
     progress.update(*learner);
-    if (learner->episodes() >= 10 && mostFaulted(learner->faultedEpisodes(), learner->episodes())) {
-      saveAll();
-      progress.finish();
-      throw InputError(
-          faultMessage(urdf, learner->faultedEpisodes(), learner->episodes(), "training episodes") +
-          "; the run so far is in " + o.out);
-    }
-    if (const int sig = interruptSignal()) {
-      saveAll();
-      progress.finish();
-      throw Interrupted(sig, std::string(sig == SIGINT ? "interrupted" : "terminated") + " at " +
-                                 std::to_string(learner->envSteps()) + " of " +
-                                 std::to_string(o.steps) + " env steps; the run is saved in " +
-                                 o.out + ": continue it with the same command and --resume");
-    }
+    faulted =
+        learner->episodes() >= 10 && mostFaulted(learner->faultedEpisodes(), learner->episodes());
+    sig = interruptSignal();
+    return !faulted && sig == 0;
+  });
+  if (!finished && faulted) {
+    saveAll();
+    progress.finish();
+    throw InputError(
+        faultMessage(urdf, learner->faultedEpisodes(), learner->episodes(), "training episodes") +
+        "; the run so far is in " + o.out);
+  }
+  if (!finished && sig) {
+    saveAll();
+    progress.finish();
+    throw Interrupted(sig, std::string(sig == SIGINT ? "interrupted" : "terminated") + " at " +
+                               std::to_string(learner->envSteps()) + " of " +
+                               std::to_string(o.steps) + " env steps; the run is saved in " +
+                               o.out + ": continue it with the same command and --resume");
   }
   progress.finish();
   saveAll();

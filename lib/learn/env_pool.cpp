@@ -1,9 +1,11 @@
 #include "crawler/learn/env_pool.hpp"
 
+#include <exception>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 namespace crawler::learn {
 
@@ -49,9 +51,26 @@ void EnvPool::release(env::Env* e) {
   free_.push_back(e);
 }
 
+void EnvPool::forEachInOrder(std::size_t n,
+                             const std::function<void(env::Env&, std::size_t)>& job) {
+  if (!parallel_) {
+    for (std::size_t i = 0; i < n; ++i) job(first_, i);
+    return;
+  }
+  // a background Batch may hold some of the Envs meanwhile
+  env::Env* e = acquire();
+  try {
+    for (std::size_t i = 0; i < n; ++i) job(*e, i);
+  } catch (...) {
+    release(e);
+    throw;
+  }
+  release(e);
+}
+
 void EnvPool::forEach(std::size_t n, const std::function<void(env::Env&, std::size_t)>& job) {
   if (!parallel_ || n <= 1) {
-    for (std::size_t i = 0; i < n; ++i) job(first_, i);
+    forEachInOrder(n, job);
     return;
   }
   auto body = [&] {
@@ -75,6 +94,69 @@ void EnvPool::forEach(std::size_t n, const std::function<void(env::Env&, std::si
     arena_->arena.execute(body);
   else
     body();
+}
+
+struct EnvPool::Batch::Impl {
+  EnvPool* pool = nullptr;
+  std::function<void(env::Env&, std::size_t)> job;
+  std::atomic<std::size_t> left{0};
+  tbb::task_group group;
+  bool waited = false;
+};
+
+EnvPool::Batch::~Batch() {
+  try {
+    wait();
+  } catch (...) {
+  }
+}
+
+bool EnvPool::Batch::done() const {
+  return impl_->left.load(std::memory_order_acquire) == 0;
+}
+
+void EnvPool::Batch::wait() {
+  if (impl_->waited) return;
+  impl_->waited = true;
+  if (impl_->pool->arena_)
+    impl_->pool->arena_->arena.execute([&] { impl_->group.wait(); });
+  else
+    impl_->group.wait();
+}
+
+std::unique_ptr<EnvPool::Batch> EnvPool::start(std::size_t n,
+                                               std::function<void(env::Env&, std::size_t)> job) {
+  std::unique_ptr<Batch> b(new Batch);
+  b->impl_ = std::make_unique<Batch::Impl>();
+  Batch::Impl& impl = *b->impl_;
+  impl.pool = this;
+  impl.job = std::move(job);
+  if (!parallel_) {
+    for (std::size_t i = 0; i < n; ++i) impl.job(first_, i);
+    impl.waited = true;
+    return b;
+  }
+  impl.left = n;
+  auto spawn = [&] {
+    for (std::size_t i = 0; i < n; ++i)
+      impl.group.run([this, &impl, i] {
+        env::Env* e = acquire();
+        try {
+          impl.job(*e, i);
+        } catch (...) {
+          release(e);
+          impl.left.fetch_sub(1, std::memory_order_acq_rel);
+          throw;
+        }
+        release(e);
+        impl.left.fetch_sub(1, std::memory_order_acq_rel);
+      });
+  };
+  if (arena_)
+    arena_->arena.execute(spawn);
+  else
+    spawn();
+  return b;
 }
 
 }  // namespace crawler::learn

@@ -12,6 +12,7 @@
 // beyond the first are made by the factory when a worker first needs one, and kept.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -36,6 +37,7 @@ class EnvPool {
   EnvPool(const EnvPool&) = delete;
   EnvPool& operator=(const EnvPool&) = delete;
 
+  // The Env the pool was made with (its spaces are every Env's; jobs may be running in it).
   env::Env& first() { return first_; }
   bool parallel() const { return parallel_; }
   // Threads of a parallel pool (0: the caller's arena), 1 for a serial one.
@@ -45,6 +47,28 @@ class EnvPool {
   // order (serial pools: in order). Returns when every job is done; an exception thrown by a
   // job is rethrown here.
   void forEach(std::size_t n, const std::function<void(env::Env&, std::size_t)>& job);
+  // The same one at a time, in order, in the calling thread (on one Env).
+  void forEachInOrder(std::size_t n, const std::function<void(env::Env&, std::size_t)>& job);
+
+  // Jobs running in the background, on this pool's threads, while the caller does other work
+  // (a learner's evaluation episodes beside its next generations). A serial pool runs them at
+  // once, in start(). Destroying a Batch waits for its jobs (and drops their exceptions).
+  class Batch {
+   public:
+    ~Batch();
+    Batch(const Batch&) = delete;
+    Batch& operator=(const Batch&) = delete;
+    bool done() const;  // every job has ended
+    void wait();        // until done(); rethrows the first exception a job threw
+
+   private:
+    friend class EnvPool;
+    Batch() = default;
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+  };
+  // Starts job(env, i) for every i in [0, n), each on an Env no other job uses meanwhile.
+  std::unique_ptr<Batch> start(std::size_t n, std::function<void(env::Env&, std::size_t)> job);
 
  private:
   env::Env* acquire();

@@ -117,6 +117,76 @@ bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
 
 bool Learner::run(EnvPool& pool, std::uint64_t budget, const RecordSink& sink,
                   std::uint64_t max_iterations) {
+  return runIterations(pool, budget, sink, max_iterations, {});
+}
+
+bool Learner::run(EnvPool& pool, std::uint64_t budget, const RecordSink& sink,
+                  const std::function<bool()>& keep_going) {
+  return runIterations(pool, budget, sink, std::numeric_limits<std::uint64_t>::max(), keep_going);
+}
+
+// An evaluation in flight: the record as of its due point (all but the episodes' results), its
+// policy and episode seeds fixed then, its episodes running in the background.
+struct Learner::Evaluation {
+  Record record;
+  std::unique_ptr<policy::Policy> policy;
+  std::vector<EpisodeSeeds> seeds;
+  struct One {
+    double value = 0.0;
+    int length = 0;
+    bool faulted = false;
+  };
+  std::vector<One> runs;
+  std::unique_ptr<EnvPool::Batch> batch;
+};
+
+std::unique_ptr<Learner::Evaluation> Learner::startEvaluation(EnvPool& pool) {
+  auto ev = std::make_unique<Evaluation>();
+  Record& r = ev->record;
+  r.env_steps = env_steps_;
+  r.iteration = iterations_;
+  r.best_value = bestValue();
+  const Diagnostics d = algorithm_->diagnostics();
+  r.population_mean = d.population_mean;
+  r.ess_mean = d.ess_mean;
+  r.ess_min = d.ess_min;
+  r.episodes = episodes_;
+  r.faulted_episodes = faulted_episodes_;
+  ev->policy = shape_.make(bestParameters());
+  // the layout of runEpisodes (learn/rollout.hpp), on the evaluation stream
+  ev->seeds = drawEpisodeSeeds(eval_rng_, config_.eval.episodes);
+  ev->runs.resize(ev->seeds.size());
+  Evaluation& e = *ev;
+  const int steps = config_.eval.episode_steps;
+  ev->batch = pool.start(e.seeds.size(), [&e, steps](env::Env& env, std::size_t k) {
+    core::Rng action_rng(e.seeds[k].actions);
+    const core::Episode ep = runEpisode(env, *e.policy, steps, e.seeds[k].reset, action_rng);
+    e.runs[k] = {ep.meanReward(), ep.length(), ep.faulted};
+  });
+  return ev;
+}
+
+void Learner::finishEvaluation(Evaluation& ev, const RecordSink& sink) {
+  ev.batch->wait();
+  std::vector<double> values;
+  std::uint64_t steps = 0, faulted = 0;
+  for (const Evaluation::One& one : ev.runs) {
+    values.push_back(one.value);
+    steps += static_cast<std::uint64_t>(one.length);
+    faulted += one.faulted ? 1 : 0;
+  }
+  eval_steps_ += steps;
+  Record r = ev.record;
+  r.eval_env_steps = eval_steps_;
+  r.eval_mean = core::mean(values);
+  r.eval_std = core::sampleStddev(values, r.eval_mean);
+  r.eval_faulted = faulted;
+  records_.push_back(r);
+  if (sink) sink(r);
+}
+
+bool Learner::runIterations(EnvPool& pool, std::uint64_t budget, const RecordSink& sink,
+                            std::uint64_t max_iterations, const std::function<bool()>& keep_going) {
   const env::Env& env = pool.first();
   if (env.spaces().observation.size() != shape_.observation_size ||
       env.spaces().action.size() != shape_.action_size)
@@ -126,24 +196,42 @@ bool Learner::run(EnvPool& pool, std::uint64_t budget, const RecordSink& sink,
   if (iterations_ == 0 && !nextIterationFits(budget))
     throw std::invalid_argument("a budget of " + std::to_string(budget) +
                                 " env steps does not cover " + describeFirstIteration(config_));
+  // At most one evaluation in flight: on a parallel pool its episodes run beside the next
+  // iterations (they depend on nothing the learner does after its due point), and its record is
+  // emitted when they are done, before any later record and before run() returns. A record is
+  // emitted (and the sink saves a checkpoint) only where nothing is in flight and the due check
+  // of the current state is still to come, so a checkpoint resumes exactly: run() begins with
+  // that check.
+  std::unique_ptr<Evaluation> pending;
+  auto settle = [&] {
+    if (!pending) return;
+    finishEvaluation(*pending, sink);
+    pending.reset();
+  };
   if (records_.empty()) {
     next_eval_ = config_.eval.every;
-    evaluate(pool, sink);
+    pending = startEvaluation(pool);
+    if (pending->batch->done()) settle();
   }
-  std::uint64_t done = 0;
-  while (done < max_iterations && nextIterationFits(budget)) {
+  for (std::uint64_t done = 0;; ++done) {
+    if (pending && pending->batch->done()) settle();
+    if (env_steps_ >= next_eval_) {
+      settle();
+      while (env_steps_ >= next_eval_) next_eval_ += config_.eval.every;
+      pending = startEvaluation(pool);
+      if (pending->batch->done()) settle();  // a serial pool ran it in start()
+    }
+    if (done >= max_iterations || !nextIterationFits(budget)) break;
+    if (done > 0 && keep_going && !keep_going()) break;
     iterate(pool);
     ++iterations_;
-    ++done;
-    bool due = false;
-    while (env_steps_ >= next_eval_) {
-      next_eval_ += config_.eval.every;
-      due = true;
-    }
-    if (due) evaluate(pool, sink);
   }
+  settle();
   const bool finished = !nextIterationFits(budget);
-  if (finished && records_.back().env_steps != env_steps_) evaluate(pool, sink);
+  if (finished && records_.back().env_steps != env_steps_) {
+    pending = startEvaluation(pool);
+    settle();
+  }
   return finished;
 }
 
@@ -160,7 +248,7 @@ void Learner::iterate(EnvPool& pool) {
                                   [](const EpisodeRequest& q) { return bool(q.after_step); });
   if (online) {
     // an after_step hook changes the learner as the episode runs: one at a time, in order
-    for (std::size_t k = 0; k < requests.size(); ++k) one(pool.first(), k);
+    pool.forEachInOrder(requests.size(), one);
   } else {
     pool.forEach(requests.size(), one);
   }
@@ -170,29 +258,6 @@ void Learner::iterate(EnvPool& pool) {
     faulted_episodes_ += e.faulted ? 1 : 0;
   }
   algorithm_->tell(std::move(episodes), rng_);
-}
-
-void Learner::evaluate(EnvPool& pool, const RecordSink& sink) {
-  const EpisodeValues run = runEpisodes(pool, *shape_.make(bestParameters()), config_.eval.episodes,
-                                        config_.eval.episode_steps, eval_rng_);
-  eval_steps_ += run.env_steps;
-  const double mean = run.mean();
-  Record r;
-  r.env_steps = env_steps_;
-  r.eval_env_steps = eval_steps_;
-  r.iteration = iterations_;
-  r.eval_mean = mean;
-  r.eval_std = core::sampleStddev(run.values, mean);
-  r.best_value = bestValue();
-  const Diagnostics d = algorithm_->diagnostics();
-  r.population_mean = d.population_mean;
-  r.ess_mean = d.ess_mean;
-  r.ess_min = d.ess_min;
-  r.episodes = episodes_;
-  r.faulted_episodes = faulted_episodes_;
-  r.eval_faulted = static_cast<std::uint64_t>(run.faulted);
-  records_.push_back(r);
-  if (sink) sink(r);
 }
 
 std::uint64_t firstIterationSteps(const LearnerConfig& c) {

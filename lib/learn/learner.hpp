@@ -138,9 +138,16 @@ class Learner {
   // no iteration was done yet and the first does not fit in the budget.
   bool run(env::Env& env, std::uint64_t budget, const RecordSink& sink = {},
            std::uint64_t max_iterations = std::numeric_limits<std::uint64_t>::max());
-  // The same on a pool of Envs: the same records and state bit for bit, episodes at once.
+  // The same on a pool of Envs: the same records and state bit for bit, episodes at once. On a
+  // parallel pool an evaluation's episodes run in the background beside the next iterations,
+  // so its record reaches `sink` a few iterations after its due point (records keep their
+  // order and their values; all are in before run() returns).
   bool run(EnvPool& pool, std::uint64_t budget, const RecordSink& sink = {},
            std::uint64_t max_iterations = std::numeric_limits<std::uint64_t>::max());
+  // The same, `keep_going` asked after every iteration (false: stop there, as max_iterations):
+  // one call for a whole run that can still show progress and stop on Ctrl-C.
+  bool run(EnvPool& pool, std::uint64_t budget, const RecordSink& sink,
+           const std::function<bool()>& keep_going);
 
   std::uint64_t envSteps() const { return env_steps_; }
   // The most env steps the next iteration will charge (GA: N M for the initial population, then
@@ -183,8 +190,12 @@ class Learner {
   static std::unique_ptr<Learner> deserialize(const std::string& bytes, const std::string& source);
 
  private:
+  struct Evaluation;
+  bool runIterations(EnvPool& pool, std::uint64_t budget, const RecordSink& sink,
+                     std::uint64_t max_iterations, const std::function<bool()>& keep_going);
   void iterate(EnvPool& pool);
-  void evaluate(EnvPool& pool, const RecordSink& sink);
+  std::unique_ptr<Evaluation> startEvaluation(EnvPool& pool);
+  void finishEvaluation(Evaluation& ev, const RecordSink& sink);
 
   LearnerConfig config_;
   policy::PolicyShape shape_;
