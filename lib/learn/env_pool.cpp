@@ -118,10 +118,7 @@ bool EnvPool::Batch::done() const {
 void EnvPool::Batch::wait() {
   if (impl_->waited) return;
   impl_->waited = true;
-  if (impl_->pool->arena_)
-    impl_->pool->arena_->arena.execute([&] { impl_->group.wait(); });
-  else
-    impl_->group.wait();
+  impl_->pool->arena_->arena.execute([&] { impl_->group.wait(); });
 }
 
 std::unique_ptr<EnvPool::Batch> EnvPool::start(std::size_t n,
@@ -131,8 +128,10 @@ std::unique_ptr<EnvPool::Batch> EnvPool::start(std::size_t n,
   Batch::Impl& impl = *b->impl_;
   impl.pool = this;
   impl.job = std::move(job);
-  if (!parallel_) {
-    for (std::size_t i = 0; i < n; ++i) impl.job(first_, i);
+  if (!arena_) {
+    // serial, or the caller's arena: there a thread waiting for a background job could take an
+    // unrelated task (a whole run of an experiment) meanwhile, so the jobs run here, isolated
+    forEach(n, impl.job);
     impl.waited = true;
     return b;
   }
@@ -152,10 +151,7 @@ std::unique_ptr<EnvPool::Batch> EnvPool::start(std::size_t n,
         impl.left.fetch_sub(1, std::memory_order_acq_rel);
       });
   };
-  if (arena_)
-    arena_->arena.execute(spawn);
-  else
-    spawn();
+  arena_->arena.execute(spawn);
   return b;
 }
 

@@ -51,8 +51,9 @@ class EnvPool {
   void forEachInOrder(std::size_t n, const std::function<void(env::Env&, std::size_t)>& job);
 
   // Jobs running in the background, on this pool's threads, while the caller does other work
-  // (a learner's evaluation episodes beside its next generations). A serial pool runs them at
-  // once, in start(). Destroying a Batch waits for its jobs (and drops their exceptions).
+  // (a learner's evaluation episodes beside its next generations). A serial pool and a shared
+  // one run them at once, in start() (as forEach). Destroying a Batch waits for its jobs (and
+  // drops their exceptions).
   class Batch {
    public:
     ~Batch();
