@@ -14,14 +14,15 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "crawler/core/random.hpp"
+#include "crawler/core/stats.hpp"
 #include "crawler/env/keyframe_gait.hpp"
 #include "crawler/experiment/plot.hpp"
 #include "crawler/io/settings_json.hpp"
+#include "crawler/learn/checkpoint.hpp"
 #include "crawler/learn/curve.hpp"
 #include "crawler/learn/methods/mgg_ga.hpp"
 #include "crawler/learn/rollout.hpp"
-#include "crawler/core/random.hpp"
-#include "crawler/core/stats.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 
 namespace crawler::experiment {
@@ -69,9 +70,17 @@ double initStddev(const ExperimentConfig& c) {
   return learn::GaSettings{}.init_stddev;
 }
 
+// Envs for a run's pool: more of the one kind, from the shared model.
+env::EnvFactory envFactory(const ExperimentConfig& c,
+                           const std::shared_ptr<const robot::RobotModel>& model) {
+  return [model, ec = c.env] { return std::make_unique<env::CrawlerEnv>(model, ec); };
+}
+
+// Called inside the experiment's arena: the episodes spread over its workers.
 Reference measureReference(const ExperimentConfig& c,
                            const std::shared_ptr<const robot::RobotModel>& model) {
   env::CrawlerEnv e(model, c.env);
+  learn::EnvPool pool(e, envFactory(c, model), learn::EnvPool::kShared);
   const policy::PolicyShape shape = shapeOf(e);
   core::Rng rng(core::mixSeed(c.seed, core::stream::kRandomReference));
   std::vector<double> values;
@@ -80,7 +89,7 @@ Reference measureReference(const ExperimentConfig& c,
     Eigen::VectorXd theta(shape.parameterCount());
     for (Eigen::Index i = 0; i < theta.size(); ++i) theta[i] = sd * core::standardNormal(rng);
     const policy::SigmoidGaussianPolicy pol(shape, theta);
-    const auto run = learn::runEpisodes(e, pol, c.eval.episodes, c.eval.episode_steps, rng);
+    const auto run = learn::runEpisodes(pool, pol, c.eval.episodes, c.eval.episode_steps, rng);
     values.insert(values.end(), run.values.begin(), run.values.end());
   }
   Reference r;
@@ -97,7 +106,7 @@ Reference measureReference(const ExperimentConfig& c,
     // random_policies x eval.episodes episodes, so its standard error is small
     const policy::SigmoidGaussianPolicy ceiling = loadCeilingPolicy(c.ceiling, shape, c.urdf);
     core::Rng crng(core::mixSeed(c.seed, core::stream::kCeilingReference));
-    r.ceiling_mean = learn::runEpisodes(e, ceiling, c.random_policies * c.eval.episodes,
+    r.ceiling_mean = learn::runEpisodes(pool, ceiling, c.random_policies * c.eval.episodes,
                                         c.eval.episode_steps, crng)
                          .mean();
   }
@@ -123,6 +132,7 @@ std::vector<const MethodSpec*> figure6Methods(const ExperimentConfig& c) {
 Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
                        const std::shared_ptr<const robot::RobotModel>& model, int trial) {
   env::CrawlerEnv e(model, c.env);
+  learn::EnvPool pool(e, envFactory(c, model), learn::EnvPool::kShared);
   learn::LearnerConfig lc = spec.config;
   lc.eval = c.eval;
   learn::Learner learner(lc, shapeOf(e),
@@ -141,7 +151,7 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   std::uint64_t budget = c.figure6.steps;
   while (!captured) {
     budget += per_generation;
-    learner.run(e, budget);
+    learner.run(pool, budget);
   }
   Figure6Data out;
   out.method = spec.name;
@@ -153,7 +163,7 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   for (std::size_t i = 0; i < captured->children.size(); ++i) {
     const policy::SigmoidGaussianPolicy pol(shapeOf(e), captured->children[i]);
     const MeanStd s =
-        stats(learn::runEpisodes(e, pol, c.figure6.episodes, episode_steps, rng).values);
+        stats(learn::runEpisodes(pool, pol, c.figure6.episodes, episode_steps, rng).values);
     out.children.push_back({captured->child_estimates[i].value, captured->child_estimates[i].ess,
                             s.mean, s.std, s.min, s.max});
   }
@@ -440,8 +450,183 @@ std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& byte
   return out;
 }
 
+namespace {
+
+// A finished run's folder: curve.csv, then run.bin (the run bit for bit, in a checkpoint
+// container: magic, version, checksum) written last, each atomically. So a folder holding a
+// readable run.bin is complete; anything else is a run to do again.
+constexpr const char* kRunFile = "run.bin";
+constexpr const char* kFigure6File = "figure6.bin";  // Figure 6's data, in a trial folder
+
+fs::path runFolder(const fs::path& out, const std::string& method, int trial) {
+  return out / method / ("trial_" + std::to_string(trial));
+}
+
+void writeRunFolder(const fs::path& out, const RunResult& run) {
+  const fs::path dir = runFolder(out, run.method, run.trial);
+  fs::create_directories(dir);
+  learn::writeCurveCsvFile((dir / "curve.csv").string(), run.records);
+  learn::writeCheckpointFile((dir / kRunFile).string(), serializeRuns({{0, run}}));
+}
+
+// The run in `dir` when it is complete and is the one expected; else why not (one line naming
+// the file), and nullopt.
+std::optional<RunResult> readRunFolder(const fs::path& dir, const std::string& method, int trial,
+                                       std::uint64_t seed, std::string& why) {
+  const fs::path file = dir / kRunFile;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) {
+    if (fs::exists(dir, ec)) why = file.string() + ": missing (the run did not finish)";
+    return std::nullopt;
+  }
+  try {
+    auto runs = parseRuns(learn::readCheckpointFile(file.string()), file.string());
+    if (runs.size() != 1 || runs[0].second.records.empty()) {
+      why = file.string() + ": holds no finished run";
+      return std::nullopt;
+    }
+    RunResult& r = runs[0].second;
+    if (r.method != method || r.trial != trial || r.seed != seed) {
+      why = file.string() + ": holds " + r.method + " trial " + std::to_string(r.trial) +
+            " (seed " + std::to_string(r.seed) + "), not this experiment's " + method + " trial " +
+            std::to_string(trial) + " (seed " + std::to_string(seed) + ")";
+      return std::nullopt;
+    }
+    return std::move(r);
+  } catch (const std::exception& e) {
+    why = e.what();
+    return std::nullopt;
+  }
+}
+
+// A Figure-6 run's data: in its method's trial folder (the learner's seed is that trial's), written
+// when it is done, in a checkpoint container; --resume reuses it.
+fs::path figure6File(const fs::path& out, const std::string& method, int trial) {
+  return runFolder(out, method, trial) / kFigure6File;
+}
+
+void writeFigure6File(const fs::path& out, const Figure6Data& f) {
+  learn::BinaryWriter w;
+  w.str("crawler-figure6-2");
+  w.str(f.method);
+  w.i64(f.trial);
+  w.u64(f.generation);
+  w.u64(f.env_steps);
+  w.u64(f.children.size());
+  for (const Figure6Child& c : f.children)
+    for (double v : {c.is_value, c.ess, c.real_mean, c.real_std, c.real_min, c.real_max}) w.f64(v);
+  const fs::path file = figure6File(out, f.method, f.trial);
+  fs::create_directories(file.parent_path());
+  learn::writeCheckpointFile(file.string(), w.bytes());
+}
+
+// The Figure-6 data in `file` when it is complete and is the one expected; else why not, and
+// nullopt (none when the file is absent: that run had not finished).
+std::optional<Figure6Data> readFigure6(const fs::path& file, const std::string& method, int trial,
+                                       std::string& why) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return std::nullopt;
+  try {
+    const std::string bytes = learn::readCheckpointFile(file.string());
+    learn::BinaryReader rd(bytes, file.string());
+    if (rd.str() != "crawler-figure6-2") rd.fail("not Figure 6's data");
+    Figure6Data f;
+    f.method = rd.str();
+    f.trial = rd.i32();
+    if (f.method != method || f.trial != trial)
+      rd.fail("holds Figure 6 of " + f.method + " trial " + std::to_string(f.trial) + ", not of " +
+              method + " trial " + std::to_string(trial));
+    f.generation = rd.u64();
+    f.env_steps = rd.u64();
+    const std::uint64_t n = rd.u64();
+    if (n > bytes.size()) rd.fail("child count larger than the file");
+    for (std::uint64_t k = 0; k < n; ++k) {
+      Figure6Child c;
+      for (double* v : {&c.is_value, &c.ess, &c.real_mean, &c.real_std, &c.real_min, &c.real_max})
+        *v = rd.f64();
+      f.children.push_back(c);
+    }
+    if (!rd.atEnd()) rd.fail("trailing bytes");
+    return f;
+  } catch (const std::exception& e) {
+    why = e.what();
+    return std::nullopt;
+  }
+}
+
+// The effective experiment, in the config-file format: `crawler experiment --config
+// DIR/config.json` repeats it (paths made absolute, so they resolve from any folder).
+json effectiveConfig(const ExperimentConfig& config) {
+  json cfg;
+  auto absolute = [](const std::string& p) {
+    return p.empty() ? p : fs::absolute(p).lexically_normal().string();
+  };
+  cfg["description"] = "effective configuration of " + config.name;
+  cfg["urdf"] = absolute(config.urdf);
+  cfg["gait"] = absolute(config.gait);
+  cfg["ceiling"] = absolute(config.ceiling);
+  cfg["trials"] = config.trials;
+  cfg["steps"] = config.steps;
+  cfg["seed"] = config.seed;
+  cfg["eval"] = {{"every", config.eval.every},
+                 {"episodes", config.eval.episodes},
+                 {"episode_steps", config.eval.episode_steps}};
+  cfg["threshold"] = config.threshold ? json(*config.threshold) : json(nullptr);
+  cfg["threshold_fraction"] = config.threshold_fraction;
+  cfg["random_policies"] = config.random_policies;
+  cfg["figure6"] = {{"enabled", config.figure6.enabled},
+                    {"steps", config.figure6.steps},
+                    {"episodes", config.figure6.episodes}};
+  if (!config.figure6.methods.empty()) cfg["figure6"]["methods"] = config.figure6.methods;
+  if (config.figure6.trials != 1) cfg["figure6"]["trials"] = config.figure6.trials;
+  const env::CrawlerEnvConfig& ec = config.env;
+  cfg["env"] = io::fieldsToJson(ec);
+  json mj = json::object();
+  for (const auto& m : config.methods) mj[m.name] = io::methodToJson(m.config);
+  cfg["methods"] = mj;
+  return cfg;
+}
+
+// --resume: the folder's config.json must be this experiment's (its description aside: a
+// preset and `--config DIR/config.json` are the same experiment).
+void checkResumable(const fs::path& out, const json& now) {
+  const fs::path file = out / "config.json";
+  json then;
+  try {
+    std::ifstream in(file);
+    if (!in)
+      throw std::invalid_argument("missing: " + out.string() + " holds no experiment to resume");
+    then = json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(file.string() + ": unreadable: " + std::string(e.what()));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file.string() + ": " + e.what());
+  }
+  json a = then, b = now;
+  a.erase("description");
+  b.erase("description");
+  if (a == b) return;
+  const json patch = json::diff(a, b);
+  std::string where = patch.empty() ? std::string("?") : patch[0].value("path", std::string("?"));
+  std::string was = "-", is = "-";
+  try {
+    was = a.at(json::json_pointer(where)).dump();
+  } catch (const json::exception&) {
+  }
+  try {
+    is = b.at(json::json_pointer(where)).dump();
+  } catch (const json::exception&) {
+  }
+  const std::string difference = where + ": " + was + " there, " + is + " now";
+  throw std::invalid_argument(file.string() + ": the experiment was started with another " +
+                              "configuration (" + difference + "): resume it with the flags " +
+                              "it was started with, or with --config " + file.string());
+}
+
+}  // namespace
+
 ExperimentResult runExperiment(const ExperimentConfig& config, const std::string& out, int jobs,
-                               const Progress& progress, Transport* transport) {
+                               const Progress& progress, Transport* transport, bool resume) {
   config.validate();
   if (jobs < 1) throw std::invalid_argument("jobs must be >= 1");
   const int rank = transport ? transport->rank() : 0;
@@ -459,9 +644,14 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   result.jobs = jobs;
   result.ranks = ranks;
   result.worker = rank > 0;
+  tbb::task_arena arena(jobs);  // every parallel loop below, nested ones included, runs here
+  const json cfg = effectiveConfig(config);
   if (rank == 0) {
     fs::create_directories(out);
-    result.reference = measureReference(config, model);
+    if (resume) checkResumable(out, cfg);
+    arena.execute([&] { result.reference = measureReference(config, model); });
+    // at the start, so that an interrupted experiment says what it was (--resume checks it)
+    if (!resume) writeFileAtomic(fs::path(out) / "config.json", cfg.dump(2) + "\n");
   }
   if (config.threshold) {
     result.threshold = *config.threshold;
@@ -507,9 +697,44 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
                    [&](const Task& a, const Task& b) { return cost(a) > cost(b); });
   result.runs.resize(tasks.size());
   std::size_t done = 0;
-  // this process's share: the Figure-6 run on rank 0, the runs round-robin over the ranks
+  // --resume: rank 0 reads what the folder holds; a finished run is taken as it is (every run
+  // is a function of its seed), a missing or unreadable one is run again
+  std::string finished(tasks.size(), '0');  // '1': already in the output folder
+  if (resume && rank == 0) {
+    std::size_t reused = 0;
+    for (std::size_t t = 0; t < tasks.size(); ++t) {
+      std::string why;
+      if (!tasks[t].method) {
+        const MethodSpec& spec = *fig6[tasks[t].figure6 / std::size_t(config.figure6.trials)];
+        if (auto f = readFigure6(figure6File(out, spec.name, tasks[t].trial), spec.name,
+                                 tasks[t].trial, why)) {
+          figure6[tasks[t].figure6] = std::move(*f);
+          finished[t] = '1';
+        }
+      } else {
+        const std::uint64_t seed =
+            core::mixSeed(config.seed, static_cast<std::uint64_t>(tasks[t].trial));
+        if (auto r = readRunFolder(runFolder(out, tasks[t].method->name, tasks[t].trial),
+                                   tasks[t].method->name, tasks[t].trial, seed, why)) {
+          result.runs[t] = std::move(*r);
+          finished[t] = '1';
+        }
+      }
+      if (finished[t] == '1') ++reused;
+      if (!why.empty()) say(why + ": running it again");
+    }
+    say("resume: " + std::to_string(reused) + " of " + std::to_string(tasks.size()) +
+        " runs already in " + out + ", running " + std::to_string(tasks.size() - reused));
+  }
+  if (resume && transport) finished = transport->broadcastFromRoot(finished);
+  if (finished.size() != tasks.size())
+    throw std::runtime_error("the task list of rank 0 differs from this rank's");
+  for (std::size_t t = 0; t < tasks.size(); ++t) done += finished[t] == '1';
+  // this process's share of what is left: the Figure-6 run on rank 0, the runs round-robin over
+  // the ranks
   std::vector<std::size_t> mine;
   for (std::size_t t = 0, k = 0; t < tasks.size(); ++t) {
+    if (finished[t] == '1') continue;
     if (!tasks[t].method) {
       if (rank == 0) mine.push_back(t);
       continue;
@@ -517,7 +742,6 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     if (static_cast<int>(k++ % static_cast<std::size_t>(ranks)) == rank) mine.push_back(t);
   }
 
-  tbb::task_arena arena(jobs);
   arena.execute([&] {
     tbb::parallel_for(
         std::size_t{0}, mine.size(),
@@ -528,6 +752,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           if (!task.method) {
             const MethodSpec& spec = *fig6[task.figure6 / std::size_t(config.figure6.trials)];
             Figure6Data f = runFigure6(config, spec, model, task.trial);
+            if (rank == 0) writeFigure6File(out, f);  // at once: --resume reuses it
             std::lock_guard<std::mutex> lock(mutex);
             const std::string what = std::to_string(f.children.size()) + " children at " +
                                      std::to_string(f.env_steps) + " env steps";
@@ -540,6 +765,8 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
             return;
           }
           env::CrawlerEnv e(model, config.env);
+          // the run's episodes on this arena's workers too: a long generation is not one task
+          learn::EnvPool pool(e, envFactory(config, model), learn::EnvPool::kShared);
           learn::LearnerConfig lc = task.method->config;
           lc.eval = config.eval;
           RunResult& run = result.runs[t];
@@ -547,9 +774,10 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           run.trial = task.trial;
           run.seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(task.trial));
           auto learner = learn::makeLearner(lc, shapeOf(e), run.seed);
-          learner->run(e, config.steps);
+          learner->run(pool, config.steps);
           run.records = learner->records();
           run.wall_seconds = seconds(t0);
+          if (rank == 0) writeRunFolder(out, run);  // at once: --resume reuses it
           std::lock_guard<std::mutex> lock(mutex);
           ++done;
           if (progress)
@@ -579,14 +807,9 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           run.method != tasks[t].method->name || run.trial != tasks[t].trial)
         throw std::runtime_error(source + ": a run this rank was not given");
       result.runs[t] = std::move(run);
+      writeRunFolder(out, result.runs[t]);
     }
     say("received the runs of rank " + std::to_string(r));
-  }
-  for (const RunResult& run : result.runs) {
-    if (run.method.empty()) continue;
-    const fs::path dir = fs::path(out) / run.method / ("trial_" + std::to_string(run.trial));
-    fs::create_directories(dir);
-    learn::writeCurveCsvFile((dir / "curve.csv").string(), run.records);
   }
   result.runs.erase(std::remove_if(result.runs.begin(), result.runs.end(),
                                    [](const RunResult& r) { return r.method.empty(); }),
@@ -736,33 +959,6 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
                     {"ranks", ranks},
                     {"hardware_threads", std::thread::hardware_concurrency()},
                     {"methods", timing_methods}};
-  // The effective experiment, in the config-file format: `crawler experiment --config
-  // DIR/config.json` repeats it (paths made absolute, so they resolve from any folder).
-  json cfg;
-  auto absolute = [](const std::string& p) {
-    return p.empty() ? p : fs::absolute(p).lexically_normal().string();
-  };
-  cfg["description"] = "effective configuration of " + config.name;
-  cfg["urdf"] = absolute(config.urdf);
-  cfg["gait"] = absolute(config.gait);
-  cfg["ceiling"] = absolute(config.ceiling);
-  cfg["trials"] = config.trials;
-  cfg["steps"] = config.steps;
-  cfg["seed"] = config.seed;
-  cfg["eval"] = {{"every", config.eval.every}, {"episodes", config.eval.episodes},
-                 {"episode_steps", config.eval.episode_steps}};
-  cfg["threshold"] = config.threshold ? json(*config.threshold) : json(nullptr);
-  cfg["threshold_fraction"] = config.threshold_fraction;
-  cfg["random_policies"] = config.random_policies;
-  cfg["figure6"] = {{"enabled", config.figure6.enabled}, {"steps", config.figure6.steps},
-                    {"episodes", config.figure6.episodes}};
-  if (!config.figure6.methods.empty()) cfg["figure6"]["methods"] = config.figure6.methods;
-  if (config.figure6.trials != 1) cfg["figure6"]["trials"] = config.figure6.trials;
-  const env::CrawlerEnvConfig& ec = config.env;
-  cfg["env"] = io::fieldsToJson(ec);
-  json mj = json::object();
-  for (const auto& m : config.methods) mj[m.name] = io::methodToJson(m.config);
-  cfg["methods"] = mj;
   summary["config"] = cfg;
   writeFileAtomic(fs::path(out) / "summary.json", summary.dump(2) + "\n");
   writeFileAtomic(fs::path(out) / "timing.json", timing.dump(2) + "\n");
@@ -800,15 +996,28 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     }
     writeFileAtomic(fs::path(out) / "figure6_trials.csv", all.str());
   }
-  std::string why = runGnuplot(out, "figure5.gp", figure5Script(result, config), "figure5.png");
+  // the gnuplot processes at once (they write different files)
+  std::vector<std::string> why6(figures.size());
+  std::vector<std::thread> plots;
+  for (std::size_t k = 0; k < figures.size(); ++k)
+    plots.emplace_back([&, k] {
+      const Figure6Data& f = *figures[k];
+      try {
+        why6[k] = runGnuplot(out, figureName(f.method, ".gp"),
+                             figure6Script(f, result.reference.unit, figureName(f.method, "")),
+                             figureName(f.method, ".png"));
+      } catch (const std::exception& e) {
+        why6[k] = e.what();
+      }
+    });
+  const std::string why =
+      runGnuplot(out, "figure5.gp", figure5Script(result, config), "figure5.png");
+  for (std::thread& t : plots) t.join();
   if (!why.empty()) say("figure5.png not drawn: " + why + " (the CSV files are written)");
-  for (const Figure6Data* f : figures) {
-    const std::string png = figureName(f->method, ".png");
-    why = runGnuplot(out, figureName(f->method, ".gp"),
-                     figure6Script(*f, result.reference.unit, figureName(f->method, "")), png);
-    if (!why.empty())
-      say(png + " not drawn: " + why + " (" + figureName(f->method, ".csv") + " is written)");
-  }
+  for (std::size_t k = 0; k < figures.size(); ++k)
+    if (!why6[k].empty())
+      say(figureName(figures[k]->method, ".png") + " not drawn: " + why6[k] + " (" +
+          figureName(figures[k]->method, ".csv") + " is written)");
   return result;
 }
 

@@ -1,5 +1,6 @@
 #include "crawler/learn/learner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -115,61 +116,40 @@ Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::ui
 
 bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
                   std::uint64_t max_iterations) {
-  if (env.spaces().observation.size() != shape_.observation_size ||
-      env.spaces().action.size() != shape_.action_size)
-    throw std::invalid_argument(
-        "Learner::run: env " + env.describe() + " does not match the policy shape S=" +
-        std::to_string(shape_.observation_size) + ", J=" + std::to_string(shape_.action_size));
-  if (iterations_ == 0 && !nextIterationFits(budget))
-    throw std::invalid_argument("a budget of " + std::to_string(budget) +
-                                " env steps does not cover " + describeFirstIteration(config_));
-  if (records_.empty()) {
-    next_eval_ = config_.eval.every;
-    evaluate(env, sink);
-  }
-  std::uint64_t done = 0;
-  while (done < max_iterations && nextIterationFits(budget)) {
-    iterate(env);
-    ++iterations_;
-    ++done;
-    bool due = false;
-    while (env_steps_ >= next_eval_) {
-      next_eval_ += config_.eval.every;
-      due = true;
-    }
-    if (due) evaluate(env, sink);
-  }
-  const bool finished = !nextIterationFits(budget);
-  if (finished && records_.back().env_steps != env_steps_) evaluate(env, sink);
-  return finished;
+  EnvPool serial(env);
+  return run(serial, budget, sink, max_iterations);
 }
 
-void Learner::iterate(env::Env& env) {
-  std::vector<EpisodeRequest> requests = algorithm_->ask(rng_);
-  std::vector<core::Episode> episodes;
-  episodes.reserve(requests.size());
-  for (const EpisodeRequest& q : requests) {
-    const std::uint64_t reset_seed = rng_();
-    core::Episode e = runRequest(env, shape_, q, reset_seed, rng_);
-    env_steps_ += std::uint64_t(e.length());
-    ++episodes_;
-    faulted_episodes_ += e.faulted ? 1 : 0;
-    episodes.push_back(std::move(e));
-  }
-  algorithm_->tell(std::move(episodes), rng_);
+bool Learner::run(EnvPool& pool, std::uint64_t budget, const RecordSink& sink,
+                  std::uint64_t max_iterations) {
+  return runIterations(pool, budget, sink, max_iterations, {});
 }
 
-void Learner::evaluate(env::Env& env, const RecordSink& sink) {
-  const EpisodeValues run = runEpisodes(env, *shape_.make(bestParameters()), config_.eval.episodes,
-                                        config_.eval.episode_steps, eval_rng_);
-  eval_steps_ += run.env_steps;
-  const double mean = run.mean();
-  Record r;
+bool Learner::run(EnvPool& pool, std::uint64_t budget, const RecordSink& sink,
+                  const std::function<bool()>& keep_going) {
+  return runIterations(pool, budget, sink, std::numeric_limits<std::uint64_t>::max(), keep_going);
+}
+
+// An evaluation in flight: the record as of its due point (all but the episodes' results), its
+// policy and episode seeds fixed then, its episodes running in the background.
+struct Learner::Evaluation {
+  Record record;
+  std::unique_ptr<policy::Policy> policy;
+  std::vector<EpisodeSeeds> seeds;
+  struct One {
+    double value = 0.0;
+    int length = 0;
+    bool faulted = false;
+  };
+  std::vector<One> runs;
+  std::unique_ptr<EnvPool::Batch> batch;
+};
+
+std::unique_ptr<Learner::Evaluation> Learner::startEvaluation(EnvPool& pool) {
+  auto ev = std::make_unique<Evaluation>();
+  Record& r = ev->record;
   r.env_steps = env_steps_;
-  r.eval_env_steps = eval_steps_;
   r.iteration = iterations_;
-  r.eval_mean = mean;
-  r.eval_std = core::sampleStddev(run.values, mean);
   r.best_value = bestValue();
   const Diagnostics d = algorithm_->diagnostics();
   r.population_mean = d.population_mean;
@@ -179,9 +159,112 @@ void Learner::evaluate(env::Env& env, const RecordSink& sink) {
   r.guard_excluded = d.guard_excluded;
   r.episodes = episodes_;
   r.faulted_episodes = faulted_episodes_;
-  r.eval_faulted = static_cast<std::uint64_t>(run.faulted);
+  ev->policy = shape_.make(bestParameters());
+  // the layout of runEpisodes (learn/rollout.hpp), on the evaluation stream
+  ev->seeds = drawEpisodeSeeds(eval_rng_, config_.eval.episodes);
+  ev->runs.resize(ev->seeds.size());
+  Evaluation& e = *ev;
+  const int steps = config_.eval.episode_steps;
+  ev->batch = pool.start(e.seeds.size(), [&e, steps](env::Env& env, std::size_t k) {
+    core::Rng action_rng(e.seeds[k].actions);
+    const core::Episode ep = runEpisode(env, *e.policy, steps, e.seeds[k].reset, action_rng);
+    e.runs[k] = {ep.meanReward(), ep.length(), ep.faulted};
+  });
+  return ev;
+}
+
+void Learner::finishEvaluation(Evaluation& ev, const RecordSink& sink) {
+  ev.batch->wait();
+  std::vector<double> values;
+  std::uint64_t steps = 0, faulted = 0;
+  for (const Evaluation::One& one : ev.runs) {
+    values.push_back(one.value);
+    steps += static_cast<std::uint64_t>(one.length);
+    faulted += one.faulted ? 1 : 0;
+  }
+  eval_steps_ += steps;
+  Record r = ev.record;
+  r.eval_env_steps = eval_steps_;
+  r.eval_mean = core::mean(values);
+  r.eval_std = core::sampleStddev(values, r.eval_mean);
+  r.eval_faulted = faulted;
   records_.push_back(r);
   if (sink) sink(r);
+}
+
+bool Learner::runIterations(EnvPool& pool, std::uint64_t budget, const RecordSink& sink,
+                            std::uint64_t max_iterations, const std::function<bool()>& keep_going) {
+  const env::Env& env = pool.first();
+  if (env.spaces().observation.size() != shape_.observation_size ||
+      env.spaces().action.size() != shape_.action_size)
+    throw std::invalid_argument(
+        "Learner::run: env " + env.describe() + " does not match the policy shape S=" +
+        std::to_string(shape_.observation_size) + ", J=" + std::to_string(shape_.action_size));
+  if (iterations_ == 0 && !nextIterationFits(budget))
+    throw std::invalid_argument("a budget of " + std::to_string(budget) +
+                                " env steps does not cover " + describeFirstIteration(config_));
+  // At most one evaluation in flight: on a parallel pool its episodes run beside the next
+  // iterations (they depend on nothing the learner does after its due point), and its record is
+  // emitted when they are done, before any later record and before run() returns. A record is
+  // emitted (and the sink saves a checkpoint) only where nothing is in flight and the due check
+  // of the current state is still to come, so a checkpoint resumes exactly: run() begins with
+  // that check.
+  std::unique_ptr<Evaluation> pending;
+  auto settle = [&] {
+    if (!pending) return;
+    finishEvaluation(*pending, sink);
+    pending.reset();
+  };
+  if (records_.empty()) {
+    next_eval_ = config_.eval.every;
+    pending = startEvaluation(pool);
+    if (pending->batch->done()) settle();
+  }
+  for (std::uint64_t done = 0;; ++done) {
+    if (pending && pending->batch->done()) settle();
+    if (env_steps_ >= next_eval_) {
+      settle();
+      while (env_steps_ >= next_eval_) next_eval_ += config_.eval.every;
+      pending = startEvaluation(pool);
+      if (pending->batch->done()) settle();  // a serial pool ran it in start()
+    }
+    if (done >= max_iterations || !nextIterationFits(budget)) break;
+    if (done > 0 && keep_going && !keep_going()) break;
+    iterate(pool);
+    ++iterations_;
+  }
+  settle();
+  const bool finished = !nextIterationFits(budget);
+  if (finished && records_.back().env_steps != env_steps_) {
+    pending = startEvaluation(pool);
+    settle();
+  }
+  return finished;
+}
+
+void Learner::iterate(EnvPool& pool) {
+  const std::vector<EpisodeRequest> requests = algorithm_->ask(rng_);
+  // every episode's seeds before any runs (learn/rollout.hpp), so the threads change nothing
+  const std::vector<EpisodeSeeds> seeds = drawEpisodeSeeds(rng_, static_cast<int>(requests.size()));
+  std::vector<core::Episode> episodes(requests.size());
+  auto one = [&](env::Env& env, std::size_t k) {
+    core::Rng action_rng(seeds[k].actions);
+    episodes[k] = runRequest(env, shape_, requests[k], seeds[k].reset, action_rng);
+  };
+  const bool online = std::any_of(requests.begin(), requests.end(),
+                                  [](const EpisodeRequest& q) { return bool(q.after_step); });
+  if (online) {
+    // an after_step hook changes the learner as the episode runs: one at a time, in order
+    pool.forEachInOrder(requests.size(), one);
+  } else {
+    pool.forEach(requests.size(), one);
+  }
+  for (const core::Episode& e : episodes) {
+    env_steps_ += std::uint64_t(e.length());
+    ++episodes_;
+    faulted_episodes_ += e.faulted ? 1 : 0;
+  }
+  algorithm_->tell(std::move(episodes), rng_);
 }
 
 std::uint64_t firstIterationSteps(const LearnerConfig& c) {
