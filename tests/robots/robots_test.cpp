@@ -26,7 +26,7 @@ struct Robot {
   int J, T;
   // the learning test's budget and seeds: at 3000 steps GA-IS on crawler_arm3 (3 joints, 27
   // parameters) is still below random search with the same budget (measured: random search
-  // 1.17, GA-IS 0.66 cm/step, 2 seeds); at 10000 it is well above (GA-IS 1.52 and 1.80)
+  // 1.21, GA-IS 1.08 cm/step, 2 seeds); at 10000 it is well above (random 0.96, GA-IS 2.39, seed 0)
   std::uint64_t budget = 3000;
   int seeds = 2;
 };
