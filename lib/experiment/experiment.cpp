@@ -229,9 +229,14 @@ std::string figure6Script(const Figure6Data& f, const std::string& unit, const s
        "set xrange [0:"
     << f.children.size() + 1
     << "]\n"
-       "set xtics 1\n"
+       "set xtics "
+    << (f.children.size() <= 20 ? 1 : 5)
+    << "\n"
        "set grid ytics\n"
-       "set key outside right top box\n"
+       // below the plot: a key at the side narrows it, and gnuplot centres the title over the
+       // plot, so a long title was cut at the left edge
+       "set key outside bottom center horizontal box\n"
+       "set bmargin 6\n"
        "set datafile separator ','\n"
        "plot '"
     << base
