@@ -538,9 +538,11 @@ std::optional<Figure6Data> readFigure6(const fs::path& file, const std::string& 
     Figure6Data f;
     f.method = rd.str();
     f.trial = rd.i32();
-    if (f.method != method || f.trial != trial)
-      rd.fail("holds Figure 6 of " + f.method + " trial " + std::to_string(f.trial) + ", not of " +
-              method + " trial " + std::to_string(trial));
+    if (f.method != method || f.trial != trial) {
+      why = file.string() + ": holds Figure 6 of " + f.method + " trial " +
+            std::to_string(f.trial) + ", not of " + method + " trial " + std::to_string(trial);
+      return std::nullopt;
+    }
     f.generation = rd.u64();
     f.env_steps = rd.u64();
     const std::uint64_t n = rd.u64();

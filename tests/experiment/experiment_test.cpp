@@ -448,11 +448,12 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
   c.steps = 1200;
   c.methods.erase(c.methods.begin() + 2, c.methods.end());  // ga-is, naive-ga-1
   c.figure6.steps = 700;
+  c.figure6.trials = 2;  // Figure 6 of ga-is over both trials
   const fs::path base = fs::path(CRAWLER_BINARY_DIR) / "experiment_test_resume";
   fs::remove_all(base);
   const ExperimentResult scratch = runExperiment(c, (base / "scratch").string(), 2);
-  for (const char* f :
-       {"ga-is/trial_0/run.bin", "naive-ga-1/trial_1/run.bin", "ga-is/trial_0/figure6.bin"})
+  for (const char* f : {"ga-is/trial_0/run.bin", "naive-ga-1/trial_1/run.bin",
+                        "ga-is/trial_0/figure6.bin", "ga-is/trial_1/figure6.bin"})
     EXPECT_TRUE(fs::exists(base / "scratch" / f)) << f;
 
   // what a killed experiment leaves: some runs whole, one without its run.bin (killed between
@@ -465,14 +466,25 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
     bytes[bytes.size() / 2] ^= 0x5a;
     std::ofstream(d / "ga-is/trial_1/run.bin", std::ios::binary) << bytes;
     fs::remove_all(d / "naive-ga-1/trial_1");
-    for (const char* f : {"summary.json", "curves.csv", "figure6.csv", "timing.json"})
+    // trial 1's Figure 6: corrupt in "one", another trial's data (trial 0's copied) in "two"
+    if (name == "one") {
+      std::string f6 = slurpFile(d / "ga-is/trial_1/figure6.bin");
+      f6[f6.size() / 2] ^= 0x5a;
+      std::ofstream(d / "ga-is/trial_1/figure6.bin", std::ios::binary) << f6;
+    } else {
+      fs::copy_file(d / "ga-is/trial_0/figure6.bin", d / "ga-is/trial_1/figure6.bin",
+                    fs::copy_options::overwrite_existing);
+    }
+    for (const char* f :
+         {"summary.json", "curves.csv", "figure6.csv", "timing.json", "figure6_trials.csv"})
       fs::remove(d / f);
     return d;
   };
   auto expectSameOutputs = [&](const fs::path& d) {
-    for (const char* f : {"summary.json", "curves.csv", "figure6.csv", "config.json",
-                          "ga-is/trial_0/curve.csv", "ga-is/trial_1/curve.csv",
-                          "naive-ga-1/trial_0/curve.csv", "naive-ga-1/trial_1/curve.csv"})
+    for (const char* f :
+         {"summary.json", "curves.csv", "figure6.csv", "config.json", "figure6_trials.csv",
+          "ga-is/trial_0/curve.csv", "ga-is/trial_1/curve.csv", "naive-ga-1/trial_0/curve.csv",
+          "naive-ga-1/trial_1/curve.csv"})
       EXPECT_EQ(slurpFile(d / f), slurpFile(base / "scratch" / f)) << d << " " << f;
     EXPECT_FALSE(slurpFile(d / "summary.json").empty());
     EXPECT_TRUE(fs::exists(d / "naive-ga-1/trial_1/run.bin"));  // (it holds a wall time)
@@ -492,7 +504,10 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
                    ": corrupt checkpoint (checksum mismatch): running it again"));
   EXPECT_TRUE(said((one / "naive-ga-1/trial_0/run.bin").string() +
                    ": missing (the run did not finish): running it again"));
-  EXPECT_TRUE(said("resume: 2 of 5 runs already in"));
+  EXPECT_TRUE(said((one / "ga-is/trial_1/figure6.bin").string() +
+                   ": corrupt checkpoint (checksum mismatch): running it again"));
+  // of 4 runs and 2 Figure-6 runs only ga-is trial 0's run and its Figure 6 are intact
+  EXPECT_TRUE(said("resume: 2 of 6 runs already in"));
   // a reused run is the stored one (its wall time too), not run again
   auto wallOf = [](const ExperimentResult& x) {
     for (const RunResult& run : x.runs)
@@ -507,9 +522,13 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
   Mailbox box, broadcast;
   ThreadTransport r0(0, box, broadcast), r1(1, box, broadcast);
   std::thread t([&] { runExperiment(c, (base / "rank1").string(), 1, {}, &r1, true); });
-  runExperiment(c, two.string(), 1, {}, &r0, true);
+  lines.clear();
+  runExperiment(
+      c, two.string(), 1, [&](const std::string& l) { lines.push_back(l); }, &r0, true);
   t.join();
   expectSameOutputs(two);
+  EXPECT_TRUE(said((two / "ga-is/trial_1/figure6.bin").string() +
+                   ": holds Figure 6 of ga-is trial 0, not of ga-is trial 1"));
   EXPECT_FALSE(fs::exists(base / "rank1")) << "a rank > 0 wrote files";
 
   // another experiment in the folder, or none: refused, naming config.json and the difference
