@@ -685,13 +685,15 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   struct Task {
     const MethodSpec* method = nullptr;  // null: a Figure-6 task
     int trial = 0;
-    std::size_t figure6 = 0;  // a Figure-6 task's slot in `figure6`
+    std::size_t figure6 = 0;                     // a Figure-6 task's slot in `figure6`
+    const MethodSpec* figure6_method = nullptr;  // and the method it examines
   };
   std::vector<Task> tasks;
   const std::vector<const MethodSpec*> fig6 = figure6Methods(config);
-  std::vector<Figure6Data> figure6(fig6.size() * std::size_t(config.figure6.trials));
+  const auto f6_trials = static_cast<std::size_t>(config.figure6.trials);
+  std::vector<Figure6Data> figure6(fig6.size() * f6_trials);
   for (std::size_t k = 0; k < figure6.size(); ++k)
-    tasks.push_back({nullptr, int(k % std::size_t(config.figure6.trials)), k});
+    tasks.push_back({nullptr, int(k % f6_trials), k, fig6[k / f6_trials]});
   for (const auto& m : config.methods)
     for (int k = 0; k < config.trials; ++k) tasks.push_back({&m, k});
   // longest first, so the last task to finish is short: every run spends the same budget (a
@@ -712,9 +714,9 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     for (std::size_t t = 0; t < tasks.size(); ++t) {
       std::string why;
       if (!tasks[t].method) {
-        const MethodSpec& spec = *fig6[tasks[t].figure6 / std::size_t(config.figure6.trials)];
-        if (auto f = readFigure6(figure6File(out, spec.name, tasks[t].trial), spec.name,
-                                 tasks[t].trial, why)) {
+        const std::string& name = tasks[t].figure6_method->name;
+        if (auto f =
+                readFigure6(figure6File(out, name, tasks[t].trial), name, tasks[t].trial, why)) {
           figure6[tasks[t].figure6] = std::move(*f);
           finished[t] = '1';
         }
@@ -757,7 +759,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           const Task& task = tasks[t];
           const auto t0 = Clock::now();
           if (!task.method) {
-            const MethodSpec& spec = *fig6[task.figure6 / std::size_t(config.figure6.trials)];
+            const MethodSpec& spec = *task.figure6_method;
             Figure6Data f = runFigure6(config, spec, model, task.trial);
             if (rank == 0) writeFigure6File(out, f);  // at once: --resume reuses it
             std::lock_guard<std::mutex> lock(mutex);
@@ -795,10 +797,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
         },
         tbb::simple_partitioner());
   });
-  if (!figure6.empty() && rank == 0) {
-    result.figure6 = figure6.front();
-    result.figure6_trials = std::move(figure6);
-  }
+  if (rank == 0) result.figure6_trials = std::move(figure6);
   if (rank > 0) {
     std::vector<std::pair<std::size_t, RunResult>> share;
     for (std::size_t t : mine) share.emplace_back(t, std::move(result.runs[t]));
@@ -979,14 +978,17 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   std::vector<const Figure6Data*> figures;
   for (const Figure6Data& f : result.figure6_trials)
     if (f.trial == 0) figures.push_back(&f);
+  // a child's columns from is_value on, in both files
+  auto childColumns = [&](std::ostream& o, const Figure6Child& c) {
+    o << fmt(c.is_value) << ',' << fmt(c.ess) << ',' << config.figure6.episodes << ','
+      << fmt(c.real_mean) << ',' << fmt(c.real_std) << ',' << fmt(c.real_min) << ','
+      << fmt(c.real_max) << '\n';
+  };
   for (const Figure6Data* f : figures) {
     std::ostringstream f6;
     f6 << "child,is_value,is_ess,episodes,real_mean,real_std,real_min,real_max\n";
     int i = 1;
-    for (const auto& c : f->children)
-      f6 << i++ << ',' << fmt(c.is_value) << ',' << fmt(c.ess) << ',' << config.figure6.episodes
-         << ',' << fmt(c.real_mean) << ',' << fmt(c.real_std) << ',' << fmt(c.real_min) << ','
-         << fmt(c.real_max) << '\n';
+    for (const auto& c : f->children) childColumns(f6 << i++ << ',', c);
     writeFileAtomic(fs::path(out) / figureName(f->method, ".csv"), f6.str());
   }
   if (!result.figure6_trials.empty()) {
@@ -996,10 +998,9 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     for (const Figure6Data& f : result.figure6_trials) {
       int k = 1;
       for (const auto& c : f.children)
-        all << f.method << ',' << f.trial << ',' << f.generation << ',' << f.env_steps << ',' << k++
-            << ',' << fmt(c.is_value) << ',' << fmt(c.ess) << ',' << config.figure6.episodes << ','
-            << fmt(c.real_mean) << ',' << fmt(c.real_std) << ',' << fmt(c.real_min) << ','
-            << fmt(c.real_max) << '\n';
+        childColumns(all << f.method << ',' << f.trial << ',' << f.generation << ',' << f.env_steps
+                         << ',' << k++ << ',',
+                     c);
     }
     writeFileAtomic(fs::path(out) / "figure6_trials.csv", all.str());
   }

@@ -144,8 +144,11 @@ struct ExperimentResult {
   std::optional<double> speedup_ga_is_vs_naive_ga_1;  // = speedups.speedup
   std::optional<double> speedup_lower_bound;          // = speedups.lower_bound
   Speedups speedups;
-  std::optional<Figure6Data> figure6;       // the first method's trial 0 (the figure)
   std::vector<Figure6Data> figure6_trials;  // every examined method and trial, in that order
+  // The first method's trial 0 (figure6.png), null without Figure 6.
+  const Figure6Data* figure6() const {
+    return figure6_trials.empty() ? nullptr : &figure6_trials.front();
+  }
   double wall_seconds = 0.0;
   int jobs = 1;
   int ranks = 1;        // processes the runs were shared among (Transport)

@@ -333,6 +333,21 @@ TEST(ExperimentConfig, ShippedPresetsSayWhatTheDocsSay) {
   EXPECT_EQ(guards, 1);
   EXPECT_EQ(iv.figure6.trials, 10);
   EXPECT_EQ(iv.figure6.methods, (std::vector<std::string>{"ga-is", "ga-is-archive-c50"}));
+  // physics-120hz: episode-length's GA-IS M = 20 run, the physics rate halved and nothing else
+  const ExperimentConfig hz = loadExperimentConfig(dir + "physics-120hz.json");
+  EXPECT_EQ(hz.env.physics_hz, 120.0);
+  EXPECT_EQ(el.env.physics_hz, 240.0);
+  EXPECT_EQ(hz.trials, el.trials);
+  EXPECT_EQ(hz.steps, el.steps);
+  EXPECT_EQ(hz.seed, el.seed);
+  EXPECT_EQ(hz.eval.every, el.eval.every);
+  EXPECT_EQ(hz.eval.episodes, el.eval.episodes);
+  ASSERT_EQ(hz.methods.size(), 1u);
+  const auto& g = hz.methods[0].config.settingsAs<learn::GaIsSettings>();
+  EXPECT_EQ(hz.methods[0].name, "ga-is");
+  EXPECT_EQ(g.episode_steps, 20);
+  EXPECT_EQ(g.children, 10);
+  EXPECT_EQ(g.archive, 0);
 }
 
 TEST(Transport, RunsRoundTripBitForBitAndAMalformedPayloadIsAnError) {
@@ -654,9 +669,9 @@ TEST(ExperimentIntegration, Figure6ExaminesSeveralMethodsAndTrials) {
   fs::remove_all(out);
   const ExperimentResult r = runExperiment(c, out.string(), 2);
   ASSERT_EQ(r.figure6_trials.size(), 4u);
-  ASSERT_TRUE(r.figure6);
-  EXPECT_EQ(r.figure6->method, "ga-is");
-  EXPECT_EQ(r.figure6->trial, 0);
+  ASSERT_TRUE(r.figure6());
+  EXPECT_EQ(r.figure6()->method, "ga-is");
+  EXPECT_EQ(r.figure6()->trial, 0);
   for (const char* f : {"figure6.csv", "figure6-archive.csv", "figure6_trials.csv"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   std::ifstream all(out / "figure6_trials.csv");
