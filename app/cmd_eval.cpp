@@ -38,6 +38,7 @@ struct EvalOptions {
   bool stochastic = false;
   bool quiet = false;
   bool force = false;
+  RobotFlags robot;
 };
 
 void runEval(const EvalOptions& o, const CLI::App& cmd) {
@@ -64,12 +65,12 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
     }
   } else {
     urdf = resolvePolicyUrdf(o.policy, pf, o.urdf);
-    auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf));
+    auto model = loadRobot(urdf, replaySpec(o.robot, pf, o.policy));
     pol.emplace(policyForModel(pf, o.policy, *model, urdf));
-    environment = std::make_unique<env::CrawlerEnv>(model);
+    environment = std::make_unique<env::CrawlerEnv>(model, replayEnvConfig(pf, o.policy));
   }
   const fs::path dir(o.out);
-  if (!o.out.empty()) prepareOutputFolder(o.out, "eval", false, false, o.force);
+  if (!o.out.empty()) prepareOutputFolder(o.out, "eval", false, false, o.force, commandInputs(cmd));
 
   // The protocol of Learner::evaluate (learn::runEpisodes), on the command's own stream.
   core::Rng rng(core::mixSeed(o.seed, core::stream::kEvalCommand));
@@ -131,7 +132,7 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
   }
   if (mostFaulted(std::uint64_t(faulted), std::uint64_t(o.episodes)))
     throw InputError(faultMessage(urdf, std::uint64_t(faulted), std::uint64_t(o.episodes),
-                                  "episodes"));
+                                  "episodes", environment->lastFault()));
 }
 
 }  // namespace
@@ -150,6 +151,7 @@ void addEvalCommand(CLI::App& app) {
       "URDF robot (default: the one the policy file names, as given to `crawler train`: "
       "relative to the current folder, else to the policy file's folder)")
       ->transform(dataFile());
+  addRobotFlags(*cmd, o->robot);
   cmd->add_option("--episodes", o->episodes, "K: episodes")
       ->check(inRange(1, 10000000))
       ->capture_default_str();

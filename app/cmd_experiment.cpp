@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "crawler/core/output_manifest.hpp"
 #include "crawler/experiment/experiment.hpp"
 #ifdef CRAWLER_HAVE_MPI
 #include "crawler/experiment/mpi_transport.hpp"
@@ -131,7 +132,8 @@ void addExperimentCommand(CLI::App& app) {
     const auto result = [&] {
       try {
         if (root) {
-          created = prepareOutputFolder(o->out, "experiment", true, o->resume, o->force) ==
+          created = prepareOutputFolder(o->out, "experiment", true, o->resume, o->force,
+                                        commandInputs(*cmd)) ==
                     OutputFolder::Created;
           // DIR/options.toml: this command's options (the experiment itself is in
           // DIR/config.json).
@@ -148,7 +150,8 @@ void addExperimentCommand(CLI::App& app) {
         std::error_code rm;
         if (created && fs::is_directory(o->out, rm)) {
           std::size_t n = 0;
-          for (const auto& e : fs::directory_iterator(o->out, rm)) n += e.path().filename() != "options.toml";
+          for (const auto& e : fs::directory_iterator(o->out, rm)) n += e.path().filename() != "options.toml" &&
+                 e.path().filename() != crawler::core::kManifestName;
           if (n == 0) fs::remove_all(o->out, rm);
         }
 #ifdef CRAWLER_HAVE_MPI

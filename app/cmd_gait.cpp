@@ -25,10 +25,12 @@ void addGaitCommand(CLI::App& app) {
     int episodes = 30;
     std::uint64_t seed = 0;
     bool trace = false;
+    RobotFlags robot;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--urdf", o->urdf, "URDF file")->capture_default_str()
       ->transform(dataFile());
+  addRobotFlags(*cmd, o->robot);
   cmd->add_option("--gait", o->gait, "keyframe file: one action per line, values in [0,1]")
       ->capture_default_str()
       ->transform(dataFile());
@@ -50,7 +52,7 @@ void addGaitCommand(CLI::App& app) {
                 "one line per step of the exact run: action, why it ended, observation, reward");
   cmd->callback([o] {
     o->urdf = dataPath(o->urdf);  // the default robots/crawler.urdf from any folder
-    auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(o->urdf));
+    auto model = loadRobot(o->urdf, robotSpec(o->robot));
     env::KeyframeGait gait = [&] {
       try {
         env::KeyframeGait g = env::KeyframeGait::load(o->gait);

@@ -14,18 +14,18 @@ void addInspectCommand(CLI::App& app) {
                                  "Print a URDF robot's links, actuated joints, touch "
                                  "sensors and the sizes learning will use");
   auto path = std::make_shared<std::string>();
-  auto packages = std::make_shared<std::vector<std::string>>();
+  auto flags = std::make_shared<RobotFlags>();
   cmd->add_option("urdf", *path, "URDF file")->required()->transform(dataFile());
-  cmd->add_option("--package-path", *packages,
-                  "folder searched for package://NAME/... meshes (repeatable; searched before "
-                  "CRAWLER_PACKAGE_PATH, colon-separated)");
-  cmd->callback([path, packages] {
-    robot::LoadOptions options;
-    options.package_paths = *packages;
-    const robot::RobotModel m = robot::loadUrdfFile(*path, options);
+  addRobotFlags(*cmd, *flags);
+  cmd->callback([path, flags] {
+    const auto model = loadRobot(*path, robotSpec(*flags));
+    const robot::RobotModel& m = *model;
     std::printf("robot %s (%s)\n", m.name().c_str(), m.source().c_str());
-    std::printf("links %zu, total mass %.3f kg, root '%s'\n", m.links().size(), m.totalMass(),
-                m.links()[static_cast<std::size_t>(m.rootLink())].name.c_str());
+    std::printf("links %zu, total mass %.3f kg, root '%s', %s base\n", m.links().size(),
+                m.totalMass(), m.links()[static_cast<std::size_t>(m.rootLink())].name.c_str(),
+                m.fixedBase() ? "fixed" : "floating");
+    std::printf("loader notes %zu\n", m.notes().size());
+    for (const std::string& n : m.notes()) std::printf("  %s\n", n.c_str());
     for (int li : m.topologicalLinks()) {
       const auto& l = m.links()[static_cast<std::size_t>(li)];
       std::printf("  link %-14s mass %.3f kg  visuals %zu  collisions %zu", l.name.c_str(),
@@ -42,11 +42,21 @@ void addInspectCommand(CLI::App& app) {
     std::printf("actuated joints (action order) J = %d\n", m.actionSize());
     for (int ji : m.actuatedJoints()) {
       const auto& j = m.joints()[static_cast<std::size_t>(ji)];
-      std::printf("  joint %-12s %-10s %s -> %s  limits [%.3f, %.3f]  effort %.2f  velocity %.2f\n",
+      std::printf("  joint %-12s %-10s %s -> %s  limits [%.3f, %.3f]  effort %.2f  velocity %.2f%s\n",
                   j.name.c_str(), robot::toString(j.type),
                   m.links()[static_cast<std::size_t>(j.parent_link)].name.c_str(),
                   m.links()[static_cast<std::size_t>(j.child_link)].name.c_str(), j.lower, j.upper,
-                  j.effort, j.velocity);
+                  j.effort, j.velocity,
+                  j.drive == robot::Joint::Drive::Velocity ? "  velocity servo" : "");
+    }
+    std::size_t fixed = 0;
+    for (const auto& j : m.joints()) fixed += j.type == robot::JointType::Fixed;
+    std::printf("fixed joints %zu, mimic joints %zu\n", fixed, m.mimicJoints().size());
+    for (int ji : m.mimicJoints()) {
+      const auto& j = m.joints()[static_cast<std::size_t>(ji)];
+      std::printf("  joint %-12s follows %s x %.3f %+.3f\n", j.name.c_str(),
+                  m.joints()[static_cast<std::size_t>(j.mimic->leader)].name.c_str(),
+                  j.mimic->multiplier, j.mimic->offset);
     }
     std::printf("touch sensors T = %zu\n", m.touchSensors().size());
     for (const auto& s : m.touchSensors())

@@ -54,6 +54,7 @@ struct RenderCmdOptions {
   bool no_labels = false;
   bool quiet = false;
   bool force = false;
+  RobotFlags robot;
 };
 
 // The URDF to load: --urdf, else the one the policy file names (resolvePolicyUrdf).
@@ -180,7 +181,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   std::optional<PolicyFile> pf;
   if (!o.policy.empty()) pf = loadPolicyFile(o.policy);
   const std::string urdf = resolveUrdf(o, pf ? &*pf : nullptr);
-  auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf));
+  auto model = loadRobot(urdf, pf ? replaySpec(o.robot, *pf, o.policy) : robotSpec(o.robot));
 
   std::optional<policy::SigmoidGaussianPolicy> pol;
   if (pf) pol.emplace(policyForModel(*pf, o.policy, *model, urdf));
@@ -196,10 +197,10 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   const bool rest = !pol && !gait;
 
   const fs::path dir(o.out);
-  prepareOutputFolder(o.out, "render", false, false, o.force);
+  prepareOutputFolder(o.out, "render", false, false, o.force, commandInputs(cmd));
 
   // Simulate and keep the link poses at a fixed sim-time rate (frame 0 = the settled start).
-  env::CrawlerEnv environment(model);
+  env::CrawlerEnv environment(model, pf ? replayEnvConfig(*pf, o.policy) : env::CrawlerEnvConfig{});
   Eigen::VectorXd x = environment.reset(o.seed);
   const int wanted = rest ? 1 : o.frames;
   std::vector<Captured> frames;
@@ -419,6 +420,7 @@ void addRenderCommand(CLI::App& app) {
                   "URDF robot (default: the one named in the policy file); alone: the robot at "
                   "rest")
       ->transform(dataFile());
+  addRobotFlags(*cmd, o->robot);
   cmd->add_option("--gait", o->gait, "hand-made keyframe gait file instead of a policy")
       ->transform(dataFile());
   cmd->add_option("--out", o->out, "output folder FRAMES")->required();

@@ -34,6 +34,7 @@ using json = nlohmann::ordered_json;
 struct SearchOptions {
   std::string urdf = "robots/crawler.urdf";
   std::string space = "policy";
+  RobotFlags robot;
   std::uint64_t steps = 300000;
   std::uint64_t seed = 0;
   std::string out;
@@ -57,7 +58,7 @@ std::string num(double v) {
 
 void runSearch(const SearchOptions& o, const CLI::App& cmd) {
   const bool policy_space = o.space == "policy";  // else "gait" (CLI11 checks the choice)
-  auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(dataPath(o.urdf)));
+  auto model = loadRobot(dataPath(o.urdf), robotSpec(o.robot));
   env::CrawlerEnv environment(model);
   const int S = environment.spaces().observation.size(), J = environment.spaces().action.size();
   const policy::PolicyShape shape{S, J};
@@ -75,7 +76,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
   const int final_episodes = policy_space || o.noise > 0.0 ? o.final_episodes : 1;
   try {
     cem.validate();
-    prepareOutputFolder(o.out, "search", false, false, o.force);
+    prepareOutputFolder(o.out, "search", false, false, o.force, commandInputs(cmd));
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
@@ -200,6 +201,7 @@ void addSearchCommand(CLI::App& app) {
   auto o = std::make_shared<SearchOptions>();
   cmd->add_option("--urdf", o->urdf, "URDF file")->capture_default_str()
       ->transform(dataFile());
+  addRobotFlags(*cmd, o->robot);
   cmd->add_option("--space", o->space, "policy (the paper's policy class) or gait (keyframes)")
       ->capture_default_str()
       ->check(CLI::IsMember({"policy", "gait"}));

@@ -51,6 +51,7 @@ struct TrainOptions {
   int eval_steps = 20;
   int threads = 1;
   bool quiet = false;
+  RobotFlags robot;
   // The methods' settings (learn/settings.hpp): one flag per setting name, the union over the
   // methods; the value as given (empty: the method's default).
   struct SettingFlag {
@@ -234,7 +235,8 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   // one env per worker thread, all of one kind (the model is shared, read-only)
   env::EnvFactory makeEnv = [] { return std::make_unique<env::ToyCrawlerEnv>(); };
   if (!o.toy) {
-    auto model = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(o.urdf));
+    auto model = loadRobot(o.urdf, robotSpec(o.robot));
+    if (!o.quiet) warnAboutRobot(*model);
     makeEnv = [model] { return std::make_unique<env::CrawlerEnv>(model); };
   }
   const std::unique_ptr<env::Env> env = makeEnv();
@@ -249,7 +251,7 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
                  policy_json = dir / "policy.json";
   std::unique_ptr<learn::Learner> learner;
   if (o.resume) {
-    prepareOutputFolder(o.out, "train", true, true, false);
+    prepareOutputFolder(o.out, "train", true, true, false, {});
     if (!fs::exists(ckpt)) throw InputError(ckpt.string() + ": no checkpoint to resume");
     try {
       learner = learn::Learner::load(ckpt.string());
@@ -281,13 +283,19 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
         if (!same)
           throw InputError(ckpt.string() + ": the run was trained on " + prev_urdf + ", not " +
                            urdf);
+        const io::PolicyFile prev_file = loadPolicyFile(policy_json.string());
+        if (!o.toy && prev_file.robot && !(*prev_file.robot == robotSpec(o.robot)))
+          throw InputError(policy_json.string() +
+                           ": the run loaded its robot with other flags (--package-path, "
+                           "--touch-link, --fixed-base, --floating-base): pass those of the "
+                           "original run (its options.toml)");
       } catch (const json::exception& e) {
         throw InputError(policy_json.string() + ": unreadable: " + e.what());
       }
     }
   } else {
     learner = learn::makeLearner(config, shape, o.seed);
-    prepareOutputFolder(o.out, "train", true, false, o.force);
+    prepareOutputFolder(o.out, "train", true, false, o.force, commandInputs(cmd));
   }
   showEffectiveSettings(o, config);
   writeOptionsFile(dir, cmd);
@@ -300,8 +308,12 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   auto saveAll = [&] {
     learner->save(ckpt.string());
     learn::writeCurveCsvFile(curve.string(), learner->records());
-    io::writePolicyFile(policy_json, io::policyFileOf(*learner, urdf, env->describe()),
-                        learner.get());
+    io::PolicyFile pf = io::policyFileOf(*learner, urdf, env->describe());
+    if (!o.toy) {
+      pf.robot = robotSpec(o.robot);
+      pf.env_config = io::fieldsToJson(env::CrawlerEnvConfig{});  // train's env: the defaults
+    }
+    io::writePolicyFile(policy_json, pf, learner.get());
   };
   const std::string unit = env->rewardUnit();
   ProgressLine progress(!o.quiet && ::isatty(STDOUT_FILENO) == 1, o.steps, learner->envSteps(),
@@ -336,7 +348,8 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
     saveAll();
     progress.finish();
     throw InputError(
-        faultMessage(urdf, learner->faultedEpisodes(), learner->episodes(), "training episodes") +
+        faultMessage(urdf, learner->faultedEpisodes(), learner->episodes(), "training episodes",
+                     env->lastFault()) +
         "; the run so far is in " + o.out);
   }
   if (!finished && sig) {
@@ -404,6 +417,7 @@ void addTrainCommand(CLI::App& app) {
   cmd->add_option("--urdf", o->urdf, "URDF robot to train (Bullet crawler env)")
       ->transform(dataFile());
   cmd->add_flag("--toy", o->toy, "train on the analytic toy crawler instead of a URDF (testing)");
+  addRobotFlags(*cmd, o->robot);
   cmd->add_option("--method", o->method, "learning method")
       ->check(CLI::IsMember(learn::methodNames()))
       ->capture_default_str();

@@ -9,11 +9,17 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+
+#include "crawler/env/crawler_env.hpp"
+#include "policy_file.hpp"
 
 namespace crawler::app {
 
@@ -64,18 +70,29 @@ nlohmann::json optionsJson(const CLI::App& cmd);
 // DIR/options.toml, atomically.
 void writeOptionsFile(const std::filesystem::path& dir, const CLI::App& cmd);
 
-// The output-folder policy, the same for every command that writes a folder (--out):
+// The output-folder policy, the same for every command that writes a folder (--out). A folder
+// is crawler's when it holds a manifest (core/output_manifest.hpp), written before any output and
+// listing every file the command writes, each before it is created; the command holds a lock on
+// it until it exits, so a second command on the same folder fails at once.
 //  - a missing or empty folder is used (created);
 //  - with --resume (commands that can resume: `resumable`), the folder must hold this command's
-//    own output (its options.toml names the command);
-//  - any other non-empty folder is refused, unless --force is given and the folder holds crawler
-//    output (an options.toml), which is then cleared first. A folder without an options.toml is
-//    never cleared: --force cannot delete a user's files by a typo in --out.
-// So one command never writes into another's folder, and old files never sit beside new ones.
-// Throws InputError naming the folder and what to do. Called before anything is written.
+//    own output (its manifest, or for a run from before manifests its options.toml, names it);
+//  - any other non-empty folder is refused, unless --force is given and the folder has a
+//    manifest: then exactly the files it lists (and the folders they emptied) are removed, and
+//    nothing else. --force is refused when the folder holds one of `inputs` (flag, path): a run
+//    never deletes what it reads.
+// So one command never writes into another's folder, old files never sit beside new ones, and
+// --force cannot delete a user's files by a typo in --out. Throws InputError naming the folder
+// and what to do. Called before anything is written.
 enum class OutputFolder { Created, Reused, Resumed };
 OutputFolder prepareOutputFolder(const std::string& out, const std::string& command,
-                                 bool resumable, bool resume, bool force);
+                                 bool resumable, bool resume, bool force,
+                                 const std::vector<std::pair<std::string, std::string>>& inputs);
+// The (flag, path) of every option of `cmd` (and the --options file) naming an existing file or
+// folder, --out aside: what prepareOutputFolder must not clear.
+std::vector<std::pair<std::string, std::string>> commandInputs(const CLI::App& cmd);
+// Appends "complete" to the manifest of the folder this process claimed (at a command's end).
+void completeOutputFolder();
 // The command whose options.toml is in `dir` ("train"), or "" when there is none.
 std::string outputFolderOwner(const std::filesystem::path& dir);
 // SIGINT / SIGTERM: after catchInterrupts(), the first one only sets interruptSignal() (the
@@ -99,7 +116,24 @@ class Interrupted : public std::runtime_error {
 // episodes").
 bool mostFaulted(std::uint64_t faulted, std::uint64_t episodes);
 std::string faultMessage(const std::string& urdf, std::uint64_t faulted, std::uint64_t episodes,
-                         const std::string& what);
+                         const std::string& what, const std::string& last_fault = "");
+
+// The robot flags of every command that loads a URDF: how it is loaded (robot::LoadOptions),
+// recorded in policy.json ("robot") and replayed from there by eval, render and --resume.
+struct RobotFlags {
+  std::vector<std::string> package_paths, touch_links;
+  bool fixed_base = false, floating_base = false;
+};
+void addRobotFlags(CLI::App& cmd, RobotFlags& flags);
+io::RobotSpec robotSpec(const RobotFlags& flags);
+// The spec a policy is replayed with: the policy file's, with the command's package paths
+// searched first; a --touch-link or base flag that contradicts it is an InputError naming both.
+io::RobotSpec replaySpec(const RobotFlags& flags, const PolicyFile& pf, const std::string& policy_path);
+std::shared_ptr<const robot::RobotModel> loadRobot(const std::string& urdf, const io::RobotSpec& spec);
+// The env a policy was trained in (policy.json's "env_config"; the defaults for older files).
+env::CrawlerEnvConfig replayEnvConfig(const PolicyFile& pf, const std::string& policy_path);
+// One note line when the loader adjusted the file, one warning when the robot has no sensor.
+void warnAboutRobot(const robot::RobotModel& model);
 
 // --force (command line only: an options file that repeats a run must not clear folders).
 void addForceFlag(CLI::App& cmd, bool& force);

@@ -11,11 +11,11 @@ bool mostFaulted(std::uint64_t faulted, std::uint64_t episodes) {
 }
 
 std::string faultMessage(const std::string& urdf, std::uint64_t faulted, std::uint64_t episodes,
-                         const std::string& what) {
+                         const std::string& what, const std::string& last_fault) {
   return urdf + ": the physics blew up in " + std::to_string(faulted) + " of " +
-         std::to_string(episodes) + " " + what +
-         " (non-finite or runaway state; a faulted episode is worth 0): check the URDF's masses, "
-         "inertias, limits and efforts";
+         std::to_string(episodes) + " " + what + " (" +
+         (last_fault.empty() ? std::string("non-finite or runaway state") : "last: " + last_fault) +
+         "; a faulted episode is worth 0): check the URDF's masses, inertias, limits and efforts";
 }
 
 }  // namespace crawler::app

@@ -378,6 +378,11 @@ int main(int argc, char** argv) {
   }
 
   try {
+    // the output folder's manifest says "complete" when the command ended under its own control
+    // (a result or a reported error), not when it was killed
+    struct Completed {
+      ~Completed() { completeOutputFolder(); }
+    } completed;
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version: stdout, exit 0
@@ -431,7 +436,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "crawler: %s\n", oneLine(e.what()).c_str());
     return 128 + e.signal();
   } catch (const crawler::robot::UrdfError& e) {
-    std::fprintf(stderr, "crawler: error: %s\n", oneLine(e.what()).c_str());
+    for (const std::string& problem : e.problems())  // every problem of the file, one line each
+      std::fprintf(stderr, "crawler: error: %s\n", oneLine(problem).c_str());
     return 2;
   } catch (const InputError& e) {
     std::fprintf(stderr, "crawler: error: %s\n", oneLine(e.what()).c_str());

@@ -1,11 +1,15 @@
 // The output-folder policy of every command that writes one (train, eval, render, search,
 // experiment): see commands.hpp.
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 #include <system_error>
 
 #include "commands.hpp"
 #include "crawler/core/input_file.hpp"
+#include "crawler/core/output_file.hpp"
+#include "crawler/core/output_manifest.hpp"
 
 namespace crawler::app {
 
@@ -31,57 +35,129 @@ std::string outputFolderOwner(const fs::path& dir) {
   return {};
 }
 
+namespace {
+
+// The claim on the folder this process writes (one a process): held, and so locked, until exit.
+std::unique_ptr<core::OutputFolderClaim> g_claim;
+
+bool within(const fs::path& path, const fs::path& dir) {
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path), ec);
+  const fs::path d = fs::weakly_canonical(fs::absolute(dir), ec);
+  const fs::path rel = p.lexically_relative(d);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+std::unique_ptr<core::OutputFolderClaim> claimFolder(const std::string& out) {
+  try {
+    return core::OutputFolderClaim::lock(out);
+  } catch (const core::ManifestError& e) {
+    throw InputError(e.what());
+  }
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> commandInputs(const CLI::App& cmd) {
+  std::vector<std::pair<std::string, std::string>> inputs;
+  std::vector<const CLI::Option*> options = cmd.get_options();
+  if (cmd.get_parent() && cmd.get_parent()->get_config_ptr())
+    options.push_back(cmd.get_parent()->get_config_ptr());
+  for (const CLI::Option* opt : options) {
+    if (opt->get_name() == "--out") continue;
+    for (const std::string& value : opt->results()) {
+      std::error_code ec;
+      if (!value.empty() && fs::exists(value, ec)) inputs.emplace_back(opt->get_name(), value);
+    }
+  }
+  return inputs;
+}
+
 OutputFolder prepareOutputFolder(const std::string& out, const std::string& command,
-                                 bool resumable, bool resume, bool force) {
+                                 bool resumable, bool resume, bool force,
+                                 const std::vector<std::pair<std::string, std::string>>& inputs) {
   const fs::path dir(out);
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(dir, ec);
   if (fs::exists(st) && !fs::is_directory(fs::status(dir, ec)))
     throw InputError(out + ": exists and is not a folder; choose another --out");
-  bool empty = true;
-  if (fs::exists(st)) {
+  if (resume && !resumable) throw InputError(command + " cannot resume");  // not offered
+  const bool existed = fs::exists(st);
+  bool empty = true, has_manifest = false;
+  if (existed) {
     fs::directory_iterator it(dir, ec);
     if (ec) throw InputError(out + ": cannot read the output folder: " + ec.message());
-    empty = it == fs::directory_iterator();
+    for (; it != fs::directory_iterator(); ++it) {
+      if (it->path().filename() == core::kManifestName) has_manifest = true;
+      else empty = false;
+    }
   }
+  const char* manifest = core::kManifestName;
+  if (!has_manifest && !empty) {
+    // no manifest: not crawler's, or written by a crawler from before manifests (options.toml)
+    const std::string owner = outputFolderOwner(dir);
+    if (resume && owner == command) {
+      g_claim = claimFolder(out);
+      g_claim->start(command, true);
+      return OutputFolder::Resumed;
+    }
+    if (resume)
+      throw InputError(out + (owner.empty() ? std::string(": holds no crawler output to resume")
+                                            : ": holds the output of `crawler " + owner +
+                                                  "`, not of " + command + ": nothing to resume"));
+    if (owner.empty())
+      throw InputError(out + ": the folder is not empty and holds no crawler output (no " +
+                       manifest + "); choose another --out" +
+                       std::string(force ? " (--force clears only what crawler wrote)" : ""));
+    throw InputError(out + ": the folder is not empty (it holds the output of an older `crawler " +
+                     owner + "`, without a " + manifest + "): " +
+                     std::string(force ? "--force removes only files a manifest lists: " : "") +
+                     "remove its files yourself or choose another --out");
+  }
+  if (resume && empty && !has_manifest)
+    throw InputError(out + ": nothing to resume (no such run)");
+  g_claim = claimFolder(out);  // "in use by another crawler command" when locked
+  const std::optional<core::ManifestInfo>& prev = g_claim->previous();
+  const std::string owner = prev ? prev->command : std::string();
   if (resume) {
-    if (!resumable) throw InputError(command + " cannot resume");  // not offered by the command
-    const std::string owner = empty ? std::string() : outputFolderOwner(dir);
+    if (empty || owner.empty()) throw InputError(out + ": nothing to resume (no such run)");
     if (owner != command)
-      throw InputError(out + (empty ? std::string(": nothing to resume (no such run)")
-                              : owner.empty()
-                                  ? std::string(": holds no crawler output to resume")
-                                  : ": holds the output of `crawler " + owner + "`, not of " +
-                                        command + ": nothing to resume"));
+      throw InputError(out + ": holds the output of `crawler " + owner + "`, not of " + command +
+                       ": nothing to resume");
+    g_claim->start(command, true);
     return OutputFolder::Resumed;
   }
   if (!empty) {
-    const std::string owner = outputFolderOwner(dir);
-    if (owner.empty())
-      throw InputError(out + ": the folder is not empty and holds no crawler output (no "
-                             "options.toml); choose another --out" +
-                       std::string(force ? " (--force clears only crawler output folders)" : ""));
     if (!force)
       throw InputError(out + ": the folder is not empty (it holds the output of `crawler " + owner +
                        "`): " +
                        (resumable && owner == command ? "pass --resume to continue that run, " : "") +
                        "pass --force to replace it, or choose another --out");
-    for (const auto& e : fs::directory_iterator(dir, ec)) {
-      fs::remove_all(e.path(), ec);
-      if (ec) throw InputError(e.path().string() + ": cannot clear it for --force: " + ec.message());
-    }
-    if (ec) throw InputError(out + ": cannot clear it for --force: " + ec.message());
+    for (const auto& [flag, path] : inputs)
+      if (within(path, dir))
+        throw InputError(out + ": --force would clear the folder that holds this command's input " +
+                         path + " (" + flag + "); choose another --out");
+    const std::vector<std::string> failed = g_claim->removePrevious();
+    if (!failed.empty()) throw InputError(failed.front() + ": cannot clear it for --force");
   }
-  const bool existed = fs::exists(st);
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(out + ": cannot create the output folder: " + ec.message());
+  g_claim->start(command, false);
   return existed ? OutputFolder::Reused : OutputFolder::Created;
+}
+
+void completeOutputFolder() {
+  if (!g_claim) return;
+  try {
+    g_claim->complete();
+  } catch (const core::OutputFileError&) {
+    // the command's own outputs are written; a manifest without "complete" only says so
+  }
 }
 
 void addForceFlag(CLI::App& cmd, bool& force) {
   cmd.add_flag("--force", force,
-               "replace the output of an earlier crawler command in --out (the folder is cleared "
-               "first; a folder without crawler output is never cleared)")
+               "replace the output of an earlier crawler command in --out: the files its manifest "
+               "(.crawler-manifest) lists are removed first, and nothing else; refused when --out "
+               "holds one of this command's inputs")
       ->configurable(false);
 }
 

@@ -1,5 +1,7 @@
 #include "crawler/core/output_file.hpp"
 
+#include "crawler/core/output_manifest.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -20,6 +22,7 @@ namespace {
 
 void writeFileAtomic(const std::string& path, std::string_view bytes) {
   const std::string tmp = path + ".tmp";
+  noteOutput(path);  // recorded in the folder's manifest before it exists (its .tmp too)
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
     const int err = errno;

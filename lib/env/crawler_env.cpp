@@ -60,6 +60,7 @@ void CrawlerEnvConfig::validate() const {
   if (!(drop_height >= 0.0)) bad("drop_height", "must be >= 0");
   if (!(servo_gain > 0.0)) bad("servo_gain", "must be > 0");
   if (!(fault_speed > 0.0)) bad("fault_speed", "must be > 0");
+  if (!(fault_joint_factor >= 1.0)) bad("fault_joint_factor", "must be >= 1");
 }
 
 void CrawlerEnvConfig::fields(core::FieldVisitor& v) {
@@ -88,9 +89,15 @@ void CrawlerEnvConfig::fields(core::FieldVisitor& v) {
   v.visit({"settle_time", "settling once at construction [s]", 0, 1e6}, settle_time);
   v.visit({"drop_height", "gap under the lowest collider at reset [m]", 0, 100}, drop_height);
   v.visit({"servo_gain", "servo speed command per rad of error [1/s], > 0", 0, 1e6}, servo_gain);
-  v.visit({"fault_speed", "base or joint speed above this is a blow-up [m/s, rad/s], > 0", 0,
-           1e9},
+  v.visit({"fault_speed",
+           "base speed or spin above this is a blow-up, and a joint speed above the larger of "
+           "this and fault_joint_factor x its URDF velocity limit [m/s, rad/s], > 0",
+           0, 1e9},
           fault_speed);
+  v.visit({"fault_joint_factor", "a joint faster than this many times its URDF velocity limit "
+                                 "(and than fault_speed) is a blow-up, >= 1",
+           1, 1e9},
+          fault_joint_factor);
 }
 
 struct CrawlerEnv::Impl {
@@ -98,7 +105,11 @@ struct CrawlerEnv::Impl {
   std::unique_ptr<sim::World> world;
   Eigen::VectorXd rest;                 // rest joint targets (J)
   Eigen::VectorXd start_q;              // joint positions after settling (J)
-  Eigen::VectorXd lower, range;         // actuated joint limits (J)
+  Eigen::VectorXd lower, range;         // action 0 and 1 map to lower, lower + range (J)
+  Eigen::VectorXd q_lower, q_range;     // joint positions observed over [q_lower, +q_range] (J)
+  std::vector<int> positional;          // the position-driven slots: the "reached" test
+  Eigen::VectorXd reach_tolerance;      // per positional slot [rad or m]
+  std::string last_fault;
   Eigen::VectorXd q_scratch;            // joint positions inside the substep loop (J)
   std::vector<bool> touch;              // debounced touch state (T)
   std::vector<int> touch_pending;       // substeps the raw state has differed (T)
@@ -117,13 +128,28 @@ CrawlerEnv::CrawlerEnv(std::shared_ptr<const robot::RobotModel> model, CrawlerEn
   auto& m = *impl_;
   m.lower.resize(J);
   m.range.resize(J);
+  m.q_lower.resize(J);
+  m.q_range.resize(J);
   m.rest = Eigen::VectorXd::Zero(J);
   for (int a = 0; a < J; ++a) {
     const auto& j = model_->joints()[static_cast<std::size_t>(model_->actuatedJoints()[static_cast<std::size_t>(a)])];
-    m.lower[a] = j.lower;
-    m.range[a] = j.upper - j.lower;
-    m.rest[a] = std::clamp(0.0, j.lower, j.upper);
+    m.q_lower[a] = j.lower;
+    m.q_range[a] = j.upper - j.lower;
+    if (j.drive == robot::Joint::Drive::Velocity) {
+      // a velocity servo: action 0..1 is a speed in [-velocity, +velocity], 0.5 stands still
+      m.lower[a] = -j.velocity;
+      m.range[a] = 2.0 * j.velocity;
+      m.rest[a] = 0.0;
+    } else {
+      m.lower[a] = j.lower;
+      m.range[a] = j.upper - j.lower;
+      m.rest[a] = std::clamp(0.0, j.lower, j.upper);
+      m.positional.push_back(a);
+    }
   }
+  m.reach_tolerance.resize(static_cast<Eigen::Index>(m.positional.size()));
+  for (std::size_t k = 0; k < m.positional.size(); ++k)
+    m.reach_tolerance[static_cast<Eigen::Index>(k)] = config_.target_tolerance * m.range[m.positional[k]];
   m.world_config.physics_hz = config_.physics_hz;
   m.world_config.solver_iterations = config_.solver_iterations;
   m.world_config.gravity = config_.gravity;
@@ -138,7 +164,11 @@ CrawlerEnv::CrawlerEnv(std::shared_ptr<const robot::RobotModel> model, CrawlerEn
     for (std::size_t li = 0; li < poses.size(); ++li)
       z = std::min(z, lowestPoint(model_->links()[li], poses[li]));
     if (!std::isfinite(z)) throw std::invalid_argument(model_->source() + ": robot has no collision geometry");
-    m.world_config.base_pose.translation() = Eigen::Vector3d(0, 0, -z + config_.drop_height);
+    // a fixed base stays where the URDF puts it (a `world` root: the world origin), lifted
+    // only when a collider would start inside the ground
+    const double lift = model_->fixedBase() ? std::max(0.0, -z + config_.drop_height)
+                                            : -z + config_.drop_height;
+    m.world_config.base_pose.translation() = Eigen::Vector3d(0, 0, lift);
   }
   // settle once; every reset then starts a fresh world at the settled pose, at rest
   {
@@ -166,7 +196,7 @@ Eigen::VectorXd CrawlerEnv::reset(std::uint64_t /*seed*/) {
   Eigen::VectorXd obs(model_->observationSize());
   const Eigen::VectorXd q = m.world->jointPositions();
   const int J = model_->actionSize();
-  for (int a = 0; a < J; ++a) obs[a] = std::clamp((q[a] - m.lower[a]) / m.range[a], 0.0, 1.0);
+  for (int a = 0; a < J; ++a) obs[a] = std::clamp((q[a] - m.q_lower[a]) / m.q_range[a], 0.0, 1.0);
   for (std::size_t s = 0; s < m.touch.size(); ++s) obs[J + static_cast<Eigen::Index>(s)] = m.touch[s] ? 1.0 : 0.0;
   return obs;
 }
@@ -184,7 +214,7 @@ StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
     Eigen::VectorXd obs(model_->observationSize());
     const Eigen::VectorXd q = m.world->jointPositions();
     for (int a = 0; a < J; ++a) {
-      const double x = (q[a] - m.lower[a]) / m.range[a];
+      const double x = (q[a] - m.q_lower[a]) / m.q_range[a];
       obs[a] = std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : 0.5;
     }
     for (std::size_t s = 0; s < m.touch.size(); ++s)
@@ -203,14 +233,20 @@ StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
   const double t0 = m.world->time();
   const long max_substeps =
       std::max(1L, static_cast<long>(std::lround(config_.step_timeout * config_.physics_hz)));
-  const Eigen::VectorXd tolerance = config_.target_tolerance * m.range;
+  const Eigen::VectorXd& tolerance = m.reach_tolerance;
+  const bool all_positional = m.positional.size() == static_cast<std::size_t>(J);
   r.end = StepEnd::Timeout;
   Eigen::VectorXd& q = m.q_scratch;
   for (long k = 0; k < max_substeps; ++k) {
     m.world->step();
     ++r.substeps;
     if (m.observer) m.observer(m.world->time());
-    if (!m.world->finite() || m.world->maxLinkSpeed() > config_.fault_speed) {
+    std::string why;
+    if (!m.world->finite() || m.world->maxLinkSpeed() > config_.fault_speed)
+      // the quick bound passed its limit: judge each quantity against its own
+      why = m.world->fault(config_.fault_speed, config_.fault_joint_factor);
+    if (!why.empty()) {
+      m.last_fault = std::move(why);
       m.faulted = true;
       r.end = StepEnd::Fault;
       break;
@@ -231,8 +267,18 @@ StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
       r.end = StepEnd::TouchChanged;
       break;
     }
+    // velocity-driven joints turn through the step: only the position-driven ones "reach"
+    if (m.positional.empty()) continue;
     m.world->jointPositions(q);
-    if (((q - target).cwiseAbs().array() <= tolerance.array()).all()) {
+    bool reached = true;
+    if (all_positional) {
+      reached = ((q - target).cwiseAbs().array() <= tolerance.array()).all();
+    } else {
+      for (std::size_t p = 0; p < m.positional.size() && reached; ++p)
+        reached = std::abs(q[m.positional[p]] - target[m.positional[p]]) <=
+                  tolerance[static_cast<Eigen::Index>(p)];
+    }
+    if (reached) {
       r.end = StepEnd::Reached;
       break;
     }
@@ -265,6 +311,7 @@ void CrawlerEnv::setSubstepObserver(std::function<void(double)> observer) {
   impl_->observer = std::move(observer);
 }
 LinkPoses CrawlerEnv::linkPoses() const { return impl_->world->linkPoses(); }
+std::string CrawlerEnv::lastFault() const { return impl_->last_fault; }
 Eigen::Vector3d CrawlerEnv::bodyPosition() const { return impl_->world->basePosition(); }
 Eigen::VectorXd CrawlerEnv::jointPositions() const { return impl_->world->jointPositions(); }
 double CrawlerEnv::simTime() const { return impl_->world->time(); }

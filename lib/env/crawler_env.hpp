@@ -2,11 +2,14 @@
 //
 // observation (S = J + T): actuated joint positions normalised to [0,1] by their limits, then the
 //   touch bits (0/1) of the touch sensors, in RobotModel order.
-// action (J): servo targets in [0,1], mapped linearly onto [lower, upper] of each joint.
-// step: the servos drive toward the targets and physics runs until every joint is within
-//   `target_tolerance` of its target (Reached), or a touch bit changes and stays changed for
+// action (J): servo targets in [0,1], mapped linearly onto [lower, upper] of each joint; for a
+//   velocity-driven joint (continuous, RobotModel rules) onto the speed [-velocity, +velocity].
+// step: the servos drive toward the targets and physics runs until every position-driven joint
+//   is within `target_tolerance` of its target (Reached; velocity-driven joints keep turning,
+//   so a robot of wheels only steps until a touch change or the timeout), or a touch bit changes and stays changed for
 //   `touch_debounce` substeps (TouchChanged), or `step_timeout` of sim time passes (Timeout),
-//   or the state turns non-finite or runaway (Fault).
+//   or the state turns non-finite or runaway (Fault: base speed or spin over `fault_speed`, or a
+//   joint over max(fault_speed, fault_joint_factor x its URDF velocity); lastFault() says which).
 // reward (`reward`): Displacement (default) = forward travel of the body (root link origin,
 //   world +x) over the step in cm, so an episode's summed reward is its net progress and its
 //   mean reward is progress per decision [cm/step]; Speed = the paper's "speed of the body at
@@ -50,7 +53,9 @@ struct CrawlerEnvConfig : core::FieldList {
   double settle_time = 0.5;           // settling once at construction [s]
   double drop_height = 0.002;         // gap under the lowest collider at reset [m]
   double servo_gain = 20.0;           // servo speed command per rad of error [1/s]
-  double fault_speed = 50.0;          // base or joint speed above this [m/s, rad/s]: blow-up
+  double fault_speed = 50.0;          // base speed or spin above this [m/s, rad/s]: blow-up
+  double fault_joint_factor = 4.0;    // a joint faster than max(fault_speed, this x its URDF
+                                      // velocity limit): blow-up
   void validate() const;              // throws std::invalid_argument naming the field
   void fields(core::FieldVisitor& v) override;
   void validateMore() const override { validate(); }
@@ -78,6 +83,7 @@ class CrawlerEnv : public Env {
   // For rendering and tests: called after every physics substep of step() when set.
   void setSubstepObserver(std::function<void(double sim_time)> observer);
   LinkPoses linkPoses() const;
+  std::string lastFault() const override;
   Eigen::Vector3d bodyPosition() const;        // root link origin in world [m]
   Eigen::VectorXd jointPositions() const;      // actuated joints [rad or m] (J)
   double simTime() const;                      // since reset [s]

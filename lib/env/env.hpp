@@ -51,6 +51,9 @@ class Env {
   virtual std::uint64_t totalSubsteps() const = 0;
   virtual std::string describe() const = 0;  // one line, for logs and output files
   virtual std::string rewardUnit() const { return ""; }  // e.g. "cm/step"
+  // Why the last faulted episode of this env faulted (one line naming the quantity and its
+  // limit), "" when none did or the env cannot say.
+  virtual std::string lastFault() const { return ""; }
 };
 
 // Makes independent Envs of one kind: one per thread or per parallel trial.

@@ -1,6 +1,7 @@
 #include "crawler/experiment/experiment.hpp"
 
 #include "crawler/core/output_file.hpp"
+#include "crawler/core/output_manifest.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -469,6 +470,7 @@ fs::path runFolder(const fs::path& out, const std::string& method, int trial) {
 
 void writeRunFolder(const fs::path& out, const RunResult& run) {
   const fs::path dir = runFolder(out, run.method, run.trial);
+  core::noteOutput(dir);
   fs::create_directories(dir);
   learn::writeCurveCsvFile((dir / "curve.csv").string(), run.records);
   learn::writeCheckpointFile((dir / kRunFile).string(), serializeRuns({{0, run}}));
@@ -521,6 +523,7 @@ void writeFigure6File(const fs::path& out, const Figure6Data& f) {
   for (const Figure6Child& c : f.children)
     for (double v : {c.is_value, c.ess, c.real_mean, c.real_std, c.real_min, c.real_max}) w.f64(v);
   const fs::path file = figure6File(out, f.method, f.trial);
+  core::noteOutput(file.parent_path());
   fs::create_directories(file.parent_path());
   learn::writeCheckpointFile(file.string(), w.bytes());
 }

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "crawler/core/output_file.hpp"
+#include "crawler/core/output_manifest.hpp"
 
 namespace crawler::experiment {
 
@@ -22,6 +23,12 @@ std::string runGnuplot(const std::string& dir, const std::string& script_name,
   // The script writes OUTPUT.tmp; renamed only once gnuplot succeeded (never a half-drawn PNG).
   std::error_code ec;
   const std::filesystem::path png = std::filesystem::path(dir) / output;
+  try {
+    core::noteOutput(png);  // gnuplot writes PNG.tmp: both in the folder's manifest first
+    core::noteOutput(path.string() + ".log");
+  } catch (const core::OutputFileError& e) {
+    return e.what();
+  }
   if (std::system(cmd.c_str()) != 0) {
     std::filesystem::remove(png.string() + ".tmp", ec);
     return "gnuplot failed, see " + path.string() + ".log";

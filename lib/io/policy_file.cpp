@@ -104,6 +104,32 @@ PolicyFile loadPolicyFile(const std::string& path) {
     p.final_eval_mean = j["final_eval_mean"].get<double>();
   if (j.contains("final_eval_std") && j["final_eval_std"].is_number())
     p.final_eval_std = j["final_eval_std"].get<double>();
+  if (j.contains("robot")) {
+    const json& r = j["robot"];
+    auto strings = [&](const char* key) {
+      std::vector<std::string> out;
+      if (!r.contains(key)) return out;
+      if (!r[key].is_array()) throw bad("\"robot\": \"" + std::string(key) + "\" must be a list of strings");
+      for (const json& v : r[key]) {
+        if (!v.is_string()) throw bad("\"robot\": \"" + std::string(key) + "\" must be a list of strings");
+        out.push_back(v.get<std::string>());
+      }
+      return out;
+    };
+    if (!r.is_object()) throw bad("\"robot\" must be an object");
+    RobotSpec spec;
+    spec.package_paths = strings("package_paths");
+    spec.touch_links = strings("touch_links");
+    if (r.contains("fixed_base") && !r["fixed_base"].is_null()) {
+      if (!r["fixed_base"].is_boolean()) throw bad("\"robot\": \"fixed_base\" must be true, false or null");
+      spec.fixed_base = r["fixed_base"].get<bool>();
+    }
+    p.robot = spec;
+  }
+  if (j.contains("env_config")) {
+    if (!j["env_config"].is_object()) throw bad("\"env_config\" must be an object");
+    p.env_config = nlohmann::ordered_json::parse(j["env_config"].dump());
+  }
   return p;
 }
 
@@ -140,6 +166,11 @@ void writePolicyFile(const fs::path& path, const PolicyFile& p, const learn::Lea
   if (p.seed) j["seed"] = *p.seed;
   if (p.final_eval_mean) j["final_eval_mean"] = *p.final_eval_mean;
   if (p.final_eval_std) j["final_eval_std"] = *p.final_eval_std;
+  if (p.robot)
+    j["robot"] = {{"package_paths", p.robot->package_paths},
+                  {"fixed_base", p.robot->fixed_base ? json(*p.robot->fixed_base) : json(nullptr)},
+                  {"touch_links", p.robot->touch_links}};
+  if (p.env_config) j["env_config"] = json::parse(p.env_config->dump());
   if (l) {
     const double best = l->bestValue();
     j["best_value"] = std::isfinite(best) ? json(best) : json(nullptr);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "crawler/learn/learner.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
@@ -24,6 +25,17 @@ class PolicyFileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// How the robot was loaded (robot::LoadOptions as data): replayed by eval, render and --resume.
+struct RobotSpec {
+  std::vector<std::string> package_paths;  // absolute folders, in search order
+  std::optional<bool> fixed_base;          // nothing: from the file
+  std::vector<std::string> touch_links;    // contact sensors added without editing the URDF
+  bool operator==(const RobotSpec& o) const {
+    return package_paths == o.package_paths && fixed_base == o.fixed_base &&
+           touch_links == o.touch_links;
+  }
+};
+
 struct PolicyFile {
   policy::PolicyShape shape;
   Eigen::VectorXd theta;  // ((2S+1)*J); exact: from parameters_hex when present
@@ -31,6 +43,10 @@ struct PolicyFile {
   std::string env;        // the training env's one-line description ("" when absent)
   std::optional<std::uint64_t> seed;
   std::optional<double> final_eval_mean, final_eval_std;  // the last training evaluation
+  std::optional<RobotSpec> robot;  // "robot": how the URDF was loaded (absent in older files)
+  // "env_config": every setting of the env it was trained in (the CrawlerEnvConfig fields);
+  // absent in older files and for the toy env
+  std::optional<nlohmann::ordered_json> env_config;
   bool toy() const { return urdf == "(toy)"; }
 };
 

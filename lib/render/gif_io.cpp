@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "crawler/core/output_manifest.hpp"
+
 namespace crawler::render {
 
 namespace {
@@ -77,6 +79,7 @@ GifWriter::GifWriter(std::string path, int width, int height, double fps)
   if (!(fps > 0.0 && fps <= kMaxGifFps))
     throw std::invalid_argument("GifWriter: fps out of (0, 50]");
   impl_->tmp = path_ + ".tmp";
+  crawler::core::noteOutput(path_);  // in the output folder's manifest before it exists
   int err = 0;
   // open() ourselves: EGifOpenFileName creates files readable by their owner only.
   const int fd = ::open(impl_->tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);

@@ -53,6 +53,21 @@ const char* toString(Geometry::Kind kind) {
   return "?";
 }
 
+// (placeholder until the loader branch lands: replaced by its definitions)
+UrdfError::UrdfError(std::vector<std::string> problems)
+    : std::runtime_error([&] {
+        std::string all;
+        for (const auto& p : problems) all += (all.empty() ? "" : "\n") + p;
+        return all;
+      }()),
+      problems_(std::move(problems)) {}
+
+const Frame* RobotModel::frame(const std::string& name) const {
+  for (const auto& f : frames_)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
 int RobotModel::linkIndex(const std::string& name) const {
   for (std::size_t i = 0; i < links_.size(); ++i)
     if (links_[i].name == name) return static_cast<int>(i);

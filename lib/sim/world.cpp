@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <stdexcept>
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -134,6 +136,16 @@ struct World::Impl {
   std::vector<int> actuated_mb;                         // per actuated joint: Bullet link
   std::vector<double> targets, max_speed, lower, upper;
   std::vector<bool> continuous;
+  std::vector<bool> velocity_drive;  // per actuated joint: the target is a speed, not a position
+  // mimic joints: each follows its leader (an actuated joint's slot) through its own servo
+  struct Follower {
+    int mb = -1, leader = -1;  // Bullet link; index into the actuated slots
+    double multiplier = 1.0, offset = 0.0, max_speed = 0.0, lower = 0.0, upper = 0.0;
+    bool continuous = false;
+    btMultiBodyJointMotor* motor = nullptr;
+  };
+  std::vector<Follower> followers;
+  std::vector<double> joint_speed_limit;  // per Bullet link with a DOF: its URDF velocity [rad/s]
   std::vector<const btCollisionObject*> sensor_collider;  // per touch sensor
 
   ~Impl() {
@@ -180,7 +192,7 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
 
   const auto root = static_cast<std::size_t>(model.rootLink());
   m.body = std::make_unique<btMultiBody>(static_cast<int>(n_links) - 1, links[root].inertial.mass,
-                                         diag[root], /*fixedBase=*/false, /*canSleep=*/false);
+                                         diag[root], model.fixedBase(), /*canSleep=*/false);
   btMultiBody& mb = *m.body;
 
   // joint positions to start from: zero clamped into the limits, unless given
@@ -191,6 +203,10 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
         joints[static_cast<std::size_t>(model.actuatedJoints()[static_cast<std::size_t>(a)])];
     q0[a] = std::clamp(q0[a], j.lower, j.upper);
   }
+  auto slotOf = [&](int joint) {
+    const auto& act = model.actuatedJoints();
+    return static_cast<int>(std::find(act.begin(), act.end(), joint) - act.begin());
+  };
 
   for (std::size_t k = 1; k < topo.size(); ++k) {
     const auto li = static_cast<std::size_t>(topo[k]);
@@ -222,6 +238,11 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
     mb.getLink(i).m_jointDamping = joint.damping;
     mb.getLink(i).m_jointFriction = joint.friction;
   }
+  m.joint_speed_limit.assign(static_cast<std::size_t>(mb.getNumLinks()), 0.0);
+  for (std::size_t li = 0; li < n_links; ++li)
+    if (links[li].parent_joint >= 0 && m.mb_index[li] >= 0)
+      m.joint_speed_limit[static_cast<std::size_t>(m.mb_index[li])] =
+          joints[static_cast<std::size_t>(links[li].parent_joint)].velocity;
   mb.setHasSelfCollision(false);
   mb.finalizeMultiDof();
   mb.setBaseWorldTransform(bt(config.base_pose) * m.inertial_frames[root]);
@@ -232,7 +253,8 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
     const auto ji = static_cast<std::size_t>(model.actuatedJoints()[static_cast<std::size_t>(a)]);
     const auto& j = joints[ji];
     const int i = m.mb_index[static_cast<std::size_t>(j.child_link)];
-    mb.setJointPos(i, q0[a]);
+    const bool velocity = j.drive == robot::Joint::Drive::Velocity;
+    mb.setJointPos(i, velocity ? 0.0 : q0[a]);
     if (j.type != robot::JointType::Continuous) {
       m.constraints.emplace_back(new btMultiBodyJointLimitConstraint(&mb, i, j.lower, j.upper));
       m.world->addMultiBodyConstraint(m.constraints.back().get());
@@ -244,11 +266,38 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
     m.world->addMultiBodyConstraint(motor);
     m.motors.push_back(motor);
     m.actuated_mb.push_back(i);
-    m.targets.push_back(q0[a]);
+    m.targets.push_back(velocity ? 0.0 : q0[a]);
     m.max_speed.push_back(j.velocity);
     m.lower.push_back(j.lower);
     m.upper.push_back(j.upper);
     m.continuous.push_back(j.type == robot::JointType::Continuous);
+    m.velocity_drive.push_back(velocity);
+  }
+  for (const int ji : model.mimicJoints()) {
+    const auto& j = joints[static_cast<std::size_t>(ji)];
+    Impl::Follower f;
+    f.mb = m.mb_index[static_cast<std::size_t>(j.child_link)];
+    f.leader = slotOf(j.mimic->leader);
+    if (f.leader >= model.actionSize())
+      throw std::invalid_argument("sim: mimic joint '" + j.name + "' follows no actuated joint");
+    f.multiplier = j.mimic->multiplier;
+    f.offset = j.mimic->offset;
+    f.max_speed = j.velocity;
+    f.lower = j.lower;
+    f.upper = j.upper;
+    f.continuous = j.type == robot::JointType::Continuous;
+    const double q = f.multiplier * mb.getJointPos(m.actuated_mb[static_cast<std::size_t>(f.leader)]) + f.offset;
+    mb.setJointPos(f.mb, f.continuous ? wrapAngle(q) : std::clamp(q, f.lower, f.upper));
+    if (!f.continuous) {
+      m.constraints.emplace_back(new btMultiBodyJointLimitConstraint(&mb, f.mb, j.lower, j.upper));
+      m.world->addMultiBodyConstraint(m.constraints.back().get());
+    }
+    f.motor = new btMultiBodyJointMotor(&mb, f.mb, 0.0, j.effort / config.physics_hz);
+    f.motor->setPositionTarget(0.0, 0.0);
+    f.motor->setVelocityTarget(0.0, 1.0);
+    m.constraints.emplace_back(f.motor);
+    m.world->addMultiBodyConstraint(f.motor);
+    m.followers.push_back(f);
   }
 
   // colliders: one compound per link, children placed relative to the principal frame
@@ -292,17 +341,30 @@ void World::setServoTargets(const Eigen::VectorXd& targets) {
                                 " != actuated joints " + std::to_string(m.targets.size()));
   for (std::size_t a = 0; a < m.targets.size(); ++a) {
     const double t = targets[static_cast<Eigen::Index>(a)];
-    m.targets[a] = m.continuous[a] ? wrapAngle(t) : std::clamp(t, m.lower[a], m.upper[a]);
+    m.targets[a] = m.velocity_drive[a] ? std::clamp(t, -m.max_speed[a], m.max_speed[a])
+                   : m.continuous[a]   ? wrapAngle(t)
+                                       : std::clamp(t, m.lower[a], m.upper[a]);
   }
 }
 
 void World::step() {
   auto& m = *impl_;
   for (std::size_t a = 0; a < m.motors.size(); ++a) {
+    if (m.velocity_drive[a]) {
+      m.motors[a]->setVelocityTarget(m.targets[a], 1.0);
+      continue;
+    }
     const double q = m.body->getJointPos(m.actuated_mb[a]);
     const double error = m.continuous[a] ? wrapAngle(m.targets[a] - q) : m.targets[a] - q;
     const double v = std::clamp(config_.servo_gain * error, -m.max_speed[a], m.max_speed[a]);
     m.motors[a]->setVelocityTarget(v, 1.0);
+  }
+  for (const auto& f : m.followers) {
+    const double lead = m.body->getJointPos(m.actuated_mb[static_cast<std::size_t>(f.leader)]);
+    const double target = f.multiplier * lead + f.offset;
+    const double q = m.body->getJointPos(f.mb);
+    const double error = f.continuous ? wrapAngle(target - q) : std::clamp(target, f.lower, f.upper) - q;
+    f.motor->setVelocityTarget(std::clamp(config_.servo_gain * error, -f.max_speed, f.max_speed), 1.0);
   }
   stepBulletOnly();
 }
@@ -392,6 +454,34 @@ double World::maxLinkSpeed() const {
   for (int i = 0; i < mb.getNumLinks(); ++i)
     if (mb.getLink(i).m_dofCount > 0) v = std::max(v, std::abs(mb.getJointVel(i)));
   return mb.getBaseVel().length() + mb.getBaseOmega().length() + v;
+}
+
+std::string World::fault(double base_limit, double joint_factor) const {
+  const auto& mb = *impl_->body;
+  if (!finite()) return "non-finite state (a position or velocity is NaN or infinite)";
+  const double v = mb.getBaseVel().length(), w = mb.getBaseOmega().length();
+  auto num = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", x);
+    return std::string(buf);
+  };
+  if (v > base_limit) return "base speed " + num(v) + " m/s over the limit of " + num(base_limit) + " m/s";
+  if (w > base_limit)
+    return "base spin " + num(w) + " rad/s over the limit of " + num(base_limit) + " rad/s";
+  for (int i = 0; i < mb.getNumLinks(); ++i) {
+    if (mb.getLink(i).m_dofCount == 0) continue;
+    const double urdf = impl_->joint_speed_limit[static_cast<std::size_t>(i)];
+    const double limit = std::max(base_limit, joint_factor * urdf);
+    const double q = std::abs(mb.getJointVel(i));
+    if (q > limit) {
+      for (const auto& l : model_.links())
+        if (l.parent_joint >= 0 && impl_->mb_index[static_cast<std::size_t>(&l - model_.links().data())] == i)
+          return "joint '" + model_.joints()[static_cast<std::size_t>(l.parent_joint)].name + "' at " +
+                 num(q) + " rad/s over the limit of " + num(limit) + " (max(" + num(base_limit) +
+                 ", " + num(joint_factor) + " x its URDF velocity " + num(urdf) + "))";
+    }
+  }
+  return "";
 }
 
 bool World::finite() const {

@@ -1,6 +1,8 @@
-// World: a Bullet multibody world built from a RobotModel — a floating-base btMultiBody,
-// a static ground plane, joint-limit constraints and one speed-bounded position servo per
-// actuated joint. Mutable simulation state; the RobotModel it reads stays immutable.
+// World: a Bullet multibody world built from a RobotModel — a btMultiBody (floating, or fixed
+// to the world when RobotModel::fixedBase()), a static ground plane, joint-limit constraints,
+// one speed-bounded servo per actuated joint (a position servo, or for Joint::Drive::Velocity
+// joints a velocity servo whose target is a speed [rad/s]) and one position servo per mimic
+// joint that tracks multiplier x leader + offset. Mutable simulation state; the RobotModel it reads stays immutable.
 //
 // Conversion follows Bullet's own URDF importer: each Bullet link frame is the URDF link's
 // principal inertial frame; joint pivots and axes are expressed from the joint origins.
@@ -8,6 +10,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -37,7 +40,8 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  // Servo targets for the actuated joints [rad or m] (J), clamped into the limits.
+  // Servo targets for the actuated joints (J): positions [rad or m] clamped into the limits, or
+  // for velocity-driven joints speeds [rad/s or m/s] clamped into [-velocity, velocity].
   void setServoTargets(const Eigen::VectorXd& targets);
   // One fixed physics step: servo commands updated from the current state, then Bullet.
   void step();
@@ -60,6 +64,11 @@ class World {
   Eigen::Vector3d baseVelocity() const;  // root COM linear velocity [m/s]
   double maxLinkSpeed() const;           // bound: base speed + spin + fastest joint [m/s, rad/s]
   bool finite() const;                   // every position and velocity finite
+  // Why the state is a blow-up, or "" when it is not: non-finite; base speed [m/s] or spin
+  // [rad/s] above `base_limit`; a joint faster than max(base_limit, joint_factor x its URDF
+  // velocity limit). One line naming the quantity and the limit. Each quantity is judged alone,
+  // so a robot whose wheels may turn at 100 rad/s is not a blow-up at 60.
+  std::string fault(double base_limit, double joint_factor) const;
 
  private:
   struct Impl;

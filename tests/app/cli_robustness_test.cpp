@@ -4,14 +4,18 @@
 // section states the policies tested here:
 //  - the budget is a hard cap, refused up front when it cannot hold the first generation;
 //  - output folders: a non-empty folder is refused unless it is this command's own (--resume)
-//    or --force clears crawler output; a folder of the user's is never cleared;
+//    or --force removes what crawler wrote there (its manifest's list) and nothing else, never a
+//    command's own input; a folder in use by another command is refused at once (its lock);
 //  - options.toml repeats its run from any folder (absolute paths, no --resume);
 //  - faults: a faulted episode is worth 0; a run where most episodes fault stops with exit 2;
 //  - gait files name their robot; I/O errors give the system's reason, exit 1, no .tmp left;
 //  - Ctrl-C saves the run and says how to resume it (exit 130).
 // Numeric flags (NaN, infinities, negatives), special files (devices, FIFOs, folders) and
 // corrupt policy files are in cli_exit_test.cpp; broken URDFs in cli_bad_input_test.cpp.
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -180,7 +184,7 @@ TEST(OutputFolder, AFolderOfTheUsersIsNeverClearedEvenWithForce) {
   const fs::path mine = fresh("folder_mine");
   writeFile(mine / "thesis.tex", "precious");
   const Outcome r = runCrawler({"render", "--urdf", kUrdf, "--out", mine.string(), "--force"});
-  EXPECT_TRUE(r.oneLineError(2, "holds no crawler output (no options.toml)")) << r.err;
+  EXPECT_TRUE(r.oneLineError(2, "holds no crawler output (no .crawler-manifest)")) << r.err;
   EXPECT_EQ(slurp(mine / "thesis.tex"), "precious");
   EXPECT_EQ(files(mine), std::vector<std::string>{"thesis.tex"});
   // a file where the folder should be
@@ -202,6 +206,92 @@ TEST(OutputFolder, AFolderOfTheUsersIsNeverClearedEvenWithForce) {
       {"train", "--toy", "--steps", "600", "--out", (kWork / "no_run").string(), "--resume"});
   EXPECT_TRUE(nothing.oneLineError(2, "nothing to resume")) << nothing.err;
   EXPECT_FALSE(fs::exists(kWork / "no_run"));
+}
+
+// Issue 23, finding 1: an options.toml of the user's made --force clear the whole folder.
+TEST(OutputFolder, ForceRemovesOnlyWhatCrawlerWroteAndNeverTheCommandsInput) {
+  const fs::path proj = fresh("folder_proj");
+  writeFile(proj / "options.toml", "[train]\nsteps = 600\n");
+  writeFile(proj / "thesis.txt", "x");
+  fs::copy_file(kUrdf, proj / "robot.urdf");
+  const Outcome r = runCrawler({"train", "--urdf", (proj / "robot.urdf").string(), "--steps",
+                                "600", "--out", proj.string(), "--force", "--quiet"});
+  EXPECT_TRUE(r.oneLineError(2, "without a .crawler-manifest): --force removes only files a "
+                                "manifest lists"))
+      << r.err;
+  EXPECT_EQ(files(proj), (std::vector<std::string>{"options.toml", "robot.urdf", "thesis.txt"}));
+
+  // a run folder with a user's file added later: --force removes the run's files, not the note
+  const fs::path run = fresh("folder_run_note");
+  ASSERT_EQ(runCrawler(toyTrain(run, "600")).code, 0);
+  writeFile(run / "notes.txt", "mine");
+  std::vector<std::string> again = toyTrain(run, "900");
+  again.push_back("--force");
+  const Outcome replaced = runCrawler(again);
+  ASSERT_EQ(replaced.code, 0) << replaced.err;
+  EXPECT_EQ(slurp(run / "notes.txt"), "mine");
+  EXPECT_GT(lastRecordSteps(run / "curve.csv"), 600u) << "the old run's curve survived";
+
+  // eval and render reading a run cannot clear it
+  const Outcome eval = runCrawler({"eval", "--policy", (run / "policy.json").string(), "--episodes",
+                                   "1", "--out", run.string(), "--force"});
+  EXPECT_TRUE(eval.oneLineError(2, "--force would clear the folder that holds this command's input " +
+                                       (run / "policy.json").string() + " (--policy)"))
+      << eval.err;
+  fs::copy_file(kGait, run / "mine.gait");
+  const Outcome render = runCrawler({"render", "--urdf", kUrdf, "--gait", (run / "mine.gait").string(),
+                                     "--out", run.string(), "--force"});
+  EXPECT_TRUE(render.oneLineError(2, "mine.gait (--gait)")) << render.err;
+  EXPECT_TRUE(fs::exists(run / "policy.json"));
+  EXPECT_TRUE(fs::exists(run / "checkpoint.bin"));
+  // what the manifest says: this command, every file it wrote, and that it ended
+  const std::string manifest = slurp(run / ".crawler-manifest");
+  EXPECT_EQ(manifest.rfind("crawler output manifest 1\ncommand train\n", 0), 0u) << manifest;
+  for (const char* f : {"options.toml", "policy.json", "curve.csv", "checkpoint.bin"})
+    EXPECT_NE(manifest.find(std::string("\nwrote ") + f + "\n"), std::string::npos) << f;
+  EXPECT_EQ(manifest.find("notes.txt"), std::string::npos);
+  EXPECT_EQ(manifest.substr(manifest.size() - 9), "complete\n");
+}
+
+// Issue 23, finding 5: two commands on one folder mixed their files.
+TEST(OutputFolder, AFolderInUseByAnotherCommandIsRefusedAtOnce) {
+  const fs::path run = fresh("folder_locked");
+  ASSERT_EQ(runCrawler(toyTrain(run, "600")).code, 0);
+  const std::vector<std::string> before = files(run);
+  // another crawler command holds the folder: its lock on the manifest
+  const int fd = ::open((run / ".crawler-manifest").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  std::vector<std::string> force = toyTrain(run, "900");
+  force.push_back("--force");
+  const Outcome r = runCrawler(force);
+  EXPECT_TRUE(r.oneLineError(2, run.string() + ": in use by another crawler command")) << r.err;
+  std::vector<std::string> resume = toyTrain(run, "900");
+  resume.push_back("--resume");
+  EXPECT_TRUE(runCrawler(resume).oneLineError(2, "in use by another crawler command"));
+  EXPECT_EQ(files(run), before);
+  ::close(fd);
+  EXPECT_EQ(runCrawler(force).code, 0) << "the lock ends with its holder";
+}
+
+// Issue 23, finding 9: a killed render's folder (frames, its marker not yet written) was refused.
+TEST(OutputFolder, AKilledRendersFolderIsClearedByForce) {
+  const fs::path frames = fresh("folder_killed_render");
+  Invocation slow;
+  slow.args = {"render", "--urdf", kUrdf, "--gait", kGait, "--frames", "4000", "--width", "64",
+               "--height", "48", "--out", frames.string(), "--quiet"};
+  slow.guard_seconds = 2.0;  // SIGKILLed mid-render
+  const Outcome killed = runCrawler(slow);
+  ASSERT_TRUE(killed.hung) << "the render ended before it was killed: " << killed.err;
+  const std::string manifest = slurp(frames / ".crawler-manifest");
+  EXPECT_EQ(manifest.rfind("crawler output manifest 1\ncommand render\n", 0), 0u);
+  EXPECT_EQ(manifest.find("complete"), std::string::npos);
+  const Outcome again = runCrawler({"render", "--urdf", kUrdf, "--gait", kGait, "--frames", "3",
+                                    "--width", "64", "--height", "48", "--out", frames.string(),
+                                    "--force", "--quiet"});
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_FALSE(fs::exists(frames / "frame_0003.png")) << "a killed run's frame survived --force";
+  EXPECT_FALSE(anyTmp(frames));
 }
 
 TEST(OutputFolder, AnExperimentReRunWithFewerTrialsLeavesNoOldTrialBehind) {

@@ -137,7 +137,8 @@ std::set<std::string> names(const fs::path& dir) {
 
 // What a finished run folder holds: the three results and options.toml (the effective
 // options, which name the folder and --resume, so it is not compared between runs).
-const std::set<std::string> kRunFiles{"checkpoint.bin", "curve.csv", "options.toml", "policy.json"};
+const std::set<std::string> kRunFiles{".crawler-manifest", "checkpoint.bin", "curve.csv",
+                                      "options.toml", "policy.json"};
 
 bool isTmp(const std::string& n) {
   return n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0;

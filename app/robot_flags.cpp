@@ -1,0 +1,114 @@
+// The robot flags every command that loads a URDF shares (--package-path, --touch-link,
+// --fixed-base, --floating-base), and their replay from policy.json: see commands.hpp.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "crawler/io/settings_json.hpp"
+#include "crawler/robot/robot_model.hpp"
+
+namespace crawler::app {
+
+namespace fs = std::filesystem;
+
+void addRobotFlags(CLI::App& cmd, RobotFlags& f) {
+  cmd.add_option("--package-path", f.package_paths,
+                 "folder searched for package://NAME/... meshes (repeatable; searched before "
+                 "CRAWLER_PACKAGE_PATH, colon-separated)")
+      ->type_name("DIR");
+  cmd.add_option("--touch-link", f.touch_links,
+                 "add a contact sensor on this URDF link without editing the file (repeatable; "
+                 "a merged frame counts as the link it was merged into)")
+      ->type_name("LINK");
+  auto* fixed = cmd.add_flag("--fixed-base", f.fixed_base,
+                             "fix the robot's root link to the world (automatic for a `world` "
+                             "root or a mass-0 root)");
+  auto* floating = cmd.add_flag("--floating-base", f.floating_base,
+                                "let the root move freely even when the URDF fixes it (a mass-0 "
+                                "root then gets a small default mass)");
+  fixed->excludes(floating);
+}
+
+io::RobotSpec robotSpec(const RobotFlags& f) {
+  io::RobotSpec spec;
+  for (const std::string& p : f.package_paths)
+    spec.package_paths.push_back(fs::absolute(p).lexically_normal().string());
+  spec.touch_links = f.touch_links;
+  if (f.fixed_base) spec.fixed_base = true;
+  if (f.floating_base) spec.fixed_base = false;
+  return spec;
+}
+
+namespace {
+
+std::string list(const std::vector<std::string>& v) {
+  std::string out = "[";
+  for (std::size_t k = 0; k < v.size(); ++k) out += (k ? ", " : "") + v[k];
+  return out + "]";
+}
+
+std::string base(const std::optional<bool>& b) {
+  return !b ? "from the URDF" : *b ? "--fixed-base" : "--floating-base";
+}
+
+}  // namespace
+
+io::RobotSpec replaySpec(const RobotFlags& f, const PolicyFile& pf, const std::string& policy_path) {
+  const io::RobotSpec given = robotSpec(f);
+  if (!pf.robot) return given;  // a policy file from before robot specs: the flags alone
+  io::RobotSpec spec = *pf.robot;
+  // a flag may repeat what the policy was trained with, never contradict it
+  if (!f.touch_links.empty() && given.touch_links != spec.touch_links)
+    throw InputError(policy_path + ": trained with touch links " + list(spec.touch_links) +
+                     ", the command gives --touch-link " + list(given.touch_links) +
+                     ": a policy sees its sensors; drop the flag");
+  if ((f.fixed_base || f.floating_base) && given.fixed_base != spec.fixed_base)
+    throw InputError(policy_path + ": trained with the base " + base(spec.fixed_base) +
+                     ", the command gives " + base(given.fixed_base) + ": drop the flag");
+  // package paths only say where meshes are: the command's come first
+  if (!given.package_paths.empty()) {
+    std::vector<std::string> paths = given.package_paths;
+    for (const auto& p : spec.package_paths) paths.push_back(p);
+    spec.package_paths = paths;
+  }
+  return spec;
+}
+
+std::shared_ptr<const robot::RobotModel> loadRobot(const std::string& urdf,
+                                                   const io::RobotSpec& spec) {
+  robot::LoadOptions options;
+  options.package_paths = spec.package_paths;
+  options.fixed_base = spec.fixed_base;
+  options.touch_links = spec.touch_links;
+  return std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf, options));
+}
+
+env::CrawlerEnvConfig replayEnvConfig(const PolicyFile& pf, const std::string& policy_path) {
+  env::CrawlerEnvConfig config;
+  if (!pf.env_config) return config;  // a policy file from before env specs: the defaults
+  try {
+    io::fieldsFromJson(policy_path + ": \"env_config\"", *pf.env_config, config);
+    config.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  return config;
+}
+
+void warnAboutRobot(const robot::RobotModel& model) {
+  if (!model.notes().empty())
+    std::fprintf(stderr,
+                 "crawler: note: %s: loaded with %zu adjustment%s (massless frames merged, "
+                 "defaults, fixed base): `crawler inspect` lists them\n",
+                 model.source().c_str(), model.notes().size(), model.notes().size() == 1 ? "" : "s");
+  if (model.touchSensors().empty())
+    std::fprintf(stderr,
+                 "crawler: warning: %s: no touch sensor (T = 0): the policy sees joint angles "
+                 "only; add one with --touch-link LINK\n",
+                 model.source().c_str());
+}
+
+}  // namespace crawler::app
