@@ -2,15 +2,31 @@
 // (also across threads) by the simulator, the environment and the renderer.
 //
 // Conventions taken from the URDF, never from names in code:
-//  - actuated joints are the non-fixed joints, in the order their <joint> elements appear in the
-//    file; observation size S = J + T, action size J;
+//  - actuated joints are the non-fixed, non-mimic joints, in the order their <joint> elements
+//    appear in the file; observation size S = J + T, action size J;
 //  - touch sensors are Gazebo-style `<gazebo reference="LINK"><sensor type="contact"/></gazebo>`,
-//    in file order;
+//    in file order, then LoadOptions::touch_links;
 //  - friction is Bullet's `<contact><lateral_friction value=".."/></contact>` inside `<link>`.
 //
-// Meshes (`<mesh filename=".." scale=".."/>`, STL or OBJ) are read once, at load, through
-// assimp: the model keeps their triangles (scaled), so the simulator (convex hull) and the
-// renderer share one load. Mesh paths resolve as
+// Robots as people publish them (the conventions of pybullet's and Drake's loaders), each rule
+// applied in one place, at load, and reported in notes():
+//  - massless frames: a link without <inertial> or of mass 0 that hangs on a fixed joint is
+//    merged into its parent (its visuals and collisions move over, its child joints re-attach
+//    with composed origins); a massless root whose fixed children carry the mass takes them in.
+//    A merged link's name stays usable as a frame (frame(): touch links, reach links);
+//  - fixed base: a root link named `world`, or a root of explicit mass 0 (pybullet's static
+//    base), is fixed to the world; LoadOptions::fixed_base overrides;
+//  - joints: a revolute joint without a range (no lower/upper) is continuous; a continuous joint
+//    is a velocity servo (Joint::drive); a missing effort or velocity takes a documented default
+//    (kDefaultEffort, kDefaultVelocity) with a note; a mimic joint follows its leader
+//    (Joint::mimic) and takes no action;
+//  - every problem of a file is reported in one run (UrdfError::problems(), one line each);
+//    unexpanded xacro is recognised and named as such.
+//
+// Meshes (`<mesh filename=".." scale=".."/>`, every format Debian's assimp reads: STL, OBJ,
+// COLLADA .dae with its <unit> and <up_axis>, ...) are read once, at load, through assimp: the
+// model keeps their triangles (scaled), so the simulator (convex hull) and the renderer share one
+// load. Mesh paths resolve as
 //  - `package://NAME/REST`: against each search path P in turn, as P/NAME/REST, or as P/REST
 //    when P itself is a folder named NAME; search paths are LoadOptions::package_paths, then
 //    the colon-separated environment variable CRAWLER_PACKAGE_PATH;
@@ -30,11 +46,22 @@
 
 namespace crawler::robot {
 
-// Every loading problem: what() is one line "SOURCE: ELEMENT: problem".
+// Every loading problem of a file: problems() holds one line "SOURCE: ELEMENT: problem" each
+// (with ", line N" in ELEMENT where the XML gives it); what() is them joined by newlines.
 class UrdfError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit UrdfError(const std::string& problem)
+      : std::runtime_error(problem), problems_{problem} {}
+  explicit UrdfError(std::vector<std::string> problems);
+  const std::vector<std::string>& problems() const { return problems_; }
+
+ private:
+  std::vector<std::string> problems_;
 };
+
+// What a joint gets when its <limit> lacks effort or velocity (with a note in notes()).
+inline constexpr double kDefaultEffort = 10.0;   // [N m] or [N]
+inline constexpr double kDefaultVelocity = 5.0;  // [rad/s] or [m/s]
 
 enum class JointType { Revolute, Continuous, Prismatic, Fixed };
 const char* toString(JointType type);
@@ -100,6 +127,26 @@ struct Joint {
   double velocity = 0.0;  // max speed [rad/s] or [m/s], > 0 when actuated
   double damping = 0.0;
   double friction = 0.0;
+  // Position: the servo drives the joint to a target in [lower, upper] (revolute, prismatic).
+  // Velocity: the servo drives the joint at a target speed in [-velocity, velocity]
+  // (continuous joints, and revolute joints without a range).
+  enum class Drive { Position, Velocity };
+  Drive drive = Drive::Position;
+  // A mimic joint follows its leader: q = multiplier * q_leader + offset (no action of its own).
+  struct Mimic {
+    int leader = -1;  // index into RobotModel::joints(), an actuated joint
+    double multiplier = 1.0;
+    double offset = 0.0;  // [rad] or [m]
+  };
+  std::optional<Mimic> mimic;
+};
+
+// A URDF link name and where it lives in the model: a link of its own (offset identity) or a
+// link merged into another (`link` is the one it was merged into, `offset` its frame there).
+struct Frame {
+  std::string name;
+  int link = -1;  // index into RobotModel::links()
+  Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
 };
 
 struct TouchSensor {
@@ -123,6 +170,16 @@ class RobotModel {
   int observationSize() const { return actionSize() + static_cast<int>(sensors_.size()); }  // S
   int linkIndex(const std::string& name) const;  // -1 when absent
   double totalMass() const;
+  // Fixed to the world (a `world` root, a mass-0 root, or LoadOptions::fixed_base).
+  bool fixedBase() const { return fixed_base_; }
+  // Mimic joints (indices into joints()), in file order: not actuated, they follow a leader.
+  const std::vector<int>& mimicJoints() const { return mimic_; }
+  // Every URDF link name of the file, merged ones included, in file order.
+  const std::vector<Frame>& frames() const { return frames_; }
+  const Frame* frame(const std::string& urdf_link_name) const;  // nullptr when absent
+  // What the loader did beyond reading the file, one line each ("link 'imu_link': no <inertial>
+  // on a fixed joint: merged into 'base_link'"); inspect prints them, train warns with them.
+  const std::vector<std::string>& notes() const { return notes_; }
 
  private:
   friend class ModelBuilder;
@@ -133,6 +190,10 @@ class RobotModel {
   std::vector<int> topo_links_;
   std::vector<int> actuated_;
   std::vector<TouchSensor> sensors_;
+  bool fixed_base_ = false;
+  std::vector<int> mimic_;
+  std::vector<Frame> frames_;
+  std::vector<std::string> notes_;
 };
 
 struct LoadOptions {
@@ -142,6 +203,11 @@ struct LoadOptions {
   // Folder that relative mesh paths resolve against in loadUrdfString ("" = current folder);
   // loadUrdfFile uses the file's own folder.
   std::string base_dir;
+  // Fixed to the world or floating; nothing = from the file (a `world` root or a mass-0 root).
+  std::optional<bool> fixed_base;
+  // Contact sensors added on these links (URDF link names, merged frames allowed, each needing
+  // a <collision> on the link it lives in), after the file's own, named after the link.
+  std::vector<std::string> touch_links;
 };
 
 // Load from a file; relative paths in the file resolve against its folder.
