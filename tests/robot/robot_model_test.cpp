@@ -129,12 +129,13 @@ struct BadCase {
 
 class BadUrdf : public ::testing::TestWithParam<BadCase> {};
 
-TEST_P(BadUrdf, GivesOneLineErrorNamingSourceAndProblem) {
+TEST_P(BadUrdf, GivesOneLinePerProblemNamingSourceAndProblem) {
   const std::string msg = errorOf(GetParam().xml);
   ASSERT_FALSE(msg.empty()) << "no error for " << GetParam().name;
-  EXPECT_EQ(msg.rfind("tiny.urdf: ", 0), 0u) << msg;
   EXPECT_NE(msg.find(GetParam().expect), std::string::npos) << msg;
-  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  std::istringstream lines(msg);
+  for (std::string line; std::getline(lines, line);)
+    EXPECT_EQ(line.rfind("tiny.urdf: ", 0), 0u) << msg;
 }
 
 const std::string kInertial =
@@ -148,11 +149,6 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"malformed", "<robot name=\"x\"><link name=\"a\"></robot>",
                 "malformed XML at line 1"},
         BadCase{"no robot", "<thing/>", "no <robot> element"},
-        BadCase{"no inertial", tinyUrdf(""), "link 'base': no <inertial>"},
-        BadCase{"zero mass",
-                tinyUrdf("<inertial><mass value=\"0\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" "
-                         "ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"),
-                "link 'base': mass must be positive"},
         BadCase{"negative mass",
                 tinyUrdf("<inertial><mass value=\"-2\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" "
                          "ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"),
@@ -164,10 +160,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{
             "lower > upper",
             tinyUrdf(kInertial, "<limit lower=\"1\" upper=\"-1\" effort=\"2\" velocity=\"3\"/>"),
-            "joint 'j': lower limit"},
-        BadCase{"no effort",
-                tinyUrdf(kInertial, "<limit lower=\"-1\" upper=\"1\" velocity=\"3\"/>"),
-                "joint 'j': <limit> has no effort"},
+            "joint 'j', line 1: lower limit"},
+        BadCase{"zero effort",
+                tinyUrdf(kInertial, "<limit lower=\"-1\" upper=\"1\" effort=\"0\" velocity=\"3\"/>"),
+                "joint 'j', line 1: effort must be positive"},
         BadCase{"unknown joint type", tinyUrdf(kInertial, kLimit, "ball"),
                 "unsupported joint type 'ball'"},
         BadCase{"no actuated joint", tinyUrdf(kInertial, kLimit, "fixed"), "no actuated joint"},
@@ -178,7 +174,7 @@ INSTANTIATE_TEST_SUITE_P(
             "sensor 't': names link 'hand'"},
         BadCase{"missing mesh",
                 tinyUrdf(kInertial, kLimit, "revolute", "", "<mesh filename=\"arm.stl\"/>"),
-                "link 'arm' <visual>: mesh 'arm.stl' not found; looked in: ./arm.stl"},
+                "link 'arm' <visual>, line 1: mesh 'arm.stl' not found; looked in: ./arm.stl"},
         BadCase{
             "mesh uri scheme",
             tinyUrdf(kInertial, kLimit, "revolute", "", "<mesh filename=\"http://x/arm.stl\"/>"),
@@ -272,6 +268,7 @@ TEST_P(BadFolder, GivesItsOneLineError) {
     const std::string msg = e.what();
     EXPECT_EQ(msg.rfind(path + ": ", 0), 0u) << msg;
     EXPECT_NE(msg.find(GetParam().fragment), std::string::npos) << msg;
+    EXPECT_EQ(e.problems().size(), 1u) << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
   }
 }
@@ -288,7 +285,7 @@ TEST(RobotModel, BadFolderListsEveryCaseTheIssueNames) {
   std::string all;
   for (const auto& b : badFiles()) all += b.file + " ";
   for (const char* f :
-       {"malformed", "missing_inertial", "zero_mass", "negative_mass", "lower_above_upper",
+       {"malformed", "negative_mass", "nan_mass", "bad_inertia", "lower_above_upper",
         "sensor_missing_link", "unknown_joint_type", "missing_mesh", "kinematic_loop"})
     EXPECT_NE(all.find(std::string(f) + ".urdf"), std::string::npos) << f;
 }
@@ -412,7 +409,7 @@ TEST(RobotModel, UnresolvedPackageUriListsWhereItLooked) {
   } catch (const UrdfError& e) {
     const std::string msg = e.what();
     EXPECT_NE(
-        msg.find("pkg.urdf: link 'arm' <visual>: mesh 'package://crawler_meshes/meshes/gone.stl' "
+        msg.find("pkg.urdf: link 'arm' <visual>, line 1: mesh 'package://crawler_meshes/meshes/gone.stl' "
                  "not found; looked in: /nonexistent/a/crawler_meshes/meshes/gone.stl, "
                  "/nonexistent/crawler_meshes/crawler_meshes/meshes/gone.stl, "
                  "/nonexistent/crawler_meshes/meshes/gone.stl"),
