@@ -1,5 +1,6 @@
 #include "crawler/robot/robot_model.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -480,6 +481,516 @@ TEST(RobotModel, ALongChainLoadsWithoutDeepRecursionAndTooManyLinksAreRefused) {
   EXPECT_EQ(m.actionSize(), 999);
   EXPECT_EQ(m.topologicalLinks().back(), 999);
   EXPECT_NE(errorOf(chain(1000)).find("more than 1000 links"), std::string::npos);
+}
+
+// --- robots as people publish them (issue 21) ---
+
+const std::string kBox = "<box size=\"0.1 0.1 0.1\"/>";
+std::string inertial(double mass, const std::string& inertia = "0.01 0.02 0.03",
+                     const std::string& origin = "") {
+  std::istringstream in(inertia);
+  std::string ixx, iyy, izz;
+  in >> ixx >> iyy >> izz;
+  return "<inertial>" + origin + "<mass value=\"" + std::to_string(mass) + "\"/><inertia ixx=\"" +
+         ixx + "\" iyy=\"" + iyy + "\" izz=\"" + izz + "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
+}
+std::string link(const std::string& name, const std::string& body = "") {
+  return "<link name=\"" + name + "\">" + body + "</link>\n";
+}
+std::string collision(const std::string& origin = "", const std::string& geometry = kBox) {
+  return "<collision>" + origin + "<geometry>" + geometry + "</geometry></collision>";
+}
+std::string visual(const std::string& origin = "", const std::string& geometry = kBox) {
+  return "<visual>" + origin + "<geometry>" + geometry + "</geometry></visual>";
+}
+std::string joint(const std::string& name, const std::string& type, const std::string& parent,
+                  const std::string& child, const std::string& origin = "",
+                  const std::string& extra = "") {
+  std::string limit;
+  if (type == "revolute" || type == "prismatic")
+    limit = "<limit lower=\"-1\" upper=\"1\" effort=\"2\" velocity=\"3\"/>";
+  else if (type == "continuous")
+    limit = "<limit effort=\"2\" velocity=\"3\"/>";
+  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
+         "\"/><child link=\"" + child + "\"/>" + origin + "<axis xyz=\"0 1 0\"/>" + limit + extra +
+         "</joint>\n";
+}
+std::string robot(const std::string& body) { return "<robot name=\"r\">\n" + body + "</robot>"; }
+std::string origin(const std::string& xyz, const std::string& rpy = "0 0 0") {
+  return "<origin xyz=\"" + xyz + "\" rpy=\"" + rpy + "\"/>";
+}
+bool hasNote(const RobotModel& m, const std::string& fragment) {
+  for (const auto& n : m.notes())
+    if (n.find(fragment) != std::string::npos) return true;
+  return false;
+}
+std::string allNotes(const RobotModel& m) {
+  std::string out;
+  for (const auto& n : m.notes()) out += n + "\n";
+  return out;
+}
+std::vector<std::string> problemsOf(const std::string& xml, const LoadOptions& o = {}) {
+  try {
+    loadUrdfString(xml, "r.urdf", o);
+  } catch (const UrdfError& e) {
+    return e.problems();
+  }
+  return {};
+}
+
+TEST(PublishedRobots, AMasslessFrameOnAFixedJointMergesIntoItsParent) {
+  const RobotModel m = loadUrdfString(robot(
+      link("base", inertial(1.0) + collision()) +
+      link("imu_link", visual(origin("0 0 0.1")) + collision(origin("0 0 0.1"))) +
+      link("arm", inertial(0.1) + collision()) +
+      joint("imu_joint", "fixed", "base", "imu_link", origin("0.1 0 0", "0 0 1.5707963267948966")) +
+      joint("j", "revolute", "imu_link", "arm", origin("0 0.2 0"))));
+  ASSERT_EQ(m.links().size(), 2u);
+  ASSERT_EQ(m.joints().size(), 1u);
+  EXPECT_EQ(m.links()[0].name, "base");
+  EXPECT_NEAR(m.totalMass(), 1.1, 1e-12);
+  const Joint& j = m.joints()[0];
+  EXPECT_EQ(j.parent_link, 0);
+  EXPECT_EQ(j.child_link, 1);
+  EXPECT_TRUE(j.origin.translation().isApprox(Eigen::Vector3d(-0.1, 0, 0), 1e-12))
+      << j.origin.translation().transpose();
+  EXPECT_TRUE(j.origin.linear().isApprox(
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix(), 1e-12));
+  const Link& base = m.links()[0];
+  ASSERT_EQ(base.visuals.size(), 1u);
+  ASSERT_EQ(base.collisions.size(), 2u);
+  EXPECT_TRUE(base.visuals[0].origin.translation().isApprox(Eigen::Vector3d(0.1, 0, 0.1), 1e-12));
+  EXPECT_TRUE(base.collisions[1].origin.translation().isApprox(Eigen::Vector3d(0.1, 0, 0.1), 1e-12));
+  EXPECT_EQ(base.child_joints, std::vector<int>{0});
+  // frames: every URDF link, in file order
+  ASSERT_EQ(m.frames().size(), 3u);
+  EXPECT_EQ(m.frames()[1].name, "imu_link");
+  const Frame* imu = m.frame("imu_link");
+  ASSERT_NE(imu, nullptr);
+  EXPECT_EQ(imu->link, 0);
+  EXPECT_TRUE(imu->offset.translation().isApprox(Eigen::Vector3d(0.1, 0, 0), 1e-12));
+  EXPECT_EQ(m.frame("arm")->link, 1);
+  EXPECT_TRUE(m.frame("arm")->offset.isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_EQ(m.frame("nowhere"), nullptr);
+  EXPECT_TRUE(
+      hasNote(m, "link 'imu_link': no <inertial>, on fixed joint 'imu_joint': merged into 'base'"))
+      << allNotes(m);
+  EXPECT_FALSE(m.fixedBase());
+}
+
+TEST(PublishedRobots, AMasslessRootTakesInTheMassiveLinksFixedToIt) {
+  // base_footprint (no inertial) carries two massive links on fixed joints: their inertials
+  // combine. a: 1 kg at (0.1, 0, 0), b: 3 kg at (-0.1, 0, 0) turned 90 degrees about z.
+  const RobotModel m = loadUrdfString(robot(
+      link("base_footprint") + link("a", inertial(1.0) + collision()) +
+      link("b", inertial(3.0) + collision()) + link("leg", inertial(0.1) + collision()) +
+      joint("fa", "fixed", "base_footprint", "a", origin("0.1 0 0")) +
+      joint("fb", "fixed", "base_footprint", "b", origin("-0.1 0 0", "0 0 1.5707963267948966")) +
+      joint("knee", "revolute", "a", "leg", origin("0 0 -0.1"))));
+  ASSERT_EQ(m.links().size(), 2u);
+  EXPECT_FALSE(m.fixedBase());
+  const Link& root = m.links()[static_cast<std::size_t>(m.rootLink())];
+  EXPECT_EQ(root.name, "base_footprint");
+  EXPECT_NEAR(root.inertial.mass, 4.0, 1e-12);
+  // COM: (1 * 0.1 + 3 * -0.1) / 4 = -0.05
+  EXPECT_TRUE(root.inertial.origin.translation().isApprox(Eigen::Vector3d(-0.05, 0, 0), 1e-12));
+  // about the COM in the root's axes: a adds diag(.01 .02 .03) + 1 * 0.15^2 (y, z);
+  // b rotated is diag(.02 .01 .03), plus 3 * 0.05^2 (y, z)
+  Eigen::Matrix3d expected = Eigen::Vector3d(0.03, 0.06, 0.09).asDiagonal();
+  const Eigen::Matrix3d got = root.inertial.origin.linear() * root.inertial.inertia *
+                              root.inertial.origin.linear().transpose();
+  EXPECT_TRUE(got.isApprox(expected, 1e-9)) << got;
+  EXPECT_EQ(root.collisions.size(), 2u);
+  const Joint& knee = m.joints()[0];
+  EXPECT_EQ(knee.name, "knee");
+  EXPECT_TRUE(knee.origin.translation().isApprox(Eigen::Vector3d(0.1, 0, -0.1), 1e-12));
+  EXPECT_EQ(m.frame("b")->link, m.rootLink());
+  EXPECT_TRUE(hasNote(m, "link 'a': on fixed joint 'fa' under massless 'base_footprint'"))
+      << allNotes(m);
+}
+
+TEST(PublishedRobots, ARosBaseFootprintTakesOverTheBaseLinkExactly) {
+  const RobotModel m = loadUrdfString(robot(
+      link("base_footprint") +
+      link("base_link", inertial(2.0, "0.01 0.02 0.03", origin("0 0 0.05", "0.1 0 0")) +
+                            collision()) +
+      link("wheel", inertial(0.1) + collision()) +
+      joint("base_joint", "fixed", "base_footprint", "base_link", origin("0 0 0.2")) +
+      joint("wheel_joint", "continuous", "base_link", "wheel")));
+  ASSERT_EQ(m.links().size(), 2u);
+  const Inertial& in = m.links()[0].inertial;
+  EXPECT_DOUBLE_EQ(in.mass, 2.0);
+  EXPECT_TRUE(in.origin.translation().isApprox(Eigen::Vector3d(0, 0, 0.25), 1e-12));
+  EXPECT_TRUE(in.inertia.isApprox(Eigen::Vector3d(0.01, 0.02, 0.03).asDiagonal().toDenseMatrix()));
+  EXPECT_TRUE(m.links()[0].collisions[0].origin.translation().isApprox(
+      Eigen::Vector3d(0, 0, 0.2), 1e-12));
+  EXPECT_TRUE(m.joints()[0].origin.translation().isApprox(Eigen::Vector3d(0, 0, 0.2), 1e-12));
+}
+
+TEST(PublishedRobots, AChainOfDummyFramesMergesToAFixedPoint) {
+  const RobotModel m = loadUrdfString(robot(
+      link("base", inertial(1.0) + collision()) + link("d1") +
+      link("d2", "<inertial><mass value=\"0\"/></inertial>") +
+      link("tool", collision("", "<sphere radius=\"0.01\"/>")) +
+      link("arm", inertial(0.1) + collision()) + joint("f1", "fixed", "base", "d1", origin("0.1 0 0")) +
+      joint("f2", "fixed", "d1", "d2", origin("0 0.1 0")) +
+      joint("f3", "fixed", "d2", "tool", origin("0 0 0.1")) + joint("j", "revolute", "tool", "arm")));
+  ASSERT_EQ(m.links().size(), 2u);
+  ASSERT_EQ(m.joints().size(), 1u);
+  EXPECT_TRUE(m.joints()[0].origin.translation().isApprox(Eigen::Vector3d(0.1, 0.1, 0.1), 1e-12));
+  ASSERT_EQ(m.links()[0].collisions.size(), 2u);
+  EXPECT_EQ(m.links()[0].collisions[1].geometry.kind, Geometry::Kind::Sphere);
+  EXPECT_TRUE(m.links()[0].collisions[1].origin.translation().isApprox(
+      Eigen::Vector3d(0.1, 0.1, 0.1), 1e-12));
+  EXPECT_TRUE(m.frame("d2")->offset.translation().isApprox(Eigen::Vector3d(0.1, 0.1, 0), 1e-12));
+  EXPECT_EQ(m.frame("tool")->link, 0);
+  EXPECT_TRUE(hasNote(m, "link 'd2': mass 0, on fixed joint 'f2': merged into 'base'"))
+      << allNotes(m);
+  EXPECT_EQ(m.notes().size(), 3u) << allNotes(m);
+}
+
+TEST(PublishedRobots, AWorldRootIsAFixedBaseAndKeepsTheRobotsBase) {
+  const std::string urdf = robot(
+      link("world") + link("base", inertial(1.0) + collision()) +
+      link("arm", inertial(0.1) + collision()) + joint("anchor", "fixed", "world", "base") +
+      joint("j", "revolute", "base", "arm"));
+  const RobotModel m = loadUrdfString(urdf);
+  EXPECT_TRUE(m.fixedBase());
+  ASSERT_EQ(m.links().size(), 3u);
+  EXPECT_EQ(m.links()[static_cast<std::size_t>(m.rootLink())].name, "world");
+  EXPECT_EQ(m.links()[0].inertial.mass, 0.0);
+  EXPECT_TRUE(m.links()[0].inertial.inertia.isZero());
+  EXPECT_DOUBLE_EQ(m.links()[1].inertial.mass, 1.0);
+  EXPECT_TRUE(hasNote(m, "robot: root link 'world': fixed to the world")) << allNotes(m);
+  // the option overrides: a floating `world` takes in the base fixed to it
+  LoadOptions floating;
+  floating.fixed_base = false;
+  const RobotModel f = loadUrdfString(urdf, "r.urdf", floating);
+  EXPECT_FALSE(f.fixedBase());
+  EXPECT_EQ(f.links().size(), 2u);
+  EXPECT_DOUBLE_EQ(f.links()[0].inertial.mass, 1.0);
+  EXPECT_TRUE(hasNote(f, "floating by LoadOptions::fixed_base")) << allNotes(f);
+}
+
+const std::string kGood = std::string(CRAWLER_SOURCE_DIR) + "/tests/robot/good/";
+
+TEST(PublishedRobots, AMassZeroRootIsAFixedBaseUnlessTheOptionSaysOtherwise) {
+  const RobotModel m = loadUrdfFile(kGood + "zero_mass.urdf");
+  EXPECT_TRUE(m.fixedBase());
+  EXPECT_EQ(m.links()[0].inertial.mass, 0.0);
+  EXPECT_TRUE(m.links()[0].inertial.inertia.isZero());
+  LoadOptions floating;
+  floating.fixed_base = false;
+  const RobotModel f = loadUrdfFile(kGood + "zero_mass.urdf", floating);
+  EXPECT_FALSE(f.fixedBase());
+  EXPECT_DOUBLE_EQ(f.links()[0].inertial.mass, 1e-3);
+  EXPECT_TRUE(f.links()[0].inertial.inertia.isApprox(1e-6 * Eigen::Matrix3d::Identity()));
+  EXPECT_TRUE(hasNote(f, "link 'base': mass 0, a floating root: given mass 0.001 kg")) << allNotes(f);
+  // and fixes a robot the file leaves floating, its masses untouched
+  LoadOptions fixed;
+  fixed.fixed_base = true;
+  const RobotModel c = loadUrdfFile(kCrawler, fixed);
+  EXPECT_TRUE(c.fixedBase());
+  EXPECT_NEAR(c.totalMass(), 1.2, 1e-12);
+  EXPECT_TRUE(hasNote(c, "fixed to the world by LoadOptions::fixed_base")) << allNotes(c);
+}
+
+TEST(PublishedRobots, AMasslessLinkOnAMovingJointGetsATinyMass) {
+  const RobotModel m = loadUrdfString(robot(link("base", inertial(1.0) + collision()) +
+                                            link("arm", collision()) +
+                                            joint("j", "revolute", "base", "arm")));
+  EXPECT_DOUBLE_EQ(m.links()[1].inertial.mass, 1e-3);
+  EXPECT_TRUE(hasNote(m, "link 'arm': no <inertial>, on moving joint 'j': given mass 0.001 kg"))
+      << allNotes(m);
+}
+
+TEST(PublishedRobots, FilesThatLoadSinceIssue21GiveTheirNotes) {
+  std::ifstream in(kGood + "expected.txt");
+  int cases = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto tab = line.find('\t');
+    ASSERT_NE(tab, std::string::npos) << line;
+    LoadOptions no_env;
+    no_env.use_environment = false;
+    const RobotModel m = loadUrdfFile(kGood + line.substr(0, tab), no_env);
+    EXPECT_TRUE(hasNote(m, line.substr(tab + 1))) << line << "\n" << allNotes(m);
+    ++cases;
+  }
+  EXPECT_EQ(cases, 3);
+}
+
+TEST(PublishedRobots, ARevoluteJointWithoutARangeIsAContinuousVelocityServo) {
+  const RobotModel m =
+      loadUrdfString(tinyUrdf(kInertial, "<limit effort=\"2\" velocity=\"3\"/>", "revolute"));
+  const Joint& j = m.joints()[0];
+  EXPECT_EQ(j.type, JointType::Continuous);
+  EXPECT_EQ(j.drive, Joint::Drive::Velocity);
+  EXPECT_DOUBLE_EQ(j.lower, -M_PI);
+  EXPECT_DOUBLE_EQ(j.upper, M_PI);
+  EXPECT_DOUBLE_EQ(j.effort, 2.0);
+  EXPECT_TRUE(hasNote(m, "joint 'j': revolute without lower/upper: continuous")) << allNotes(m);
+  // continuous joints are velocity servos, ranged revolute ones position servos
+  EXPECT_EQ(loadUrdfString(tinyUrdf(kInertial, "<limit effort=\"2\" velocity=\"3\"/>",
+                                    "continuous")).joints()[0].drive,
+            Joint::Drive::Velocity);
+  EXPECT_EQ(loadUrdfString(tinyUrdf()).joints()[0].drive, Joint::Drive::Position);
+}
+
+TEST(PublishedRobots, MissingEffortAndVelocityTakeTheDefaults) {
+  const RobotModel m = loadUrdfString(tinyUrdf(kInertial, "<limit lower=\"-1\" upper=\"1\"/>"));
+  const Joint& j = m.joints()[0];
+  EXPECT_EQ(j.type, JointType::Revolute);
+  EXPECT_DOUBLE_EQ(j.effort, kDefaultEffort);
+  EXPECT_DOUBLE_EQ(j.velocity, kDefaultVelocity);
+  EXPECT_DOUBLE_EQ(j.upper, 1.0);
+  EXPECT_TRUE(hasNote(m, "joint 'j': <limit> has no effort and velocity (servo): effort 10 N m and "
+                         "velocity 5 rad/s by default"))
+      << allNotes(m);
+  // no <limit> at all (urdfdom refuses that): defaults, and no range, so continuous
+  const RobotModel n = loadUrdfString(tinyUrdf(kInertial, "", "revolute"));
+  EXPECT_EQ(n.joints()[0].type, JointType::Continuous);
+  EXPECT_DOUBLE_EQ(n.joints()[0].effort, kDefaultEffort);
+  EXPECT_EQ(n.notes().size(), 2u) << allNotes(n);
+  const RobotModel p = loadUrdfString(
+      tinyUrdf(kInertial, "<limit lower=\"0\" upper=\"0.1\" effort=\"20\"/>", "prismatic"));
+  EXPECT_DOUBLE_EQ(p.joints()[0].velocity, kDefaultVelocity);
+  EXPECT_TRUE(hasNote(p, "velocity 5 m/s by default")) << allNotes(p);
+  // explicit non-positive values and a prismatic joint without a range stay errors
+  EXPECT_NE(errorOf(tinyUrdf(kInertial, "<limit lower=\"-1\" upper=\"1\" effort=\"-1\"/>"))
+                .find("joint 'j', line 1: effort must be positive, got '-1'"),
+            std::string::npos);
+  EXPECT_NE(errorOf(tinyUrdf(kInertial, "", "prismatic")).find("prismatic joint needs a range"),
+            std::string::npos);
+}
+
+TEST(PublishedRobots, MimicJointsFollowTheirRootLeaderAndTakeNoAction) {
+  const std::string body =
+      link("base", inertial(1.0) + collision()) + link("a", inertial(0.1) + collision()) +
+      link("b", inertial(0.1) + collision()) + link("c", inertial(0.1) + collision()) +
+      joint("j1", "revolute", "base", "a") +
+      joint("j2", "revolute", "base", "b", "",
+            "<mimic joint=\"j1\" multiplier=\"2\" offset=\"0.1\"/>") +
+      joint("j3", "revolute", "base", "c", "",
+            "<mimic joint=\"j2\" multiplier=\"3\" offset=\"0.5\"/>");
+  const RobotModel m = loadUrdfString(robot(body));
+  EXPECT_EQ(m.actuatedJoints(), std::vector<int>{0});
+  EXPECT_EQ(m.actionSize(), 1);
+  EXPECT_EQ(m.mimicJoints(), (std::vector<int>{1, 2}));
+  ASSERT_TRUE(m.joints()[1].mimic.has_value());
+  EXPECT_EQ(m.joints()[1].mimic->leader, 0);
+  EXPECT_DOUBLE_EQ(m.joints()[1].mimic->multiplier, 2.0);
+  EXPECT_DOUBLE_EQ(m.joints()[1].mimic->offset, 0.1);
+  // q3 = 3 q2 + 0.5 = 3 (2 q1 + 0.1) + 0.5
+  ASSERT_TRUE(m.joints()[2].mimic.has_value());
+  EXPECT_EQ(m.joints()[2].mimic->leader, 0);
+  EXPECT_DOUBLE_EQ(m.joints()[2].mimic->multiplier, 6.0);
+  EXPECT_NEAR(m.joints()[2].mimic->offset, 0.8, 1e-12);
+  EXPECT_FALSE(m.joints()[0].mimic.has_value());
+  // defaults: multiplier 1, offset 0
+  const RobotModel d = loadUrdfString(robot(
+      link("base", inertial(1.0)) + link("a", inertial(0.1)) + link("b", inertial(0.1)) +
+      joint("j1", "revolute", "base", "a") +
+      joint("j2", "revolute", "base", "b", "", "<mimic joint=\"j1\"/>")));
+  EXPECT_DOUBLE_EQ(d.joints()[1].mimic->multiplier, 1.0);
+  EXPECT_DOUBLE_EQ(d.joints()[1].mimic->offset, 0.0);
+  // a missing or fixed leader is a problem; every joint a mimic leaves nothing to actuate
+  const auto bad = problemsOf(robot(
+      link("base", inertial(1.0)) + link("a", inertial(0.1)) + link("b", inertial(0.1)) +
+      joint("f", "fixed", "base", "a") +
+      joint("j2", "revolute", "base", "b", "", "<mimic joint=\"f\"/>")));
+  ASSERT_EQ(bad.size(), 1u);
+  EXPECT_NE(bad[0].find("joint 'j2', line 6: <mimic> names fixed joint 'f'"), std::string::npos)
+      << bad[0];
+  const auto missing = problemsOf(robot(
+      link("base", inertial(1.0)) + link("a", inertial(0.1)) +
+      joint("j", "revolute", "base", "a", "", "<mimic joint=\"ghost\"/>")));
+  ASSERT_EQ(missing.size(), 1u);
+  EXPECT_NE(missing[0].find("<mimic> names joint 'ghost', which does not exist"),
+            std::string::npos);
+}
+
+// A unit cube [0, 1]^3 as COLLADA text, in centimetres, Z up.
+std::string colladaCube(const std::string& up = "Z_UP") {
+  return R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="centimeter" meter="0.01"/><up_axis>)" +
+         up + R"(</up_axis></asset>
+  <library_geometries>
+    <geometry id="cube" name="cube"><mesh>
+      <source id="cube-pos">
+        <float_array id="cube-pos-array" count="24">0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 1</float_array>
+        <technique_common><accessor source="#cube-pos-array" count="8" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+        </accessor></technique_common>
+      </source>
+      <vertices id="cube-vtx"><input semantic="POSITION" source="#cube-pos"/></vertices>
+      <triangles count="12">
+        <input semantic="VERTEX" source="#cube-vtx" offset="0"/>
+        <p>0 2 1 0 3 2 4 5 6 4 6 7 0 1 5 0 5 4 1 2 6 1 6 5 2 3 7 2 7 6 3 0 4 3 4 7</p>
+      </triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes>
+    <visual_scene id="scene"><node id="cube-node" name="cube">
+      <instance_geometry url="#cube"/>
+    </node></visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#scene"/></scene>
+</COLLADA>
+)";
+}
+
+TEST(PublishedRobots, ColladaMeshesKeepTheirUnitAndUpAxisThroughPackagePaths) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(CRAWLER_BINARY_DIR) / "collada_test_root";
+  fs::create_directories(root / "cube_description" / "meshes");
+  {
+    std::ofstream out(root / "cube_description" / "meshes" / "cube.dae");
+    out << colladaCube();
+  }
+  LoadOptions o;
+  o.use_environment = false;
+  o.package_paths = {root.string()};
+  const RobotModel m =
+      loadUrdfString(meshUrdf("package://cube_description/meshes/cube.dae"), "dae.urdf", o);
+  const Geometry& g = m.links()[1].visuals[0].geometry;
+  EXPECT_EQ(g.mesh_file, (root / "cube_description" / "meshes" / "cube.dae").string());
+  const TriangleMesh& cube = *g.mesh;
+  EXPECT_EQ(cube.triangles.size(), 12u);
+  // centimetres applied, Z up kept (assimp's own Y-up rotation would put z in [-0.01, 0])
+  EXPECT_TRUE(cube.min.isZero(1e-9)) << cube.min.transpose();
+  EXPECT_TRUE(cube.max.isApprox(Eigen::Vector3d::Constant(0.01), 1e-6)) << cube.max.transpose();
+  EXPECT_GT(signedVolume(cube), 0.0);
+  EXPECT_NEAR(signedVolume(cube), 1e-6, 1e-11);
+}
+
+TEST(PublishedRobots, TouchLinksAddSensorsOnTheLinksTheirFramesLiveIn) {
+  const std::string urdf = robot(
+      link("base", inertial(1.0) + collision()) + link("foot_frame") +
+      link("arm", inertial(0.1) + collision()) + link("bare", inertial(0.1)) +
+      joint("ff", "fixed", "arm", "foot_frame", origin("0.1 0 0")) +
+      joint("j", "revolute", "base", "arm") + joint("k", "revolute", "base", "bare") +
+      "<gazebo reference=\"arm\"><sensor name=\"arm_touch\" type=\"contact\"/></gazebo>");
+  LoadOptions o;
+  o.touch_links = {"base", "foot_frame", "arm"};
+  const RobotModel m = loadUrdfString(urdf, "r.urdf", o);
+  // the file's sensor on arm stays; foot_frame and arm name that link again: not added twice
+  ASSERT_EQ(m.touchSensors().size(), 2u);
+  EXPECT_EQ(m.touchSensors()[0].name, "arm_touch");
+  EXPECT_EQ(m.touchSensors()[1].name, "base");
+  EXPECT_EQ(m.touchSensors()[1].link, m.linkIndex("base"));
+  EXPECT_EQ(m.observationSize(), 2 + 2);
+  o.touch_links = {"foot_frame"};
+  const RobotModel f = loadUrdfString(
+      robot(link("base", inertial(1.0) + collision()) + link("foot_frame") +
+            link("arm", inertial(0.1) + collision()) +
+            joint("ff", "fixed", "arm", "foot_frame") + joint("j", "revolute", "base", "arm")),
+      "r.urdf", o);
+  ASSERT_EQ(f.touchSensors().size(), 1u);
+  EXPECT_EQ(f.touchSensors()[0].name, "foot_frame");
+  EXPECT_EQ(f.touchSensors()[0].link, f.linkIndex("arm"));
+  o.touch_links = {"ghost", "bare"};
+  const auto bad = problemsOf(urdf, o);
+  ASSERT_EQ(bad.size(), 2u);
+  EXPECT_NE(bad[0].find("touch link 'ghost': no link of this name"), std::string::npos) << bad[0];
+  EXPECT_NE(bad[1].find("touch link 'bare': link 'bare' has no <collision>"), std::string::npos)
+      << bad[1];
+}
+
+TEST(PublishedRobots, EveryProblemOfAFileIsReportedInOneError) {
+  const std::string urdf =
+      "<robot name=\"r\">\n"                                                            // 1
+      "<link name=\"base\"><inertial><mass value=\"-1\"/></inertial></link>\n"          // 2
+      "<link name=\"arm\">" + kInertial + "</link>\n"                                   // 3
+      "<link name=\"hand\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"-1\" "
+      "izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\n"                   // 4
+      "<joint name=\"j\" type=\"ball\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n"  // 5
+      "<joint name=\"k\" type=\"revolute\"><parent link=\"arm\"/><child link=\"hand\"/>"
+      "<limit lower=\"1\" upper=\"-1\" effort=\"0\" velocity=\"1\"/></joint>\n"         // 6
+      "</robot>";
+  const auto problems = problemsOf(urdf);
+  ASSERT_GE(problems.size(), 5u);
+  auto has = [&](const std::string& fragment) {
+    return std::any_of(problems.begin(), problems.end(), [&](const std::string& p) {
+      return p.rfind("r.urdf: ", 0) == 0 && p.find(fragment) != std::string::npos;
+    });
+  };
+  std::string all;
+  for (const auto& p : problems) all += p + "\n";
+  EXPECT_TRUE(has("link 'base', line 2: mass must be positive")) << all;
+  EXPECT_TRUE(has("link 'hand', line 4: inertia matrix must be positive definite")) << all;
+  EXPECT_TRUE(has("joint 'j', line 5: unsupported joint type 'ball'")) << all;
+  EXPECT_TRUE(has("joint 'k', line 6: effort must be positive")) << all;
+  EXPECT_TRUE(has("joint 'k', line 6: lower limit 1 > upper limit -1")) << all;
+  // what() is the problems, one per line
+  try {
+    loadUrdfString(urdf, "r.urdf");
+  } catch (const UrdfError& e) {
+    EXPECT_EQ(std::string(e.what()), all.substr(0, all.size() - 1));
+  }
+}
+
+TEST(PublishedRobots, UrdfdomErrorsNameTheElementTheyComeFrom) {
+  const auto problems = problemsOf(robot(
+      link("base", inertial(1.0)) + link("arm", inertial(0.1)) +
+      joint("j", "revolute", "base", "arm", "<origin xyz=\"1 2\"/>")));
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].rfind("r.urdf: joint 'j', line 4: urdfdom: ", 0), 0u) << problems[0];
+}
+
+TEST(PublishedRobots, UnexpandedXacroIsNamedAsSuch) {
+  const auto ns = problemsOf(
+      "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\" name=\"r\">\n"
+      "<xacro:property name=\"w\" value=\"0.1\"/>\n"
+      "<link name=\"base\"><visual><geometry><box size=\"${w} ${w} ${w}\"/></geometry></visual>"
+      "</link>\n</robot>");
+  ASSERT_EQ(ns.size(), 1u);
+  EXPECT_EQ(ns[0],
+            "r.urdf: robot: unexpanded xacro (xmlns:xacro at line 1): run xacro first, e.g. "
+            "`xacro robot.urdf.xacro > robot.urdf`");
+  const auto expr = problemsOf(robot(
+      link("base", inertial(1.0)) + link("arm", inertial(0.1)) +
+      joint("j", "revolute", "base", "arm", "<origin xyz=\"$(arg x) 0 0\"/>")));
+  ASSERT_EQ(expr.size(), 1u);
+  EXPECT_NE(expr[0].find("unexpanded xacro ($(..) in <origin xyz=..> at line 4)"),
+            std::string::npos)
+      << expr[0];
+  const auto macro = problemsOf("<robot name=\"r\">\n\n<xacro:arm prefix=\"l\"/>\n</robot>");
+  ASSERT_EQ(macro.size(), 1u);
+  EXPECT_NE(macro[0].find("(<xacro:arm> at line 3)"), std::string::npos) << macro[0];
+}
+
+TEST(PublishedRobots, TheShippedRobotsLoadAsBefore) {
+  struct Expected {
+    const char* file;
+    std::size_t links;
+    int action, observation;
+    double mass;
+  };
+  for (const Expected& e : {Expected{"crawler.urdf", 4, 2, 3, 1.2},
+                            Expected{"crawler_arm3.urdf", 5, 3, 4, 1.22},
+                            Expected{"crawler_cylinder.urdf", 4, 2, 3, 1.425},
+                            Expected{"crawler_mesh.urdf", 4, 2, 3, 1.2},
+                            Expected{"crawler_twin.urdf", 7, 4, 6, 1.56}}) {
+    const RobotModel m = loadUrdfFile(kRobots + e.file);
+    EXPECT_EQ(m.links().size(), e.links) << e.file;
+    EXPECT_EQ(m.actionSize(), e.action) << e.file;
+    EXPECT_EQ(m.observationSize(), e.observation) << e.file;
+    EXPECT_NEAR(m.totalMass(), e.mass, 1e-9) << e.file;
+    EXPECT_TRUE(m.notes().empty()) << e.file << "\n" << allNotes(m);
+    EXPECT_FALSE(m.fixedBase()) << e.file;
+    EXPECT_TRUE(m.mimicJoints().empty()) << e.file;
+    ASSERT_EQ(m.frames().size(), m.links().size()) << e.file;
+    for (std::size_t i = 0; i < m.links().size(); ++i) {
+      EXPECT_EQ(m.frames()[i].name, m.links()[i].name);
+      EXPECT_EQ(m.frames()[i].link, static_cast<int>(i));
+      EXPECT_EQ(m.joints().size() + 1, m.links().size());
+    }
+    for (const Joint& j : m.joints())
+      EXPECT_EQ(j.drive, j.type == JointType::Continuous ? Joint::Drive::Velocity
+                                                         : Joint::Drive::Position);
+  }
 }
 
 }  // namespace
