@@ -293,6 +293,8 @@ class ModelBuilder {
 
   // xacro input (macros, properties, ${..} expressions) is not URDF: say so once, and how to
   // expand it, instead of a list of puzzling problems. The first occurrence in the file is named.
+  // A bare xmlns:xacro declaration is not: xacro keeps it in its output, and pybullet's own
+  // kuka_iiwa, husky and nao carry it, fully expanded.
   void refuseXacro(const tinyxml2::XMLElement* robot) {
     std::string what;
     int line = 0;
@@ -306,7 +308,6 @@ class ModelBuilder {
       if (std::strncmp(e->Name(), "xacro:", 6) == 0)
         consider(std::string("<") + e->Name() + ">", e->GetLineNum());
       for (const auto* a = e->FirstAttribute(); a; a = a->Next()) {
-        if (std::strcmp(a->Name(), "xmlns:xacro") == 0) consider("xmlns:xacro", a->GetLineNum());
         const char* v = a->Value();
         if (std::strstr(v, "${") || std::strstr(v, "$("))
           consider(std::string(std::strstr(v, "${") ? "${..}" : "$(..)") + " in <" + e->Name() +
@@ -763,7 +764,7 @@ class ModelBuilder {
   // Reads a mesh file once per (file, scale) through assimp (any format it reads): every
   // triangle of every node, node transforms and `scale` applied. COLLADA: assimp applies
   // <unit meter=..>; its <up_axis> is ignored (the file's coordinates are the link's, as in
-  // rviz and pybullet), so a Z_UP file stays Z up.
+  // rviz, whose AssimpLoader sets IGNORE_UP_DIRECTION too), so a Z_UP file stays Z up.
   std::shared_ptr<const TriangleMesh> loadMesh(const std::string& path, const std::string& uri,
                                                const Eigen::Vector3d& scale,
                                                const std::string& where) {

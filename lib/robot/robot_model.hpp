@@ -23,8 +23,37 @@
 //  - every problem of a file is reported in one run (UrdfError::problems(), one line each);
 //    unexpanded xacro is recognised and named as such.
 //
+// The choices in detail (what the loader does, in this order):
+//  - merging runs to a fixed point, parents first: a massless link (no <inertial>, or mass 0) on a
+//    fixed joint merges into its parent, which keeps its name, inertial and place; a massless
+//    link that cannot merge up (a floating root, or a link on a moving joint) takes in every
+//    massive link fixed to it: the first one's inertial exactly (its COM frame composed with the
+//    joint origin), further ones combined (masses add, COM is the mass-weighted mean, inertias
+//    rotated into the link's axes and moved by the parallel-axis theorem, COM axes = link axes).
+//    So ROS `base_footprint` -fixed-> `base_link` becomes one link named `base_footprint`.
+//    Fixed joints between two massive links stay;
+//  - a fixed-base root (`world`, or an explicit mass 0) is never merged into and takes nothing in:
+//    it stays a link of mass 0 with a zero inertia matrix (Bullet's static base), and the robot's
+//    own base fixed to it stays a real link; LoadOptions::fixed_base = false makes such a root an
+//    ordinary massless floating root, true fixes any root (its mass kept);
+//  - a massless link still left (on a moving joint, or a floating root with nothing fixed to it)
+//    gets 1e-3 kg and 1e-6 kg m^2 (diagonal) with a note; negative or NaN masses and inertias
+//    that are not positive definite stay errors;
+//  - a revolute joint whose <limit> has neither lower nor upper (or that has no <limit>) becomes
+//    continuous; a missing effort / velocity takes kDefaultEffort / kDefaultVelocity (the
+//    loader inserts them into the XML urdfdom parses); a prismatic joint without a range, and
+//    explicit effort or velocity <= 0 are errors;
+//  - a mimic of a mimic follows the root leader (multipliers multiplied, offsets composed); a
+//    mimic naming a missing or fixed joint, or mimics in a cycle, are errors;
+//  - xacro: `<xacro:...>` elements and `${` / `$(` in attributes; a bare `xmlns:xacro`
+//    declaration is not refused, since xacro's own output keeps it;
+//  - problems name "link 'x', line N", "joint 'j', line N", "link 'x' <visual>, line N"; an
+//    error urdfdom reports (its messages name no element) is located by parsing each <link> and
+//    <joint> alone; malformed XML, xacro, and a graph that is not a tree stop at once.
+//
 // Meshes (`<mesh filename=".." scale=".."/>`, every format Debian's assimp reads: STL, OBJ,
-// COLLADA .dae with its <unit> and <up_axis>, ...) are read once, at load, through assimp: the
+// COLLADA .dae with its <unit> applied and its <up_axis> ignored, as rviz does: the
+// file's coordinates are the link's, AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, ...) are read once, at load, through assimp: the
 // model keeps their triangles (scaled), so the simulator (convex hull) and the renderer share one
 // load. Mesh paths resolve as
 //  - `package://NAME/REST`: against each search path P in turn, as P/NAME/REST, or as P/REST

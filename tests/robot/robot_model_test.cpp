@@ -947,8 +947,11 @@ TEST(PublishedRobots, UnexpandedXacroIsNamedAsSuch) {
       "</link>\n</robot>");
   ASSERT_EQ(ns.size(), 1u);
   EXPECT_EQ(ns[0],
-            "r.urdf: robot: unexpanded xacro (xmlns:xacro at line 1): run xacro first, e.g. "
+            "r.urdf: robot: unexpanded xacro (<xacro:property> at line 2): run xacro first, e.g. "
             "`xacro robot.urdf.xacro > robot.urdf`");
+  // xacro's output keeps the namespace declaration: that alone loads
+  EXPECT_NO_THROW(loadUrdfString("<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\"" +
+                                 tinyUrdf().substr(6)));
   const auto expr = problemsOf(robot(
       link("base", inertial(1.0)) + link("arm", inertial(0.1)) +
       joint("j", "revolute", "base", "arm", "<origin xyz=\"$(arg x) 0 0\"/>")));
