@@ -477,10 +477,17 @@ class ModelBuilder {
       e->InsertEndChild(limit);
       patched_ = true;
     }
-    const bool had_effort = limit->Attribute("effort"), had_velocity = limit->Attribute("velocity");
+    // 0 is urdfdom's own default and what ROS/MoveIt descriptions write for "not given"
+    // (effort="0" velocity="0"): the same as a missing attribute
+    auto given = [&](const char* attr) {
+      double v = 0.0;
+      return limit->Attribute(attr) &&
+             !(limit->QueryDoubleAttribute(attr, &v) == tinyxml2::XML_SUCCESS && v == 0.0);
+    };
+    const bool had_effort = given("effort"), had_velocity = given("velocity");
     for (auto [attr, fallback] :
          {std::pair<const char*, double>{"effort", kDefaultEffort}, {"velocity", kDefaultVelocity}}) {
-      if (!limit->Attribute(attr)) {
+      if (!given(attr)) {
         limit->SetAttribute(attr, fallback);
         patched_ = true;
         continue;
@@ -498,7 +505,7 @@ class ModelBuilder {
       const std::string missing = !had_effort && !had_velocity ? "effort and velocity"
                                   : !had_effort               ? "effort"
                                                               : "velocity";
-      note(at, "<limit> has no " + missing + " (servo): " + what + " by default");
+      note(at, "<limit> has no " + missing + " (servo; 0 counts as none): " + what + " by default");
     }
     const bool has_lower = limit->Attribute("lower"), has_upper = limit->Attribute("upper");
     if (info.type == "continuous") return;

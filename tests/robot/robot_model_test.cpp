@@ -162,8 +162,8 @@ INSTANTIATE_TEST_SUITE_P(
             "lower > upper",
             tinyUrdf(kInertial, "<limit lower=\"1\" upper=\"-1\" effort=\"2\" velocity=\"3\"/>"),
             "joint 'j', line 1: lower limit"},
-        BadCase{"zero effort",
-                tinyUrdf(kInertial, "<limit lower=\"-1\" upper=\"1\" effort=\"0\" velocity=\"3\"/>"),
+        BadCase{"negative effort",
+                tinyUrdf(kInertial, "<limit lower=\"-1\" upper=\"1\" effort=\"-2\" velocity=\"3\"/>"),
                 "joint 'j', line 1: effort must be positive"},
         BadCase{"unknown joint type", tinyUrdf(kInertial, kLimit, "ball"),
                 "unsupported joint type 'ball'"},
@@ -717,7 +717,7 @@ TEST(PublishedRobots, FilesThatLoadSinceIssue21GiveTheirNotes) {
     EXPECT_TRUE(hasNote(m, line.substr(tab + 1))) << line << "\n" << allNotes(m);
     ++cases;
   }
-  EXPECT_EQ(cases, 3);
+  EXPECT_EQ(cases, 4);
 }
 
 TEST(PublishedRobots, ARevoluteJointWithoutARangeIsAContinuousVelocityServo) {
@@ -744,7 +744,7 @@ TEST(PublishedRobots, MissingEffortAndVelocityTakeTheDefaults) {
   EXPECT_DOUBLE_EQ(j.effort, kDefaultEffort);
   EXPECT_DOUBLE_EQ(j.velocity, kDefaultVelocity);
   EXPECT_DOUBLE_EQ(j.upper, 1.0);
-  EXPECT_TRUE(hasNote(m, "joint 'j': <limit> has no effort and velocity (servo): effort 10 N m and "
+  EXPECT_TRUE(hasNote(m, "joint 'j': <limit> has no effort and velocity (servo; 0 counts as none): effort 10 N m and "
                          "velocity 5 rad/s by default"))
       << allNotes(m);
   // no <limit> at all (urdfdom refuses that): defaults, and no range, so continuous
@@ -907,7 +907,7 @@ TEST(PublishedRobots, EveryProblemOfAFileIsReportedInOneError) {
       "izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\n"                   // 4
       "<joint name=\"j\" type=\"ball\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n"  // 5
       "<joint name=\"k\" type=\"revolute\"><parent link=\"arm\"/><child link=\"hand\"/>"
-      "<limit lower=\"1\" upper=\"-1\" effort=\"0\" velocity=\"1\"/></joint>\n"         // 6
+      "<limit lower=\"1\" upper=\"-1\" effort=\"-3\" velocity=\"1\"/></joint>\n"         // 6
       "</robot>";
   const auto problems = problemsOf(urdf);
   ASSERT_GE(problems.size(), 5u);
