@@ -23,16 +23,17 @@ void addRobotFlags(CLI::App& cmd, RobotFlags& f) {
                  "add a contact sensor on this URDF link without editing the file (repeatable; "
                  "a merged frame counts as the link it was merged into)")
       ->type_name("LINK");
-  auto* fixed = cmd.add_flag("--fixed-base", f.fixed_base,
+  cmd.add_flag("--fixed-base", f.fixed_base,
                              "fix the robot's root link to the world (automatic for a `world` "
                              "root or a mass-0 root)");
-  auto* floating = cmd.add_flag("--floating-base", f.floating_base,
+  cmd.add_flag("--floating-base", f.floating_base,
                                 "let the root move freely even when the URDF fixes it (a mass-0 "
                                 "root then gets a small default mass)");
-  fixed->excludes(floating);
+  // (checked in robotSpec, not by CLI11: options.toml writes both flags, false)
 }
 
 io::RobotSpec robotSpec(const RobotFlags& f) {
+  if (f.fixed_base && f.floating_base) throw InputError("--fixed-base and --floating-base exclude each other");
   io::RobotSpec spec;
   for (const std::string& p : f.package_paths)
     spec.package_paths.push_back(fs::absolute(p).lexically_normal().string());

@@ -28,6 +28,7 @@
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/env/toy_env.hpp"
 #include "crawler/io/policy_file.hpp"
+#include "crawler/io/settings_json.hpp"
 #include "crawler/learn/checkpoint.hpp"
 #include "crawler/learn/curve.hpp"
 #include "crawler/learn/learner.hpp"
@@ -226,6 +227,7 @@ void savePolicy(const PyPolicy& p, const std::string& path, const std::string& u
 struct TrainResult {
   std::unique_ptr<learn::Learner> learner;
   std::string urdf, env_description;
+  std::optional<nlohmann::ordered_json> env_config;  // the env's settings (URDF runs)
 };
 
 py::dict curveOf(const learn::Learner& l) {
@@ -299,6 +301,7 @@ std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t step
   // by absolute path, as `crawler train` records it: the policy file works from any folder
   result->urdf = toy ? "(toy)" : std::filesystem::absolute(urdf).lexically_normal().string();
   result->env_description = e->describe();
+  if (!toy) result->env_config = io::fieldsToJson(envConfig(env_config));
   {
     py::gil_scoped_release release;
     result->learner->run(pool, steps);
@@ -441,8 +444,12 @@ PYBIND11_MODULE(_crawler, m) {
            }, "the curve as `crawler train` writes curve.csv")
       .def("save_policy", [](const TrainResult& r, const std::string& path) {
              try {
-               io::writePolicyFile(path, io::policyFileOf(*r.learner, r.urdf, r.env_description),
-                                   r.learner.get());
+               io::PolicyFile pf = io::policyFileOf(*r.learner, r.urdf, r.env_description);
+               if (r.env_config) {  // as `crawler train` records a URDF run
+                 pf.robot = io::RobotSpec{};
+                 pf.env_config = r.env_config;
+               }
+               io::writePolicyFile(path, pf, r.learner.get());
              } catch (const std::exception& e) {
                throw py::value_error(path + ": " + e.what());
              }

@@ -109,7 +109,10 @@ Outcome hammer(const std::string& urdf, CrawlerEnvConfig config = {}, int episod
   return out;
 }
 
-TEST(Blowup, FeatherweightArmWithAHugeServoFaultsCleanly) {
+// Before issue 21 this was a fault (the old rule: base + spin + fastest joint over 50). Faults
+// are now judged against the robot: the servo honours the URDF's 1e4 rad/s, the state stays
+// finite, so this is fast motion the URDF allows, not a blow-up.
+TEST(Blowup, FeatherweightArmWithAHugeServoIsJudgedByItsOwnLimits) {
   Odd o;
   o.arm_mass = 1e-5;
   o.arm_inertia = 1e-11;
@@ -117,7 +120,7 @@ TEST(Blowup, FeatherweightArmWithAHugeServoFaultsCleanly) {
   o.velocity = 1e4;
   const Outcome r = hammer(oddUrdf(o));
   if (r.constructed) {
-    EXPECT_GT(r.faults, 0) << "a 10 kN m servo on a 10 mg arm must run away";
+    EXPECT_EQ(r.faults, 0) << "motion within the URDF's own velocity limit is no blow-up";
   }
 }
 
