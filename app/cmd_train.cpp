@@ -14,7 +14,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <variant>
@@ -274,24 +273,17 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
                        " has already trained: a run cannot be shortened (give --steps >= " +
                        std::to_string(learner->envSteps()) + ")");
     if (fs::exists(policy_json)) {
-      try {
-        std::ifstream f(policy_json);
-        const json prev = json::parse(f);
-        const std::string prev_urdf = prev.value("urdf", urdf);
-        const bool same =
-            o.toy ? prev_urdf == urdf : fs::absolute(prev_urdf).lexically_normal().string() == urdf;
-        if (!same)
-          throw InputError(ckpt.string() + ": the run was trained on " + prev_urdf + ", not " +
-                           urdf);
-        const io::PolicyFile prev_file = loadPolicyFile(policy_json.string());
-        if (!o.toy && prev_file.robot && !(*prev_file.robot == robotSpec(o.robot)))
-          throw InputError(policy_json.string() +
-                           ": the run loaded its robot with other flags (--package-path, "
-                           "--touch-link, --fixed-base, --floating-base): pass those of the "
-                           "original run (its options.toml)");
-      } catch (const json::exception& e) {
-        throw InputError(policy_json.string() + ": unreadable: " + e.what());
-      }
+      const io::PolicyFile prev = loadPolicyFile(policy_json.string());  // InputError if bad
+      const std::string prev_urdf = prev.urdf.empty() ? urdf : prev.urdf;
+      const bool same =
+          o.toy ? prev_urdf == urdf : fs::absolute(prev_urdf).lexically_normal().string() == urdf;
+      if (!same)
+        throw InputError(ckpt.string() + ": the run was trained on " + prev_urdf + ", not " + urdf);
+      if (!o.toy && prev.robot && !(*prev.robot == robotSpec(o.robot)))
+        throw InputError(policy_json.string() +
+                         ": the run loaded its robot with other flags (--package-path, "
+                         "--touch-link, --fixed-base, --floating-base): pass those of the "
+                         "original run (its options.toml)");
     }
   } else {
     learner = learn::makeLearner(config, shape, o.seed);
@@ -305,14 +297,20 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
                 config.method().c_str(), env->describe().c_str(),
                 static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.steps),
                 o.threads, o.threads == 1 ? "" : "s", dir.string().c_str());
+  // what policy.json records of the env, the same at every save
+  std::optional<io::RobotSpec> robot_spec;
+  std::optional<nlohmann::ordered_json> env_config;
+  if (!o.toy) {
+    robot_spec = robotSpec(o.robot);
+    env_config = io::fieldsToJson(env::CrawlerEnvConfig{});  // train's env: the defaults
+  }
+  const std::string env_description = env->describe();
   auto saveAll = [&] {
     learner->save(ckpt.string());
     learn::writeCurveCsvFile(curve.string(), learner->records());
-    io::PolicyFile pf = io::policyFileOf(*learner, urdf, env->describe());
-    if (!o.toy) {
-      pf.robot = robotSpec(o.robot);
-      pf.env_config = io::fieldsToJson(env::CrawlerEnvConfig{});  // train's env: the defaults
-    }
+    io::PolicyFile pf = io::policyFileOf(*learner, urdf, env_description);
+    pf.robot = robot_spec;
+    pf.env_config = env_config;
     io::writePolicyFile(policy_json, pf, learner.get());
   };
   const std::string unit = env->rewardUnit();

@@ -145,7 +145,7 @@ struct World::Impl {
     btMultiBodyJointMotor* motor = nullptr;
   };
   std::vector<Follower> followers;
-  std::vector<double> joint_speed_limit;  // per Bullet link with a DOF: its URDF velocity [rad/s]
+  std::vector<int> link_joint;  // per Bullet link: its parent joint (index into joints())
   std::vector<const btCollisionObject*> sensor_collider;  // per touch sensor
 
   ~Impl() {
@@ -238,11 +238,9 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
     mb.getLink(i).m_jointDamping = joint.damping;
     mb.getLink(i).m_jointFriction = joint.friction;
   }
-  m.joint_speed_limit.assign(static_cast<std::size_t>(mb.getNumLinks()), 0.0);
+  m.link_joint.assign(static_cast<std::size_t>(mb.getNumLinks()), -1);
   for (std::size_t li = 0; li < n_links; ++li)
-    if (links[li].parent_joint >= 0 && m.mb_index[li] >= 0)
-      m.joint_speed_limit[static_cast<std::size_t>(m.mb_index[li])] =
-          joints[static_cast<std::size_t>(links[li].parent_joint)].velocity;
+    if (m.mb_index[li] >= 0) m.link_joint[static_cast<std::size_t>(m.mb_index[li])] = links[li].parent_joint;
   mb.setHasSelfCollision(false);
   mb.finalizeMultiDof();
   mb.setBaseWorldTransform(bt(config.base_pose) * m.inertial_frames[root]);
@@ -470,16 +468,13 @@ std::string World::fault(double base_limit, double joint_factor) const {
     return "base spin " + num(w) + " rad/s over the limit of " + num(base_limit) + " rad/s";
   for (int i = 0; i < mb.getNumLinks(); ++i) {
     if (mb.getLink(i).m_dofCount == 0) continue;
-    const double urdf = impl_->joint_speed_limit[static_cast<std::size_t>(i)];
-    const double limit = std::max(base_limit, joint_factor * urdf);
+    const auto& joint = model_.joints()[static_cast<std::size_t>(impl_->link_joint[static_cast<std::size_t>(i)])];
+    const double limit = std::max(base_limit, joint_factor * joint.velocity);
     const double q = std::abs(mb.getJointVel(i));
-    if (q > limit) {
-      for (const auto& l : model_.links())
-        if (l.parent_joint >= 0 && impl_->mb_index[static_cast<std::size_t>(&l - model_.links().data())] == i)
-          return "joint '" + model_.joints()[static_cast<std::size_t>(l.parent_joint)].name + "' at " +
-                 num(q) + " rad/s over the limit of " + num(limit) + " (max(" + num(base_limit) +
-                 ", " + num(joint_factor) + " x its URDF velocity " + num(urdf) + "))";
-    }
+    if (q > limit)
+      return "joint '" + joint.name + "' at " + num(q) + " rad/s over the limit of " + num(limit) +
+             " (max(" + num(base_limit) + ", " + num(joint_factor) + " x its URDF velocity " +
+             num(joint.velocity) + "))";
   }
   return "";
 }

@@ -287,8 +287,8 @@ std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t step
   }
   // one env per worker thread, all of one kind (the model is shared, read-only)
   env::EnvFactory makeEnv = [] { return std::make_unique<env::ToyCrawlerEnv>(); };
+  const env::CrawlerEnvConfig ec = envConfig(env_config);
   if (!toy) {
-    const env::CrawlerEnvConfig ec = envConfig(env_config);
     makeEnv = [model = loadModel(urdf), ec] {
       return std::make_unique<env::CrawlerEnv>(model, ec);
     };
@@ -301,7 +301,7 @@ std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t step
   // by absolute path, as `crawler train` records it: the policy file works from any folder
   result->urdf = toy ? "(toy)" : std::filesystem::absolute(urdf).lexically_normal().string();
   result->env_description = e->describe();
-  if (!toy) result->env_config = io::fieldsToJson(envConfig(env_config));
+  if (!toy) result->env_config = io::fieldsToJson(ec);
   {
     py::gil_scoped_release release;
     result->learner->run(pool, steps);
