@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "crawler/io/settings_json.hpp"
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/learn/rollout.hpp"
 #include "crawler/learn/search.hpp"
@@ -142,18 +143,19 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
     hex.push_back(hexDouble(result.best[k]));
   }
   if (policy_space) {
-    json pj{{"format", "crawler-policy-1"},
-            {"policy", "SigmoidGaussianPolicy (see crawler train's policy.json), found by crawler search"},
-            {"observation_size", S},
-            {"action_size", J},
-            {"parameters", params},
-            {"parameters_hex", hex},
-            {"best_value", result.best_value},
-            {"urdf", o.urdf},
-            {"env", environment.describe()},
-            {"seed", o.seed},
-            {"env_steps", result.env_steps}};
-    writeTextAtomic(dir / "policy.json", pj.dump(2) + "\n");
+    // the policy file's one format (io::writePolicyFile), with the robot and env it was found in
+    PolicyFile pf;
+    pf.shape = shape;
+    pf.theta = result.best;
+    pf.urdf = o.urdf;
+    pf.env = environment.describe();
+    pf.seed = o.seed;
+    pf.robot = robotSpec(o.robot);
+    pf.env_config = io::fieldsToJson(env::CrawlerEnvConfig{});  // search's env: the defaults
+    io::writePolicyFile(dir / "policy.json", pf, nullptr,
+                        {{"found_by", "crawler search"},
+                         {"best_value", result.best_value},
+                         {"env_steps", result.env_steps}});
     core::Rng rng(core::mixSeed(o.seed, core::stream::kSearchCheck));
     const policy::SigmoidGaussianPolicy best(shape, result.best);
     const auto mean_run =

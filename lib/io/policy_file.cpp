@@ -144,7 +144,8 @@ PolicyFile policyFileOf(const learn::Learner& l, const std::string& urdf,
   return p;
 }
 
-void writePolicyFile(const fs::path& path, const PolicyFile& p, const learn::Learner* l) {
+void writePolicyFile(const fs::path& path, const PolicyFile& p, const learn::Learner* l,
+                     const json& extra) {
   if (p.theta.size() != p.shape.parameterCount())
     throw std::invalid_argument("policy file: " + std::to_string(p.theta.size()) +
                                 " parameters, (2S+1)*J = " +
@@ -183,6 +184,7 @@ void writePolicyFile(const fs::path& path, const PolicyFile& p, const learn::Lea
       j["final_eval_std"] = l->records().back().eval_std;
     }
   }
+  for (const auto& [key, value] : extra.items()) j[key] = value;
   writeTextAtomic(path, j.dump(2) + "\n");
 }
 

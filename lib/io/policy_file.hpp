@@ -57,8 +57,10 @@ PolicyFile loadPolicyFile(const std::string& path);
 // `crawler train` records of the run: the learner's own best value, its counters, its whole
 // configuration and the last evaluation. Throws std::runtime_error when the file cannot be
 // written, std::invalid_argument when theta's size does not match the shape.
+// `extra`: further keys of the writer's own (crawler search's best_value and env_steps).
 void writePolicyFile(const std::filesystem::path& path, const PolicyFile& p,
-                     const learn::Learner* learner = nullptr);
+                     const learn::Learner* learner = nullptr,
+                     const nlohmann::json& extra = nlohmann::json::object());
 // The file `crawler train` writes for `learner`'s best policy.
 PolicyFile policyFileOf(const learn::Learner& learner, const std::string& urdf,
                         const std::string& env_description);

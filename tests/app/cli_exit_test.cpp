@@ -514,6 +514,12 @@ TEST(Search, PolicySearchWritesAPolicyThatEvalRuns) {
   EXPECT_TRUE(j["mean_action_value"].is_number());
   const Outcome e = crawler({"eval", "--policy", (out / "policy.json").string(), "--episodes", "2"});
   expectOk(e, "eval of the searched policy");
+  // the policy file's one format: the robot it was loaded as and the env it was found in
+  const json pj = json::parse(slurp(out / "policy.json"));
+  EXPECT_EQ(pj["robot"]["touch_links"], json::array());
+  EXPECT_EQ(pj["env_config"]["physics_hz"], 240.0);
+  EXPECT_EQ(pj["found_by"], "crawler search");
+  EXPECT_TRUE(pj["best_value"].is_number());
   expectOneLineError(crawler({"search", "--space", "keyframes", "--out", out.string()}),
                      "--space", "bad space");
   expectOneLineError(crawler({"search", "--urdf", "/nonexistent.urdf", "--out", out.string()}),

@@ -208,6 +208,36 @@ TEST(OutputFolder, AFolderOfTheUsersIsNeverClearedEvenWithForce) {
   EXPECT_FALSE(fs::exists(kWork / "no_run"));
 }
 
+// Issue 21: a policy trained with robot flags replays with them, and a flag that contradicts
+// them is refused naming both values.
+TEST(RobotSpec, ATouchLinkTrainedWithIsReplayedByEvalAndRender) {
+  const fs::path run = fresh("spec_touch");
+  const Outcome t = runCrawler({"train", "--urdf", kUrdf, "--touch-link", "forearm", "--steps",
+                                "600", "--eval-every", "600", "--out", run.string(), "--quiet"});
+  ASSERT_EQ(t.code, 0) << t.err;
+  const json pj = json::parse(slurp(run / "policy.json"));
+  EXPECT_EQ(pj["observation_size"], 4) << "the crawler's tip sensor and the forearm's";
+  EXPECT_EQ(pj["robot"]["touch_links"], json::array({"forearm"}));
+  // replayed without the flag: the policy's S = 4 only fits the robot with the forearm sensor
+  const Outcome e = runCrawler({"eval", "--policy", (run / "policy.json").string(), "--episodes",
+                                "2", "--quiet"});
+  EXPECT_EQ(e.code, 0) << e.err;
+  const Outcome r = runCrawler({"render", "--policy", (run / "policy.json").string(), "--frames",
+                                "3", "--width", "64", "--height", "48", "--out",
+                                (kWork / "spec_touch_frames").string(), "--quiet"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  const Outcome other = runCrawler({"eval", "--policy", (run / "policy.json").string(),
+                                    "--touch-link", "upper_arm", "--episodes", "1"});
+  EXPECT_TRUE(other.oneLineError(2, "trained with touch links [forearm], the command gives "
+                                    "--touch-link [upper_arm]"))
+      << other.err;
+  const Outcome base = runCrawler({"eval", "--policy", (run / "policy.json").string(),
+                                   "--fixed-base", "--episodes", "1"});
+  EXPECT_TRUE(base.oneLineError(2, "trained with the base from the URDF, the command gives "
+                                   "--fixed-base"))
+      << base.err;
+}
+
 // Issue 23, finding 1: an options.toml of the user's made --force clear the whole folder.
 TEST(OutputFolder, ForceRemovesOnlyWhatCrawlerWroteAndNeverTheCommandsInput) {
   const fs::path proj = fresh("folder_proj");
