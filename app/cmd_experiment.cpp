@@ -133,8 +133,7 @@ void addExperimentCommand(CLI::App& app) {
       try {
         if (root) {
           created = prepareOutputFolder(o->out, "experiment", true, o->resume, o->force,
-                                        commandInputs(*cmd)) ==
-                    OutputFolder::Created;
+                                        commandInputs(*cmd)) == OutputFolder::Created;
           // DIR/options.toml: this command's options (the experiment itself is in
           // DIR/config.json).
           writeOptionsFile(o->out, *cmd);
@@ -150,7 +149,8 @@ void addExperimentCommand(CLI::App& app) {
         std::error_code rm;
         if (created && fs::is_directory(o->out, rm)) {
           std::size_t n = 0;
-          for (const auto& e : fs::directory_iterator(o->out, rm)) n += e.path().filename() != "options.toml" &&
+          for (const auto& e : fs::directory_iterator(o->out, rm))
+            n += e.path().filename() != "options.toml" &&
                  e.path().filename() != crawler::core::kManifestName;
           if (n == 0) fs::remove_all(o->out, rm);
         }

@@ -42,12 +42,12 @@ void addInspectCommand(CLI::App& app) {
     std::printf("actuated joints (action order) J = %d\n", m.actionSize());
     for (int ji : m.actuatedJoints()) {
       const auto& j = m.joints()[static_cast<std::size_t>(ji)];
-      std::printf("  joint %-12s %-10s %s -> %s  limits [%.3f, %.3f]  effort %.2f  velocity %.2f%s\n",
-                  j.name.c_str(), robot::toString(j.type),
-                  m.links()[static_cast<std::size_t>(j.parent_link)].name.c_str(),
-                  m.links()[static_cast<std::size_t>(j.child_link)].name.c_str(), j.lower, j.upper,
-                  j.effort, j.velocity,
-                  j.drive == robot::Joint::Drive::Velocity ? "  velocity servo" : "");
+      std::printf(
+          "  joint %-12s %-10s %s -> %s  limits [%.3f, %.3f]  effort %.2f  velocity %.2f%s\n",
+          j.name.c_str(), robot::toString(j.type),
+          m.links()[static_cast<std::size_t>(j.parent_link)].name.c_str(),
+          m.links()[static_cast<std::size_t>(j.child_link)].name.c_str(), j.lower, j.upper,
+          j.effort, j.velocity, j.drive == robot::Joint::Drive::Velocity ? "  velocity servo" : "");
     }
     std::size_t fixed = 0;
     for (const auto& j : m.joints()) fixed += j.type == robot::JointType::Fixed;

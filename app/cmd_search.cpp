@@ -19,8 +19,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "crawler/io/settings_json.hpp"
 #include "crawler/env/crawler_env.hpp"
+#include "crawler/io/settings_json.hpp"
 #include "crawler/learn/rollout.hpp"
 #include "crawler/learn/search.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"

@@ -345,10 +345,9 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   if (!finished && faulted) {
     saveAll();
     progress.finish();
-    throw InputError(
-        faultMessage(urdf, learner->faultedEpisodes(), learner->episodes(), "training episodes",
-                     env->lastFault()) +
-        "; the run so far is in " + o.out);
+    throw InputError(faultMessage(urdf, learner->faultedEpisodes(), learner->episodes(),
+                                  "training episodes", env->lastFault()) +
+                     "; the run so far is in " + o.out);
   }
   if (!finished && sig) {
     saveAll();

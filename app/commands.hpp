@@ -85,8 +85,8 @@ void writeOptionsFile(const std::filesystem::path& dir, const CLI::App& cmd);
 // --force cannot delete a user's files by a typo in --out. Throws InputError naming the folder
 // and what to do. Called before anything is written.
 enum class OutputFolder { Created, Reused, Resumed };
-OutputFolder prepareOutputFolder(const std::string& out, const std::string& command,
-                                 bool resumable, bool resume, bool force,
+OutputFolder prepareOutputFolder(const std::string& out, const std::string& command, bool resumable,
+                                 bool resume, bool force,
                                  const std::vector<std::pair<std::string, std::string>>& inputs);
 // The (flag, path) of every option of `cmd` (and the --options file) naming an existing file or
 // folder, --out aside: what prepareOutputFolder must not clear.
@@ -128,8 +128,10 @@ void addRobotFlags(CLI::App& cmd, RobotFlags& flags);
 io::RobotSpec robotSpec(const RobotFlags& flags);
 // The spec a policy is replayed with: the policy file's, with the command's package paths
 // searched first; a --touch-link or base flag that contradicts it is an InputError naming both.
-io::RobotSpec replaySpec(const RobotFlags& flags, const PolicyFile& pf, const std::string& policy_path);
-std::shared_ptr<const robot::RobotModel> loadRobot(const std::string& urdf, const io::RobotSpec& spec);
+io::RobotSpec replaySpec(const RobotFlags& flags, const PolicyFile& pf,
+                         const std::string& policy_path);
+std::shared_ptr<const robot::RobotModel> loadRobot(const std::string& urdf,
+                                                   const io::RobotSpec& spec);
 // The env a policy was trained in (policy.json's "env_config"; the defaults for older files).
 env::CrawlerEnvConfig replayEnvConfig(const PolicyFile& pf, const std::string& policy_path);
 // One note line when the loader adjusted the file, one warning when the robot has no sensor.

@@ -73,8 +73,8 @@ std::vector<std::pair<std::string, std::string>> commandInputs(const CLI::App& c
   return inputs;
 }
 
-OutputFolder prepareOutputFolder(const std::string& out, const std::string& command,
-                                 bool resumable, bool resume, bool force,
+OutputFolder prepareOutputFolder(const std::string& out, const std::string& command, bool resumable,
+                                 bool resume, bool force,
                                  const std::vector<std::pair<std::string, std::string>>& inputs) {
   const fs::path dir(out);
   std::error_code ec;
@@ -88,8 +88,10 @@ OutputFolder prepareOutputFolder(const std::string& out, const std::string& comm
     fs::directory_iterator it(dir, ec);
     if (ec) throw InputError(out + ": cannot read the output folder: " + ec.message());
     for (; it != fs::directory_iterator(); ++it) {
-      if (it->path().filename() == core::kManifestName) has_manifest = true;
-      else empty = false;
+      if (it->path().filename() == core::kManifestName)
+        has_manifest = true;
+      else
+        empty = false;
     }
   }
   const char* manifest = core::kManifestName;
@@ -114,8 +116,7 @@ OutputFolder prepareOutputFolder(const std::string& out, const std::string& comm
                      std::string(force ? "--force removes only files a manifest lists: " : "") +
                      "remove its files yourself or choose another --out");
   }
-  if (resume && empty && !has_manifest)
-    throw InputError(out + ": nothing to resume (no such run)");
+  if (resume && empty && !has_manifest) throw InputError(out + ": nothing to resume (no such run)");
   g_claim = claimFolder(out);  // "in use by another crawler command" when locked
   const std::optional<core::ManifestInfo>& prev = g_claim->previous();
   const std::string owner = prev ? prev->command : std::string();

@@ -24,16 +24,17 @@ void addRobotFlags(CLI::App& cmd, RobotFlags& f) {
                  "a merged frame counts as the link it was merged into)")
       ->type_name("LINK");
   cmd.add_flag("--fixed-base", f.fixed_base,
-                             "fix the robot's root link to the world (automatic for a `world` "
-                             "root or a mass-0 root)");
+               "fix the robot's root link to the world (automatic for a `world` "
+               "root or a mass-0 root)");
   cmd.add_flag("--floating-base", f.floating_base,
-                                "let the root move freely even when the URDF fixes it (a mass-0 "
-                                "root then gets a small default mass)");
+               "let the root move freely even when the URDF fixes it (a mass-0 "
+               "root then gets a small default mass)");
   // (checked in robotSpec, not by CLI11: options.toml writes both flags, false)
 }
 
 io::RobotSpec robotSpec(const RobotFlags& f) {
-  if (f.fixed_base && f.floating_base) throw InputError("--fixed-base and --floating-base exclude each other");
+  if (f.fixed_base && f.floating_base)
+    throw InputError("--fixed-base and --floating-base exclude each other");
   io::RobotSpec spec;
   for (const std::string& p : f.package_paths)
     spec.package_paths.push_back(fs::absolute(p).lexically_normal().string());
@@ -57,7 +58,8 @@ std::string base(const std::optional<bool>& b) {
 
 }  // namespace
 
-io::RobotSpec replaySpec(const RobotFlags& f, const PolicyFile& pf, const std::string& policy_path) {
+io::RobotSpec replaySpec(const RobotFlags& f, const PolicyFile& pf,
+                         const std::string& policy_path) {
   const io::RobotSpec given = robotSpec(f);
   if (!pf.robot) return given;  // a policy file from before robot specs: the flags alone
   io::RobotSpec spec = *pf.robot;
@@ -104,7 +106,8 @@ void warnAboutRobot(const robot::RobotModel& model) {
     std::fprintf(stderr,
                  "crawler: note: %s: loaded with %zu adjustment%s (massless frames merged, "
                  "defaults, fixed base): `crawler inspect` lists them\n",
-                 model.source().c_str(), model.notes().size(), model.notes().size() == 1 ? "" : "s");
+                 model.source().c_str(), model.notes().size(),
+                 model.notes().size() == 1 ? "" : "s");
   if (model.touchSensors().empty())
     std::fprintf(stderr,
                  "crawler: warning: %s: no touch sensor (T = 0): the policy sees joint angles "

@@ -27,9 +27,12 @@ OutputFolderClaim* g_active = nullptr;
 std::string escape(const std::string& s) {
   std::string out;
   for (const char c : s) {
-    if (c == '\\') out += "\\\\";
-    else if (c == '\n') out += "\\n";
-    else out += c;
+    if (c == '\\')
+      out += "\\\\";
+    else if (c == '\n')
+      out += "\\n";
+    else
+      out += c;
   }
   return out;
 }
@@ -129,17 +132,18 @@ std::unique_ptr<OutputFolderClaim> OutputFolderClaim::lock(const fs::path& dir_i
   const fs::path dir = fs::absolute(dir_in).lexically_normal();
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw ManifestError(dir_in.string() + ": cannot create the output folder: " + ec.message());
+  if (ec)
+    throw ManifestError(dir_in.string() + ": cannot create the output folder: " + ec.message());
   const fs::path file = dir / kManifestName;
   const std::string shown = (dir_in / kManifestName).string();
   for (int attempt = 0; attempt < 8; ++attempt) {
     int fd = ::open(file.c_str(), O_RDWR | O_CLOEXEC);
     if (fd < 0 && errno == ENOENT) {
       // create it locked under another name, then link it into place: nobody sees it unlocked
-      const fs::path tmp = dir / (std::string(kManifestName) + "." + std::to_string(::getpid()) + ".tmp");
+      const fs::path tmp =
+          dir / (std::string(kManifestName) + "." + std::to_string(::getpid()) + ".tmp");
       fd = ::open(tmp.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-      if (fd < 0)
-        throw ManifestError(shown + ": cannot create: " + std::strerror(errno));
+      if (fd < 0) throw ManifestError(shown + ": cannot create: " + std::strerror(errno));
       ::flock(fd, LOCK_EX | LOCK_NB);
       const int linked = ::link(tmp.c_str(), file.c_str());
       const int err = errno;
@@ -163,7 +167,8 @@ std::unique_ptr<OutputFolderClaim> OutputFolderClaim::lock(const fs::path& dir_i
       throw ManifestError(shown + ": cannot lock: " + std::strerror(err));
     }
     // the file may have been replaced between open and flock: lock the one that is in place
-    struct stat a {}, b {};
+    struct stat a {
+    }, b{};
     if (::fstat(fd, &a) != 0 || ::stat(file.c_str(), &b) != 0 || a.st_ino != b.st_ino) {
       ::close(fd);
       continue;
@@ -194,8 +199,9 @@ std::vector<std::string> OutputFolderClaim::removePrevious() {
     }
   }
   // emptied folders, deepest first; one that still holds something not crawler's stays
-  std::sort(folders.begin(), folders.end(),
-            [](const fs::path& a, const fs::path& b) { return a.string().size() > b.string().size(); });
+  std::sort(folders.begin(), folders.end(), [](const fs::path& a, const fs::path& b) {
+    return a.string().size() > b.string().size();
+  });
   for (const fs::path& f : folders) {
     if (fs::is_empty(f, ec)) fs::remove(f, ec);
   }
@@ -210,8 +216,8 @@ void OutputFolderClaim::append(const std::string& line) {
     const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0)
-      throw OutputFileError((dir_ / kManifestName).string() + ": write failed: " +
-                            std::strerror(n < 0 ? errno : EIO));
+      throw OutputFileError((dir_ / kManifestName).string() +
+                            ": write failed: " + std::strerror(n < 0 ? errno : EIO));
     done += static_cast<std::size_t>(n);
   }
 }
@@ -225,8 +231,8 @@ void OutputFolderClaim::start(const std::string& command, bool resume) {
     std::sort(noted_.begin(), noted_.end());
   } else {
     if (::ftruncate(fd_, 0) != 0)
-      throw OutputFileError((dir_ / kManifestName).string() + ": cannot rewrite: " +
-                            std::strerror(errno));
+      throw OutputFileError((dir_ / kManifestName).string() +
+                            ": cannot rewrite: " + std::strerror(errno));
     append(kHeader);
     append("command " + command);
   }

@@ -94,8 +94,9 @@ void CrawlerEnvConfig::fields(core::FieldVisitor& v) {
            "this and fault_joint_factor x its URDF velocity limit [m/s, rad/s], > 0",
            0, 1e9},
           fault_speed);
-  v.visit({"fault_joint_factor", "a joint faster than this many times its URDF velocity limit "
-                                 "(and than fault_speed) is a blow-up, >= 1",
+  v.visit({"fault_joint_factor",
+           "a joint faster than this many times its URDF velocity limit "
+           "(and than fault_speed) is a blow-up, >= 1",
            1, 1e9},
           fault_joint_factor);
 }
@@ -149,7 +150,8 @@ CrawlerEnv::CrawlerEnv(std::shared_ptr<const robot::RobotModel> model, CrawlerEn
   }
   m.reach_tolerance.resize(static_cast<Eigen::Index>(m.positional.size()));
   for (std::size_t k = 0; k < m.positional.size(); ++k)
-    m.reach_tolerance[static_cast<Eigen::Index>(k)] = config_.target_tolerance * m.range[m.positional[k]];
+    m.reach_tolerance[static_cast<Eigen::Index>(k)] =
+        config_.target_tolerance * m.range[m.positional[k]];
   m.world_config.physics_hz = config_.physics_hz;
   m.world_config.solver_iterations = config_.solver_iterations;
   m.world_config.gravity = config_.gravity;
@@ -166,8 +168,8 @@ CrawlerEnv::CrawlerEnv(std::shared_ptr<const robot::RobotModel> model, CrawlerEn
     if (!std::isfinite(z)) throw std::invalid_argument(model_->source() + ": robot has no collision geometry");
     // a fixed base stays where the URDF puts it (a `world` root: the world origin), lifted
     // only when a collider would start inside the ground
-    const double lift = model_->fixedBase() ? std::max(0.0, -z + config_.drop_height)
-                                            : -z + config_.drop_height;
+    const double lift =
+        model_->fixedBase() ? std::max(0.0, -z + config_.drop_height) : -z + config_.drop_height;
     m.world_config.base_pose.translation() = Eigen::Vector3d(0, 0, lift);
   }
   // settle once; every reset then starts a fresh world at the settled pose, at rest
@@ -311,7 +313,9 @@ void CrawlerEnv::setSubstepObserver(std::function<void(double)> observer) {
   impl_->observer = std::move(observer);
 }
 LinkPoses CrawlerEnv::linkPoses() const { return impl_->world->linkPoses(); }
-std::string CrawlerEnv::lastFault() const { return impl_->last_fault; }
+std::string CrawlerEnv::lastFault() const {
+  return impl_->last_fault;
+}
 Eigen::Vector3d CrawlerEnv::bodyPosition() const { return impl_->world->basePosition(); }
 Eigen::VectorXd CrawlerEnv::jointPositions() const { return impl_->world->jointPositions(); }
 double CrawlerEnv::simTime() const { return impl_->world->time(); }

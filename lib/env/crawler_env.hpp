@@ -6,10 +6,11 @@
 //   velocity-driven joint (continuous, RobotModel rules) onto the speed [-velocity, +velocity].
 // step: the servos drive toward the targets and physics runs until every position-driven joint
 //   is within `target_tolerance` of its target (Reached; velocity-driven joints keep turning,
-//   so a robot of wheels only steps until a touch change or the timeout), or a touch bit changes and stays changed for
-//   `touch_debounce` substeps (TouchChanged), or `step_timeout` of sim time passes (Timeout),
-//   or the state turns non-finite or runaway (Fault: base speed or spin over `fault_speed`, or a
-//   joint over max(fault_speed, fault_joint_factor x its URDF velocity); lastFault() says which).
+//   so a robot of wheels only steps until a touch change or the timeout), or a touch bit changes
+//   and stays changed for `touch_debounce` substeps (TouchChanged), or `step_timeout` of sim time
+//   passes (Timeout), or the state turns non-finite or runaway (Fault: base speed or spin over
+//   `fault_speed`, or a joint over max(fault_speed, fault_joint_factor x its URDF velocity);
+//   lastFault() says which).
 // reward (`reward`): Displacement (default) = forward travel of the body (root link origin,
 //   world +x) over the step in cm, so an episode's summed reward is its net progress and its
 //   mean reward is progress per decision [cm/step]; Speed = the paper's "speed of the body at

@@ -109,9 +109,11 @@ PolicyFile loadPolicyFile(const std::string& path) {
     auto strings = [&](const char* key) {
       std::vector<std::string> out;
       if (!r.contains(key)) return out;
-      if (!r[key].is_array()) throw bad("\"robot\": \"" + std::string(key) + "\" must be a list of strings");
+      if (!r[key].is_array())
+        throw bad("\"robot\": \"" + std::string(key) + "\" must be a list of strings");
       for (const json& v : r[key]) {
-        if (!v.is_string()) throw bad("\"robot\": \"" + std::string(key) + "\" must be a list of strings");
+        if (!v.is_string())
+          throw bad("\"robot\": \"" + std::string(key) + "\" must be a list of strings");
         out.push_back(v.get<std::string>());
       }
       return out;
@@ -121,7 +123,8 @@ PolicyFile loadPolicyFile(const std::string& path) {
     spec.package_paths = strings("package_paths");
     spec.touch_links = strings("touch_links");
     if (r.contains("fixed_base") && !r["fixed_base"].is_null()) {
-      if (!r["fixed_base"].is_boolean()) throw bad("\"robot\": \"fixed_base\" must be true, false or null");
+      if (!r["fixed_base"].is_boolean())
+        throw bad("\"robot\": \"fixed_base\" must be true, false or null");
       spec.fixed_base = r["fixed_base"].get<bool>();
     }
     p.robot = spec;

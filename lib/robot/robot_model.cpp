@@ -286,7 +286,9 @@ class ModelBuilder {
   void note(const std::string& element, const std::string& text) {
     model_.notes_.push_back(oneLine(element) + ": " + oneLine(text));
   }
-  std::string linkWhere(const LinkInfo& l) const { return "link '" + l.name + "'" + lineOf(l.line); }
+  std::string linkWhere(const LinkInfo& l) const {
+    return "link '" + l.name + "'" + lineOf(l.line);
+  }
   std::string jointWhere(const JointInfo& j) const {
     return "joint '" + j.name + "'" + lineOf(j.line);
   }
@@ -365,8 +367,8 @@ class ModelBuilder {
         if (!mass || mass->QueryDoubleAttribute("value", &m) != tinyxml2::XML_SUCCESS) {
           problem(where, "<inertial> has no <mass value=..>");
         } else if (!(m >= 0.0) || !std::isfinite(m)) {
-          problem(where, "mass must be positive and finite (or 0 for a massless frame), got " +
-                             num(m));
+          problem(where,
+                  "mass must be positive and finite (or 0 for a massless frame), got " + num(m));
         } else if (m == 0.0) {
           info.massless = info.zero_mass = true;
           e->DeleteChild(inertial);
@@ -417,7 +419,8 @@ class ModelBuilder {
       return;
     }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
-    if (eig.eigenvalues().minCoeff() <= 0.0) problem(where, "inertia matrix must be positive definite");
+    if (eig.eigenvalues().minCoeff() <= 0.0)
+      problem(where, "inertia matrix must be positive definite");
   }
 
   void readJoints(tinyxml2::XMLElement* robot) {
@@ -436,7 +439,8 @@ class ModelBuilder {
       info.type = type ? type : "";
       const std::string& t = info.type;
       if (t != "revolute" && t != "continuous" && t != "prismatic" && t != "fixed")
-        problem(where, "unsupported joint type '" + t + "' (revolute, continuous, prismatic, fixed)");
+        problem(where,
+                "unsupported joint type '" + t + "' (revolute, continuous, prismatic, fixed)");
       const auto* parent = e->FirstChildElement("parent");
       const auto* child = e->FirstChildElement("child");
       const char* parent_link = parent ? parent->Attribute("link") : nullptr;
@@ -469,7 +473,8 @@ class ModelBuilder {
   // since urdfdom refuses them), a revolute joint without a range becomes continuous.
   void readLimit(tinyxml2::XMLElement* e, JointInfo& info, const std::string& where) {
     const bool prismatic = info.type == "prismatic";
-    const std::string effort_unit = prismatic ? " N" : " N m", speed_unit = prismatic ? " m/s" : " rad/s";
+    const std::string effort_unit = prismatic ? " N" : " N m",
+                      speed_unit = prismatic ? " m/s" : " rad/s";
     const std::string at = "joint '" + info.name + "'";
     tinyxml2::XMLElement* limit = e->FirstChildElement("limit");
     if (!limit) {
@@ -485,8 +490,8 @@ class ModelBuilder {
              !(limit->QueryDoubleAttribute(attr, &v) == tinyxml2::XML_SUCCESS && v == 0.0);
     };
     const bool had_effort = given("effort"), had_velocity = given("velocity");
-    for (auto [attr, fallback] :
-         {std::pair<const char*, double>{"effort", kDefaultEffort}, {"velocity", kDefaultVelocity}}) {
+    for (auto [attr, fallback] : {std::pair<const char*, double>{"effort", kDefaultEffort},
+                                  {"velocity", kDefaultVelocity}}) {
       if (!given(attr)) {
         limit->SetAttribute(attr, fallback);
         patched_ = true;
@@ -495,7 +500,8 @@ class ModelBuilder {
       double v = 0.0;
       if (limit->QueryDoubleAttribute(attr, &v) != tinyxml2::XML_SUCCESS || !(v > 0.0) ||
           !std::isfinite(v))
-        problem(where, std::string(attr) + " must be positive, got '" + limit->Attribute(attr) + "'");
+        problem(where,
+                std::string(attr) + " must be positive, got '" + limit->Attribute(attr) + "'");
     }
     if (!had_effort || !had_velocity) {
       std::string what;
@@ -503,8 +509,8 @@ class ModelBuilder {
       if (!had_velocity)
         what += (what.empty() ? "" : " and ") + ("velocity " + num(kDefaultVelocity) + speed_unit);
       const std::string missing = !had_effort && !had_velocity ? "effort and velocity"
-                                  : !had_effort               ? "effort"
-                                                              : "velocity";
+                                  : !had_effort                ? "effort"
+                                                               : "velocity";
       note(at, "<limit> has no " + missing + " (servo; 0 counts as none): " + what + " by default");
     }
     const bool has_lower = limit->Attribute("lower"), has_upper = limit->Attribute("upper");
@@ -595,7 +601,8 @@ class ModelBuilder {
   }
 
   void checkMimics() {
-    for (std::size_t j = 0; j < joints_.size(); ++j) joint_index_.emplace(joints_[j].name, static_cast<int>(j));
+    for (std::size_t j = 0; j < joints_.size(); ++j)
+      joint_index_.emplace(joints_[j].name, static_cast<int>(j));
     for (const auto& ji : joints_) {
       if (!ji.has_mimic || ji.leader.empty()) continue;
       const auto it = joint_index_.find(ji.leader);
@@ -879,7 +886,8 @@ class ModelBuilder {
         ++k;
         Visual vis;
         vis.origin = toIsometry(v->origin);
-        auto geometry = convertGeometry(v->geometry, "link '" + info.name + "' <visual>" + lineOf(line));
+        auto geometry =
+            convertGeometry(v->geometry, "link '" + info.name + "' <visual>" + lineOf(line));
         if (!geometry) continue;
         vis.geometry = *geometry;
         if (v->material) {
@@ -954,7 +962,8 @@ class ModelBuilder {
       if (j.type != JointType::Fixed) {
         j.effort = uj.limits->effort;
         j.velocity = uj.limits->velocity;
-        if (!(j.effort > 0.0) || !std::isfinite(j.effort)) problem(where, "effort must be positive");
+        if (!(j.effort > 0.0) || !std::isfinite(j.effort))
+          problem(where, "effort must be positive");
         if (!(j.velocity > 0.0) || !std::isfinite(j.velocity))
           problem(where, "velocity must be positive");
       }
@@ -993,9 +1002,9 @@ class ModelBuilder {
     }
     if (options_.fixed_base && *options_.fixed_base != fixed) {
       fixed = *options_.fixed_base;
-      note("robot", fixed ? "fixed to the world by LoadOptions::fixed_base"
-                          : "floating by LoadOptions::fixed_base (the file's " + why +
-                                " would fix it)");
+      note("robot",
+           fixed ? "fixed to the world by LoadOptions::fixed_base"
+                 : "floating by LoadOptions::fixed_base (the file's " + why + " would fix it)");
     } else if (fixed) {
       note("robot", why + ": fixed to the world");
     }
@@ -1017,7 +1026,8 @@ class ModelBuilder {
         col.origin = t * col.origin;
         to.collisions.push_back(std::move(col));
       }
-      if (!to.lateral_friction && from.lateral_friction) to.lateral_friction = from.lateral_friction;
+      if (!to.lateral_friction && from.lateral_friction)
+        to.lateral_friction = from.lateral_friction;
       if (combine) to.inertial = combineInertials(to.inertial, from.inertial, t);
       for (std::size_t k = 0; k < joints.size(); ++k)
         if (joint_alive[k] && joints[k].parent_link == static_cast<int>(c)) {
@@ -1065,8 +1075,7 @@ class ModelBuilder {
       // the massive links fixed to it; a fixed-base root stays a massless link of its own
       for (std::size_t p : topo()) {
         if (!massless[p] || (p == ur && fixed)) continue;
-        if (p != ur &&
-            joints[static_cast<std::size_t>(parent_joint[p])].type == JointType::Fixed)
+        if (p != ur && joints[static_cast<std::size_t>(parent_joint[p])].type == JointType::Fixed)
           continue;
         std::vector<std::size_t> take;
         for (std::size_t k = 0; k < joints.size(); ++k)
@@ -1077,8 +1086,8 @@ class ModelBuilder {
         for (std::size_t k : take) {
           const auto c = static_cast<std::size_t>(joints[k].child_link);
           note("link '" + links[c].name + "'",
-               "on fixed joint '" + joints[k].name + "' under massless '" + links[p].name +
-                   "' (" + massNote(p) + "): merged into '" + links[p].name +
+               "on fixed joint '" + joints[k].name + "' under massless '" + links[p].name + "' (" +
+                   massNote(p) + "): merged into '" + links[p].name +
                    "', which takes its mass and inertia");
           mergeInto(c, p, k, true);
           massless[p] = false;
@@ -1094,10 +1103,10 @@ class ModelBuilder {
       in.mass = kTinyMass;
       in.inertia = kTinyInertia * Eigen::Matrix3d::Identity();
       note("link '" + links[i].name + "'",
-           massNote(i) + (i == ur ? ", a floating root"
-                                  : ", on moving joint '" +
-                                        joints[static_cast<std::size_t>(parent_joint[i])].name +
-                                        "'") +
+           massNote(i) +
+               (i == ur ? ", a floating root"
+                        : ", on moving joint '" +
+                              joints[static_cast<std::size_t>(parent_joint[i])].name + "'") +
                ": given mass " + num(kTinyMass) + " kg and inertia " + num(kTinyInertia) +
                " kg m^2 (diagonal)");
     }
@@ -1178,9 +1187,8 @@ class ModelBuilder {
 
     // frames: every URDF link, where it lives now
     for (std::size_t i = 0; i < n; ++i)
-      model_.frames_.push_back(Frame{links_[i].name,
-                                     new_link[static_cast<std::size_t>(frame_link[i])],
-                                     frame_offset[i]});
+      model_.frames_.push_back(Frame{
+          links_[i].name, new_link[static_cast<std::size_t>(frame_link[i])], frame_offset[i]});
     for (const auto& [sname, ref] : sensors_) {
       const Frame* f = model_.frame(ref);
       if (!f) {

@@ -53,9 +53,9 @@
 //
 // Meshes (`<mesh filename=".." scale=".."/>`, every format Debian's assimp reads: STL, OBJ,
 // COLLADA .dae with its <unit> applied and its <up_axis> ignored, as rviz does: the
-// file's coordinates are the link's, AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, ...) are read once, at load, through assimp: the
-// model keeps their triangles (scaled), so the simulator (convex hull) and the renderer share one
-// load. Mesh paths resolve as
+// file's coordinates are the link's, AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, ...) are read
+// once, at load, through assimp: the model keeps their triangles (scaled), so the simulator (convex
+// hull) and the renderer share one load. Mesh paths resolve as
 //  - `package://NAME/REST`: against each search path P in turn, as P/NAME/REST, or as P/REST
 //    when P itself is a folder named NAME; search paths are LoadOptions::package_paths, then
 //    the colon-separated environment variable CRAWLER_PACKAGE_PATH;

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
@@ -240,7 +240,8 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
   }
   m.link_joint.assign(static_cast<std::size_t>(mb.getNumLinks()), -1);
   for (std::size_t li = 0; li < n_links; ++li)
-    if (m.mb_index[li] >= 0) m.link_joint[static_cast<std::size_t>(m.mb_index[li])] = links[li].parent_joint;
+    if (m.mb_index[li] >= 0)
+      m.link_joint[static_cast<std::size_t>(m.mb_index[li])] = links[li].parent_joint;
   mb.setHasSelfCollision(false);
   mb.finalizeMultiDof();
   mb.setBaseWorldTransform(bt(config.base_pose) * m.inertial_frames[root]);
@@ -284,7 +285,8 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
     f.lower = j.lower;
     f.upper = j.upper;
     f.continuous = j.type == robot::JointType::Continuous;
-    const double q = f.multiplier * mb.getJointPos(m.actuated_mb[static_cast<std::size_t>(f.leader)]) + f.offset;
+    const double q =
+        f.multiplier * mb.getJointPos(m.actuated_mb[static_cast<std::size_t>(f.leader)]) + f.offset;
     mb.setJointPos(f.mb, f.continuous ? wrapAngle(q) : std::clamp(q, f.lower, f.upper));
     if (!f.continuous) {
       m.constraints.emplace_back(new btMultiBodyJointLimitConstraint(&mb, f.mb, j.lower, j.upper));
@@ -361,8 +363,10 @@ void World::step() {
     const double lead = m.body->getJointPos(m.actuated_mb[static_cast<std::size_t>(f.leader)]);
     const double target = f.multiplier * lead + f.offset;
     const double q = m.body->getJointPos(f.mb);
-    const double error = f.continuous ? wrapAngle(target - q) : std::clamp(target, f.lower, f.upper) - q;
-    f.motor->setVelocityTarget(std::clamp(config_.servo_gain * error, -f.max_speed, f.max_speed), 1.0);
+    const double error =
+        f.continuous ? wrapAngle(target - q) : std::clamp(target, f.lower, f.upper) - q;
+    f.motor->setVelocityTarget(std::clamp(config_.servo_gain * error, -f.max_speed, f.max_speed),
+                               1.0);
   }
   stepBulletOnly();
 }
@@ -463,12 +467,14 @@ std::string World::fault(double base_limit, double joint_factor) const {
     std::snprintf(buf, sizeof buf, "%.3g", x);
     return std::string(buf);
   };
-  if (v > base_limit) return "base speed " + num(v) + " m/s over the limit of " + num(base_limit) + " m/s";
+  if (v > base_limit)
+    return "base speed " + num(v) + " m/s over the limit of " + num(base_limit) + " m/s";
   if (w > base_limit)
     return "base spin " + num(w) + " rad/s over the limit of " + num(base_limit) + " rad/s";
   for (int i = 0; i < mb.getNumLinks(); ++i) {
     if (mb.getLink(i).m_dofCount == 0) continue;
-    const auto& joint = model_.joints()[static_cast<std::size_t>(impl_->link_joint[static_cast<std::size_t>(i)])];
+    const auto& joint =
+        model_.joints()[static_cast<std::size_t>(impl_->link_joint[static_cast<std::size_t>(i)])];
     const double limit = std::max(base_limit, joint_factor * joint.velocity);
     const double q = std::abs(mb.getJointVel(i));
     if (q > limit)

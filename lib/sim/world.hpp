@@ -2,7 +2,8 @@
 // to the world when RobotModel::fixedBase()), a static ground plane, joint-limit constraints,
 // one speed-bounded servo per actuated joint (a position servo, or for Joint::Drive::Velocity
 // joints a velocity servo whose target is a speed [rad/s]) and one position servo per mimic
-// joint that tracks multiplier x leader + offset. Mutable simulation state; the RobotModel it reads stays immutable.
+// joint that tracks multiplier x leader + offset. Mutable simulation state; the RobotModel it reads
+// stays immutable.
 //
 // Conversion follows Bullet's own URDF importer: each Bullet link frame is the URDF link's
 // principal inertial frame; joint pivots and axes are expressed from the joint origins.

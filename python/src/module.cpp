@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "crawler/core/input_file.hpp"
+#include "crawler/core/random.hpp"
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/env/toy_env.hpp"
 #include "crawler/io/policy_file.hpp"
@@ -33,7 +34,6 @@
 #include "crawler/learn/curve.hpp"
 #include "crawler/learn/learner.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
-#include "crawler/core/random.hpp"
 #include "crawler/render/gif_io.hpp"
 #include "crawler/render/png_io.hpp"
 #include "crawler/render/renderer.hpp"

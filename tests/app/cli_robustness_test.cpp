@@ -219,8 +219,8 @@ TEST(RobotSpec, ATouchLinkTrainedWithIsReplayedByEvalAndRender) {
   EXPECT_EQ(pj["observation_size"], 4) << "the crawler's tip sensor and the forearm's";
   EXPECT_EQ(pj["robot"]["touch_links"], json::array({"forearm"}));
   // replayed without the flag: the policy's S = 4 only fits the robot with the forearm sensor
-  const Outcome e = runCrawler({"eval", "--policy", (run / "policy.json").string(), "--episodes",
-                                "2", "--quiet"});
+  const Outcome e = runCrawler(
+      {"eval", "--policy", (run / "policy.json").string(), "--episodes", "2", "--quiet"});
   EXPECT_EQ(e.code, 0) << e.err;
   const Outcome r = runCrawler({"render", "--policy", (run / "policy.json").string(), "--frames",
                                 "3", "--width", "64", "--height", "48", "--out",
@@ -228,13 +228,15 @@ TEST(RobotSpec, ATouchLinkTrainedWithIsReplayedByEvalAndRender) {
   EXPECT_EQ(r.code, 0) << r.err;
   const Outcome other = runCrawler({"eval", "--policy", (run / "policy.json").string(),
                                     "--touch-link", "upper_arm", "--episodes", "1"});
-  EXPECT_TRUE(other.oneLineError(2, "trained with touch links [forearm], the command gives "
-                                    "--touch-link [upper_arm]"))
+  EXPECT_TRUE(other.oneLineError(2,
+                                 "trained with touch links [forearm], the command gives "
+                                 "--touch-link [upper_arm]"))
       << other.err;
-  const Outcome base = runCrawler({"eval", "--policy", (run / "policy.json").string(),
-                                   "--fixed-base", "--episodes", "1"});
-  EXPECT_TRUE(base.oneLineError(2, "trained with the base from the URDF, the command gives "
-                                   "--fixed-base"))
+  const Outcome base = runCrawler(
+      {"eval", "--policy", (run / "policy.json").string(), "--fixed-base", "--episodes", "1"});
+  EXPECT_TRUE(base.oneLineError(2,
+                                "trained with the base from the URDF, the command gives "
+                                "--fixed-base"))
       << base.err;
 }
 
@@ -244,10 +246,11 @@ TEST(OutputFolder, ForceRemovesOnlyWhatCrawlerWroteAndNeverTheCommandsInput) {
   writeFile(proj / "options.toml", "[train]\nsteps = 600\n");
   writeFile(proj / "thesis.txt", "x");
   fs::copy_file(kUrdf, proj / "robot.urdf");
-  const Outcome r = runCrawler({"train", "--urdf", (proj / "robot.urdf").string(), "--steps",
-                                "600", "--out", proj.string(), "--force", "--quiet"});
-  EXPECT_TRUE(r.oneLineError(2, "without a .crawler-manifest): --force removes only files a "
-                                "manifest lists"))
+  const Outcome r = runCrawler({"train", "--urdf", (proj / "robot.urdf").string(), "--steps", "600",
+                                "--out", proj.string(), "--force", "--quiet"});
+  EXPECT_TRUE(r.oneLineError(2,
+                             "without a .crawler-manifest): --force removes only files a "
+                             "manifest lists"))
       << r.err;
   EXPECT_EQ(files(proj), (std::vector<std::string>{"options.toml", "robot.urdf", "thesis.txt"}));
 
@@ -265,12 +268,14 @@ TEST(OutputFolder, ForceRemovesOnlyWhatCrawlerWroteAndNeverTheCommandsInput) {
   // eval and render reading a run cannot clear it
   const Outcome eval = runCrawler({"eval", "--policy", (run / "policy.json").string(), "--episodes",
                                    "1", "--out", run.string(), "--force"});
-  EXPECT_TRUE(eval.oneLineError(2, "--force would clear the folder that holds this command's input " +
-                                       (run / "policy.json").string() + " (--policy)"))
+  EXPECT_TRUE(
+      eval.oneLineError(2, "--force would clear the folder that holds this command's input " +
+                               (run / "policy.json").string() + " (--policy)"))
       << eval.err;
   fs::copy_file(kGait, run / "mine.gait");
-  const Outcome render = runCrawler({"render", "--urdf", kUrdf, "--gait", (run / "mine.gait").string(),
-                                     "--out", run.string(), "--force"});
+  const Outcome render =
+      runCrawler({"render", "--urdf", kUrdf, "--gait", (run / "mine.gait").string(), "--out",
+                  run.string(), "--force"});
   EXPECT_TRUE(render.oneLineError(2, "mine.gait (--gait)")) << render.err;
   EXPECT_TRUE(fs::exists(run / "policy.json"));
   EXPECT_TRUE(fs::exists(run / "checkpoint.bin"));
@@ -308,17 +313,17 @@ TEST(OutputFolder, AFolderInUseByAnotherCommandIsRefusedAtOnce) {
 TEST(OutputFolder, AKilledRendersFolderIsClearedByForce) {
   const fs::path frames = fresh("folder_killed_render");
   Invocation slow;
-  slow.args = {"render", "--urdf", kUrdf, "--gait", kGait, "--frames", "4000", "--width", "64",
-               "--height", "48", "--out", frames.string(), "--quiet"};
+  slow.args = {"render",  "--urdf", kUrdf,      "--gait", kGait,   "--frames",      "4000",
+               "--width", "64",     "--height", "48",     "--out", frames.string(), "--quiet"};
   slow.guard_seconds = 2.0;  // SIGKILLed mid-render
   const Outcome killed = runCrawler(slow);
   ASSERT_TRUE(killed.hung) << "the render ended before it was killed: " << killed.err;
   const std::string manifest = slurp(frames / ".crawler-manifest");
   EXPECT_EQ(manifest.rfind("crawler output manifest 1\ncommand render\n", 0), 0u);
   EXPECT_EQ(manifest.find("complete"), std::string::npos);
-  const Outcome again = runCrawler({"render", "--urdf", kUrdf, "--gait", kGait, "--frames", "3",
-                                    "--width", "64", "--height", "48", "--out", frames.string(),
-                                    "--force", "--quiet"});
+  const Outcome again =
+      runCrawler({"render", "--urdf", kUrdf, "--gait", kGait, "--frames", "3", "--width", "64",
+                  "--height", "48", "--out", frames.string(), "--force", "--quiet"});
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_FALSE(fs::exists(frames / "frame_0003.png")) << "a killed run's frame survived --force";
   EXPECT_FALSE(anyTmp(frames));

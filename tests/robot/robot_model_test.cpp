@@ -162,9 +162,10 @@ INSTANTIATE_TEST_SUITE_P(
             "lower > upper",
             tinyUrdf(kInertial, "<limit lower=\"1\" upper=\"-1\" effort=\"2\" velocity=\"3\"/>"),
             "joint 'j', line 1: lower limit"},
-        BadCase{"negative effort",
-                tinyUrdf(kInertial, "<limit lower=\"-1\" upper=\"1\" effort=\"-2\" velocity=\"3\"/>"),
-                "joint 'j', line 1: effort must be positive"},
+        BadCase{
+            "negative effort",
+            tinyUrdf(kInertial, "<limit lower=\"-1\" upper=\"1\" effort=\"-2\" velocity=\"3\"/>"),
+            "joint 'j', line 1: effort must be positive"},
         BadCase{"unknown joint type", tinyUrdf(kInertial, kLimit, "ball"),
                 "unsupported joint type 'ball'"},
         BadCase{"no actuated joint", tinyUrdf(kInertial, kLimit, "fixed"), "no actuated joint"},
@@ -409,12 +410,12 @@ TEST(RobotModel, UnresolvedPackageUriListsWhereItLooked) {
     FAIL();
   } catch (const UrdfError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(
-        msg.find("pkg.urdf: link 'arm' <visual>, line 1: mesh 'package://crawler_meshes/meshes/gone.stl' "
-                 "not found; looked in: /nonexistent/a/crawler_meshes/meshes/gone.stl, "
-                 "/nonexistent/crawler_meshes/crawler_meshes/meshes/gone.stl, "
-                 "/nonexistent/crawler_meshes/meshes/gone.stl"),
-        std::string::npos)
+    EXPECT_NE(msg.find("pkg.urdf: link 'arm' <visual>, line 1: mesh "
+                       "'package://crawler_meshes/meshes/gone.stl' "
+                       "not found; looked in: /nonexistent/a/crawler_meshes/meshes/gone.stl, "
+                       "/nonexistent/crawler_meshes/crawler_meshes/meshes/gone.stl, "
+                       "/nonexistent/crawler_meshes/meshes/gone.stl"),
+              std::string::npos)
         << msg;
   }
   o.package_paths.clear();
@@ -492,7 +493,8 @@ std::string inertial(double mass, const std::string& inertia = "0.01 0.02 0.03",
   std::string ixx, iyy, izz;
   in >> ixx >> iyy >> izz;
   return "<inertial>" + origin + "<mass value=\"" + std::to_string(mass) + "\"/><inertia ixx=\"" +
-         ixx + "\" iyy=\"" + iyy + "\" izz=\"" + izz + "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
+         ixx + "\" iyy=\"" + iyy + "\" izz=\"" + izz +
+         "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
 }
 std::string link(const std::string& name, const std::string& body = "") {
   return "<link name=\"" + name + "\">" + body + "</link>\n";
@@ -515,7 +517,9 @@ std::string joint(const std::string& name, const std::string& type, const std::s
          "\"/><child link=\"" + child + "\"/>" + origin + "<axis xyz=\"0 1 0\"/>" + limit + extra +
          "</joint>\n";
 }
-std::string robot(const std::string& body) { return "<robot name=\"r\">\n" + body + "</robot>"; }
+std::string robot(const std::string& body) {
+  return "<robot name=\"r\">\n" + body + "</robot>";
+}
 std::string origin(const std::string& xyz, const std::string& rpy = "0 0 0") {
   return "<origin xyz=\"" + xyz + "\" rpy=\"" + rpy + "\"/>";
 }
@@ -560,7 +564,8 @@ TEST(PublishedRobots, AMasslessFrameOnAFixedJointMergesIntoItsParent) {
   ASSERT_EQ(base.visuals.size(), 1u);
   ASSERT_EQ(base.collisions.size(), 2u);
   EXPECT_TRUE(base.visuals[0].origin.translation().isApprox(Eigen::Vector3d(0.1, 0, 0.1), 1e-12));
-  EXPECT_TRUE(base.collisions[1].origin.translation().isApprox(Eigen::Vector3d(0.1, 0, 0.1), 1e-12));
+  EXPECT_TRUE(
+      base.collisions[1].origin.translation().isApprox(Eigen::Vector3d(0.1, 0, 0.1), 1e-12));
   EXPECT_EQ(base.child_joints, std::vector<int>{0});
   // frames: every URDF link, in file order
   ASSERT_EQ(m.frames().size(), 3u);
@@ -610,31 +615,33 @@ TEST(PublishedRobots, AMasslessRootTakesInTheMassiveLinksFixedToIt) {
 }
 
 TEST(PublishedRobots, ARosBaseFootprintTakesOverTheBaseLinkExactly) {
-  const RobotModel m = loadUrdfString(robot(
-      link("base_footprint") +
-      link("base_link", inertial(2.0, "0.01 0.02 0.03", origin("0 0 0.05", "0.1 0 0")) +
-                            collision()) +
-      link("wheel", inertial(0.1) + collision()) +
-      joint("base_joint", "fixed", "base_footprint", "base_link", origin("0 0 0.2")) +
-      joint("wheel_joint", "continuous", "base_link", "wheel")));
+  const RobotModel m = loadUrdfString(
+      robot(link("base_footprint") +
+            link("base_link",
+                 inertial(2.0, "0.01 0.02 0.03", origin("0 0 0.05", "0.1 0 0")) + collision()) +
+            link("wheel", inertial(0.1) + collision()) +
+            joint("base_joint", "fixed", "base_footprint", "base_link", origin("0 0 0.2")) +
+            joint("wheel_joint", "continuous", "base_link", "wheel")));
   ASSERT_EQ(m.links().size(), 2u);
   const Inertial& in = m.links()[0].inertial;
   EXPECT_DOUBLE_EQ(in.mass, 2.0);
   EXPECT_TRUE(in.origin.translation().isApprox(Eigen::Vector3d(0, 0, 0.25), 1e-12));
   EXPECT_TRUE(in.inertia.isApprox(Eigen::Vector3d(0.01, 0.02, 0.03).asDiagonal().toDenseMatrix()));
-  EXPECT_TRUE(m.links()[0].collisions[0].origin.translation().isApprox(
-      Eigen::Vector3d(0, 0, 0.2), 1e-12));
+  EXPECT_TRUE(
+      m.links()[0].collisions[0].origin.translation().isApprox(Eigen::Vector3d(0, 0, 0.2), 1e-12));
   EXPECT_TRUE(m.joints()[0].origin.translation().isApprox(Eigen::Vector3d(0, 0, 0.2), 1e-12));
 }
 
 TEST(PublishedRobots, AChainOfDummyFramesMergesToAFixedPoint) {
-  const RobotModel m = loadUrdfString(robot(
-      link("base", inertial(1.0) + collision()) + link("d1") +
-      link("d2", "<inertial><mass value=\"0\"/></inertial>") +
-      link("tool", collision("", "<sphere radius=\"0.01\"/>")) +
-      link("arm", inertial(0.1) + collision()) + joint("f1", "fixed", "base", "d1", origin("0.1 0 0")) +
-      joint("f2", "fixed", "d1", "d2", origin("0 0.1 0")) +
-      joint("f3", "fixed", "d2", "tool", origin("0 0 0.1")) + joint("j", "revolute", "tool", "arm")));
+  const RobotModel m =
+      loadUrdfString(robot(link("base", inertial(1.0) + collision()) + link("d1") +
+                           link("d2", "<inertial><mass value=\"0\"/></inertial>") +
+                           link("tool", collision("", "<sphere radius=\"0.01\"/>")) +
+                           link("arm", inertial(0.1) + collision()) +
+                           joint("f1", "fixed", "base", "d1", origin("0.1 0 0")) +
+                           joint("f2", "fixed", "d1", "d2", origin("0 0.1 0")) +
+                           joint("f3", "fixed", "d2", "tool", origin("0 0 0.1")) +
+                           joint("j", "revolute", "tool", "arm")));
   ASSERT_EQ(m.links().size(), 2u);
   ASSERT_EQ(m.joints().size(), 1u);
   EXPECT_TRUE(m.joints()[0].origin.translation().isApprox(Eigen::Vector3d(0.1, 0.1, 0.1), 1e-12));
@@ -650,10 +657,10 @@ TEST(PublishedRobots, AChainOfDummyFramesMergesToAFixedPoint) {
 }
 
 TEST(PublishedRobots, AWorldRootIsAFixedBaseAndKeepsTheRobotsBase) {
-  const std::string urdf = robot(
-      link("world") + link("base", inertial(1.0) + collision()) +
-      link("arm", inertial(0.1) + collision()) + joint("anchor", "fixed", "world", "base") +
-      joint("j", "revolute", "base", "arm"));
+  const std::string urdf =
+      robot(link("world") + link("base", inertial(1.0) + collision()) +
+            link("arm", inertial(0.1) + collision()) + joint("anchor", "fixed", "world", "base") +
+            joint("j", "revolute", "base", "arm"));
   const RobotModel m = loadUrdfString(urdf);
   EXPECT_TRUE(m.fixedBase());
   ASSERT_EQ(m.links().size(), 3u);
@@ -685,7 +692,8 @@ TEST(PublishedRobots, AMassZeroRootIsAFixedBaseUnlessTheOptionSaysOtherwise) {
   EXPECT_FALSE(f.fixedBase());
   EXPECT_DOUBLE_EQ(f.links()[0].inertial.mass, 1e-3);
   EXPECT_TRUE(f.links()[0].inertial.inertia.isApprox(1e-6 * Eigen::Matrix3d::Identity()));
-  EXPECT_TRUE(hasNote(f, "link 'base': mass 0, a floating root: given mass 0.001 kg")) << allNotes(f);
+  EXPECT_TRUE(hasNote(f, "link 'base': mass 0, a floating root: given mass 0.001 kg"))
+      << allNotes(f);
   // and fixes a robot the file leaves floating, its masses untouched
   LoadOptions fixed;
   fixed.fixed_base = true;
@@ -696,9 +704,9 @@ TEST(PublishedRobots, AMassZeroRootIsAFixedBaseUnlessTheOptionSaysOtherwise) {
 }
 
 TEST(PublishedRobots, AMasslessLinkOnAMovingJointGetsATinyMass) {
-  const RobotModel m = loadUrdfString(robot(link("base", inertial(1.0) + collision()) +
-                                            link("arm", collision()) +
-                                            joint("j", "revolute", "base", "arm")));
+  const RobotModel m =
+      loadUrdfString(robot(link("base", inertial(1.0) + collision()) + link("arm", collision()) +
+                           joint("j", "revolute", "base", "arm")));
   EXPECT_DOUBLE_EQ(m.links()[1].inertial.mass, 1e-3);
   EXPECT_TRUE(hasNote(m, "link 'arm': no <inertial>, on moving joint 'j': given mass 0.001 kg"))
       << allNotes(m);
@@ -731,9 +739,11 @@ TEST(PublishedRobots, ARevoluteJointWithoutARangeIsAContinuousVelocityServo) {
   EXPECT_DOUBLE_EQ(j.effort, 2.0);
   EXPECT_TRUE(hasNote(m, "joint 'j': revolute without lower/upper: continuous")) << allNotes(m);
   // continuous joints are velocity servos, ranged revolute ones position servos
-  EXPECT_EQ(loadUrdfString(tinyUrdf(kInertial, "<limit effort=\"2\" velocity=\"3\"/>",
-                                    "continuous")).joints()[0].drive,
-            Joint::Drive::Velocity);
+  EXPECT_EQ(
+      loadUrdfString(tinyUrdf(kInertial, "<limit effort=\"2\" velocity=\"3\"/>", "continuous"))
+          .joints()[0]
+          .drive,
+      Joint::Drive::Velocity);
   EXPECT_EQ(loadUrdfString(tinyUrdf()).joints()[0].drive, Joint::Drive::Position);
 }
 
@@ -744,8 +754,10 @@ TEST(PublishedRobots, MissingEffortAndVelocityTakeTheDefaults) {
   EXPECT_DOUBLE_EQ(j.effort, kDefaultEffort);
   EXPECT_DOUBLE_EQ(j.velocity, kDefaultVelocity);
   EXPECT_DOUBLE_EQ(j.upper, 1.0);
-  EXPECT_TRUE(hasNote(m, "joint 'j': <limit> has no effort and velocity (servo; 0 counts as none): effort 10 N m and "
-                         "velocity 5 rad/s by default"))
+  EXPECT_TRUE(hasNote(
+      m,
+      "joint 'j': <limit> has no effort and velocity (servo; 0 counts as none): effort 10 N m and "
+      "velocity 5 rad/s by default"))
       << allNotes(m);
   // no <limit> at all (urdfdom refuses that): defaults, and no range, so continuous
   const RobotModel n = loadUrdfString(tinyUrdf(kInertial, "", "revolute"));
@@ -788,23 +800,23 @@ TEST(PublishedRobots, MimicJointsFollowTheirRootLeaderAndTakeNoAction) {
   EXPECT_NEAR(m.joints()[2].mimic->offset, 0.8, 1e-12);
   EXPECT_FALSE(m.joints()[0].mimic.has_value());
   // defaults: multiplier 1, offset 0
-  const RobotModel d = loadUrdfString(robot(
-      link("base", inertial(1.0)) + link("a", inertial(0.1)) + link("b", inertial(0.1)) +
-      joint("j1", "revolute", "base", "a") +
-      joint("j2", "revolute", "base", "b", "", "<mimic joint=\"j1\"/>")));
+  const RobotModel d =
+      loadUrdfString(robot(link("base", inertial(1.0)) + link("a", inertial(0.1)) +
+                           link("b", inertial(0.1)) + joint("j1", "revolute", "base", "a") +
+                           joint("j2", "revolute", "base", "b", "", "<mimic joint=\"j1\"/>")));
   EXPECT_DOUBLE_EQ(d.joints()[1].mimic->multiplier, 1.0);
   EXPECT_DOUBLE_EQ(d.joints()[1].mimic->offset, 0.0);
   // a missing or fixed leader is a problem; every joint a mimic leaves nothing to actuate
-  const auto bad = problemsOf(robot(
-      link("base", inertial(1.0)) + link("a", inertial(0.1)) + link("b", inertial(0.1)) +
-      joint("f", "fixed", "base", "a") +
-      joint("j2", "revolute", "base", "b", "", "<mimic joint=\"f\"/>")));
+  const auto bad =
+      problemsOf(robot(link("base", inertial(1.0)) + link("a", inertial(0.1)) +
+                       link("b", inertial(0.1)) + joint("f", "fixed", "base", "a") +
+                       joint("j2", "revolute", "base", "b", "", "<mimic joint=\"f\"/>")));
   ASSERT_EQ(bad.size(), 1u);
   EXPECT_NE(bad[0].find("joint 'j2', line 6: <mimic> names fixed joint 'f'"), std::string::npos)
       << bad[0];
-  const auto missing = problemsOf(robot(
-      link("base", inertial(1.0)) + link("a", inertial(0.1)) +
-      joint("j", "revolute", "base", "a", "", "<mimic joint=\"ghost\"/>")));
+  const auto missing =
+      problemsOf(robot(link("base", inertial(1.0)) + link("a", inertial(0.1)) +
+                       joint("j", "revolute", "base", "a", "", "<mimic joint=\"ghost\"/>")));
   ASSERT_EQ(missing.size(), 1u);
   EXPECT_NE(missing[0].find("<mimic> names joint 'ghost', which does not exist"),
             std::string::npos);
@@ -866,12 +878,12 @@ TEST(PublishedRobots, ColladaMeshesKeepTheirUnitAndUpAxisThroughPackagePaths) {
 }
 
 TEST(PublishedRobots, TouchLinksAddSensorsOnTheLinksTheirFramesLiveIn) {
-  const std::string urdf = robot(
-      link("base", inertial(1.0) + collision()) + link("foot_frame") +
-      link("arm", inertial(0.1) + collision()) + link("bare", inertial(0.1)) +
-      joint("ff", "fixed", "arm", "foot_frame", origin("0.1 0 0")) +
-      joint("j", "revolute", "base", "arm") + joint("k", "revolute", "base", "bare") +
-      "<gazebo reference=\"arm\"><sensor name=\"arm_touch\" type=\"contact\"/></gazebo>");
+  const std::string urdf =
+      robot(link("base", inertial(1.0) + collision()) + link("foot_frame") +
+            link("arm", inertial(0.1) + collision()) + link("bare", inertial(0.1)) +
+            joint("ff", "fixed", "arm", "foot_frame", origin("0.1 0 0")) +
+            joint("j", "revolute", "base", "arm") + joint("k", "revolute", "base", "bare") +
+            "<gazebo reference=\"arm\"><sensor name=\"arm_touch\" type=\"contact\"/></gazebo>");
   LoadOptions o;
   o.touch_links = {"base", "foot_frame", "arm"};
   const RobotModel m = loadUrdfString(urdf, "r.urdf", o);
@@ -884,8 +896,8 @@ TEST(PublishedRobots, TouchLinksAddSensorsOnTheLinksTheirFramesLiveIn) {
   o.touch_links = {"foot_frame"};
   const RobotModel f = loadUrdfString(
       robot(link("base", inertial(1.0) + collision()) + link("foot_frame") +
-            link("arm", inertial(0.1) + collision()) +
-            joint("ff", "fixed", "arm", "foot_frame") + joint("j", "revolute", "base", "arm")),
+            link("arm", inertial(0.1) + collision()) + joint("ff", "fixed", "arm", "foot_frame") +
+            joint("j", "revolute", "base", "arm")),
       "r.urdf", o);
   ASSERT_EQ(f.touchSensors().size(), 1u);
   EXPECT_EQ(f.touchSensors()[0].name, "foot_frame");
@@ -900,14 +912,16 @@ TEST(PublishedRobots, TouchLinksAddSensorsOnTheLinksTheirFramesLiveIn) {
 
 TEST(PublishedRobots, EveryProblemOfAFileIsReportedInOneError) {
   const std::string urdf =
-      "<robot name=\"r\">\n"                                                            // 1
-      "<link name=\"base\"><inertial><mass value=\"-1\"/></inertial></link>\n"          // 2
-      "<link name=\"arm\">" + kInertial + "</link>\n"                                   // 3
+      "<robot name=\"r\">\n"                                                    // 1
+      "<link name=\"base\"><inertial><mass value=\"-1\"/></inertial></link>\n"  // 2
+      "<link name=\"arm\">" +
+      kInertial +
+      "</link>\n"  // 3
       "<link name=\"hand\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"-1\" "
-      "izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\n"                   // 4
+      "izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\n"                           // 4
       "<joint name=\"j\" type=\"ball\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n"  // 5
       "<joint name=\"k\" type=\"revolute\"><parent link=\"arm\"/><child link=\"hand\"/>"
-      "<limit lower=\"1\" upper=\"-1\" effort=\"-3\" velocity=\"1\"/></joint>\n"         // 6
+      "<limit lower=\"1\" upper=\"-1\" effort=\"-3\" velocity=\"1\"/></joint>\n"  // 6
       "</robot>";
   const auto problems = problemsOf(urdf);
   ASSERT_GE(problems.size(), 5u);
@@ -932,9 +946,9 @@ TEST(PublishedRobots, EveryProblemOfAFileIsReportedInOneError) {
 }
 
 TEST(PublishedRobots, UrdfdomErrorsNameTheElementTheyComeFrom) {
-  const auto problems = problemsOf(robot(
-      link("base", inertial(1.0)) + link("arm", inertial(0.1)) +
-      joint("j", "revolute", "base", "arm", "<origin xyz=\"1 2\"/>")));
+  const auto problems =
+      problemsOf(robot(link("base", inertial(1.0)) + link("arm", inertial(0.1)) +
+                       joint("j", "revolute", "base", "arm", "<origin xyz=\"1 2\"/>")));
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_EQ(problems[0].rfind("r.urdf: joint 'j', line 4: urdfdom: ", 0), 0u) << problems[0];
 }
@@ -952,9 +966,9 @@ TEST(PublishedRobots, UnexpandedXacroIsNamedAsSuch) {
   // xacro's output keeps the namespace declaration: that alone loads
   EXPECT_NO_THROW(loadUrdfString("<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\"" +
                                  tinyUrdf().substr(6)));
-  const auto expr = problemsOf(robot(
-      link("base", inertial(1.0)) + link("arm", inertial(0.1)) +
-      joint("j", "revolute", "base", "arm", "<origin xyz=\"$(arg x) 0 0\"/>")));
+  const auto expr =
+      problemsOf(robot(link("base", inertial(1.0)) + link("arm", inertial(0.1)) +
+                       joint("j", "revolute", "base", "arm", "<origin xyz=\"$(arg x) 0 0\"/>")));
   ASSERT_EQ(expr.size(), 1u);
   EXPECT_NE(expr[0].find("unexpanded xacro ($(..) in <origin xyz=..> at line 4)"),
             std::string::npos)
@@ -971,11 +985,11 @@ TEST(PublishedRobots, TheShippedRobotsLoadAsBefore) {
     int action, observation;
     double mass;
   };
-  for (const Expected& e : {Expected{"crawler.urdf", 4, 2, 3, 1.2},
-                            Expected{"crawler_arm3.urdf", 5, 3, 4, 1.22},
-                            Expected{"crawler_cylinder.urdf", 4, 2, 3, 1.425},
-                            Expected{"crawler_mesh.urdf", 4, 2, 3, 1.2},
-                            Expected{"crawler_twin.urdf", 7, 4, 6, 1.56}}) {
+  for (const Expected& e :
+       {Expected{"crawler.urdf", 4, 2, 3, 1.2}, Expected{"crawler_arm3.urdf", 5, 3, 4, 1.22},
+        Expected{"crawler_cylinder.urdf", 4, 2, 3, 1.425},
+        Expected{"crawler_mesh.urdf", 4, 2, 3, 1.2},
+        Expected{"crawler_twin.urdf", 7, 4, 6, 1.56}}) {
     const RobotModel m = loadUrdfFile(kRobots + e.file);
     EXPECT_EQ(m.links().size(), e.links) << e.file;
     EXPECT_EQ(m.actionSize(), e.action) << e.file;
@@ -991,8 +1005,8 @@ TEST(PublishedRobots, TheShippedRobotsLoadAsBefore) {
       EXPECT_EQ(m.joints().size() + 1, m.links().size());
     }
     for (const Joint& j : m.joints())
-      EXPECT_EQ(j.drive, j.type == JointType::Continuous ? Joint::Drive::Velocity
-                                                         : Joint::Drive::Position);
+      EXPECT_EQ(j.drive,
+                j.type == JointType::Continuous ? Joint::Drive::Velocity : Joint::Drive::Position);
   }
 }
 
