@@ -98,8 +98,9 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
         "episode value (mean reward per step): mean %.4f %s, sd %.4f (sample, n = %d), "
         "min %.4f, max %.4f\n",
         mean, unit.c_str(), sd, o.episodes, lo, hi);
-    std::printf("env steps %llu (%d faulted episode%s)", static_cast<unsigned long long>(env_steps),
-                faulted, faulted == 1 ? "" : "s");
+    std::printf("env steps %llu (%d faulted episode%s%s%s)",
+                static_cast<unsigned long long>(env_steps), faulted, faulted == 1 ? "" : "s",
+                faulted > 0 ? "; last: " : "", faulted > 0 ? environment->lastFault().c_str() : "");
     if (pf.final_eval_mean)
       std::printf("; training's last evaluation %.4f +- %.4f %s", *pf.final_eval_mean,
                   pf.final_eval_std.value_or(std::nan("")), unit.c_str());
