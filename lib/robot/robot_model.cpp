@@ -167,6 +167,19 @@ std::string runUrdfdom(const std::string& xml, urdf::ModelInterfaceSharedPtr& ou
   return handler.first_error;
 }
 
+// Calls f on `root` and every element below it (iteratively: a deep file cannot exhaust the
+// stack).
+template <typename F>
+void forEachElement(const tinyxml2::XMLElement* root, F f) {
+  std::vector<const tinyxml2::XMLElement*> stack{root};
+  while (!stack.empty()) {
+    const tinyxml2::XMLElement* e = stack.back();
+    stack.pop_back();
+    f(e);
+    for (const auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+  }
+}
+
 std::string printDocument(const tinyxml2::XMLDocument& doc) {
   tinyxml2::XMLPrinter printer;
   doc.Print(&printer);
@@ -303,10 +316,7 @@ class ModelBuilder {
     auto consider = [&](const std::string& w, int l) {
       if (what.empty() || l < line) what = w, line = l;
     };
-    std::vector<const tinyxml2::XMLElement*> stack{robot};
-    while (!stack.empty()) {
-      const tinyxml2::XMLElement* e = stack.back();
-      stack.pop_back();
+    forEachElement(robot, [&](const tinyxml2::XMLElement* e) {
       if (std::strncmp(e->Name(), "xacro:", 6) == 0)
         consider(std::string("<") + e->Name() + ">", e->GetLineNum());
       for (const auto* a = e->FirstAttribute(); a; a = a->Next()) {
@@ -316,9 +326,7 @@ class ModelBuilder {
                        " " + a->Name() + "=..>",
                    a->GetLineNum());
       }
-      for (const auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
-        stack.push_back(c);
-    }
+    });
     if (!what.empty())
       fail("robot", "unexpanded xacro (" + what + " at line " + std::to_string(line) +
                         "): run xacro first, e.g. `xacro robot.urdf.xacro > robot.urdf`");
@@ -329,10 +337,7 @@ class ModelBuilder {
   // would be read as a conversion, "%n" writes memory. No URDF number holds a '%', so refuse
   // it in every attribute urdfdom may parse (file names are never parsed as numbers).
   void refusePercentSigns(const tinyxml2::XMLElement* root) {
-    std::vector<const tinyxml2::XMLElement*> stack{root};
-    while (!stack.empty()) {
-      const tinyxml2::XMLElement* e = stack.back();
-      stack.pop_back();
+    forEachElement(root, [&](const tinyxml2::XMLElement* e) {
       for (const auto* a = e->FirstAttribute(); a; a = a->Next()) {
         if (std::strcmp(a->Name(), "filename") == 0) continue;
         if (std::strchr(a->Value(), '%'))
@@ -340,9 +345,7 @@ class ModelBuilder {
                       std::to_string(a->GetLineNum()),
                   "'%' is not allowed in a URDF attribute");
       }
-      for (const auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
-        stack.push_back(c);
-    }
+    });
   }
 
   // Links in file order: mass (a massless link loses its <inertial> in the patched text, so
