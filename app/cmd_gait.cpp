@@ -26,11 +26,13 @@ void addGaitCommand(CLI::App& app) {
     std::uint64_t seed = 0;
     bool trace = false;
     RobotFlags robot;
+    EnvFlags env;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--urdf", o->urdf, "URDF file")->capture_default_str()
       ->transform(dataFile());
   addRobotFlags(*cmd, o->robot);
+  addEnvFlags(*cmd, o->env);
   cmd->add_option("--gait", o->gait, "keyframe file: one action per line, values in [0,1]")
       ->capture_default_str()
       ->transform(dataFile());
@@ -63,7 +65,7 @@ void addGaitCommand(CLI::App& app) {
       }
     }();
     if (o->mirrored) gait = gait.mirrored();
-    env::CrawlerEnv env(model);
+    env::CrawlerEnv env(model, envConfigFrom(o->env));
     if (o->trace) {
       env.reset(0);
       env::KeyframeGait g = gait;

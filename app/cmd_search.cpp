@@ -36,6 +36,7 @@ struct SearchOptions {
   std::string urdf = "robots/crawler.urdf";
   std::string space = "policy";
   RobotFlags robot;
+  EnvFlags env;
   std::uint64_t steps = 300000;
   std::uint64_t seed = 0;
   std::string out;
@@ -60,7 +61,8 @@ std::string num(double v) {
 void runSearch(const SearchOptions& o, const CLI::App& cmd) {
   const bool policy_space = o.space == "policy";  // else "gait" (CLI11 checks the choice)
   auto model = loadRobot(dataPath(o.urdf), robotSpec(o.robot));
-  env::CrawlerEnv environment(model);
+  const env::CrawlerEnvConfig env_settings = envConfigFrom(o.env);
+  env::CrawlerEnv environment(model, env_settings);
   const int S = environment.spaces().observation.size(), J = environment.spaces().action.size();
   const policy::PolicyShape shape{S, J};
 
@@ -151,7 +153,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
     pf.env = environment.describe();
     pf.seed = o.seed;
     pf.robot = robotSpec(o.robot);
-    pf.env_config = io::fieldsToJson(env::CrawlerEnvConfig{});  // search's env: the defaults
+    pf.env_config = io::fieldsToJson(env_settings);
     io::writePolicyFile(dir / "policy.json", pf, nullptr,
                         {{"found_by", "crawler search"},
                          {"best_value", result.best_value},
@@ -204,6 +206,7 @@ void addSearchCommand(CLI::App& app) {
   cmd->add_option("--urdf", o->urdf, "URDF file")->capture_default_str()
       ->transform(dataFile());
   addRobotFlags(*cmd, o->robot);
+  addEnvFlags(*cmd, o->env);
   cmd->add_option("--space", o->space, "policy (the paper's policy class) or gait (keyframes)")
       ->capture_default_str()
       ->check(CLI::IsMember({"policy", "gait"}));

@@ -51,6 +51,7 @@ struct TrainOptions {
   int threads = 1;
   bool quiet = false;
   RobotFlags robot;
+  EnvFlags env;
   // The methods' settings (learn/settings.hpp): one flag per setting name, the union over the
   // methods; the value as given (empty: the method's default).
   struct SettingFlag {
@@ -60,13 +61,6 @@ struct TrainOptions {
   };
   std::vector<SettingFlag> settings;
 };
-
-std::string flagOf(const std::string& setting) {
-  std::string f = "--" + setting;
-  for (char& c : f)
-    if (c == '_') c = '-';
-  return f;
-}
 
 learn::LearnerConfig configFrom(const TrainOptions& o) {
   learn::LearnerConfig c(o.method);
@@ -233,10 +227,11 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
 
   // one env per worker thread, all of one kind (the model is shared, read-only)
   env::EnvFactory makeEnv = [] { return std::make_unique<env::ToyCrawlerEnv>(); };
+  const env::CrawlerEnvConfig env_settings = envConfigFrom(o.env);
   if (!o.toy) {
     auto model = loadRobot(o.urdf, robotSpec(o.robot));
     if (!o.quiet) warnAboutRobot(*model);
-    makeEnv = [model] { return std::make_unique<env::CrawlerEnv>(model); };
+    makeEnv = [model, env_settings] { return std::make_unique<env::CrawlerEnv>(model, env_settings); };
   }
   const std::unique_ptr<env::Env> env = makeEnv();
   learn::EnvPool pool(*env, makeEnv, o.threads);
@@ -284,6 +279,17 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
                          ": the run loaded its robot with other flags (--package-path, "
                          "--touch-link, --fixed-base, --floating-base): pass those of the "
                          "original run (its options.toml)");
+      if (!o.toy && prev.env_config) {
+        const nlohmann::ordered_json now = io::fieldsToJson(env_settings);
+        for (const auto& [key, value] : now.items())
+          if (!prev.env_config->contains(key) || (*prev.env_config)[key] != value)
+            throw InputError(policy_json.string() + ": the run was trained with " +
+                             flagOf(key) + " " +
+                             (prev.env_config->contains(key) ? (*prev.env_config)[key].dump()
+                                                             : std::string("(not recorded)")) +
+                             ", not " + value.dump() +
+                             ": pass the flags of the original run (its options.toml)");
+      }
     }
   } else {
     learner = learn::makeLearner(config, shape, o.seed);
@@ -302,7 +308,7 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   std::optional<nlohmann::ordered_json> env_config;
   if (!o.toy) {
     robot_spec = robotSpec(o.robot);
-    env_config = io::fieldsToJson(env::CrawlerEnvConfig{});  // train's env: the defaults
+    env_config = io::fieldsToJson(env_settings);
   }
   const std::string env_description = env->describe();
   auto saveAll = [&] {
@@ -415,6 +421,7 @@ void addTrainCommand(CLI::App& app) {
       ->transform(dataFile());
   cmd->add_flag("--toy", o->toy, "train on the analytic toy crawler instead of a URDF (testing)");
   addRobotFlags(*cmd, o->robot);
+  addEnvFlags(*cmd, o->env);
   cmd->add_option("--method", o->method, "learning method")
       ->check(CLI::IsMember(learn::methodNames()))
       ->capture_default_str();

@@ -118,6 +118,27 @@ bool mostFaulted(std::uint64_t faulted, std::uint64_t episodes);
 std::string faultMessage(const std::string& urdf, std::uint64_t faulted, std::uint64_t episodes,
                          const std::string& what, const std::string& last_fault = "");
 
+// The flag of a field or setting: "--" + its name with '-' for '_' (episode_steps ->
+// --episode-steps).
+std::string flagOf(const std::string& field);
+
+// The env flags of every command that builds an env from scratch (train, search, gait): one
+// per CrawlerEnvConfig field (--physics-hz, --reward, --reach-link, ...; the same names as the
+// experiment config's "env" object and the Python keywords), plus --target X,Y,Z for the
+// reach_x/y/z fields. Recorded in policy.json ("env_config"); eval and render replay that.
+struct EnvFlags {
+  struct Flag {
+    std::string name, value;  // the field's name; the value as given ("" = not given)
+    CLI::Option* option = nullptr;
+  };
+  std::vector<Flag> flags;
+  std::string target;  // --target X,Y,Z
+};
+void addEnvFlags(CLI::App& cmd, EnvFlags& flags);
+// The defaults with every given flag set (InputError naming the flag); the effective values
+// become the options' defaults, so options.toml records the whole env.
+env::CrawlerEnvConfig envConfigFrom(const EnvFlags& flags);
+
 // The robot flags of every command that loads a URDF: how it is loaded (robot::LoadOptions),
 // recorded in policy.json ("robot") and replayed from there by eval, render and --resume.
 struct RobotFlags {

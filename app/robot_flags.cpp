@@ -4,15 +4,94 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "commands.hpp"
+#include "crawler/core/fields.hpp"
 #include "crawler/io/settings_json.hpp"
 #include "crawler/robot/robot_model.hpp"
 
 namespace crawler::app {
 
 namespace fs = std::filesystem;
+
+std::string flagOf(const std::string& field) {
+  std::string f = "--" + field;
+  for (char& c : f)
+    if (c == '_') c = '-';
+  return f;
+}
+
+void addEnvFlags(CLI::App& cmd, EnvFlags& flags) {
+  const env::CrawlerEnvConfig defaults;
+  const std::vector<core::Field> fields = core::listFields(defaults);
+  flags.flags.reserve(fields.size());  // the options keep pointers into it
+  for (const core::Field& field : fields) {
+    flags.flags.push_back({field.spec.name, "", nullptr});
+    EnvFlags::Flag& f = flags.flags.back();
+    CLI::Option* opt = cmd.add_option(flagOf(field.spec.name), f.value,
+                                      std::string("env: ") + field.spec.help);
+    opt->default_str(core::fieldText(field.value));
+    if (std::holds_alternative<std::string>(field.value)) {
+      opt->type_name("TEXT");
+      if (!field.spec.choices.empty()) opt->check(CLI::IsMember(field.spec.choices));
+    } else {
+      opt->type_name(std::holds_alternative<int>(field.value) ? "INT" : "FLOAT");
+      opt->check(inRange(field.spec.min, field.spec.max));
+    }
+    f.option = opt;
+  }
+  cmd.add_option("--target", flags.target,
+                 "env: reward reach's target X,Y,Z in world [m] (sets --reach-x, --reach-y, "
+                 "--reach-z)")
+      ->type_name("X,Y,Z");
+}
+
+env::CrawlerEnvConfig envConfigFrom(const EnvFlags& flags) {
+  env::CrawlerEnvConfig c;
+  for (const EnvFlags::Flag& f : flags.flags) {
+    if (f.option->count() == 0 && f.value.empty()) continue;
+    try {
+      core::assignFieldText(c, f.name, f.value);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(flagOf(f.name) + ": " + e.what());
+    }
+  }
+  if (!flags.target.empty()) {
+    const std::string& t = flags.target;
+    const auto a = t.find(','), b = a == std::string::npos ? a : t.find(',', a + 1);
+    if (b == std::string::npos || t.find(',', b + 1) != std::string::npos)
+      throw InputError("--target: expected X,Y,Z (three numbers), got '" + t + "'");
+    const std::string parts[3] = {t.substr(0, a), t.substr(a + 1, b - a - 1), t.substr(b + 1)};
+    const char* names[3] = {"reach_x", "reach_y", "reach_z"};
+    double* fields[3] = {&c.reach_x, &c.reach_y, &c.reach_z};
+    for (int k = 0; k < 3; ++k) {
+      const double given = *fields[k];  // a --reach-x etc. that was given (options.toml has both)
+      bool flag = false;
+      for (const EnvFlags::Flag& f : flags.flags) flag = flag || (f.name == names[k] && !f.value.empty());
+      try {
+        core::assignFieldText(c, names[k], parts[k]);
+      } catch (const std::invalid_argument& e) {
+        throw InputError("--target: " + std::string(e.what()));
+      }
+      if (flag && given != *fields[k])
+        throw InputError("--target " + t + " contradicts " + flagOf(names[k]) + " " +
+                         core::fieldText(given));
+    }
+  }
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  // options.toml: the effective value of every field
+  for (const core::Field& field : core::listFields(c))
+    for (const EnvFlags::Flag& f : flags.flags)
+      if (f.name == field.spec.name && f.option->count() == 0)
+        f.option->default_str(core::fieldText(field.value));
+  return c;
+}
 
 void addRobotFlags(CLI::App& cmd, RobotFlags& f) {
   cmd.add_option("--package-path", f.package_paths,

@@ -61,15 +61,23 @@ void CrawlerEnvConfig::validate() const {
   if (!(servo_gain > 0.0)) bad("servo_gain", "must be > 0");
   if (!(fault_speed > 0.0)) bad("fault_speed", "must be > 0");
   if (!(fault_joint_factor >= 1.0)) bad("fault_joint_factor", "must be >= 1");
+  if (reward == RewardKind::Reach && reach_link.empty())
+    bad("reach_link", "must name a link for reward reach");
+  if (!std::isfinite(reach_x) || !std::isfinite(reach_y) || !std::isfinite(reach_z))
+    bad("reach_x/y/z", "must be finite");
 }
 
 void CrawlerEnvConfig::fields(core::FieldVisitor& v) {
-  // the reward kind as its name (a text field with two choices)
-  std::string r = reward == RewardKind::Speed ? "speed" : "displacement";
-  v.visit({"reward", "displacement (cm per step) or speed (cm per simulated second)", 0, 0,
-           {"displacement", "speed"}},
+  // the reward kind as its name (a text field with three choices)
+  std::string r = reward == RewardKind::Speed ? "speed"
+                  : reward == RewardKind::Reach ? "reach"
+                                                : "displacement";
+  v.visit({"reward",
+           "displacement (cm per step), speed (cm per simulated second) or reach (cm closer to "
+           "the target than at the start, for fixed-base arms)",
+           0, 0, {"displacement", "speed", "reach"}},
           r);
-  reward = r == "speed" ? RewardKind::Speed : RewardKind::Displacement;
+  reward = r == "speed" ? RewardKind::Speed : r == "reach" ? RewardKind::Reach : RewardKind::Displacement;
   v.visit({"physics_hz", "fixed physics rate [Hz]", 30, 100000}, physics_hz);
   v.visit({"solver_iterations", "Bullet constraint solver iterations", 1, 100000},
           solver_iterations);
@@ -99,6 +107,11 @@ void CrawlerEnvConfig::fields(core::FieldVisitor& v) {
            "(and than fault_speed) is a blow-up, >= 1",
            1, 1e9},
           fault_joint_factor);
+  v.visit({"reach_link", "reward reach: the URDF link whose frame origin reaches for the target"},
+          reach_link);
+  v.visit({"reach_x", "reward reach: target x in world [m]", -1e6, 1e6}, reach_x);
+  v.visit({"reach_y", "reward reach: target y in world [m]", -1e6, 1e6}, reach_y);
+  v.visit({"reach_z", "reward reach: target z in world [m]", -1e6, 1e6}, reach_z);
 }
 
 struct CrawlerEnv::Impl {
@@ -109,8 +122,10 @@ struct CrawlerEnv::Impl {
   Eigen::VectorXd lower, range;         // action 0 and 1 map to lower, lower + range (J)
   Eigen::VectorXd q_lower, q_range;     // joint positions observed over [q_lower, +q_range] (J)
   std::vector<int> positional;          // the position-driven slots: the "reached" test
-  Eigen::VectorXd reach_tolerance;      // per positional slot [rad or m]
+  Eigen::VectorXd reached_tolerance;      // per positional slot [rad or m]
   std::string last_fault;
+  const robot::Frame* reach = nullptr;  // reward reach: the reaching frame
+  double reach_start = 0.0;             // its distance to the target at reset [m]
   Eigen::VectorXd q_scratch;            // joint positions inside the substep loop (J)
   std::vector<bool> touch;              // debounced touch state (T)
   std::vector<int> touch_pending;       // substeps the raw state has differed (T)
@@ -148,10 +163,16 @@ CrawlerEnv::CrawlerEnv(std::shared_ptr<const robot::RobotModel> model, CrawlerEn
       m.positional.push_back(a);
     }
   }
-  m.reach_tolerance.resize(static_cast<Eigen::Index>(m.positional.size()));
+  m.reached_tolerance.resize(static_cast<Eigen::Index>(m.positional.size()));
   for (std::size_t k = 0; k < m.positional.size(); ++k)
-    m.reach_tolerance[static_cast<Eigen::Index>(k)] =
+    m.reached_tolerance[static_cast<Eigen::Index>(k)] =
         config_.target_tolerance * m.range[m.positional[k]];
+  if (config_.reward == RewardKind::Reach) {
+    m.reach = model_->frame(config_.reach_link);
+    if (!m.reach)
+      throw std::invalid_argument(model_->source() + ": reach_link '" + config_.reach_link +
+                                  "' is not a link of the robot");
+  }
   m.world_config.physics_hz = config_.physics_hz;
   m.world_config.solver_iterations = config_.solver_iterations;
   m.world_config.gravity = config_.gravity;
@@ -193,6 +214,7 @@ Eigen::VectorXd CrawlerEnv::reset(std::uint64_t /*seed*/) {
   m.world = std::make_unique<sim::World>(*model_, m.world_config, m.start_q);
   m.world->setServoTargets(m.rest);
   m.faulted = false;
+  if (m.reach) m.reach_start = reachDistance();
   m.touch = m.world->touches();
   m.touch_pending.assign(m.touch.size(), 0);
   Eigen::VectorXd obs(model_->observationSize());
@@ -235,7 +257,7 @@ StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
   const double t0 = m.world->time();
   const long max_substeps =
       std::max(1L, static_cast<long>(std::lround(config_.step_timeout * config_.physics_hz)));
-  const Eigen::VectorXd& tolerance = m.reach_tolerance;
+  const Eigen::VectorXd& tolerance = m.reached_tolerance;
   const bool all_positional = m.positional.size() == static_cast<std::size_t>(J);
   r.end = StepEnd::Timeout;
   Eigen::VectorXd& q = m.q_scratch;
@@ -290,9 +312,13 @@ StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
   r.observation = observe();
   if (r.end != StepEnd::Fault) {
     const double dx_cm = 100.0 * (m.world->basePosition().x() - x0);
-    r.reward = config_.reward == RewardKind::Displacement
-                   ? dx_cm
-                   : dx_cm / std::max(r.sim_seconds, config_.min_reward_duration);
+    switch (config_.reward) {
+      case RewardKind::Displacement: r.reward = dx_cm; break;
+      case RewardKind::Speed:
+        r.reward = dx_cm / std::max(r.sim_seconds, config_.min_reward_duration);
+        break;
+      case RewardKind::Reach: r.reward = 100.0 * std::max(0.0, m.reach_start - reachDistance()); break;
+    }
   }
   return r;
 }
@@ -306,7 +332,14 @@ std::string CrawlerEnv::describe() const {
 }
 
 std::string CrawlerEnv::rewardUnit() const {
-  return config_.reward == RewardKind::Displacement ? "cm/step" : "cm/s";
+  return config_.reward == RewardKind::Speed ? "cm/s" : "cm/step";
+}
+
+double CrawlerEnv::reachDistance() const {
+  const auto& m = *impl_;
+  const Eigen::Isometry3d link = m.world->linkPoses()[static_cast<std::size_t>(m.reach->link)];
+  const Eigen::Vector3d target(config_.reach_x, config_.reach_y, config_.reach_z);
+  return ((link * m.reach->offset).translation() - target).norm();
 }
 
 void CrawlerEnv::setSubstepObserver(std::function<void(double)> observer) {

@@ -17,7 +17,11 @@
 //   each step", 100 dx / max(dt, min_reward_duration) [cm/s]. Speed is exploitable here: a
 //   policy can collect fast short forward steps and slow long backward ones, so a high mean
 //   speed can go with backward travel (a gait found by search scored +25 cm/s while moving
-//   -24 cm in 80 steps). Displacement cannot be gamed that way.
+//   -24 cm in 80 steps). Displacement cannot be gamed that way. Reach (fixed-base arms) = how
+//   much closer `reach_link`'s frame origin is to the target (reach_x, reach_y, reach_z) at the
+//   end of the step than at the start of the episode, in cm, and 0 when it is not closer:
+//   100 max(0, d_start - d). Never negative, so a faulted episode (worth 0) is never better
+//   than holding still; the reach error after a step is d_start - reward / 100.
 // reset: a fresh Bullet world every episode (bit-exact replays), the robot in its rest pose
 //   (every actuated joint at 0, clamped into its limits: the URDF as drawn), its lowest
 //   collision point `drop_height` above the ground, settled once (at construction) for
@@ -36,7 +40,7 @@
 
 namespace crawler::env {
 
-enum class RewardKind { Displacement, Speed };
+enum class RewardKind { Displacement, Speed, Reach };
 
 // A field list (core/fields.hpp): the experiment config's "env" object, config.json and the
 // Python module's CrawlerEnv(**config) all take their keys from fields().
@@ -57,6 +61,8 @@ struct CrawlerEnvConfig : core::FieldList {
   double fault_speed = 50.0;          // base speed or spin above this [m/s, rad/s]: blow-up
   double fault_joint_factor = 4.0;    // a joint faster than max(fault_speed, this x its URDF
                                       // velocity limit): blow-up
+  std::string reach_link;             // Reach reward: the URDF link (or merged frame) that reaches
+  double reach_x = 0.0, reach_y = 0.0, reach_z = 0.0;  // Reach reward: the target in world [m]
   void validate() const;              // throws std::invalid_argument naming the field
   void fields(core::FieldVisitor& v) override;
   void validateMore() const override { validate(); }
@@ -85,6 +91,8 @@ class CrawlerEnv : public Env {
   void setSubstepObserver(std::function<void(double sim_time)> observer);
   LinkPoses linkPoses() const;
   std::string lastFault() const override;
+  // reward reach: reach_link's distance to the target now [m] (only with that reward)
+  double reachDistance() const;
   Eigen::Vector3d bodyPosition() const;        // root link origin in world [m]
   Eigen::VectorXd jointPositions() const;      // actuated joints [rad or m] (J)
   double simTime() const;                      // since reset [s]

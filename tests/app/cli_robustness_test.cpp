@@ -240,6 +240,28 @@ TEST(RobotSpec, ATouchLinkTrainedWithIsReplayedByEvalAndRender) {
       << base.err;
 }
 
+// Issue 21: the env a policy was trained in (here at 120 Hz) is the env eval and render replay,
+// and a resume with another setting is refused naming both values.
+TEST(RobotSpec, AnEnvSettingTrainedWithIsReplayedAndResumedExactly) {
+  const fs::path run = fresh("spec_hz");
+  std::vector<std::string> train{"train", "--urdf", kUrdf, "--physics-hz", "120", "--steps",
+                                 "600", "--eval-every", "600", "--out", run.string(), "--quiet"};
+  ASSERT_EQ(runCrawler(train).code, 0);
+  const json pj = json::parse(slurp(run / "policy.json"));
+  EXPECT_EQ(pj["env_config"]["physics_hz"], 120.0);
+  const Outcome e = runCrawler({"eval", "--policy", (run / "policy.json").string(), "--episodes",
+                                "1"});
+  EXPECT_EQ(e.code, 0) << e.err;
+  EXPECT_NE(e.out.find(", 120 Hz,"), std::string::npos) << e.out;
+  EXPECT_NE(slurp(run / "options.toml").find("\nphysics-hz = 120\n"), std::string::npos);
+  std::vector<std::string> other = train;
+  other[4] = "240";
+  other[6] = "1200";
+  other.push_back("--resume");
+  EXPECT_TRUE(runCrawler(other).oneLineError(2, "trained with --physics-hz 120.0, not 240.0"))
+      << runCrawler(other).err;
+}
+
 // Issue 23, finding 1: an options.toml of the user's made --force clear the whole folder.
 TEST(OutputFolder, ForceRemovesOnlyWhatCrawlerWroteAndNeverTheCommandsInput) {
   const fs::path proj = fresh("folder_proj");

@@ -110,5 +110,28 @@ TEST(PublishedRobotSim, AFixedBaseRobotRunsInTheEnvWithoutFaults) {
   EXPECT_LT((e.bodyPosition() - start).norm(), 1e-9);
 }
 
+TEST(PublishedRobotSim, TheReachRewardIsHowMuchCloserTheLinkGot) {
+  auto m = std::make_shared<const robot::RobotModel>(robot::loadUrdfString(kArm));
+  env::CrawlerEnvConfig c;
+  c.reward = env::RewardKind::Reach;
+  c.reach_link = "finger_a";  // 0.4 m up the upper arm: (0.4 sin q, 0, 0.95 - 0.4 (1 - cos q))
+  c.reach_x = 0.4 * std::sin(1.0);
+  c.reach_z = 0.55 + 0.4 * std::cos(1.0);
+  env::CrawlerEnv e(m, c);
+  e.reset(0);
+  const double start = e.reachDistance();
+  EXPECT_NEAR(start, std::hypot(c.reach_x, 0.95 - c.reach_z), 0.01) << "the rest pose's distance";
+  // the shoulder to +1 rad: action (1 + 1.5) / 3 on [-1.5, 1.5]; the gripper and wheel still
+  const env::StepResult to = e.step(vec((1.0 + 1.5) / 3.0, 0.5, 0.5));
+  EXPECT_GT(to.reward, 0.9 * 100.0 * start) << "the link reached the target";
+  EXPECT_NEAR(to.reward, 100.0 * (start - e.reachDistance()), 1e-9);
+  EXPECT_EQ(e.rewardUnit(), "cm/step");
+  e.reset(0);
+  const env::StepResult away = e.step(vec((-1.0 + 1.5) / 3.0, 0.5, 0.5));
+  EXPECT_EQ(away.reward, 0.0) << "further away than at the start earns nothing, as a fault";
+  c.reach_link = "no_such_link";
+  EXPECT_THROW(env::CrawlerEnv(m, c), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace crawler::sim
