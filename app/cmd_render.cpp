@@ -254,7 +254,13 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
     std::fprintf(stderr,
                  "crawler: warning: %d visual(s) of %s are not drawn (meshes without triangles)\n",
                  renderer.skippedVisuals(), urdf.c_str());
-  render::Camera follow = render::frameRobot(*model, frames.front().poses);
+  // A floating robot: framed at its start and followed. A fixed-base one (an arm) does not
+  // travel but reaches out: framed over every captured pose, so no frame cuts it off.
+  std::vector<render::LinkPoses> every_pose;
+  if (model->fixedBase())
+    for (const Captured& f : frames) every_pose.push_back(f.poses);
+  render::Camera follow = model->fixedBase() ? render::frameRobot(*model, every_pose)
+                                             : render::frameRobot(*model, frames.front().poses);
   render::Camera camera = follow;
   if (o.fixed_camera) {
     render::Camera fixed_base;
