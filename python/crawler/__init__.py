@@ -66,7 +66,9 @@ class CrawlerEnv(_Base):
     bit changes or 1 s passes; reward = forward travel [cm/step].
 
     config: the fields of the C++ CrawlerEnvConfig (physics_hz, step_timeout, reward=
-    "displacement"|"speed", ...); max_episode_steps (default None) truncates episodes;
+    "displacement"|"speed"|"reach", reach_link, reach_x, ...); package_paths, fixed_base
+    (None: from the URDF) and touch_links load the robot as `crawler train`'s --package-path,
+    --fixed-base/--floating-base and --touch-link do; max_episode_steps (default None) truncates episodes;
     render_mode "rgb_array" makes render() return a frame (render_width/render_height).
     info of a step: end ("reached", "touch", "timeout", "fault"), sim_seconds (of the step),
     substeps, sim_time (since reset). terminated is True when the physics faulted.
@@ -75,10 +77,13 @@ class CrawlerEnv(_Base):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(self, urdf, render_mode=None, max_episode_steps=None, render_width=640,
-                 render_height=480, **config):
+                 render_height=480, package_paths=None, fixed_base=None, touch_links=None,
+                 **config):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"CrawlerEnv: render_mode {render_mode!r} (only 'rgb_array')")
-        self._env = _crawler._CrawlerEnv(str(urdf), config)
+        robot = {"package_paths": package_paths, "fixed_base": fixed_base,
+                 "touch_links": touch_links}
+        self._env = _crawler._CrawlerEnv(str(urdf), config, robot)
         self.urdf = str(urdf)
         self.render_mode = render_mode
         self.max_episode_steps = max_episode_steps
@@ -148,7 +153,8 @@ class Renderer:
 
 
 def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=1000,
-          eval_episodes=10, eval_steps=20, env_config=None, threads=1, **settings):
+          eval_episodes=10, eval_steps=20, env_config=None, threads=1, package_paths=None,
+          fixed_base=None, touch_links=None, **settings):
     """Runs `crawler train`'s learner (a method of METHODS) for `steps` charged env steps on
     `urdf` (or the analytic toy task with toy=True). The method's settings are keyword
     arguments by name, as `crawler train`'s flags (population=30, episode_steps=20,
@@ -157,10 +163,13 @@ def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=
     env_steps, eval_mean, eval_std, ...), .best_parameters, .policy (a Policy), .best_value,
     .save_policy(path) (policy.json as `crawler train`). `threads` runs the episodes of a
     generation and of an evaluation at once (`crawler train --threads`): the same result for
-    every value."""
+    every value. package_paths, fixed_base and touch_links load the robot as CrawlerEnv's do;
+    save_policy records them, as `crawler train` does."""
+    robot = {"package_paths": package_paths, "fixed_base": fixed_base,
+             "touch_links": touch_links}
     return _crawler._train(method, int(steps), int(seed), "" if urdf is None else str(urdf),
                            bool(toy), dict(settings), int(eval_every), eval_episodes,
-                           eval_steps, dict(env_config or {}), int(threads))
+                           eval_steps, dict(env_config or {}), int(threads), robot)
 
 
 def method_settings(method):

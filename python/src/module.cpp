@@ -104,9 +104,40 @@ env::CrawlerEnvConfig envConfig(const py::dict& kw) {
   return c;
 }
 
-std::shared_ptr<const robot::RobotModel> loadModel(const std::string& urdf) {
+// The robot keywords (package_paths, fixed_base, touch_links): how the URDF is loaded, as
+// `crawler train`'s --package-path, --fixed-base / --floating-base and --touch-link.
+io::RobotSpec robotSpec(const py::dict& kw) {
+  io::RobotSpec spec;
+  for (const auto& [key, value] : kw) {
+    const std::string name = py::str(key);
+    if (value.is_none()) continue;
+    try {
+      if (name == "package_paths") {
+        for (const auto& p : value.cast<std::vector<std::string>>())
+          spec.package_paths.push_back(std::filesystem::absolute(p).lexically_normal().string());
+      } else if (name == "touch_links") {
+        spec.touch_links = value.cast<std::vector<std::string>>();
+      } else if (name == "fixed_base") {
+        if (!py::isinstance<py::bool_>(value)) throw py::value_error("fixed_base must be True, False or None");
+        spec.fixed_base = value.cast<bool>();
+      } else {
+        throw py::value_error("unknown robot option '" + name + "'");
+      }
+    } catch (const py::cast_error&) {
+      throw py::value_error(name + " must be a list of strings");
+    }
+  }
+  return spec;
+}
+
+std::shared_ptr<const robot::RobotModel> loadModel(const std::string& urdf,
+                                                   const io::RobotSpec& spec = {}) {
+  robot::LoadOptions options;
+  options.package_paths = spec.package_paths;
+  options.fixed_base = spec.fixed_base;
+  options.touch_links = spec.touch_links;
   try {
-    return std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf));
+    return std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf, options));
   } catch (const std::exception& e) {
     throw py::value_error(e.what());
   }
@@ -114,8 +145,8 @@ std::shared_ptr<const robot::RobotModel> loadModel(const std::string& urdf) {
 
 class PyEnv {
  public:
-  PyEnv(const std::string& urdf, const py::dict& config)
-      : urdf_(urdf), model_(loadModel(urdf)) {
+  PyEnv(const std::string& urdf, const py::dict& config, const py::dict& robot)
+      : urdf_(urdf), model_(loadModel(urdf, robotSpec(robot))) {
     try {
       env_ = std::make_unique<env::CrawlerEnv>(model_, envConfig(config));
     } catch (const std::invalid_argument& e) {
@@ -228,6 +259,7 @@ struct TrainResult {
   std::unique_ptr<learn::Learner> learner;
   std::string urdf, env_description;
   std::optional<nlohmann::ordered_json> env_config;  // the env's settings (URDF runs)
+  io::RobotSpec robot;                               // how the URDF was loaded
 };
 
 py::dict curveOf(const learn::Learner& l) {
@@ -259,7 +291,8 @@ std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t step
                                    std::uint64_t seed, const std::string& urdf, bool toy,
                                    const py::dict& settings, std::uint64_t eval_every,
                                    int eval_episodes, int eval_steps, const py::dict& env_config,
-                                   int threads) {
+                                   int threads, const py::dict& robot) {
+  const io::RobotSpec spec = robotSpec(robot);
   if (steps < 1) throw py::value_error("train: steps must be >= 1");
   if (threads < 1 || threads > 1024) throw py::value_error("train: threads must be in [1, 1024]");
   if (toy == !urdf.empty())
@@ -289,7 +322,7 @@ std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t step
   env::EnvFactory makeEnv = [] { return std::make_unique<env::ToyCrawlerEnv>(); };
   const env::CrawlerEnvConfig ec = envConfig(env_config);
   if (!toy) {
-    makeEnv = [model = loadModel(urdf), ec] {
+    makeEnv = [model = loadModel(urdf, spec), ec] {
       return std::make_unique<env::CrawlerEnv>(model, ec);
     };
   }
@@ -302,6 +335,7 @@ std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t step
   result->urdf = toy ? "(toy)" : std::filesystem::absolute(urdf).lexically_normal().string();
   result->env_description = e->describe();
   if (!toy) result->env_config = io::fieldsToJson(ec);
+  result->robot = spec;
   {
     py::gil_scoped_release release;
     result->learner->run(pool, steps);
@@ -378,7 +412,8 @@ PYBIND11_MODULE(_crawler, m) {
   m.doc() = "crawler: a URDF robot in Bullet, policy learning by GA with importance sampling";
 
   py::class_<PyEnv>(m, "_CrawlerEnv")
-      .def(py::init<const std::string&, const py::dict&>(), py::arg("urdf"), py::arg("config"))
+      .def(py::init<const std::string&, const py::dict&, const py::dict&>(), py::arg("urdf"),
+           py::arg("config"), py::arg("robot") = py::dict())
       .def("reset", &PyEnv::reset, py::arg("seed"))
       .def("step", &PyEnv::step, py::arg("action"))
       .def("rollout", &PyEnv::rollout, py::arg("actions"), py::arg("seed") = 0)
@@ -446,7 +481,7 @@ PYBIND11_MODULE(_crawler, m) {
              try {
                io::PolicyFile pf = io::policyFileOf(*r.learner, r.urdf, r.env_description);
                if (r.env_config) {  // as `crawler train` records a URDF run
-                 pf.robot = io::RobotSpec{};
+                 pf.robot = r.robot;
                  pf.env_config = r.env_config;
                }
                io::writePolicyFile(path, pf, r.learner.get());
@@ -456,7 +491,8 @@ PYBIND11_MODULE(_crawler, m) {
            }, py::arg("path"), "policy.json exactly as `crawler train` writes it");
   m.def("_train", &train, py::arg("method"), py::arg("steps"), py::arg("seed"), py::arg("urdf"),
         py::arg("toy"), py::arg("settings"), py::arg("eval_every"), py::arg("eval_episodes"),
-        py::arg("eval_steps"), py::arg("env_config"), py::arg("threads"));
+        py::arg("eval_steps"), py::arg("env_config"), py::arg("threads"),
+        py::arg("robot") = py::dict());
   m.def("_methods", [] { return learn::methodNames(); }, "the learning methods' names");
   m.def(
       "_method_settings",

@@ -145,3 +145,26 @@ def test_bad_policy_file():
         json.dump(j, f)
     with pytest.raises(ValueError, match=r"'parameters' \[4\]"):
         crawler.load_policy(path)
+
+
+def test_robot_options_load_the_robot_and_travel_in_policy_json():
+    # touch_links adds a sensor without editing the URDF: S = 2 joints + tip + forearm
+    env = crawler.CrawlerEnv(URDF, touch_links=["forearm"])
+    assert env.observation_space.shape == (4,)
+    with pytest.raises(ValueError, match="no_such_link"):
+        crawler.CrawlerEnv(URDF, touch_links=["no_such_link"])
+    with pytest.raises(ValueError, match="fixed_base"):
+        crawler.CrawlerEnv(URDF, fixed_base="yes")
+    r = crawler.train("ga-is", steps=600, seed=1, urdf=URDF, eval_every=600, eval_episodes=2,
+                      touch_links=["forearm"], env_config={"physics_hz": 120.0})
+    path = os.path.join(TMP, "py-touch-policy.json")
+    r.save_policy(path)
+    with open(path) as f:
+        saved = json.load(f)
+    assert saved["robot"]["touch_links"] == ["forearm"]
+    assert saved["env_config"]["physics_hz"] == 120.0
+    exe = os.environ.get("CRAWLER_EXE")
+    if exe:  # `crawler eval` replays the robot and env the Python run was trained with
+        out = subprocess.run([exe, "eval", "--policy", path, "--episodes", "1"], check=True,
+                             capture_output=True, text=True).stdout
+        assert ", T=2, 120 Hz," in out
