@@ -214,6 +214,50 @@ Inertial combineInertials(const Inertial& a, const Inertial& b, const Eigen::Iso
   return r;
 }
 
+// A wheel: collision geometry (`collisions`, each with its pose in the joint's frame), all of
+// it round about `axis` (unit, through the frame's origin): spheres centred on the axis,
+// cylinders whose axis is the joint's, meshes whose extent across the axis is centred on it and
+// the same in every direction (within 5 %). Turning it changes nothing of its shape: what a
+// velocity servo is for.
+bool isWheel(const std::vector<Collision>& collisions, const Eigen::Vector3d& axis) {
+  if (collisions.empty()) return false;
+  const Eigen::Vector3d a = axis.normalized();
+  const Eigen::Vector3d u = a.unitOrthogonal(), v = a.cross(u);
+  auto offAxis = [&](const Eigen::Vector3d& p) { return (p - p.dot(a) * a).norm(); };
+  for (const Collision& c : collisions) {
+    const Geometry& g = c.geometry;
+    const Eigen::Vector3d centre = c.origin.translation();
+    switch (g.kind) {
+      case Geometry::Kind::Sphere:
+        if (offAxis(centre) > 0.05 * g.radius) return false;
+        break;
+      case Geometry::Kind::Cylinder: {
+        const Eigen::Vector3d along = c.origin.linear().col(2);
+        if (std::abs(along.dot(a)) < std::cos(2.0 * M_PI / 180.0)) return false;
+        if (offAxis(centre) > 0.05 * g.radius) return false;
+        break;
+      }
+      case Geometry::Kind::Box:
+        return false;  // a square wheel is no wheel
+      case Geometry::Kind::Mesh: {
+        if (!g.mesh || g.mesh->vertices.empty()) return false;
+        double lo_u = 1e300, hi_u = -1e300, lo_v = 1e300, hi_v = -1e300;
+        for (const Eigen::Vector3d& p0 : g.mesh->vertices) {
+          const Eigen::Vector3d p = c.origin * p0;
+          lo_u = std::min(lo_u, p.dot(u)), hi_u = std::max(hi_u, p.dot(u));
+          lo_v = std::min(lo_v, p.dot(v)), hi_v = std::max(hi_v, p.dot(v));
+        }
+        const double du = hi_u - lo_u, dv = hi_v - lo_v;
+        if (!(du > 0.0 && dv > 0.0)) return false;
+        if (std::abs(du - dv) > 0.05 * std::max(du, dv)) return false;
+        if (std::abs(hi_u + lo_u) > 0.05 * du || std::abs(hi_v + lo_v) > 0.05 * dv) return false;
+        break;
+      }
+    }
+  }
+  return true;
+}
+
 constexpr double kTinyMass = 1e-3;     // [kg] given to a massless link that cannot merge
 constexpr double kTinyInertia = 1e-6;  // [kg m^2] (diagonal) given with it
 
@@ -525,7 +569,7 @@ class ModelBuilder {
         e->SetAttribute("type", "continuous");
         info.type = "continuous";
         patched_ = true;
-        note(at, "revolute without lower/upper: continuous, a velocity servo");
+        note(at, "revolute without lower/upper: continuous");
       }
       return;
     }
@@ -959,8 +1003,7 @@ class ModelBuilder {
         j.upper = uj.limits->upper;  // range checked in readLimit
       } else if (j.type == JointType::Continuous) {
         j.lower = -M_PI;
-        j.upper = M_PI;
-        j.drive = Joint::Drive::Velocity;
+        j.upper = M_PI;  // the drive (a wheel or a joint) is decided in finish(), after merging
       }
       if (j.type != JointType::Fixed) {
         j.effort = uj.limits->effort;
@@ -1192,6 +1235,36 @@ class ModelBuilder {
     for (std::size_t i = 0; i < n; ++i)
       model_.frames_.push_back(Frame{
           links_[i].name, new_link[static_cast<std::size_t>(frame_link[i])], frame_offset[i]});
+    // continuous joints: a wheel (its link round about the joint axis) is a velocity servo; any
+    // other (a leg joint declared continuous) a position servo over [-pi, pi], wrapped
+    for (Joint& j : joints) {
+      if (j.type != JointType::Continuous) continue;
+      const Link& child = links[static_cast<std::size_t>(j.child_link)];
+      // everything that turns with the joint (its link and all below it, at rest), in its frame
+      std::vector<Collision> turning;
+      std::vector<std::pair<int, Eigen::Isometry3d>> below_stack{{j.child_link, Eigen::Isometry3d::Identity()}};
+      while (!below_stack.empty()) {
+        const auto [li, t] = below_stack.back();
+        below_stack.pop_back();
+        for (Collision c : links[static_cast<std::size_t>(li)].collisions) {
+          c.origin = t * c.origin;
+          turning.push_back(std::move(c));
+        }
+        for (int cj : links[static_cast<std::size_t>(li)].child_joints) {
+          const Joint& below = joints[static_cast<std::size_t>(cj)];
+          below_stack.emplace_back(below.child_link, t * below.origin);
+        }
+      }
+      if (isWheel(turning, j.axis)) {
+        j.drive = Joint::Drive::Velocity;
+        note("joint '" + j.name + "'", "continuous, and link '" + child.name +
+                                           "' is round about its axis (a wheel): a velocity servo");
+      } else {
+        note("joint '" + j.name + "'", "continuous, link '" + child.name +
+                                           "' is not round about its axis: a position servo over "
+                                           "[-pi, pi]");
+      }
+    }
     for (const auto& [sname, ref] : sensors_) {
       const Frame* f = model_.frame(ref);
       if (!f) {

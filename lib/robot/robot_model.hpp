@@ -17,7 +17,9 @@
 //  - fixed base: a root link named `world`, or a root of explicit mass 0 (pybullet's static
 //    base), is fixed to the world; LoadOptions::fixed_base overrides;
 //  - joints: a revolute joint without a range (no lower/upper) is continuous; a continuous joint
-//    is a velocity servo (Joint::drive); a missing effort or velocity takes a documented default
+//    whose link is round about its axis (a wheel: spheres and cylinders centred on the axis, a
+//    mesh as wide every way across it) is a velocity servo, any other continuous joint (a leg
+//    joint without limits) a position servo over [-pi, pi] (Joint::drive); a missing effort or velocity takes a documented default
 //    (kDefaultEffort, kDefaultVelocity) with a note; a mimic joint follows its leader
 //    (Joint::mimic) and takes no action;
 //  - every problem of a file is reported in one run (UrdfError::problems(), one line each);
@@ -156,9 +158,10 @@ struct Joint {
   double velocity = 0.0;  // max speed [rad/s] or [m/s], > 0 when actuated
   double damping = 0.0;
   double friction = 0.0;
-  // Position: the servo drives the joint to a target in [lower, upper] (revolute, prismatic).
-  // Velocity: the servo drives the joint at a target speed in [-velocity, velocity]
-  // (continuous joints, and revolute joints without a range).
+  // Position: the servo drives the joint to a target in [lower, upper] (revolute, prismatic,
+  // continuous joints that are not wheels: [-pi, pi], the short way round).
+  // Velocity: the servo drives the joint at a target speed in [-velocity, velocity] (continuous
+  // joints, or revolute joints without a range, whose link is a wheel).
   enum class Drive { Position, Velocity };
   Drive drive = Drive::Position;
   // A mimic joint follows its leader: q = multiplier * q_leader + offset (no action of its own).

@@ -728,22 +728,35 @@ TEST(PublishedRobots, FilesThatLoadSinceIssue21GiveTheirNotes) {
   EXPECT_EQ(cases, 4);
 }
 
-TEST(PublishedRobots, ARevoluteJointWithoutARangeIsAContinuousVelocityServo) {
+TEST(PublishedRobots, ARevoluteJointWithoutARangeIsContinuousAndAWheelIsAVelocityServo) {
   const RobotModel m =
       loadUrdfString(tinyUrdf(kInertial, "<limit effort=\"2\" velocity=\"3\"/>", "revolute"));
   const Joint& j = m.joints()[0];
   EXPECT_EQ(j.type, JointType::Continuous);
-  EXPECT_EQ(j.drive, Joint::Drive::Velocity);
+  EXPECT_EQ(j.drive, Joint::Drive::Position) << "a box link is a leg, not a wheel";
+  EXPECT_TRUE(hasNote(m, "is not round about its axis: a position servo")) << allNotes(m);
   EXPECT_DOUBLE_EQ(j.lower, -M_PI);
   EXPECT_DOUBLE_EQ(j.upper, M_PI);
   EXPECT_DOUBLE_EQ(j.effort, 2.0);
   EXPECT_TRUE(hasNote(m, "joint 'j': revolute without lower/upper: continuous")) << allNotes(m);
-  // continuous joints are velocity servos, ranged revolute ones position servos
-  EXPECT_EQ(
-      loadUrdfString(tinyUrdf(kInertial, "<limit effort=\"2\" velocity=\"3\"/>", "continuous"))
-          .joints()[0]
-          .drive,
-      Joint::Drive::Velocity);
+  // a wheel: a sphere on the axis, or a cylinder along it (the joint axis is y), is a velocity
+  // servo; a cylinder across the axis, or off it, is not
+  const std::string lim = "<limit effort=\"2\" velocity=\"3\"/>";
+  auto drive = [&](const std::string& geometry) {
+    return loadUrdfString(tinyUrdf(kInertial, lim, "continuous", "", geometry)).joints()[0].drive;
+  };
+  EXPECT_EQ(drive("<sphere radius=\"0.05\"/>"), Joint::Drive::Velocity);
+  auto cylinder = [&](const std::string& origin) {
+    const std::string u = tinyUrdf(kInertial, lim, "continuous", "", "<cylinder radius=\"0.05\" length=\"0.02\"/>");
+    std::string with = u;
+    const std::string at = "<collision><geometry><cylinder";
+    with.replace(with.find(at), at.size(), "<collision>" + origin + "<geometry><cylinder");
+    return loadUrdfString(with).joints()[0].drive;
+  };
+  EXPECT_EQ(cylinder("<origin rpy=\"1.5708 0 0\"/>"), Joint::Drive::Velocity) << "along y";
+  EXPECT_EQ(cylinder(""), Joint::Drive::Position) << "along z, across the axis";
+  EXPECT_EQ(cylinder("<origin rpy=\"1.5708 0 0\" xyz=\"0.1 0 0\"/>"), Joint::Drive::Position)
+      << "along y but off the axis";
   EXPECT_EQ(loadUrdfString(tinyUrdf()).joints()[0].drive, Joint::Drive::Position);
 }
 
@@ -763,7 +776,7 @@ TEST(PublishedRobots, MissingEffortAndVelocityTakeTheDefaults) {
   const RobotModel n = loadUrdfString(tinyUrdf(kInertial, "", "revolute"));
   EXPECT_EQ(n.joints()[0].type, JointType::Continuous);
   EXPECT_DOUBLE_EQ(n.joints()[0].effort, kDefaultEffort);
-  EXPECT_EQ(n.notes().size(), 2u) << allNotes(n);
+  EXPECT_EQ(n.notes().size(), 3u) << allNotes(n);  // defaults, continuous, its drive
   const RobotModel p = loadUrdfString(
       tinyUrdf(kInertial, "<limit lower=\"0\" upper=\"0.1\" effort=\"20\"/>", "prismatic"));
   EXPECT_DOUBLE_EQ(p.joints()[0].velocity, kDefaultVelocity);
@@ -1004,9 +1017,8 @@ TEST(PublishedRobots, TheShippedRobotsLoadAsBefore) {
       EXPECT_EQ(m.frames()[i].link, static_cast<int>(i));
       EXPECT_EQ(m.joints().size() + 1, m.links().size());
     }
-    for (const Joint& j : m.joints())
-      EXPECT_EQ(j.drive,
-                j.type == JointType::Continuous ? Joint::Drive::Velocity : Joint::Drive::Position);
+    for (const Joint& j : m.joints())  // the shipped robots have no wheels
+      EXPECT_EQ(j.drive, Joint::Drive::Position);
   }
 }
 

@@ -28,7 +28,8 @@ const char* kArm = R"(<robot name="arm">
   <link name="finger_b"><inertial><mass value="0.05"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial></link>
   <joint name="grip_mirror" type="revolute"><parent link="upper"/><child link="finger_b"/><origin xyz="0 0 0.4"/><axis xyz="1 0 0"/>
     <limit lower="-0.6" upper="0.6" effort="5" velocity="2"/><mimic joint="grip" multiplier="-1" offset="0.1"/></joint>
-  <link name="wheel"><inertial><mass value="0.2"/><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="wheel"><inertial><mass value="0.2"/><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin rpy="0 1.5708 0"/><geometry><cylinder radius="0.05" length="0.02"/></geometry></collision></link>
   <joint name="spin" type="continuous"><parent link="base"/><child link="wheel"/><origin xyz="0.15 0 0"/><axis xyz="1 0 0"/>
     <limit effort="5" velocity="100"/></joint>
 </robot>)";
