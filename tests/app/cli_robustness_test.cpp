@@ -337,7 +337,7 @@ TEST(OutputFolder, AKilledRendersFolderIsClearedByForce) {
   Invocation slow;
   slow.args = {"render",  "--urdf", kUrdf,      "--gait", kGait,   "--frames",      "4000",
                "--width", "64",     "--height", "48",     "--out", frames.string(), "--quiet"};
-  slow.guard_seconds = 2.0;  // SIGKILLed mid-render
+  slow.guard_seconds = 4.0;  // SIGKILLed mid-render (4000 frames take far longer)
   const Outcome killed = runCrawler(slow);
   ASSERT_TRUE(killed.hung) << "the render ended before it was killed: " << killed.err;
   const std::string manifest = slurp(frames / ".crawler-manifest");
