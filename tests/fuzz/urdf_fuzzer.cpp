@@ -1,9 +1,11 @@
-// libFuzzer target for the URDF loader: any input must load or throw UrdfError with a one-line
-// message naming its source; anything else (a crash, a sanitizer report, another exception, a
+// libFuzzer target for the URDF loader: any input must load or throw UrdfError whose message is
+// one line per problem, every line naming its source (the loader reports all of a file's problems
+// in one run, issue 21); anything else (a crash, a sanitizer report, another exception, a
 // hang) is a finding. Mesh paths resolve against robots/, so seeds reach the mesh loader too.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 
@@ -37,7 +39,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (s.link < 0 || s.link >= n_links) std::abort();
   } catch (const crawler::robot::UrdfError& e) {
     const std::string msg = e.what();
-    if (msg.rfind("fuzz.urdf: ", 0) != 0 || msg.find('\n') != std::string::npos) {
+    bool ok = !msg.empty() && msg.back() != '\n';
+    for (std::size_t at = 0; ok && at <= msg.size();) {
+      const std::size_t end = std::min(msg.find('\n', at), msg.size());
+      ok = msg.compare(at, 11, "fuzz.urdf: ") == 0 && end - at > 11;
+      at = end + 1;
+    }
+    if (!ok) {
       std::fprintf(stderr, "bad error message: %s\n", msg.c_str());
       std::abort();
     }
