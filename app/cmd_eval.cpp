@@ -154,13 +154,13 @@ void addEvalCommand(CLI::App& app) {
       ->transform(dataFile());
   addRobotFlags(*cmd, o->robot);
   cmd->add_option("--episodes", o->episodes, "K: episodes")
-      ->check(inRange(1, 10000000))
+      ->transform(wholeInRange(1, 10000000))
       ->capture_default_str();
   cmd->add_option("--steps", o->steps, "M: steps (decisions) per episode")
-      ->check(inRange(1, 1000000))
+      ->transform(wholeInRange(1, 1000000))
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the episodes' reset seeds and action noise")
-      ->check(unsignedInteger())
+      ->transform(unsignedInteger())
       ->capture_default_str();
   cmd->add_flag("--mean", o->mean,
                 "take the policy's mean action (default: sample actions, as training's "

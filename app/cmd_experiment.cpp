@@ -57,9 +57,9 @@ void addExperimentCommand(CLI::App& app) {
   cmd->add_option("--config", o->config, "experiment config file (JSON, as the presets; not the --options file)")->excludes(preset)
       ->transform(dataFile());
   cmd->add_option("--out", o->out, "output folder")->required();
-  cmd->add_option("--trials", o->trials, "override the number of trials")->check(inRange(1, 10000));
-  cmd->add_option("--steps", o->steps, "override the env-step budget per run")->check(inRange(1, 1099511627776.0));
-  cmd->add_option("--jobs", o->jobs, "worker threads (default: all cores)")->check(inRange(1, 1024));
+  cmd->add_option("--trials", o->trials, "override the number of trials")->transform(wholeInRange(1, 10000));
+  cmd->add_option("--steps", o->steps, "override the env-step budget per run")->transform(wholeInRange(1, learn::kMaxBudgetSteps));
+  cmd->add_option("--jobs", o->jobs, "worker threads (default: all cores)")->transform(wholeInRange(1, 1024));
   cmd->add_option("--methods", o->methods, "run only these methods of the preset");
   cmd->add_option("--urdf", o->urdf,
                   "another robot (sizes come from the URDF); its reference gait is --gait, else "
@@ -74,7 +74,7 @@ void addExperimentCommand(CLI::App& app) {
   cmd->add_option("--threshold", o->threshold,
                   "override the threshold (default: derived from the random policy and the class "
                   "ceiling, else the gait)")
-      ->check(inRange(-1e12, 1e12));
+      ->transform(realInRange(-1e12, 1e12));
   addForceFlag(*cmd, o->force);
   cmd->add_flag("--resume", o->resume,
                 "continue the experiment in --out (the same preset and flags, or --config "

@@ -38,18 +38,18 @@ void addGaitCommand(CLI::App& app) {
       ->transform(dataFile());
   cmd->add_option("--steps", o->steps, "environment steps (decisions)")
       ->capture_default_str()
-      ->check(inRange(1, 1000000));
+      ->transform(wholeInRange(1, 1000000));
   cmd->add_flag("--mirrored", o->mirrored, "play the keyframes in reverse order");
   cmd->add_option("--noise", o->noise,
                   "also run it with truncated-normal noise of this sd on every target (the "
                   "policy's sigma floor is 0.1): mean over --episodes runs")
       ->capture_default_str()
-      ->check(inRange(0.0, 1.0));
+      ->transform(realInRange(0.0, 1.0));
   cmd->add_option("--episodes", o->episodes, "runs with --noise")
       ->capture_default_str()
-      ->check(inRange(1, 1000000));
+      ->transform(wholeInRange(1, 1000000));
   cmd->add_option("--seed", o->seed, "seed of the noise")
-      ->check(unsignedInteger())->capture_default_str();
+      ->transform(unsignedInteger())->capture_default_str();
   cmd->add_flag("--trace", o->trace,
                 "one line per step of the exact run: action, why it ended, observation, reward");
   cmd->callback([o] {

@@ -433,28 +433,28 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_option("--gif", o->gif,
                   "also write the frames as a looping animated GIF FILE (at --fps <= 50)");
   cmd->add_option("--frames", o->frames, "frames to write (one at rest)")
-      ->check(inRange(1, 100000))
+      ->transform(wholeInRange(1, 100000))
       ->capture_default_str();
   cmd->add_option("--fps", o->fps, "frames per second of simulated time")
-      ->check(inRange(0.1, 1000.0))
+      ->transform(realInRange(0.1, 1000.0))
       ->capture_default_str();
   cmd->add_option("--width", o->width, "image width [px]")
-      ->check(inRange(16, 8192))
+      ->transform(wholeInRange(16, 8192))
       ->capture_default_str();
   cmd->add_option("--height", o->height, "image height [px]")
-      ->check(inRange(16, 8192))
+      ->transform(wholeInRange(16, 8192))
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the env reset and of --stochastic actions")
-      ->check(unsignedInteger())
+      ->transform(unsignedInteger())
       ->capture_default_str();
   cmd->add_flag("--stochastic", o->stochastic, "sample actions from the policy (default: mean)");
   cmd->add_flag("--fixed-camera", o->fixed_camera,
                 "camera fixed at the start (default: follows the body from the side)");
   cmd->add_option("--filmstrip-frames", o->filmstrip_frames, "frames in the filmstrip")
-      ->check(inRange(1, 64))
+      ->transform(wholeInRange(1, 64))
       ->capture_default_str();
   cmd->add_option("--samples", o->samples, "multisample anti-aliasing samples (1 = off)")
-      ->check(inRange(1, 16))
+      ->transform(wholeInRange(1, 16))
       ->capture_default_str();
   cmd->add_flag("--no-labels", o->no_labels, "no time label on the frames");
   addForceFlag(*cmd, o->force);

@@ -212,34 +212,34 @@ void addSearchCommand(CLI::App& app) {
       ->check(CLI::IsMember({"policy", "gait"}));
   cmd->add_option("--steps", o->steps, "budget of env steps")
       ->capture_default_str()
-      ->check(inRange(1, 1e9));
+      ->transform(wholeInRange(1, 1e9));
   cmd->add_option("--seed", o->seed, "random seed")
-      ->check(unsignedInteger())->capture_default_str();
+      ->transform(unsignedInteger())->capture_default_str();
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_option("--keyframes", o->keyframes, "gait: keyframes per cycle")
       ->capture_default_str()
-      ->check(inRange(1, 32));
+      ->transform(wholeInRange(1, 32));
   cmd->add_option("--population", o->population, "candidates per round")
       ->capture_default_str()
-      ->check(inRange(2, 100000));
-  cmd->add_option("--elite", o->elite, "elite fraction")->capture_default_str()->check(inRange(0.01, 1.0));
+      ->transform(wholeInRange(2, 100000));
+  cmd->add_option("--elite", o->elite, "elite fraction")->capture_default_str()->transform(realInRange(0.01, 1.0));
   cmd->add_option("--init-stddev", o->init_stddev,
                   "initial search spread (0: policy 5.0, gait 0.3)")
       ->capture_default_str()
-      ->check(inRange(0.0, 100.0));
+      ->transform(realInRange(0.0, 100.0));
   cmd->add_option("--episodes", o->episodes,
                   "episodes per candidate (0: 5, or 1 for a gait without noise)")
       ->capture_default_str()
-      ->check(inRange(0, 100000));
+      ->transform(wholeInRange(0, 100000));
   cmd->add_option("--episode-steps", o->episode_steps, "decisions per episode")
       ->capture_default_str()
-      ->check(inRange(1, 100000));
+      ->transform(wholeInRange(1, 100000));
   cmd->add_option("--noise", o->noise, "gait: sd of truncated-normal noise on its targets")
       ->capture_default_str()
-      ->check(inRange(0.0, 1.0));
+      ->transform(realInRange(0.0, 1.0));
   cmd->add_option("--final-episodes", o->final_episodes, "episodes re-valuing the finalists")
       ->capture_default_str()
-      ->check(inRange(1, 1000000));
+      ->transform(wholeInRange(1, 1000000));
   addForceFlag(*cmd, o->force);
   cmd->add_flag("--quiet", o->quiet, "no progress lines");
   cmd->callback([o, cmd] { runSearch(*o, *cmd); });

@@ -405,7 +405,7 @@ void addSettingFlags(CLI::App& cmd, TrainOptions& o) {
       if (!spec.choices.empty()) opt->check(CLI::IsMember(spec.choices));
     } else {
       opt->type_name(std::holds_alternative<int>(x.setting.value) ? "INT" : "FLOAT");
-      opt->check(inRange(spec.min, spec.max));
+      opt->transform(fieldInRange(spec, std::holds_alternative<int>(x.setting.value)));
     }
     f.option = opt;
   }
@@ -427,9 +427,9 @@ void addTrainCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--steps", o->steps, "budget of charged env steps")
       ->required()
-      ->check(inRange(1, 1099511627776.0));
+      ->transform(wholeInRange(1, learn::kMaxBudgetSteps));
   cmd->add_option("--seed", o->seed, "random seed (any 64-bit value; 0 is ordinary)")
-      ->check(unsignedInteger())
+      ->transform(unsignedInteger())
       ->capture_default_str();
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_flag("--resume", o->resume,
@@ -438,18 +438,18 @@ void addTrainCommand(CLI::App& app) {
       ->configurable(false);  // an action, not a setting: options.toml repeats the whole run
   addForceFlag(*cmd, o->force);
   cmd->add_option("--eval-every", o->eval_every, "env steps between evaluation records")
-      ->check(inRange(1, 1099511627776.0))
+      ->transform(wholeInRange(1, learn::kMaxBudgetSteps))
       ->capture_default_str();
   cmd->add_option("--eval-episodes", o->eval_episodes, "E: evaluation episodes per record")
-      ->check(inRange(1, 100000))
+      ->transform(wholeInRange(1, learn::kMaxEvalEpisodes))
       ->capture_default_str();
   cmd->add_option("--eval-steps", o->eval_steps, "steps per evaluation episode")
-      ->check(inRange(1, 1000000))
+      ->transform(wholeInRange(1, learn::kMaxEpisodeSteps))
       ->capture_default_str();
   cmd->add_option("--threads", o->threads,
                   "worker threads for the episodes of a generation and of an evaluation (the "
                   "results are the same for every value)")
-      ->check(inRange(1, 1024))
+      ->transform(wholeInRange(1, 1024))
       ->capture_default_str();
   addSettingFlags(*cmd, *o);
   cmd->add_flag("--quiet", o->quiet, "no progress lines");

@@ -18,6 +18,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "crawler/core/fields.hpp"
+
 #include "crawler/env/crawler_env.hpp"
 #include "policy_file.hpp"
 
@@ -29,13 +31,16 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The one check of every numeric option, flags and options files alike (CLI11 runs validators
-// on the text before converting it): a finite number in [lo, hi]. NaN and infinities are
-// refused (they pass CLI::Range: every comparison with NaN is false), and so is a negative value
-// for an unsigned option, which CLI11 would otherwise wrap around (-1 -> 2^64 - 1).
-CLI::Validator inRange(double lo, double hi);
-// A whole number in [0, 2^64 - 1], given as digits (seeds).
-CLI::Validator unsignedInteger();
+// The one rule of every numeric option, flags and options files alike (core/number_text.hpp:
+// decimal only, integers without fraction or exponent, spaces around accepted, range-checked).
+// Each is a CLI11 transform: it rewrites the text in canonical decimal before CLI11 converts it,
+// so CLI11's own reading (which takes "02000" as octal and "0x10" as hex) never sees the text
+// as written. Use the one that matches the option's variable.
+CLI::Validator wholeInRange(std::int64_t lo, std::int64_t hi);  // integer variables
+CLI::Validator realInRange(double lo, double hi);               // floating-point variables
+CLI::Validator unsignedInteger();  // a whole number in [0, 2^64 - 1] (seeds)
+// A numeric field's flag (core/fields.hpp): an int field's rule or a double field's, its range.
+CLI::Validator fieldInRange(const core::FieldSpec& spec, bool integer);
 
 // The folder of the shipped robots/ and assets/: PREFIX/share/crawler beside an installed
 // program, else the source tree the program was built from.

@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "crawler/core/input_file.hpp"
+#include "crawler/core/number_text.hpp"
 #include "crawler/core/output_file.hpp"
 #include "policy_file.hpp"
 #include "crawler/robot/robot_model.hpp"
@@ -24,33 +25,69 @@
 
 namespace crawler::app {
 
-CLI::Validator inRange(double lo, double hi) {
+namespace {
+
+// core/number_text's message names the key; CLI11 puts the option's name in front of ours.
+constexpr const char* kValue = "value";
+
+// the shortest text that reads back exactly (what options.toml records)
+std::string canonical(double v) {
+  return core::fieldText(v);
+}
+
+}  // namespace
+
+CLI::Validator wholeInRange(std::int64_t lo, std::int64_t hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        try {
+          text = std::to_string(core::wholeFromText(kValue, text, lo, hi));
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+        return {};
+      },
+      "INT in [" + std::to_string(lo) + " - " + std::to_string(hi) + "]");
+}
+
+CLI::Validator realInRange(double lo, double hi) {
   char desc[96];
   std::snprintf(desc, sizeof desc, "NUMBER in [%.15g - %.15g]", lo, hi);
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || end == text.c_str() || *end != '\0') return "'" + text + "' is not a number";
-        if (!std::isfinite(v)) return "'" + text + "' is not a finite number";
-        if (v < lo || v > hi) {
-          char buf[128];
-          std::snprintf(buf, sizeof buf, "%s is not in [%.15g, %.15g]", text.c_str(), lo, hi);
-          return buf;
+        try {
+          text = canonical(core::realFromText(kValue, text, lo, hi));
+        } catch (const std::invalid_argument& e) {
+          return e.what();
         }
         return {};
       },
       desc);
 }
 
+CLI::Validator fieldInRange(const core::FieldSpec& spec, bool integer) {
+  return CLI::Validator(
+      [spec, integer](std::string& text) -> std::string {
+        try {
+          const core::FieldValue v = core::fieldNumber(spec, integer, core::numberFromText(kValue, text));
+          text = integer ? std::to_string(std::get<int>(v)) : canonical(std::get<double>(v));
+        } catch (const std::invalid_argument& e) {
+          const std::string m = e.what();  // "NAME must ...": CLI11 names the flag
+          return m.rfind(spec.name, 0) == 0 ? kValue + m.substr(std::string(spec.name).size()) : m;
+        }
+        return {};
+      },
+      (integer ? "INT in " : "NUMBER in ") + core::rangeText(spec.min, spec.max));
+}
+
 CLI::Validator unsignedInteger() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
-          return "'" + text + "' is not a whole number >= 0";
-        errno = 0;
-        (void)std::strtoull(text.c_str(), nullptr, 10);
-        if (errno == ERANGE) return text + " does not fit in 64 bits";
+        try {
+          text = std::to_string(core::unsignedFromText(kValue, text));
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
         return {};
       },
       "UINT");

@@ -38,7 +38,7 @@ void addEnvFlags(CLI::App& cmd, EnvFlags& flags) {
       if (!field.spec.choices.empty()) opt->check(CLI::IsMember(field.spec.choices));
     } else {
       opt->type_name(std::holds_alternative<int>(field.value) ? "INT" : "FLOAT");
-      opt->check(inRange(field.spec.min, field.spec.max));
+      opt->transform(fieldInRange(field.spec, std::holds_alternative<int>(field.value)));
     }
     f.option = opt;
   }

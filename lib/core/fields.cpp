@@ -1,10 +1,13 @@
 #include "crawler/core/fields.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
+
+#include "crawler/core/number_text.hpp"
 
 namespace crawler::core {
 
@@ -146,20 +149,18 @@ void assignFieldText(FieldList& s, const std::string& name, const std::string& t
   for (const Field& x : listFields(s)) {
     if (name != x.spec.name) continue;
     if (std::holds_alternative<std::string>(x.value)) return assignField(s, name, text);
-    errno = 0;
-    char* end = nullptr;
-    if (std::holds_alternative<int>(x.value)) {
-      const long long v = std::strtoll(text.c_str(), &end, 10);
-      if (text.empty() || *end != '\0' || errno == ERANGE || v < -2147483647LL || v > 2147483647LL)
-        throw std::invalid_argument(name + " must be an integer, not '" + text + "'");
-      return assignField(s, name, static_cast<int>(v));
-    }
-    const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0')
-      throw std::invalid_argument(name + " must be a number, not '" + text + "'");
-    return assignField(s, name, v);
+    return assignField(s, name, fieldNumber(x.spec, std::holds_alternative<int>(x.value),
+                                            numberFromText(name, text)));
   }
   assignField(s, name, text);  // not a setting: the error names them
+}
+
+FieldValue fieldNumber(const FieldSpec& spec, bool integer, const SourceNumber& n) {
+  if (!integer) return realNumber(spec.name, n, spec.min, spec.max);
+  constexpr double kIntMax = std::numeric_limits<int>::max();
+  const auto lo = static_cast<std::int64_t>(std::ceil(std::max(spec.min, -kIntMax)));
+  const auto hi = static_cast<std::int64_t>(std::floor(std::min(spec.max, kIntMax)));
+  return static_cast<int>(wholeNumber(spec.name, n, lo, hi));
 }
 
 void validateFields(const FieldList& s) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "crawler/core/binary_io.hpp"
+#include "crawler/core/number_text.hpp"
 
 namespace crawler::core {
 
@@ -59,8 +60,11 @@ std::vector<Field> listFields(const FieldList& s);
 // Sets one field by name. Throws std::invalid_argument when `name` is not one of them, the
 // value has the wrong type (an int is accepted for a double), is out of range or not a choice.
 void assignField(FieldList& s, const std::string& name, const FieldValue& value);
-// The same from text (a command-line value): integers and numbers parsed strictly.
+// The same from text (a command-line value), read by core/number_text's one rule.
 void assignFieldText(FieldList& s, const std::string& name, const std::string& text);
+// A number from any source as the value of a numeric field: an int field takes integers only
+// (core::wholeNumber), a double field any number; both range-checked by `spec`.
+FieldValue fieldNumber(const FieldSpec& spec, bool integer, const SourceNumber& n);
 // Range and choice checks of every field, then validateMore().
 void validateFields(const FieldList& s);
 

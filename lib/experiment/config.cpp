@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -36,6 +37,70 @@ void get(const std::string& where, const json& j, const char* key, T& out) {
     fail(where, std::string("key '") + key + "' has the wrong type");
   }
 }
+
+// The config file's text, for the line of a key in messages ("PATH:LINE: eval: every must be
+// ..."): the line of the first `"key"` after the line of its parent's `"parent"` (a key in JSON
+// text is a quoted string followed by ':'), 0 when not found.
+struct Source {
+  std::string path, text;
+  int line(const std::string& parent, const std::string& key) const {
+    std::size_t at = 0;
+    if (!parent.empty()) at = find(parent, 0);
+    if (at == std::string::npos) return 0;
+    at = find(key, at);
+    if (at == std::string::npos) return 0;
+    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+  }
+  std::size_t find(const std::string& key, std::size_t from) const {
+    const std::string quoted = "\"" + key + "\"";
+    for (std::size_t p = text.find(quoted, from); p != std::string::npos;
+         p = text.find(quoted, p + 1)) {
+      const std::size_t colon = text.find_first_not_of(" \t\r\n", p + quoted.size());
+      if (colon != std::string::npos && text[colon] == ':') return p;
+    }
+    return std::string::npos;
+  }
+  [[noreturn]] void fail(const std::string& parent, const std::string& key,
+                         const std::string& problem) const {
+    const int l = line(parent, key);
+    throw std::invalid_argument(path + (l ? ":" + std::to_string(l) : std::string()) + ": " +
+                                (parent.empty() ? "" : parent + ": ") + problem);
+  }
+};
+
+// Numbers by the one rule of every source (core/number_text.hpp), with the flags' ranges.
+template <typename T>
+void getWhole(const Source& src, const json& j, const std::string& parent, const char* key,
+              std::int64_t lo, std::int64_t hi, T& out) {
+  if (!j.contains(key) || j[key].is_null()) return;
+  try {
+    out = static_cast<T>(core::wholeNumber(key, io::jsonNumber(key, j[key]), lo, hi));
+  } catch (const std::invalid_argument& e) {
+    src.fail(parent, key, e.what());
+  }
+}
+
+void getSeed(const Source& src, const json& j, const char* key, std::uint64_t& out) {
+  if (!j.contains(key) || j[key].is_null()) return;
+  try {
+    out = core::unsignedNumber(key, io::jsonNumber(key, j[key]));
+  } catch (const std::invalid_argument& e) {
+    src.fail("", key, e.what());
+  }
+}
+
+void getReal(const Source& src, const json& j, const char* key, double lo, double hi,
+             double& out) {
+  if (!j.contains(key) || j[key].is_null()) return;
+  try {
+    out = core::realNumber(key, io::jsonNumber(key, j[key]), lo, hi);
+  } catch (const std::invalid_argument& e) {
+    src.fail("", key, e.what());
+  }
+}
+
+constexpr std::int64_t kMaxTrials = 10000;     // as --trials
+constexpr std::int64_t kMaxEpisodes = 10000000;  // random_policies, figure6.episodes
 
 constexpr std::uintmax_t kMaxInputBytes = 16u << 20;  // experiment configs and policy files
 
@@ -131,31 +196,32 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
   resolve(c.urdf);
   resolve(c.gait);
   resolve(c.ceiling);
-  get(path, j, "trials", c.trials);
-  get(path, j, "steps", c.steps);
-  get(path, j, "seed", c.seed);
-  get(path, j, "random_policies", c.random_policies);
-  get(path, j, "threshold_fraction", c.threshold_fraction);
+  const Source src{path, in};
+  getWhole(src, j, "", "trials", 1, kMaxTrials, c.trials);
+  getWhole(src, j, "", "steps", 1, learn::kMaxBudgetSteps, c.steps);
+  getSeed(src, j, "seed", c.seed);
+  getWhole(src, j, "", "random_policies", 1, kMaxEpisodes, c.random_policies);
+  getReal(src, j, "threshold_fraction", 1e-9, 1.0, c.threshold_fraction);
   if (j.contains("threshold") && !j["threshold"].is_null()) {
     double t = 0;
-    get(path, j, "threshold", t);
+    getReal(src, j, "threshold", -1e12, 1e12, t);  // as --threshold
     c.threshold = t;
   }
   if (j.contains("eval")) {
     const std::string where = path + ": eval";
     onlyKeys(where, j["eval"], {"every", "episodes", "episode_steps"});
-    get(where, j["eval"], "every", c.eval.every);
-    get(where, j["eval"], "episodes", c.eval.episodes);
-    get(where, j["eval"], "episode_steps", c.eval.episode_steps);
+    getWhole(src, j["eval"], "eval", "every", 1, learn::kMaxBudgetSteps, c.eval.every);
+    getWhole(src, j["eval"], "eval", "episodes", 1, learn::kMaxEvalEpisodes, c.eval.episodes);
+    getWhole(src, j["eval"], "eval", "episode_steps", 1, learn::kMaxEpisodeSteps, c.eval.episode_steps);
   }
   if (j.contains("figure6")) {
     const std::string where = path + ": figure6";
     onlyKeys(where, j["figure6"], {"enabled", "steps", "episodes", "methods", "trials"});
     get(where, j["figure6"], "enabled", c.figure6.enabled);
-    get(where, j["figure6"], "steps", c.figure6.steps);
-    get(where, j["figure6"], "episodes", c.figure6.episodes);
+    getWhole(src, j["figure6"], "figure6", "steps", 1, learn::kMaxBudgetSteps, c.figure6.steps);
+    getWhole(src, j["figure6"], "figure6", "episodes", 1, kMaxEpisodes, c.figure6.episodes);
     if (j["figure6"].contains("methods")) get(where, j["figure6"], "methods", c.figure6.methods);
-    if (j["figure6"].contains("trials")) get(where, j["figure6"], "trials", c.figure6.trials);
+    getWhole(src, j["figure6"], "figure6", "trials", 1, kMaxTrials, c.figure6.trials);
   }
   if (j.contains("env")) {
     try {

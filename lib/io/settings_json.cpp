@@ -6,6 +6,13 @@ namespace crawler::io {
 
 using json = nlohmann::ordered_json;
 
+core::SourceNumber jsonNumber(const std::string& key, const json& v) {
+  if (v.is_number_unsigned()) return core::SourceNumber::unsignedInteger(v.get<std::uint64_t>());
+  if (v.is_number_integer()) return core::SourceNumber::integer(v.get<std::int64_t>());
+  if (v.is_number_float()) return core::SourceNumber::realNumber(v.get<double>());
+  throw std::invalid_argument(key + " must be a number, not " + v.dump());
+}
+
 json fieldsToJson(const core::FieldList& s) {
   json j = json::object();
   for (const core::Field& x : core::listFields(s))
@@ -19,18 +26,22 @@ void fieldsFromJson(const std::string& where, const json& j, core::FieldList& s,
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (skip.count(it.key())) continue;
     const json& v = it.value();
-    core::FieldValue value;
-    if (v.is_number_integer() && v.get<long long>() >= -2147483647LL &&
-        v.get<long long>() <= 2147483647LL)
-      value = v.get<int>();
-    else if (v.is_number())
-      value = v.get<double>();
-    else if (v.is_string())
-      value = v.get<std::string>();
-    else
-      throw std::invalid_argument(where + ": key '" + it.key() + "' has the wrong type");
     try {
-      core::assignField(s, it.key(), value);
+      const core::Field* field = nullptr;
+      const std::vector<core::Field> fields = core::listFields(s);
+      for (const core::Field& x : fields)
+        if (x.spec.name == it.key()) field = &x;
+      if (!field) {
+        core::assignField(s, it.key(), 0);  // throws, naming the fields
+      } else if (std::holds_alternative<std::string>(field->value)) {
+        if (!v.is_string())
+          throw std::invalid_argument(it.key() + " must be text, not " + v.dump());
+        core::assignField(s, it.key(), v.get<std::string>());
+      } else {
+        core::assignField(s, it.key(),
+                          core::fieldNumber(field->spec, std::holds_alternative<int>(field->value),
+                                            jsonNumber(it.key(), v)));
+      }
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(where + ": " + e.what());
     }

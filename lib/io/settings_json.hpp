@@ -8,9 +8,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "crawler/core/number_text.hpp"
 #include "crawler/learn/learner.hpp"
 
 namespace crawler::io {
+
+// A JSON number as core/number_text's rule sees it: an integer literal (7, -3) is an Integer, a
+// literal with a fraction or exponent (7.0, 1e3) a Real; anything else is refused, naming `key`.
+core::SourceNumber jsonNumber(const std::string& key, const nlohmann::ordered_json& v);
 
 // Any field list (core/fields.hpp) as {"name": value, ...} in field order, and back: every key of
 // `j` except those in `skip` is set as a field; throws std::invalid_argument "WHERE: ..." for a

@@ -82,9 +82,13 @@ const MethodInfo& LearnerConfig::info() const {
 }
 
 void LearnerConfig::validate() const {
-  if (eval.every < 1) bad("eval.every", "must be >= 1");
-  if (eval.episodes < 1) bad("eval.episodes", "must be >= 1");
-  if (eval.episode_steps < 1) bad("eval.episode_steps", "must be >= 1");
+  // the same ranges as the flags (--eval-every, --eval-episodes, --eval-steps)
+  if (eval.every < 1 || eval.every > std::uint64_t(kMaxBudgetSteps))
+    bad("eval.every", "must be in [1, " + std::to_string(kMaxBudgetSteps) + "]");
+  if (eval.episodes < 1 || eval.episodes > kMaxEvalEpisodes)
+    bad("eval.episodes", "must be in [1, " + std::to_string(kMaxEvalEpisodes) + "]");
+  if (eval.episode_steps < 1 || eval.episode_steps > kMaxEpisodeSteps)
+    bad("eval.episode_steps", "must be in [1, " + std::to_string(kMaxEpisodeSteps) + "]");
   try {
     core::validateFields(*settings_);
   } catch (const std::invalid_argument& e) {

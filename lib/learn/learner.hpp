@@ -54,6 +54,13 @@
 
 namespace crawler::learn {
 
+// Limits every source applies to a run's numbers (flags, options files, experiment configs,
+// Python keywords): the env-step budget and eval.every, evaluation episodes per record and steps
+// per evaluation episode.
+inline constexpr std::int64_t kMaxBudgetSteps = std::int64_t(1) << 40;
+inline constexpr int kMaxEvalEpisodes = 100000;
+inline constexpr int kMaxEpisodeSteps = 1000000;
+
 struct EvalConfig {
   std::uint64_t every = 1000;  // charged env steps between evaluations (>= 1)
   int episodes = 10;           // evaluation episodes per record (>= 1)

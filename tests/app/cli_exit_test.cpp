@@ -229,24 +229,35 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         UsageCase{"steps_not_a_number",
                   {"train", "--steps", "abc", "--urdf", kUrdf, "--out", "unused"},
-                  "--steps: 'abc' is not a number"},
+                  "--steps: value must be a decimal number, not 'abc'"},
         // one numeric check for every option: no wrap-around, no NaN, no infinity
         UsageCase{"negative_budget_does_not_wrap",
                   {"train", "--steps", "-1", "--toy", "--out", "unused"},
-                  "--steps: -1 is not in [1, 1099511627776]"},
+                  "--steps: value must be in [1, 1099511627776], not '-1'"},
         UsageCase{"negative_seed_does_not_wrap",
                   {"train", "--steps", "10", "--toy", "--seed", "-3", "--out", "unused"},
-                  "--seed: '-3' is not a whole number >= 0"},
+                  "--seed: value must be in [0, 18446744073709551615], not '-3'"},
         UsageCase{"render_fps_nan", {"render", "--urdf", kUrdf, "--out", "unused", "--fps", "nan"},
-                  "--fps: 'nan' is not a finite number"},
+                  "--fps: value must be a decimal number, not 'nan'"},
         UsageCase{"sga_rate_nan",
                   {"train", "--steps", "10", "--toy", "--sga-rate", "nan", "--out", "unused"},
-                  "--sga-rate: 'nan' is not a finite number"},
+                  "--sga-rate: value must be a decimal number, not 'nan'"},
         UsageCase{"threshold_inf",
                   {"experiment", "--preset", "quick", "--threshold", "inf", "--out", "unused"},
-                  "--threshold: 'inf' is not a finite number"},
+                  "--threshold: value must be a decimal number, not 'inf'"},
         UsageCase{"search_budget_out_of_range", {"search", "--steps", "1e20", "--out", "unused"},
-                  "--steps: 1e20 is not in [1, 1000000000]"},
+                  "--steps: value must be a whole number in [1, 1000000000] written without a fraction or "
+                  "exponent, not '1e20'"},
+        // issue 23: decimal only, exponents for reals only
+        UsageCase{"hex_refused", {"render", "--urdf", kUrdf, "--out", "unused", "--fps", "0x10"},
+                  "--fps: value must be a decimal number, not '0x10'"},
+        UsageCase{"exponent_for_an_integer",
+                  {"train", "--steps", "1e3", "--toy", "--out", "unused"},
+                  "--steps: value must be a whole number in [1, 1099511627776] written without a "
+                  "fraction or exponent, not '1e3'"},
+        UsageCase{"setting_exponent_for_an_integer",
+                  {"train", "--steps", "600", "--toy", "--population", "3e1", "--out", "unused"},
+                  "--population: value must be a whole number in"},
         UsageCase{"unknown_subcommand", {"frobnicate"}, "unknown subcommand 'frobnicate'"},
         UsageCase{"unknown_flag", {"train", "--bogus"}, "'--bogus'"},
         UsageCase{"unknown_flag_with_required_given",
@@ -600,6 +611,27 @@ TEST(OptionsFile, TrainWritesEveryOptionAndTheFileRepeatsTheRun) {
   EXPECT_EQ(json::parse(slurp(c / "policy.json"))["seed"], 8u);
 }
 
+// Issue 23: numbers are read as written, from flags and from options files alike: "0600" is 600
+// (CLI11 alone reads 384, octal), spaces around a value are accepted on both sides.
+TEST(Numbers, LeadingZerosAreDecimalAndSpacesAroundAreAcceptedOnBothSides) {
+  const fs::path a = kWork / "numbers_flags", b = kWork / "numbers_file";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  expectOk(crawler({"train", "--toy", "--steps", "0600", "--eval-every", " 300", "--seed", "07 ",
+                    "--population", "010", "--out", a.string(), "--quiet"}),
+           "train with leading zeros and spaces");
+  const std::vector<std::string> s = settings(slurp(a / "options.toml"));
+  for (const char* expected : {"steps = 600", "eval-every = 300", "seed = 7", "population = 10"})
+    EXPECT_NE(std::find(s.begin(), s.end(), expected), s.end()) << expected;
+  EXPECT_EQ(json::parse(slurp(a / "policy.json"))["seed"], 7u);
+  const fs::path f = kWork / "numbers.toml";
+  writeFile(f, "[train]\ntoy = true\nsteps = 0600\neval-every = 0300\nseed = 07\npopulation = 010\n"
+               "quiet = true\n");
+  expectOk(crawler({"--options", f.string(), "train", "--out", b.string()}),
+           "train from an options file with leading zeros");
+  EXPECT_EQ(slurp(a / "curve.csv"), slurp(b / "curve.csv"));
+}
+
 TEST(OptionsFile, EvalRoundTrip) {
   const std::string p = (trainedRun() / "policy.json").string();
   const fs::path e1 = kWork / "eval_rt1", e2 = kWork / "eval_rt2";
@@ -733,10 +765,11 @@ INSTANTIATE_TEST_SUITE_P(
                        "unknown option 'stepz' in section [train]"},
         BadOptionsFile{"unknown_section", "[trian]\nsteps = 10\n", "unknown section [trian]"},
         BadOptionsFile{"outside_section", "steps = 10\n", "'steps' is outside a [SUBCOMMAND]"},
-        BadOptionsFile{"bad_number", "[train]\nsteps = abc\n", "--steps: 'abc' is not a number"},
-        BadOptionsFile{"negative_budget", "[train]\nsteps = -1\n", "--steps: -1 is not in"},
+        BadOptionsFile{"bad_number", "[train]\nsteps = abc\n", "--steps: value must be a decimal number, not 'abc'"},
+        BadOptionsFile{"negative_budget", "[train]\nsteps = -1\n", "--steps: value must be in"},
+        BadOptionsFile{"hex", "[train]\nsteps = 0x258\n", "--steps: value must be a decimal number"},
         BadOptionsFile{"nan_value", "[train]\nsteps = 10\ninit-stddev = nan\n",
-                       "--init-stddev: 'nan' is not a finite number"},
+                       "--init-stddev: value must be a decimal number, not 'nan'"},
         BadOptionsFile{"out_of_range", "[train]\nsteps = 10\npopulation = 1\n", "--population"},
         BadOptionsFile{"bad_choice", "[train]\nsteps = 10\nmethod = \"cem\"\n", "--method"},
         BadOptionsFile{"not_settable", "[train]\nsteps = 10\nhelp = true\n", "help"}),

@@ -222,6 +222,18 @@ void expectError(const std::string& text, const std::string& needle) {
   }
 }
 
+TEST(ExperimentConfig, NumberErrorsNameTheLineOfTheirKey) {
+  const std::string path = writeTemp("bad_line.json", "{\n  \"steps\": 3000,\n  \"eval\": {\n"
+                                                      "    \"episodes\": 2,\n    \"every\": 0\n  },\n"
+                                                      "  \"methods\": {\"g\": {\"method\": \"ga-is\"}}\n}\n");
+  try {
+    loadExperimentConfig(path);
+    ADD_FAILURE() << "eval.every = 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), path + ":5: eval: every must be in [1, 1099511627776], not '0'");
+  }
+}
+
 TEST(ExperimentConfig, ErrorsNameTheFileAndTheKey) {
   const std::string ok_methods = R"("methods": {"g": {"method": "ga-is"}})";
   expectError("{ not json", "");
@@ -235,7 +247,17 @@ TEST(ExperimentConfig, ErrorsNameTheFileAndTheKey) {
   expectError(R"({"figure6": {"methods": ["n"]}, "methods": {"n": {"method": "naive-ga"}}})",
               "not a ga-is method");
   expectError(R"({"figure6": {"methods": "g"}, )" + ok_methods + "}", "methods");
-  expectError(R"({"figure6": {"trials": 0}, )" + ok_methods + "}", "figure6.trials");
+  expectError(R"({"figure6": {"trials": 0}, )" + ok_methods + "}", "figure6: trials");
+  // issue 23: one numeric rule for config files and flags (core/number_text.hpp)
+  expectError(R"({"steps": -5, )" + ok_methods + "}", "steps must be in [1, 1099511627776], not '-5'");
+  expectError(R"({"steps": 1e20, )" + ok_methods + "}", "steps must be a whole number");
+  expectError(R"({"seed": -1, )" + ok_methods + "}", "seed must be in [0, 18446744073709551615]");
+  expectError(R"({"trials": 1.5, )" + ok_methods + "}", "trials must be a whole number");
+  expectError(R"({"eval": {"every": -1}, )" + ok_methods + "}", "eval: every must be in [1, ");
+  expectError(R"({"figure6": {"steps": -1}, )" + ok_methods + "}", "figure6: steps must be in");
+  expectError(R"({"env": {"physics_hz": "fast"}, )" + ok_methods + "}", "physics_hz must be a number");
+  expectError(R"({"methods": {"g": {"method": "ga-is", "population": 3.0}}})",
+              "population must be a whole number");
   expectError(R"({"methods": {"g": {"method": "ga-is", "archive": -1}}})", "archive");
 }
 
