@@ -131,8 +131,8 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
     writeOptionsFile(dir, cmd);
     if (!o.quiet) std::printf("wrote %s\n", (dir / "eval.json").string().c_str());
   }
-  if (mostFaulted(std::uint64_t(faulted), std::uint64_t(o.episodes)))
-    throw InputError(faultMessage(urdf, std::uint64_t(faulted), std::uint64_t(o.episodes),
+  if (learn::mostFaulted(std::uint64_t(faulted), std::uint64_t(o.episodes)))
+    throw InputError(learn::faultMessage(urdf, std::uint64_t(faulted), std::uint64_t(o.episodes),
                                   "episodes", environment->lastFault()));
 }
 

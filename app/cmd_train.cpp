@@ -343,15 +343,14 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   int sig = 0;
   const bool finished = learner->run(pool, o.steps, sink, [&] {
     progress.update(*learner);
-    faulted =
-        learner->episodes() >= 10 && mostFaulted(learner->faultedEpisodes(), learner->episodes());
+    faulted = learn::learnerMostFaulted(*learner);
     sig = interruptSignal();
     return !faulted && sig == 0;
   });
   if (!finished && faulted) {
     saveAll();
     progress.finish();
-    throw InputError(faultMessage(urdf, learner->faultedEpisodes(), learner->episodes(),
+    throw InputError(learn::faultMessage(urdf, learner->faultedEpisodes(), learner->episodes(),
                                   "training episodes", env->lastFault()) +
                      "; the run so far is in " + o.out);
   }

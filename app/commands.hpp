@@ -21,6 +21,7 @@
 #include "crawler/core/fields.hpp"
 
 #include "crawler/env/crawler_env.hpp"
+#include "crawler/learn/fault_rule.hpp"
 #include "policy_file.hpp"
 
 namespace crawler::app {
@@ -115,13 +116,7 @@ class Interrupted : public std::runtime_error {
   int signal_;
 };
 
-// The fault policy: a run in which most episodes fault (the physics blew up: non-finite or
-// runaway state) says nothing about the policy; the command stops with exit 2 and this one-line
-// message naming the URDF, after writing what it has. `what` says which episodes ("training
-// episodes").
-bool mostFaulted(std::uint64_t faulted, std::uint64_t episodes);
-std::string faultMessage(const std::string& urdf, std::uint64_t faulted, std::uint64_t episodes,
-                         const std::string& what, const std::string& last_fault = "");
+// The fault rule: learn/fault_rule.hpp (learn::mostFaulted, learn::faultMessage).
 
 // The flag of a field or setting: "--" + its name with '-' for '_' (episode_steps ->
 // --episode-steps).

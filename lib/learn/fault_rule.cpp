@@ -1,13 +1,16 @@
-// The fault policy of train, eval and gait: see commands.hpp.
-#include <cstdint>
-#include <string>
+#include "crawler/learn/fault_rule.hpp"
 
-#include "commands.hpp"
+#include "crawler/learn/learner.hpp"
 
-namespace crawler::app {
+namespace crawler::learn {
 
 bool mostFaulted(std::uint64_t faulted, std::uint64_t episodes) {
   return episodes > 0 && 2 * faulted > episodes;
+}
+
+bool learnerMostFaulted(const Learner& learner) {
+  return learner.episodes() >= kFaultRuleMinEpisodes &&
+         mostFaulted(learner.faultedEpisodes(), learner.episodes());
 }
 
 std::string faultMessage(const std::string& urdf, std::uint64_t faulted, std::uint64_t episodes,
@@ -18,4 +21,4 @@ std::string faultMessage(const std::string& urdf, std::uint64_t faulted, std::ui
          "; a faulted episode is worth 0): check the URDF's masses, inertias, limits and efforts";
 }
 
-}  // namespace crawler::app
+}  // namespace crawler::learn
