@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -1009,6 +1010,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   }
   // the gnuplot processes at once (they write different files)
   std::vector<std::string> why6(figures.size());
+  std::vector<std::exception_ptr> lost(figures.size());  // an image not written whole
   std::vector<std::thread> plots;
   for (std::size_t k = 0; k < figures.size(); ++k)
     plots.emplace_back([&, k] {
@@ -1017,13 +1019,20 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
         why6[k] = runGnuplot(out, figureName(f.method, ".gp"),
                              figure6Script(f, result.reference.unit, figureName(f.method, "")),
                              figureName(f.method, ".png"));
-      } catch (const std::exception& e) {
-        why6[k] = e.what();
+      } catch (...) {
+        lost[k] = std::current_exception();
       }
     });
-  const std::string why =
-      runGnuplot(out, "figure5.gp", figure5Script(result, config), "figure5.png");
+  std::string why;
+  try {
+    why = runGnuplot(out, "figure5.gp", figure5Script(result, config), "figure5.png");
+  } catch (...) {
+    for (std::thread& t : plots) t.join();
+    throw;
+  }
   for (std::thread& t : plots) t.join();
+  for (const std::exception_ptr& e : lost)
+    if (e) std::rethrow_exception(e);
   if (!why.empty()) say("figure5.png not drawn: " + why + " (the CSV files are written)");
   for (std::size_t k = 0; k < figures.size(); ++k)
     if (!why6[k].empty())

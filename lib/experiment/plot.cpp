@@ -1,7 +1,10 @@
 #include "crawler/experiment/plot.hpp"
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "crawler/core/output_file.hpp"
 #include "crawler/core/output_manifest.hpp"
@@ -29,13 +32,46 @@ std::string runGnuplot(const std::string& dir, const std::string& script_name,
   } catch (const core::OutputFileError& e) {
     return e.what();
   }
-  if (std::system(cmd.c_str()) != 0) {
-    std::filesystem::remove(png.string() + ".tmp", ec);
-    return "gnuplot failed, see " + path.string() + ".log";
+  const std::string tmp = png.string() + ".tmp";
+  if (std::system(cmd.c_str()) != 0) {  // a figure lost: as any output not written
+    std::filesystem::remove(tmp, ec);
+    std::string first;
+    std::ifstream log(path.string() + ".log");
+    std::getline(log, first);
+    throw core::OutputFileError(png.string() + ": gnuplot failed" +
+                                (first.empty() ? std::string() : " (" + first + ")") + ", see " +
+                                path.string() + ".log");
   }
-  std::filesystem::rename(png.string() + ".tmp", png, ec);
-  if (ec) return "cannot rename " + png.string() + ".tmp: " + ec.message();
+  // gnuplot does not check its writes: on a full disk it exits 0 with a truncated PNG. The
+  // image is checked whole (signature, then chunks up to IEND at the very end) and written
+  // again through writeFileAtomic, whose every write is checked.
+  std::string bytes;
+  {
+    std::ifstream in(tmp, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  std::filesystem::remove(tmp, ec);
+  if (!completePng(bytes))
+    throw core::OutputFileError(png.string() + ": gnuplot wrote an incomplete PNG (" +
+                                std::to_string(bytes.size()) +
+                                " bytes; is the disk full?), see " + path.string() + ".log");
+  core::writeFileAtomic(png.string(), bytes);
   return "";
+}
+
+bool completePng(const std::string& b) {
+  static const char kSignature[] = "\x89PNG\r\n\x1a\n";
+  if (b.size() < 8 || b.compare(0, 8, kSignature, 8) != 0) return false;
+  std::size_t at = 8;
+  while (at + 12 <= b.size()) {  // length (4), type (4), data, CRC (4)
+    const auto u = [&](std::size_t i) { return static_cast<std::uint32_t>(static_cast<unsigned char>(b[i])); };
+    const std::uint32_t length = u(at) << 24 | u(at + 1) << 16 | u(at + 2) << 8 | u(at + 3);
+    const std::string type = b.substr(at + 4, 4);
+    if (length > b.size() - at - 12) return false;
+    at += 12 + length;
+    if (type == "IEND") return at == b.size();
+  }
+  return false;
 }
 
 }  // namespace crawler::experiment

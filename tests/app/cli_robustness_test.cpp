@@ -17,6 +17,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -603,6 +604,23 @@ TEST(FullDisk, AFailedWriteSaysWhyExitsOneAndLeavesNoTmpFile) {
   const Outcome fr = runCrawler(f);
   EXPECT_TRUE(fr.oneLineError(1, "write failed: File too large")) << fr.code << " " << fr.err;
   EXPECT_FALSE(anyTmp(frames)) << "left behind: " << ::testing::PrintToString(files(frames));
+}
+
+// Issue 23 finding 6: gnuplot does not check its writes; a figure it could not write whole is an
+// output lost (exit 1 naming it), not a truncated PNG and exit 0.
+TEST(FullDisk, AnExperimentWhoseFigureCannotBeWrittenExitsOneAndLeavesNoPartialPng) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "no gnuplot";
+  const fs::path out = fresh("full_experiment");
+  Invocation x;
+  x.args = {"experiment", "--preset", "quick",   "--threshold",  "1.0", "--trials", "1",
+            "--steps",    "300",      "--methods", "sga", "--out", out.string(), "--quiet"};
+  x.file_size_limit = 16384;  // the CSV and JSON files fit, figure5.png (about 35 kB) does not
+  const Outcome r = runCrawler(x);
+  EXPECT_TRUE(r.oneLineError(1, (out / "figure5.png").string() + ": gnuplot wrote an incomplete PNG"))
+      << r.code << " " << r.err;
+  EXPECT_TRUE(fs::exists(out / "curves.csv")) << "the data are written first";
+  EXPECT_FALSE(fs::exists(out / "figure5.png"));
+  EXPECT_FALSE(anyTmp(out)) << "left behind: " << ::testing::PrintToString(files(out));
 }
 
 // ---- 12. messages ----
