@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #include "crawler/core/input_file.hpp"
 #include "crawler/core/number_text.hpp"
+#include "crawler/learn/fault_rule.hpp"
 #include "crawler/core/output_file.hpp"
 #include "policy_file.hpp"
 #include "crawler/robot/robot_model.hpp"
@@ -477,6 +478,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "crawler: error: %s\n", oneLine(problem).c_str());
     return 2;
   } catch (const InputError& e) {
+    std::fprintf(stderr, "crawler: error: %s\n", oneLine(e.what()).c_str());
+    return 2;
+  } catch (const crawler::learn::PhysicsFault& e) {  // the robot, as the fault rule judged it
     std::fprintf(stderr, "crawler: error: %s\n", oneLine(e.what()).c_str());
     return 2;
   } catch (const std::invalid_argument& e) {

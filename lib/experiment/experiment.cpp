@@ -22,6 +22,7 @@
 #include "crawler/experiment/plot.hpp"
 #include "crawler/io/settings_json.hpp"
 #include "crawler/learn/checkpoint.hpp"
+#include "crawler/learn/fault_rule.hpp"
 #include "crawler/learn/curve.hpp"
 #include "crawler/learn/methods/mgg_ga.hpp"
 #include "crawler/learn/rollout.hpp"
@@ -154,6 +155,10 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   while (!captured) {
     budget += per_generation;
     learner.run(pool, budget);
+    if (learn::learnerMostFaulted(learner))  // the fault rule, as for every run
+      throw learn::PhysicsFault(learn::faultMessage(
+          c.urdf, learner.faultedEpisodes(), learner.episodes(),
+          "training episodes of the Figure-6 run of " + spec.name, e.lastFault()));
   }
   Figure6Data out;
   out.method = spec.name;
@@ -787,7 +792,16 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           run.trial = task.trial;
           run.seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(task.trial));
           auto learner = learn::makeLearner(lc, shapeOf(e), run.seed);
-          learner->run(pool, config.steps);
+          // the fault rule of `crawler train` (learn/fault_rule.hpp): a run whose episodes
+          // mostly fault says nothing; the experiment stops naming it (the runs done are kept)
+          const bool spent = learner->run(pool, config.steps, {}, [&] {
+            return !learn::learnerMostFaulted(*learner);
+          });
+          if (!spent && learn::learnerMostFaulted(*learner))
+            throw learn::PhysicsFault(learn::faultMessage(
+                config.urdf, learner->faultedEpisodes(), learner->episodes(),
+                "training episodes of " + run.method + " trial " + std::to_string(run.trial),
+                e.lastFault()));
           run.records = learner->records();
           run.wall_seconds = seconds(t0);
           if (rank == 0) writeRunFolder(out, run);  // at once: --resume reuses it

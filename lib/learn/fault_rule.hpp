@@ -6,11 +6,19 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 namespace crawler::learn {
 
 class Learner;
+
+// A run stopped by the fault rule: bad input (the robot), not a failure of the program (the
+// program exits 2, as for any input error). what() is faultMessage's one line.
+class PhysicsFault : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 // Training stops at the first check with at least this many episodes run and most faulted.
 inline constexpr std::uint64_t kFaultRuleMinEpisodes = 10;

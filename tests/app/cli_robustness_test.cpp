@@ -544,6 +544,16 @@ TEST(Faults, TrainEvalAndGaitStopWithExitTwoWhenMostEpisodesFault) {
 
   const Outcome g = runCrawler({"gait", "--urdf", urdf.string(), "--gait", kGait, "--steps", "40"});
   EXPECT_TRUE(g.oneLineError(2, "the physics blew up at step 1 of 40")) << g.err;
+
+  // issue 23 finding 7: an experiment applies the same rule (it reported "final 0.000" and exit 0)
+  const fs::path ex = fresh("faults_experiment");
+  const Outcome x = runCrawler({"experiment", "--preset", "quick", "--urdf", urdf.string(),
+                                "--trials", "1", "--steps", "3000", "--methods", "sga",
+                                "--threshold", "1", "--out", ex.string(), "--quiet"});
+  EXPECT_TRUE(x.oneLineError(2, urdf.string() + ": the physics blew up in 10 of 10 training "
+                                                "episodes of sga trial 0"))
+      << x.code << " " << x.err;
+  EXPECT_FALSE(fs::exists(ex / "summary.json")) << "no summary of a run that says nothing";
 }
 
 TEST(Faults, AnOrdinaryRunCountsNoFaults) {
