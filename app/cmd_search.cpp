@@ -77,8 +77,15 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
   }
   const int episodes = o.episodes > 0 ? o.episodes : (policy_space || o.noise > 0.0 ? 5 : 1);
   const int final_episodes = policy_space || o.noise > 0.0 ? o.final_episodes : 1;
+  cem.candidate_steps = static_cast<std::uint64_t>(episodes) * static_cast<std::uint64_t>(o.episode_steps);
+  cem.final_steps =
+      static_cast<std::uint64_t>(final_episodes) * static_cast<std::uint64_t>(o.episode_steps);
   try {
     cem.validate();
+    // --steps is a hard cap (issue 23): refused before any work when one round does not fit
+    if (o.steps < learn::cemMinimumBudget(cem))
+      throw std::invalid_argument("--steps " + std::to_string(o.steps) + " does not cover " +
+                                  learn::describeCemMinimum(cem));
     prepareOutputFolder(o.out, "search", false, false, o.force, commandInputs(cmd));
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 #include "crawler/policy/truncated_normal.hpp"
 
@@ -22,6 +23,36 @@ void CemConfig::validate() const {
   if (!(extra_stddev >= 0.0 && std::isfinite(extra_stddev))) bad("extra_stddev", "must be >= 0");
   if (lower && upper && !(*lower < *upper)) bad("lower", "must be < upper");
   if (final_candidates < 0) bad("final_candidates", "must be >= 0");
+  if (candidate_steps < 1) bad("candidate_steps", "must be >= 1");
+  if (final_steps < 1) bad("final_steps", "must be >= 1");
+}
+
+namespace {
+
+int eliteCount(const CemConfig& c) {
+  return std::max(1, static_cast<int>(std::ceil(c.elite_fraction * c.population)));
+}
+std::uint64_t finalists(const CemConfig& c) {
+  return 1 + static_cast<std::uint64_t>(std::min(c.final_candidates, eliteCount(c)));
+}
+std::uint64_t roundSteps(const CemConfig& c) {
+  return static_cast<std::uint64_t>(c.population) * c.candidate_steps;
+}
+std::uint64_t finalSteps(const CemConfig& c) {
+  return finalists(c) * c.final_steps;
+}
+
+}  // namespace
+
+std::uint64_t cemMinimumBudget(const CemConfig& c) {
+  return roundSteps(c) + finalSteps(c);
+}
+
+std::string describeCemMinimum(const CemConfig& c) {
+  return "one round (" + std::to_string(c.population) + " candidates x " +
+         std::to_string(c.candidate_steps) + " steps) and the final re-valuation (" +
+         std::to_string(finalists(c)) + " x " + std::to_string(c.final_steps) +
+         " steps) = " + std::to_string(cemMinimumBudget(c)) + " env steps";
 }
 
 CemResult crossEntropySearch(const CemConfig& c, const Eigen::VectorXd& init_mean,
@@ -39,14 +70,27 @@ CemResult crossEntropySearch(const CemConfig& c, const Eigen::VectorXd& init_mea
   };
   Eigen::VectorXd m = clip(init_mean);
   Eigen::VectorXd s = Eigen::VectorXd::Constant(d, c.init_stddev);
-  const int n_elite = std::max(1, static_cast<int>(std::ceil(c.elite_fraction * c.population)));
+  const int n_elite = eliteCount(c);
+  if (budget < cemMinimumBudget(c))
+    throw std::invalid_argument("search: a budget of " + std::to_string(budget) +
+                                " env steps does not cover " + describeCemMinimum(c));
   CemResult out;
+  // an objective charging more than it declared would break the cap
+  auto value = [&](const Eigen::VectorXd& x, bool fin) {
+    const std::uint64_t before = out.env_steps;
+    const double v = objective(x, value_rng, out.env_steps, fin);
+    if (out.env_steps - before > (fin ? c.final_steps : c.candidate_steps))
+      throw std::logic_error("search: a valuation charged " +
+                             std::to_string(out.env_steps - before) + " env steps, more than the " +
+                             std::to_string(fin ? c.final_steps : c.candidate_steps) + " declared");
+    return v;
+  };
   std::vector<Eigen::VectorXd> cand(static_cast<std::size_t>(c.population));
-  std::vector<double> value(static_cast<std::size_t>(c.population));
+  std::vector<double> values(static_cast<std::size_t>(c.population));
   std::vector<int> order(static_cast<std::size_t>(c.population));
   std::vector<Eigen::VectorXd> elite;
   int round = 0;
-  while (out.env_steps < budget) {
+  while (out.env_steps + roundSteps(c) + finalSteps(c) <= budget) {
     const double progress = static_cast<double>(out.env_steps) / static_cast<double>(budget);
     const double extra = c.extra_stddev * std::max(0.0, 1.0 - progress);
     for (int k = 0; k < c.population; ++k) {
@@ -54,12 +98,11 @@ CemResult crossEntropySearch(const CemConfig& c, const Eigen::VectorXd& init_mea
       for (Eigen::Index i = 0; i < d; ++i)
         x[i] = m[i] + std::sqrt(s[i] * s[i] + extra * extra) * core::standardNormal(sample_rng);
       cand[static_cast<std::size_t>(k)] = clip(std::move(x));
-      value[static_cast<std::size_t>(k)] =
-          objective(cand[static_cast<std::size_t>(k)], value_rng, out.env_steps, false);
+      values[static_cast<std::size_t>(k)] = value(cand[static_cast<std::size_t>(k)], false);
     }
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return value[static_cast<std::size_t>(a)] > value[static_cast<std::size_t>(b)];
+      return values[static_cast<std::size_t>(a)] > values[static_cast<std::size_t>(b)];
     });
     Eigen::VectorXd em = Eigen::VectorXd::Zero(d), ev = Eigen::VectorXd::Zero(d);
     elite.clear();
@@ -67,7 +110,7 @@ CemResult crossEntropySearch(const CemConfig& c, const Eigen::VectorXd& init_mea
     for (int r = 0; r < n_elite; ++r) {
       elite.push_back(cand[static_cast<std::size_t>(order[static_cast<std::size_t>(r)])]);
       em += elite.back();
-      elite_sum += value[static_cast<std::size_t>(order[static_cast<std::size_t>(r)])];
+      elite_sum += values[static_cast<std::size_t>(order[static_cast<std::size_t>(r)])];
     }
     em /= n_elite;
     for (const auto& e : elite) ev += (e - em).cwiseAbs2();
@@ -77,10 +120,10 @@ CemResult crossEntropySearch(const CemConfig& c, const Eigen::VectorXd& init_mea
     CemRound rec;
     rec.round = ++round;
     rec.env_steps = out.env_steps;
-    rec.best = value[static_cast<std::size_t>(order[0])];
+    rec.best = values[static_cast<std::size_t>(order[0])];
     rec.elite_mean = elite_sum / n_elite;
     rec.population_mean =
-        std::accumulate(value.begin(), value.end(), 0.0) / static_cast<double>(c.population);
+        std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(c.population);
     rec.stddev_mean = s.mean();
     out.rounds.push_back(rec);
     if (sink) sink(rec);
@@ -91,7 +134,7 @@ CemResult crossEntropySearch(const CemConfig& c, const Eigen::VectorXd& init_mea
     finalists.push_back(elite[static_cast<std::size_t>(r)]);
   out.best_value = -std::numeric_limits<double>::infinity();
   for (const auto& f : finalists) {
-    const double v = objective(f, value_rng, out.env_steps, true);
+    const double v = value(f, true);
     if (v > out.best_value) {
       out.best_value = v;
       out.best = f;

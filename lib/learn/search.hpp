@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -38,8 +39,18 @@ struct CemConfig {
   double extra_stddev = 0.5;    // added to s, decaying linearly to 0 at the budget
   std::optional<double> lower, upper;  // box bounds of every coordinate (candidates clipped)
   int final_candidates = 5;     // elite members re-valued at the end (besides the mean)
+  // The most env steps one valuation may charge: a candidate's in a round, a finalist's in the
+  // final re-valuation (episodes x decisions per episode). They make the budget a hard cap:
+  // a round starts only when it and the final re-valuation still fit (>= 1 each).
+  std::uint64_t candidate_steps = 0, final_steps = 0;
   void validate() const;        // throws std::invalid_argument naming the field
 };
+
+// The fewest env steps a search can be given: one round and the final re-valuation.
+std::uint64_t cemMinimumBudget(const CemConfig& config);
+// "one round (40 candidates x 100 steps) and the final re-valuation (6 x 600 steps) = 7600
+// env steps": what cemMinimumBudget counts, for messages.
+std::string describeCemMinimum(const CemConfig& config);
 
 struct CemRound {
   int round = 0;
@@ -64,7 +75,10 @@ using SearchObjective =
                          bool final_pass)>;
 using RoundSink = std::function<void(const CemRound&)>;
 
-// Runs rounds until `budget` env steps are spent (a round is never cut), then re-values.
+// Runs rounds while a round and the final re-valuation fit in `budget`, then re-values: the
+// env steps spent never pass `budget` (a round is never cut). Throws std::invalid_argument when
+// `budget` is below cemMinimumBudget, and std::logic_error when an objective call charges more
+// than the config's candidate_steps or final_steps.
 CemResult crossEntropySearch(const CemConfig& config, const Eigen::VectorXd& init_mean,
                              const SearchObjective& objective, std::uint64_t budget,
                              std::uint64_t seed, const RoundSink& sink = {});

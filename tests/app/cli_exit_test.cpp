@@ -258,6 +258,11 @@ INSTANTIATE_TEST_SUITE_P(
         UsageCase{"setting_exponent_for_an_integer",
                   {"train", "--steps", "600", "--toy", "--population", "3e1", "--out", "unused"},
                   "--population: value must be a whole number in"},
+        // issue 23 finding 8: search's budget is a cap; below one round it is refused at once
+        UsageCase{"search_budget_below_one_round",
+                  {"search", "--space", "policy", "--steps", "1000", "--out", "unused"},
+                  "--steps 1000 does not cover one round (40 candidates x 100 steps) and the final "
+                  "re-valuation (6 x 4000 steps) = 28000 env steps"},
         UsageCase{"unknown_subcommand", {"frobnicate"}, "unknown subcommand 'frobnicate'"},
         UsageCase{"unknown_flag", {"train", "--bogus"}, "'--bogus'"},
         UsageCase{"unknown_flag_with_required_given",
@@ -499,7 +504,8 @@ TEST(Search, GaitSearchWritesAGaitThatGaitPlays) {
   for (const char* f : {"gait.gait", "search.csv", "search.json", "options.toml"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const json j = json::parse(slurp(out / "search.json"));
-  EXPECT_GE(j["env_steps"].get<std::uint64_t>(), 2000u);
+  // --steps is a hard cap: 9 rounds of 10 x 20 steps and 3 finalists x 20 steps fit in 2000
+  EXPECT_EQ(j["env_steps"].get<std::uint64_t>(), 1860u);
   EXPECT_EQ(j["keyframes"].size(), 8u);  // 4 keyframes x 2 joints
   // the gait file plays back to the value the search reported (exact: no noise, one run)
   const Outcome g = crawler({"gait", "--urdf", kUrdf, "--gait", (out / "gait.gait").string(),

@@ -14,6 +14,14 @@
 namespace crawler::learn {
 namespace {
 
+// The defaults, with noisyQuadratic's charges declared.
+CemConfig quadraticConfig() {
+  CemConfig cfg;
+  cfg.candidate_steps = 1;
+  cfg.final_steps = 10;
+  return cfg;
+}
+
 // -|x - c|^2 plus N(0, noise^2), one "env step" per call (ten in the final pass).
 SearchObjective noisyQuadratic(const Eigen::VectorXd& c, double noise) {
   return [c, noise](const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps, bool fin) {
@@ -28,15 +36,15 @@ SearchObjective noisyQuadratic(const Eigen::VectorXd& c, double noise) {
 TEST(Cem, FindsTheOptimumOfANoisyQuadratic) {
   Eigen::VectorXd c(5);
   c << 1.0, -2.0, 0.5, 3.0, -0.7;
-  CemConfig cfg;
+  const CemConfig cfg = quadraticConfig();
   const CemResult r =
       crossEntropySearch(cfg, Eigen::VectorXd::Zero(5), noisyQuadratic(c, 0.1), 20000, 3);
   EXPECT_LT((r.best - c).cwiseAbs().maxCoeff(), 0.1) << r.best.transpose();
   EXPECT_NEAR(r.best_value, -(r.best - c).squaredNorm(), 3 * 0.1 / std::sqrt(10.0));
-  // the budget: rounds are never cut, then the finalists are re-valued (10 steps each)
-  EXPECT_GE(r.env_steps, 20000u);
-  EXPECT_LE(r.env_steps, 20000u + static_cast<std::uint64_t>(cfg.population) +
-                             10u * static_cast<std::uint64_t>(cfg.final_candidates + 1));
+  // the budget is a hard cap: rounds are never cut and the final re-valuation (10 steps per
+  // finalist) fits in it, so the search stops within one round of it and never passes it
+  EXPECT_LE(r.env_steps, 20000u);
+  EXPECT_GT(r.env_steps, 20000u - static_cast<std::uint64_t>(cfg.population));
   ASSERT_FALSE(r.rounds.empty());
   EXPECT_GT(r.rounds.back().elite_mean, r.rounds.front().elite_mean);
   EXPECT_LT(r.rounds.back().stddev_mean, cfg.init_stddev);
@@ -45,7 +53,7 @@ TEST(Cem, FindsTheOptimumOfANoisyQuadratic) {
 TEST(Cem, SameSeedSameSearchOtherSeedAnother) {
   const Eigen::VectorXd c = Eigen::VectorXd::Constant(3, 0.4);
   auto run = [&](std::uint64_t seed) {
-    return crossEntropySearch(CemConfig{}, Eigen::VectorXd::Zero(3), noisyQuadratic(c, 0.5), 2000,
+    return crossEntropySearch(quadraticConfig(), Eigen::VectorXd::Zero(3), noisyQuadratic(c, 0.5), 2000,
                               seed);
   };
   const CemResult a = run(1), b = run(1), d = run(2);
@@ -54,8 +62,27 @@ TEST(Cem, SameSeedSameSearchOtherSeedAnother) {
   EXPECT_NE(a.best, d.best);
 }
 
+TEST(Cem, ABudgetBelowOneRoundIsRefusedAndAnUndeclaredChargeIsCaught) {
+  const CemConfig cfg = quadraticConfig();  // 40 x 1 + 6 x 10 = 100 env steps
+  ASSERT_EQ(cemMinimumBudget(cfg), 100u);
+  const Eigen::VectorXd c = Eigen::VectorXd::Zero(2);
+  EXPECT_EQ(crossEntropySearch(cfg, c, noisyQuadratic(c, 0.0), 100, 1).env_steps, 100u);
+  try {
+    crossEntropySearch(cfg, c, noisyQuadratic(c, 0.0), 99, 1);
+    ADD_FAILURE() << "a budget of 99 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("does not cover one round (40 candidates x 1 steps) and "
+                                         "the final re-valuation (6 x 10 steps) = 100 env steps"),
+              std::string::npos)
+        << e.what();
+  }
+  CemConfig undeclared = cfg;
+  undeclared.final_steps = 5;  // noisyQuadratic charges 10
+  EXPECT_THROW(crossEntropySearch(undeclared, c, noisyQuadratic(c, 0.0), 1000, 1), std::logic_error);
+}
+
 TEST(Cem, BoxBoundsHold) {
-  CemConfig cfg;
+  CemConfig cfg = quadraticConfig();
   cfg.lower = 0.0;
   cfg.upper = 1.0;
   cfg.init_stddev = 0.3;
@@ -73,7 +100,7 @@ TEST(Cem, BoxBoundsHold) {
 }
 
 TEST(Cem, BadConfigNamesTheField) {
-  CemConfig cfg;
+  CemConfig cfg = quadraticConfig();
   cfg.population = 1;
   try {
     cfg.validate();
@@ -106,6 +133,7 @@ TEST(GaitSearch, FindsTheToyCrawlersBestCycle) {
   // the best 4-step cycle of ToyCrawlerEnv earns 0.5 per step (env/toy_env.hpp)
   env::ToyCrawlerEnv e;
   CemConfig cfg;
+  cfg.candidate_steps = cfg.final_steps = 2 * 20;
   cfg.lower = 0.0;
   cfg.upper = 1.0;
   cfg.init_stddev = 0.3;
@@ -126,6 +154,8 @@ TEST(PolicySearch, LearnsTheToyCrawler) {
   env::ToyCrawlerEnv e;
   const policy::PolicyShape shape{2, 2};
   CemConfig cfg;
+  cfg.candidate_steps = 5 * 20;
+  cfg.final_steps = 50 * 20;
   cfg.init_stddev = 5.0;
   const SearchObjective f = [&](const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps,
                                 bool fin) {
