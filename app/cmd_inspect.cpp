@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "crawler/robot/plausibility.hpp"
 #include "crawler/robot/robot_model.hpp"
 
 namespace crawler::app {
@@ -26,6 +27,9 @@ void addInspectCommand(CLI::App& app) {
                 m.fixedBase() ? "fixed" : "floating");
     std::printf("loader notes %zu\n", m.notes().size());
     for (const std::string& n : m.notes()) std::printf("  %s\n", n.c_str());
+    const std::vector<std::string> implausible = robot::plausibilityWarnings(m);
+    std::printf("plausibility warnings %zu\n", implausible.size());
+    for (const std::string& w : implausible) std::printf("  %s\n", w.c_str());
     for (int li : m.topologicalLinks()) {
       const auto& l = m.links()[static_cast<std::size_t>(li)];
       std::printf("  link %-14s mass %.3f kg  visuals %zu  collisions %zu", l.name.c_str(),

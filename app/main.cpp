@@ -101,6 +101,8 @@ std::string g_command_line;
 // (the --options option's own callback, which CLI11 runs before any command-line value is
 // converted): an error thrown meanwhile is the file's.
 bool g_reading_options_file = false;
+// The options file's keys and their lines ("train.steps" -> 3), for messages naming the line.
+std::map<std::string, int> g_options_lines;
 
 class OptionsFileFormat : public CLI::ConfigTOML {
  public:
@@ -141,7 +143,7 @@ bool startsWith(const std::string& s, const char* prefix) {
 // Options that name a file or folder. Their values are recorded as absolute paths, so that an
 // options.toml repeats its run from any folder.
 bool isPathOption(const std::string& name) {
-  for (const char* p : {"urdf", "policy", "gait", "out", "config", "ceiling", "package-path"})
+  for (const char* p : {"urdf", "policy", "gait", "out", "gif", "config", "ceiling", "package-path"})
     if (name == p) return true;
   return false;
 }
@@ -217,7 +219,8 @@ std::string tomlString(const std::string& s) {
 // Returns "line N: problem", or "" when the file is fine for CLI11 to read.
 std::string lintOptionsFile(const std::string& text) {
   std::map<std::string, int> sections;
-  std::map<std::string, int> keys;  // "section.key" -> line
+  std::map<std::string, int>& keys = g_options_lines;  // "section.key" -> line
+  keys.clear();
   std::string section;
   std::istringstream in(text);
   std::string line;
@@ -262,6 +265,15 @@ std::string lintOptionsFile(const std::string& text) {
       return at + "the value of '" + key + "' opens a string with " + std::string(1, open) +
              " that is not closed on its line";
   }
+  return {};
+}
+
+// "line N: " of option `key` (without dashes) in the options file, "" when it is not there.
+std::string optionsLine(const std::string& key) {
+  for (const auto& [name, line] : g_options_lines)
+    if (name.size() > key.size() && name.compare(name.size() - key.size(), key.size(), key) == 0 &&
+        name[name.size() - key.size() - 1] == '.')
+      return "line " + std::to_string(line) + ": ";
   return {};
 }
 
@@ -318,13 +330,13 @@ nlohmann::json optionsJson(const CLI::App& cmd) {
       case Kind::Flag:
         j[v.name] = s == "true";
         break;
-      case Kind::Unsigned: {
-        const unsigned long long u = std::strtoull(s.c_str(), &end, 0);
+      case Kind::Unsigned: {  // canonical decimal (the numeric transforms rewrote it)
+        const unsigned long long u = std::strtoull(s.c_str(), &end, 10);
         j[v.name] = *end == '\0' ? nlohmann::json(u) : nlohmann::json(s);
         break;
       }
       case Kind::Integer: {
-        const long long i = std::strtoll(s.c_str(), &end, 0);
+        const long long i = std::strtoll(s.c_str(), &end, 10);
         j[v.name] = *end == '\0' ? nlohmann::json(i) : nlohmann::json(s);
         break;
       }
@@ -379,6 +391,21 @@ int main(int argc, char** argv) {
     // No default worth showing or writing to options.toml: a required option's, and one its
     // own check refuses (experiment's --trials 0 = keep the preset's).
     for (CLI::Option* opt : sub->get_options()) {
+      // A file or folder named "" is a mistake, not "none" (`--gif ""` was silently no GIF);
+      // a path options.toml cannot write back (CLI11's reader knows no escapes: a line break,
+      // or both quote kinds) would make a run that cannot be repeated.
+      const std::string name = opt->get_single_name();
+      if (isPathOption(name))
+        opt->check(CLI::Validator(
+            [](std::string& v) -> std::string {
+              if (v.empty()) return "an empty file name";
+              if (v.find_first_of("\n\r") != std::string::npos ||
+                  (v.find('"') != std::string::npos && v.find('\'') != std::string::npos))
+                return "a path with a line break or both quote kinds (' and \") cannot be "
+                       "recorded in options.toml: rename it";
+              return {};
+            },
+            ""));
       if (opt->get_required()) opt->default_str("");
       for (int k = 0; !opt->get_default_str().empty(); ++k) {
         CLI::Validator* check = nullptr;
@@ -398,9 +425,14 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     std::string file;
+    const bool given = (a == "--options" && i + 1 < argc) || startsWith(a, "--options=");
     if (a == "--options" && i + 1 < argc) file = argv[i + 1];
     if (startsWith(a, "--options=")) file = a.substr(10);
-    if (file.empty()) continue;
+    if (!given) continue;
+    if (file.empty()) {  // CLI11 would read no file at all, silently
+      std::fprintf(stderr, "crawler: error: --options: an empty file name\n");
+      return 2;
+    }
     std::string text;
     try {
       text = crawler::core::readInputFile(file, 1u << 20);  // then CLI11 reads it again
@@ -436,7 +468,7 @@ int main(int argc, char** argv) {
         // "train.resume: This option ..." -> the flag name
         std::string key = msg.substr(0, msg.find(':'));
         key = key.substr(key.find('.') + 1);
-        msg = file + ": '" + key + "' cannot be set in an options file (it is an action, not a " +
+        msg = file + ": " + optionsLine(key) + "'" + key + "' cannot be set in an options file (it is an action, not a " +
               "setting of the run): give --" + key + " on the command line";
       } else if (dynamic_cast<const CLI::ConfigError*>(&e) && startsWith(msg, extras.c_str())) {
         const std::string key = msg.substr(extras.size());
@@ -446,10 +478,12 @@ int main(int argc, char** argv) {
         else if (!hasSubcommand(app, key.substr(0, dot)))
           msg = file + ": unknown section [" + key.substr(0, dot) + "] (sections are subcommands)";
         else
-          msg = file + ": unknown option '" + key.substr(dot + 1) + "' in section [" +
-                key.substr(0, dot) + "]";
+          msg = file + ": " + optionsLine(key.substr(dot + 1)) + "unknown option '" +
+                key.substr(dot + 1) + "' in section [" + key.substr(0, dot) + "]";
       } else {
-        msg = file + ": " + msg;
+        // "--steps: value must be ..." -> "FILE: line 3: --steps: value must be ..."
+        std::string key = startsWith(msg, "--") ? msg.substr(2, msg.find(':') - 2) : std::string();
+        msg = file + ": " + (key.empty() ? std::string() : optionsLine(key)) + msg;
       }
     } else {
       // CLI11 checks required options before leftover arguments: name the leftover first.

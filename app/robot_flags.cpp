@@ -1,5 +1,6 @@
 // The robot flags every command that loads a URDF shares (--package-path, --touch-link,
 // --fixed-base, --floating-base), and their replay from policy.json: see commands.hpp.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -9,6 +10,7 @@
 
 #include "commands.hpp"
 #include "crawler/core/fields.hpp"
+#include "crawler/robot/plausibility.hpp"
 #include "crawler/io/settings_json.hpp"
 #include "crawler/robot/robot_model.hpp"
 
@@ -192,6 +194,17 @@ void warnAboutRobot(const robot::RobotModel& model) {
                  "crawler: warning: %s: no touch sensor (T = 0): the policy sees joint angles "
                  "only; add one with --touch-link LINK\n",
                  model.source().c_str());
+  // implausible masses, inertias and efforts: the first few, then how many more (pybullet's
+  // robots carry placeholder inertias on most links: 26 lines would bury the output)
+  const std::vector<std::string> implausible = robot::plausibilityWarnings(model);
+  constexpr std::size_t kShown = 3;
+  for (std::size_t k = 0; k < std::min(kShown, implausible.size()); ++k)
+    std::fprintf(stderr, "crawler: warning: %s: %s\n", model.source().c_str(), implausible[k].c_str());
+  if (implausible.size() > kShown)
+    std::fprintf(stderr,
+                 "crawler: warning: %s: %zu more plausibility warnings: `crawler inspect %s` "
+                 "lists them\n",
+                 model.source().c_str(), implausible.size() - kShown, model.source().c_str());
 }
 
 }  // namespace crawler::app

@@ -113,7 +113,7 @@ std::optional<ManifestInfo> readManifest(const fs::path& dir) {
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     if (errno == ENOENT) return std::nullopt;
-    throw ManifestError(file.string() + ": cannot read: " + std::strerror(errno));
+    throw OutputFileError(file.string() + ": cannot read: " + std::strerror(errno));
   }
   const std::string text = readFd(fd);
   ::close(fd);
@@ -133,7 +133,7 @@ std::unique_ptr<OutputFolderClaim> OutputFolderClaim::lock(const fs::path& dir_i
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec)
-    throw ManifestError(dir_in.string() + ": cannot create the output folder: " + ec.message());
+    throw OutputFileError(dir_in.string() + ": cannot create the output folder: " + ec.message());
   const fs::path file = dir / kManifestName;
   const std::string shown = (dir_in / kManifestName).string();
   for (int attempt = 0; attempt < 8; ++attempt) {
@@ -143,7 +143,7 @@ std::unique_ptr<OutputFolderClaim> OutputFolderClaim::lock(const fs::path& dir_i
       const fs::path tmp =
           dir / (std::string(kManifestName) + "." + std::to_string(::getpid()) + ".tmp");
       fd = ::open(tmp.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-      if (fd < 0) throw ManifestError(shown + ": cannot create: " + std::strerror(errno));
+      if (fd < 0) throw OutputFileError(shown + ": cannot create: " + std::strerror(errno));
       ::flock(fd, LOCK_EX | LOCK_NB);
       const int linked = ::link(tmp.c_str(), file.c_str());
       const int err = errno;
@@ -154,9 +154,9 @@ std::unique_ptr<OutputFolderClaim> OutputFolderClaim::lock(const fs::path& dir_i
       }
       ::close(fd);
       if (err == EEXIST) continue;  // another command created it first: try to lock that one
-      throw ManifestError(shown + ": cannot create: " + std::strerror(err));
+      throw OutputFileError(shown + ": cannot create: " + std::strerror(err));
     }
-    if (fd < 0) throw ManifestError(shown + ": cannot open: " + std::strerror(errno));
+    if (fd < 0) throw OutputFileError(shown + ": cannot open: " + std::strerror(errno));
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int err = errno;
       ::close(fd);
@@ -164,7 +164,7 @@ std::unique_ptr<OutputFolderClaim> OutputFolderClaim::lock(const fs::path& dir_i
         throw ManifestError(dir_in.string() +
                             ": in use by another crawler command (it holds the lock on " + shown +
                             "); wait for it to end or choose another --out");
-      throw ManifestError(shown + ": cannot lock: " + std::strerror(err));
+      throw OutputFileError(shown + ": cannot lock: " + std::strerror(err));
     }
     // the file may have been replaced between open and flock: lock the one that is in place
     struct stat a {

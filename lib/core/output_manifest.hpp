@@ -27,6 +27,9 @@ namespace crawler::core {
 
 inline constexpr const char* kManifestName = ".crawler-manifest";
 
+// A manifest that is not one, or a folder in use by another command: the user's to resolve
+// (exit 2). A system call that fails (cannot create, open, read or lock: a read-only or full
+// disk) throws core::OutputFileError instead (exit 1), as every other write does.
 class ManifestError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

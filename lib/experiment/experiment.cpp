@@ -8,6 +8,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -604,24 +605,24 @@ json effectiveConfig(const ExperimentConfig& config) {
 }
 
 // --resume: the folder's config.json must be this experiment's (its description aside: a
-// preset and `--config DIR/config.json` are the same experiment).
-void checkResumable(const fs::path& out, const json& now) {
+// preset and `--config DIR/config.json` are the same experiment). Returns the description it
+// was started with (kept, so a resumed experiment writes the bytes of one run from scratch), or
+// nothing when the folder holds no config.json: killed before it was written, nothing ran, and
+// the experiment starts from the beginning.
+std::optional<json> checkResumable(const fs::path& out, const json& now) {
   const fs::path file = out / "config.json";
   json then;
   try {
     std::ifstream in(file);
-    if (!in)
-      throw std::invalid_argument("missing: " + out.string() + " holds no experiment to resume");
+    if (!in) return std::nullopt;
     then = json::parse(in);
   } catch (const json::exception& e) {
     throw std::invalid_argument(file.string() + ": unreadable: " + std::string(e.what()));
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(file.string() + ": " + e.what());
   }
   json a = then, b = now;
   a.erase("description");
   b.erase("description");
-  if (a == b) return;
+  if (a == b) return then.value("description", json(now["description"]));
   const json patch = json::diff(a, b);
   std::string where = patch.empty() ? std::string("?") : patch[0].value("path", std::string("?"));
   std::string was = "-", is = "-";
@@ -661,13 +662,20 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   result.ranks = ranks;
   result.worker = rank > 0;
   tbb::task_arena arena(jobs);  // every parallel loop below, nested ones included, runs here
-  const json cfg = effectiveConfig(config);
+  json cfg = effectiveConfig(config);
   if (rank == 0) {
     fs::create_directories(out);
-    if (resume) checkResumable(out, cfg);
+    bool fresh = !resume;
+    if (resume) {
+      if (const std::optional<json> description = checkResumable(out, cfg))
+        cfg["description"] = *description;
+      else
+        fresh = true;
+      if (fresh) say("nothing had finished in " + out + " (no config.json): starting from the beginning");
+    }
     arena.execute([&] { result.reference = measureReference(config, model); });
     // at the start, so that an interrupted experiment says what it was (--resume checks it)
-    if (!resume) writeFileAtomic(fs::path(out) / "config.json", cfg.dump(2) + "\n");
+    if (fresh) writeFileAtomic(fs::path(out) / "config.json", cfg.dump(2) + "\n");
   }
   if (config.threshold) {
     result.threshold = *config.threshold;

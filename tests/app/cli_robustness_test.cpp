@@ -410,6 +410,78 @@ TEST(OutputFolder, AnExperimentResumedReusesItsRunsAndWritesTheSameSummary) {
   EXPECT_TRUE(none.oneLineError(2, "nothing to resume")) << none.err;
 }
 
+// Issue 23 finding 10: resuming an experiment killed before its config.json starts it from the
+// beginning (it said "pass --resume", then "nothing to resume"), and a resume through
+// --config DIR/config.json keeps the description, so summary.json is the bytes of one run.
+TEST(OutputFolder, AnExperimentKilledBeforeItsConfigResumesFromTheStartAndConfigResumeKeepsTheBytes) {
+  const fs::path out = fresh("resume_early");
+  const std::vector<std::string> a{"experiment", "--preset", "quick", "--trials",  "1",
+                                   "--steps",    "300",      "--methods", "sga", "--jobs",
+                                   "1",          "--out",    out.string(), "--quiet"};
+  ASSERT_EQ(runCrawler(a).code, 0);
+  const std::string summary = slurp(out / "summary.json");
+  // as if killed before config.json: only the manifest and options.toml were written
+  for (const std::string& f : files(out))
+    if (f != ".crawler-manifest" && f != "options.toml") fs::remove_all(out / f);
+  std::vector<std::string> resume = a;
+  resume.push_back("--resume");
+  const Outcome r = runCrawler(resume);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(out / "summary.json"), summary);
+  // the same experiment through its own config.json: the description it was started with stays
+  const Outcome c = runCrawler({"experiment", "--config", (out / "config.json").string(),
+                                "--trials", "1", "--steps", "300", "--methods", "sga", "--jobs",
+                                "1", "--out", out.string(), "--resume", "--quiet"});
+  EXPECT_EQ(c.code, 0) << c.err;
+  EXPECT_EQ(slurp(out / "summary.json"), summary);
+}
+
+// Issue 23 finding 10: exit codes and messages as the README states them.
+TEST(Messages, EmptyNamesUnrecordablePathsOptionsLinesAndUnwritableFolders) {
+  const fs::path out = fresh("messages");
+  // an output folder that cannot be created is an I/O failure: exit 1 (was 2)
+  const Outcome ro = runCrawler(toyTrain("/sys/crawler-test-out", "600"));
+  EXPECT_TRUE(ro.oneLineError(1, "/sys/crawler-test-out: cannot create the output folder: "))
+      << ro.code << " " << ro.err;
+  // an empty file name is refused, not taken as "none"
+  EXPECT_TRUE(runCrawler({"--options", "", "train", "--toy", "--steps", "600", "--out", out.string()})
+                  .oneLineError(2, "--options: an empty file name"));
+  EXPECT_TRUE(runCrawler({"render", "--toy", "--gif", "", "--out", out.string()})
+                  .oneLineError(2, "--gif: an empty file name"));
+  // a path options.toml cannot write back is refused before any work
+  const Outcome nl = runCrawler(toyTrain(kWork / "a\nb", "600"));
+  EXPECT_TRUE(nl.oneLineError(2, "--out: a path with a line break or both quote kinds")) << nl.err;
+  const Outcome q = runCrawler(toyTrain(kWork / "it's \"x\"", "600"));
+  EXPECT_TRUE(q.oneLineError(2, "--out: a path with a line break or both quote kinds")) << q.err;
+  EXPECT_FALSE(fs::exists(kWork / "a\nb"));
+  // an options file's bad value is named with its line
+  const fs::path f = kWork / "bad_line.toml";
+  writeFile(f, "# comment\n[train]\ntoy = true\nsteps = 0x10\n");
+  const Outcome o = runCrawler({"--options", f.string(), "train", "--out", out.string()});
+  EXPECT_TRUE(o.oneLineError(2, f.string() + ": line 4: --steps: value must be a decimal number, "
+                                             "not '0x10'"))
+      << o.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Issue 23 finding 11: an implausible robot is named before training, one line per finding.
+TEST(Messages, AnImplausibleRobotIsWarnedAboutNamingTheLink) {
+  std::string u = slurp(kUrdf);
+  const std::string tip = "<mass value=\"0.02\"/>";
+  u.replace(u.find(tip), tip.size(), "<mass value=\"1e9\"/>");
+  const fs::path urdf = kWork / "heavy_tip.urdf";
+  writeFile(urdf, u);
+  const fs::path run = fresh("heavy_tip");
+  const Outcome r = runCrawler({"train", "--urdf", urdf.string(), "--steps", "600", "--eval-every",
+                                "600", "--out", run.string()});
+  EXPECT_NE(r.err.find("crawler: warning: " + urdf.string() + ": link 'tip': weighs 1e+09 kg, "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("joint 'shoulder': its effort 3 N m cannot hold the 1e+09 kg"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(Threads, TrainOnTwoThreadsWritesTheBytesOfOneThread) {
   auto train = [&](const std::string& threads) {
     const fs::path out = fresh("threads_" + threads);

@@ -1,1 +1,2 @@
 crawler_test(robot_model_test SOURCES robot_model_test.cpp LIBS crawler_robot)
+crawler_test(robot_plausibility_test SOURCES plausibility_test.cpp LIBS crawler_robot)
