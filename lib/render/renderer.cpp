@@ -655,6 +655,9 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
     std::memcpy(out->row(y), im.readback.data() + static_cast<std::size_t>(h - 1 - y) * rb, rb);
 }
 
+// A fixed base more than this many times the size of what moves on it is not framed whole.
+constexpr double kBaseOutsize = 4.0;
+
 Camera frameRobot(const robot::RobotModel& model, const LinkPoses& poses, Camera base,
                   double margin) {
   return frameRobot(model, std::vector<LinkPoses>{poses}, base, margin);
@@ -669,35 +672,54 @@ Camera frameRobot(const robot::RobotModel& model, const std::vector<LinkPoses>& 
       throw std::invalid_argument("frameRobot: " + std::to_string(poses.size()) +
                                   " link poses for a model of " +
                                   std::to_string(model.links().size()) + " links");
-  Eigen::AlignedBox3d box;
-  for (const LinkPoses& poses : pose_set)
-    for (std::size_t i = 0; i < model.links().size(); ++i)
-      for (const robot::Visual& vis : model.links()[i].visuals) {
-        const robot::Geometry& g = vis.geometry;
-        Eigen::Vector3d half = Eigen::Vector3d::Zero();  // of the visual's own bounding box
-        switch (g.kind) {
-          case robot::Geometry::Kind::Box:
-            half = 0.5 * g.box_size;
-            break;
-          case robot::Geometry::Kind::Cylinder:
-            half = Eigen::Vector3d(g.radius, g.radius, 0.5 * g.length);
-            break;
-          case robot::Geometry::Kind::Sphere:
-            half = Eigen::Vector3d::Constant(g.radius);
-            break;
-          case robot::Geometry::Kind::Mesh:
-            if (!g.mesh || g.mesh->vertices.empty()) continue;
-            for (const Eigen::Vector3d& p : g.mesh->vertices) box.extend(poses[i] * vis.origin * p);
-            continue;
-        }
-        const Eigen::Isometry3d to_world = poses[i] * vis.origin;
-        for (int k = 0; k < 8; ++k) {
-          const Eigen::Vector3d corner((k & 1) ? half.x() : -half.x(),
-                                       (k & 2) ? half.y() : -half.y(),
-                                       (k & 4) ? half.z() : -half.z());
-          box.extend(to_world * corner);
+  // the visuals' bounding box of the links `take` accepts, over every pose
+  auto visualBox = [&](const auto& take) {
+    Eigen::AlignedBox3d box;
+    for (const LinkPoses& poses : pose_set)
+      for (std::size_t i = 0; i < model.links().size(); ++i) {
+        if (!take(static_cast<int>(i))) continue;
+        for (const robot::Visual& vis : model.links()[i].visuals) {
+          const robot::Geometry& g = vis.geometry;
+          Eigen::Vector3d half = Eigen::Vector3d::Zero();  // of the visual's own bounding box
+          switch (g.kind) {
+            case robot::Geometry::Kind::Box:
+              half = 0.5 * g.box_size;
+              break;
+            case robot::Geometry::Kind::Cylinder:
+              half = Eigen::Vector3d(g.radius, g.radius, 0.5 * g.length);
+              break;
+            case robot::Geometry::Kind::Sphere:
+              half = Eigen::Vector3d::Constant(g.radius);
+              break;
+            case robot::Geometry::Kind::Mesh:
+              if (!g.mesh || g.mesh->vertices.empty()) continue;
+              for (const Eigen::Vector3d& p : g.mesh->vertices) box.extend(poses[i] * vis.origin * p);
+              continue;
+          }
+          const Eigen::Isometry3d to_world = poses[i] * vis.origin;
+          for (int k = 0; k < 8; ++k) {
+            const Eigen::Vector3d corner((k & 1) ? half.x() : -half.x(),
+                                         (k & 2) ? half.y() : -half.y(),
+                                         (k & 4) ? half.z() : -half.z());
+            box.extend(to_world * corner);
+          }
         }
       }
+    return box;
+  };
+  Eigen::AlignedBox3d box = visualBox([](int) { return true; });
+  // A fixed base can be far larger than what moves on it (a 30 m rail, a table): framed whole,
+  // the moving robot is a few pixels. Then the moving links are framed, and the base only as
+  // far as it is near them.
+  if (model.fixedBase()) {
+    const Eigen::AlignedBox3d moving = visualBox([&](int l) { return l != model.rootLink(); });
+    if (!moving.isEmpty() && box.sizes().norm() > kBaseOutsize * moving.sizes().norm()) {
+      const Eigen::Vector3d reach = Eigen::Vector3d::Constant(0.5 * moving.sizes().norm());
+      box = moving;
+      const Eigen::AlignedBox3d near(moving.min() - reach, moving.max() + reach);
+      box.extend(visualBox([&](int l) { return l == model.rootLink(); }).intersection(near));
+    }
+  }
   const Eigen::Vector3d root =
       pose_set.front()[static_cast<std::size_t>(model.rootLink())].translation();
   if (box.isEmpty()) box.extend(root);

@@ -84,7 +84,8 @@ class Renderer {
 // `base` aimed at the robot at `poses`: the look-at offset is the centre of the visuals' bounding
 // box relative to the root link (Follow) or that centre itself (Fixed), and the distance is
 // `margin` times the one that fits the box's bounding sphere in the vertical field of view
-// (below 1 frames tighter: the picture is wider than tall).
+// (below 1 frames tighter: the picture is wider than tall). A fixed base more than 4 times the
+// size of the links that move on it (a rail, a table) is framed only near them.
 Camera frameRobot(const robot::RobotModel& model, const LinkPoses& poses, Camera base = {},
                   double margin = 0.9);
 // The same for the union of several poses (a Follow camera offsets from the first one's root).

@@ -561,8 +561,10 @@ TEST(OptionsFile, MistakesInTheFileAreNamedWithTheirLine) {
       {"[train]\nsteps = 600\n\n[train]\nseed = 2\n",
        "line 4: section [train] given twice (first at line 1)"},
       {"[train]\nsteps = 600\nsteps = 1200\n", "line 3: 'steps' given twice in [train]"},
-      {"[train]\nresume = true\n", "'resume' cannot be set in an options file"},
-      {"[train]\nforce = true\n", "'force' cannot be set in an options file"}};
+      {"[train]\nresume = true\n", "line 2: 'resume' cannot be set in an options file"},
+      {"[train]\nforce = true\n", "line 2: 'force' cannot be set in an options file"},
+      {"[train]\nsteps = 600\npopulation = 3e1\n",
+       "line 3: --population: value must be a whole number"}};
   int k = 0;
   for (const auto& [text, message] : cases) {
     const fs::path f = dir / ("case" + std::to_string(k++) + ".toml");

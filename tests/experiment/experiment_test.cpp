@@ -568,7 +568,9 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
                    ": holds Figure 6 of ga-is trial 0, not of ga-is trial 1"));
   EXPECT_FALSE(fs::exists(base / "rank1")) << "a rank > 0 wrote files";
 
-  // another experiment in the folder, or none: refused, naming config.json and the difference
+  // another experiment in the folder: refused, naming config.json and the difference (a folder
+  // without config.json starts from the beginning: cli_robustness_test's
+  // AnExperimentKilledBeforeItsConfig...)
   ExperimentConfig other = c;
   other.steps = 1400;
   try {
@@ -579,8 +581,6 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
     EXPECT_NE(what.find((one / "config.json").string()), std::string::npos) << what;
     EXPECT_NE(what.find("/steps: 1200 there, 1400 now"), std::string::npos) << what;
   }
-  EXPECT_THROW(runExperiment(c, (base / "empty").string(), 1, {}, nullptr, true),
-               std::invalid_argument);
   fs::remove_all(base);
 }
 

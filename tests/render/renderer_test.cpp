@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -205,6 +206,46 @@ TEST(Renderer, DrawsCylindersAndSpheres) {
   const Eigen::Vector2d sph = pixelOf(r, poses, cam, {0.2, -0.05, 0.05});
   EXPECT_TRUE(near(img.at(int(cyl.x()), int(cyl.y())), {0, 255, 0}, 2));
   EXPECT_TRUE(near(img.at(int(sph.x()), int(sph.y())), {255, 0, 255}, 2));
+}
+
+}  // namespace
+}  // namespace crawler::render
+
+namespace crawler::render {
+namespace {
+
+// Issue 21: a cart on a 30 m rail (the fixed base, as pybullet's cartpole): the default view
+// frames the cart, large enough to see, not the whole rail with the cart a few pixels wide.
+TEST(FrameRobot, ALongFixedBaseDoesNotPushTheMovingRobotOutOfSight) {
+  const robot::RobotModel m = robot::loadUrdfString(R"(<robot name="rail_cart">
+  <link name="rail"><inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>
+    <visual><geometry><box size="30 0.05 0.05"/></geometry></visual></link>
+  <link name="cart">
+    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    <visual><geometry><box size="0.3 0.2 0.1"/></geometry></visual>
+  </link>
+  <joint name="slide" type="prismatic"><parent link="rail"/><child link="cart"/>
+    <origin xyz="0 0 0.1"/><axis xyz="1 0 0"/><limit lower="-15" upper="15" effort="100" velocity="5"/></joint>
+</robot>)",
+                                                    "rail_cart.urdf");
+  ASSERT_TRUE(m.fixedBase());
+  const LinkPoses poses = restPoses(m, Eigen::Isometry3d::Identity());
+  const Camera cam = frameRobot(m, poses);
+  const View v = computeView(cam, poses[static_cast<std::size_t>(m.rootLink())].translation(), 640.0 / 480.0);
+  double lo = 1e9, hi = -1e9;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner((k & 1) ? 0.15 : -0.15, (k & 2) ? 0.1 : -0.1, 0.1 + ((k & 4) ? 0.05 : -0.05));
+    Eigen::Vector2d px;
+    ASSERT_TRUE(projectToPixel(v, corner, 640, 480, &px));
+    EXPECT_GE(px.x(), 0.0);
+    EXPECT_LT(px.x(), 640.0);
+    EXPECT_GE(px.y(), 0.0);
+    EXPECT_LT(px.y(), 480.0);
+    lo = std::min(lo, px.x());
+    hi = std::max(hi, px.x());
+  }
+  // framed whole, the 0.3 m cart would be about 640 x 0.3 / 30 = 6 px wide
+  EXPECT_GT(hi - lo, 0.1 * 640) << "the cart is " << hi - lo << " px wide";
 }
 
 }  // namespace
