@@ -47,26 +47,26 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
 
   std::unique_ptr<env::Env> environment;
   std::string urdf;
-  std::optional<policy::SigmoidGaussianPolicy> pol;
+  std::unique_ptr<policy::Policy> pol;
   if (pf.toy() && o.urdf.empty()) {
     environment = std::make_unique<env::ToyCrawlerEnv>();
     urdf = "(toy)";
     const policy::PolicyShape shape{environment->spaces().observation.size(),
-                                    environment->spaces().action.size()};
+                                    environment->spaces().action.size(), pf.shape.policy_class};
     if (!(pf.shape == shape))
       throw InputError(o.policy + ": policy for S = " + std::to_string(pf.shape.observation_size) +
                        ", J = " + std::to_string(pf.shape.action_size) +
                        ", but the toy env has S = " + std::to_string(shape.observation_size) +
                        ", J = " + std::to_string(shape.action_size));
     try {
-      pol.emplace(pf.shape, pf.theta);
+      pol = pf.shape.make(pf.theta);
     } catch (const std::invalid_argument& e) {
       throw InputError(o.policy + ": " + e.what());
     }
   } else {
     urdf = resolvePolicyUrdf(o.policy, pf, o.urdf);
     auto model = loadRobot(urdf, replaySpec(o.robot, pf, o.policy));
-    pol.emplace(policyForModel(pf, o.policy, *model, urdf));
+    pol = policyForModel(pf, o.policy, *model, urdf);
     environment = std::make_unique<env::CrawlerEnv>(model, replayEnvConfig(pf, o.policy));
   }
   const fs::path dir(o.out);

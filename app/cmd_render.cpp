@@ -183,8 +183,8 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   const std::string urdf = resolveUrdf(o, pf ? &*pf : nullptr);
   auto model = loadRobot(urdf, pf ? replaySpec(o.robot, *pf, o.policy) : robotSpec(o.robot));
 
-  std::optional<policy::SigmoidGaussianPolicy> pol;
-  if (pf) pol.emplace(policyForModel(*pf, o.policy, *model, urdf));
+  std::unique_ptr<policy::Policy> pol;
+  if (pf) pol = policyForModel(*pf, o.policy, *model, urdf);
   std::optional<env::KeyframeGait> gait;
   if (!o.gait.empty()) {
     try {
@@ -224,7 +224,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   while (static_cast<int>(frames.size()) < wanted) {
     Eigen::VectorXd a;
     if (pol)
-      a = o.stochastic ? pol->sample(x, rng) : pol->mean(x);
+      a = o.stochastic ? pol->sampleAt(x, steps, rng) : pol->meanAt(x, steps);
     else
       a = gait->action();
     const env::StepResult r = environment.step(a);

@@ -35,6 +35,7 @@ using json = nlohmann::ordered_json;
 struct SearchOptions {
   std::string urdf = "robots/crawler.urdf";
   std::string space = "policy";
+  std::string policy_class = "sigmoid-gaussian";
   RobotFlags robot;
   EnvFlags env;
   std::uint64_t steps = 300000;
@@ -64,7 +65,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
   const env::CrawlerEnvConfig env_settings = envConfigFrom(o.env);
   env::CrawlerEnv environment(model, env_settings);
   const int S = environment.spaces().observation.size(), J = environment.spaces().action.size();
-  const policy::PolicyShape shape{S, J};
+  const policy::PolicyShape shape{S, J, &policyClassOf(o.policy_class)};
 
   learn::CemConfig cem;
   cem.population = o.population;
@@ -97,8 +98,7 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
   learn::SearchObjective objective;
   if (policy_space) {
     objective = [&](const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps, bool fin) {
-      const policy::SigmoidGaussianPolicy p(shape, x);
-      const auto r = learn::runEpisodes(environment, p, fin ? final_episodes : episodes,
+      const auto r = learn::runEpisodes(environment, *shape.make(x), fin ? final_episodes : episodes,
                                         o.episode_steps, rng);
       steps += r.env_steps;
       return r.mean();
@@ -166,9 +166,8 @@ void runSearch(const SearchOptions& o, const CLI::App& cmd) {
                          {"best_value", result.best_value},
                          {"env_steps", result.env_steps}});
     core::Rng rng(core::mixSeed(o.seed, core::stream::kSearchCheck));
-    const policy::SigmoidGaussianPolicy best(shape, result.best);
-    const auto mean_run =
-        learn::runEpisodes(environment, best, 1, o.episode_steps, rng, learn::Actions::Mean);
+    const auto mean_run = learn::runEpisodes(environment, *shape.make(result.best), 1,
+                                             o.episode_steps, rng, learn::Actions::Mean);
     summary["mean_action_value"] = mean_run.mean();
   } else {
     std::ostringstream g;
@@ -214,6 +213,7 @@ void addSearchCommand(CLI::App& app) {
       ->transform(dataFile());
   addRobotFlags(*cmd, o->robot);
   addEnvFlags(*cmd, o->env);
+  addPolicyClassFlag(*cmd, o->policy_class);
   cmd->add_option("--space", o->space, "policy (the paper's policy class) or gait (keyframes)")
       ->capture_default_str()
       ->check(CLI::IsMember({"policy", "gait"}));

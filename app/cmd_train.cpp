@@ -40,6 +40,7 @@ struct TrainOptions {
   std::string urdf;
   bool toy = false;
   std::string method = "ga-is";
+  std::string policy_class = "sigmoid-gaussian";
   std::uint64_t steps = 0;
   std::uint64_t seed = 0;
   std::string out;
@@ -235,7 +236,8 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   }
   const std::unique_ptr<env::Env> env = makeEnv();
   learn::EnvPool pool(*env, makeEnv, o.threads);
-  const policy::PolicyShape shape{env->spaces().observation.size(), env->spaces().action.size()};
+  const policy::PolicyShape shape{env->spaces().observation.size(), env->spaces().action.size(),
+                                  &policyClassOf(o.policy_class)};
   // policy.json names its robot by absolute path: eval and render find it from any folder
   const std::string urdf =
       o.toy ? std::string("(toy)") : fs::absolute(o.urdf).lexically_normal().string();
@@ -424,6 +426,7 @@ void addTrainCommand(CLI::App& app) {
   cmd->add_option("--method", o->method, "learning method")
       ->check(CLI::IsMember(learn::methodNames()))
       ->capture_default_str();
+  addPolicyClassFlag(*cmd, o->policy_class);
   cmd->add_option("--steps", o->steps, "budget of charged env steps")
       ->required()
       ->transform(wholeInRange(1, learn::kMaxBudgetSteps));

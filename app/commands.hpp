@@ -116,6 +116,11 @@ class Interrupted : public std::runtime_error {
   int signal_;
 };
 
+// --policy-class NAME on train and search: a class of policy/policy.hpp's registry (help lists
+// each with its parameter count formula). Not --policy: eval and render take that for a file.
+void addPolicyClassFlag(CLI::App& cmd, std::string& name);
+const policy::PolicyClass& policyClassOf(const std::string& name);
+
 // The fault rule: learn/fault_rule.hpp (learn::mostFaulted, learn::faultMessage).
 
 // The flag of a field or setting: "--" + its name with '-' for '_' (episode_steps ->

@@ -32,16 +32,18 @@ std::string resolvePolicyUrdf(const std::string& policy_path, const PolicyFile& 
                    ", which does not exist here; pass --urdf URDF");
 }
 
-policy::SigmoidGaussianPolicy policyForModel(const PolicyFile& pf, const std::string& policy_path,
-                                      const robot::RobotModel& model, const std::string& urdf) {
-  const policy::PolicyShape model_shape{model.observationSize(), model.actionSize()};
+std::unique_ptr<policy::Policy> policyForModel(const PolicyFile& pf, const std::string& policy_path,
+                                               const robot::RobotModel& model,
+                                               const std::string& urdf) {
+  const policy::PolicyShape model_shape{model.observationSize(), model.actionSize(),
+                                        pf.shape.policy_class};
   if (!(pf.shape == model_shape))
     throw InputError(policy_path + ": policy for S = " + std::to_string(pf.shape.observation_size) +
                      ", J = " + std::to_string(pf.shape.action_size) + ", but " + urdf +
                      " has S = " + std::to_string(model_shape.observation_size) +
                      ", J = " + std::to_string(model_shape.action_size));
   try {
-    return policy::SigmoidGaussianPolicy(pf.shape, pf.theta);
+    return pf.shape.make(pf.theta);
   } catch (const std::invalid_argument& e) {
     throw InputError(policy_path + ": " + e.what());
   }

@@ -3,6 +3,7 @@
 // (temp file + rename).
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "crawler/io/policy_file.hpp"
@@ -27,7 +28,9 @@ std::string resolvePolicyUrdf(const std::string& policy_path, const PolicyFile& 
 
 // The policy for `model`; InputError naming `policy_path` when its sizes do not match the
 // robot's (S = J + T observations, J actions).
-policy::SigmoidGaussianPolicy policyForModel(const PolicyFile& pf, const std::string& policy_path,
-                                      const robot::RobotModel& model, const std::string& urdf);
+// The policy is of the file's class ("kind": policy/policy.hpp's registry).
+std::unique_ptr<policy::Policy> policyForModel(const PolicyFile& pf, const std::string& policy_path,
+                                               const robot::RobotModel& model,
+                                               const std::string& urdf);
 
 }  // namespace crawler::app

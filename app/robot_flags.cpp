@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "crawler/core/fields.hpp"
+#include "crawler/policy/policy.hpp"
 #include "crawler/robot/plausibility.hpp"
 #include "crawler/io/settings_json.hpp"
 #include "crawler/robot/robot_model.hpp"
@@ -180,6 +181,25 @@ env::CrawlerEnvConfig replayEnvConfig(const PolicyFile& pf, const std::string& p
     throw InputError(e.what());
   }
   return config;
+}
+
+void addPolicyClassFlag(CLI::App& cmd, std::string& name) {
+  std::vector<std::string> names;
+  for (const policy::PolicyClass* c : policy::policyClasses()) names.emplace_back(c->name());
+  cmd.add_option("--policy-class", name,
+                 "policy class: sigmoid-gaussian (the paper's; (2S+1) J parameters) or "
+                 "periodic-gaussian (gait-shaped: per joint a two-harmonic cycle on a shared "
+                 "frequency plus touch feedback; (6+T) J + 1 parameters)")
+      ->check(CLI::IsMember(names))
+      ->capture_default_str();
+}
+
+const policy::PolicyClass& policyClassOf(const std::string& name) {
+  try {
+    return policy::findPolicyClass(name);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--policy-class: ") + e.what());
+  }
 }
 
 void warnAboutRobot(const robot::RobotModel& model) {

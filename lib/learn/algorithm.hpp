@@ -30,9 +30,9 @@ struct EpisodeRequest {
   // Online methods (SGA) learn during the episode: called after every step with the observation
   // the action was chosen in, the action and the step's reward (as the env gave it); returns the
   // parameters that act from the next step on. Empty for methods that learn between episodes.
-  std::function<const Eigen::VectorXd&(const Eigen::VectorXd& x, const Eigen::VectorXd& a,
+  std::function<const Eigen::VectorXd&(const Eigen::VectorXd& x, int t, const Eigen::VectorXd& a,
                                        double reward)>
-      after_step;
+      after_step;  // x and a at decision t of the episode
 };
 
 // What a record shows of an algorithm's state (NaN where it does not apply).

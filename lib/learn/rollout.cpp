@@ -10,8 +10,8 @@ namespace crawler::learn {
 
 namespace {
 
-// The one episode loop. `act(x)` gives the action in observation x; `after(x, a, reward)` is
-// called after each step.
+// The one episode loop. `act(x, t)` gives the action in observation x at decision t;
+// `after(x, t, a, reward)` is called after each step.
 template <class Act, class After>
 core::Episode episodeLoop(env::Env& env, const policy::PolicyShape& shape, int steps,
                           std::uint64_t reset_seed, Act&& act, After&& after) {
@@ -26,12 +26,12 @@ core::Episode episodeLoop(env::Env& env, const policy::PolicyShape& shape, int s
   Eigen::VectorXd x = env.reset(reset_seed);
   int t = 0;
   for (; t < steps; ++t) {
-    const Eigen::VectorXd a = act(x);
+    const Eigen::VectorXd a = act(x, t);
     e.observations.col(t) = x;
     e.actions.col(t) = a;
     const env::StepResult r = env.step(a);
     e.rewards(t) = r.reward;
-    after(x, a, r.reward);
+    after(x, t, a, r.reward);
     x = r.observation;
     if (r.end == env::StepEnd::Fault) {
       e.faulted = true;
@@ -54,10 +54,10 @@ core::Episode runEpisode(env::Env& env, const policy::Policy& policy, int steps,
                          std::uint64_t reset_seed, core::Rng& rng, Actions actions) {
   return episodeLoop(
       env, policy.shape(), steps, reset_seed,
-      [&](const Eigen::VectorXd& x) {
-        return actions == Actions::Mean ? policy.mean(x) : policy.sample(x, rng);
+      [&](const Eigen::VectorXd& x, int t) {
+        return actions == Actions::Mean ? policy.meanAt(x, t) : policy.sampleAt(x, t, rng);
       },
-      [](const Eigen::VectorXd&, const Eigen::VectorXd&, double) {});
+      [](const Eigen::VectorXd&, int, const Eigen::VectorXd&, double) {});
 }
 
 core::Episode runRequest(env::Env& env, const policy::PolicyShape& shape,
@@ -68,9 +68,9 @@ core::Episode runRequest(env::Env& env, const policy::PolicyShape& shape,
   std::unique_ptr<policy::Policy> current = shape.make(request.parameters);
   return episodeLoop(
       env, shape, request.steps, reset_seed,
-      [&](const Eigen::VectorXd& x) { return current->sample(x, rng); },
-      [&](const Eigen::VectorXd& x, const Eigen::VectorXd& a, double reward) {
-        current = shape.make(request.after_step(x, a, reward));
+      [&](const Eigen::VectorXd& x, int t) { return current->sampleAt(x, t, rng); },
+      [&](const Eigen::VectorXd& x, int t, const Eigen::VectorXd& a, double reward) {
+        current = shape.make(request.after_step(x, t, a, reward));
       });
 }
 

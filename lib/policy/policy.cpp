@@ -1,5 +1,7 @@
 #include "crawler/policy/policy.hpp"
 
+#include "crawler/policy/periodic_gaussian.hpp"
+
 #include <stdexcept>
 
 namespace crawler::policy {
@@ -36,11 +38,12 @@ void Policy::stepLogProbs(const Eigen::Ref<const Eigen::MatrixXd>& observations,
                           const Eigen::Ref<const Eigen::MatrixXd>& actions,
                           Eigen::Ref<Eigen::VectorXd> out) const {
   for (Eigen::Index t = 0; t < out.size(); ++t)
-    out(t) = logProb(observations.col(t), actions.col(t));
+    out(t) = logProbAt(observations.col(t), static_cast<int>(t), actions.col(t));
 }
 
 const std::vector<const PolicyClass*>& policyClasses() {
-  static const std::vector<const PolicyClass*> all = {&sigmoidGaussianClass()};
+  static const std::vector<const PolicyClass*> all = {&sigmoidGaussianClass(),
+                                                       &periodicGaussianClass()};
   return all;
 }
 

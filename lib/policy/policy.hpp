@@ -1,9 +1,10 @@
 // Policy: a stochastic policy with parameters theta, the interface everything that learns or
 // values policies uses (rollouts, the importance-sampling pool, SGA's gradient, policy files).
 // A PolicyClass names a family of policies and builds one from its parameters; a PolicyShape is
-// a class plus the observation and action sizes, i.e. a parameter space. The paper's
-// sigmoid-Gaussian (policy/sigmoid_gaussian.hpp) is the one class shipped; another is one
-// class implementing both interfaces, registered in policyClasses().
+// a class plus the observation and action sizes, i.e. a parameter space. Two classes are
+// shipped, registered in policyClasses(): the paper's sigmoid-Gaussian
+// (policy/sigmoid_gaussian.hpp, the default) and the periodic Gaussian
+// (policy/periodic_gaussian.hpp, a gait-shaped class whose size grows linearly in J).
 #pragma once
 
 #include <memory>
@@ -33,13 +34,37 @@ class Policy {
   virtual double logProb(const Eigen::VectorXd& x, const Eigen::VectorXd& a) const = 0;
   virtual Eigen::VectorXd gradLogProb(const Eigen::VectorXd& x, const Eigen::VectorXd& a) const = 0;
 
+  // The same at decision t of an episode (0 at reset): pi(a | x, t). Every driver (rollouts,
+  // SGA, render, Python) calls these; a class whose actions depend on time (the periodic class,
+  // policy/periodic_gaussian.hpp) overrides them, the default ignores t. The batch forms below
+  // take the columns of an episode from its start: column t is decision t.
+  virtual Eigen::VectorXd sampleAt(const Eigen::VectorXd& x, int t, core::Rng& rng) const {
+    (void)t;
+    return sample(x, rng);
+  }
+  virtual Eigen::VectorXd meanAt(const Eigen::VectorXd& x, int t) const {
+    (void)t;
+    return mean(x);
+  }
+  virtual double logProbAt(const Eigen::VectorXd& x, int t, const Eigen::VectorXd& a) const {
+    (void)t;
+    return logProb(x, a);
+  }
+  virtual Eigen::VectorXd gradLogProbAt(const Eigen::VectorXd& x, int t,
+                                        const Eigen::VectorXd& a) const {
+    (void)t;
+    return gradLogProb(x, a);
+  }
+  // Whether actions depend on t (then the t-less forms above throw std::logic_error).
+  virtual bool timeDependent() const { return false; }
+
   // log Pr of the episode's actions given its observations (the action part of
   // log Pr(h | theta): the dynamics cancel in every importance ratio), and its per-step terms.
   double logProbEpisode(const core::Episode& episode) const;
   Eigen::VectorXd stepLogProbs(const core::Episode& episode) const;
-  // log pi(a_t | x_t) for the columns of `observations` (S x T) and `actions` (J x T) at once,
-  // into `out` (T): the batch form every likelihood above goes through (the default calls
-  // logProb column by column).
+  // log pi(a_t | x_t, t) for the columns of `observations` (S x T) and `actions` (J x T) at
+  // once, into `out` (T), column t being decision t: the batch form every likelihood above goes
+  // through (the default calls logProbAt column by column).
   virtual void stepLogProbs(const Eigen::Ref<const Eigen::MatrixXd>& observations,
                             const Eigen::Ref<const Eigen::MatrixXd>& actions,
                             Eigen::Ref<Eigen::VectorXd> out) const;

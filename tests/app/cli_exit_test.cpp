@@ -638,6 +638,34 @@ TEST(Numbers, LeadingZerosAreDecimalAndSpacesAroundAreAcceptedOnBothSides) {
   EXPECT_EQ(slurp(a / "curve.csv"), slurp(b / "curve.csv"));
 }
 
+// Issue 24: a policy class is a choice; policy.json and the checkpoint carry it, eval replays it
+// and --resume continues it.
+TEST(PolicyClass, APeriodicPolicyTrainsReplaysAndResumes) {
+  const fs::path a = kWork / "periodic_a", b = kWork / "periodic_b";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  expectOk(crawler({"train", "--toy", "--policy-class", "periodic-gaussian", "--steps", "1200",
+                    "--eval-every", "600", "--out", a.string(), "--quiet"}),
+           "train --policy-class periodic-gaussian");
+  const json pj = json::parse(slurp(a / "policy.json"));
+  EXPECT_EQ(pj["kind"], "periodic-gaussian");
+  EXPECT_EQ(pj["parameters"].size(), 13u);  // the toy env: J = 2, T = 0: (6 + 0) 2 + 1
+  const Outcome e = crawler({"eval", "--policy", (a / "policy.json").string(), "--episodes", "3"});
+  expectOk(e, "eval of a periodic policy");
+  // 600 steps, then resumed to 1200: the bytes of the run in one go
+  expectOk(crawler({"train", "--toy", "--policy-class", "periodic-gaussian", "--steps", "600",
+                    "--eval-every", "600", "--out", b.string(), "--quiet"}),
+           "first half");
+  expectOk(crawler({"train", "--toy", "--policy-class", "periodic-gaussian", "--steps", "1200",
+                    "--eval-every", "600", "--out", b.string(), "--resume", "--quiet"}),
+           "resumed");
+  EXPECT_EQ(slurp(a / "curve.csv"), slurp(b / "curve.csv"));
+  EXPECT_EQ(json::parse(slurp(b / "policy.json"))["parameters_hex"], pj["parameters_hex"]);
+  const Outcome bad = crawler({"train", "--toy", "--policy-class", "cpg", "--steps", "600",
+                               "--out", (kWork / "never").string()});
+  expectOneLineError(bad, "--policy-class", "an unknown class");
+}
+
 TEST(OptionsFile, EvalRoundTrip) {
   const std::string p = (trainedRun() / "policy.json").string();
   const fs::path e1 = kWork / "eval_rt1", e2 = kWork / "eval_rt2";

@@ -1,2 +1,3 @@
 crawler_test(policy_truncated_normal_test SOURCES truncated_normal_test.cpp LIBS crawler_policy)
 crawler_test(policy_sigmoid_gaussian_test SOURCES sigmoid_gaussian_test.cpp LIBS crawler_policy)
+crawler_test(policy_periodic_gaussian_test SOURCES periodic_gaussian_test.cpp LIBS crawler_policy)

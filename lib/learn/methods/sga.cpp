@@ -38,14 +38,14 @@ std::vector<EpisodeRequest> Sga::ask(core::Rng&) {
   EpisodeRequest q;
   q.parameters = theta_;
   q.steps = settings_.episode_steps;
-  q.after_step = [this](const Eigen::VectorXd& x, const Eigen::VectorXd& a,
-                        double reward) -> const Eigen::VectorXd& { return update(x, a, reward); };
+  q.after_step = [this](const Eigen::VectorXd& x, int t, const Eigen::VectorXd& a,
+                        double reward) -> const Eigen::VectorXd& { return update(x, t, a, reward); };
   return {q};
 }
 
-const Eigen::VectorXd& Sga::update(const Eigen::VectorXd& x, const Eigen::VectorXd& a,
+const Eigen::VectorXd& Sga::update(const Eigen::VectorXd& x, int t, const Eigen::VectorXd& a,
                                    double reward) {
-  const Eigen::VectorXd grad = shape_.make(theta_)->gradLogProb(x, a);
+  const Eigen::VectorXd grad = shape_.make(theta_)->gradLogProbAt(x, t, a);
   if (!has_baseline_) {
     baseline_ = reward;
     has_baseline_ = true;

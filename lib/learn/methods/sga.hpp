@@ -46,7 +46,8 @@ class Sga : public Algorithm {
 
  private:
   // One step's update (the after_step hook): returns the parameters that act next.
-  const Eigen::VectorXd& update(const Eigen::VectorXd& x, const Eigen::VectorXd& a, double reward);
+  const Eigen::VectorXd& update(const Eigen::VectorXd& x, int t, const Eigen::VectorXd& a,
+                                double reward);
 
   SgaSettings settings_;
   policy::PolicyShape shape_;

@@ -1,0 +1,150 @@
+#include "crawler/policy/periodic_gaussian.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "crawler/policy/sigmoid_gaussian.hpp"  // sigmoid
+#include "crawler/policy/truncated_normal.hpp"
+
+namespace crawler::policy {
+namespace {
+
+constexpr double kPi = 3.141592653589793238462643383279502884;
+
+[[noreturn]] void needsTime() {
+  throw std::logic_error(
+      "periodic-gaussian: its actions depend on the decision index t: call sampleAt, meanAt, "
+      "logProbAt or gradLogProbAt");
+}
+
+}  // namespace
+
+PeriodicGaussianPolicy::PeriodicGaussianPolicy(PolicyShape shape, Eigen::VectorXd theta)
+    : shape_(shape), theta_(std::move(theta)) {
+  if (shape_.observation_size < 1 || shape_.action_size < 1 ||
+      shape_.observation_size < shape_.action_size)
+    throw std::invalid_argument("PeriodicGaussianPolicy: shape needs S >= J >= 1 (the joint "
+                                "positions, then the touch bits)");
+  if (shape_.policy_class != &periodicGaussianClass())
+    throw std::invalid_argument(std::string("PeriodicGaussianPolicy: the shape is of class ") +
+                                shape_.policy_class->name());
+  if (theta_.size() != shape_.parameterCount())
+    throw std::invalid_argument("PeriodicGaussianPolicy: theta has " +
+                                std::to_string(theta_.size()) + " parameters, shape needs " +
+                                std::to_string(shape_.parameterCount()));
+  if (!theta_.allFinite()) throw std::invalid_argument("PeriodicGaussianPolicy: theta is not finite");
+  touch_ = shape_.observation_size - shape_.action_size;
+  omega_ = kPi * sigmoid(theta_(theta_.size() - 1));
+  sigma_.resize(shape_.action_size);
+  for (int i = 0; i < shape_.action_size; ++i)
+    sigma_(i) = sigmoid(theta_(i * block() + 5)) + kSigmaFloor;
+}
+
+double PeriodicGaussianPolicy::argument(const Eigen::VectorXd& x, int t, int i) const {
+  const double* p = theta_.data() + static_cast<Eigen::Index>(i) * block();
+  const double wt = omega_ * t;
+  double u = p[0] + p[1] * std::sin(wt) + p[2] * std::cos(wt) + p[3] * std::sin(2 * wt) +
+             p[4] * std::cos(2 * wt);
+  const int j = shape_.action_size;
+  for (int k = 0; k < touch_; ++k) u += p[kTermsPerJoint + k] * x(j + k);
+  return u;
+}
+
+Eigen::VectorXd PeriodicGaussianPolicy::meanAt(const Eigen::VectorXd& x, int t) const {
+  if (x.size() != shape_.observation_size)
+    throw std::invalid_argument("PeriodicGaussianPolicy: observation of size " +
+                                std::to_string(x.size()) + ", shape needs " +
+                                std::to_string(shape_.observation_size));
+  Eigen::VectorXd mu(shape_.action_size);
+  for (int i = 0; i < shape_.action_size; ++i) mu(i) = sigmoid(argument(x, t, i));
+  return mu;
+}
+
+Eigen::VectorXd PeriodicGaussianPolicy::sampleAt(const Eigen::VectorXd& x, int t,
+                                                 core::Rng& rng) const {
+  const Eigen::VectorXd mu = meanAt(x, t);
+  Eigen::VectorXd a(shape_.action_size);
+  for (int i = 0; i < shape_.action_size; ++i)
+    a(i) = sampleTruncNormal(mu(i), sigma_(i), rng, kMaxResampleTries);
+  return a;
+}
+
+double PeriodicGaussianPolicy::logProbAt(const Eigen::VectorXd& x, int t,
+                                         const Eigen::VectorXd& a) const {
+  const Eigen::VectorXd mu = meanAt(x, t);
+  if (a.size() != shape_.action_size)
+    throw std::invalid_argument("PeriodicGaussianPolicy: action of the wrong size");
+  double lp = 0.0;
+  for (int i = 0; i < shape_.action_size; ++i) lp += truncLogDensity(a(i), mu(i), sigma_(i));
+  return lp;
+}
+
+Eigen::VectorXd PeriodicGaussianPolicy::gradLogProbAt(const Eigen::VectorXd& x, int t,
+                                                      const Eigen::VectorXd& a) const {
+  const Eigen::VectorXd mu = meanAt(x, t);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(theta_.size());
+  const double wt = omega_ * t;
+  const double s1 = std::sin(wt), c1 = std::cos(wt), s2 = std::sin(2 * wt), c2 = std::cos(2 * wt);
+  const double sw = omega_ / kPi;  // sigmoid(theta_w)
+  const double domega = kPi * sw * (1.0 - sw);
+  const int j = shape_.action_size;
+  for (int i = 0; i < j; ++i) {
+    const LogNormaliserGrad d = truncLogDensityGrad(a(i), mu(i), sigma_(i));
+    const double du = d.d_mu * mu(i) * (1.0 - mu(i));  // d log pi / d u_i
+    const Eigen::Index o = static_cast<Eigen::Index>(i) * block();
+    const double* p = theta_.data() + o;
+    g(o + 0) = du;
+    g(o + 1) = du * s1;
+    g(o + 2) = du * c1;
+    g(o + 3) = du * s2;
+    g(o + 4) = du * c2;
+    const double s = sigma_(i) - kSigmaFloor;
+    g(o + 5) = d.d_sigma * s * (1.0 - s);
+    for (int k = 0; k < touch_; ++k) g(o + kTermsPerJoint + k) = du * x(j + k);
+    // d u_i / d w, through every joint's phase
+    const double dudw = t * (p[1] * c1 - p[2] * s1) + 2.0 * t * (p[3] * c2 - p[4] * s2);
+    g(theta_.size() - 1) += du * dudw * domega;
+  }
+  return g;
+}
+
+Eigen::VectorXd PeriodicGaussianPolicy::sample(const Eigen::VectorXd&, core::Rng&) const {
+  needsTime();
+}
+Eigen::VectorXd PeriodicGaussianPolicy::mean(const Eigen::VectorXd&) const { needsTime(); }
+double PeriodicGaussianPolicy::logProb(const Eigen::VectorXd&, const Eigen::VectorXd&) const {
+  needsTime();
+}
+Eigen::VectorXd PeriodicGaussianPolicy::gradLogProb(const Eigen::VectorXd&,
+                                                    const Eigen::VectorXd&) const {
+  needsTime();
+}
+
+namespace {
+
+class PeriodicGaussianClass : public PolicyClass {
+ public:
+  const char* name() const override { return "periodic-gaussian"; }
+  const char* description() const override {
+    return "per joint i, block (b, a1, c1, a2, c2, s, f_1..f_T), then theta_w: w = pi "
+           "sigmoid(theta_w); at decision t, mu_i = sigmoid(b + a1 sin(wt) + c1 cos(wt) + a2 "
+           "sin(2wt) + c2 cos(2wt) + f . touch), sigma_i = sigmoid(s) + 0.1; actions N(mu, "
+           "sigma^2) truncated to [0,1]";
+  }
+  int parameterCount(int observation_size, int action_size) const override {
+    return PeriodicGaussianPolicy::parameterCount(observation_size, action_size);
+  }
+  std::unique_ptr<Policy> make(const PolicyShape& shape, Eigen::VectorXd theta) const override {
+    return std::make_unique<PeriodicGaussianPolicy>(shape, std::move(theta));
+  }
+};
+
+}  // namespace
+
+const PolicyClass& periodicGaussianClass() {
+  static const PeriodicGaussianClass c;
+  return c;
+}
+
+}  // namespace crawler::policy
