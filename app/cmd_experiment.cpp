@@ -49,6 +49,7 @@ void addExperimentCommand(CLI::App& app) {
     bool quiet = false;
     bool force = false;
     bool resume = false;
+    RobotFlags robot;
   };
   auto o = std::make_shared<Options>();
   auto* preset = cmd->add_option("--preset", o->preset,
@@ -75,6 +76,7 @@ void addExperimentCommand(CLI::App& app) {
                   "override the threshold (default: derived from the random policy and the class "
                   "ceiling, else the gait)")
       ->transform(realInRange(-1e12, 1e12));
+  addRobotFlags(*cmd, o->robot);  // override the config's "robot" object, each given flag
   addForceFlag(*cmd, o->force);
   cmd->add_flag("--resume", o->resume,
                 "continue the experiment in --out (the same preset and flags, or --config "
@@ -88,6 +90,12 @@ void addExperimentCommand(CLI::App& app) {
     experiment::ExperimentConfig c = experiment::loadExperimentConfig(path);
     if (o->trials) c.trials = o->trials;
     if (o->steps) c.steps = o->steps;
+    {
+      const io::RobotSpec given = robotSpec(o->robot);
+      if (!given.package_paths.empty()) c.robot.package_paths = given.package_paths;
+      if (!given.touch_links.empty()) c.robot.touch_links = given.touch_links;
+      if (given.fixed_base) c.robot.fixed_base = given.fixed_base;
+    }
     if (!o->urdf.empty()) {
       std::error_code ec;
       if (!fs::exists(o->urdf, ec)) throw InputError(o->urdf + ": URDF file not found");

@@ -181,7 +181,8 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
   }
   onlyKeys(path, j,
            {"description", "urdf", "gait", "ceiling", "trials", "steps", "seed", "eval",
-            "threshold", "threshold_fraction", "random_policies", "figure6", "env", "methods"});
+            "threshold", "threshold_fraction", "random_policies", "figure6", "env", "robot",
+            "methods"});
   ExperimentConfig c;
   c.name = path;
   get(path, j, "urdf", c.urdf);
@@ -222,6 +223,10 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
     getWhole(src, j["figure6"], "figure6", "episodes", 1, kMaxEpisodes, c.figure6.episodes);
     if (j["figure6"].contains("methods")) get(where, j["figure6"], "methods", c.figure6.methods);
     getWhole(src, j["figure6"], "figure6", "trials", 1, kMaxTrials, c.figure6.trials);
+  }
+  if (j.contains("robot")) {
+    c.robot = io::robotSpecFromJson(path + ": robot", j["robot"]);
+    for (std::string& p : c.robot.package_paths) resolve(p);  // relative to the file's folder
   }
   if (j.contains("env")) {
     try {

@@ -598,6 +598,12 @@ json effectiveConfig(const ExperimentConfig& config) {
   if (config.figure6.trials != 1) cfg["figure6"]["trials"] = config.figure6.trials;
   const env::CrawlerEnvConfig& ec = config.env;
   cfg["env"] = io::fieldsToJson(ec);
+  // only when set: the committed results' config.json files stay the same bytes
+  if (!(config.robot == io::RobotSpec{})) {
+    io::RobotSpec r = config.robot;
+    for (std::string& p : r.package_paths) p = absolute(p);
+    cfg["robot"] = io::robotSpecToJson(r);
+  }
   json mj = json::object();
   for (const auto& m : config.methods) mj[m.name] = io::methodToJson(m.config);
   cfg["methods"] = mj;
@@ -655,7 +661,13 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     if (progress && rank == 0) progress(line);
   };
   const auto model =
-      std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(config.urdf));
+      std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(config.urdf, [&] {
+        robot::LoadOptions o;
+        o.package_paths = config.robot.package_paths;
+        o.fixed_base = config.robot.fixed_base;
+        o.touch_links = config.robot.touch_links;
+        return o;
+      }()));
 
   ExperimentResult result;
   result.jobs = jobs;

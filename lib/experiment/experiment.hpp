@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "crawler/env/crawler_env.hpp"
+#include "crawler/io/policy_file.hpp"
 #include "crawler/learn/learner.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 
@@ -48,6 +49,7 @@ struct ExperimentConfig {
   std::string gait;                 // keyframe gait file for the reference line ("" = none)
   std::string ceiling;              // class-ceiling policy file (crawler-policy-1, "" = none)
   env::CrawlerEnvConfig env;
+  io::RobotSpec robot;              // how the URDF is loaded ("robot": package paths, base, touch links)
   std::vector<MethodSpec> methods;
   int trials = 10;
   std::uint64_t steps = 30000;      // budget of charged env steps per run

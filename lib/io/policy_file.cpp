@@ -105,35 +105,50 @@ PolicyFile loadPolicyFile(const std::string& path) {
   if (j.contains("final_eval_std") && j["final_eval_std"].is_number())
     p.final_eval_std = j["final_eval_std"].get<double>();
   if (j.contains("robot")) {
-    const json& r = j["robot"];
-    auto strings = [&](const char* key) {
-      std::vector<std::string> out;
-      if (!r.contains(key)) return out;
-      if (!r[key].is_array())
-        throw bad("\"robot\": \"" + std::string(key) + "\" must be a list of strings");
-      for (const json& v : r[key]) {
-        if (!v.is_string())
-          throw bad("\"robot\": \"" + std::string(key) + "\" must be a list of strings");
-        out.push_back(v.get<std::string>());
-      }
-      return out;
-    };
-    if (!r.is_object()) throw bad("\"robot\" must be an object");
-    RobotSpec spec;
-    spec.package_paths = strings("package_paths");
-    spec.touch_links = strings("touch_links");
-    if (r.contains("fixed_base") && !r["fixed_base"].is_null()) {
-      if (!r["fixed_base"].is_boolean())
-        throw bad("\"robot\": \"fixed_base\" must be true, false or null");
-      spec.fixed_base = r["fixed_base"].get<bool>();
+    try {
+      p.robot = robotSpecFromJson("\"robot\"", j["robot"]);
+    } catch (const std::invalid_argument& e) {
+      throw bad(e.what());
     }
-    p.robot = spec;
   }
   if (j.contains("env_config")) {
     if (!j["env_config"].is_object()) throw bad("\"env_config\" must be an object");
     p.env_config = nlohmann::ordered_json::parse(j["env_config"].dump());
   }
   return p;
+}
+
+nlohmann::ordered_json robotSpecToJson(const RobotSpec& spec) {
+  return {{"package_paths", spec.package_paths},
+          {"fixed_base", spec.fixed_base ? nlohmann::ordered_json(*spec.fixed_base)
+                                         : nlohmann::ordered_json(nullptr)},
+          {"touch_links", spec.touch_links}};
+}
+
+RobotSpec robotSpecFromJson(const std::string& where, const nlohmann::ordered_json& r) {
+  auto bad = [&](const std::string& what) { return std::invalid_argument(where + ": " + what); };
+  if (!r.is_object()) throw bad("must be an object");
+  for (auto it = r.begin(); it != r.end(); ++it)
+    if (it.key() != "package_paths" && it.key() != "fixed_base" && it.key() != "touch_links")
+      throw bad("unknown key '" + it.key() + "' (package_paths, fixed_base, touch_links)");
+  auto strings = [&](const char* key) {
+    std::vector<std::string> out;
+    if (!r.contains(key)) return out;
+    if (!r[key].is_array()) throw bad("\"" + std::string(key) + "\" must be a list of strings");
+    for (const auto& v : r[key]) {
+      if (!v.is_string()) throw bad("\"" + std::string(key) + "\" must be a list of strings");
+      out.push_back(v.get<std::string>());
+    }
+    return out;
+  };
+  RobotSpec spec;
+  spec.package_paths = strings("package_paths");
+  spec.touch_links = strings("touch_links");
+  if (r.contains("fixed_base") && !r["fixed_base"].is_null()) {
+    if (!r["fixed_base"].is_boolean()) throw bad("\"fixed_base\" must be true, false or null");
+    spec.fixed_base = r["fixed_base"].get<bool>();
+  }
+  return spec;
 }
 
 PolicyFile policyFileOf(const learn::Learner& l, const std::string& urdf,
@@ -170,10 +185,7 @@ void writePolicyFile(const fs::path& path, const PolicyFile& p, const learn::Lea
   if (p.seed) j["seed"] = *p.seed;
   if (p.final_eval_mean) j["final_eval_mean"] = *p.final_eval_mean;
   if (p.final_eval_std) j["final_eval_std"] = *p.final_eval_std;
-  if (p.robot)
-    j["robot"] = {{"package_paths", p.robot->package_paths},
-                  {"fixed_base", p.robot->fixed_base ? json(*p.robot->fixed_base) : json(nullptr)},
-                  {"touch_links", p.robot->touch_links}};
+  if (p.robot) j["robot"] = robotSpecToJson(*p.robot);
   if (p.env_config) j["env_config"] = json::parse(p.env_config->dump());
   if (l) {
     const double best = l->bestValue();

@@ -36,6 +36,12 @@ struct RobotSpec {
   }
 };
 
+// The spec as JSON, {"package_paths": [..], "fixed_base": true|false|null, "touch_links": [..]}
+// (policy.json's "robot", the experiment config's "robot"), and back: throws
+// std::invalid_argument "WHERE: ..." for a wrong key or type.
+nlohmann::ordered_json robotSpecToJson(const RobotSpec& spec);
+RobotSpec robotSpecFromJson(const std::string& where, const nlohmann::ordered_json& j);
+
 struct PolicyFile {
   policy::PolicyShape shape;
   Eigen::VectorXd theta;  // ((2S+1)*J); exact: from parameters_hex when present

@@ -482,6 +482,33 @@ TEST(Messages, AnImplausibleRobotIsWarnedAboutNamingTheLink) {
       << r.err;
 }
 
+// Issue 21 item 5: an experiment takes the robot options too (flags or its config's "robot"
+// object), records them in config.json, and a run from that file repeats the experiment.
+TEST(RobotSpec, AnExperimentsRobotOptionsAreRecordedAndRepeated) {
+  const fs::path a = fresh("experiment_robot_a"), b = fresh("experiment_robot_b");
+  const Outcome r = runCrawler({"experiment", "--preset", "quick", "--urdf", kUrdf, "--touch-link",
+                                "forearm", "--threshold", "1", "--trials", "1", "--steps", "300",
+                                "--methods", "sga", "--out", a.string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json cfg = json::parse(slurp(a / "config.json"));
+  EXPECT_EQ(cfg["robot"]["touch_links"], json::array({"forearm"}));
+  const json summary = json::parse(slurp(a / "summary.json"));
+  EXPECT_EQ(summary["config"]["robot"], cfg["robot"]);
+  const Outcome again = runCrawler(
+      {"experiment", "--config", (a / "config.json").string(), "--out", b.string(), "--quiet"});
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(slurp(a / "curves.csv"), slurp(b / "curves.csv"));
+  // a bad "robot" object is named
+  const fs::path bad = kWork / "bad_robot.json";
+  json c = cfg;
+  c["robot"]["fixed_base"] = "yes";
+  writeFile(bad, c.dump());
+  const Outcome e = runCrawler({"experiment", "--config", bad.string(), "--out",
+                                (kWork / "never").string()});
+  EXPECT_TRUE(e.oneLineError(2, bad.string() + ": robot: \"fixed_base\" must be true, false or null"))
+      << e.err;
+}
+
 TEST(Threads, TrainOnTwoThreadsWritesTheBytesOfOneThread) {
   auto train = [&](const std::string& threads) {
     const fs::path out = fresh("threads_" + threads);
