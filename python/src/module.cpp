@@ -18,6 +18,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -64,6 +65,23 @@ py::array_t<double> toArray(const Eigen::VectorXd& v) {
   std::copy(v.data(), v.data() + v.size(), a.mutable_data());
   return a;
 }
+
+// Serialises the calls on one object whose methods release the GIL: two Python threads in
+// rollout() (or step() beside it) of one env would otherwise run one Bullet world at once (a
+// double free, "pure virtual method called"). The mutex is taken with the GIL released when it
+// is busy: its holder may be waiting for the GIL (after releasing it for its work), so waiting
+// for the mutex with the GIL held could deadlock. The GIL is held again on return.
+class Serial {
+ public:
+  explicit Serial(std::mutex& m) : lock_(m, std::try_to_lock) {
+    if (lock_.owns_lock()) return;
+    py::gil_scoped_release release;
+    lock_.lock();
+  }
+
+ private:
+  std::unique_lock<std::mutex> lock_;
+};
 
 // ---- environment -------------------------------------------------------------------------
 
@@ -143,6 +161,7 @@ std::shared_ptr<const robot::RobotModel> loadModel(const std::string& urdf,
   }
 }
 
+// Every call holds the env's mutex (Serial): rollout() runs without the GIL.
 class PyEnv {
  public:
   PyEnv(const std::string& urdf, const py::dict& config, const py::dict& robot)
@@ -155,11 +174,13 @@ class PyEnv {
   }
 
   py::array_t<double> reset(std::uint64_t seed) {
+    Serial serial(mutex_);
     reset_ = true;
     return toArray(env_->reset(seed));
   }
 
   py::tuple step(const py::handle& action) {
+    Serial serial(mutex_);
     if (!reset_) throw py::value_error("CrawlerEnv.step: call reset() first");
     const Eigen::VectorXd a = toVector(action, "CrawlerEnv.step: action");
     env::StepResult r;
@@ -188,6 +209,7 @@ class PyEnv {
     py::array_t<double> rewards(n);
     const double* a = actions.data();
     double* out = rewards.mutable_data();
+    Serial serial(mutex_);
     {
       py::gil_scoped_release release;
       env_->reset(seed);
@@ -201,7 +223,14 @@ class PyEnv {
     return rewards;
   }
 
-  env::CrawlerEnv& env() { return *env_; }
+  // f(env) with the env's mutex held: the read-only properties (state another thread's
+  // rollout() may be changing).
+  template <class F>
+  auto read(F f) {
+    Serial serial(mutex_);
+    return f(static_cast<const env::CrawlerEnv&>(*env_));
+  }
+  const robot::RobotModel& model() const { return *model_; }
   const std::string& urdf() const { return urdf_; }
 
  private:
@@ -209,7 +238,14 @@ class PyEnv {
   std::shared_ptr<const robot::RobotModel> model_;
   std::unique_ptr<env::CrawlerEnv> env_;
   bool reset_ = false;
+  std::mutex mutex_;
 };
+
+// A property of the env, read with its mutex held.
+template <class F>
+auto envRead(F f) {
+  return [f](PyEnv& e) { return e.read(f); };
+}
 
 // ---- policies ----------------------------------------------------------------------------
 
@@ -367,10 +403,12 @@ render::Image imageOf(const py::handle& frame) {
   return img;
 }
 
+// Every call holds the renderer's mutex (Serial): render() runs without the GIL. render() then
+// reads the env's poses under the env's mutex (always in this order: renderer, then env).
 class PyRenderer {
  public:
   PyRenderer(PyEnv& env, int width, int height, int samples, bool follow)
-      : model_(env.env().model()), follow_(follow) {
+      : model_(env.model()), follow_(follow) {
     render::RenderOptions o;
     o.width = width;
     o.height = height;
@@ -382,9 +420,10 @@ class PyRenderer {
     }
   }
   py::array render(PyEnv& env) {
-    if (&env.env().model() != &model_)
+    if (&env.model() != &model_)
       throw py::value_error("Renderer.render: env is not the one this renderer was made for");
-    const render::LinkPoses poses = env.env().linkPoses();
+    Serial serial(mutex_);
+    const render::LinkPoses poses = env.read([](const env::CrawlerEnv& e) { return e.linkPoses(); });
     if (!camera_) {
       render::Camera base;
       if (!follow_) base.mode = render::Camera::Mode::Fixed;
@@ -397,13 +436,17 @@ class PyRenderer {
     }
     return frameArray(std::move(img));
   }
-  void resetCamera() { camera_.reset(); }
+  void resetCamera() {
+    Serial serial(mutex_);
+    camera_.reset();
+  }
 
  private:
   const robot::RobotModel& model_;
   bool follow_;
   std::unique_ptr<render::Renderer> renderer_;
   std::optional<render::Camera> camera_;
+  std::mutex mutex_;
 };
 
 }  // namespace
@@ -417,18 +460,18 @@ PYBIND11_MODULE(_crawler, m) {
       .def("reset", &PyEnv::reset, py::arg("seed"))
       .def("step", &PyEnv::step, py::arg("action"))
       .def("rollout", &PyEnv::rollout, py::arg("actions"), py::arg("seed") = 0)
-      .def_property_readonly("observation_low", [](PyEnv& e) { return toArray(e.env().spaces().observation.low); })
-      .def_property_readonly("observation_high", [](PyEnv& e) { return toArray(e.env().spaces().observation.high); })
-      .def_property_readonly("action_low", [](PyEnv& e) { return toArray(e.env().spaces().action.low); })
-      .def_property_readonly("action_high", [](PyEnv& e) { return toArray(e.env().spaces().action.high); })
+      .def_property_readonly("observation_low", envRead([](const env::CrawlerEnv& x) { return toArray(x.spaces().observation.low); }))
+      .def_property_readonly("observation_high", envRead([](const env::CrawlerEnv& x) { return toArray(x.spaces().observation.high); }))
+      .def_property_readonly("action_low", envRead([](const env::CrawlerEnv& x) { return toArray(x.spaces().action.low); }))
+      .def_property_readonly("action_high", envRead([](const env::CrawlerEnv& x) { return toArray(x.spaces().action.high); }))
       .def_property_readonly("urdf", &PyEnv::urdf)
-      .def("describe", [](PyEnv& e) { return e.env().describe(); })
-      .def_property_readonly("reward_unit", [](PyEnv& e) { return e.env().rewardUnit(); })
-      .def_property_readonly("sim_time", [](PyEnv& e) { return e.env().simTime(); })
-      .def_property_readonly("body_position", [](PyEnv& e) { return toArray(e.env().bodyPosition()); })
-      .def_property_readonly("joint_positions", [](PyEnv& e) { return toArray(e.env().jointPositions()); })
-      .def_property_readonly("total_steps", [](PyEnv& e) { return e.env().totalSteps(); })
-      .def_property_readonly("total_substeps", [](PyEnv& e) { return e.env().totalSubsteps(); });
+      .def("describe", envRead([](const env::CrawlerEnv& x) { return x.describe(); }))
+      .def_property_readonly("reward_unit", envRead([](const env::CrawlerEnv& x) { return x.rewardUnit(); }))
+      .def_property_readonly("sim_time", envRead([](const env::CrawlerEnv& x) { return x.simTime(); }))
+      .def_property_readonly("body_position", envRead([](const env::CrawlerEnv& x) { return toArray(x.bodyPosition()); }))
+      .def_property_readonly("joint_positions", envRead([](const env::CrawlerEnv& x) { return toArray(x.jointPositions()); }))
+      .def_property_readonly("total_steps", envRead([](const env::CrawlerEnv& x) { return x.totalSteps(); }))
+      .def_property_readonly("total_substeps", envRead([](const env::CrawlerEnv& x) { return x.totalSubsteps(); }));
 
   py::class_<PyPolicy>(m, "Policy",
                        "The paper's Gaussian policy: mu = sigmoid(W (x, 1-x)), sigma = "
