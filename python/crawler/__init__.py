@@ -83,10 +83,10 @@ class CrawlerEnv(_Base):
             raise ValueError(f"CrawlerEnv: render_mode {render_mode!r} (only 'rgb_array')")
         robot = {"package_paths": package_paths, "fixed_base": fixed_base,
                  "touch_links": touch_links}
-        self._env = _crawler._CrawlerEnv(str(urdf), config, robot)
+        self._env = _crawler._CrawlerEnv(str(urdf), config, robot, max_episode_steps)
         self.urdf = str(urdf)
         self.render_mode = render_mode
-        self.max_episode_steps = max_episode_steps
+        self.max_episode_steps = self._env.max_episode_steps
         self._render_size = (render_width, render_height)
         self._renderer = None
         self._steps = 0
@@ -96,12 +96,13 @@ class CrawlerEnv(_Base):
     def reset(self, *, seed=None, options=None):
         """Starts an episode; (observation, info). The env is deterministic: the seed changes
         nothing but is accepted as Gymnasium's reset(seed=...) is."""
+        obs = self._env.reset(seed)  # first: a bad seed is refused by the C++ side's rule
         if _gym is not None:
             super().reset(seed=seed)
         self._steps = 0
         if self._renderer is not None:
             self._renderer.reset_camera()
-        return self._env.reset(0 if seed is None else int(seed)), {}
+        return obs, {}
 
     def step(self, action):
         """(observation, reward, terminated, truncated, info)."""
@@ -167,9 +168,11 @@ def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=
     save_policy records them, as `crawler train` does."""
     robot = {"package_paths": package_paths, "fixed_base": fixed_base,
              "touch_links": touch_links}
-    return _crawler._train(method, int(steps), int(seed), "" if urdf is None else str(urdf),
-                           bool(toy), dict(settings), int(eval_every), eval_episodes,
-                           eval_steps, dict(env_config or {}), int(threads), robot)
+    # the numbers as given: the C++ side applies the flags' rule and ranges (a float or bool for
+    # an integer is refused, not truncated by int())
+    return _crawler._train(method, steps, seed, "" if urdf is None else str(urdf),
+                           bool(toy), dict(settings), eval_every, eval_episodes,
+                           eval_steps, dict(env_config or {}), threads, robot)
 
 
 def method_settings(method):

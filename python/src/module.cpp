@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "crawler/core/input_file.hpp"
+#include "crawler/core/number_text.hpp"
 #include "crawler/core/random.hpp"
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/env/toy_env.hpp"
@@ -64,6 +65,47 @@ py::array_t<double> toArray(const Eigen::VectorXd& v) {
   py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
   std::copy(v.data(), v.data() + v.size(), a.mutable_data());
   return a;
+}
+
+// ---- numbers -----------------------------------------------------------------------------
+
+// A Python number as its source typed it (core/number_text.hpp, the rule of the flags): an int
+// (or a numpy integer) is an Integer, a float a Real, so an integer keyword refuses 1e3 and 2.0
+// as a flag refuses "1e3"; a bool (Python's or numpy's) is no number (True would be 1).
+core::SourceNumber sourceNumber(const std::string& key, const py::handle& v) {
+  const std::string type = py::str(py::type::handle_of(v).attr("__name__"));
+  if (py::isinstance<py::bool_>(v) || type == "bool_" || type == "bool")
+    throw std::invalid_argument(key + " must be a number, not a bool");
+  if (py::isinstance<py::float_>(v)) {
+    core::SourceNumber n = core::SourceNumber::realNumber(v.cast<double>());
+    n.text = py::repr(v);  // "1000.0", not "1000": the message shows what was written
+    return n;
+  }
+  if (PyIndex_Check(v.ptr())) {
+    PyObject* i = PyNumber_Index(v.ptr());
+    if (i) return core::numberFromText(key, py::str(py::reinterpret_steal<py::object>(i)));
+    PyErr_Clear();
+  }
+  throw std::invalid_argument(key + " must be a number, not " + type);
+}
+
+// `where: KEY must be in [MIN, MAX], not 'V'` as a ValueError: the integer keywords.
+std::int64_t wholeArg(const std::string& where, const std::string& key, const py::handle& v,
+                      std::int64_t min, std::int64_t max) {
+  try {
+    return core::wholeNumber(key, sourceNumber(key, v), min, max);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(where + ": " + e.what());
+  }
+}
+
+// The same for a seed: any 64-bit value (`crawler train --seed`).
+std::uint64_t seedArg(const std::string& where, const py::handle& v) {
+  try {
+    return core::unsignedNumber("seed", sourceNumber("seed", v));
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(where + ": " + e.what());
+  }
 }
 
 // Serialises the calls on one object whose methods release the GIL: two Python threads in
@@ -164,8 +206,11 @@ std::shared_ptr<const robot::RobotModel> loadModel(const std::string& urdf,
 // Every call holds the env's mutex (Serial): rollout() runs without the GIL.
 class PyEnv {
  public:
-  PyEnv(const std::string& urdf, const py::dict& config, const py::dict& robot)
-      : urdf_(urdf), model_(loadModel(urdf, robotSpec(robot))) {
+  PyEnv(const std::string& urdf, const py::dict& config, const py::dict& robot,
+        const py::object& max_episode_steps)
+      : urdf_(urdf),
+        max_episode_steps_(episodeLimit(max_episode_steps)),
+        model_(loadModel(urdf, robotSpec(robot))) {
     try {
       env_ = std::make_unique<env::CrawlerEnv>(model_, envConfig(config));
     } catch (const std::invalid_argument& e) {
@@ -173,7 +218,9 @@ class PyEnv {
     }
   }
 
-  py::array_t<double> reset(std::uint64_t seed) {
+  // seed None is 0: the env is deterministic, the seed changes nothing (Gymnasium's reset(seed=)).
+  py::array_t<double> reset(const py::object& seed_arg) {
+    const std::uint64_t seed = seed_arg.is_none() ? 0 : seedArg("CrawlerEnv.reset", seed_arg);
     Serial serial(mutex_);
     reset_ = true;
     return toArray(env_->reset(seed));
@@ -201,7 +248,8 @@ class PyEnv {
 
   // The same steps in one C++ loop: rewards (n), for the benchmark against Python's loop.
   py::array_t<double> rollout(const py::array_t<double, py::array::c_style | py::array::forcecast>& actions,
-                              std::uint64_t seed) {
+                              const py::object& seed_arg) {
+    const std::uint64_t seed = seedArg("CrawlerEnv.rollout", seed_arg);
     const int J = model_->actionSize();
     if (actions.ndim() != 2 || actions.shape(1) != J)
       throw py::value_error("CrawlerEnv.rollout: actions must be (n, " + std::to_string(J) + ")");
@@ -232,9 +280,18 @@ class PyEnv {
   }
   const robot::RobotModel& model() const { return *model_; }
   const std::string& urdf() const { return urdf_; }
+  std::optional<int> maxEpisodeSteps() const { return max_episode_steps_; }
 
  private:
+  // None (no truncation) or [1, learn::kMaxEpisodeSteps], as the flags' episode lengths.
+  static std::optional<int> episodeLimit(const py::object& v) {
+    if (v.is_none()) return std::nullopt;
+    return static_cast<int>(
+        wholeArg("CrawlerEnv", "max_episode_steps", v, 1, learn::kMaxEpisodeSteps));
+  }
+
   std::string urdf_;
+  std::optional<int> max_episode_steps_;
   std::shared_ptr<const robot::RobotModel> model_;
   std::unique_ptr<env::CrawlerEnv> env_;
   bool reset_ = false;
@@ -323,14 +380,18 @@ py::dict curveOf(const learn::Learner& l) {
   return d;
 }
 
-std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t steps,
-                                   std::uint64_t seed, const std::string& urdf, bool toy,
-                                   const py::dict& settings, std::uint64_t eval_every,
-                                   int eval_episodes, int eval_steps, const py::dict& env_config,
-                                   int threads, const py::dict& robot) {
+// The numbers are Python objects, checked here with the ranges of `crawler train`'s flags.
+std::shared_ptr<TrainResult> train(const std::string& method, const py::object& steps_arg,
+                                   const py::object& seed_arg, const std::string& urdf, bool toy,
+                                   const py::dict& settings, const py::object& eval_every,
+                                   const py::object& eval_episodes, const py::object& eval_steps,
+                                   const py::dict& env_config, const py::object& threads_arg,
+                                   const py::dict& robot) {
+  const auto steps =
+      static_cast<std::uint64_t>(wholeArg("train", "steps", steps_arg, 1, learn::kMaxBudgetSteps));
+  const std::uint64_t seed = seedArg("train", seed_arg);
+  const int threads = static_cast<int>(wholeArg("train", "threads", threads_arg, 1, 1024));
   const io::RobotSpec spec = robotSpec(robot);
-  if (steps < 1) throw py::value_error("train: steps must be >= 1");
-  if (threads < 1 || threads > 1024) throw py::value_error("train: threads must be in [1, 1024]");
   if (toy == !urdf.empty())
     throw py::value_error(toy ? "train: toy=True and urdf exclude each other"
                               : "train: give urdf=PATH (or toy=True)");
@@ -346,9 +407,12 @@ std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t step
     throw py::value_error(std::string("train: ") + e.what());
   }
   learn::LearnerConfig& c = *config;
-  c.eval.every = eval_every;
-  c.eval.episodes = eval_episodes;
-  c.eval.episode_steps = eval_steps;
+  c.eval.every = static_cast<std::uint64_t>(
+      wholeArg("train", "eval_every", eval_every, 1, learn::kMaxBudgetSteps));
+  c.eval.episodes =
+      static_cast<int>(wholeArg("train", "eval_episodes", eval_episodes, 1, learn::kMaxEvalEpisodes));
+  c.eval.episode_steps =
+      static_cast<int>(wholeArg("train", "eval_steps", eval_steps, 1, learn::kMaxEpisodeSteps));
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {
@@ -455,8 +519,9 @@ PYBIND11_MODULE(_crawler, m) {
   m.doc() = "crawler: a URDF robot in Bullet, policy learning by GA with importance sampling";
 
   py::class_<PyEnv>(m, "_CrawlerEnv")
-      .def(py::init<const std::string&, const py::dict&, const py::dict&>(), py::arg("urdf"),
-           py::arg("config"), py::arg("robot") = py::dict())
+      .def(py::init<const std::string&, const py::dict&, const py::dict&, const py::object&>(),
+           py::arg("urdf"), py::arg("config"), py::arg("robot") = py::dict(),
+           py::arg("max_episode_steps") = py::none())
       .def("reset", &PyEnv::reset, py::arg("seed"))
       .def("step", &PyEnv::step, py::arg("action"))
       .def("rollout", &PyEnv::rollout, py::arg("actions"), py::arg("seed") = 0)
@@ -465,6 +530,7 @@ PYBIND11_MODULE(_crawler, m) {
       .def_property_readonly("action_low", envRead([](const env::CrawlerEnv& x) { return toArray(x.spaces().action.low); }))
       .def_property_readonly("action_high", envRead([](const env::CrawlerEnv& x) { return toArray(x.spaces().action.high); }))
       .def_property_readonly("urdf", &PyEnv::urdf)
+      .def_property_readonly("max_episode_steps", &PyEnv::maxEpisodeSteps)
       .def("describe", envRead([](const env::CrawlerEnv& x) { return x.describe(); }))
       .def_property_readonly("reward_unit", envRead([](const env::CrawlerEnv& x) { return x.rewardUnit(); }))
       .def_property_readonly("sim_time", envRead([](const env::CrawlerEnv& x) { return x.simTime(); }))
@@ -490,12 +556,12 @@ PYBIND11_MODULE(_crawler, m) {
                                      " != " + std::to_string(p.policy.shape().observation_size));
              return toArray(p.policy.mean(v));
            }, py::arg("observation"))
-      .def("sample", [](const PyPolicy& p, const py::handle& x, std::uint64_t seed) {
+      .def("sample", [](const PyPolicy& p, const py::handle& x, const py::object& seed) {
+             core::Rng rng(seedArg("Policy.sample", seed));
              const Eigen::VectorXd v = toVector(x, "Policy.sample: observation");
              if (v.size() != p.policy.shape().observation_size)
                throw py::value_error("Policy.sample: observation size " + std::to_string(v.size()) +
                                      " != " + std::to_string(p.policy.shape().observation_size));
-             core::Rng rng(seed);
              return toArray(p.policy.sample(v, rng));
            }, py::arg("observation"), py::arg("seed"))
       .def("save", &savePolicy, py::arg("path"), py::arg("urdf") = "",

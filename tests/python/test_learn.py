@@ -168,3 +168,68 @@ def test_robot_options_load_the_robot_and_travel_in_policy_json():
         out = subprocess.run([exe, "eval", "--policy", path, "--episodes", "1"], check=True,
                              capture_output=True, text=True).stdout
         assert ", T=2, 120 Hz," in out
+
+
+BUDGET = "[1, 1099511627776]"  # learn::kMaxBudgetSteps: `crawler train --steps`
+SEEDS = "[0, 18446744073709551615]"
+
+
+@pytest.mark.parametrize("keywords, words", [
+    (dict(steps=2**41), f"train: steps must be in {BUDGET}, not '2199023255552'"),
+    (dict(steps=-1), f"train: steps must be in {BUDGET}, not '-1'"),
+    (dict(steps=0), f"train: steps must be in {BUDGET}, not '0'"),
+    # the project's rule: an integer has no fraction or exponent, so a float is refused
+    (dict(steps=1e3), f"steps must be a whole number in {BUDGET} written without a fraction or "
+                      "exponent, not '1000.0'"),
+    (dict(steps=2.0), "not '2.0'"),
+    (dict(steps=True), "train: steps must be a number, not a bool"),
+    (dict(steps=np.bool_(True)), "steps must be a number, not a bool"),
+    (dict(steps="3000"), "train: steps must be a number, not str"),
+    (dict(steps=10**30), "steps does not fit in 64 bits"),
+    (dict(eval_every=0), f"train: eval_every must be in {BUDGET}, not '0'"),
+    (dict(eval_every=2**41), f"eval_every must be in {BUDGET}"),
+    (dict(eval_episodes=0), "train: eval_episodes must be in [1, 100000], not '0'"),
+    (dict(eval_episodes=2.5), "eval_episodes must be a whole number in [1, 100000]"),
+    (dict(eval_steps=10**7), "train: eval_steps must be in [1, 1000000], not '10000000'"),
+    (dict(threads=1025), "train: threads must be in [1, 1024], not '1025'"),
+    (dict(threads=1.0), "threads must be a whole number in [1, 1024]"),
+    (dict(seed=-1), f"train: seed must be in {SEEDS}, not '-1'"),
+    (dict(seed=2**64), "seed does not fit in 64 bits"),
+    (dict(seed=0.5), f"seed must be a whole number in {SEEDS}"),
+])
+def test_train_numbers_follow_the_flags_rule(keywords, words):
+    # the ranges of `crawler train`'s flags, a ValueError naming the keyword (never pybind11's
+    # TypeError with the private _train signature)
+    args = dict(steps=3000, toy=True)
+    args.update(keywords)
+    with pytest.raises(ValueError) as e:
+        crawler.train("ga-is", **args)
+    assert words in str(e.value) and "\n" not in str(e.value)
+
+
+def test_numbers_at_the_ends_of_their_ranges_and_numpy_integers():
+    r = crawler.train("sga", steps=np.int64(40), seed=2**64 - 1, toy=True, eval_every=40,
+                      eval_episodes=1, eval_steps=1)
+    assert r.seed == 2**64 - 1 and r.env_steps == 40
+    p = crawler.Policy(3, 2)
+    np.testing.assert_array_equal(p.sample([0.5] * 3, 2**64 - 1), p.sample([0.5] * 3, 2**64 - 1))
+
+
+@pytest.mark.parametrize("call, words", [
+    (lambda: crawler.CrawlerEnv(URDF, max_episode_steps=0),
+     "CrawlerEnv: max_episode_steps must be in [1, 1000000], not '0'"),
+    (lambda: crawler.CrawlerEnv(URDF, max_episode_steps=5.0),
+     "max_episode_steps must be a whole number in [1, 1000000]"),
+    (lambda: crawler.CrawlerEnv(URDF).reset(seed=-1),
+     "CrawlerEnv.reset: seed must be in [0, 18446744073709551615], not '-1'"),
+    (lambda: crawler.CrawlerEnv(URDF).reset(seed=1.5), "not '1.5'"),
+    (lambda: crawler.CrawlerEnv(URDF).rollout(np.zeros((2, 2)), seed=-1),
+     "CrawlerEnv.rollout: seed must be in"),
+    (lambda: crawler.Policy(3, 2).sample([0.5] * 3, -1),
+     "Policy.sample: seed must be in [0, 18446744073709551615], not '-1'"),
+    (lambda: crawler.Policy(3, 2).sample([0.5] * 3, True), "seed must be a number, not a bool"),
+])
+def test_env_and_policy_numbers_follow_the_flags_rule(call, words):
+    with pytest.raises(ValueError) as e:
+        call()
+    assert words in str(e.value) and "\n" not in str(e.value)
