@@ -14,7 +14,8 @@ Bad input raises ValueError (TypeError for an unknown keyword option) with a one
 
 import numpy as _np
 
-from ._crawler import Policy, TrainResult, load_policy, read_png, write_gif, write_png
+from ._crawler import (PhysicsFault, Policy, TrainResult, load_policy, read_png, write_gif,
+                       write_png)
 from . import _crawler
 
 try:  # optional: the API has Gymnasium's shape either way
@@ -22,7 +23,7 @@ try:  # optional: the API has Gymnasium's shape either way
 except ImportError:  # pragma: no cover - depends on the machine
     _gym = None
 
-__all__ = ["Box", "CrawlerEnv", "Policy", "Renderer", "TrainResult", "load_policy", "train",
+__all__ = ["Box", "CrawlerEnv", "PhysicsFault", "Policy", "Renderer", "TrainResult", "load_policy", "train",
            "read_png", "write_png", "write_gif", "METHODS", "method_settings"]
 
 METHODS = tuple(_crawler._methods())
@@ -165,7 +166,8 @@ def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=
     .save_policy(path) (policy.json as `crawler train`). `threads` runs the episodes of a
     generation and of an evaluation at once (`crawler train --threads`): the same result for
     every value. package_paths, fixed_base and touch_links load the robot as CrawlerEnv's do;
-    save_policy records them, as `crawler train` does."""
+    save_policy records them, as `crawler train` does. A run in which most episodes fault (the
+    physics blew up) stops with PhysicsFault, as `crawler train` stops with exit 2."""
     robot = {"package_paths": package_paths, "fixed_base": fixed_base,
              "touch_links": touch_links}
     # the numbers as given: the C++ side applies the flags' rule and ranges (a float or bool for

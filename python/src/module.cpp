@@ -34,6 +34,7 @@
 #include "crawler/io/settings_json.hpp"
 #include "crawler/learn/checkpoint.hpp"
 #include "crawler/learn/curve.hpp"
+#include "crawler/learn/fault_rule.hpp"
 #include "crawler/learn/learner.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/render/gif_io.hpp"
@@ -377,8 +378,18 @@ py::dict curveOf(const learn::Learner& l) {
       column([](const learn::Record& r) { return static_cast<double>(r.experience); });
   d["guard_excluded"] =
       column([](const learn::Record& r) { return static_cast<double>(r.guard_excluded); });
+  d["episodes"] = column([](const learn::Record& r) { return static_cast<double>(r.episodes); });
+  d["faulted_episodes"] =
+      column([](const learn::Record& r) { return static_cast<double>(r.faulted_episodes); });
+  d["eval_faulted"] =
+      column([](const learn::Record& r) { return static_cast<double>(r.eval_faulted); });
   return d;
 }
+
+// crawler.PhysicsFault (a RuntimeError): most training episodes faulted (learn/fault_rule.hpp).
+struct PhysicsFault : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 // The numbers are Python objects, checked here with the ranges of `crawler train`'s flags.
 std::shared_ptr<TrainResult> train(const std::string& method, const py::object& steps_arg,
@@ -436,10 +447,21 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
   result->env_description = e->describe();
   if (!toy) result->env_config = io::fieldsToJson(ec);
   result->robot = spec;
+  // The fault rule of `crawler train` (learn/fault_rule.hpp), asked after every iteration: a
+  // run in which most episodes fault says nothing about the policy, so it stops.
+  learn::Learner& learner = *result->learner;
+  bool faulted = false, finished = false;
   {
     py::gil_scoped_release release;
-    result->learner->run(pool, steps);
+    finished = learner.run(pool, steps, {}, [&] {
+      faulted = learn::learnerMostFaulted(learner);
+      return !faulted;
+    });
   }
+  if (!finished && faulted)
+    throw PhysicsFault(learn::faultMessage(result->urdf, learner.faultedEpisodes(),
+                                           learner.episodes(), "training episodes",
+                                           e->lastFault()));
   return result;
 }
 
@@ -517,6 +539,7 @@ class PyRenderer {
 
 PYBIND11_MODULE(_crawler, m) {
   m.doc() = "crawler: a URDF robot in Bullet, policy learning by GA with importance sampling";
+  py::register_exception<PhysicsFault>(m, "PhysicsFault", PyExc_RuntimeError);
 
   py::class_<PyEnv>(m, "_CrawlerEnv")
       .def(py::init<const std::string&, const py::dict&, const py::dict&, const py::object&>(),

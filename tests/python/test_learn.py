@@ -1,6 +1,7 @@
 """crawler.train, Policy, policy.json round trips (the format of `crawler train`)."""
 import json
 import os
+import re
 import subprocess
 
 import numpy as np
@@ -233,3 +234,47 @@ def test_env_and_policy_numbers_follow_the_flags_rule(call, words):
     with pytest.raises(ValueError) as e:
         call()
     assert words in str(e.value) and "\n" not in str(e.value)
+
+
+def exploding_urdf():
+    # robots/crawler.urdf with 10 mg arms, tiny inertias and 1e4 efforts and velocities: the
+    # physics blows up in every episode (tests/app/cli_robustness_test.cpp's explodingUrdf)
+    with open(URDF) as f:
+        u = f.read()
+    u = re.sub(r'<mass value="0\.(10|08|02)"/>', '<mass value="1e-5"/>', u)
+    u = re.sub(r'ixx="[^"]+" ixy="0" ixz="0" iyy="[^"]+" iyz="0" izz="[^"]+"',
+               'ixx="1e-11" ixy="0" ixz="0" iyy="1e-11" iyz="0" izz="1e-11"', u)
+    u = re.sub(r'effort="[0-9.]+"', 'effort="1e4"', u)
+    u = re.sub(r'velocity="[0-9.]+"', 'velocity="1e4"', u)
+    path = os.path.join(TMP, "exploding.urdf")
+    with open(path, "w") as f:
+        f.write(u)
+    return path
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_train_stops_with_physics_fault_when_most_episodes_fault(threads):
+    # the rule of `crawler train` (learn/fault_rule.hpp): checked after every iteration, so the
+    # run stops after the first generation (30 episodes), all faulted
+    urdf = exploding_urdf()
+    assert issubclass(crawler.PhysicsFault, RuntimeError)
+    with pytest.raises(crawler.PhysicsFault) as e:
+        crawler.train("ga-is", steps=3000, urdf=urdf, threads=threads)
+    msg = str(e.value)
+    assert msg.startswith(os.path.abspath(urdf) + ": the physics blew up in 30 of 30 training "
+                          "episodes (last: "), msg
+    assert "check the URDF's masses, inertias, limits and efforts" in msg and "\n" not in msg
+
+
+def test_curve_has_the_columns_of_curve_csv():
+    r = crawler.train("ga-is", steps=1200, seed=1, urdf=URDF, eval_every=600, eval_episodes=2)
+    lines = r.curve_csv().splitlines()
+    header = lines[0].split(",")
+    assert list(r.curve) == header
+    assert header[-3:] == ["episodes", "faulted_episodes", "eval_faulted"]
+    rows = np.array([[float(v) for v in line.split(",")] for line in lines[1:]])
+    for k, name in enumerate(header):  # the same values, column by column
+        np.testing.assert_array_equal(r.curve[name], rows[:, k])
+    # at 0, 600 and 1200 env steps: the initial 30 episodes, then 2 per GA-IS generation of 40
+    np.testing.assert_array_equal(r.curve["episodes"], [0, 30, 60])
+    assert not np.any(r.curve["faulted_episodes"]) and not np.any(r.curve["eval_faulted"])
