@@ -15,6 +15,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -448,16 +449,31 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
   if (!toy) result->env_config = io::fieldsToJson(ec);
   result->robot = spec;
   // The fault rule of `crawler train` (learn/fault_rule.hpp), asked after every iteration: a
-  // run in which most episodes fault says nothing about the policy, so it stops.
+  // run in which most episodes fault says nothing about the policy, so it stops. So does
+  // Ctrl-C: Python's handler runs in PyErr_CheckSignals (with the GIL), in the main thread only,
+  // so other threads never take the GIL for it; at most every 0.1 s, as a toy iteration takes
+  // microseconds and the GIL may be busy with another thread for milliseconds.
   learn::Learner& learner = *result->learner;
-  bool faulted = false, finished = false;
+  const bool main_thread =
+      py::module_::import("threading").attr("main_thread")().is(
+          py::module_::import("threading").attr("current_thread")());
+  bool faulted = false, interrupted = false, finished = false;
+  auto last_check = std::chrono::steady_clock::now();
   {
     py::gil_scoped_release release;
     finished = learner.run(pool, steps, {}, [&] {
       faulted = learn::learnerMostFaulted(learner);
-      return !faulted;
+      if (faulted) return false;
+      const auto now = std::chrono::steady_clock::now();
+      if (main_thread && now - last_check >= std::chrono::milliseconds(100)) {
+        last_check = now;
+        py::gil_scoped_acquire gil;
+        interrupted = PyErr_CheckSignals() != 0;  // the handler's exception is set
+      }
+      return !interrupted;
     });
   }
+  if (interrupted) throw py::error_already_set();  // KeyboardInterrupt, set by the handler
   if (!finished && faulted)
     throw PhysicsFault(learn::faultMessage(result->urdf, learner.faultedEpisodes(),
                                            learner.episodes(), "training episodes",

@@ -2,7 +2,10 @@
 import json
 import os
 import re
+import signal
 import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
@@ -278,3 +281,37 @@ def test_curve_has_the_columns_of_curve_csv():
     # at 0, 600 and 1200 env steps: the initial 30 episodes, then 2 per GA-IS generation of 40
     np.testing.assert_array_equal(r.curve["episodes"], [0, 30, 60])
     assert not np.any(r.curve["faulted_episodes"]) and not np.any(r.curve["eval_faulted"])
+
+
+LONG_TRAIN = """
+import signal
+import sys
+import crawler
+# Python's own handler, even when this test was started with SIGINT ignored (a background job)
+signal.signal(signal.SIGINT, signal.default_int_handler)
+try:
+    print("started", flush=True)
+    crawler.train("ga-is", steps=2**40, toy=True, eval_every=2**40, eval_episodes=1)
+except KeyboardInterrupt:
+    print("KeyboardInterrupt", flush=True)
+    sys.exit(3)
+"""
+
+
+def test_ctrl_c_stops_train():
+    # SIGINT reaches Python's handler between two iterations (the learner's stop hook), so a
+    # long train ends with KeyboardInterrupt instead of running to the end of its budget
+    p = subprocess.Popen([sys.executable, "-c", LONG_TRAIN], stdout=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline().strip() == "started"
+        time.sleep(0.5)  # inside train, the GIL released
+        assert p.poll() is None
+        sent = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        p.wait(timeout=5)
+        assert time.monotonic() - sent < 2.0
+        assert p.returncode == 3 and p.stdout.read().strip() == "KeyboardInterrupt"
+    finally:
+        p.kill()
+        p.wait()
+        p.stdout.close()
