@@ -9,7 +9,9 @@ The environment follows Gymnasium's API (reset/step, observation_space/action_sp
 gymnasium is installed, CrawlerEnv is a gymnasium.Env and its spaces are gymnasium Boxes.
 train() runs any learning method (METHODS) for a budget; Policy / load_policy() read and write
 policy.json in the format of `crawler train`; Renderer gives frames as H x W x 3 uint8 arrays.
-Bad input raises ValueError (TypeError for an unknown keyword option) with a one-line message.
+Bad input raises ValueError (TypeError for an unknown keyword option) with a one-line message;
+an integer keyword refuses a float or bool as `crawler train`'s flags refuse "1e3". A train in
+which most episodes fault raises PhysicsFault (a RuntimeError).
 """
 
 import numpy as _np

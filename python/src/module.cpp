@@ -8,7 +8,9 @@
 // that owns the rendered image (no copy); write_png(), write_gif().
 //
 // Bad input raises ValueError (or TypeError for unknown keyword options) with the one-line
-// message the C++ code gives.
+// message the C++ code gives; numbers follow core/number_text's rule with the flags' ranges.
+// A train in which most episodes fault raises PhysicsFault (learn/fault_rule.hpp). An env and a
+// renderer serialise their calls on a mutex each (they release the GIL).
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
