@@ -394,7 +394,7 @@ struct PhysicsFault : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The numbers are Python objects, checked here with the ranges of `crawler train`'s flags.
+// The numbers are Python objects, checked first with the ranges of `crawler train`'s flags.
 std::shared_ptr<TrainResult> train(const std::string& method, const py::object& steps_arg,
                                    const py::object& seed_arg, const std::string& urdf, bool toy,
                                    const py::dict& settings, const py::object& eval_every,
@@ -405,6 +405,13 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
       static_cast<std::uint64_t>(wholeArg("train", "steps", steps_arg, 1, learn::kMaxBudgetSteps));
   const std::uint64_t seed = seedArg("train", seed_arg);
   const int threads = static_cast<int>(wholeArg("train", "threads", threads_arg, 1, 1024));
+  learn::EvalConfig eval;
+  eval.every = static_cast<std::uint64_t>(
+      wholeArg("train", "eval_every", eval_every, 1, learn::kMaxBudgetSteps));
+  eval.episodes =
+      static_cast<int>(wholeArg("train", "eval_episodes", eval_episodes, 1, learn::kMaxEvalEpisodes));
+  eval.episode_steps =
+      static_cast<int>(wholeArg("train", "eval_steps", eval_steps, 1, learn::kMaxEpisodeSteps));
   const io::RobotSpec spec = robotSpec(robot);
   if (toy == !urdf.empty())
     throw py::value_error(toy ? "train: toy=True and urdf exclude each other"
@@ -421,12 +428,7 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
     throw py::value_error(std::string("train: ") + e.what());
   }
   learn::LearnerConfig& c = *config;
-  c.eval.every = static_cast<std::uint64_t>(
-      wholeArg("train", "eval_every", eval_every, 1, learn::kMaxBudgetSteps));
-  c.eval.episodes =
-      static_cast<int>(wholeArg("train", "eval_episodes", eval_episodes, 1, learn::kMaxEvalEpisodes));
-  c.eval.episode_steps =
-      static_cast<int>(wholeArg("train", "eval_steps", eval_steps, 1, learn::kMaxEpisodeSteps));
+  c.eval = eval;
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {

@@ -203,8 +203,10 @@ SEEDS = "[0, 18446744073709551615]"
 ])
 def test_train_numbers_follow_the_flags_rule(keywords, words):
     # the ranges of `crawler train`'s flags, a ValueError naming the keyword (never pybind11's
-    # TypeError with the private _train signature)
-    args = dict(steps=3000, toy=True)
+    # TypeError with the private _train signature). The numbers are checked before anything
+    # else; the bad population makes a number that slipped through fail at once instead of
+    # training 2^41 steps.
+    args = dict(steps=3000, toy=True, population=1)
     args.update(keywords)
     with pytest.raises(ValueError) as e:
         crawler.train("ga-is", **args)
