@@ -17,15 +17,18 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "crawler/core/input_file.hpp"
@@ -131,11 +134,34 @@ class Serial {
 
 // ---- environment -------------------------------------------------------------------------
 
-// A Python value as a field value (core/fields.hpp): int, float or str.
-core::FieldValue fieldValue(const std::string& where, const std::string& key, py::handle v) {
+// The field named `key` of `fields`, or nullptr (assignField then names the unknown key).
+const core::Field* findField(const std::vector<core::Field>& fields, const std::string& key) {
+  for (const core::Field& f : fields)
+    if (key == f.spec.name) return &f;
+  return nullptr;
+}
+
+// A Python value as a field value (core/fields.hpp): int, float or str. Python's ints have no
+// bound, so an int is read by the number rule with the field's range (an int field's within an
+// int): 2**40 is refused naming the range, not by pybind11's cast error.
+core::FieldValue fieldValue(const std::string& where, const std::string& key, py::handle v,
+                            const core::Field* field) {
   if (py::isinstance<py::bool_>(v))
     throw py::type_error(where + ": " + key + " must be a number or text, not a bool");
-  if (py::isinstance<py::int_>(v)) return v.cast<int>();
+  if (py::isinstance<py::int_>(v)) {
+    try {
+      const core::SourceNumber n = sourceNumber(key, v);
+      if (field && std::holds_alternative<double>(field->value))
+        return core::realNumber(key, n, field->spec.min, field->spec.max);
+      constexpr double kLow = std::numeric_limits<int>::min(), kHigh = std::numeric_limits<int>::max();
+      const bool ranged = field && std::holds_alternative<int>(field->value);
+      return static_cast<int>(core::wholeNumber(
+          key, n, static_cast<std::int64_t>(ranged ? std::max(field->spec.min, kLow) : kLow),
+          static_cast<std::int64_t>(ranged ? std::min(field->spec.max, kHigh) : kHigh)));
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(where + ": " + e.what());
+    }
+  }
   if (py::isinstance<py::float_>(v)) return v.cast<double>();
   if (py::isinstance<py::str>(v)) return v.cast<std::string>();
   throw py::type_error(where + ": " + key + " must be a number or text");
@@ -146,16 +172,14 @@ env::CrawlerEnvConfig envConfig(const py::dict& kw) {
   env::CrawlerEnvConfig c;
   for (const auto& item : kw) {
     const std::string key = py::cast<std::string>(item.first);
-    bool known = false;
+    const std::vector<core::Field> fields = core::listFields(c);
     std::string names;
-    for (const core::Field& f : core::listFields(c)) {
-      known = known || key == f.spec.name;
-      names += (names.empty() ? "" : ", ") + std::string(f.spec.name);
-    }
-    if (!known)
+    for (const core::Field& f : fields) names += (names.empty() ? "" : ", ") + std::string(f.spec.name);
+    const core::Field* field = findField(fields, key);
+    if (!field)
       throw py::type_error("CrawlerEnv: unknown option '" + key + "' (known: " + names + ")");
     try {
-      core::assignField(c, key, fieldValue("CrawlerEnv", key, item.second));
+      core::assignField(c, key, fieldValue("CrawlerEnv", key, item.second, field));
     } catch (const std::invalid_argument& e) {
       throw py::value_error(std::string("CrawlerEnv: ") + e.what());
     }
@@ -422,7 +446,8 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
     // the method's settings by name (learn/settings.hpp): population=30, sga_rate=0.01, ...
     for (const auto& [key, value] : settings) {
       const std::string name = py::str(key);
-      config->set(name, fieldValue("train", name, value));
+      const std::vector<core::Field> fields = core::listFields(config->settings());
+      config->set(name, fieldValue("train", name, value, findField(fields, name)));
     }
   } catch (const std::invalid_argument& e) {
     throw py::value_error(std::string("train: ") + e.what());

@@ -200,6 +200,8 @@ SEEDS = "[0, 18446744073709551615]"
     (dict(seed=-1), f"train: seed must be in {SEEDS}, not '-1'"),
     (dict(seed=2**64), "seed does not fit in 64 bits"),
     (dict(seed=0.5), f"seed must be a whole number in {SEEDS}"),
+    # a method setting: Python's int has no bound, the setting's range refuses it
+    (dict(population=2**40), "train: population must be in [3, 100000], not '1099511627776'"),
 ])
 def test_train_numbers_follow_the_flags_rule(keywords, words):
     # the ranges of `crawler train`'s flags, a ValueError naming the keyword (never pybind11's
@@ -234,6 +236,10 @@ def test_numbers_at_the_ends_of_their_ranges_and_numpy_integers():
     (lambda: crawler.Policy(3, 2).sample([0.5] * 3, -1),
      "Policy.sample: seed must be in [0, 18446744073709551615], not '-1'"),
     (lambda: crawler.Policy(3, 2).sample([0.5] * 3, True), "seed must be a number, not a bool"),
+    (lambda: crawler.CrawlerEnv(URDF, physics_hz=2**40),
+     "CrawlerEnv: physics_hz must be in [30, 100000], not '1099511627776'"),
+    (lambda: crawler.train("ga-is", steps=3000, urdf=URDF, env_config={"physics_hz": 2**40}),
+     "CrawlerEnv: physics_hz must be in [30, 100000]"),
 ])
 def test_env_and_policy_numbers_follow_the_flags_rule(call, words):
     with pytest.raises(ValueError) as e:
