@@ -153,7 +153,8 @@ core::FieldValue fieldValue(const std::string& where, const std::string& key, py
       const core::SourceNumber n = sourceNumber(key, v);
       if (field && std::holds_alternative<double>(field->value))
         return core::realNumber(key, n, field->spec.min, field->spec.max);
-      constexpr double kLow = std::numeric_limits<int>::min(), kHigh = std::numeric_limits<int>::max();
+      constexpr double kLow = std::numeric_limits<int>::min(),
+                       kHigh = std::numeric_limits<int>::max();
       const bool ranged = field && std::holds_alternative<int>(field->value);
       return static_cast<int>(core::wholeNumber(
           key, n, static_cast<std::int64_t>(ranged ? std::max(field->spec.min, kLow) : kLow),
@@ -174,7 +175,8 @@ env::CrawlerEnvConfig envConfig(const py::dict& kw) {
     const std::string key = py::cast<std::string>(item.first);
     const std::vector<core::Field> fields = core::listFields(c);
     std::string names;
-    for (const core::Field& f : fields) names += (names.empty() ? "" : ", ") + std::string(f.spec.name);
+    for (const core::Field& f : fields)
+      names += (names.empty() ? "" : ", ") + std::string(f.spec.name);
     const core::Field* field = findField(fields, key);
     if (!field)
       throw py::type_error("CrawlerEnv: unknown option '" + key + "' (known: " + names + ")");
@@ -413,11 +415,6 @@ py::dict curveOf(const learn::Learner& l) {
   return d;
 }
 
-// crawler.PhysicsFault (a RuntimeError): most training episodes faulted (learn/fault_rule.hpp).
-struct PhysicsFault : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 // The numbers are Python objects, checked first with the ranges of `crawler train`'s flags.
 std::shared_ptr<TrainResult> train(const std::string& method, const py::object& steps_arg,
                                    const py::object& seed_arg, const std::string& urdf, bool toy,
@@ -432,8 +429,8 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
   learn::EvalConfig eval;
   eval.every = static_cast<std::uint64_t>(
       wholeArg("train", "eval_every", eval_every, 1, learn::kMaxBudgetSteps));
-  eval.episodes =
-      static_cast<int>(wholeArg("train", "eval_episodes", eval_episodes, 1, learn::kMaxEvalEpisodes));
+  eval.episodes = static_cast<int>(
+      wholeArg("train", "eval_episodes", eval_episodes, 1, learn::kMaxEvalEpisodes));
   eval.episode_steps =
       static_cast<int>(wholeArg("train", "eval_steps", eval_steps, 1, learn::kMaxEpisodeSteps));
   const io::RobotSpec spec = robotSpec(robot);
@@ -483,9 +480,8 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
   // so other threads never take the GIL for it; at most every 0.1 s, as a toy iteration takes
   // microseconds and the GIL may be busy with another thread for milliseconds.
   learn::Learner& learner = *result->learner;
-  const bool main_thread =
-      py::module_::import("threading").attr("main_thread")().is(
-          py::module_::import("threading").attr("current_thread")());
+  const py::module_ threading = py::module_::import("threading");
+  const bool main_thread = threading.attr("main_thread")().is(threading.attr("current_thread")());
   bool faulted = false, interrupted = false, finished = false;
   auto last_check = std::chrono::steady_clock::now();
   {
@@ -504,9 +500,9 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
   }
   if (interrupted) throw py::error_already_set();  // KeyboardInterrupt, set by the handler
   if (!finished && faulted)
-    throw PhysicsFault(learn::faultMessage(result->urdf, learner.faultedEpisodes(),
-                                           learner.episodes(), "training episodes",
-                                           e->lastFault()));
+    throw learn::PhysicsFault(learn::faultMessage(result->urdf, learner.faultedEpisodes(),
+                                                  learner.episodes(), "training episodes",
+                                                  e->lastFault()));
   return result;
 }
 
@@ -554,7 +550,8 @@ class PyRenderer {
     if (&env.model() != &model_)
       throw py::value_error("Renderer.render: env is not the one this renderer was made for");
     Serial serial(mutex_);
-    const render::LinkPoses poses = env.read([](const env::CrawlerEnv& e) { return e.linkPoses(); });
+    const render::LinkPoses poses =
+        env.read([](const env::CrawlerEnv& e) { return e.linkPoses(); });
     if (!camera_) {
       render::Camera base;
       if (!follow_) base.mode = render::Camera::Mode::Fixed;
@@ -584,7 +581,8 @@ class PyRenderer {
 
 PYBIND11_MODULE(_crawler, m) {
   m.doc() = "crawler: a URDF robot in Bullet, policy learning by GA with importance sampling";
-  py::register_exception<PhysicsFault>(m, "PhysicsFault", PyExc_RuntimeError);
+  // crawler.PhysicsFault (a RuntimeError): the fault rule stopped a train (learn/fault_rule.hpp)
+  py::register_exception<learn::PhysicsFault>(m, "PhysicsFault", PyExc_RuntimeError);
 
   py::class_<PyEnv>(m, "_CrawlerEnv")
       .def(py::init<const std::string&, const py::dict&, const py::dict&, const py::object&>(),
