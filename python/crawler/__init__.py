@@ -9,12 +9,15 @@ The environment follows Gymnasium's API (reset/step, observation_space/action_sp
 gymnasium is installed, CrawlerEnv is a gymnasium.Env and its spaces are gymnasium Boxes.
 train() runs any learning method (METHODS) for a budget; Policy / load_policy() read and write
 policy.json in the format of `crawler train`; Renderer gives frames as H x W x 3 uint8 arrays.
-Bad input raises ValueError (TypeError for an unknown keyword option) with a one-line message.
+Bad input raises ValueError (TypeError for an unknown keyword option) with a one-line message;
+an integer keyword refuses a float or bool as `crawler train`'s flags refuse "1e3". A train in
+which most episodes fault raises PhysicsFault (a RuntimeError).
 """
 
 import numpy as _np
 
-from ._crawler import Policy, TrainResult, load_policy, read_png, write_gif, write_png
+from ._crawler import (PhysicsFault, Policy, TrainResult, load_policy, read_png, write_gif,
+                       write_png)
 from . import _crawler
 
 try:  # optional: the API has Gymnasium's shape either way
@@ -22,7 +25,7 @@ try:  # optional: the API has Gymnasium's shape either way
 except ImportError:  # pragma: no cover - depends on the machine
     _gym = None
 
-__all__ = ["Box", "CrawlerEnv", "Policy", "Renderer", "TrainResult", "load_policy", "train",
+__all__ = ["Box", "CrawlerEnv", "PhysicsFault", "Policy", "Renderer", "TrainResult", "load_policy", "train",
            "read_png", "write_png", "write_gif", "METHODS", "method_settings"]
 
 METHODS = tuple(_crawler._methods())
@@ -83,10 +86,10 @@ class CrawlerEnv(_Base):
             raise ValueError(f"CrawlerEnv: render_mode {render_mode!r} (only 'rgb_array')")
         robot = {"package_paths": package_paths, "fixed_base": fixed_base,
                  "touch_links": touch_links}
-        self._env = _crawler._CrawlerEnv(str(urdf), config, robot)
+        self._env = _crawler._CrawlerEnv(str(urdf), config, robot, max_episode_steps)
         self.urdf = str(urdf)
         self.render_mode = render_mode
-        self.max_episode_steps = max_episode_steps
+        self.max_episode_steps = self._env.max_episode_steps
         self._render_size = (render_width, render_height)
         self._renderer = None
         self._steps = 0
@@ -96,12 +99,13 @@ class CrawlerEnv(_Base):
     def reset(self, *, seed=None, options=None):
         """Starts an episode; (observation, info). The env is deterministic: the seed changes
         nothing but is accepted as Gymnasium's reset(seed=...) is."""
+        obs = self._env.reset(seed)  # first: a bad seed is refused by the C++ side's rule
         if _gym is not None:
             super().reset(seed=seed)
         self._steps = 0
         if self._renderer is not None:
             self._renderer.reset_camera()
-        return self._env.reset(0 if seed is None else int(seed)), {}
+        return obs, {}
 
     def step(self, action):
         """(observation, reward, terminated, truncated, info)."""
@@ -164,12 +168,15 @@ def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=
     .save_policy(path) (policy.json as `crawler train`). `threads` runs the episodes of a
     generation and of an evaluation at once (`crawler train --threads`): the same result for
     every value. package_paths, fixed_base and touch_links load the robot as CrawlerEnv's do;
-    save_policy records them, as `crawler train` does."""
+    save_policy records them, as `crawler train` does. A run in which most episodes fault (the
+    physics blew up) stops with PhysicsFault, as `crawler train` stops with exit 2."""
     robot = {"package_paths": package_paths, "fixed_base": fixed_base,
              "touch_links": touch_links}
-    return _crawler._train(method, int(steps), int(seed), "" if urdf is None else str(urdf),
-                           bool(toy), dict(settings), int(eval_every), eval_episodes,
-                           eval_steps, dict(env_config or {}), int(threads), robot)
+    # the numbers as given: the C++ side applies the flags' rule and ranges (a float or bool for
+    # an integer is refused, not truncated by int())
+    return _crawler._train(method, steps, seed, "" if urdf is None else str(urdf),
+                           bool(toy), dict(settings), eval_every, eval_episodes,
+                           eval_steps, dict(env_config or {}), threads, robot)
 
 
 def method_settings(method):

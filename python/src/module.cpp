@@ -8,23 +8,31 @@
 // that owns the rendered image (no copy); write_png(), write_gif().
 //
 // Bad input raises ValueError (or TypeError for unknown keyword options) with the one-line
-// message the C++ code gives.
+// message the C++ code gives; numbers follow core/number_text's rule with the flags' ranges.
+// A train in which most episodes fault raises PhysicsFault (learn/fault_rule.hpp). An env and a
+// renderer serialise their calls on a mutex each (they release the GIL).
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "crawler/core/input_file.hpp"
+#include "crawler/core/number_text.hpp"
 #include "crawler/core/random.hpp"
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/env/toy_env.hpp"
@@ -32,6 +40,7 @@
 #include "crawler/io/settings_json.hpp"
 #include "crawler/learn/checkpoint.hpp"
 #include "crawler/learn/curve.hpp"
+#include "crawler/learn/fault_rule.hpp"
 #include "crawler/learn/learner.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/render/gif_io.hpp"
@@ -65,13 +74,95 @@ py::array_t<double> toArray(const Eigen::VectorXd& v) {
   return a;
 }
 
+// ---- numbers -----------------------------------------------------------------------------
+
+// A Python number as its source typed it (core/number_text.hpp, the rule of the flags): an int
+// (or a numpy integer) is an Integer, a float a Real, so an integer keyword refuses 1e3 and 2.0
+// as a flag refuses "1e3"; a bool (Python's or numpy's) is no number (True would be 1).
+core::SourceNumber sourceNumber(const std::string& key, const py::handle& v) {
+  const std::string type = py::str(py::type::handle_of(v).attr("__name__"));
+  if (py::isinstance<py::bool_>(v) || type == "bool_" || type == "bool")
+    throw std::invalid_argument(key + " must be a number, not a bool");
+  if (py::isinstance<py::float_>(v)) {
+    core::SourceNumber n = core::SourceNumber::realNumber(v.cast<double>());
+    n.text = py::repr(v);  // "1000.0", not "1000": the message shows what was written
+    return n;
+  }
+  if (PyIndex_Check(v.ptr())) {
+    PyObject* i = PyNumber_Index(v.ptr());
+    if (i) return core::numberFromText(key, py::str(py::reinterpret_steal<py::object>(i)));
+    PyErr_Clear();
+  }
+  throw std::invalid_argument(key + " must be a number, not " + type);
+}
+
+// `where: KEY must be in [MIN, MAX], not 'V'` as a ValueError: the integer keywords.
+std::int64_t wholeArg(const std::string& where, const std::string& key, const py::handle& v,
+                      std::int64_t min, std::int64_t max) {
+  try {
+    return core::wholeNumber(key, sourceNumber(key, v), min, max);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(where + ": " + e.what());
+  }
+}
+
+// The same for a seed: any 64-bit value (`crawler train --seed`).
+std::uint64_t seedArg(const std::string& where, const py::handle& v) {
+  try {
+    return core::unsignedNumber("seed", sourceNumber("seed", v));
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(where + ": " + e.what());
+  }
+}
+
+// Serialises the calls on one object whose methods release the GIL: two Python threads in
+// rollout() (or step() beside it) of one env would otherwise run one Bullet world at once (a
+// double free, "pure virtual method called"). The mutex is taken with the GIL released when it
+// is busy: its holder may be waiting for the GIL (after releasing it for its work), so waiting
+// for the mutex with the GIL held could deadlock. The GIL is held again on return.
+class Serial {
+ public:
+  explicit Serial(std::mutex& m) : lock_(m, std::try_to_lock) {
+    if (lock_.owns_lock()) return;
+    py::gil_scoped_release release;
+    lock_.lock();
+  }
+
+ private:
+  std::unique_lock<std::mutex> lock_;
+};
+
 // ---- environment -------------------------------------------------------------------------
 
-// A Python value as a field value (core/fields.hpp): int, float or str.
-core::FieldValue fieldValue(const std::string& where, const std::string& key, py::handle v) {
+// The field named `key` of `fields`, or nullptr (assignField then names the unknown key).
+const core::Field* findField(const std::vector<core::Field>& fields, const std::string& key) {
+  for (const core::Field& f : fields)
+    if (key == f.spec.name) return &f;
+  return nullptr;
+}
+
+// A Python value as a field value (core/fields.hpp): int, float or str. Python's ints have no
+// bound, so an int is read by the number rule with the field's range (an int field's within an
+// int): 2**40 is refused naming the range, not by pybind11's cast error.
+core::FieldValue fieldValue(const std::string& where, const std::string& key, py::handle v,
+                            const core::Field* field) {
   if (py::isinstance<py::bool_>(v))
     throw py::type_error(where + ": " + key + " must be a number or text, not a bool");
-  if (py::isinstance<py::int_>(v)) return v.cast<int>();
+  if (py::isinstance<py::int_>(v)) {
+    try {
+      const core::SourceNumber n = sourceNumber(key, v);
+      if (field && std::holds_alternative<double>(field->value))
+        return core::realNumber(key, n, field->spec.min, field->spec.max);
+      constexpr double kLow = std::numeric_limits<int>::min(),
+                       kHigh = std::numeric_limits<int>::max();
+      const bool ranged = field && std::holds_alternative<int>(field->value);
+      return static_cast<int>(core::wholeNumber(
+          key, n, static_cast<std::int64_t>(ranged ? std::max(field->spec.min, kLow) : kLow),
+          static_cast<std::int64_t>(ranged ? std::min(field->spec.max, kHigh) : kHigh)));
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(where + ": " + e.what());
+    }
+  }
   if (py::isinstance<py::float_>(v)) return v.cast<double>();
   if (py::isinstance<py::str>(v)) return v.cast<std::string>();
   throw py::type_error(where + ": " + key + " must be a number or text");
@@ -82,16 +173,15 @@ env::CrawlerEnvConfig envConfig(const py::dict& kw) {
   env::CrawlerEnvConfig c;
   for (const auto& item : kw) {
     const std::string key = py::cast<std::string>(item.first);
-    bool known = false;
+    const std::vector<core::Field> fields = core::listFields(c);
     std::string names;
-    for (const core::Field& f : core::listFields(c)) {
-      known = known || key == f.spec.name;
+    for (const core::Field& f : fields)
       names += (names.empty() ? "" : ", ") + std::string(f.spec.name);
-    }
-    if (!known)
+    const core::Field* field = findField(fields, key);
+    if (!field)
       throw py::type_error("CrawlerEnv: unknown option '" + key + "' (known: " + names + ")");
     try {
-      core::assignField(c, key, fieldValue("CrawlerEnv", key, item.second));
+      core::assignField(c, key, fieldValue("CrawlerEnv", key, item.second, field));
     } catch (const std::invalid_argument& e) {
       throw py::value_error(std::string("CrawlerEnv: ") + e.what());
     }
@@ -143,10 +233,14 @@ std::shared_ptr<const robot::RobotModel> loadModel(const std::string& urdf,
   }
 }
 
+// Every call holds the env's mutex (Serial): rollout() runs without the GIL.
 class PyEnv {
  public:
-  PyEnv(const std::string& urdf, const py::dict& config, const py::dict& robot)
-      : urdf_(urdf), model_(loadModel(urdf, robotSpec(robot))) {
+  PyEnv(const std::string& urdf, const py::dict& config, const py::dict& robot,
+        const py::object& max_episode_steps)
+      : urdf_(urdf),
+        max_episode_steps_(episodeLimit(max_episode_steps)),
+        model_(loadModel(urdf, robotSpec(robot))) {
     try {
       env_ = std::make_unique<env::CrawlerEnv>(model_, envConfig(config));
     } catch (const std::invalid_argument& e) {
@@ -154,12 +248,16 @@ class PyEnv {
     }
   }
 
-  py::array_t<double> reset(std::uint64_t seed) {
+  // seed None is 0: the env is deterministic, the seed changes nothing (Gymnasium's reset(seed=)).
+  py::array_t<double> reset(const py::object& seed_arg) {
+    const std::uint64_t seed = seed_arg.is_none() ? 0 : seedArg("CrawlerEnv.reset", seed_arg);
+    Serial serial(mutex_);
     reset_ = true;
     return toArray(env_->reset(seed));
   }
 
   py::tuple step(const py::handle& action) {
+    Serial serial(mutex_);
     if (!reset_) throw py::value_error("CrawlerEnv.step: call reset() first");
     const Eigen::VectorXd a = toVector(action, "CrawlerEnv.step: action");
     env::StepResult r;
@@ -180,7 +278,8 @@ class PyEnv {
 
   // The same steps in one C++ loop: rewards (n), for the benchmark against Python's loop.
   py::array_t<double> rollout(const py::array_t<double, py::array::c_style | py::array::forcecast>& actions,
-                              std::uint64_t seed) {
+                              const py::object& seed_arg) {
+    const std::uint64_t seed = seedArg("CrawlerEnv.rollout", seed_arg);
     const int J = model_->actionSize();
     if (actions.ndim() != 2 || actions.shape(1) != J)
       throw py::value_error("CrawlerEnv.rollout: actions must be (n, " + std::to_string(J) + ")");
@@ -188,6 +287,7 @@ class PyEnv {
     py::array_t<double> rewards(n);
     const double* a = actions.data();
     double* out = rewards.mutable_data();
+    Serial serial(mutex_);
     {
       py::gil_scoped_release release;
       env_->reset(seed);
@@ -201,15 +301,38 @@ class PyEnv {
     return rewards;
   }
 
-  env::CrawlerEnv& env() { return *env_; }
+  // f(env) with the env's mutex held: the read-only properties (state another thread's
+  // rollout() may be changing).
+  template <class F>
+  auto read(F f) {
+    Serial serial(mutex_);
+    return f(static_cast<const env::CrawlerEnv&>(*env_));
+  }
+  const robot::RobotModel& model() const { return *model_; }
   const std::string& urdf() const { return urdf_; }
+  std::optional<int> maxEpisodeSteps() const { return max_episode_steps_; }
 
  private:
+  // None (no truncation) or [1, learn::kMaxEpisodeSteps], as the flags' episode lengths.
+  static std::optional<int> episodeLimit(const py::object& v) {
+    if (v.is_none()) return std::nullopt;
+    return static_cast<int>(
+        wholeArg("CrawlerEnv", "max_episode_steps", v, 1, learn::kMaxEpisodeSteps));
+  }
+
   std::string urdf_;
+  std::optional<int> max_episode_steps_;
   std::shared_ptr<const robot::RobotModel> model_;
   std::unique_ptr<env::CrawlerEnv> env_;
   bool reset_ = false;
+  std::mutex mutex_;
 };
+
+// A property of the env, read with its mutex held.
+template <class F>
+auto envRead(F f) {
+  return [f](PyEnv& e) { return e.read(f); };
+}
 
 // ---- policies ----------------------------------------------------------------------------
 
@@ -284,17 +407,33 @@ py::dict curveOf(const learn::Learner& l) {
       column([](const learn::Record& r) { return static_cast<double>(r.experience); });
   d["guard_excluded"] =
       column([](const learn::Record& r) { return static_cast<double>(r.guard_excluded); });
+  d["episodes"] = column([](const learn::Record& r) { return static_cast<double>(r.episodes); });
+  d["faulted_episodes"] =
+      column([](const learn::Record& r) { return static_cast<double>(r.faulted_episodes); });
+  d["eval_faulted"] =
+      column([](const learn::Record& r) { return static_cast<double>(r.eval_faulted); });
   return d;
 }
 
-std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t steps,
-                                   std::uint64_t seed, const std::string& urdf, bool toy,
-                                   const py::dict& settings, std::uint64_t eval_every,
-                                   int eval_episodes, int eval_steps, const py::dict& env_config,
-                                   int threads, const py::dict& robot) {
+// The numbers are Python objects, checked first with the ranges of `crawler train`'s flags.
+std::shared_ptr<TrainResult> train(const std::string& method, const py::object& steps_arg,
+                                   const py::object& seed_arg, const std::string& urdf, bool toy,
+                                   const py::dict& settings, const py::object& eval_every,
+                                   const py::object& eval_episodes, const py::object& eval_steps,
+                                   const py::dict& env_config, const py::object& threads_arg,
+                                   const py::dict& robot) {
+  const auto steps =
+      static_cast<std::uint64_t>(wholeArg("train", "steps", steps_arg, 1, learn::kMaxBudgetSteps));
+  const std::uint64_t seed = seedArg("train", seed_arg);
+  const int threads = static_cast<int>(wholeArg("train", "threads", threads_arg, 1, 1024));
+  learn::EvalConfig eval;
+  eval.every = static_cast<std::uint64_t>(
+      wholeArg("train", "eval_every", eval_every, 1, learn::kMaxBudgetSteps));
+  eval.episodes = static_cast<int>(
+      wholeArg("train", "eval_episodes", eval_episodes, 1, learn::kMaxEvalEpisodes));
+  eval.episode_steps =
+      static_cast<int>(wholeArg("train", "eval_steps", eval_steps, 1, learn::kMaxEpisodeSteps));
   const io::RobotSpec spec = robotSpec(robot);
-  if (steps < 1) throw py::value_error("train: steps must be >= 1");
-  if (threads < 1 || threads > 1024) throw py::value_error("train: threads must be in [1, 1024]");
   if (toy == !urdf.empty())
     throw py::value_error(toy ? "train: toy=True and urdf exclude each other"
                               : "train: give urdf=PATH (or toy=True)");
@@ -304,15 +443,14 @@ std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t step
     // the method's settings by name (learn/settings.hpp): population=30, sga_rate=0.01, ...
     for (const auto& [key, value] : settings) {
       const std::string name = py::str(key);
-      config->set(name, fieldValue("train", name, value));
+      const std::vector<core::Field> fields = core::listFields(config->settings());
+      config->set(name, fieldValue("train", name, value, findField(fields, name)));
     }
   } catch (const std::invalid_argument& e) {
     throw py::value_error(std::string("train: ") + e.what());
   }
   learn::LearnerConfig& c = *config;
-  c.eval.every = eval_every;
-  c.eval.episodes = eval_episodes;
-  c.eval.episode_steps = eval_steps;
+  c.eval = eval;
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {
@@ -336,10 +474,35 @@ std::shared_ptr<TrainResult> train(const std::string& method, std::uint64_t step
   result->env_description = e->describe();
   if (!toy) result->env_config = io::fieldsToJson(ec);
   result->robot = spec;
+  // The fault rule of `crawler train` (learn/fault_rule.hpp), asked after every iteration: a
+  // run in which most episodes fault says nothing about the policy, so it stops. So does
+  // Ctrl-C: Python's handler runs in PyErr_CheckSignals (with the GIL), in the main thread only,
+  // so other threads never take the GIL for it; at most every 0.1 s, as a toy iteration takes
+  // microseconds and the GIL may be busy with another thread for milliseconds.
+  learn::Learner& learner = *result->learner;
+  const py::module_ threading = py::module_::import("threading");
+  const bool main_thread = threading.attr("main_thread")().is(threading.attr("current_thread")());
+  bool faulted = false, interrupted = false, finished = false;
+  auto last_check = std::chrono::steady_clock::now();
   {
     py::gil_scoped_release release;
-    result->learner->run(pool, steps);
+    finished = learner.run(pool, steps, {}, [&] {
+      faulted = learn::learnerMostFaulted(learner);
+      if (faulted) return false;
+      const auto now = std::chrono::steady_clock::now();
+      if (main_thread && now - last_check >= std::chrono::milliseconds(100)) {
+        last_check = now;
+        py::gil_scoped_acquire gil;
+        interrupted = PyErr_CheckSignals() != 0;  // the handler's exception is set
+      }
+      return !interrupted;
+    });
   }
+  if (interrupted) throw py::error_already_set();  // KeyboardInterrupt, set by the handler
+  if (!finished && faulted)
+    throw learn::PhysicsFault(learn::faultMessage(result->urdf, learner.faultedEpisodes(),
+                                                  learner.episodes(), "training episodes",
+                                                  e->lastFault()));
   return result;
 }
 
@@ -367,10 +530,12 @@ render::Image imageOf(const py::handle& frame) {
   return img;
 }
 
+// Every call holds the renderer's mutex (Serial): render() runs without the GIL. render() then
+// reads the env's poses under the env's mutex (always in this order: renderer, then env).
 class PyRenderer {
  public:
   PyRenderer(PyEnv& env, int width, int height, int samples, bool follow)
-      : model_(env.env().model()), follow_(follow) {
+      : model_(env.model()), follow_(follow) {
     render::RenderOptions o;
     o.width = width;
     o.height = height;
@@ -382,9 +547,11 @@ class PyRenderer {
     }
   }
   py::array render(PyEnv& env) {
-    if (&env.env().model() != &model_)
+    if (&env.model() != &model_)
       throw py::value_error("Renderer.render: env is not the one this renderer was made for");
-    const render::LinkPoses poses = env.env().linkPoses();
+    Serial serial(mutex_);
+    const render::LinkPoses poses =
+        env.read([](const env::CrawlerEnv& e) { return e.linkPoses(); });
     if (!camera_) {
       render::Camera base;
       if (!follow_) base.mode = render::Camera::Mode::Fixed;
@@ -397,38 +564,46 @@ class PyRenderer {
     }
     return frameArray(std::move(img));
   }
-  void resetCamera() { camera_.reset(); }
+  void resetCamera() {
+    Serial serial(mutex_);
+    camera_.reset();
+  }
 
  private:
   const robot::RobotModel& model_;
   bool follow_;
   std::unique_ptr<render::Renderer> renderer_;
   std::optional<render::Camera> camera_;
+  std::mutex mutex_;
 };
 
 }  // namespace
 
 PYBIND11_MODULE(_crawler, m) {
   m.doc() = "crawler: a URDF robot in Bullet, policy learning by GA with importance sampling";
+  // crawler.PhysicsFault (a RuntimeError): the fault rule stopped a train (learn/fault_rule.hpp)
+  py::register_exception<learn::PhysicsFault>(m, "PhysicsFault", PyExc_RuntimeError);
 
   py::class_<PyEnv>(m, "_CrawlerEnv")
-      .def(py::init<const std::string&, const py::dict&, const py::dict&>(), py::arg("urdf"),
-           py::arg("config"), py::arg("robot") = py::dict())
+      .def(py::init<const std::string&, const py::dict&, const py::dict&, const py::object&>(),
+           py::arg("urdf"), py::arg("config"), py::arg("robot") = py::dict(),
+           py::arg("max_episode_steps") = py::none())
       .def("reset", &PyEnv::reset, py::arg("seed"))
       .def("step", &PyEnv::step, py::arg("action"))
       .def("rollout", &PyEnv::rollout, py::arg("actions"), py::arg("seed") = 0)
-      .def_property_readonly("observation_low", [](PyEnv& e) { return toArray(e.env().spaces().observation.low); })
-      .def_property_readonly("observation_high", [](PyEnv& e) { return toArray(e.env().spaces().observation.high); })
-      .def_property_readonly("action_low", [](PyEnv& e) { return toArray(e.env().spaces().action.low); })
-      .def_property_readonly("action_high", [](PyEnv& e) { return toArray(e.env().spaces().action.high); })
+      .def_property_readonly("observation_low", envRead([](const env::CrawlerEnv& x) { return toArray(x.spaces().observation.low); }))
+      .def_property_readonly("observation_high", envRead([](const env::CrawlerEnv& x) { return toArray(x.spaces().observation.high); }))
+      .def_property_readonly("action_low", envRead([](const env::CrawlerEnv& x) { return toArray(x.spaces().action.low); }))
+      .def_property_readonly("action_high", envRead([](const env::CrawlerEnv& x) { return toArray(x.spaces().action.high); }))
       .def_property_readonly("urdf", &PyEnv::urdf)
-      .def("describe", [](PyEnv& e) { return e.env().describe(); })
-      .def_property_readonly("reward_unit", [](PyEnv& e) { return e.env().rewardUnit(); })
-      .def_property_readonly("sim_time", [](PyEnv& e) { return e.env().simTime(); })
-      .def_property_readonly("body_position", [](PyEnv& e) { return toArray(e.env().bodyPosition()); })
-      .def_property_readonly("joint_positions", [](PyEnv& e) { return toArray(e.env().jointPositions()); })
-      .def_property_readonly("total_steps", [](PyEnv& e) { return e.env().totalSteps(); })
-      .def_property_readonly("total_substeps", [](PyEnv& e) { return e.env().totalSubsteps(); });
+      .def_property_readonly("max_episode_steps", &PyEnv::maxEpisodeSteps)
+      .def("describe", envRead([](const env::CrawlerEnv& x) { return x.describe(); }))
+      .def_property_readonly("reward_unit", envRead([](const env::CrawlerEnv& x) { return x.rewardUnit(); }))
+      .def_property_readonly("sim_time", envRead([](const env::CrawlerEnv& x) { return x.simTime(); }))
+      .def_property_readonly("body_position", envRead([](const env::CrawlerEnv& x) { return toArray(x.bodyPosition()); }))
+      .def_property_readonly("joint_positions", envRead([](const env::CrawlerEnv& x) { return toArray(x.jointPositions()); }))
+      .def_property_readonly("total_steps", envRead([](const env::CrawlerEnv& x) { return x.totalSteps(); }))
+      .def_property_readonly("total_substeps", envRead([](const env::CrawlerEnv& x) { return x.totalSubsteps(); }));
 
   py::class_<PyPolicy>(m, "Policy",
                        "The paper's Gaussian policy: mu = sigmoid(W (x, 1-x)), sigma = "
@@ -447,12 +622,12 @@ PYBIND11_MODULE(_crawler, m) {
                                      " != " + std::to_string(p.policy.shape().observation_size));
              return toArray(p.policy.mean(v));
            }, py::arg("observation"))
-      .def("sample", [](const PyPolicy& p, const py::handle& x, std::uint64_t seed) {
+      .def("sample", [](const PyPolicy& p, const py::handle& x, const py::object& seed) {
+             core::Rng rng(seedArg("Policy.sample", seed));
              const Eigen::VectorXd v = toVector(x, "Policy.sample: observation");
              if (v.size() != p.policy.shape().observation_size)
                throw py::value_error("Policy.sample: observation size " + std::to_string(v.size()) +
                                      " != " + std::to_string(p.policy.shape().observation_size));
-             core::Rng rng(seed);
              return toArray(p.policy.sample(v, rng));
            }, py::arg("observation"), py::arg("seed"))
       .def("save", &savePolicy, py::arg("path"), py::arg("urdf") = "",

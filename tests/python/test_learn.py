@@ -1,7 +1,11 @@
 """crawler.train, Policy, policy.json round trips (the format of `crawler train`)."""
 import json
 import os
+import re
+import signal
 import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
@@ -168,3 +172,154 @@ def test_robot_options_load_the_robot_and_travel_in_policy_json():
         out = subprocess.run([exe, "eval", "--policy", path, "--episodes", "1"], check=True,
                              capture_output=True, text=True).stdout
         assert ", T=2, 120 Hz," in out
+
+
+BUDGET = "[1, 1099511627776]"  # learn::kMaxBudgetSteps: `crawler train --steps`
+SEEDS = "[0, 18446744073709551615]"
+
+
+@pytest.mark.parametrize("keywords, words", [
+    (dict(steps=2**41), f"train: steps must be in {BUDGET}, not '2199023255552'"),
+    (dict(steps=-1), f"train: steps must be in {BUDGET}, not '-1'"),
+    (dict(steps=0), f"train: steps must be in {BUDGET}, not '0'"),
+    # the project's rule: an integer has no fraction or exponent, so a float is refused
+    (dict(steps=1e3), f"steps must be a whole number in {BUDGET} written without a fraction or "
+                      "exponent, not '1000.0'"),
+    (dict(steps=2.0), "not '2.0'"),
+    (dict(steps=True), "train: steps must be a number, not a bool"),
+    (dict(steps=np.bool_(True)), "steps must be a number, not a bool"),
+    (dict(steps="3000"), "train: steps must be a number, not str"),
+    (dict(steps=10**30), "steps does not fit in 64 bits"),
+    (dict(eval_every=0), f"train: eval_every must be in {BUDGET}, not '0'"),
+    (dict(eval_every=2**41), f"eval_every must be in {BUDGET}"),
+    (dict(eval_episodes=0), "train: eval_episodes must be in [1, 100000], not '0'"),
+    (dict(eval_episodes=2.5), "eval_episodes must be a whole number in [1, 100000]"),
+    (dict(eval_steps=10**7), "train: eval_steps must be in [1, 1000000], not '10000000'"),
+    (dict(threads=1025), "train: threads must be in [1, 1024], not '1025'"),
+    (dict(threads=1.0), "threads must be a whole number in [1, 1024]"),
+    (dict(seed=-1), f"train: seed must be in {SEEDS}, not '-1'"),
+    (dict(seed=2**64), "seed does not fit in 64 bits"),
+    (dict(seed=0.5), f"seed must be a whole number in {SEEDS}"),
+    # a method setting: Python's int has no bound, the setting's range refuses it
+    (dict(population=2**40), "train: population must be in [3, 100000], not '1099511627776'"),
+])
+def test_train_numbers_follow_the_flags_rule(keywords, words):
+    # the ranges of `crawler train`'s flags, a ValueError naming the keyword (never pybind11's
+    # TypeError with the private _train signature). The numbers are checked before anything
+    # else; the bad population makes a number that slipped through fail at once instead of
+    # training 2^41 steps.
+    args = dict(steps=3000, toy=True, population=1)
+    args.update(keywords)
+    with pytest.raises(ValueError) as e:
+        crawler.train("ga-is", **args)
+    assert words in str(e.value) and "\n" not in str(e.value)
+
+
+def test_numbers_at_the_ends_of_their_ranges_and_numpy_integers():
+    r = crawler.train("sga", steps=np.int64(40), seed=2**64 - 1, toy=True, eval_every=40,
+                      eval_episodes=1, eval_steps=1)
+    assert r.seed == 2**64 - 1 and r.env_steps == 40
+    p = crawler.Policy(3, 2)
+    np.testing.assert_array_equal(p.sample([0.5] * 3, 2**64 - 1), p.sample([0.5] * 3, 2**64 - 1))
+
+
+@pytest.mark.parametrize("call, words", [
+    (lambda: crawler.CrawlerEnv(URDF, max_episode_steps=0),
+     "CrawlerEnv: max_episode_steps must be in [1, 1000000], not '0'"),
+    (lambda: crawler.CrawlerEnv(URDF, max_episode_steps=5.0),
+     "max_episode_steps must be a whole number in [1, 1000000]"),
+    (lambda: crawler.CrawlerEnv(URDF).reset(seed=-1),
+     "CrawlerEnv.reset: seed must be in [0, 18446744073709551615], not '-1'"),
+    (lambda: crawler.CrawlerEnv(URDF).reset(seed=1.5), "not '1.5'"),
+    (lambda: crawler.CrawlerEnv(URDF).rollout(np.zeros((2, 2)), seed=-1),
+     "CrawlerEnv.rollout: seed must be in"),
+    (lambda: crawler.Policy(3, 2).sample([0.5] * 3, -1),
+     "Policy.sample: seed must be in [0, 18446744073709551615], not '-1'"),
+    (lambda: crawler.Policy(3, 2).sample([0.5] * 3, True), "seed must be a number, not a bool"),
+    (lambda: crawler.CrawlerEnv(URDF, physics_hz=2**40),
+     "CrawlerEnv: physics_hz must be in [30, 100000], not '1099511627776'"),
+    (lambda: crawler.train("ga-is", steps=3000, urdf=URDF, env_config={"physics_hz": 2**40}),
+     "CrawlerEnv: physics_hz must be in [30, 100000]"),
+])
+def test_env_and_policy_numbers_follow_the_flags_rule(call, words):
+    with pytest.raises(ValueError) as e:
+        call()
+    assert words in str(e.value) and "\n" not in str(e.value)
+
+
+def exploding_urdf():
+    # robots/crawler.urdf with 10 mg arms, tiny inertias and 1e4 efforts and velocities: the
+    # physics blows up in every episode (tests/app/cli_robustness_test.cpp's explodingUrdf)
+    with open(URDF) as f:
+        u = f.read()
+    u = re.sub(r'<mass value="0\.(10|08|02)"/>', '<mass value="1e-5"/>', u)
+    u = re.sub(r'ixx="[^"]+" ixy="0" ixz="0" iyy="[^"]+" iyz="0" izz="[^"]+"',
+               'ixx="1e-11" ixy="0" ixz="0" iyy="1e-11" iyz="0" izz="1e-11"', u)
+    u = re.sub(r'effort="[0-9.]+"', 'effort="1e4"', u)
+    u = re.sub(r'velocity="[0-9.]+"', 'velocity="1e4"', u)
+    path = os.path.join(TMP, "exploding.urdf")
+    with open(path, "w") as f:
+        f.write(u)
+    return path
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_train_stops_with_physics_fault_when_most_episodes_fault(threads):
+    # the rule of `crawler train` (learn/fault_rule.hpp): checked after every iteration, so the
+    # run stops after the first generation (30 episodes), all faulted
+    urdf = exploding_urdf()
+    assert issubclass(crawler.PhysicsFault, RuntimeError)
+    with pytest.raises(crawler.PhysicsFault) as e:
+        crawler.train("ga-is", steps=3000, urdf=urdf, threads=threads)
+    msg = str(e.value)
+    assert msg.startswith(os.path.abspath(urdf) + ": the physics blew up in 30 of 30 training "
+                          "episodes (last: "), msg
+    assert "check the URDF's masses, inertias, limits and efforts" in msg and "\n" not in msg
+
+
+def test_curve_has_the_columns_of_curve_csv():
+    r = crawler.train("ga-is", steps=1200, seed=1, urdf=URDF, eval_every=600, eval_episodes=2)
+    lines = r.curve_csv().splitlines()
+    header = lines[0].split(",")
+    assert list(r.curve) == header
+    assert header[-3:] == ["episodes", "faulted_episodes", "eval_faulted"]
+    rows = np.array([[float(v) for v in line.split(",")] for line in lines[1:]])
+    for k, name in enumerate(header):  # the same values, column by column
+        np.testing.assert_array_equal(r.curve[name], rows[:, k])
+    # at 0, 600 and 1200 env steps: the initial 30 episodes, then 2 per GA-IS generation of 40
+    np.testing.assert_array_equal(r.curve["episodes"], [0, 30, 60])
+    assert not np.any(r.curve["faulted_episodes"]) and not np.any(r.curve["eval_faulted"])
+
+
+LONG_TRAIN = """
+import signal
+import sys
+import crawler
+# Python's own handler, even when this test was started with SIGINT ignored (a background job)
+signal.signal(signal.SIGINT, signal.default_int_handler)
+try:
+    print("started", flush=True)
+    crawler.train("ga-is", steps=2**40, toy=True, eval_every=2**40, eval_episodes=1)
+except KeyboardInterrupt:
+    print("KeyboardInterrupt", flush=True)
+    sys.exit(3)
+"""
+
+
+def test_ctrl_c_stops_train():
+    # SIGINT reaches Python's handler between two iterations (the learner's stop hook), so a
+    # long train ends with KeyboardInterrupt instead of running to the end of its budget
+    p = subprocess.Popen([sys.executable, "-c", LONG_TRAIN], stdout=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline().strip() == "started"
+        time.sleep(0.5)  # inside train, the GIL released
+        assert p.poll() is None
+        sent = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        p.wait(timeout=5)
+        assert time.monotonic() - sent < 2.0
+        assert p.returncode == 3 and p.stdout.read().strip() == "KeyboardInterrupt"
+    finally:
+        p.kill()
+        p.wait()
+        p.stdout.close()
