@@ -158,7 +158,7 @@ class Renderer:
 
 def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=1000,
           eval_episodes=10, eval_steps=20, env_config=None, threads=1, package_paths=None,
-          fixed_base=None, touch_links=None, **settings):
+          fixed_base=None, touch_links=None, policy_class="sigmoid-gaussian", **settings):
     """Runs `crawler train`'s learner (a method of METHODS) for `steps` charged env steps on
     `urdf` (or the analytic toy task with toy=True). The method's settings are keyword
     arguments by name, as `crawler train`'s flags (population=30, episode_steps=20,
@@ -169,14 +169,17 @@ def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=
     generation and of an evaluation at once (`crawler train --threads`): the same result for
     every value. package_paths, fixed_base and touch_links load the robot as CrawlerEnv's do;
     save_policy records them, as `crawler train` does. A run in which most episodes fault (the
-    physics blew up) stops with PhysicsFault, as `crawler train` stops with exit 2."""
+    physics blew up) stops with PhysicsFault, as `crawler train` stops with exit 2.
+    policy_class is `crawler train --policy-class`: "sigmoid-gaussian" (the paper's) or
+    "periodic-gaussian" (gait-shaped, (6+T) J + 1 parameters)."""
     robot = {"package_paths": package_paths, "fixed_base": fixed_base,
              "touch_links": touch_links}
     # the numbers as given: the C++ side applies the flags' rule and ranges (a float or bool for
     # an integer is refused, not truncated by int())
     return _crawler._train(method, steps, seed, "" if urdf is None else str(urdf),
                            bool(toy), dict(settings), eval_every, eval_episodes,
-                           eval_steps, dict(env_config or {}), threads, robot)
+                           eval_steps, dict(env_config or {}), threads, robot,
+                           str(policy_class))
 
 
 def method_settings(method):

@@ -42,6 +42,7 @@
 #include "crawler/learn/curve.hpp"
 #include "crawler/learn/fault_rule.hpp"
 #include "crawler/learn/learner.hpp"
+#include "crawler/policy/periodic_gaussian.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/render/gif_io.hpp"
 #include "crawler/render/png_io.hpp"
@@ -113,6 +114,11 @@ std::uint64_t seedArg(const std::string& where, const py::handle& v) {
   } catch (const std::invalid_argument& e) {
     throw py::value_error(where + ": " + e.what());
   }
+}
+
+// A decision index t (Policy.mean, Policy.sample): 0 at reset.
+int stepArg(const std::string& where, const py::handle& v) {
+  return static_cast<int>(wholeArg(where, "t", v, 0, std::numeric_limits<int>::max()));
 }
 
 // Serialises the calls on one object whose methods release the GIL: two Python threads in
@@ -337,37 +343,58 @@ auto envRead(F f) {
 // ---- policies ----------------------------------------------------------------------------
 
 struct PyPolicy {
-  policy::SigmoidGaussianPolicy policy;
+  std::shared_ptr<const policy::Policy> policy;  // of any class of the registry
   std::string urdf;  // the robot it was trained on, as recorded ("" when unknown)
 
-  static PyPolicy make(int observation_size, int action_size, const py::object& parameters) {
-    const policy::PolicyShape shape{observation_size, action_size};
+  static const policy::PolicyClass& classNamed(const std::string& name) {
+    try {
+      return policy::findPolicyClass(name);
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(std::string("Policy: ") + e.what());
+    }
+  }
+  static PyPolicy of(const policy::PolicyShape& shape, Eigen::VectorXd theta, std::string urdf) {
+    try {
+      return PyPolicy{std::shared_ptr<const policy::Policy>(shape.make(std::move(theta))),
+                      std::move(urdf)};
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+  }
+  static PyPolicy make(int observation_size, int action_size, const py::object& parameters,
+                       const std::string& policy_class) {
+    const policy::PolicyShape shape{observation_size, action_size, &classNamed(policy_class)};
     if (observation_size < 1 || action_size < 1)
       throw py::value_error("Policy: observation_size and action_size must be >= 1");
     Eigen::VectorXd theta = parameters.is_none()
                                 ? Eigen::VectorXd::Zero(shape.parameterCount())
                                 : toVector(parameters, "Policy: parameters");
-    try {
-      return PyPolicy{policy::SigmoidGaussianPolicy(shape, theta), ""};
-    } catch (const std::invalid_argument& e) {
-      throw py::value_error(e.what());
-    }
+    return of(shape, std::move(theta), "");
+  }
+  // sigma per action dimension (both shipped classes have a state-independent one)
+  Eigen::VectorXd stddev() const {
+    if (const auto* g = dynamic_cast<const policy::SigmoidGaussianPolicy*>(policy.get()))
+      return g->stddev();
+    if (const auto* p = dynamic_cast<const policy::PeriodicGaussianPolicy*>(policy.get()))
+      return p->stddev();
+    throw py::value_error("Policy.stddev: not defined for this class");
   }
 };
 
 PyPolicy loadPolicy(const std::string& path) {
+  io::PolicyFile f;
   try {
-    const io::PolicyFile f = io::loadPolicyFile(path);
-    return PyPolicy{policy::SigmoidGaussianPolicy(f.shape, f.theta), f.urdf};
+    f = io::loadPolicyFile(path);
   } catch (const std::exception& e) {
     throw py::value_error(e.what());
   }
+  return PyPolicy::of(f.shape, f.theta, f.urdf);
 }
 
 void savePolicy(const PyPolicy& p, const std::string& path, const std::string& urdf) {
   io::PolicyFile f;
-  f.shape = p.policy.shape();
-  f.theta = p.policy.parameters();
+  f.shape = p.policy->shape();
+  f.theta = p.policy->parameters();
   f.urdf = urdf.empty() ? p.urdf : urdf;
   try {
     io::writePolicyFile(path, f);
@@ -421,7 +448,7 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
                                    const py::dict& settings, const py::object& eval_every,
                                    const py::object& eval_episodes, const py::object& eval_steps,
                                    const py::dict& env_config, const py::object& threads_arg,
-                                   const py::dict& robot) {
+                                   const py::dict& robot, const std::string& policy_class) {
   const auto steps =
       static_cast<std::uint64_t>(wholeArg("train", "steps", steps_arg, 1, learn::kMaxBudgetSteps));
   const std::uint64_t seed = seedArg("train", seed_arg);
@@ -466,7 +493,8 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
   }
   const std::unique_ptr<env::Env> e = makeEnv();
   learn::EnvPool pool(*e, makeEnv, threads);
-  const policy::PolicyShape shape{e->spaces().observation.size(), e->spaces().action.size()};
+  const policy::PolicyShape shape{e->spaces().observation.size(), e->spaces().action.size(),
+                                  &PyPolicy::classNamed(policy_class)};
   auto result = std::make_shared<TrainResult>();
   result->learner = learn::makeLearner(c, shape, seed);
   // by absolute path, as `crawler train` records it: the policy file works from any folder
@@ -606,30 +634,35 @@ PYBIND11_MODULE(_crawler, m) {
       .def_property_readonly("total_substeps", envRead([](const env::CrawlerEnv& x) { return x.totalSubsteps(); }));
 
   py::class_<PyPolicy>(m, "Policy",
-                       "The paper's Gaussian policy: mu = sigmoid(W (x, 1-x)), sigma = "
-                       "sigmoid(.) + 0.1, actions truncated to [0,1]")
+                       "A stochastic policy of a class of the registry (policy_class): the "
+                       "paper's sigmoid-gaussian, mu = sigmoid(W (x, 1-x)), sigma = sigmoid(.) + "
+                       "0.1, or periodic-gaussian, a two-harmonic cycle in the decision index t "
+                       "plus touch feedback; actions truncated to [0,1]. t is the decision's "
+                       "index in its episode (0 at reset); the sigmoid-gaussian ignores it")
       .def(py::init(&PyPolicy::make), py::arg("observation_size"), py::arg("action_size"),
-           py::arg("parameters") = py::none())
-      .def_property_readonly("observation_size", [](const PyPolicy& p) { return p.policy.shape().observation_size; })
-      .def_property_readonly("action_size", [](const PyPolicy& p) { return p.policy.shape().action_size; })
-      .def_property_readonly("parameters", [](const PyPolicy& p) { return toArray(p.policy.parameters()); })
-      .def_property_readonly("stddev", [](const PyPolicy& p) { return toArray(p.policy.stddev()); })
+           py::arg("parameters") = py::none(), py::arg("policy_class") = "sigmoid-gaussian")
+      .def_property_readonly("policy_class", [](const PyPolicy& p) { return std::string(p.policy->shape().policy_class->name()); })
+      .def_property_readonly("observation_size", [](const PyPolicy& p) { return p.policy->shape().observation_size; })
+      .def_property_readonly("action_size", [](const PyPolicy& p) { return p.policy->shape().action_size; })
+      .def_property_readonly("parameters", [](const PyPolicy& p) { return toArray(p.policy->parameters()); })
+      .def_property_readonly("stddev", [](const PyPolicy& p) { return toArray(p.stddev()); })
       .def_readonly("urdf", &PyPolicy::urdf)
-      .def("mean", [](const PyPolicy& p, const py::handle& x) {
+      .def("mean", [](const PyPolicy& p, const py::handle& x, const py::object& t) {
              const Eigen::VectorXd v = toVector(x, "Policy.mean: observation");
-             if (v.size() != p.policy.shape().observation_size)
+             if (v.size() != p.policy->shape().observation_size)
                throw py::value_error("Policy.mean: observation size " + std::to_string(v.size()) +
-                                     " != " + std::to_string(p.policy.shape().observation_size));
-             return toArray(p.policy.mean(v));
-           }, py::arg("observation"))
-      .def("sample", [](const PyPolicy& p, const py::handle& x, const py::object& seed) {
+                                     " != " + std::to_string(p.policy->shape().observation_size));
+             return toArray(p.policy->meanAt(v, stepArg("Policy.mean", t)));
+           }, py::arg("observation"), py::arg("t") = 0)
+      .def("sample", [](const PyPolicy& p, const py::handle& x, const py::object& seed,
+                        const py::object& t) {
              core::Rng rng(seedArg("Policy.sample", seed));
              const Eigen::VectorXd v = toVector(x, "Policy.sample: observation");
-             if (v.size() != p.policy.shape().observation_size)
+             if (v.size() != p.policy->shape().observation_size)
                throw py::value_error("Policy.sample: observation size " + std::to_string(v.size()) +
-                                     " != " + std::to_string(p.policy.shape().observation_size));
-             return toArray(p.policy.sample(v, rng));
-           }, py::arg("observation"), py::arg("seed"))
+                                     " != " + std::to_string(p.policy->shape().observation_size));
+             return toArray(p.policy->sampleAt(v, stepArg("Policy.sample", t), rng));
+           }, py::arg("observation"), py::arg("seed"), py::arg("t") = 0)
       .def("save", &savePolicy, py::arg("path"), py::arg("urdf") = "",
            "Writes policy.json in the format of `crawler train` (read by crawler eval/render)");
   m.def("load_policy", &loadPolicy, py::arg("path"), "Reads a policy.json (crawler train's format)");
@@ -645,7 +678,7 @@ PYBIND11_MODULE(_crawler, m) {
       .def_property_readonly("method", [](const TrainResult& r) { return r.learner->config().method(); })
       .def_property_readonly("seed", [](const TrainResult& r) { return r.learner->seed(); })
       .def_property_readonly("policy", [](const TrainResult& r) {
-             return PyPolicy{policy::SigmoidGaussianPolicy(r.learner->shape(), r.learner->bestParameters()), r.urdf};
+             return PyPolicy::of(r.learner->shape(), r.learner->bestParameters(), r.urdf);
            })
       .def("curve_csv", [](const TrainResult& r) {
              std::ostringstream s;
@@ -667,7 +700,7 @@ PYBIND11_MODULE(_crawler, m) {
   m.def("_train", &train, py::arg("method"), py::arg("steps"), py::arg("seed"), py::arg("urdf"),
         py::arg("toy"), py::arg("settings"), py::arg("eval_every"), py::arg("eval_episodes"),
         py::arg("eval_steps"), py::arg("env_config"), py::arg("threads"),
-        py::arg("robot") = py::dict());
+        py::arg("robot") = py::dict(), py::arg("policy_class") = "sigmoid-gaussian");
   m.def("_methods", [] { return learn::methodNames(); }, "the learning methods' names");
   m.def(
       "_method_settings",

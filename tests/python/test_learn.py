@@ -323,3 +323,30 @@ def test_ctrl_c_stops_train():
         p.kill()
         p.wait()
         p.stdout.close()
+
+
+def test_a_policy_class_is_a_choice_and_travels_with_the_policy(tmp_path):
+    # issue 24: train(policy_class=...) as `crawler train --policy-class`; the class is part of
+    # the policy (save/load), and a time-dependent class takes the decision index t
+    r = crawler.train("ga-is", steps=1200, seed=3, toy=True, eval_every=600,
+                      policy_class="periodic-gaussian")
+    p = r.policy
+    assert p.policy_class == "periodic-gaussian"
+    assert len(p.parameters) == 13  # toy env: J = 2, T = 0: (6 + 0) 2 + 1
+    x = np.array([0.5, 0.5])
+    means = [p.mean(x, t=t) for t in range(4)]
+    assert any(not np.allclose(means[0], m) for m in means[1:])  # it moves with t
+    assert np.array_equal(p.sample(x, 7, t=2), p.sample(x, 7, t=2))
+    path = tmp_path / "periodic.json"
+    r.save_policy(str(path))
+    q = crawler.load_policy(str(path))
+    assert q.policy_class == "periodic-gaussian"
+    assert np.array_equal(q.parameters, p.parameters)
+    assert np.array_equal(q.mean(x, t=3), p.mean(x, t=3))
+    # the paper's class ignores t
+    g = crawler.Policy(2, 2, np.linspace(-1, 1, 10))
+    assert np.array_equal(g.mean(x, t=0), g.mean(x, t=5))
+    with pytest.raises(ValueError, match="unknown policy kind 'cpg'"):
+        crawler.Policy(2, 2, policy_class="cpg")
+    with pytest.raises(ValueError, match="t must be in"):
+        p.mean(x, t=-1)
