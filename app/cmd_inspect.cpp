@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "crawler/policy/policy.hpp"
 #include "crawler/robot/plausibility.hpp"
 #include "crawler/robot/robot_model.hpp"
 
@@ -67,8 +68,10 @@ void addInspectCommand(CLI::App& app) {
       std::printf("  sensor %-12s on link %s\n", s.name.c_str(),
                   m.links()[static_cast<std::size_t>(s.link)].name.c_str());
     const int S = m.observationSize(), J = m.actionSize();
-    std::printf("observation S = J + T = %d, action J = %d, policy parameters (2S+1)*J = %d\n", S,
-                J, (2 * S + 1) * J);
+    std::printf("observation S = J + T = %d, action J = %d\n", S, J);
+    // every class of the registry (--policy-class), with its size for this robot
+    for (const policy::PolicyClass* c : policy::policyClasses())
+      std::printf("policy class %-18s parameters %d\n", c->name(), c->parameterCount(S, J));
   });
 }
 

@@ -174,16 +174,7 @@ std::string fieldText(const FieldValue& v) {
   if (const std::string* s = std::get_if<std::string>(&v)) return *s;
   const double d = std::get<double>(v);
   if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
-  char buf[40];
-  if (std::floor(d) == d && std::abs(d) < 1e15) {  // whole numbers in full: 100000, not 1e+05
-    std::snprintf(buf, sizeof buf, "%.0f", d);
-    return buf;
-  }
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, d);
-    if (std::strtod(buf, nullptr) == d) break;
-  }
-  return buf;
+  return shortestText(d);
 }
 
 void writeFields(core::BinaryWriter& w, const FieldList& s) {

@@ -13,9 +13,16 @@ bool digit(char c) { return c >= '0' && c <= '9'; }
 
 std::string quoted(const SourceNumber& n) { return "'" + n.text + "'"; }
 
-std::string numberText(double v) {
+[[noreturn]] void outOfRange(const std::string& key, const std::string& range,
+                             const SourceNumber& n) {
+  throw std::invalid_argument(key + " must be in " + range + ", not " + quoted(n));
+}
+
+}  // namespace
+
+std::string shortestText(double v) {
   char buf[40];
-  if (std::floor(v) == v && std::abs(v) < 1e15) {
+  if (std::floor(v) == v && std::abs(v) < 1e15) {  // whole numbers in full: 100000, not 1e+05
     std::snprintf(buf, sizeof buf, "%.0f", v);
     return buf;
   }
@@ -25,13 +32,6 @@ std::string numberText(double v) {
   }
   return buf;
 }
-
-[[noreturn]] void outOfRange(const std::string& key, const std::string& range,
-                             const SourceNumber& n) {
-  throw std::invalid_argument(key + " must be in " + range + ", not " + quoted(n));
-}
-
-}  // namespace
 
 SourceNumber SourceNumber::integer(std::int64_t v) {
   SourceNumber n;
@@ -52,12 +52,12 @@ SourceNumber SourceNumber::realNumber(double v) {
   SourceNumber n;
   n.kind = Kind::Real;
   n.real = v;
-  n.text = std::isfinite(v) ? numberText(v) : (std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf"));
+  n.text = std::isfinite(v) ? shortestText(v) : (std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf"));
   return n;
 }
 
 std::string rangeText(double min, double max) {
-  return "[" + numberText(min) + ", " + numberText(max) + "]";
+  return "[" + shortestText(min) + ", " + shortestText(max) + "]";
 }
 
 SourceNumber numberFromText(const std::string& key, const std::string& raw) {

@@ -61,6 +61,10 @@ inline double realFromText(const std::string& key, const std::string& text, doub
   return realNumber(key, numberFromText(key, text), min, max);
 }
 
+// A finite number in the shortest decimal that reads back exactly; whole numbers in full
+// (100000, not 1e+05). What options.toml, config files and messages write.
+std::string shortestText(double v);
+
 // The range as the messages print it: "[1, 1099511627776]".
 std::string rangeText(double min, double max);
 

@@ -236,9 +236,21 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
     }
   }
   if (!j.contains("methods") || !j["methods"].is_object()) fail(path, "needs \"methods\": {name: options}");
-  for (auto it = j["methods"].begin(); it != j["methods"].end(); ++it)
-    c.methods.push_back(
-        {it.key(), io::methodFromJson(path + ": methods." + it.key(), it.value())});
+  for (auto it = j["methods"].begin(); it != j["methods"].end(); ++it) {
+    const std::string where = path + ": methods." + it.key();
+    json entry = it.value();
+    const policy::PolicyClass* policy_class = &policy::sigmoidGaussianClass();
+    if (entry.is_object() && entry.contains("policy_class")) {
+      if (!entry["policy_class"].is_string()) fail(where, "\"policy_class\" must be a class name");
+      try {
+        policy_class = &policy::findPolicyClass(entry["policy_class"].get<std::string>());
+      } catch (const std::invalid_argument& e) {
+        fail(where, e.what());
+      }
+      entry.erase("policy_class");
+    }
+    c.methods.push_back({it.key(), io::methodFromJson(where, entry), policy_class});
+  }
   c.validate();
   return c;
 }

@@ -61,8 +61,9 @@ json optionalValue(const std::optional<double>& v) { return v ? json(*v) : json(
 using MeanStd = core::Summary;
 const auto stats = core::summarize;
 
-policy::PolicyShape shapeOf(const env::Env& e) {
-  return policy::PolicyShape{e.spaces().observation.size(), e.spaces().action.size()};
+policy::PolicyShape shapeOf(const env::Env& e,
+                            const policy::PolicyClass* c = &policy::sigmoidGaussianClass()) {
+  return policy::PolicyShape{e.spaces().observation.size(), e.spaces().action.size(), c};
 }
 
 // The random-policy reference draws its policies as the first method with an init_stddev
@@ -139,7 +140,7 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   learn::EnvPool pool(e, envFactory(c, model), learn::EnvPool::kShared);
   learn::LearnerConfig lc = spec.config;
   lc.eval = c.eval;
-  learn::Learner learner(lc, shapeOf(e),
+  learn::Learner learner(lc, shapeOf(e, spec.policy_class),
                          core::mixSeed(c.seed, std::uint64_t(trial)));  // = the trial's
   std::optional<learn::GenerationInfo> captured;
   std::uint64_t captured_steps = 0;
@@ -169,9 +170,10 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   const std::uint64_t stream = core::mixSeed(c.seed, core::stream::kFigure6);
   core::Rng rng(trial == 0 ? stream : core::mixSeed(stream, std::uint64_t(trial)));
   for (std::size_t i = 0; i < captured->children.size(); ++i) {
-    const policy::SigmoidGaussianPolicy pol(shapeOf(e), captured->children[i]);
+    const std::unique_ptr<policy::Policy> pol =
+        shapeOf(e, spec.policy_class).make(captured->children[i]);
     const MeanStd s =
-        stats(learn::runEpisodes(pool, pol, c.figure6.episodes, episode_steps, rng).values);
+        stats(learn::runEpisodes(pool, *pol, c.figure6.episodes, episode_steps, rng).values);
     out.children.push_back({captured->child_estimates[i].value, captured->child_estimates[i].ess,
                             s.mean, s.std, s.min, s.max});
   }
@@ -605,7 +607,12 @@ json effectiveConfig(const ExperimentConfig& config) {
     cfg["robot"] = io::robotSpecToJson(r);
   }
   json mj = json::object();
-  for (const auto& m : config.methods) mj[m.name] = io::methodToJson(m.config);
+  for (const auto& m : config.methods) {
+    mj[m.name] = io::methodToJson(m.config);
+    // only when not the default: the committed results' config.json files keep their bytes
+    if (m.policy_class != &policy::sigmoidGaussianClass())
+      mj[m.name]["policy_class"] = m.policy_class->name();
+  }
   cfg["methods"] = mj;
   return cfg;
 }
@@ -811,7 +818,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
           run.method = task.method->name;
           run.trial = task.trial;
           run.seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(task.trial));
-          auto learner = learn::makeLearner(lc, shapeOf(e), run.seed);
+          auto learner = learn::makeLearner(lc, shapeOf(e, task.method->policy_class), run.seed);
           // the fault rule of `crawler train` (learn/fault_rule.hpp): a run whose episodes
           // mostly fault says nothing; the experiment stops naming it (the runs done are kept)
           const bool spent = learner->run(pool, config.steps, {}, [&] {

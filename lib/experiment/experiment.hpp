@@ -30,6 +30,9 @@ namespace crawler::experiment {
 struct MethodSpec {
   std::string name;             // e.g. "ga-is", "naive-ga-1"
   learn::LearnerConfig config;  // its train options (eval settings come from the experiment)
+  // the method entry's "policy_class" (`crawler train --policy-class`); the reference lines
+  // (random policies, the class ceiling) stay the paper's class
+  const policy::PolicyClass* policy_class = &policy::sigmoidGaussianClass();
 };
 
 struct Figure6Spec {

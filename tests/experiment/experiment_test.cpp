@@ -222,6 +222,15 @@ void expectError(const std::string& text, const std::string& needle) {
   }
 }
 
+TEST(ExperimentConfig, AMethodCanLearnInAnotherPolicyClass) {
+  const ExperimentConfig c = loadExperimentConfig(writeTemp(
+      "policy_class.json", R"({"methods": {"p": {"method": "ga-is", "policy_class": "periodic-gaussian"},
+                                           "g": {"method": "ga-is"}}})"));
+  ASSERT_EQ(c.methods.size(), 2u);
+  EXPECT_EQ(c.methods[0].policy_class, &policy::findPolicyClass("periodic-gaussian"));
+  EXPECT_EQ(c.methods[1].policy_class, &policy::sigmoidGaussianClass());
+}
+
 TEST(ExperimentConfig, NumberErrorsNameTheLineOfTheirKey) {
   const std::string path = writeTemp("bad_line.json", "{\n  \"steps\": 3000,\n  \"eval\": {\n"
                                                       "    \"episodes\": 2,\n    \"every\": 0\n  },\n"
@@ -258,6 +267,8 @@ TEST(ExperimentConfig, ErrorsNameTheFileAndTheKey) {
   expectError(R"({"env": {"physics_hz": "fast"}, )" + ok_methods + "}", "physics_hz must be a number");
   expectError(R"({"methods": {"g": {"method": "ga-is", "population": 3.0}}})",
               "population must be a whole number");
+  expectError(R"({"methods": {"g": {"method": "ga-is", "policy_class": "cpg"}}})",
+              "methods.g: unknown policy kind 'cpg'");
   expectError(R"({"methods": {"g": {"method": "ga-is", "archive": -1}}})", "archive");
 }
 
