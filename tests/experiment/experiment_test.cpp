@@ -1,5 +1,7 @@
 #include "crawler/experiment/experiment.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <condition_variable>
 #include <filesystem>
@@ -49,8 +51,11 @@ TEST(Aggregate, CurveValueIsTheLastRecordAtOrBeforeEachCheckpoint) {
   EXPECT_EQ(firstReaching(a.records, 2.5), std::optional<std::uint64_t>(1040));
 }
 
+// One file per process: ctest runs the tests of this binary in parallel processes, and two
+// writing experiment_test_bad.json at once read each other's half-written file.
 std::string writeTemp(const std::string& name, const std::string& text) {
-  const fs::path p = fs::path(CRAWLER_BINARY_DIR) / ("experiment_test_" + name);
+  const fs::path p = fs::path(CRAWLER_BINARY_DIR) /
+                     ("experiment_test_" + std::to_string(::getpid()) + "_" + name);
   std::ofstream(p) << text;
   return p.string();
 }
