@@ -147,7 +147,9 @@ class Renderer:
 
     def __init__(self, env, width=640, height=480, samples=4, follow=True):
         self._env = env
-        self._r = _crawler._Renderer(env._env, int(width), int(height), int(samples), bool(follow))
+        # the numbers as given: the C++ side applies the number rule (64.7 is refused, not
+        # truncated by int())
+        self._r = _crawler._Renderer(env._env, width, height, samples, bool(follow))
 
     def render(self, env=None):
         return self._r.render((env or self._env)._env)

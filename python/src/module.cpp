@@ -361,11 +361,13 @@ struct PyPolicy {
       throw py::value_error(e.what());
     }
   }
-  static PyPolicy make(int observation_size, int action_size, const py::object& parameters,
-                       const std::string& policy_class) {
+  static PyPolicy make(const py::object& observation_size_arg, const py::object& action_size_arg,
+                       const py::object& parameters, const std::string& policy_class) {
+    const auto observation_size =
+        static_cast<int>(wholeArg("Policy", "observation_size", observation_size_arg, 1, 100000));
+    const auto action_size =
+        static_cast<int>(wholeArg("Policy", "action_size", action_size_arg, 1, 100000));
     const policy::PolicyShape shape{observation_size, action_size, &classNamed(policy_class)};
-    if (observation_size < 1 || action_size < 1)
-      throw py::value_error("Policy: observation_size and action_size must be >= 1");
     Eigen::VectorXd theta = parameters.is_none()
                                 ? Eigen::VectorXd::Zero(shape.parameterCount())
                                 : toVector(parameters, "Policy: parameters");
@@ -717,9 +719,16 @@ PYBIND11_MODULE(_crawler, m) {
       py::arg("method"), "a method's settings and their defaults");
 
   py::class_<PyRenderer>(m, "_Renderer")
-      .def(py::init<PyEnv&, int, int, int, bool>(), py::arg("env"), py::arg("width"),
-           py::arg("height"), py::arg("samples"), py::arg("follow"),
-           py::keep_alive<1, 2>())  // the renderer draws the env's model
+      .def(py::init([](PyEnv& env, const py::object& width, const py::object& height,
+                       const py::object& samples, bool follow) {
+             // the number rule and the ranges of `crawler render --width/--height/--samples`
+             return std::make_unique<PyRenderer>(
+                 env, static_cast<int>(wholeArg("Renderer", "width", width, 16, 8192)),
+                 static_cast<int>(wholeArg("Renderer", "height", height, 16, 8192)),
+                 static_cast<int>(wholeArg("Renderer", "samples", samples, 1, 16)), follow);
+           }),
+           py::arg("env"), py::arg("width"), py::arg("height"), py::arg("samples"),
+           py::arg("follow"), py::keep_alive<1, 2>())  // the renderer draws the env's model
       .def("render", &PyRenderer::render, py::arg("env"))
       .def("reset_camera", &PyRenderer::resetCamera);
   m.def("write_png", [](const std::string& path, const py::handle& frame) {

@@ -240,6 +240,13 @@ def test_numbers_at_the_ends_of_their_ranges_and_numpy_integers():
      "CrawlerEnv: physics_hz must be in [30, 100000], not '1099511627776'"),
     (lambda: crawler.train("ga-is", steps=3000, urdf=URDF, env_config={"physics_hz": 2**40}),
      "CrawlerEnv: physics_hz must be in [30, 100000]"),
+    # sizes: refused as the flags refuse them, not truncated by int() or a raw TypeError
+    (lambda: crawler.Renderer(crawler.CrawlerEnv(URDF), width=64.7),
+     "Renderer: width must be a whole number in [16, 8192]"),
+    (lambda: crawler.Renderer(crawler.CrawlerEnv(URDF), samples=0),
+     "Renderer: samples must be in [1, 16], not '0'"),
+    (lambda: crawler.Policy(2.0, 2), "Policy: observation_size must be a whole number"),
+    (lambda: crawler.Policy(3, 0), "Policy: action_size must be in [1, 100000], not '0'"),
 ])
 def test_env_and_policy_numbers_follow_the_flags_rule(call, words):
     with pytest.raises(ValueError) as e:
