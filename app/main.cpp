@@ -31,11 +31,6 @@ namespace {
 // core/number_text's message names the key; CLI11 puts the option's name in front of ours.
 constexpr const char* kValue = "value";
 
-// the shortest text that reads back exactly (what options.toml records)
-std::string canonical(double v) {
-  return core::fieldText(v);
-}
-
 }  // namespace
 
 CLI::Validator wholeInRange(std::int64_t lo, std::int64_t hi) {
@@ -57,7 +52,7 @@ CLI::Validator realInRange(double lo, double hi) {
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {
         try {
-          text = canonical(core::realFromText(kValue, text, lo, hi));
+          text = core::shortestText(core::realFromText(kValue, text, lo, hi));
         } catch (const std::invalid_argument& e) {
           return e.what();
         }
@@ -67,14 +62,17 @@ CLI::Validator realInRange(double lo, double hi) {
 }
 
 CLI::Validator fieldInRange(const core::FieldSpec& spec, bool integer) {
+  core::FieldSpec as_value = spec;  // the message names "value": CLI11 names the flag
+  as_value.name = kValue;
   return CLI::Validator(
-      [spec, integer](std::string& text) -> std::string {
+      [as_value, integer](std::string& text) -> std::string {
         try {
-          const core::FieldValue v = core::fieldNumber(spec, integer, core::numberFromText(kValue, text));
-          text = integer ? std::to_string(std::get<int>(v)) : canonical(std::get<double>(v));
+          const core::FieldValue v =
+              core::fieldNumber(as_value, integer, core::numberFromText(kValue, text));
+          text = integer ? std::to_string(std::get<int>(v))
+                         : core::shortestText(std::get<double>(v));
         } catch (const std::invalid_argument& e) {
-          const std::string m = e.what();  // "NAME must ...": CLI11 names the flag
-          return m.rfind(spec.name, 0) == 0 ? kValue + m.substr(std::string(spec.name).size()) : m;
+          return e.what();
         }
         return {};
       },

@@ -164,11 +164,7 @@ io::RobotSpec replaySpec(const RobotFlags& f, const PolicyFile& pf,
 
 std::shared_ptr<const robot::RobotModel> loadRobot(const std::string& urdf,
                                                    const io::RobotSpec& spec) {
-  robot::LoadOptions options;
-  options.package_paths = spec.package_paths;
-  options.fixed_base = spec.fixed_base;
-  options.touch_links = spec.touch_links;
-  return std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf, options));
+  return std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf, io::loadOptionsOf(spec)));
 }
 
 env::CrawlerEnvConfig replayEnvConfig(const PolicyFile& pf, const std::string& policy_path) {

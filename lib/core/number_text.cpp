@@ -13,6 +13,16 @@ bool digit(char c) { return c >= '0' && c <= '9'; }
 
 std::string quoted(const SourceNumber& n) { return "'" + n.text + "'"; }
 
+// An integer key's range as messages print it, after refusing a real number for it.
+template <typename T>
+std::string integerRange(const std::string& key, const SourceNumber& n, T min, T max) {
+  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  if (n.kind == SourceNumber::Kind::Real)
+    throw std::invalid_argument(key + " must be a whole number in " + range +
+                                " written without a fraction or exponent, not " + quoted(n));
+  return range;
+}
+
 [[noreturn]] void outOfRange(const std::string& key, const std::string& range,
                              const SourceNumber& n) {
   throw std::invalid_argument(key + " must be in " + range + ", not " + quoted(n));
@@ -116,10 +126,7 @@ SourceNumber numberFromText(const std::string& key, const std::string& raw) {
 
 std::int64_t wholeNumber(const std::string& key, const SourceNumber& n, std::int64_t min,
                          std::int64_t max) {
-  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
-  if (n.kind == SourceNumber::Kind::Real)
-    throw std::invalid_argument(key + " must be a whole number in " + range +
-                                " written without a fraction or exponent, not " + quoted(n));
+  const std::string range = integerRange(key, n, min, max);
   constexpr std::uint64_t kLowest = std::uint64_t(1) << 63;  // |INT64_MIN|
   std::int64_t v;
   if (n.negative && n.magnitude > 0) {
@@ -136,10 +143,7 @@ std::int64_t wholeNumber(const std::string& key, const SourceNumber& n, std::int
 
 std::uint64_t unsignedNumber(const std::string& key, const SourceNumber& n, std::uint64_t min,
                              std::uint64_t max) {
-  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
-  if (n.kind == SourceNumber::Kind::Real)
-    throw std::invalid_argument(key + " must be a whole number in " + range +
-                                " written without a fraction or exponent, not " + quoted(n));
+  const std::string range = integerRange(key, n, min, max);
   if ((n.negative && n.magnitude != 0) || n.magnitude < min || n.magnitude > max)
     outOfRange(key, range, n);
   return n.magnitude;

@@ -668,13 +668,8 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     if (progress && rank == 0) progress(line);
   };
   const auto model =
-      std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(config.urdf, [&] {
-        robot::LoadOptions o;
-        o.package_paths = config.robot.package_paths;
-        o.fixed_base = config.robot.fixed_base;
-        o.touch_links = config.robot.touch_links;
-        return o;
-      }()));
+      std::make_shared<const robot::RobotModel>(
+          robot::loadUrdfFile(config.urdf, io::loadOptionsOf(config.robot)));
 
   ExperimentResult result;
   result.jobs = jobs;

@@ -125,6 +125,14 @@ nlohmann::ordered_json robotSpecToJson(const RobotSpec& spec) {
           {"touch_links", spec.touch_links}};
 }
 
+robot::LoadOptions loadOptionsOf(const RobotSpec& spec) {
+  robot::LoadOptions options;
+  options.package_paths = spec.package_paths;
+  options.fixed_base = spec.fixed_base;
+  options.touch_links = spec.touch_links;
+  return options;
+}
+
 RobotSpec robotSpecFromJson(const std::string& where, const nlohmann::ordered_json& r) {
   auto bad = [&](const std::string& what) { return std::invalid_argument(where + ": " + what); };
   if (!r.is_object()) throw bad("must be an object");

@@ -16,6 +16,7 @@
 
 #include "crawler/learn/learner.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
+#include "crawler/robot/robot_model.hpp"
 
 namespace crawler::io {
 
@@ -40,6 +41,9 @@ struct RobotSpec {
 // (policy.json's "robot", the experiment config's "robot"), and back: throws
 // std::invalid_argument "WHERE: ..." for a wrong key or type.
 nlohmann::ordered_json robotSpecToJson(const RobotSpec& spec);
+// The loader's options for the spec (the command, the experiment and the Python module load
+// a robot through this).
+robot::LoadOptions loadOptionsOf(const RobotSpec& spec);
 RobotSpec robotSpecFromJson(const std::string& where, const nlohmann::ordered_json& j);
 
 struct PolicyFile {

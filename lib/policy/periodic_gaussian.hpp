@@ -40,7 +40,6 @@ class PeriodicGaussianPolicy : public Policy {
 
   const PolicyShape& shape() const override { return shape_; }
   const Eigen::VectorXd& parameters() const override { return theta_; }
-  bool timeDependent() const override { return true; }
   double frequency() const { return omega_; }  // w [rad per decision]
   const Eigen::VectorXd& stddev() const { return sigma_; }
 

@@ -55,8 +55,6 @@ class Policy {
     (void)t;
     return gradLogProb(x, a);
   }
-  // Whether actions depend on t (then the t-less forms above throw std::logic_error).
-  virtual bool timeDependent() const { return false; }
 
   // log Pr of the episode's actions given its observations (the action part of
   // log Pr(h | theta): the dynamics cancel in every importance ratio), and its per-step terms.

@@ -228,12 +228,9 @@ io::RobotSpec robotSpec(const py::dict& kw) {
 
 std::shared_ptr<const robot::RobotModel> loadModel(const std::string& urdf,
                                                    const io::RobotSpec& spec = {}) {
-  robot::LoadOptions options;
-  options.package_paths = spec.package_paths;
-  options.fixed_base = spec.fixed_base;
-  options.touch_links = spec.touch_links;
   try {
-    return std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf, options));
+    return std::make_shared<const robot::RobotModel>(
+        robot::loadUrdfFile(urdf, io::loadOptionsOf(spec)));
   } catch (const std::exception& e) {
     throw py::value_error(e.what());
   }
