@@ -38,7 +38,7 @@ option(CRAWLER_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; see 
 # Under ASan, Eigen stops trusting malloc's 16-byte alignment and switches to its own aligned
 # allocator, whose blocks plain free() cannot release. libpagmo (not instrumented) allocates and
 # frees the Eigen members of its CMA-ES and xNES with plain malloc and free, while our code copies
-# and destroys them inline (lib/peers): every side must use pagmo's scheme. ASan's malloc is
+# and destroys them inline (lib/crawler/peers): every side must use pagmo's scheme. ASan's malloc is
 # 16-byte aligned on x86-64 (glibc's is too: that is what Eigen assumes without ASan).
 if(CRAWLER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -64,8 +64,8 @@ if(CRAWLER_FUZZ)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(Pagmo REQUIRED)  # lib/peers: CMA-ES and xNES (Debian 12: pagmo 2.18)
-find_package(TBB REQUIRED)    # lib/learn: parallel episodes (pagmo depends on it too)
+find_package(Pagmo REQUIRED)  # lib/crawler/peers: CMA-ES and xNES (Debian 12: pagmo 2.18)
+find_package(TBB REQUIRED)    # lib/crawler/learn: parallel episodes (pagmo depends on it too)
 if(CRAWLER_BUILD_SIM)
   find_package(PkgConfig REQUIRED)
   # Bullet: the double-precision build, flags and libraries from ONE .pc file (DESIGN.md pitfall).
@@ -85,18 +85,18 @@ function(crawler_warnings target)
 endfunction()
 
 # Our headers are included as "crawler/<module>/<file>.hpp", the names they are installed
-# under, so they cannot collide with a user's own "env/env.hpp". In the source tree they live
-# in lib/<module>/; the build tree maps the prefix onto lib/ with one symbolic link.
-set(CRAWLER_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
-file(MAKE_DIRECTORY ${CRAWLER_INCLUDE_DIR})
-file(CREATE_LINK ${PROJECT_SOURCE_DIR}/lib ${CRAWLER_INCLUDE_DIR}/crawler SYMBOLIC)
+# under, so they cannot collide with a user's own "env/env.hpp". That is also where they are in
+# the source tree: lib/ is the include root and lib/crawler/<module>/ holds a module's headers
+# and sources (as pagmo2 and Pinocchio lay theirs out), so an editor or a code-search tool
+# follows every #include without a build.
+set(CRAWLER_INCLUDE_DIR ${PROJECT_SOURCE_DIR}/lib)
 
 enable_testing()
 
 # Modules in dependency order: robot <- sim <- env <- {policy, is, ga} <- learn <- io,
 # experiment; render <- robot; peers (pagmo) depends on no other module. A module folder
 # without a CMakeLists.txt is not built yet.
-# lib/env builds crawler_env (Bullet) only with CRAWLER_BUILD_SIM.
+# lib/crawler/env builds crawler_env (Bullet) only with CRAWLER_BUILD_SIM.
 set(CRAWLER_MODULES core env policy is ga peers learn)
 if(CRAWLER_BUILD_SIM)
   set(CRAWLER_MODULES core robot sim env policy is ga peers learn io experiment)
@@ -121,13 +121,13 @@ function(crawler_add_library module)
   set_property(GLOBAL APPEND PROPERTY CRAWLER_EXPORTED_TARGETS ${name})
 endfunction()
 foreach(module ${CRAWLER_MODULES})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/${module}/CMakeLists.txt)
-    add_subdirectory(lib/${module})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/crawler/${module}/CMakeLists.txt)
+    add_subdirectory(lib/crawler/${module})
     set(exclude)
     if(module STREQUAL "env" AND NOT CRAWLER_BUILD_SIM)
       set(exclude PATTERN crawler_env.hpp EXCLUDE)  # CrawlerEnv is not in the core build
     endif()
-    install(DIRECTORY lib/${module}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/crawler/${module}
+    install(DIRECTORY lib/crawler/${module}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/crawler/${module}
             FILES_MATCHING PATTERN "*.hpp" ${exclude})
   endif()
 endforeach()

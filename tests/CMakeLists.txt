@@ -23,7 +23,7 @@ function(crawler_test name)
                        ${crawler_test_properties})
 endfunction()
 
-foreach(module ${CRAWLER_MODULES} robots app mpi install python)
+foreach(module ${CRAWLER_MODULES} robots app mpi install python layout)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

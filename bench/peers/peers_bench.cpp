@@ -71,7 +71,7 @@ void evolve(benchmark::State& state, PeerAlgorithm a) {
   pagmo::population p(RandomValues{}, 0u, kSeed);
   for (const auto& x : initialVectors(pop))
     p.push_back(pagmo::vector_double(x.data(), x.data() + kDim));
-  // the settings PagmoAskTell uses (see makeAlgorithm in lib/peers/pagmo_ask_tell.cpp)
+  // the settings PagmoAskTell uses (see makeAlgorithm in lib/crawler/peers/pagmo_ask_tell.cpp)
   const pagmo::algorithm algo =
       a == PeerAlgorithm::Cmaes
           ? pagmo::algorithm{pagmo::cmaes(1u, -1, -1, -1, -1, kSigma0, 0, 0, true, true, kSeed)}

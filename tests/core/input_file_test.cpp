@@ -1,4 +1,4 @@
-// Tests of lib/core/input_file.hpp: regular files only, a size cap, and a clear problem for
+// Tests of lib/crawler/core/input_file.hpp: regular files only, a size cap, and a clear problem for
 // everything else (a folder, a device that never ends, a FIFO that would block, a missing file).
 #include "crawler/core/input_file.hpp"
 

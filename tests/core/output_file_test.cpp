@@ -1,4 +1,4 @@
-// Tests of lib/core/output_file.hpp: the one atomic write of the program. The bytes arrive
+// Tests of lib/crawler/core/output_file.hpp: the one atomic write of the program. The bytes arrive
 // whole or not at all; a failed write names the file and the system's reason, keeps the old
 // file, and leaves no PATH.tmp.
 #include "crawler/core/output_file.hpp"

@@ -1,4 +1,4 @@
-// One episode of a Gaussian policy, for the IS tests (they sit below lib/learn, so they do not
+// One episode of a Gaussian policy, for the IS tests (they sit below lib/crawler/learn, so they do not
 // use learn::runEpisode): reset seed and actions from `rng`, every step recorded.
 #pragma once
 

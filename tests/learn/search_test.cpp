@@ -1,4 +1,4 @@
-// Tests of lib/learn/search.hpp: the cross-entropy search behind `crawler search`, on analytic
+// Tests of lib/crawler/learn/search.hpp: the cross-entropy search behind `crawler search`, on analytic
 // objectives with known optima and on the toy crawler, whose best 4-keyframe gait is known.
 #include "crawler/learn/search.hpp"
 

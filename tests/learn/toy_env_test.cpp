@@ -1,4 +1,4 @@
-// Tests of lib/env/toy_env.hpp (kept with the learn tests: the toy envs exist for them).
+// Tests of lib/crawler/env/toy_env.hpp (kept with the learn tests: the toy envs exist for them).
 #include "crawler/env/toy_env.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // The learning methods: each one is a MethodInfo (its name, settings and how to build its
-// Algorithm), defined in its own file under lib/learn/methods/ and registered by one line in
-// lib/learn/methods/method_list.inc. Everything else (the `crawler train --method` choices and
+// Algorithm), defined in its own file under lib/crawler/learn/methods/ and registered by one line in
+// lib/crawler/learn/methods/method_list.inc. Everything else (the `crawler train --method` choices and
 // flags, experiment configs, policy.json, checkpoints, Python) takes the list from here.
 #pragma once
 

@@ -162,7 +162,7 @@ struct ExperimentResult {
 
 using Progress = std::function<void(const std::string& line)>;
 
-// The runs of one experiment shared among processes (MPI ranks, lib/experiment/mpi_transport.hpp).
+// The runs of one experiment shared among processes (MPI ranks, lib/crawler/experiment/mpi_transport.hpp).
 // Tasks (method x trial, longest first) go round-robin over the ranks, the Figure-6 run to rank
 // 0; each rank runs its share on its own `jobs` threads; every rank > 0 sends its runs to rank 0
 // once, which writes every output. Results do not depend on who ran what (each run is seeded
