@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "crawler/core/stats.hpp"
 #include "crawler/env/crawler_env.hpp"
+#include "crawler/env/episode.hpp"
 #include "crawler/env/keyframe_gait.hpp"
 #include "crawler/learn/search.hpp"
 
@@ -66,25 +67,27 @@ void addGaitCommand(CLI::App& app) {
     }();
     if (o->mirrored) gait = gait.mirrored();
     env::CrawlerEnv env(model, envConfigFrom(o->env));
-    if (o->trace) {
-      env.reset(0);
-      env::KeyframeGait g = gait;
-      g.restart();
-      for (int k = 0; k < o->steps; ++k) {
-        const Eigen::VectorXd a = g.action();
-        const env::StepResult r = env.step(a);
-        g.observe(r);
+    // One exact run from reset(0); --trace prints each of its steps as it happens.
+    struct Trace final : env::EpisodeObserver {
+      const env::CrawlerEnv* env = nullptr;
+      bool print = false;
+      Eigen::Vector3d start = Eigen::Vector3d::Zero();
+      void started(const Eigen::VectorXd&) override { start = env->bodyPosition(); }
+      bool stepped(int k, const Eigen::VectorXd&, const Eigen::VectorXd& a,
+                   const env::StepResult& r) override {
+        if (!print) return true;
         std::printf("step %3d  action", k);
         for (Eigen::Index i = 0; i < a.size(); ++i) std::printf(" %.3f", a[i]);
         std::printf("  %-13s obs", env::toString(r.end));
         for (Eigen::Index i = 0; i < r.observation.size(); ++i) std::printf(" %.3f", r.observation[i]);
-        std::printf("  %+7.3f %s in %.3f s\n", r.reward, env.rewardUnit().c_str(), r.sim_seconds);
-        if (r.end == env::StepEnd::Fault) break;
+        std::printf("  %+7.3f %s in %.3f s\n", r.reward, env->rewardUnit().c_str(), r.sim_seconds);
+        return true;
       }
-    }
-    env.reset(0);
-    const Eigen::Vector3d start = env.bodyPosition();
-    const env::GaitRun run = env::runGait(env, gait, o->steps);
+    } trace;
+    trace.env = &env;
+    trace.print = o->trace;
+    const env::GaitRun run = env::runGait(env, gait, o->steps, 0, &trace);
+    const Eigen::Vector3d start = trace.start;
     const Eigen::Vector3d moved = env.bodyPosition() - start;
     std::printf("%s with %s%s: %d steps, %.2f s simulated, %llu substeps\n", o->urdf.c_str(),
                 o->gait.c_str(), o->mirrored ? " (mirrored)" : "", run.steps, run.sim_seconds,

@@ -15,6 +15,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,7 +26,9 @@
 
 #include "commands.hpp"
 #include "crawler/env/crawler_env.hpp"
+#include "crawler/env/episode.hpp"
 #include "crawler/env/keyframe_gait.hpp"
+#include "crawler/learn/rollout.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/core/random.hpp"
 #include "policy_file.hpp"
@@ -201,17 +205,31 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
 
   // Simulate and keep the link poses at a fixed sim-time rate (frame 0 = the settled start).
   env::CrawlerEnv environment(model, pf ? replayEnvConfig(*pf, o.policy) : env::CrawlerEnvConfig{});
-  Eigen::VectorXd x = environment.reset(o.seed);
   const int wanted = rest ? 1 : o.frames;
   std::vector<Captured> frames;
   frames.reserve(static_cast<std::size_t>(wanted));
-  const double t0 = environment.simTime(), dt = 1.0 / o.fps;
+  double t0 = 0.0, next_t = 0.0;
+  const double dt = 1.0 / o.fps;
   auto capture = [&](double t) {
     frames.push_back({t - t0, environment.linkPoses(), environment.jointPositions(),
                       environment.bodyPosition()});
   };
-  capture(t0);
-  double next_t = t0 + dt;
+  // The episode runs until the frames are there: frame 0 at the reset, the rest captured at
+  // their sim times inside the steps (the substep observer).
+  struct Capture final : env::EpisodeObserver {
+    std::function<void()> start;
+    std::function<bool()> more;
+    void started(const Eigen::VectorXd&) override { start(); }
+    bool stepped(int, const Eigen::VectorXd&, const Eigen::VectorXd&, const env::StepResult&) override {
+      return more();
+    }
+  } observer;
+  observer.start = [&] {
+    t0 = environment.simTime();
+    capture(t0);
+    next_t = t0 + dt;
+  };
+  observer.more = [&] { return static_cast<int>(frames.size()) < wanted; };
   environment.setSubstepObserver([&](double t) {
     if (static_cast<int>(frames.size()) < wanted && t >= next_t - 1e-9) {
       capture(t);
@@ -219,23 +237,19 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
     }
   });
   core::Rng rng(core::mixSeed(o.seed, core::stream::kRender));
-  int steps = 0;
-  bool faulted = false;
-  while (static_cast<int>(frames.size()) < wanted) {
-    Eigen::VectorXd a;
-    if (pol)
-      a = o.stochastic ? pol->sampleAt(x, steps, rng) : pol->meanAt(x, steps);
-    else
-      a = gait->action();
-    const env::StepResult r = environment.step(a);
-    if (gait) gait->observe(r);
-    x = r.observation;
-    ++steps;
-    if (r.end == env::StepEnd::Fault) {
-      faulted = true;
-      break;
-    }
-  }
+  std::unique_ptr<env::Controller> controller;
+  if (pol)
+    controller = std::make_unique<learn::PolicyController>(
+        *pol, rng, o.stochastic ? learn::Actions::Sampled : learn::Actions::Mean);
+  else if (gait)
+    controller = std::make_unique<env::KeyframeGait>(*gait);
+  else
+    controller = std::make_unique<env::SequenceController>(  // at rest: no step is taken
+        Eigen::MatrixXd::Zero(environment.spaces().action.size(), 1));
+  const env::EpisodeRun run = env::runEpisode(
+      environment, *controller, wanted > 1 ? std::numeric_limits<int>::max() : 0, o.seed, &observer);
+  const int steps = run.episode.length();
+  const bool faulted = run.episode.faulted;
   environment.setSubstepObserver(nullptr);
   const double sim_wall = std::chrono::duration<double>(clock::now() - start).count();
   if (faulted)

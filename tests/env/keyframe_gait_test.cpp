@@ -14,14 +14,14 @@ TEST(KeyframeGait, AdvancesWhenTheJointsReachTheKeyframe) {
   StepResult r;
   r.observation = v1(0.5);
   r.end = StepEnd::TouchChanged;
-  g.observe(r);
+  g.advance(r);
   EXPECT_EQ(g.action()[0], 0.2) << "not there yet: hold";
   r.observation = v1(0.23);
-  g.observe(r);
+  g.advance(r);
   EXPECT_EQ(g.action()[0], 0.8);
   r.observation = v1(0.1);
   r.end = StepEnd::Timeout;
-  g.observe(r);
+  g.advance(r);
   EXPECT_EQ(g.action()[0], 0.2) << "a timed-out keyframe is given up";
   EXPECT_EQ(g.mirrored().keyframes()[0][0], 0.8);
 }
@@ -33,10 +33,10 @@ TEST(KeyframeGait, AdvancesWhenItsStepReachedANoisyTarget) {
   StepResult r;
   r.observation = v1(0.35);
   r.end = StepEnd::TouchChanged;
-  g.observe(r);
+  g.advance(r);
   EXPECT_EQ(g.action()[0], 0.2) << "interrupted by a touch change: repeat";
   r.end = StepEnd::Reached;
-  g.observe(r);
+  g.advance(r);
   EXPECT_EQ(g.action()[0], 0.8);
 }
 

@@ -4,12 +4,16 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <memory>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "crawler/env/toy_env.hpp"
+#include "crawler/learn/env_pool.hpp"
 #include "crawler/learn/rollout.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
+#include "crawler/policy/truncated_normal.hpp"
 
 namespace crawler::learn {
 namespace {
@@ -127,6 +131,41 @@ TEST(GaitEpisodes, WithoutNoiseTheyAreTheGaitRunWithNoiseTheyVary) {
   EXPECT_GT(hi - lo, 1e-3);
   EXPECT_LT(noisy.mean(), exact);  // noise on extreme targets shortens every swing
   EXPECT_THROW(runGaitEpisodes(e, gait, 1, 10, -1.0, rng), std::invalid_argument);
+}
+
+TEST(GaitEpisodes, FollowTheSeedLayoutAndGiveTheSameBitsOnThreads) {
+  // episode k resets with seed 2k and draws its noise from Rng(seed 2k+1) (learn/rollout.hpp)
+  env::ToyCrawlerEnv serial_env, first;
+  const env::KeyframeGait gait = gaitFromVector((Eigen::VectorXd(8) << 0, 0, 1, 0, 1, 1, 0, 1).finished(), 2);
+  core::Rng a(7), b(7), c(7);
+  const GaitValues serial = runGaitEpisodes(serial_env, gait, 6, 20, 0.1, a);
+  EnvPool pool(first, [] { return std::make_unique<env::ToyCrawlerEnv>(); }, 2);
+  const GaitValues threaded = runGaitEpisodes(pool, gait, 6, 20, 0.1, b);
+  EXPECT_EQ(serial.values, threaded.values);
+  EXPECT_EQ(serial.env_steps, threaded.env_steps);
+  EXPECT_EQ(a(), b()) << "the caller's engine ends in the same state";
+  const std::vector<EpisodeSeeds> seeds = drawEpisodeSeeds(c, 6);
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    // one episode alone, written out by hand with episode k's seeds: the same value
+    env::ToyCrawlerEnv alone;
+    const double expected = [&] {
+      // the gait's noise for episode k comes from Rng(seeds[k].actions), its reset from seeds[k].reset
+      core::Rng noise(seeds[k].actions);
+      env::KeyframeGait g = gait;
+      double sum = 0.0;
+      alone.reset(seeds[k].reset);
+      g.restart();
+      for (int t = 0; t < 20; ++t) {
+        Eigen::VectorXd act = g.action();
+        for (Eigen::Index i = 0; i < act.size(); ++i) act[i] = policy::sampleTruncNormal(act[i], 0.1, noise);
+        const env::StepResult r = alone.step(act);
+        g.advance(r);
+        sum += r.reward;
+      }
+      return sum / 20;
+    }();
+    EXPECT_EQ(serial.values[k], expected) << "episode " << k;
+  }
 }
 
 TEST(GaitSearch, FindsTheToyCrawlersBestCycle) {

@@ -1,5 +1,6 @@
-# crawler_env_core: the Env interface and Episode record, all that learning code may see.
-crawler_add_library(env_core env.cpp keyframe_gait.cpp toy_env.cpp)
+# crawler_env_core: the Env interface, the one episode loop (episode.hpp) and the keyframe gait:
+# all that learning code may see.
+crawler_add_library(env_core env.cpp episode.cpp keyframe_gait.cpp toy_env.cpp)
 target_link_libraries(crawler_env_core PUBLIC crawler_core Eigen3::Eigen)
 
 # crawler_env: CrawlerEnv, the Bullet crawler behind the Env interface.

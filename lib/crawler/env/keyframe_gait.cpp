@@ -79,33 +79,29 @@ KeyframeGait KeyframeGait::mirrored() const {
   return m;
 }
 
-void KeyframeGait::observe(const StepResult& result) {
+void KeyframeGait::advance(const StepResult& result) {
   const Eigen::VectorXd& target = keyframes_[phase_];
   const bool at = (result.observation.head(target.size()) - target).cwiseAbs().maxCoeff() <= tolerance_;
   if (at || result.end == StepEnd::Reached || result.end == StepEnd::Timeout) phase_ = (phase_ + 1) % keyframes_.size();
 }
 
-GaitRun runGait(Env& env, KeyframeGait gait, int steps, std::uint64_t seed) {
+double inOrderMean(const core::Episode& e) {
+  double sum = 0.0;
+  for (Eigen::Index t = 0; t < e.rewards.size(); ++t) sum += e.rewards(t);
+  return e.rewards.size() > 0 ? sum / static_cast<double>(e.rewards.size()) : 0.0;
+}
+
+GaitRun runGait(Env& env, KeyframeGait gait, int steps, std::uint64_t seed,
+                EpisodeObserver* observer) {
   if (gait.keyframes()[0].size() != env.spaces().action.size())
     throw std::invalid_argument("gait: keyframe size does not match the robot's action size " +
                                 std::to_string(env.spaces().action.size()));
-  env.reset(seed);
-  gait.restart();
+  const EpisodeRun r = runEpisode(env, gait, steps, seed, observer);
   GaitRun run;
-  double sum = 0.0;
-  for (int k = 0; k < steps; ++k) {
-    const StepResult r = env.step(gait.action());
-    gait.observe(r);
-    sum += r.reward;
-    run.sim_seconds += r.sim_seconds;
-    ++run.steps;
-    if (r.end == StepEnd::Fault) {
-      run.faulted = true;
-      break;
-    }
-  }
-  // a faulted run is worth 0, as a faulted episode of a policy (learn/rollout.hpp)
-  run.mean_reward = run.steps > 0 && !run.faulted ? sum / run.steps : 0.0;
+  run.steps = r.episode.length();
+  run.sim_seconds = r.sim_seconds;
+  run.faulted = r.episode.faulted;
+  run.mean_reward = inOrderMean(r.episode);
   return run;
 }
 

@@ -3,7 +3,8 @@
 // same as the keyframe unless noise was added to it), or the observation shows every actuated
 // joint within `tolerance` of it, or the step timed out; then moves to keyframe k+1, cyclically.
 // A step ended by a touch change repeats the keyframe.
-// It is the reference line learned gaits are compared with, and the physics tests' gait.
+// It is the reference line learned gaits are compared with, and the physics tests' gait. It is a
+// Controller of the one episode loop (env/episode.hpp).
 #pragma once
 
 #include <string>
@@ -12,10 +13,11 @@
 #include <Eigen/Core>
 
 #include "crawler/env/env.hpp"
+#include "crawler/env/episode.hpp"
 
 namespace crawler::env {
 
-class KeyframeGait {
+class KeyframeGait final : public Controller {
  public:
   // keyframes: actions in the Env's action box, all of one size.
   explicit KeyframeGait(std::vector<Eigen::VectorXd> keyframes, double tolerance = 0.03);
@@ -32,10 +34,15 @@ class KeyframeGait {
   void checkRobot(const std::string& name, int action_size, const std::string& gait_path,
                   const std::string& urdf) const;
   KeyframeGait mirrored() const;  // the keyframes in reverse order
-  void restart() { phase_ = 0; }
+  void restart() override { phase_ = 0; }
   Eigen::VectorXd action() const { return keyframes_[phase_]; }
   // Advances the phase from the result of the step that took action().
-  void observe(const StepResult& result);
+  void advance(const StepResult& result);
+  // Controller: action() whatever the observation; advance() after each step.
+  Eigen::VectorXd act(const Eigen::VectorXd&, int) override { return action(); }
+  void observe(const Eigen::VectorXd&, int, const Eigen::VectorXd&, const StepResult& result) override {
+    advance(result);
+  }
 
  private:
   std::vector<Eigen::VectorXd> keyframes_;
@@ -51,7 +58,14 @@ struct GaitRun {
   bool faulted = false;  // ended early by a physics fault (after `steps` steps)
 };
 
-// Runs `steps` decisions of the gait from reset(seed).
-GaitRun runGait(Env& env, KeyframeGait gait, int steps, std::uint64_t seed = 0);
+// The mean reward per step of an episode summed in step order (Episode::meanReward lets Eigen
+// choose the order): gait values have always been summed so, which keeps the committed
+// reference lines bit for bit.
+double inOrderMean(const core::Episode& e);
+
+// Runs `steps` decisions of the gait from reset(seed) (runEpisode: a faulted run is worth 0).
+// `observer` sees each step (`crawler gait --trace`).
+GaitRun runGait(Env& env, KeyframeGait gait, int steps, std::uint64_t seed = 0,
+                EpisodeObserver* observer = nullptr);
 
 }  // namespace crawler::env

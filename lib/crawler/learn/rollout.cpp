@@ -10,68 +10,54 @@ namespace crawler::learn {
 
 namespace {
 
-// The one episode loop. `act(x, t)` gives the action in observation x at decision t;
-// `after(x, t, a, reward)` is called after each step.
-template <class Act, class After>
-core::Episode episodeLoop(env::Env& env, const policy::PolicyShape& shape, int steps,
-                          std::uint64_t reset_seed, Act&& act, After&& after) {
-  const int s = shape.observation_size, j = shape.action_size;
-  if (env.spaces().observation.size() != s || env.spaces().action.size() != j)
+void checkShape(const env::Env& env, const policy::PolicyShape& shape) {
+  if (env.spaces().observation.size() != shape.observation_size ||
+      env.spaces().action.size() != shape.action_size)
     throw std::invalid_argument("runEpisode: the policy's shape does not match the env (" +
                                 env.describe() + ")");
-  core::Episode e;
-  e.observations.resize(s, steps);
-  e.actions.resize(j, steps);
-  e.rewards.resize(steps);
-  Eigen::VectorXd x = env.reset(reset_seed);
-  int t = 0;
-  for (; t < steps; ++t) {
-    const Eigen::VectorXd a = act(x, t);
-    e.observations.col(t) = x;
-    e.actions.col(t) = a;
-    const env::StepResult r = env.step(a);
-    e.rewards(t) = r.reward;
-    after(x, t, a, r.reward);
-    x = r.observation;
-    if (r.end == env::StepEnd::Fault) {
-      e.faulted = true;
-      ++t;
-      break;
-    }
-  }
-  if (t < steps) {
-    e.observations.conservativeResize(s, t);
-    e.actions.conservativeResize(j, t);
-    e.rewards.conservativeResize(t);
-  }
-  if (e.faulted) e.rewards.setZero();  // a faulted episode is worth 0 (rollout.hpp)
-  return e;
 }
+
+// An online learner (SGA): the acting policy changes after every step.
+class OnlineController final : public env::Controller {
+ public:
+  OnlineController(const policy::PolicyShape& shape, const EpisodeRequest& request, core::Rng& rng)
+      : shape_(shape), request_(request), rng_(rng), current_(shape.make(request.parameters)) {}
+  Eigen::VectorXd act(const Eigen::VectorXd& x, int t) override { return current_->sampleAt(x, t, rng_); }
+  void observe(const Eigen::VectorXd& x, int t, const Eigen::VectorXd& a,
+               const env::StepResult& r) override {
+    current_ = shape_.make(request_.after_step(x, t, a, r.reward));
+  }
+
+ private:
+  const policy::PolicyShape& shape_;
+  const EpisodeRequest& request_;
+  core::Rng& rng_;
+  std::unique_ptr<policy::Policy> current_;
+};
 
 }  // namespace
 
+PolicyController::PolicyController(const policy::Policy& policy, core::Rng& rng, Actions actions)
+    : policy_(policy), rng_(rng), actions_(actions) {}
+
+Eigen::VectorXd PolicyController::act(const Eigen::VectorXd& x, int t) {
+  return actions_ == Actions::Mean ? policy_.meanAt(x, t) : policy_.sampleAt(x, t, rng_);
+}
+
 core::Episode runEpisode(env::Env& env, const policy::Policy& policy, int steps,
                          std::uint64_t reset_seed, core::Rng& rng, Actions actions) {
-  return episodeLoop(
-      env, policy.shape(), steps, reset_seed,
-      [&](const Eigen::VectorXd& x, int t) {
-        return actions == Actions::Mean ? policy.meanAt(x, t) : policy.sampleAt(x, t, rng);
-      },
-      [](const Eigen::VectorXd&, int, const Eigen::VectorXd&, double) {});
+  checkShape(env, policy.shape());
+  PolicyController c(policy, rng, actions);
+  return env::runEpisode(env, c, steps, reset_seed).episode;
 }
 
 core::Episode runRequest(env::Env& env, const policy::PolicyShape& shape,
                          const EpisodeRequest& request, std::uint64_t reset_seed, core::Rng& rng) {
   if (!request.after_step)
     return runEpisode(env, *shape.make(request.parameters), request.steps, reset_seed, rng);
-  // An online learner: the acting policy changes after every step.
-  std::unique_ptr<policy::Policy> current = shape.make(request.parameters);
-  return episodeLoop(
-      env, shape, request.steps, reset_seed,
-      [&](const Eigen::VectorXd& x, int t) { return current->sampleAt(x, t, rng); },
-      [&](const Eigen::VectorXd& x, int t, const Eigen::VectorXd& a, double reward) {
-        current = shape.make(request.after_step(x, t, a, reward));
-      });
+  checkShape(env, shape);
+  OnlineController c(shape, request, rng);
+  return env::runEpisode(env, c, request.steps, reset_seed).episode;
 }
 
 double EpisodeValues::mean() const {

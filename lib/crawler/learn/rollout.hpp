@@ -14,6 +14,7 @@
 
 #include "crawler/core/episode.hpp"
 #include "crawler/env/env.hpp"
+#include "crawler/env/episode.hpp"
 #include "crawler/learn/algorithm.hpp"
 #include "crawler/learn/env_pool.hpp"
 #include "crawler/policy/policy.hpp"
@@ -32,12 +33,23 @@ EpisodeSeeds drawEpisodeSeeds(core::Rng& rng);
 // The seeds of `episodes` episodes, drawn in order.
 std::vector<EpisodeSeeds> drawEpisodeSeeds(core::Rng& rng, int episodes);
 
-// Resets `env` with `reset_seed` and takes up to `steps` decisions, actions drawn from `rng`
-// (or the mean action). A Fault ends the episode early: the faulting step is kept (its action
-// was taken), `faulted` is set, and every reward of the episode is set to 0: a faulted episode
-// is worth 0, whatever its steps earned before the physics blew up (exploding physics throws
-// the body about, which would otherwise read as fast crawling). Every learner, evaluation and
-// `crawler eval` values episodes through here.
+// A policy as a Controller of the one episode loop (env/episode.hpp): actions drawn from `rng`,
+// or the mean action.
+class PolicyController final : public env::Controller {
+ public:
+  PolicyController(const policy::Policy& policy, core::Rng& rng, Actions actions = Actions::Sampled);
+  Eigen::VectorXd act(const Eigen::VectorXd& observation, int t) override;
+
+ private:
+  const policy::Policy& policy_;
+  core::Rng& rng_;
+  Actions actions_;
+};
+
+// env::runEpisode of a PolicyController: resets `env` with `reset_seed` and takes up to
+// `steps` decisions, actions drawn from `rng` (or the mean action); a faulted episode is worth
+// 0 (env/episode.hpp's fault rule). Every learner, evaluation and `crawler eval` values
+// episodes through here. Throws std::invalid_argument when the policy's shape is not the env's.
 core::Episode runEpisode(env::Env& env, const policy::Policy& policy, int steps,
                          std::uint64_t reset_seed, core::Rng& rng,
                          Actions actions = Actions::Sampled);

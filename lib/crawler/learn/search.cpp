@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "crawler/learn/rollout.hpp"
 #include "crawler/policy/truncated_normal.hpp"
 
 namespace crawler::learn {
@@ -156,38 +157,61 @@ double GaitValues::mean() const {
   return core::mean(values);
 }
 
-GaitValues runGaitEpisodes(env::Env& env, const env::KeyframeGait& gait_in, int episodes,
+namespace {
+
+// A keyframe gait whose every target is drawn from N(keyframe, noise^2) truncated to [0,1].
+class NoisyGait final : public env::Controller {
+ public:
+  NoisyGait(env::KeyframeGait gait, double noise, core::Rng& rng)
+      : gait_(std::move(gait)), noise_(noise), rng_(rng) {}
+  void restart() override { gait_.restart(); }
+  Eigen::VectorXd act(const Eigen::VectorXd& x, int t) override {
+    Eigen::VectorXd a = gait_.act(x, t);
+    for (Eigen::Index i = 0; i < a.size(); ++i) a[i] = policy::sampleTruncNormal(a[i], noise_, rng_);
+    return a;
+  }
+  void observe(const Eigen::VectorXd& x, int t, const Eigen::VectorXd& a,
+               const env::StepResult& r) override {
+    gait_.observe(x, t, a, r);
+  }
+
+ private:
+  env::KeyframeGait gait_;
+  double noise_;
+  core::Rng& rng_;
+};
+
+}  // namespace
+
+GaitValues runGaitEpisodes(EnvPool& pool, const env::KeyframeGait& gait, int episodes,
                            int steps, double noise, core::Rng& rng) {
-  if (gait_in.keyframes()[0].size() != env.spaces().action.size())
+  if (gait.keyframes()[0].size() != pool.first().spaces().action.size())
     throw std::invalid_argument("gait: keyframe size does not match the robot's action size " +
-                                std::to_string(env.spaces().action.size()));
+                                std::to_string(pool.first().spaces().action.size()));
   if (!(noise >= 0.0 && std::isfinite(noise)))
     throw std::invalid_argument("gait: noise must be a finite value >= 0");
+  const std::vector<EpisodeSeeds> seeds = drawEpisodeSeeds(rng, episodes);
+  std::vector<env::EpisodeRun> runs(seeds.size());
+  pool.forEach(seeds.size(), [&](env::Env& env, std::size_t k) {
+    core::Rng noise_rng(seeds[k].actions);
+    env::KeyframeGait exact = gait;
+    NoisyGait noisy(gait, noise, noise_rng);
+    env::Controller& c = noise > 0.0 ? static_cast<env::Controller&>(noisy) : exact;
+    runs[k] = env::runEpisode(env, c, steps, seeds[k].reset);
+  });
   GaitValues out;
-  for (int e = 0; e < episodes; ++e) {
-    env::KeyframeGait gait = gait_in;
-    gait.restart();
-    env.reset(rng());
-    double sum = 0.0;
-    int t = 0;
-    for (; t < steps; ++t) {
-      Eigen::VectorXd a = gait.action();
-      if (noise > 0.0)
-        for (Eigen::Index i = 0; i < a.size(); ++i) a[i] = policy::sampleTruncNormal(a[i], noise, rng);
-      const env::StepResult r = env.step(a);
-      gait.observe(r);
-      sum += r.reward;
-      out.sim_seconds += r.sim_seconds;
-      if (r.end == env::StepEnd::Fault) {
-        ++t;
-        sum = 0.0;  // a faulted run is worth 0, as a faulted episode (rollout.hpp)
-        break;
-      }
-    }
-    out.env_steps += static_cast<std::uint64_t>(t);
-    out.values.push_back(t > 0 ? sum / t : 0.0);
+  for (const env::EpisodeRun& r : runs) {
+    out.env_steps += static_cast<std::uint64_t>(r.episode.length());
+    out.sim_seconds += r.sim_seconds;
+    out.values.push_back(env::inOrderMean(r.episode));
   }
   return out;
+}
+
+GaitValues runGaitEpisodes(env::Env& env, const env::KeyframeGait& gait, int episodes, int steps,
+                           double noise, core::Rng& rng) {
+  EnvPool serial(env);
+  return runGaitEpisodes(serial, gait, episodes, steps, noise, rng);
 }
 
 }  // namespace crawler::learn

@@ -26,6 +26,7 @@
 
 #include "crawler/env/env.hpp"
 #include "crawler/env/keyframe_gait.hpp"
+#include "crawler/learn/env_pool.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/core/random.hpp"
 
@@ -88,14 +89,19 @@ env::KeyframeGait gaitFromVector(const Eigen::VectorXd& x, int action_size);
 
 // `episodes` runs of `steps` decisions of the gait from reset, each target drawn from the
 // truncated normal N(keyframe, noise^2) on [0,1] when noise > 0 (the policy's sigma floor is
-// 0.1), exactly the keyframe when noise = 0. Values are mean reward per step, as for policies.
+// 0.1), exactly the keyframe when noise = 0. Values are mean reward per step, as for policies
+// (a faulted run is worth 0). The seeds follow learn/rollout.hpp's layout (episode k's reset
+// seed, then the seed of its noise, all drawn before any episode runs), so the runs go on the
+// pool's Envs at once and the values, in episode order, are the same for every pool.
 struct GaitValues {
   std::vector<double> values;
   std::uint64_t env_steps = 0;
   double sim_seconds = 0.0;  // all episodes
   double mean() const;
 };
+GaitValues runGaitEpisodes(EnvPool& pool, const env::KeyframeGait& gait, int episodes,
+                           int steps, double noise, core::Rng& rng);
 GaitValues runGaitEpisodes(env::Env& env, const env::KeyframeGait& gait, int episodes, int steps,
-                           double noise, core::Rng& rng);
+                           double noise, core::Rng& rng);  // serial
 
 }  // namespace crawler::learn
