@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -26,6 +27,7 @@
 #include "crawler/env/toy_env.hpp"
 #include "crawler/io/settings_json.hpp"
 #include "crawler/learn/curve.hpp"
+#include "crawler/io/training_run.hpp"
 #include "crawler/learn/learner.hpp"
 #include "policy_file.hpp"
 
@@ -86,15 +88,6 @@ learn::LearnerConfig configFrom(const TrainOptions& o) {
   c.eval.episode_steps = o.eval_steps;
   c.validate();
   return c;
-}
-
-// What makes the first iteration smaller: " or a smaller --population / --episode-steps".
-std::string smallerFirstIteration(const learn::LearnerConfig& c) {
-  std::string flags;
-  for (const core::Field& s : core::listFields(c.settings()))
-    for (const char* name : {"population", "episode_steps"})
-      if (std::string(s.spec.name) == name) flags += (flags.empty() ? "" : " / ") + flagOf(name);
-  return flags.empty() ? std::string() : " or a smaller " + flags;
 }
 
 // options.toml shows the effective value of every setting of the method (its default when not
@@ -188,115 +181,44 @@ class ProgressLine {
   Clock::time_point start_ = Clock::now(), last_{};
 };
 
-// The settings that differ between a checkpoint's configuration and the flags given now:
-// "--population 30 in the checkpoint, 40 now; --seed 0 in the checkpoint, 1 now".
-std::string configDifferences(const learn::Learner& saved, const learn::LearnerConfig& now,
-                              std::uint64_t seed) {
-  // JSON pointer -> the flag that sets it (settings: /settings/NAME -> --NAME)
-  const std::pair<const char*, const char*> flags[] = {{"/method", "--method"},
-                                                       {"/eval/every", "--eval-every"},
-                                                       {"/eval/episodes", "--eval-episodes"},
-                                                       {"/eval/episode_steps", "--eval-steps"}};
-  std::string out;
-  auto add = [&](const std::string& name, const std::string& then, const std::string& given) {
-    out += (out.empty() ? "" : "; ") + name + " " + then + " in the checkpoint, " + given + " now";
-  };
-  for (const io::ConfigDifference& d : io::configDifferences(saved.config(), now)) {
-    std::string flag = d.pointer;
-    const std::string prefix = "/settings/";
-    if (d.pointer.compare(0, prefix.size(), prefix) == 0)
-      flag = flagOf(d.pointer.substr(prefix.size()));
-    for (const auto& [pointer, name] : flags)
-      if (d.pointer == pointer) flag = name;
-    add(flag, d.a, d.b);
-  }
-  if (saved.seed() != seed) add("--seed", std::to_string(saved.seed()), std::to_string(seed));
-  return out;
-}
-
 void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   if (o.toy == !o.urdf.empty())
     throw InputError(o.toy ? "--toy and --urdf exclude each other" : "--urdf URDF is required");
   const learn::LearnerConfig config = configFrom(o);  // std::invalid_argument -> exit 2
-  // The budget is a hard cap (learn::Learner::run): refused here, before any work, when it
-  // cannot hold the first iteration.
-  if (!o.resume && learn::firstIterationSteps(config) > o.steps)
-    throw InputError("--steps " + std::to_string(o.steps) + " does not cover " +
-                     learn::describeFirstIteration(config) +
-                     ": give --steps >= " + std::to_string(learn::firstIterationSteps(config)) +
-                     smallerFirstIteration(config));
+  // The budget is a hard cap (learn::Learner::run): a fresh run is refused before any work when
+  // it cannot hold the first iteration.
+  if (!o.resume) io::TrainingRun::checkBudget(config, o.steps);
 
   // one env per worker thread, all of one kind (the model is shared, read-only)
   env::EnvFactory makeEnv = [] { return std::make_unique<env::ToyCrawlerEnv>(); };
   const env::CrawlerEnvConfig env_settings = envConfigFrom(o.env);
+  io::RunSubject subject;
+  subject.urdf = "(toy)";
   if (!o.toy) {
     auto model = loadRobot(o.urdf, robotSpec(o.robot));
     if (!o.quiet) warnAboutRobot(*model);
     makeEnv = [model, env_settings] { return std::make_unique<env::CrawlerEnv>(model, env_settings); };
+    // policy.json names its robot by absolute path: eval and render find it from any folder
+    subject.urdf = fs::absolute(o.urdf).lexically_normal().string();
+    subject.robot = robotSpec(o.robot);
+    subject.env_config = io::fieldsToJson(env_settings);
   }
   const std::unique_ptr<env::Env> env = makeEnv();
   learn::EnvPool pool(*env, makeEnv, o.threads);
   const policy::PolicyShape shape{env->spaces().observation.size(), env->spaces().action.size(),
                                   &policyClassOf(o.policy_class)};
-  // policy.json names its robot by absolute path: eval and render find it from any folder
-  const std::string urdf =
-      o.toy ? std::string("(toy)") : fs::absolute(o.urdf).lexically_normal().string();
+  subject.env_description = env->describe();
 
   const fs::path dir(o.out);
-  const fs::path ckpt = dir / "checkpoint.bin", curve = dir / "curve.csv",
-                 policy_json = dir / "policy.json";
-  std::unique_ptr<learn::Learner> learner;
+  std::optional<io::TrainingRun> run;
   if (o.resume) {
     prepareOutputFolder(o.out, "train", true, true, false, {});
-    if (!fs::exists(ckpt)) throw InputError(ckpt.string() + ": no checkpoint to resume");
-    try {
-      learner = learn::Learner::load(ckpt.string());
-    } catch (const learn::CheckpointError& e) {
-      throw InputError(e.what());
-    }
-    if (!(learner->shape() == shape))
-      throw InputError(ckpt.string() + ": the checkpoint's policy has S = " +
-                       std::to_string(learner->shape().observation_size) +
-                       ", J = " + std::to_string(learner->shape().action_size) +
-                       ", this robot S = " + std::to_string(shape.observation_size) +
-                       ", J = " + std::to_string(shape.action_size));
-    if (!learn::sameConfig(learner->config(), config) || learner->seed() != o.seed)
-      throw InputError(ckpt.string() + ": the run was made with other settings (" +
-                       configDifferences(*learner, config, o.seed) +
-                       "); pass the flags of the original run (its options.toml)");
-    if (learner->envSteps() > o.steps)
-      throw InputError("--steps " + std::to_string(o.steps) + " is less than the " +
-                       std::to_string(learner->envSteps()) + " env steps " + o.out +
-                       " has already trained: a run cannot be shortened (give --steps >= " +
-                       std::to_string(learner->envSteps()) + ")");
-    if (fs::exists(policy_json)) {
-      const io::PolicyFile prev = loadPolicyFile(policy_json.string());  // InputError if bad
-      const std::string prev_urdf = prev.urdf.empty() ? urdf : prev.urdf;
-      const bool same =
-          o.toy ? prev_urdf == urdf : fs::absolute(prev_urdf).lexically_normal().string() == urdf;
-      if (!same)
-        throw InputError(ckpt.string() + ": the run was trained on " + prev_urdf + ", not " + urdf);
-      if (!o.toy && prev.robot && !(*prev.robot == robotSpec(o.robot)))
-        throw InputError(policy_json.string() +
-                         ": the run loaded its robot with other flags (--package-path, "
-                         "--touch-link, --fixed-base, --floating-base): pass those of the "
-                         "original run (its options.toml)");
-      if (!o.toy && prev.env_config) {
-        const nlohmann::ordered_json now = io::fieldsToJson(env_settings);
-        for (const auto& [key, value] : now.items())
-          if (!prev.env_config->contains(key) || (*prev.env_config)[key] != value)
-            throw InputError(policy_json.string() + ": the run was trained with " +
-                             flagOf(key) + " " +
-                             (prev.env_config->contains(key) ? (*prev.env_config)[key].dump()
-                                                             : std::string("(not recorded)")) +
-                             ", not " + value.dump() +
-                             ": pass the flags of the original run (its options.toml)");
-      }
-    }
+    run.emplace(io::TrainingRun::resume(dir, config, shape, o.seed, o.steps, subject));
   } else {
-    learner = learn::makeLearner(config, shape, o.seed);
+    run.emplace(io::TrainingRun::start(dir, config, shape, o.seed, o.steps, subject));
     prepareOutputFolder(o.out, "train", true, false, o.force, commandInputs(cmd));
   }
+  learn::Learner& learner = run->learner();
   showEffectiveSettings(o, config);
   writeOptionsFile(dir, cmd);
 
@@ -305,27 +227,10 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
                 config.method().c_str(), env->describe().c_str(),
                 static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.steps),
                 o.threads, o.threads == 1 ? "" : "s", dir.string().c_str());
-  // what policy.json records of the env, the same at every save
-  std::optional<io::RobotSpec> robot_spec;
-  std::optional<nlohmann::ordered_json> env_config;
-  if (!o.toy) {
-    robot_spec = robotSpec(o.robot);
-    env_config = io::fieldsToJson(env_settings);
-  }
-  const std::string env_description = env->describe();
-  auto saveAll = [&] {
-    learner->save(ckpt.string());
-    learn::writeCurveCsvFile(curve.string(), learner->records());
-    io::PolicyFile pf = io::policyFileOf(*learner, urdf, env_description);
-    pf.robot = robot_spec;
-    pf.env_config = env_config;
-    io::writePolicyFile(policy_json, pf, learner.get());
-  };
   const std::string unit = env->rewardUnit();
-  ProgressLine progress(!o.quiet && ::isatty(STDOUT_FILENO) == 1, o.steps, learner->envSteps(),
+  ProgressLine progress(!o.quiet && ::isatty(STDOUT_FILENO) == 1, o.steps, learner.envSteps(),
                         unit.c_str());
   const auto sink = [&](const learn::Record& r) {
-    saveAll();
     if (!o.quiet) {
       char line[256];
       std::snprintf(line, sizeof line,
@@ -341,36 +246,26 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   // asked after every iteration whether to go on, so the progress line can follow the
   // iterations, and Ctrl-C stops between two iterations with everything saved.
   catchInterrupts();
-  bool faulted = false;
   int sig = 0;
-  const bool finished = learner->run(pool, o.steps, sink, [&] {
-    progress.update(*learner);
-    faulted = learn::learnerMostFaulted(*learner);
+  const io::TrainingRun::End end = run->run(pool, o.steps, sink, [&](const learn::Learner& l) {
+    progress.update(l);
     sig = interruptSignal();
-    return !faulted && sig == 0;
+    return sig == 0;
   });
-  if (!finished && faulted) {
-    saveAll();
-    progress.finish();
-    throw InputError(learn::faultMessage(urdf, learner->faultedEpisodes(), learner->episodes(),
-                                  "training episodes", env->lastFault()) +
-                     "; the run so far is in " + o.out);
-  }
-  if (!finished && sig) {
-    saveAll();
-    progress.finish();
+  progress.finish();
+  if (end == io::TrainingRun::End::Faults)
+    throw InputError(run->faultMessage(env->lastFault()));
+  if (end == io::TrainingRun::End::Stopped)
     throw Interrupted(sig, std::string(sig == SIGINT ? "interrupted" : "terminated") + " at " +
-                               std::to_string(learner->envSteps()) + " of " +
+                               std::to_string(learner.envSteps()) + " of " +
                                std::to_string(o.steps) + " env steps; the run is saved in " +
                                o.out + ": continue it with the same command and --resume");
-  }
-  progress.finish();
-  saveAll();
   if (!o.quiet)
     std::printf("done: %llu env steps (+%llu evaluation), wrote %s, %s, %s\n",
-                static_cast<unsigned long long>(learner->envSteps()),
-                static_cast<unsigned long long>(learner->evalSteps()), curve.string().c_str(),
-                policy_json.string().c_str(), ckpt.string().c_str());
+                static_cast<unsigned long long>(learner.envSteps()),
+                static_cast<unsigned long long>(learner.evalSteps()),
+                run->curvePath().string().c_str(), run->policyPath().string().c_str(),
+                run->checkpointPath().string().c_str());
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "crawler/core/output_folder.hpp"
 #include "crawler/core/fields.hpp"
 
 #include "crawler/env/crawler_env.hpp"
@@ -76,31 +77,16 @@ nlohmann::json optionsJson(const CLI::App& cmd);
 // DIR/options.toml, atomically.
 void writeOptionsFile(const std::filesystem::path& dir, const CLI::App& cmd);
 
-// The output-folder policy, the same for every command that writes a folder (--out). A folder
-// is crawler's when it holds a manifest (core/output_manifest.hpp), written before any output and
-// listing every file the command writes, each before it is created; the command holds a lock on
-// it until it exits, so a second command on the same folder fails at once.
-//  - a missing or empty folder is used (created);
-//  - with --resume (commands that can resume: `resumable`), the folder must hold this command's
-//    own output (its manifest, or for a run from before manifests its options.toml, names it);
-//  - any other non-empty folder is refused, unless --force is given and the folder has a
-//    manifest: then exactly the files it lists (and the folders they emptied) are removed, and
-//    nothing else. --force is refused when the folder holds one of `inputs` (flag, path): a run
-//    never deletes what it reads.
-// So one command never writes into another's folder, old files never sit beside new ones, and
-// --force cannot delete a user's files by a typo in --out. Throws InputError naming the folder
-// and what to do. Called before anything is written.
-enum class OutputFolder { Created, Reused, Resumed };
+// The output-folder policy (core/output_folder.hpp), with the program's flag names.
+using core::OutputFolder;
+using core::completeOutputFolder;
+using core::outputFolderOwner;
 OutputFolder prepareOutputFolder(const std::string& out, const std::string& command, bool resumable,
                                  bool resume, bool force,
                                  const std::vector<std::pair<std::string, std::string>>& inputs);
 // The (flag, path) of every option of `cmd` (and the --options file) naming an existing file or
 // folder, --out aside: what prepareOutputFolder must not clear.
 std::vector<std::pair<std::string, std::string>> commandInputs(const CLI::App& cmd);
-// Appends "complete" to the manifest of the folder this process claimed (at a command's end).
-void completeOutputFolder();
-// The command whose options.toml is in `dir` ("train"), or "" when there is none.
-std::string outputFolderOwner(const std::filesystem::path& dir);
 // SIGINT / SIGTERM: after catchInterrupts(), the first one only sets interruptSignal() (the
 // signal number; 0 = none), which a long command polls between iterations to save its state and
 // throw Interrupted; a second one ends the program at once (default action). main() prints

@@ -54,7 +54,7 @@ class EpisodeObserver {
 // What one episode gave beyond its record: its simulated duration.
 struct EpisodeRun {
   core::Episode episode;
-  double sim_seconds = 0.0;  // all its steps [s]
+  double sim_seconds = 0.0;             // all its steps [s]
   StepEnd last_end = StepEnd::Reached;  // why its last step ended
 };
 
