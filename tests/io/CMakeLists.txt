@@ -1,0 +1,1 @@
+crawler_test(training_run_test SOURCES training_run_test.cpp LIBS crawler_io crawler_env_core)
