@@ -14,6 +14,7 @@ an integer keyword refuses a float or bool as `crawler train`'s flags refuse "1e
 which most episodes fault raises PhysicsFault (a RuntimeError).
 """
 
+import os
 import numpy as _np
 
 from ._crawler import (PhysicsFault, Policy, TrainResult, load_policy, read_png, write_gif,
@@ -158,9 +159,18 @@ class Renderer:
         self._r.reset_camera()
 
 
+def _folder_arg(name, value):
+    """A folder keyword: a str or os.PathLike naming something (not "")."""
+    text = os.fspath(value)
+    if not isinstance(text, str) or text == "":
+        raise ValueError("train: %s= must name a folder (a non-empty str or path)" % name)
+    return text
+
+
 def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=1000,
           eval_episodes=10, eval_steps=20, env_config=None, threads=1, package_paths=None,
-          fixed_base=None, touch_links=None, policy_class="sigmoid-gaussian", **settings):
+          fixed_base=None, touch_links=None, policy_class="sigmoid-gaussian", out=None,
+          resume=False, force=False, progress=None, **settings):
     """Runs `crawler train`'s learner (a method of METHODS) for `steps` charged env steps on
     `urdf` (or the analytic toy task with toy=True). The method's settings are keyword
     arguments by name, as `crawler train`'s flags (population=30, episode_steps=20,
@@ -173,7 +183,16 @@ def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=
     save_policy records them, as `crawler train` does. A run in which most episodes fault (the
     physics blew up) stops with PhysicsFault, as `crawler train` stops with exit 2.
     policy_class is `crawler train --policy-class`: "sigmoid-gaussian" (the paper's) or
-    "periodic-gaussian" (gait-shaped, (6+T) J + 1 parameters)."""
+    "periodic-gaussian" (gait-shaped, (6+T) J + 1 parameters).
+
+    out=FOLDER keeps the run as `crawler train --out` does: FOLDER/checkpoint.bin, curve.csv
+    and policy.json, written at every evaluation record and whenever the run stops, under the
+    program's folder rules (a folder holding another run is refused unless resume=True, which
+    continues it bit for bit with the same arguments, or force=True, which replaces it; a
+    folder of the user's own is never cleared). progress, a callable, gets a dict (env_steps,
+    budget, iteration, eval_mean, eval_std, best_value, ess_mean, faulted_episodes) at every
+    evaluation record; an exception it raises stops the run, saved, and reaches the caller.
+    Ctrl-C stops the run within one iteration with KeyboardInterrupt, the run saved in out."""
     robot = {"package_paths": package_paths, "fixed_base": fixed_base,
              "touch_links": touch_links}
     # the numbers as given: the C++ side applies the flags' rule and ranges (a float or bool for
@@ -181,7 +200,8 @@ def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=
     return _crawler._train(method, steps, seed, "" if urdf is None else str(urdf),
                            bool(toy), dict(settings), eval_every, eval_episodes,
                            eval_steps, dict(env_config or {}), threads, robot,
-                           str(policy_class))
+                           str(policy_class), "" if out is None else _folder_arg("out", out),
+                           bool(resume), bool(force), progress)
 
 
 def method_settings(method):

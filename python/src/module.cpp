@@ -33,11 +33,13 @@
 
 #include "crawler/core/input_file.hpp"
 #include "crawler/core/number_text.hpp"
+#include "crawler/core/output_folder.hpp"
 #include "crawler/core/random.hpp"
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/env/toy_env.hpp"
 #include "crawler/io/policy_file.hpp"
 #include "crawler/io/settings_json.hpp"
+#include "crawler/io/training_run.hpp"
 #include "crawler/learn/checkpoint.hpp"
 #include "crawler/learn/curve.hpp"
 #include "crawler/learn/fault_rule.hpp"
@@ -409,6 +411,7 @@ struct TrainResult {
   std::string urdf, env_description;
   std::optional<nlohmann::ordered_json> env_config;  // the env's settings (URDF runs)
   io::RobotSpec robot;                               // how the URDF was loaded
+  std::string out;                                   // the run's folder ("" when none)
 };
 
 py::dict curveOf(const learn::Learner& l) {
@@ -447,7 +450,9 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
                                    const py::dict& settings, const py::object& eval_every,
                                    const py::object& eval_episodes, const py::object& eval_steps,
                                    const py::dict& env_config, const py::object& threads_arg,
-                                   const py::dict& robot, const std::string& policy_class) {
+                                   const py::dict& robot, const std::string& policy_class,
+                                   const std::string& out, bool resume, bool force,
+                                   const py::object& progress) {
   const auto steps =
       static_cast<std::uint64_t>(wholeArg("train", "steps", steps_arg, 1, learn::kMaxBudgetSteps));
   const std::uint64_t seed = seedArg("train", seed_arg);
@@ -494,42 +499,108 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
   learn::EnvPool pool(*e, makeEnv, threads);
   const policy::PolicyShape shape{e->spaces().observation.size(), e->spaces().action.size(),
                                   &PyPolicy::classNamed(policy_class)};
-  auto result = std::make_shared<TrainResult>();
-  result->learner = learn::makeLearner(c, shape, seed);
+  io::RunSubject subject;
   // by absolute path, as `crawler train` records it: the policy file works from any folder
-  result->urdf = toy ? "(toy)" : std::filesystem::absolute(urdf).lexically_normal().string();
-  result->env_description = e->describe();
-  if (!toy) result->env_config = io::fieldsToJson(ec);
-  result->robot = spec;
-  // The fault rule of `crawler train` (learn/fault_rule.hpp), asked after every iteration: a
-  // run in which most episodes fault says nothing about the policy, so it stops. So does
-  // Ctrl-C: Python's handler runs in PyErr_CheckSignals (with the GIL), in the main thread only,
-  // so other threads never take the GIL for it; at most every 0.1 s, as a toy iteration takes
-  // microseconds and the GIL may be busy with another thread for milliseconds.
-  learn::Learner& learner = *result->learner;
+  subject.urdf = toy ? "(toy)" : std::filesystem::absolute(urdf).lexically_normal().string();
+  subject.env_description = e->describe();
+  if (!toy) {
+    subject.env_config = io::fieldsToJson(ec);
+    subject.robot = spec;
+  }
+  // The run (io::TrainingRun, as `crawler train`'s): with out=, a folder with the program's
+  // output-folder policy (a manifest, a lock, resume=True / force=True) holding checkpoint.bin,
+  // curve.csv and policy.json, saved at every record and whenever the run stops.
+  io::RunNames names;
+  names.name = [env_keys = subject.env_config](const std::string& key) -> std::string {
+    if (key == "robot") return "robot keywords (package_paths, fixed_base, touch_links)";
+    if (env_keys && env_keys->contains(key)) return "env_config['" + key + "']";
+    return key;  // steps, seed, method, eval_every, a method's setting: the keyword itself
+  };
+  names.again = "pass the arguments of the original run";
+  if (resume && out.empty()) throw py::value_error("train: resume=True needs out=FOLDER");
+  if (force && out.empty()) throw py::value_error("train: force=True needs out=FOLDER");
+  struct Folder {  // the claim on out=, completed and let go whatever happens
+    bool held = false;
+    ~Folder() {
+      if (!held) return;
+      core::completeOutputFolder();
+      core::releaseOutputFolder();
+    }
+  } folder;
+  std::optional<io::TrainingRun> run;
+  try {
+    if (!resume) io::TrainingRun::checkBudget(c, steps, names);
+    if (!out.empty()) {
+      std::vector<std::pair<std::string, std::string>> inputs;
+      if (!toy) inputs.emplace_back("urdf", urdf);
+      core::prepareOutputFolder(out, "train", true, resume, force, inputs,
+                                core::FolderNames{"out=", "resume=True", "force=True"});
+      folder.held = true;
+    }
+    if (resume)
+      run.emplace(io::TrainingRun::resume(out, c, shape, seed, steps, subject, names));
+    else
+      run.emplace(io::TrainingRun::start(out, c, shape, seed, steps, subject, names));
+  } catch (const std::invalid_argument& err) {
+    throw py::value_error(std::string("train: ") + err.what());
+  }
+  // Asked after every iteration: Ctrl-C (Python's handler runs in PyErr_CheckSignals, with the
+  // GIL, in the main thread only, so other threads never take the GIL for it; at most every
+  // 0.1 s, as a toy iteration takes microseconds) and the progress callback, at every record,
+  // with the GIL; an exception it raises stops the run (saved) and comes back to the caller.
   const py::module_ threading = py::module_::import("threading");
   const bool main_thread = threading.attr("main_thread")().is(threading.attr("current_thread")());
-  bool faulted = false, interrupted = false, finished = false;
+  bool stop = false;
   auto last_check = std::chrono::steady_clock::now();
+  std::optional<py::error_already_set> raised;
+  io::TrainingRun::End end = io::TrainingRun::End::Budget;
   {
     py::gil_scoped_release release;
-    finished = learner.run(pool, steps, {}, [&] {
-      faulted = learn::learnerMostFaulted(learner);
-      if (faulted) return false;
-      const auto now = std::chrono::steady_clock::now();
-      if (main_thread && now - last_check >= std::chrono::milliseconds(100)) {
-        last_check = now;
-        py::gil_scoped_acquire gil;
-        interrupted = PyErr_CheckSignals() != 0;  // the handler's exception is set
-      }
-      return !interrupted;
-    });
+    end = run->run(
+        pool, steps,
+        [&](const learn::Record& r) {
+          if (progress.is_none() || stop) return;
+          py::gil_scoped_acquire gil;
+          try {
+            py::dict d;
+            d["env_steps"] = r.env_steps;
+            d["budget"] = steps;
+            d["iteration"] = r.iteration;
+            d["eval_mean"] = r.eval_mean;
+            d["eval_std"] = r.eval_std;
+            d["best_value"] = r.best_value;
+            d["ess_mean"] = r.ess_mean;
+            d["faulted_episodes"] = r.faulted_episodes;
+            progress(d);
+          } catch (py::error_already_set& err) {
+            raised.emplace(std::move(err));
+            stop = true;
+          }
+        },
+        [&](const learn::Learner&) {
+          if (stop) return false;
+          const auto now = std::chrono::steady_clock::now();
+          if (main_thread && now - last_check >= std::chrono::milliseconds(100)) {
+            last_check = now;
+            py::gil_scoped_acquire gil;
+            if (PyErr_CheckSignals() != 0) {  // the handler's exception (KeyboardInterrupt) is set
+              raised.emplace();
+              stop = true;
+            }
+          }
+          return !stop;
+        });
   }
-  if (interrupted) throw py::error_already_set();  // KeyboardInterrupt, set by the handler
-  if (!finished && faulted)
-    throw learn::PhysicsFault(learn::faultMessage(result->urdf, learner.faultedEpisodes(),
-                                                  learner.episodes(), "training episodes",
-                                                  e->lastFault()));
+  if (raised) throw std::move(*raised);  // saved first when out= was given
+  if (end == io::TrainingRun::End::Faults)
+    throw learn::PhysicsFault(run->faultMessage(e->lastFault()));
+  auto result = std::make_shared<TrainResult>();
+  result->urdf = subject.urdf;
+  result->env_description = subject.env_description;
+  result->env_config = subject.env_config;
+  result->robot = spec;
+  result->out = out;
+  result->learner = std::move(*run).takeLearner();
   return result;
 }
 
@@ -676,6 +747,10 @@ PYBIND11_MODULE(_crawler, m) {
       .def_property_readonly("iterations", [](const TrainResult& r) { return r.learner->iterations(); })
       .def_property_readonly("method", [](const TrainResult& r) { return r.learner->config().method(); })
       .def_property_readonly("seed", [](const TrainResult& r) { return r.learner->seed(); })
+      .def_property_readonly("out", [](const TrainResult& r) -> py::object {
+        if (r.out.empty()) return py::none();
+        return py::str(r.out);
+      }, "the run's folder (out=), or None")
       .def_property_readonly("policy", [](const TrainResult& r) {
              return PyPolicy::of(r.learner->shape(), r.learner->bestParameters(), r.urdf);
            })
@@ -699,7 +774,9 @@ PYBIND11_MODULE(_crawler, m) {
   m.def("_train", &train, py::arg("method"), py::arg("steps"), py::arg("seed"), py::arg("urdf"),
         py::arg("toy"), py::arg("settings"), py::arg("eval_every"), py::arg("eval_episodes"),
         py::arg("eval_steps"), py::arg("env_config"), py::arg("threads"),
-        py::arg("robot") = py::dict(), py::arg("policy_class") = "sigmoid-gaussian");
+        py::arg("robot") = py::dict(), py::arg("policy_class") = "sigmoid-gaussian",
+        py::arg("out") = "", py::arg("resume") = false, py::arg("force") = false,
+        py::arg("progress") = py::none());
   m.def("_methods", [] { return learn::methodNames(); }, "the learning methods' names");
   m.def(
       "_method_settings",

@@ -57,10 +57,10 @@ std::unique_ptr<OutputFolderClaim> claimFolder(const std::string& out) {
 
 }  // namespace
 
-OutputFolder prepareOutputFolder(const std::string& out, const std::string& command, bool resumable,
-                                 bool resume, bool force,
-                                 const std::vector<std::pair<std::string, std::string>>& inputs,
-                                 const FolderNames& names) {
+static OutputFolder prepareImpl(const std::string& out, const std::string& command, bool resumable,
+                                bool resume, bool force,
+                                const std::vector<std::pair<std::string, std::string>>& inputs,
+                                const FolderNames& names) {
   const fs::path dir(out);
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(dir, ec);
@@ -135,6 +135,18 @@ OutputFolder prepareOutputFolder(const std::string& out, const std::string& comm
   }
   g_claim->start(command, false);
   return existed ? OutputFolder::Reused : OutputFolder::Created;
+}
+
+OutputFolder prepareOutputFolder(const std::string& out, const std::string& command, bool resumable,
+                                 bool resume, bool force,
+                                 const std::vector<std::pair<std::string, std::string>>& inputs,
+                                 const FolderNames& names) {
+  try {
+    return prepareImpl(out, command, resumable, resume, force, inputs, names);
+  } catch (...) {
+    g_claim.reset();  // a folder refused is not held: its lock is let go at once
+    throw;
+  }
 }
 
 void completeOutputFolder() {

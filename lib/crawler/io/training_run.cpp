@@ -134,6 +134,7 @@ TrainingRun TrainingRun::resume(fs::path dir, const learn::LearnerConfig& config
 }
 
 void TrainingRun::save() const {
+  if (dir_.empty()) return;
   learner_->save(checkpointPath().string());
   learn::writeCurveCsvFile(curvePath().string(), learner_->records());
   PolicyFile pf = policyFileOf(*learner_, subject_.urdf, subject_.env_description);
@@ -164,7 +165,7 @@ TrainingRun::End TrainingRun::run(learn::EnvPool& pool, std::uint64_t budget,
 std::string TrainingRun::faultMessage(const std::string& last_fault) const {
   return learn::faultMessage(subject_.urdf, learner_->faultedEpisodes(), learner_->episodes(),
                              "training episodes", last_fault) +
-         "; the run so far is in " + dir_.string();
+         (dir_.empty() ? std::string() : "; the run so far is in " + dir_.string());
 }
 
 }  // namespace crawler::io

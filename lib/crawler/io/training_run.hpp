@@ -19,6 +19,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -63,7 +64,8 @@ class TrainingRun {
   // settings that make it smaller): a fresh run is refused before any work.
   static void checkBudget(const learn::LearnerConfig& config, std::uint64_t budget,
                           const RunNames& names = {});
-  // A new run in `dir` (checkBudget first; the folder is prepared by the caller).
+  // A new run in `dir` (checkBudget first; the folder is prepared by the caller). An empty
+  // `dir` is a run kept in memory only: save() writes nothing (Python's train() without out=).
   static TrainingRun start(std::filesystem::path dir, const learn::LearnerConfig& config,
                            const policy::PolicyShape& shape, std::uint64_t seed,
                            std::uint64_t budget, RunSubject subject, const RunNames& names = {});
@@ -75,7 +77,8 @@ class TrainingRun {
                             const policy::PolicyShape& shape, std::uint64_t seed,
                             std::uint64_t budget, RunSubject subject, const RunNames& names = {});
 
-  // Writes the checkpoint, the curve and the policy file (each atomically).
+  // Writes the checkpoint, the curve and the policy file (each atomically); nothing for a run
+  // without a folder.
   void save() const;
 
   enum class End { Budget, Faults, Stopped };
@@ -89,6 +92,8 @@ class TrainingRun {
   // learn::faultMessage for this run's training episodes, and where the run so far is.
   std::string faultMessage(const std::string& last_fault) const;
 
+  // The learner, for a caller that keeps it after the run (the run is empty afterwards).
+  std::unique_ptr<learn::Learner> takeLearner() && { return std::move(learner_); }
   learn::Learner& learner() { return *learner_; }
   const learn::Learner& learner() const { return *learner_; }
   const std::filesystem::path& dir() const { return dir_; }
