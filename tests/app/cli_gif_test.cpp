@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -139,14 +140,16 @@ TEST(CliGif, WritesALoopingAnimationAtTheFrameRate) {
   EXPECT_FALSE(fs::exists(gif.string() + ".tmp"));
 }
 
-TEST(CliGif, BadInputIsOneLineAndExitTwo) {
-  for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{
-           {"--fps 60 --gif " + (kWork / "fast.gif").string(), "--fps <= 50"},
-           {"--gif /no/such/dir/a.gif", "/no/such/dir/a.gif"}}) {
+TEST(CliGif, BadInputIsOneLineAndExitTwoAnUnwritableGifExitOne) {
+  // a GIF that cannot be created is an output lost (core::AtomicFile: exit 1 with the system's
+  // reason), as for every other output file; a bad flag is exit 2
+  for (const auto& [args, words, code] : std::vector<std::tuple<std::string, std::string, int>>{
+           {"--fps 60 --gif " + (kWork / "fast.gif").string(), "--fps <= 50", 2},
+           {"--gif /no/such/dir/a.gif", "/no/such/dir/a.gif: cannot create", 1}}) {
     const Outcome r = crawler("render --urdf robots/crawler.urdf --frames 2 --width 32 --height 32 "
                           "--samples 1 --out " + (kWork / "bad").string() + " " + args,
                           "bad");
-    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_EQ(r.code, code) << args;
     EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;  // one line
   }

@@ -84,5 +84,30 @@ TEST(OutputFile, AFailedWriteKeepsTheOldFileAndLeavesNoTmp) {
   fs::remove_all(kDir);
 }
 
+TEST(AtomicFile, APieceByPieceFileAppearsWholeAtCommitOnly) {
+  fs::create_directories(kDir);
+  const fs::path p = kDir / "pieces.bin";
+  writeFileAtomic(p.string(), "old");
+  {
+    AtomicFile f(p.string());
+    f.write("abc");
+    f.write(std::string(2u << 20, 'y'));
+    EXPECT_EQ(slurp(p), "old") << "PATH is untouched until commit()";
+    EXPECT_TRUE(fs::exists(p.string() + ".tmp"));
+    f.commit();
+    EXPECT_THROW(f.write("late"), OutputFileError);
+    EXPECT_THROW(f.commit(), OutputFileError);
+  }
+  EXPECT_EQ(slurp(p), "abc" + std::string(2u << 20, 'y'));
+  {
+    AtomicFile abandoned(p.string());
+    abandoned.write("never seen");
+  }  // destroyed without commit: the .tmp goes, PATH stays
+  EXPECT_EQ(fs::file_size(p), 3u + (2u << 20));
+  EXPECT_FALSE(fs::exists(p.string() + ".tmp"));
+  EXPECT_THROW(AtomicFile("/nonexistent_folder_for_crawler_test/x.gif"), OutputFileError);
+  fs::remove_all(kDir);
+}
+
 }  // namespace
 }  // namespace crawler::core

@@ -3,6 +3,8 @@
 // (tests/app/cli_gif_test.cpp), by a parser independent of giflib.
 #include "crawler/render/gif_io.hpp"
 
+#include "crawler/core/output_file.hpp"
+
 #include <filesystem>
 #include <numeric>
 
@@ -48,7 +50,7 @@ TEST(GifPalette, DitheringKeepsTheMeanColour) {
 }
 
 TEST(GifWriter, RefusesBadPathsAndSizes) {
-  EXPECT_THROW(GifWriter("/no/such/dir/a.gif", 8, 8, 30.0), RenderError);
+  EXPECT_THROW(GifWriter("/no/such/dir/a.gif", 8, 8, 30.0), core::OutputFileError);
   EXPECT_THROW(GifWriter("a.gif", 0, 8, 30.0), std::invalid_argument);
   EXPECT_THROW(GifWriter("a.gif", 8, 8, 60.0), std::invalid_argument);
   const std::string path = (std::filesystem::temp_directory_path() / "gif_io_test.gif").string();

@@ -19,4 +19,23 @@ class OutputFileError : public std::runtime_error {
 
 void writeFileAtomic(const std::string& path, std::string_view bytes);
 
+// The same write for a file made piece by piece (a GIF, frame after frame): PATH.tmp is created
+// (and PATH recorded in the output folder's manifest) at construction, write() appends, commit()
+// closes and renames it over PATH. Destroyed without commit(), PATH.tmp is removed and PATH left
+// as it was. Every failure is an OutputFileError naming PATH and the system's reason.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  void write(std::string_view bytes);
+  void commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_, tmp_;
+  int fd_ = -1;
+};
+
 }  // namespace crawler::core

@@ -1,17 +1,14 @@
 #include "crawler/render/gif_io.hpp"
 
-#include <fcntl.h>
 #include <gif_lib.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <cstdio>
+#include <memory>
 #include <stdexcept>
+#include <string_view>
 
-#include "crawler/core/output_manifest.hpp"
+#include "crawler/core/output_file.hpp"
 
 namespace crawler::render {
 
@@ -67,9 +64,33 @@ std::vector<std::uint8_t> quantiseToGifPalette(const Image& image) {
 
 struct GifWriter::Impl {
   GifFileType* gif = nullptr;
-  std::string tmp;
-  std::vector<std::uint8_t> previous;  // palette indices of the last frame
+  std::unique_ptr<core::AtomicFile> file;  // PATH.tmp until finish() (the one atomic write)
+  std::string error;                       // why the last write to `file` failed
+  std::vector<std::uint8_t> previous;      // palette indices of the last frame
 };
+
+namespace {
+
+// giflib's output function: the bytes go to the AtomicFile; a failed write is kept and reported
+// to giflib as a short write (it then fails the call, and the error is thrown as it was).
+int writeToFile(GifFileType* gif, const GifByteType* data, int n) {
+  auto* impl = static_cast<GifWriter::Impl*>(gif->UserData);
+  try {
+    impl->file->write(std::string_view(reinterpret_cast<const char*>(data),
+                                       static_cast<std::size_t>(n)));
+    return n;
+  } catch (const core::OutputFileError& e) {
+    impl->error = e.what();
+    return 0;
+  }
+}
+
+}  // namespace
+
+void GifWriter::fail(const std::string& giflib_message) {
+  if (!impl_->error.empty()) throw core::OutputFileError(impl_->error);  // the disk's reason
+  throw RenderError(giflib_message);
+}
 
 GifWriter::GifWriter(std::string path, int width, int height, double fps)
     : impl_(std::make_unique<Impl>()), path_(std::move(path)), width_(width), height_(height),
@@ -78,18 +99,10 @@ GifWriter::GifWriter(std::string path, int width, int height, double fps)
     throw std::invalid_argument("GifWriter: size out of [1, 65535]");
   if (!(fps > 0.0 && fps <= kMaxGifFps))
     throw std::invalid_argument("GifWriter: fps out of (0, 50]");
-  impl_->tmp = path_ + ".tmp";
-  crawler::core::noteOutput(path_);  // in the output folder's manifest before it exists
+  impl_->file = std::make_unique<core::AtomicFile>(path_);  // OutputFileError: cannot create
   int err = 0;
-  // open() ourselves: EGifOpenFileName creates files readable by their owner only.
-  const int fd = ::open(impl_->tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
-  if (fd < 0) throw RenderError(path_ + ": cannot write: " + std::strerror(errno));
-  impl_->gif = EGifOpenFileHandle(fd, &err);
-  if (!impl_->gif) {
-    ::close(fd);
-    std::remove(impl_->tmp.c_str());
-    throw RenderError(gifError(path_, err));
-  }
+  impl_->gif = EGifOpen(impl_.get(), writeToFile, &err);
+  if (!impl_->gif) throw RenderError(gifError(path_, err));
   EGifSetGifVersion(impl_->gif, true);
   const std::vector<Rgb> colours = gifPalette();
   ColorMapObject* map = GifMakeMapObject(256, nullptr);
@@ -107,14 +120,13 @@ GifWriter::GifWriter(std::string path, int width, int height, double fps)
       EGifPutExtensionBlock(impl_->gif, 11, "NETSCAPE2.0") == GIF_ERROR ||
       EGifPutExtensionBlock(impl_->gif, 3, loop) == GIF_ERROR ||
       EGifPutExtensionTrailer(impl_->gif) == GIF_ERROR)
-    throw RenderError(gifError(path_, impl_->gif->Error));
+    fail(gifError(path_, impl_->gif->Error));
 }
 
 GifWriter::~GifWriter() {
   if (impl_ && impl_->gif) {
     int err = 0;
-    EGifCloseFile(impl_->gif, &err);
-    std::remove(impl_->tmp.c_str());
+    EGifCloseFile(impl_->gif, &err);  // its last bytes go to PATH.tmp, which file removes
   }
 }
 
@@ -142,11 +154,11 @@ void GifWriter::add(const Image& frame) {
   GifFileType* gif = impl_->gif;
   if (EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, 4, gce) == GIF_ERROR ||
       EGifPutImageDesc(gif, x0, y0, x1 - x0 + 1, y1 - y0 + 1, false, nullptr) == GIF_ERROR)
-    throw RenderError(gifError(path_, gif->Error));
+    fail(gifError(path_, gif->Error));
   for (int y = y0; y <= y1; ++y)
     if (EGifPutLine(gif, idx.data() + static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x0),
                     x1 - x0 + 1) == GIF_ERROR)
-      throw RenderError(gifError(path_, gif->Error));
+      fail(gifError(path_, gif->Error));
   impl_->previous = std::move(idx);
   ++frames_;
 }
@@ -157,14 +169,8 @@ void GifWriter::finish() {
   int err = 0;
   GifFileType* gif = impl_->gif;
   impl_->gif = nullptr;
-  if (EGifCloseFile(gif, &err) == GIF_ERROR) {
-    std::remove(impl_->tmp.c_str());
-    throw RenderError(gifError(path_, err));
-  }
-  if (std::rename(impl_->tmp.c_str(), path_.c_str()) != 0) {
-    std::remove(impl_->tmp.c_str());
-    throw RenderError(path_ + ": cannot rename " + impl_->tmp + " to it");
-  }
+  if (EGifCloseFile(gif, &err) == GIF_ERROR) fail(gifError(path_, err));
+  impl_->file->commit();  // OutputFileError naming the system's reason
 }
 
 void writeGif(const std::string& path, const std::vector<Image>& frames, double fps) {

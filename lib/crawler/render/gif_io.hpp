@@ -38,7 +38,10 @@ std::vector<Rgb> gifPalette();
 
 class GifWriter {
  public:
-  // Opens PATH.tmp for frames of width x height at `fps`; finish() renames it to PATH.
+  // Opens PATH.tmp for frames of width x height at `fps`; finish() renames it to PATH. The
+  // bytes go through core::AtomicFile, the program's one atomic write: a file that cannot be
+  // created or written (a missing folder, a full disk) is a core::OutputFileError with the
+  // system's reason, a failure inside giflib a RenderError.
   GifWriter(std::string path, int width, int height, double fps);
   ~GifWriter();  // without finish(): closes and removes PATH.tmp
   GifWriter(const GifWriter&) = delete;
@@ -48,8 +51,10 @@ class GifWriter {
   void finish();                 // at least one frame; then the file is complete
   std::size_t frames() const { return frames_; }
 
+  struct Impl;  // opaque (giflib's output function reaches it)
+
  private:
-  struct Impl;
+  [[noreturn]] void fail(const std::string& giflib_message);
   std::unique_ptr<Impl> impl_;
   std::string path_;
   int width_, height_;
