@@ -1,10 +1,12 @@
 // The learning methods: each one is a MethodInfo (its name, settings and how to build its
-// Algorithm), defined in its own file under lib/crawler/learn/methods/ and registered by one line in
-// lib/crawler/learn/methods/method_list.inc. Everything else (the `crawler train --method` choices and
+// Algorithm), defined in its own file under lib/crawler/learn/methods/ and registered by one line
+// in lib/crawler/learn/methods/method_list.inc, or, outside the library, by registerMethod().
+// Everything else (the `crawler train --method` choices and
 // flags, experiment configs, policy.json, checkpoints, Python) takes the list from here.
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -33,8 +35,14 @@ struct MethodInfo {
   std::function<std::string(const MethodSettings& settings)> describe_first_iteration;
 };
 
-// Every method, in registration order.
-const std::vector<MethodInfo>& methods();
+// Every method, in registration order: the shipped ones, then those registered.
+const std::deque<MethodInfo>& methods();
+// Adds a method of the caller's own (a program linking crawler::learn): from then on
+// LearnerConfig, makeLearner, checkpoints (Learner::load finds it by name), io::TrainingRun and
+// the experiment take it as a shipped one, with the driver's budget, evaluation, records,
+// threads and checkpoints. Register at start-up, before any thread looks methods up.
+// std::invalid_argument when the name is taken or one of its functions is missing.
+void registerMethod(MethodInfo method);
 // The method called `name`; throws std::invalid_argument listing the known names.
 const MethodInfo& findMethod(const std::string& name);
 std::vector<std::string> methodNames();

@@ -41,10 +41,27 @@ void Policy::stepLogProbs(const Eigen::Ref<const Eigen::MatrixXd>& observations,
     out(t) = logProbAt(observations.col(t), static_cast<int>(t), actions.col(t));
 }
 
-const std::vector<const PolicyClass*>& policyClasses() {
-  static const std::vector<const PolicyClass*> all = {&sigmoidGaussianClass(),
-                                                       &periodicGaussianClass()};
+namespace {
+
+std::vector<const PolicyClass*>& registry() {
+  static std::vector<const PolicyClass*> all = {&sigmoidGaussianClass(), &periodicGaussianClass()};
   return all;
+}
+
+}  // namespace
+
+const std::vector<const PolicyClass*>& policyClasses() {
+  return registry();
+}
+
+void registerPolicyClass(const PolicyClass& policy_class) {
+  const std::string name = policy_class.name();
+  if (name.empty()) throw std::invalid_argument("registerPolicyClass: a class needs a name");
+  for (const PolicyClass* c : registry())
+    if (name == c->name())
+      throw std::invalid_argument("registerPolicyClass: a policy class '" + name +
+                                  "' is already registered");
+  registry().push_back(&policy_class);
 }
 
 const PolicyClass& findPolicyClass(const std::string& name) {

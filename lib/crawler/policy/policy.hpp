@@ -83,8 +83,13 @@ class PolicyClass {
   virtual std::unique_ptr<Policy> make(const PolicyShape& shape, Eigen::VectorXd theta) const = 0;
 };
 
-// The classes shipped, and one by name (std::invalid_argument listing the names otherwise).
+// The classes shipped and registered, and one by name (std::invalid_argument listing the names
+// otherwise).
 const std::vector<const PolicyClass*>& policyClasses();
+// Adds a class of the caller's own (it must outlive every use: a static object): from then on
+// findPolicyClass, policy files, checkpoints and learners take it as a shipped one. Register at
+// start-up, before any thread looks classes up. std::invalid_argument when the name is taken.
+void registerPolicyClass(const PolicyClass& policy_class);
 const PolicyClass& findPolicyClass(const std::string& name);
 const PolicyClass& sigmoidGaussianClass();  // the default: the paper's policy (4.2)
 
