@@ -259,7 +259,7 @@ TEST(ExperimentConfig, ErrorsNameTheFileAndTheKey) {
   expectError(R"({"methods": {}})", "no methods");
   expectError(R"({"figure6": {"methods": ["h"]}, )" + ok_methods + "}", "'h' is not one of");
   expectError(R"({"figure6": {"methods": ["n"]}, "methods": {"n": {"method": "naive-ga"}}})",
-              "not a ga-is method");
+              "is not a method that values candidates by estimate (method naive-ga");
   expectError(R"({"figure6": {"methods": "g"}, )" + ok_methods + "}", "methods");
   expectError(R"({"figure6": {"trials": 0}, )" + ok_methods + "}", "figure6: trials");
   // issue 23: one numeric rule for config files and flags (core/number_text.hpp)

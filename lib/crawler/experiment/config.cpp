@@ -9,6 +9,7 @@
 #include "crawler/core/input_file.hpp"
 
 #include "crawler/experiment/experiment.hpp"
+#include "crawler/learn/method.hpp"
 #include "crawler/io/policy_file.hpp"
 #include "crawler/io/settings_json.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
@@ -138,8 +139,9 @@ void ExperimentConfig::validate() const {
     for (const auto& m : methods)
       if (m.name == f) spec = &m;
     if (!spec) fail(name, "figure6.methods: '" + f + "' is not one of the methods");
-    if (spec->config.method() != "ga-is")
-      fail(name, "figure6.methods: '" + f + "' is not a ga-is method");
+    if (!learn::findMethod(spec->config.method()).examined_by_figure6)
+      fail(name, "figure6.methods: '" + f + "' is not a method that values candidates by "
+                 "estimate (method " + spec->config.method() + "; ga-is is one)");
     if (!examined.insert(f).second) fail(name, "figure6.methods: '" + f + "' given twice");
   }
   std::set<std::string> names;

@@ -8,9 +8,10 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
-#include <optional>
 #include <fstream>
+#include <functional>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -23,8 +24,9 @@
 #include "crawler/experiment/plot.hpp"
 #include "crawler/io/settings_json.hpp"
 #include "crawler/learn/checkpoint.hpp"
-#include "crawler/learn/fault_rule.hpp"
 #include "crawler/learn/curve.hpp"
+#include "crawler/learn/fault_rule.hpp"
+#include "crawler/learn/method.hpp"
 #include "crawler/learn/methods/mgg_ga.hpp"
 #include "crawler/learn/rollout.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
@@ -55,8 +57,12 @@ std::string fmt(double v) {
   return o.str();
 }
 
-json optionalSteps(const std::optional<std::uint64_t>& s) { return s ? json(*s) : json(nullptr); }
-json optionalValue(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+json optionalSteps(const std::optional<std::uint64_t>& s) {
+  return s ? json(*s) : json(nullptr);
+}
+json optionalValue(const std::optional<double>& v) {
+  return v ? json(*v) : json(nullptr);
+}
 
 using MeanStd = core::Summary;
 const auto stats = core::summarize;
@@ -118,8 +124,9 @@ Reference measureReference(const ExperimentConfig& c,
   return r;
 }
 
-// The methods Figure 6 examines: those named in figure6.methods, else "ga-is" or the first
-// ga-is method (none when disabled or there is none).
+// The methods Figure 6 examines: those named in figure6.methods, else the method spec named as
+// a method that values candidates by estimate (MethodInfo::examined_by_figure6: "ga-is"), or
+// the first spec of such a method (none when disabled or there is none).
 std::vector<const MethodSpec*> figure6Methods(const ExperimentConfig& c) {
   std::vector<const MethodSpec*> out;
   if (!c.figure6.enabled) return out;
@@ -127,13 +134,25 @@ std::vector<const MethodSpec*> figure6Methods(const ExperimentConfig& c) {
     for (const auto& m : c.methods)
       if (m.name == name) out.push_back(&m);
   if (!c.figure6.methods.empty()) return out;
+  auto examined = [](const MethodSpec& m) {
+    return learn::findMethod(m.config.method()).examined_by_figure6;
+  };
   for (const auto& m : c.methods)
-    if (m.name == "ga-is") return {&m};
+    if (examined(m) && m.name == m.config.method()) return {&m};
   for (const auto& m : c.methods)
-    if (m.config.method() == "ga-is") return {&m};
+    if (examined(m)) return {&m};
   return out;
 }
 
+// The method's own episode length (its "episode_steps" setting), else the evaluation's.
+int episodeStepsOf(const learn::LearnerConfig& lc) {
+  for (const core::Field& f : core::listFields(lc.settings()))
+    if (std::string(f.spec.name) == "episode_steps") return std::get<int>(f.value);
+  return lc.eval.episode_steps;
+}
+
+// Figure 6 through the Algorithm's valuation hook (Algorithm::observeValuations): the first
+// iteration valued at or after figure6.steps env steps, its candidates then run for real.
 Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
                        const std::shared_ptr<const robot::RobotModel>& model, int trial) {
   env::CrawlerEnv e(model, c.env);
@@ -142,20 +161,23 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   lc.eval = c.eval;
   learn::Learner learner(lc, shapeOf(e, spec.policy_class),
                          core::mixSeed(c.seed, std::uint64_t(trial)));  // = the trial's
-  std::optional<learn::GenerationInfo> captured;
+  std::optional<learn::ValuedCandidates> captured;
   std::uint64_t captured_steps = 0;
-  // called while the children are valued: the learner's env steps are theirs
-  learner.algorithmAs<learn::MggGa>().setGenerationObserver([&](const learn::GenerationInfo& g) {
-    if (!captured && learner.envSteps() >= c.figure6.steps) {
-      captured = g;
-      captured_steps = learner.envSteps();
-    }
-  });
-  const int episode_steps = lc.settingsAs<learn::GaSettings>().episode_steps;
-  const std::uint64_t per_generation = 2 * static_cast<std::uint64_t>(episode_steps);
+  // called while the candidates are valued: the learner's env steps are theirs
+  const bool observed =
+      learner.algorithm().observeValuations([&](const learn::ValuedCandidates& v) {
+        if (!captured && learner.envSteps() >= c.figure6.steps) {
+          captured = v;
+          captured_steps = learner.envSteps();
+        }
+      });
+  if (!observed)
+    throw std::invalid_argument(c.name + ": Figure 6 cannot examine " + spec.name + " (method " +
+                                lc.method() + " values no candidate by estimate)");
+  const int episode_steps = episodeStepsOf(lc);
   std::uint64_t budget = c.figure6.steps;
   while (!captured) {
-    budget += per_generation;
+    budget += std::max<std::uint64_t>(1, learner.nextIterationSteps());
     learner.run(pool, budget);
     if (learn::learnerMostFaulted(learner))  // the fault rule, as for every run
       throw learn::PhysicsFault(learn::faultMessage(
@@ -165,17 +187,16 @@ Figure6Data runFigure6(const ExperimentConfig& c, const MethodSpec& spec,
   Figure6Data out;
   out.method = spec.name;
   out.trial = trial;
-  out.generation = captured->generation;
+  out.generation = captured->iteration;
   out.env_steps = captured_steps;
   const std::uint64_t stream = core::mixSeed(c.seed, core::stream::kFigure6);
   core::Rng rng(trial == 0 ? stream : core::mixSeed(stream, std::uint64_t(trial)));
-  for (std::size_t i = 0; i < captured->children.size(); ++i) {
+  for (std::size_t i = 0; i < captured->candidates.size(); ++i) {
     const std::unique_ptr<policy::Policy> pol =
-        shapeOf(e, spec.policy_class).make(captured->children[i]);
+        shapeOf(e, spec.policy_class).make(captured->candidates[i]);
     const MeanStd s =
         stats(learn::runEpisodes(pool, *pol, c.figure6.episodes, episode_steps, rng).values);
-    out.children.push_back({captured->child_estimates[i].value, captured->child_estimates[i].ess,
-                            s.mean, s.std, s.min, s.max});
+    out.children.push_back({captured->values[i], captured->ess[i], s.mean, s.std, s.min, s.max});
   }
   return out;
 }
@@ -185,21 +206,26 @@ std::string figure5Script(const ExperimentResult& r, const ExperimentConfig& c) 
   std::ostringstream g;
   g << "set terminal pngcairo size 1100,650 font 'DejaVu Sans,11'\n"
        "set output 'figure5.png.tmp'\n"
-       "set title \"Learning curves: mean over " << c.trials << " trials"
-    << (r.methods.size() <= 4 ? ", band = ±1 sd" : "") << " ("
-    << fs::path(c.urdf).filename().string() << ")\"\n"
+       "set title \"Learning curves: mean over "
+    << c.trials << " trials" << (r.methods.size() <= 4 ? ", band = ±1 sd" : "") << " ("
+    << fs::path(c.urdf).filename().string()
+    << ")\"\n"
        "set xlabel 'environment steps (charged)'\n"
-       "set ylabel 'evaluation: mean reward per step [" << unit << "]'\n"
+       "set ylabel 'evaluation: mean reward per step ["
+    << unit
+    << "]'\n"
        "set key outside right top box\n"
        "set grid\n"
-       "set xrange [0:" << c.steps << "]\n"
+       "set xrange [0:"
+    << c.steps
+    << "]\n"
        "plot ";
   const int n = static_cast<int>(r.methods.size());
   // distinct colours (gnuplot's default cycle repeats after 8); bands only while they stay
   // readable, i.e. for up to 4 methods
-  static const char* kColours[] = {"#9400d3", "#009e73", "#56b4e9", "#e69f00", "#d55e00",
-                                   "#0072b2", "#cc79a7", "#444488", "#8c564b", "#bcbd22",
-                                   "#7f7f7f", "#17becf"};
+  static const char* kColours[] = {"#9400d3", "#009e73", "#56b4e9", "#e69f00",
+                                   "#d55e00", "#0072b2", "#cc79a7", "#444488",
+                                   "#8c564b", "#bcbd22", "#7f7f7f", "#17becf"};
   const bool bands = n <= 4;
   for (int i = 0; i < n; ++i) {
     const std::string lc = std::string("lc rgb '") + kColours[i % 12] + "'";
@@ -211,7 +237,8 @@ std::string figure5Script(const ExperimentResult& r, const ExperimentConfig& c) 
     g << "'figure5.dat' index " << i << " using 1:2 with lines lw 2" << dash << " " << lc
       << " title '" << r.methods[static_cast<std::size_t>(i)].name << "', \\\n     ";
   }
-  g << fmt(r.reference.random_mean) << " with lines dt 2 lw 1.5 lc rgb '#555555' title 'random policy'";
+  g << fmt(r.reference.random_mean)
+    << " with lines dt 2 lw 1.5 lc rgb '#555555' title 'random policy'";
   if (r.reference.gait_mean)
     g << ", \\\n     " << fmt(*r.reference.gait_mean)
       << " with lines dt 3 lw 2 lc rgb '#000000' title 'hand-made gait'";
@@ -655,219 +682,197 @@ std::optional<json> checkResumable(const fs::path& out, const json& now) {
 
 }  // namespace
 
-ExperimentResult runExperiment(const ExperimentConfig& config, const std::string& out, int jobs,
-                               const Progress& progress, Transport* transport, bool resume) {
-  config.validate();
-  if (jobs < 1) throw std::invalid_argument("jobs must be >= 1");
-  const int rank = transport ? transport->rank() : 0;
-  const int ranks = transport ? transport->size() : 1;
-  const auto start = Clock::now();
-  std::mutex mutex;
-  auto say = [&](const std::string& line) {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (progress && rank == 0) progress(line);
-  };
-  const auto model =
-      std::make_shared<const robot::RobotModel>(
-          robot::loadUrdfFile(config.urdf, io::loadOptionsOf(config.robot)));
+namespace {
 
-  ExperimentResult result;
-  result.jobs = jobs;
-  result.ranks = ranks;
-  result.worker = rank > 0;
-  tbb::task_arena arena(jobs);  // every parallel loop below, nested ones included, runs here
-  json cfg = effectiveConfig(config);
-  if (rank == 0) {
-    fs::create_directories(out);
-    bool fresh = !resume;
-    if (resume) {
-      if (const std::optional<json> description = checkResumable(out, cfg))
-        cfg["description"] = *description;
-      else
-        fresh = true;
-      if (fresh) say("nothing had finished in " + out + " (no config.json): starting from the beginning");
-    }
-    arena.execute([&] { result.reference = measureReference(config, model); });
-    // at the start, so that an interrupted experiment says what it was (--resume checks it)
-    if (fresh) writeFileAtomic(fs::path(out) / "config.json", cfg.dump(2) + "\n");
-  }
-  if (config.threshold) {
-    result.threshold = *config.threshold;
-  } else if (rank > 0) {
-    // only rank 0 measures the reference lines and aggregates
-  } else if (const auto t = derivedThreshold(result.reference, config.threshold_fraction)) {
-    result.threshold = *t;
-  } else {
-    throw std::invalid_argument(
-        config.name + ": no threshold given and no hand gait or class ceiling to derive one from");
-  }
-  const std::string& unit = result.reference.unit;
-  const Reference& ref = result.reference;
-  const char* top_name = ref.ceiling_mean ? "the class ceiling" : "the hand-made gait";
-  say("reference: random policy " + fmt(ref.random_mean) + " " + unit + ", hand gait " +
-      (ref.gait_mean ? fmt(*ref.gait_mean) + " " + unit : std::string("-")) +
-      (ref.ceiling_mean ? ", class ceiling " + fmt(*ref.ceiling_mean) + " " + unit : "") +
-      ", threshold " + fmt(result.threshold) + " " + unit +
-      (config.threshold ? " (given)"
-                        : " (" + fmt(config.threshold_fraction) + " of the way to " + top_name +
-                              ")"));
+// ---- the stages of an experiment: plan, reuse, execute, gather, aggregate, write, plot ------
 
-  // every method x trial, plus the Figure-6 run, as independent tasks
-  struct Task {
-    const MethodSpec* method = nullptr;  // null: a Figure-6 task
-    int trial = 0;
-    std::size_t figure6 = 0;                     // a Figure-6 task's slot in `figure6`
-    const MethodSpec* figure6_method = nullptr;  // and the method it examines
-  };
+// Every method x trial, plus the Figure-6 runs, as independent tasks.
+struct Task {
+  const MethodSpec* method = nullptr;  // null: a Figure-6 task
+  int trial = 0;
+  std::size_t figure6 = 0;                     // a Figure-6 task's slot in Plan::figure6
+  const MethodSpec* figure6_method = nullptr;  // and the method it examines
+};
+
+struct Plan {
   std::vector<Task> tasks;
-  const std::vector<const MethodSpec*> fig6 = figure6Methods(config);
+  std::vector<const MethodSpec*> fig6;  // the methods Figure 6 examines
+  std::vector<Figure6Data> figure6;     // their trials' data, filled by the tasks
+  std::string finished;                 // '1' for a task already in the output folder
+};
+
+// Costliest first (MethodInfo::task_cost), so the last task to finish is short: every run
+// spends the same budget (a hard cap), GA-IS adds its importance-sampling valuation to it.
+Plan planTasks(const ExperimentConfig& config) {
+  Plan p;
+  p.fig6 = figure6Methods(config);
   const auto f6_trials = static_cast<std::size_t>(config.figure6.trials);
-  std::vector<Figure6Data> figure6(fig6.size() * f6_trials);
-  for (std::size_t k = 0; k < figure6.size(); ++k)
-    tasks.push_back({nullptr, int(k % f6_trials), k, fig6[k / f6_trials]});
+  p.figure6.resize(p.fig6.size() * f6_trials);
+  for (std::size_t k = 0; k < p.figure6.size(); ++k)
+    p.tasks.push_back({nullptr, int(k % f6_trials), k, p.fig6[k / f6_trials]});
   for (const auto& m : config.methods)
-    for (int k = 0; k < config.trials; ++k) tasks.push_back({&m, k});
-  // longest first, so the last task to finish is short: every run spends the same budget (a
-  // hard cap), and GA-IS adds its importance-sampling valuation to the env steps
-  auto cost = [&](const Task& t) {
-    if (!t.method) return 0.0;
-    return t.method->config.method() == "ga-is" ? 2.0 : 1.0;
+    for (int k = 0; k < config.trials; ++k) p.tasks.push_back({&m, k});
+  auto cost = [](const Task& t) {
+    return t.method ? learn::findMethod(t.method->config.method()).task_cost : 0.0;
   };
-  std::stable_sort(tasks.begin(), tasks.end(),
+  std::stable_sort(p.tasks.begin(), p.tasks.end(),
                    [&](const Task& a, const Task& b) { return cost(a) > cost(b); });
-  result.runs.resize(tasks.size());
-  std::size_t done = 0;
-  // --resume: rank 0 reads what the folder holds; a finished run is taken as it is (every run
-  // is a function of its seed), a missing or unreadable one is run again
-  std::string finished(tasks.size(), '0');  // '1': already in the output folder
-  if (resume && rank == 0) {
-    std::size_t reused = 0;
-    for (std::size_t t = 0; t < tasks.size(); ++t) {
-      std::string why;
-      if (!tasks[t].method) {
-        const std::string& name = tasks[t].figure6_method->name;
-        if (auto f =
-                readFigure6(figure6File(out, name, tasks[t].trial), name, tasks[t].trial, why)) {
-          figure6[tasks[t].figure6] = std::move(*f);
-          finished[t] = '1';
-        }
-      } else {
-        const std::uint64_t seed =
-            core::mixSeed(config.seed, static_cast<std::uint64_t>(tasks[t].trial));
-        if (auto r = readRunFolder(runFolder(out, tasks[t].method->name, tasks[t].trial),
-                                   tasks[t].method->name, tasks[t].trial, seed, why)) {
-          result.runs[t] = std::move(*r);
-          finished[t] = '1';
-        }
+  p.finished.assign(p.tasks.size(), '0');
+  return p;
+}
+
+using Say = std::function<void(const std::string&)>;
+
+// --resume, on rank 0: a finished run in the folder is taken as it is (every run is a function
+// of its seed); a missing or unreadable one is run again.
+void reuseFinished(const ExperimentConfig& config, const std::string& out, Plan& plan,
+                   std::vector<RunResult>& runs, const Say& say) {
+  std::size_t reused = 0;
+  for (std::size_t t = 0; t < plan.tasks.size(); ++t) {
+    const Task& task = plan.tasks[t];
+    std::string why;
+    if (!task.method) {
+      const std::string& name = task.figure6_method->name;
+      if (auto f = readFigure6(figure6File(out, name, task.trial), name, task.trial, why)) {
+        plan.figure6[task.figure6] = std::move(*f);
+        plan.finished[t] = '1';
       }
-      if (finished[t] == '1') ++reused;
-      if (!why.empty()) say(why + ": running it again");
+    } else {
+      const std::uint64_t seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(task.trial));
+      if (auto r = readRunFolder(runFolder(out, task.method->name, task.trial), task.method->name,
+                                 task.trial, seed, why)) {
+        runs[t] = std::move(*r);
+        plan.finished[t] = '1';
+      }
     }
-    say("resume: " + std::to_string(reused) + " of " + std::to_string(tasks.size()) +
-        " runs already in " + out + ", running " + std::to_string(tasks.size() - reused));
+    if (plan.finished[t] == '1') ++reused;
+    if (!why.empty()) say(why + ": running it again");
   }
-  if (resume && transport) finished = transport->broadcastFromRoot(finished);
-  if (finished.size() != tasks.size())
-    throw std::runtime_error("the task list of rank 0 differs from this rank's");
-  for (std::size_t t = 0; t < tasks.size(); ++t) done += finished[t] == '1';
-  // this process's share of what is left: the Figure-6 run on rank 0, the runs round-robin over
-  // the ranks
+  say("resume: " + std::to_string(reused) + " of " + std::to_string(plan.tasks.size()) +
+      " runs already in " + out + ", running " + std::to_string(plan.tasks.size() - reused));
+}
+
+// This process's share of what is left: the Figure-6 runs on rank 0, the runs round-robin over
+// the ranks.
+std::vector<std::size_t> shareOf(const Plan& plan, int rank, int ranks) {
   std::vector<std::size_t> mine;
-  for (std::size_t t = 0, k = 0; t < tasks.size(); ++t) {
-    if (finished[t] == '1') continue;
-    if (!tasks[t].method) {
+  for (std::size_t t = 0, k = 0; t < plan.tasks.size(); ++t) {
+    if (plan.finished[t] == '1') continue;
+    if (!plan.tasks[t].method) {
       if (rank == 0) mine.push_back(t);
       continue;
     }
     if (static_cast<int>(k++ % static_cast<std::size_t>(ranks)) == rank) mine.push_back(t);
   }
+  return mine;
+}
 
+// One trial of one method, its episodes on the enclosing arena's workers (a long generation is
+// not one task). The fault rule of `crawler train` (learn/fault_rule.hpp): a run whose episodes
+// mostly fault says nothing; the experiment stops naming it (the runs done are kept).
+RunResult runTrial(const ExperimentConfig& config, const MethodSpec& method, int trial,
+                   const std::shared_ptr<const robot::RobotModel>& model) {
+  const auto t0 = Clock::now();
+  env::CrawlerEnv e(model, config.env);
+  learn::EnvPool pool(e, envFactory(config, model), learn::EnvPool::kShared);
+  learn::LearnerConfig lc = method.config;
+  lc.eval = config.eval;
+  RunResult run;
+  run.method = method.name;
+  run.trial = trial;
+  run.seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(trial));
+  auto learner = learn::makeLearner(lc, shapeOf(e, method.policy_class), run.seed);
+  const bool spent =
+      learner->run(pool, config.steps, {}, [&] { return !learn::learnerMostFaulted(*learner); });
+  if (!spent && learn::learnerMostFaulted(*learner))
+    throw learn::PhysicsFault(learn::faultMessage(
+        config.urdf, learner->faultedEpisodes(), learner->episodes(),
+        "training episodes of " + run.method + " trial " + std::to_string(run.trial),
+        e.lastFault()));
+  run.records = learner->records();
+  run.wall_seconds = seconds(t0);
+  return run;
+}
+
+// The share's tasks at once on the arena; rank 0 writes each run's folder as soon as it is done
+// (--resume reuses it).
+void executeTasks(const ExperimentConfig& config, const std::string& out,
+                  const std::shared_ptr<const robot::RobotModel>& model, Plan& plan,
+                  const std::vector<std::size_t>& mine, std::vector<RunResult>& runs, int rank,
+                  tbb::task_arena& arena, const Progress& progress, const std::string& unit) {
+  std::mutex mutex;
+  std::size_t done =
+      static_cast<std::size_t>(std::count(plan.finished.begin(), plan.finished.end(), '1'));
+  const std::size_t total = plan.tasks.size();
+  auto tell = [&](const std::string& what) {  // with the mutex held
+    ++done;
+    if (progress) progress("[" + std::to_string(done) + "/" + std::to_string(total) + "] " + what);
+  };
   arena.execute([&] {
     tbb::parallel_for(
         std::size_t{0}, mine.size(),
         [&](std::size_t i) {
           const std::size_t t = mine[i];
-          const Task& task = tasks[t];
+          const Task& task = plan.tasks[t];
           const auto t0 = Clock::now();
           if (!task.method) {
             const MethodSpec& spec = *task.figure6_method;
             Figure6Data f = runFigure6(config, spec, model, task.trial);
-            if (rank == 0) writeFigure6File(out, f);  // at once: --resume reuses it
+            if (rank == 0) writeFigure6File(out, f);
             std::lock_guard<std::mutex> lock(mutex);
             const std::string what = std::to_string(f.children.size()) + " children at " +
                                      std::to_string(f.env_steps) + " env steps";
-            figure6[task.figure6] = std::move(f);
-            ++done;
-            if (progress)
-              progress("[" + std::to_string(done) + "/" + std::to_string(tasks.size()) +
-                       "] figure 6, " + spec.name + " trial " + std::to_string(task.trial) + ": " +
-                       what + " (" + fmt(seconds(t0)) + " s)");
+            plan.figure6[task.figure6] = std::move(f);
+            tell("figure 6, " + spec.name + " trial " + std::to_string(task.trial) + ": " + what +
+                 " (" + fmt(seconds(t0)) + " s)");
             return;
           }
-          env::CrawlerEnv e(model, config.env);
-          // the run's episodes on this arena's workers too: a long generation is not one task
-          learn::EnvPool pool(e, envFactory(config, model), learn::EnvPool::kShared);
-          learn::LearnerConfig lc = task.method->config;
-          lc.eval = config.eval;
-          RunResult& run = result.runs[t];
-          run.method = task.method->name;
-          run.trial = task.trial;
-          run.seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(task.trial));
-          auto learner = learn::makeLearner(lc, shapeOf(e, task.method->policy_class), run.seed);
-          // the fault rule of `crawler train` (learn/fault_rule.hpp): a run whose episodes
-          // mostly fault says nothing; the experiment stops naming it (the runs done are kept)
-          const bool spent = learner->run(pool, config.steps, {}, [&] {
-            return !learn::learnerMostFaulted(*learner);
-          });
-          if (!spent && learn::learnerMostFaulted(*learner))
-            throw learn::PhysicsFault(learn::faultMessage(
-                config.urdf, learner->faultedEpisodes(), learner->episodes(),
-                "training episodes of " + run.method + " trial " + std::to_string(run.trial),
-                e.lastFault()));
-          run.records = learner->records();
-          run.wall_seconds = seconds(t0);
-          if (rank == 0) writeRunFolder(out, run);  // at once: --resume reuses it
+          RunResult run = runTrial(config, *task.method, task.trial, model);
+          if (rank == 0) writeRunFolder(out, run);
           std::lock_guard<std::mutex> lock(mutex);
-          ++done;
-          if (progress)
-            progress("[" + std::to_string(done) + "/" + std::to_string(tasks.size()) + "] " +
-                     run.method + " trial " + std::to_string(run.trial) + ": final eval " +
-                     fmt(run.records.back().eval_mean) + " " + unit + " (" + fmt(run.wall_seconds) +
-                     " s)");
+          runs[t] = std::move(run);
+          const RunResult& r = runs[t];
+          tell(r.method + " trial " + std::to_string(r.trial) + ": final eval " +
+               fmt(r.records.back().eval_mean) + " " + unit + " (" + fmt(r.wall_seconds) + " s)");
         },
         tbb::simple_partitioner());
   });
-  if (rank == 0) result.figure6_trials = std::move(figure6);
-  if (rank > 0) {
-    std::vector<std::pair<std::size_t, RunResult>> share;
-    for (std::size_t t : mine) share.emplace_back(t, std::move(result.runs[t]));
-    transport->sendToRoot(serializeRuns(share));
-    result.runs.clear();
-    result.wall_seconds = seconds(start);
-    return result;
-  }
-  for (int r = 1; r < ranks; ++r) {
+}
+
+// Rank 0 receives the runs of every other rank once (and writes their folders).
+void gatherRuns(const Plan& plan, const std::string& out, Transport& transport,
+                std::vector<RunResult>& runs, const Say& say) {
+  for (int r = 1; r < transport.size(); ++r) {
     const std::string source = "the runs of rank " + std::to_string(r);
-    for (auto& [t, run] : parseRuns(transport->receiveFrom(r), source)) {
-      if (t >= tasks.size() || !tasks[t].method || !result.runs[t].method.empty() ||
-          run.method != tasks[t].method->name || run.trial != tasks[t].trial)
+    for (auto& [t, run] : parseRuns(transport.receiveFrom(r), source)) {
+      if (t >= plan.tasks.size() || !plan.tasks[t].method || !runs[t].method.empty() ||
+          run.method != plan.tasks[t].method->name || run.trial != plan.tasks[t].trial)
         throw std::runtime_error(source + ": a run this rank was not given");
-      result.runs[t] = std::move(run);
-      writeRunFolder(out, result.runs[t]);
+      runs[t] = std::move(run);
+      writeRunFolder(out, runs[t]);
     }
     say("received the runs of rank " + std::to_string(r));
   }
-  result.runs.erase(std::remove_if(result.runs.begin(), result.runs.end(),
-                                   [](const RunResult& r) { return r.method.empty(); }),
-                    result.runs.end());
+}
 
-  // aggregate per method
+std::vector<const RunResult*> runsOf(const std::vector<RunResult>& runs, const std::string& name) {
+  std::vector<const RunResult*> out;
+  for (const auto& r : runs)
+    if (r.method == name) out.push_back(&r);
+  return out;
+}
+
+// Per method: the mean curve, its steps to the threshold and each trial's, the final value at
+// the budget (not after an iteration's overshoot: naive-ga-2's first generation alone is
+// N*M = 18000 steps); curves.csv and figure5.dat as text.
+struct Aggregates {
+  std::string curves_csv, figure5_dat;
+};
+Aggregates aggregateMethods(const ExperimentConfig& config, ExperimentResult& result) {
   std::ostringstream curves, dat;
   curves << "method,env_steps,mean,std,min,max,trials\n";
   for (const auto& m : config.methods) {
-    std::vector<const RunResult*> runs;
-    for (const auto& r : result.runs)
-      if (r.method == m.name) runs.push_back(&r);
+    const std::vector<const RunResult*> runs = runsOf(result.runs, m.name);
     const auto curve = aggregate(runs, config.eval.every, config.steps);
     MethodSummary s;
     s.name = m.name;
@@ -879,8 +884,6 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
       s.trial_steps_to_threshold.push_back(t);
       if (t) ++s.trials_reaching;
     }
-    // at the budget, not after an iteration's overshoot (naive-ga-2's first generation alone
-    // is N*M = 18000 steps)
     if (!curve.empty()) {
       s.final_eval_mean = curve.back().mean;
       s.final_eval_std = curve.back().std;
@@ -898,92 +901,45 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
                                     config.eval.every, config.steps);
   result.speedup_ga_is_vs_naive_ga_1 = result.speedups.speedup;
   result.speedup_lower_bound = result.speedups.lower_bound;
-  if (!result.speedups.by_fraction.empty()) {
-    std::string line = "speedup ga-is vs naive-ga-1 by fraction of the way to " +
-                       std::string(top_name) + ":";
-    for (const auto& f : result.speedups.by_fraction)
-      line += " " + fmt(f.fraction) + " (" + fmt(f.threshold) + " " + unit + ") " +
-              (f.speedup               ? fmt(*f.speedup)
-               : f.speedup_lower_bound ? ">= " + fmt(*f.speedup_lower_bound)
-                                       : std::string("-")) +
-              ";";
-    line.pop_back();
-    say(line);
-  }
-  result.wall_seconds = seconds(start);
+  return {curves.str(), dat.str()};
+}
 
-  // files
-  writeFileAtomic(fs::path(out) / "curves.csv", curves.str());
-  writeFileAtomic(fs::path(out) / "figure5.dat", dat.str());
-  json summary;
-  summary["unit"] = unit;
-  summary["threshold"] = result.threshold;
-  const std::string top_rule =
-      ref.ceiling_mean ? "the class ceiling (best policy of the class found by crawler search)"
-                       : "the hand-made gait";
-  summary["threshold_rule"] =
-      config.threshold ? std::string("given in the configuration")
-                       : fmt(config.threshold_fraction) + " of the way from the random policy to " +
-                             top_rule;
-  summary["reference"] = {{"random_policy_mean", ref.random_mean},
-                          {"random_policy_std", ref.random_std},
-                          {"hand_gait_mean", optionalValue(ref.gait_mean)},
-                          {"class_ceiling_mean", optionalValue(ref.ceiling_mean)},
-                          {"top", ref.ceiling_mean ? json("class_ceiling_mean")
-                                  : ref.gait_mean  ? json("hand_gait_mean")
-                                                   : json(nullptr)}};
-  json methods = json::object(), timing_methods = json::object();
-  for (const auto& s : result.methods) {
-    json t = json::array();
-    for (const auto& x : s.trial_steps_to_threshold) t.push_back(optionalSteps(x));
-    double wall = 0.0;
-    int n = 0;
-    for (const auto& r : result.runs)
-      if (r.method == s.name) wall += r.wall_seconds, ++n;
-    methods[s.name] = {{"steps_to_threshold", optionalSteps(s.steps_to_threshold)},
-                       {"trial_steps_to_threshold", t},
-                       {"trials_reaching", s.trials_reaching},
-                       {"final_eval_mean", s.final_eval_mean},
-                       {"final_eval_std", s.final_eval_std}};
-    std::vector<const RunResult*> runs;
-    for (const auto& r : result.runs)
-      if (r.method == s.name) runs.push_back(&r);
-    const json diag = isDiagnostics(runs);
-    if (!diag.is_null()) methods[s.name]["importance_sampling"] = diag;
-    timing_methods[s.name] = {{"mean_wall_seconds_per_trial", n ? wall / n : 0.0}};
-  }
-  summary["methods"] = methods;
-  if (!result.figure6_trials.empty()) {
-    json f6 = json::object();
-    for (const MethodSpec* m : fig6) {
-      std::vector<Figure6Data> examined;
-      for (const Figure6Data& f : result.figure6_trials)
-        if (f.method == m->name) examined.push_back(f);
-      const Figure6Accuracy a = figure6Accuracy(examined);
-      f6[m->name] = {{"trials", examined.size()},
-                     {"env_steps", config.figure6.steps},
-                     {"children", a.children},
-                     {"correlation_is_vs_real_mean",
-                      std::isnan(a.correlation) ? json(nullptr) : json(a.correlation)},
-                     {"mean_bias_is_minus_real", a.mean_bias},
-                     {"mean_abs_error", a.mean_abs_error},
-                     {"children_ess_mean", a.mean_ess}};
-    }
-    summary["figure6"] = f6;
-  }
-  summary["speedup_ga_is_vs_naive_ga_1"] =
-      result.speedup_ga_is_vs_naive_ga_1 ? json(*result.speedup_ga_is_vs_naive_ga_1) : json(nullptr);
-  summary["speedup_lower_bound"] =
-      result.speedup_lower_bound ? json(*result.speedup_lower_bound) : json(nullptr);
-  summary["speedup_rule"] =
-      "steps at which naive-ga-1's mean curve first reaches the threshold / the same for ga-is; "
-      "when only ga-is reaches it, speedup_lower_bound = budget / ga-is steps";
-  const Speedups& sp = result.speedups;
+const char* topName(const Reference& ref) {
+  return ref.ceiling_mean ? "the class ceiling" : "the hand-made gait";
+}
+
+std::string referenceLine(const ExperimentConfig& config, const ExperimentResult& result) {
+  const Reference& ref = result.reference;
+  const std::string& unit = ref.unit;
+  return "reference: random policy " + fmt(ref.random_mean) + " " + unit + ", hand gait " +
+         (ref.gait_mean ? fmt(*ref.gait_mean) + " " + unit : std::string("-")) +
+         (ref.ceiling_mean ? ", class ceiling " + fmt(*ref.ceiling_mean) + " " + unit : "") +
+         ", threshold " + fmt(result.threshold) + " " + unit +
+         (config.threshold
+              ? " (given)"
+              : " (" + fmt(config.threshold_fraction) + " of the way to " + topName(ref) + ")");
+}
+
+std::string speedupLine(const ExperimentResult& result) {
+  std::string line = "speedup ga-is vs naive-ga-1 by fraction of the way to " +
+                     std::string(topName(result.reference)) + ":";
+  for (const auto& f : result.speedups.by_fraction)
+    line += " " + fmt(f.fraction) + " (" + fmt(f.threshold) + " " + result.reference.unit + ") " +
+            (f.speedup               ? fmt(*f.speedup)
+             : f.speedup_lower_bound ? ">= " + fmt(*f.speedup_lower_bound)
+                                     : std::string("-")) +
+            ";";
+  line.pop_back();
+  return line;
+}
+
+json speedupJson(const Speedups& sp) {
+  json out;
   json trials = json::array();
   for (const auto& v : sp.trials) trials.push_back(optionalValue(v));
-  summary["speedup_trials"] = trials;
-  summary["speedup_trials_median"] = optionalValue(sp.trials_median);
-  summary["speedup_trials_reaching_both"] = sp.trials_reaching_both;
+  out["speedup_trials"] = trials;
+  out["speedup_trials_median"] = optionalValue(sp.trials_median);
+  out["speedup_trials_reaching_both"] = sp.trials_reaching_both;
   json by_fraction = json::object();
   for (const auto& f : sp.by_fraction)
     by_fraction[fmt(f.fraction)] = {{"threshold", f.threshold},
@@ -991,60 +947,147 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
                                     {"naive_ga_1_steps", optionalSteps(f.naive_ga_1_steps)},
                                     {"speedup", optionalValue(f.speedup)},
                                     {"speedup_lower_bound", optionalValue(f.speedup_lower_bound)}};
-  summary["speedup_by_fraction"] = sp.by_fraction.empty() ? json(nullptr) : by_fraction;
+  out["speedup_by_fraction"] = sp.by_fraction.empty() ? json(nullptr) : by_fraction;
+  return out;
+}
+
+json figure6Json(const ExperimentConfig& config, const Plan& plan, const ExperimentResult& result) {
+  json f6 = json::object();
+  for (const MethodSpec* m : plan.fig6) {
+    std::vector<Figure6Data> examined;
+    for (const Figure6Data& f : result.figure6_trials)
+      if (f.method == m->name) examined.push_back(f);
+    const Figure6Accuracy a = figure6Accuracy(examined);
+    f6[m->name] = {{"trials", examined.size()},
+                   {"env_steps", config.figure6.steps},
+                   {"children", a.children},
+                   {"correlation_is_vs_real_mean",
+                    std::isnan(a.correlation) ? json(nullptr) : json(a.correlation)},
+                   {"mean_bias_is_minus_real", a.mean_bias},
+                   {"mean_abs_error", a.mean_abs_error},
+                   {"children_ess_mean", a.mean_ess}};
+  }
+  return f6;
+}
+
+// summary.json: the same bytes whatever the jobs, ranks or machine (timing.json holds those).
+json summaryJson(const ExperimentConfig& config, const Plan& plan, const ExperimentResult& result,
+                 const json& cfg) {
+  const Reference& ref = result.reference;
+  json summary;
+  summary["unit"] = ref.unit;
+  summary["threshold"] = result.threshold;
+  const std::string top_rule =
+      ref.ceiling_mean ? "the class ceiling (best policy of the class found by crawler search)"
+                       : "the hand-made gait";
+  summary["threshold_rule"] =
+      config.threshold
+          ? std::string("given in the configuration")
+          : fmt(config.threshold_fraction) + " of the way from the random policy to " + top_rule;
+  summary["reference"] = {{"random_policy_mean", ref.random_mean},
+                          {"random_policy_std", ref.random_std},
+                          {"hand_gait_mean", optionalValue(ref.gait_mean)},
+                          {"class_ceiling_mean", optionalValue(ref.ceiling_mean)},
+                          {"top", ref.ceiling_mean ? json("class_ceiling_mean")
+                                  : ref.gait_mean  ? json("hand_gait_mean")
+                                                   : json(nullptr)}};
+  json methods = json::object();
+  for (const auto& s : result.methods) {
+    json t = json::array();
+    for (const auto& x : s.trial_steps_to_threshold) t.push_back(optionalSteps(x));
+    methods[s.name] = {{"steps_to_threshold", optionalSteps(s.steps_to_threshold)},
+                       {"trial_steps_to_threshold", t},
+                       {"trials_reaching", s.trials_reaching},
+                       {"final_eval_mean", s.final_eval_mean},
+                       {"final_eval_std", s.final_eval_std}};
+    const json diag = isDiagnostics(runsOf(result.runs, s.name));
+    if (!diag.is_null()) methods[s.name]["importance_sampling"] = diag;
+  }
+  summary["methods"] = methods;
+  if (!result.figure6_trials.empty()) summary["figure6"] = figure6Json(config, plan, result);
+  summary["speedup_ga_is_vs_naive_ga_1"] = result.speedup_ga_is_vs_naive_ga_1
+                                               ? json(*result.speedup_ga_is_vs_naive_ga_1)
+                                               : json(nullptr);
+  summary["speedup_lower_bound"] =
+      result.speedup_lower_bound ? json(*result.speedup_lower_bound) : json(nullptr);
+  summary["speedup_rule"] =
+      "steps at which naive-ga-1's mean curve first reaches the threshold / the same for ga-is; "
+      "when only ga-is reaches it, speedup_lower_bound = budget / ga-is steps";
+  const json speedups = speedupJson(result.speedups);
+  for (const auto& [key, value] : speedups.items()) summary[key] = value;
   summary["speedup_trials_rule"] =
       "speedup_trials[k] = naive-ga-1 trial k's steps to the threshold / ga-is trial k's, null "
       "unless both reach it within the budget (or ga-is does at step 0); "
       "speedup_trials_reaching_both counts the pairs that reach it; speedup_by_fraction: the "
       "speedup rule at the threshold f of the way from the random policy to the top reference "
       "(null without one)";
-  // what differs between two runs of one experiment, apart: summary.json is the same bytes
-  // whatever the jobs, ranks or machine
-  const json timing{{"wall_seconds", result.wall_seconds},
-                    {"jobs", jobs},
-                    {"ranks", ranks},
-                    {"hardware_threads", std::thread::hardware_concurrency()},
-                    {"methods", timing_methods}};
   summary["config"] = cfg;
-  writeFileAtomic(fs::path(out) / "summary.json", summary.dump(2) + "\n");
-  writeFileAtomic(fs::path(out) / "timing.json", timing.dump(2) + "\n");
-  writeFileAtomic(fs::path(out) / "config.json", cfg.dump(2) + "\n");
-  // figure6.csv / .png: the first method's trial 0; figure6-<name>.csv / .png: the others'
-  auto figureName = [&](const std::string& method, const char* ext) {
-    return (fig6.empty() || method == fig6.front()->name ? std::string("figure6")
-                                                         : "figure6-" + method) +
-           ext;
-  };
+  return summary;
+}
+
+json timingJson(const ExperimentResult& result) {
+  json timing_methods = json::object();
+  for (const auto& s : result.methods) {
+    double wall = 0.0;
+    int n = 0;
+    for (const RunResult* r : runsOf(result.runs, s.name)) wall += r->wall_seconds, ++n;
+    timing_methods[s.name] = {{"mean_wall_seconds_per_trial", n ? wall / n : 0.0}};
+  }
+  return json{{"wall_seconds", result.wall_seconds},
+              {"jobs", result.jobs},
+              {"ranks", result.ranks},
+              {"hardware_threads", std::thread::hardware_concurrency()},
+              {"methods", timing_methods}};
+}
+
+// figure6.csv / .png: the first method's trial 0; figure6-<name>.csv / .png: the others'.
+std::string figureName(const Plan& plan, const std::string& method, const char* ext) {
+  return (plan.fig6.empty() || method == plan.fig6.front()->name ? std::string("figure6")
+                                                                 : "figure6-" + method) +
+         ext;
+}
+
+std::vector<const Figure6Data*> plottedFigure6(const ExperimentResult& result) {
   std::vector<const Figure6Data*> figures;
   for (const Figure6Data& f : result.figure6_trials)
     if (f.trial == 0) figures.push_back(&f);
+  return figures;
+}
+
+void writeFigure6Csvs(const ExperimentConfig& config, const std::string& out, const Plan& plan,
+                      const ExperimentResult& result) {
   // a child's columns from is_value on, in both files
   auto childColumns = [&](std::ostream& o, const Figure6Child& c) {
     o << fmt(c.is_value) << ',' << fmt(c.ess) << ',' << config.figure6.episodes << ','
       << fmt(c.real_mean) << ',' << fmt(c.real_std) << ',' << fmt(c.real_min) << ','
       << fmt(c.real_max) << '\n';
   };
-  for (const Figure6Data* f : figures) {
+  for (const Figure6Data* f : plottedFigure6(result)) {
     std::ostringstream f6;
     f6 << "child,is_value,is_ess,episodes,real_mean,real_std,real_min,real_max\n";
     int i = 1;
     for (const auto& c : f->children) childColumns(f6 << i++ << ',', c);
-    writeFileAtomic(fs::path(out) / figureName(f->method, ".csv"), f6.str());
+    writeFileAtomic(fs::path(out) / figureName(plan, f->method, ".csv"), f6.str());
   }
-  if (!result.figure6_trials.empty()) {
-    std::ostringstream all;
-    all << "method,trial,generation,env_steps,child,is_value,is_ess,episodes,real_mean,real_std,"
-           "real_min,real_max\n";
-    for (const Figure6Data& f : result.figure6_trials) {
-      int k = 1;
-      for (const auto& c : f.children)
-        childColumns(all << f.method << ',' << f.trial << ',' << f.generation << ',' << f.env_steps
-                         << ',' << k++ << ',',
-                     c);
-    }
-    writeFileAtomic(fs::path(out) / "figure6_trials.csv", all.str());
+  if (result.figure6_trials.empty()) return;
+  std::ostringstream all;
+  all << "method,trial,generation,env_steps,child,is_value,is_ess,episodes,real_mean,real_std,"
+         "real_min,real_max\n";
+  for (const Figure6Data& f : result.figure6_trials) {
+    int k = 1;
+    for (const auto& c : f.children)
+      childColumns(all << f.method << ',' << f.trial << ',' << f.generation << ',' << f.env_steps
+                       << ',' << k++ << ',',
+                   c);
   }
-  // the gnuplot processes at once (they write different files)
+  writeFileAtomic(fs::path(out) / "figure6_trials.csv", all.str());
+}
+
+// The gnuplot processes at once (they write different files); a figure that gnuplot is not
+// there to draw is said, one that it failed to write whole is an error.
+void drawFigures(const ExperimentConfig& config, const std::string& out, const Plan& plan,
+                 const ExperimentResult& result, const Say& say) {
+  const std::vector<const Figure6Data*> figures = plottedFigure6(result);
   std::vector<std::string> why6(figures.size());
   std::vector<std::exception_ptr> lost(figures.size());  // an image not written whole
   std::vector<std::thread> plots;
@@ -1052,9 +1095,10 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     plots.emplace_back([&, k] {
       const Figure6Data& f = *figures[k];
       try {
-        why6[k] = runGnuplot(out, figureName(f.method, ".gp"),
-                             figure6Script(f, result.reference.unit, figureName(f.method, "")),
-                             figureName(f.method, ".png"));
+        why6[k] =
+            runGnuplot(out, figureName(plan, f.method, ".gp"),
+                       figure6Script(f, result.reference.unit, figureName(plan, f.method, "")),
+                       figureName(plan, f.method, ".png"));
       } catch (...) {
         lost[k] = std::current_exception();
       }
@@ -1072,8 +1116,97 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   if (!why.empty()) say("figure5.png not drawn: " + why + " (the CSV files are written)");
   for (std::size_t k = 0; k < figures.size(); ++k)
     if (!why6[k].empty())
-      say(figureName(figures[k]->method, ".png") + " not drawn: " + why6[k] + " (" +
-          figureName(figures[k]->method, ".csv") + " is written)");
+      say(figureName(plan, figures[k]->method, ".png") + " not drawn: " + why6[k] + " (" +
+          figureName(plan, figures[k]->method, ".csv") + " is written)");
+}
+
+// The reference lines (rank 0) and the threshold they give, unless the configuration gives one.
+double thresholdOf(const ExperimentConfig& config, const Reference& reference, int rank) {
+  if (config.threshold) return *config.threshold;
+  if (rank > 0) return 0.0;  // only rank 0 measures the reference lines and aggregates
+  if (const auto t = derivedThreshold(reference, config.threshold_fraction)) return *t;
+  throw std::invalid_argument(
+      config.name + ": no threshold given and no hand gait or class ceiling to derive one from");
+}
+
+}  // namespace
+
+ExperimentResult runExperiment(const ExperimentConfig& config, const std::string& out, int jobs,
+                               const Progress& progress, Transport* transport, bool resume) {
+  config.validate();
+  if (jobs < 1) throw std::invalid_argument("jobs must be >= 1");
+  const int rank = transport ? transport->rank() : 0;
+  const int ranks = transport ? transport->size() : 1;
+  const auto start = Clock::now();
+  std::mutex mutex;
+  const Say say = [&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (progress && rank == 0) progress(line);
+  };
+  const auto model = std::make_shared<const robot::RobotModel>(
+      robot::loadUrdfFile(config.urdf, io::loadOptionsOf(config.robot)));
+  ExperimentResult result;
+  result.jobs = jobs;
+  result.ranks = ranks;
+  result.worker = rank > 0;
+  tbb::task_arena arena(jobs);  // every parallel loop below, nested ones included, runs here
+
+  // plan: the effective configuration (written first, so an interrupted experiment says what
+  // it was), the reference lines and the threshold, the tasks
+  json cfg = effectiveConfig(config);
+  if (rank == 0) {
+    fs::create_directories(out);
+    bool fresh = !resume;
+    if (resume) {
+      if (const std::optional<json> description = checkResumable(out, cfg))
+        cfg["description"] = *description;
+      else
+        fresh = true;
+      if (fresh)
+        say("nothing had finished in " + out + " (no config.json): starting from the beginning");
+    }
+    arena.execute([&] { result.reference = measureReference(config, model); });
+    if (fresh) writeFileAtomic(fs::path(out) / "config.json", cfg.dump(2) + "\n");
+  }
+  result.threshold = thresholdOf(config, result.reference, rank);
+  say(referenceLine(config, result));
+  Plan plan = planTasks(config);
+  result.runs.resize(plan.tasks.size());
+  if (resume && rank == 0) reuseFinished(config, out, plan, result.runs, say);
+  if (resume && transport) plan.finished = transport->broadcastFromRoot(plan.finished);
+  if (plan.finished.size() != plan.tasks.size())
+    throw std::runtime_error("the task list of rank 0 differs from this rank's");
+
+  // execute this process's share; a worker rank sends its runs to rank 0 and is done
+  const std::vector<std::size_t> mine = shareOf(plan, rank, ranks);
+  executeTasks(config, out, model, plan, mine, result.runs, rank, arena, progress,
+               result.reference.unit);
+  if (rank > 0) {
+    std::vector<std::pair<std::size_t, RunResult>> share;
+    for (std::size_t t : mine) share.emplace_back(t, std::move(result.runs[t]));
+    transport->sendToRoot(serializeRuns(share));
+    result.runs.clear();
+    result.wall_seconds = seconds(start);
+    return result;
+  }
+  result.figure6_trials = std::move(plan.figure6);
+  if (transport) gatherRuns(plan, out, *transport, result.runs, say);
+  result.runs.erase(std::remove_if(result.runs.begin(), result.runs.end(),
+                                   [](const RunResult& r) { return r.method.empty(); }),
+                    result.runs.end());
+
+  // aggregate, write, plot
+  const Aggregates agg = aggregateMethods(config, result);
+  if (!result.speedups.by_fraction.empty()) say(speedupLine(result));
+  result.wall_seconds = seconds(start);
+  writeFileAtomic(fs::path(out) / "curves.csv", agg.curves_csv);
+  writeFileAtomic(fs::path(out) / "figure5.dat", agg.figure5_dat);
+  writeFileAtomic(fs::path(out) / "summary.json",
+                  summaryJson(config, plan, result, cfg).dump(2) + "\n");
+  writeFileAtomic(fs::path(out) / "timing.json", timingJson(result).dump(2) + "\n");
+  writeFileAtomic(fs::path(out) / "config.json", cfg.dump(2) + "\n");
+  writeFigure6Csvs(config, out, plan, result);
+  drawFigures(config, out, plan, result, say);
   return result;
 }
 

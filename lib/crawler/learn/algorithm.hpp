@@ -44,6 +44,15 @@ struct Diagnostics {
   std::uint64_t guard_excluded = 0;  // GA-IS: children the ESS guard kept out, so far
 };
 
+// Candidates a method valued without running them (GA-IS's children, valued by importance
+// sampling over the episodes it already ran): what Figure 6 checks against real episodes.
+struct ValuedCandidates {
+  std::uint64_t iteration = 0;                // 1 for the first iteration after initialisation
+  std::vector<Eigen::VectorXd> candidates;    // their policy parameters
+  std::vector<double> values, ess;            // the method's value of each, and its ESS
+};
+using ValuationObserver = std::function<void(const ValuedCandidates&)>;
+
 class Algorithm {
  public:
   virtual ~Algorithm() = default;
@@ -59,6 +68,12 @@ class Algorithm {
   // The most env steps the next ask() will request (the budget admits an iteration only whole).
   virtual std::uint64_t nextIterationSteps() const = 0;
   virtual Diagnostics diagnostics() const { return {}; }
+  // A method that values candidates by estimate calls `observer` once an iteration, while it
+  // values them, and returns true; the others return false (the default) and never call it.
+  virtual bool observeValuations(ValuationObserver observer) {
+    (void)observer;
+    return false;
+  }
 
   // The whole state, for checkpoints: load(save()) continues bit for bit.
   virtual void save(core::BinaryWriter& w) const = 0;

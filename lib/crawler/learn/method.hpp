@@ -33,6 +33,13 @@ struct MethodInfo {
   // generation (30 x 20 = 600 env steps)".
   std::function<std::uint64_t(const MethodSettings& settings)> first_iteration_steps;
   std::function<std::string(const MethodSettings& settings)> describe_first_iteration;
+  // An experiment's run of this method costs about task_cost times one whose time is its env
+  // steps (GA-IS: 2, its importance-sampling valuation): the experiment starts the costly runs
+  // first, so the last to finish is short.
+  double task_cost = 1.0;
+  // Figure 6 examines this method when an experiment names none: its Algorithm values
+  // candidates by estimate (Algorithm::observeValuations).
+  bool examined_by_figure6 = false;
 };
 
 // Every method, in registration order: the shipped ones, then those registered.

@@ -271,6 +271,21 @@ double MggGa::bestValue() const {
   return valuation_->best().second;
 }
 
+bool MggGa::observeValuations(ValuationObserver observer) {
+  if (valuation_->runsChildren()) return false;
+  setGenerationObserver([observer = std::move(observer)](const GenerationInfo& g) {
+    ValuedCandidates v;
+    v.iteration = g.generation;
+    v.candidates = g.children;
+    for (const is::Estimate& e : g.child_estimates) {
+      v.values.push_back(e.value);
+      v.ess.push_back(e.ess);
+    }
+    observer(v);
+  });
+  return true;
+}
+
 std::uint64_t MggGa::nextIterationSteps() const {
   if (!initialised_) return gaFirstSteps(settings_);
   const auto m = static_cast<std::uint64_t>(settings_.episode_steps);
@@ -415,6 +430,8 @@ MethodInfo gaIsMethod() {
   m.name = "ga-is";
   m.description = "the paper's GA with importance sampling: children valued from the pool";
   m.iteration = "generation";
+  m.task_cost = 2.0;  // the importance-sampling valuation beside the env steps (experiments)
+  m.examined_by_figure6 = true;
   m.defaults = [] { return std::make_unique<GaIsSettings>(); };
   m.make = [](const MethodSettings& s, const policy::PolicyShape& shape, core::Rng& rng) {
     const auto& g = dynamic_cast<const GaIsSettings&>(s);

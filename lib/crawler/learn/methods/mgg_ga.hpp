@@ -241,6 +241,9 @@ class MggGa : public Algorithm {
 
   // Called after each generation's valuation and selection, before the survivors' episodes.
   void setGenerationObserver(GenerationObserver observer) { observer_ = std::move(observer); }
+  // The children's estimates through the generation observer, when they are estimates (GA-IS:
+  // the valuation does not run them); the naive GA runs its children: false.
+  bool observeValuations(ValuationObserver observer) override;
 
   bool initialised() const { return initialised_; }
   std::vector<Eigen::VectorXd> population() const;
