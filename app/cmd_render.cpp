@@ -25,18 +25,19 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "crawler/core/random.hpp"
+#include "crawler/env/capture.hpp"
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/env/episode.hpp"
 #include "crawler/env/keyframe_gait.hpp"
 #include "crawler/learn/rollout.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
-#include "crawler/core/random.hpp"
-#include "policy_file.hpp"
 #include "crawler/render/gif_io.hpp"
 #include "crawler/render/image.hpp"
 #include "crawler/render/png_io.hpp"
 #include "crawler/render/renderer.hpp"
 #include "crawler/robot/robot_model.hpp"
+#include "policy_file.hpp"
 
 namespace crawler::app {
 
@@ -68,81 +69,6 @@ std::string resolveUrdf(const RenderCmdOptions& o, const PolicyFile* pf) {
   return resolvePolicyUrdf(o.policy, *pf, o.urdf);
 }
 
-struct Captured {
-  double t = 0.0;  // since the first frame [s]
-  render::LinkPoses poses;
-  Eigen::VectorXd q;  // actuated joint positions (J)
-  Eigen::Vector3d body;
-};
-
-// Cycle: a clear period; Rough: a weak one (a sampled gait repeats only roughly); Still: the
-// joints stop moving; Aperiodic: no period.
-enum class Motion { Cycle, Rough, Still, Aperiodic };
-constexpr double kWindow = 1.5;  // [s] shown when there is no period
-
-// Indices of `k` frames spanning one gait cycle, from the last full cycle of the joint
-// trajectory. The period is the first clear minimum (d < 0.2) of the mean squared difference
-// d(L) = mean_t |q(t+L) - q(t)|^2 / 2J (joints scaled to unit variance; ~1 for unrelated
-// poses) after d has risen above 0.5, searched past the first third (the start-up transient);
-// failing that the deepest minimum below 0.6 (Rough). Still: `k` frames over the whole run;
-// Aperiodic: over the last kWindow seconds.
-
-std::vector<std::size_t> pickCycle(const std::vector<Captured>& f, int k, double* period_s,
-                                   Motion* motion) {
-  const std::size_t n = f.size();
-  *period_s = 0.0;
-  *motion = Motion::Aperiodic;
-  auto spread = [&](std::size_t first, std::size_t span) {
-    std::vector<std::size_t> idx;
-    const std::size_t m = std::min<std::size_t>(static_cast<std::size_t>(k), span);
-    for (std::size_t i = 0; i < m; ++i) idx.push_back(first + (i * span) / m);
-    return idx;
-  };
-  if (n < 12 || f.front().q.size() == 0) return spread(0, n);
-  const std::size_t s = n / 3;
-  const Eigen::Index J = f.front().q.size();
-  Eigen::VectorXd mean = Eigen::VectorXd::Zero(J), var = Eigen::VectorXd::Zero(J);
-  for (std::size_t t = s; t < n; ++t) mean += f[t].q;
-  mean /= static_cast<double>(n - s);
-  for (std::size_t t = s; t < n; ++t) var += (f[t].q - mean).cwiseAbs2();
-  var /= static_cast<double>(n - s);
-  Eigen::VectorXd scale(J);
-  // Joints moving less than ~0.2 degrees rms count as still.
-  for (Eigen::Index i = 0; i < J; ++i) scale[i] = var[i] > 1e-5 ? 1.0 / std::sqrt(var[i]) : 0.0;
-  if (scale.isZero()) {
-    *motion = Motion::Still;
-    return spread(0, n);
-  }
-  const std::size_t max_lag = (n - s) / 2;
-  std::vector<double> d(max_lag + 2, 0.0);
-  for (std::size_t lag = 1; lag <= max_lag + 1 && s + lag < n; ++lag) {
-    double sum = 0.0;
-    for (std::size_t t = s; t + lag < n; ++t)
-      sum += (f[t + lag].q - f[t].q).cwiseProduct(scale).squaredNorm();
-    d[lag] = sum / static_cast<double>(n - s - lag) / (2.0 * static_cast<double>(J));
-  }
-  double peak = 0.0, rough_d = 0.6;
-  std::size_t rough_lag = 0;
-  for (std::size_t lag = 2; lag <= max_lag; ++lag) {
-    peak = std::max(peak, d[lag - 1]);
-    if (peak <= 0.5 || d[lag] > d[lag - 1] || d[lag] > d[lag + 1]) continue;  // not a dip
-    if (d[lag] < 0.2) {
-      *period_s = f[n - 1].t - f[n - 1 - lag].t;
-      *motion = Motion::Cycle;
-      return spread(n - 1 - lag, lag);
-    }
-    if (d[lag] < rough_d) rough_d = d[lag], rough_lag = lag;
-  }
-  if (rough_lag > 0) {
-    *period_s = f[n - 1].t - f[n - 1 - rough_lag].t;
-    *motion = Motion::Rough;
-    return spread(n - 1 - rough_lag, rough_lag);
-  }
-  std::size_t span = 1;
-  while (span < n - 1 && f[n - 1].t - f[n - 1 - span].t < kWindow) ++span;
-  return spread(n - 1 - span, span + 1);
-}
-
 std::string timeLabel(double t) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "t %.2f s", t);
@@ -166,7 +92,6 @@ render::Image captioned(const std::vector<render::Image>& tiles, const std::stri
   render::drawText(out, fo.gap + 2, 7, caption, scale, {40, 40, 50});
   return out;
 }
-
 
 void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   using clock = std::chrono::steady_clock;
@@ -205,37 +130,6 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
 
   // Simulate and keep the link poses at a fixed sim-time rate (frame 0 = the settled start).
   env::CrawlerEnv environment(model, pf ? replayEnvConfig(*pf, o.policy) : env::CrawlerEnvConfig{});
-  const int wanted = rest ? 1 : o.frames;
-  std::vector<Captured> frames;
-  frames.reserve(static_cast<std::size_t>(wanted));
-  double t0 = 0.0, next_t = 0.0;
-  const double dt = 1.0 / o.fps;
-  auto capture = [&](double t) {
-    frames.push_back({t - t0, environment.linkPoses(), environment.jointPositions(),
-                      environment.bodyPosition()});
-  };
-  // The episode runs until the frames are there: frame 0 at the reset, the rest captured at
-  // their sim times inside the steps (the substep observer).
-  struct Capture final : env::EpisodeObserver {
-    std::function<void()> start;
-    std::function<bool()> more;
-    void started(const Eigen::VectorXd&) override { start(); }
-    bool stepped(int, const Eigen::VectorXd&, const Eigen::VectorXd&, const env::StepResult&) override {
-      return more();
-    }
-  } observer;
-  observer.start = [&] {
-    t0 = environment.simTime();
-    capture(t0);
-    next_t = t0 + dt;
-  };
-  observer.more = [&] { return static_cast<int>(frames.size()) < wanted; };
-  environment.setSubstepObserver([&](double t) {
-    if (static_cast<int>(frames.size()) < wanted && t >= next_t - 1e-9) {
-      capture(t);
-      next_t += dt;
-    }
-  });
   core::Rng rng(core::mixSeed(o.seed, core::stream::kRender));
   std::unique_ptr<env::Controller> controller;
   if (pol)
@@ -246,11 +140,11 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   else
     controller = std::make_unique<env::SequenceController>(  // at rest: no step is taken
         Eigen::MatrixXd::Zero(environment.spaces().action.size(), 1));
-  const env::EpisodeRun run = env::runEpisode(
-      environment, *controller, wanted > 1 ? std::numeric_limits<int>::max() : 0, o.seed, &observer);
-  const int steps = run.episode.length();
-  const bool faulted = run.episode.faulted;
-  environment.setSubstepObserver(nullptr);
+  const env::Capture captured =
+      env::captureEpisode(environment, *controller, rest ? 1 : o.frames, o.fps, o.seed);
+  const std::vector<env::CapturedFrame>& frames = captured.frames;
+  const int steps = captured.steps;
+  const bool faulted = captured.faulted;
   const double sim_wall = std::chrono::duration<double>(clock::now() - start).count();
   if (faulted)
     std::fprintf(stderr,
@@ -272,7 +166,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   // travel but reaches out: framed over every captured pose, so no frame cuts it off.
   std::vector<render::LinkPoses> every_pose;
   if (model->fixedBase())
-    for (const Captured& f : frames) every_pose.push_back(f.poses);
+    for (const env::CapturedFrame& f : frames) every_pose.push_back(f.poses);
   render::Camera follow = model->fixedBase() ? render::frameRobot(*model, every_pose)
                                              : render::frameRobot(*model, frames.front().poses);
   render::Camera camera = follow;
@@ -312,7 +206,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   std::vector<render::Image> tiles;
   std::vector<std::size_t> strip_idx;
   double period = 0.0;
-  Motion motion = Motion::Aperiodic;
+  env::Motion motion = env::Motion::Aperiodic;
   std::string caption;
   if (rest) {
     struct ViewSpec {
@@ -333,7 +227,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
     }
     caption = model->name() + " at rest";
   } else {
-    strip_idx = pickCycle(frames, std::max(1, o.filmstrip_frames), &period, &motion);
+    strip_idx = env::pickCycle(frames, std::max(1, o.filmstrip_frames), &period, &motion);
     // A camera fixed on the cycle, framing every pose of it: the body's advance reads against
     // the picture's edge and the ground.
     std::vector<render::LinkPoses> cycle_poses;
@@ -347,11 +241,11 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
       tiles.push_back(std::move(img));
     }
     char buf[64];
-    if (motion == Motion::Cycle)
+    if (motion == env::Motion::Cycle)
       std::snprintf(buf, sizeof buf, ": one gait cycle, %.2f s", period);
-    else if (motion == Motion::Rough)
+    else if (motion == env::Motion::Rough)
       std::snprintf(buf, sizeof buf, ": about one gait cycle, %.2f s", period);
-    else if (motion == Motion::Still)
+    else if (motion == env::Motion::Still)
       std::snprintf(buf, sizeof buf, ": %.2f s (comes to rest)", frames.back().t);
     else
       std::snprintf(buf, sizeof buf, ": last %.2f s (no clear cycle)",
@@ -392,11 +286,11 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
       {"filmstrip",
        {{"frames", strip_idx},
         {"period_s", period},
-        {"motion", rest                      ? "rest"
-                   : motion == Motion::Cycle ? "cycle"
-                   : motion == Motion::Rough ? "rough-cycle"
-                   : motion == Motion::Still ? "still"
-                                             : "aperiodic"},
+        {"motion", rest                           ? "rest"
+                   : motion == env::Motion::Cycle ? "cycle"
+                   : motion == env::Motion::Rough ? "rough-cycle"
+                   : motion == env::Motion::Still ? "still"
+                                                  : "aperiodic"},
         {"tile", {tw, th}}}},
       {"wall_seconds", {{"simulation", sim_wall}, {"frames_render_and_write", frames_wall}}},
       {"env", environment.describe()},
@@ -414,7 +308,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
         "%+.1f cm\n",
         urdf.c_str(), written, dir.string().c_str(), frames.size() - 1, frames.back().t, o.fps,
         100.0 * moved.x());
-    if (motion == Motion::Still && pol && !o.stochastic)
+    if (motion == env::Motion::Still && pol && !o.stochastic)
       std::printf(
           "note: under the mean action the joints come to rest (a fixed point of the "
           "policy); --stochastic shows the sampled behaviour\n");
@@ -433,8 +327,7 @@ void addRenderCommand(CLI::App& app) {
       "Render a saved policy (or a keyframe gait, or the robot at rest) off-screen to "
       "FRAMES/frame_NNNN.png and FRAMES/filmstrip.png; no display needed");
   auto o = std::make_shared<RenderCmdOptions>();
-  cmd->add_option("--policy", o->policy,
-                  "policy file written by `crawler train` (DIR/policy.json)")
+  cmd->add_option("--policy", o->policy, "policy file written by `crawler train` (DIR/policy.json)")
       ->transform(dataFile());
   cmd->add_option("--urdf", o->urdf,
                   "URDF robot (default: the one named in the policy file); alone: the robot at "

@@ -5,6 +5,6 @@ target_link_libraries(crawler_env_core PUBLIC crawler_core Eigen3::Eigen)
 
 # crawler_env: CrawlerEnv, the Bullet crawler behind the Env interface.
 if(CRAWLER_BUILD_SIM)
-  crawler_add_library(env crawler_env.cpp)
+  crawler_add_library(env crawler_env.cpp capture.cpp)
   target_link_libraries(crawler_env PUBLIC crawler_env_core crawler_robot PRIVATE crawler_sim)
 endif()
