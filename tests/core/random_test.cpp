@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <sstream>
 #include <vector>
 
@@ -82,6 +83,24 @@ TEST(Random, MixSeedSeparatesStreams) {
   EXPECT_NE(mixSeed(0, 0), mixSeed(0, 1));
   EXPECT_NE(mixSeed(0, 0), mixSeed(1, 0));
   EXPECT_EQ(mixSeed(5, 2), mixSeed(5, 2));
+}
+
+}  // namespace
+}  // namespace crawler::core
+
+namespace crawler::core {
+namespace {
+
+TEST(Streams, EveryNamedStreamHasItsOwnId) {
+  const std::vector<std::uint64_t> ids(std::begin(stream::kAll), std::end(stream::kAll));
+  std::vector<std::uint64_t> sorted = ids;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end())
+      << "two named streams share an id: their draws from one seed would be the same";
+  EXPECT_EQ(ids.size(), 11u) << "a stream added to random.hpp belongs in stream::kAll too";
+  // distinct ids give distinct engines for one seed
+  Rng a(mixSeed(3, stream::kLearner)), b(mixSeed(3, stream::kGaitNoise));
+  EXPECT_NE(a(), b());
 }
 
 }  // namespace

@@ -50,19 +50,26 @@ inline std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t stream) {
 // changing one changes every result that depends on it. (Experiment trial k of a method uses the
 // learner seed mixSeed(experiment seed, k), a derivation rather than a stream.)
 namespace stream {
-constexpr std::uint64_t kLearner = 0;            // a learner's own draws: initial population,
-                                                 // parents, crossover, episode seeds (reset,
-                                                 // actions: learn/rollout.hpp)
-constexpr std::uint64_t kEvaluation = 1;         // a learner's evaluation episodes
-constexpr std::uint64_t kGaitNoise = 0;          // `crawler gait --noise`: noisy episodes
-constexpr std::uint64_t kSearchCandidates = 1;   // policy search: candidate parameters
-constexpr std::uint64_t kSearchEpisodes = 2;     // policy search: its valuation episodes
-constexpr std::uint64_t kSearchCheck = 3;        // `crawler search`: the re-valuation episodes
-constexpr std::uint64_t kRender = 7;             // `crawler render`: reset seed, sampled actions
-constexpr std::uint64_t kEvalCommand = 0xE7A1;   // `crawler eval`: reset seeds, action noise
+constexpr std::uint64_t kLearner = 0;              // a learner's own draws: initial population,
+                                                   // parents, crossover, episode seeds (reset,
+                                                   // actions: learn/rollout.hpp)
+constexpr std::uint64_t kEvaluation = 1;           // a learner's evaluation episodes
+constexpr std::uint64_t kGaitNoise = 4;            // `crawler gait --noise`: noisy episodes
+constexpr std::uint64_t kSearchCandidates = 5;     // policy search: candidate parameters
+constexpr std::uint64_t kSearchEpisodes = 2;       // policy search: its valuation episodes
+constexpr std::uint64_t kSearchCheck = 3;          // `crawler search`: the re-valuation episodes
+constexpr std::uint64_t kRender = 7;               // `crawler render`: reset seed, sampled actions
+constexpr std::uint64_t kEvalCommand = 0xE7A1;     // `crawler eval`: reset seeds, action noise
 constexpr std::uint64_t kRandomReference = 7001;   // experiment: the random-policy reference
 constexpr std::uint64_t kFigure6 = 7002;           // experiment: Figure 6's real episodes
 constexpr std::uint64_t kCeilingReference = 7003;  // experiment: the class ceiling's reference
+// Every stream above, each once: their ids are distinct (tests/core/random_test.cpp), so no two
+// uses of one seed draw the same numbers. (Until issue 22, kGaitNoise was kLearner's 0 and
+// kSearchCandidates kEvaluation's 1; the learners' streams kept their ids, so every committed
+// learning result is unchanged; gait noise and searches drew new numbers.)
+inline constexpr std::uint64_t kAll[] = {
+    kLearner, kEvaluation,  kGaitNoise,       kSearchCandidates, kSearchEpisodes,  kSearchCheck,
+    kRender,  kEvalCommand, kRandomReference, kFigure6,          kCeilingReference};
 }  // namespace stream
 
 }  // namespace crawler::core
