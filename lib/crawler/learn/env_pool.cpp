@@ -1,6 +1,7 @@
 #include "crawler/learn/env_pool.hpp"
 
 #include <exception>
+#include <utility>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
@@ -102,6 +103,8 @@ struct EnvPool::Batch::Impl {
   std::atomic<std::size_t> left{0};
   tbb::task_group group;
   bool waited = false;
+  std::atomic<bool> failed{false};  // a job threw: the group cancels the jobs not yet started
+  std::exception_ptr error;         // a serial or shared batch's, kept for wait()
 };
 
 EnvPool::Batch::~Batch() {
@@ -112,11 +115,16 @@ EnvPool::Batch::~Batch() {
 }
 
 bool EnvPool::Batch::done() const {
-  return impl_->left.load(std::memory_order_acquire) == 0;
+  // waited: ended, also when a job threw (TBB then cancels the jobs not yet started)
+  return impl_->waited || impl_->failed.load(std::memory_order_acquire) ||
+         impl_->left.load(std::memory_order_acquire) == 0;
 }
 
 void EnvPool::Batch::wait() {
-  if (impl_->waited) return;
+  if (impl_->waited) {
+    if (impl_->error) std::rethrow_exception(std::exchange(impl_->error, nullptr));
+    return;
+  }
   impl_->waited = true;
   impl_->pool->arena_->arena.execute([&] { impl_->group.wait(); });
 }
@@ -130,9 +138,14 @@ std::unique_ptr<EnvPool::Batch> EnvPool::start(std::size_t n,
   impl.job = std::move(job);
   if (!arena_) {
     // serial, or the caller's arena: there a thread waiting for a background job could take an
-    // unrelated task (a whole run of an experiment) meanwhile, so the jobs run here, isolated
-    forEach(n, impl.job);
+    // unrelated task (a whole run of an experiment) meanwhile, so the jobs run here, isolated;
+    // a job's exception is kept for wait(), as a background job's is
     impl.waited = true;
+    try {
+      forEach(n, impl.job);
+    } catch (...) {
+      impl.error = std::current_exception();
+    }
     return b;
   }
   impl.left = n;
@@ -144,6 +157,7 @@ std::unique_ptr<EnvPool::Batch> EnvPool::start(std::size_t n,
           impl.job(*e, i);
         } catch (...) {
           release(e);
+          impl.failed.store(true, std::memory_order_release);
           impl.left.fetch_sub(1, std::memory_order_acq_rel);
           throw;
         }

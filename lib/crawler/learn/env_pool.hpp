@@ -59,8 +59,11 @@ class EnvPool {
     ~Batch();
     Batch(const Batch&) = delete;
     Batch& operator=(const Batch&) = delete;
-    bool done() const;  // every job has ended
-    void wait();        // until done(); rethrows the first exception a job threw
+    // Every job has ended, or one threw (wait() then ends at once, rethrowing it).
+    bool done() const;
+    // Until every job has ended; rethrows the first exception a job threw (a serial or shared
+    // pool's batch, whose jobs ran in start(), keeps it for here).
+    void wait();
 
    private:
     friend class EnvPool;
