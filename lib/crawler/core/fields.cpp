@@ -149,16 +149,18 @@ void assignFieldText(FieldList& s, const std::string& name, const std::string& t
   for (const Field& x : listFields(s)) {
     if (name != x.spec.name) continue;
     if (std::holds_alternative<std::string>(x.value)) return assignField(s, name, text);
-    return assignField(s, name, fieldNumber(x.spec, std::holds_alternative<int>(x.value),
-                                            numberFromText(name, text)));
+    return assignField(
+        s, name,
+        fieldNumber(x.spec, std::holds_alternative<int>(x.value), numberFromText(name, text)));
   }
   assignField(s, name, text);  // not a setting: the error names them
 }
 
 FieldValue fieldNumber(const FieldSpec& spec, bool integer, const SourceNumber& n) {
   if (!integer) return realNumber(spec.name, n, spec.min, spec.max);
-  constexpr double kIntMax = std::numeric_limits<int>::max();
-  const auto lo = static_cast<std::int64_t>(std::ceil(std::max(spec.min, -kIntMax)));
+  constexpr double kIntMin = std::numeric_limits<int>::min(),
+                   kIntMax = std::numeric_limits<int>::max();
+  const auto lo = static_cast<std::int64_t>(std::ceil(std::max(spec.min, kIntMin)));
   const auto hi = static_cast<std::int64_t>(std::floor(std::min(spec.max, kIntMax)));
   return static_cast<int>(wholeNumber(spec.name, n, lo, hi));
 }
