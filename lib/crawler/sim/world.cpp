@@ -145,6 +145,13 @@ struct World::Impl {
     btMultiBodyJointMotor* motor = nullptr;
   };
   std::vector<Follower> followers;
+
+  // The constructor's stages, in this order.
+  void buildBody(const robot::RobotModel& model, const WorldConfig& config);
+  void addServos(const robot::RobotModel& model, const WorldConfig& config,
+                 const Eigen::VectorXd& joint_positions);
+  void addFollowers(const robot::RobotModel& model, const WorldConfig& config);
+  void addColliders(const robot::RobotModel& model, const WorldConfig& config);
   std::vector<int> link_joint;  // per Bullet link: its parent joint (index into joints())
   std::vector<const btCollisionObject*> sensor_collider;  // per touch sensor
 
@@ -158,22 +165,10 @@ struct World::Impl {
   }
 };
 
-World::World(const robot::RobotModel& model, const WorldConfig& config,
-             const Eigen::VectorXd& joint_positions)
-    : model_(model), config_(config), impl_(std::make_unique<Impl>()) {
-  if (!(config.physics_hz > 0) || config.solver_iterations < 1)
-    throw std::invalid_argument("sim: physics_hz must be > 0 and solver_iterations >= 1");
-  auto& m = *impl_;
-  m.world = std::make_unique<btMultiBodyDynamicsWorld>(&m.dispatcher, &m.broadphase, &m.solver,
-                                                       &m.collision_config);
-  m.world->setGravity(btVector3(0, 0, -config.gravity));
-  m.world->getSolverInfo().m_numIterations = config.solver_iterations;
-
-  m.ground.setCollisionShape(&m.ground_shape);
-  m.ground.setFriction(config.ground_friction);
-  m.world->addCollisionObject(&m.ground, btBroadphaseProxy::StaticFilter,
-                              btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
-
+// The multibody: one Bullet link per model link, in topological order, each at its principal
+// inertial frame.
+void World::Impl::buildBody(const robot::RobotModel& model, const WorldConfig& config) {
+  Impl& m = *this;
   const auto& links = model.links();
   const auto& joints = model.joints();
   const auto& topo = model.topologicalLinks();
@@ -194,19 +189,6 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
   m.body = std::make_unique<btMultiBody>(static_cast<int>(n_links) - 1, links[root].inertial.mass,
                                          diag[root], model.fixedBase(), /*canSleep=*/false);
   btMultiBody& mb = *m.body;
-
-  // joint positions to start from: zero clamped into the limits, unless given
-  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.actionSize());
-  if (joint_positions.size() == q0.size()) q0 = joint_positions;
-  for (int a = 0; a < model.actionSize(); ++a) {
-    const auto& j =
-        joints[static_cast<std::size_t>(model.actuatedJoints()[static_cast<std::size_t>(a)])];
-    q0[a] = std::clamp(q0[a], j.lower, j.upper);
-  }
-  auto slotOf = [&](int joint) {
-    const auto& act = model.actuatedJoints();
-    return static_cast<int>(std::find(act.begin(), act.end(), joint) - act.begin());
-  };
 
   for (std::size_t k = 1; k < topo.size(); ++k) {
     const auto li = static_cast<std::size_t>(topo[k]);
@@ -246,8 +228,21 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
   mb.finalizeMultiDof();
   mb.setBaseWorldTransform(bt(config.base_pose) * m.inertial_frames[root]);
   m.world->addMultiBody(&mb);
+}
 
-  // actuated joints: start positions, limits, servos
+// Actuated joints: start positions (zero clamped into the limits, unless given), limits, servos.
+void World::Impl::addServos(const robot::RobotModel& model, const WorldConfig& config,
+                            const Eigen::VectorXd& joint_positions) {
+  Impl& m = *this;
+  btMultiBody& mb = *m.body;
+  const auto& joints = model.joints();
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.actionSize());
+  if (joint_positions.size() == q0.size()) q0 = joint_positions;
+  for (int a = 0; a < model.actionSize(); ++a) {
+    const auto& j =
+        joints[static_cast<std::size_t>(model.actuatedJoints()[static_cast<std::size_t>(a)])];
+    q0[a] = std::clamp(q0[a], j.lower, j.upper);
+  }
   for (int a = 0; a < model.actionSize(); ++a) {
     const auto ji = static_cast<std::size_t>(model.actuatedJoints()[static_cast<std::size_t>(a)]);
     const auto& j = joints[ji];
@@ -272,6 +267,18 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
     m.continuous.push_back(j.type == robot::JointType::Continuous);
     m.velocity_drive.push_back(velocity);
   }
+}
+
+// Mimic joints: each follows its leader through its own servo.
+void World::Impl::addFollowers(const robot::RobotModel& model, const WorldConfig& config) {
+  Impl& m = *this;
+  btMultiBody& mb = *m.body;
+  const auto& joints = model.joints();
+  auto slotOf = [&](int joint) {
+    const auto& act = model.actuatedJoints();
+    return static_cast<int>(std::find(act.begin(), act.end(), joint) - act.begin());
+  };
+
   for (const int ji : model.mimicJoints()) {
     const auto& j = joints[static_cast<std::size_t>(ji)];
     Impl::Follower f;
@@ -299,8 +306,15 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
     m.world->addMultiBodyConstraint(f.motor);
     m.followers.push_back(f);
   }
+}
 
-  // colliders: one compound per link, children placed relative to the principal frame
+// Colliders: one compound per link, children placed relative to the principal frame; then the
+// world at rest.
+void World::Impl::addColliders(const robot::RobotModel& model, const WorldConfig& config) {
+  Impl& m = *this;
+  btMultiBody& mb = *m.body;
+  const auto& links = model.links();
+  const std::size_t n_links = links.size();
   for (std::size_t li = 0; li < n_links; ++li) {
     const auto& link = links[li];
     if (link.collisions.empty()) continue;
@@ -330,6 +344,28 @@ World::World(const robot::RobotModel& model, const WorldConfig& config,
   btAlignedObjectArray<btVector3> scratch_m;
   mb.forwardKinematics(scratch_q, scratch_m);
   mb.updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+}
+
+World::World(const robot::RobotModel& model, const WorldConfig& config,
+             const Eigen::VectorXd& joint_positions)
+    : model_(model), config_(config), impl_(std::make_unique<Impl>()) {
+  if (!(config.physics_hz > 0) || config.solver_iterations < 1)
+    throw std::invalid_argument("sim: physics_hz must be > 0 and solver_iterations >= 1");
+  auto& m = *impl_;
+  m.world = std::make_unique<btMultiBodyDynamicsWorld>(&m.dispatcher, &m.broadphase, &m.solver,
+                                                       &m.collision_config);
+  m.world->setGravity(btVector3(0, 0, -config.gravity));
+  m.world->getSolverInfo().m_numIterations = config.solver_iterations;
+
+  m.ground.setCollisionShape(&m.ground_shape);
+  m.ground.setFriction(config.ground_friction);
+  m.world->addCollisionObject(&m.ground, btBroadphaseProxy::StaticFilter,
+                              btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+
+  m.buildBody(model, config);
+  m.addServos(model, config, joint_positions);
+  m.addFollowers(model, config);
+  m.addColliders(model, config);
 }
 
 World::~World() = default;
