@@ -419,29 +419,18 @@ bool robotRect(const Renderer::Impl& im, const LinkPoses& poses, const View& v, 
   return true;
 }
 
-}  // namespace
+// The stages of Renderer::render, in its order.
 
-void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) {
-  const View v = view(poses, camera);
-  Impl& im = *impl_;
-  const int w = options_.width, h = options_.height;
-  im.makeCurrent(w, h);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  glViewport(0, 0, w, h);
-  glDisable(GL_BLEND);
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_STENCIL_TEST);
-  glDisable(GL_LIGHTING);
-  glDisable(GL_TEXTURE_2D);
-  glDisable(GL_FOG);
-  glDisable(GL_CULL_FACE);
-  glDepthMask(GL_TRUE);
-  glShadeModel(GL_SMOOTH);
-  if (im.samples > 1) glEnable(GL_MULTISAMPLE);
+const Eigen::Vector3f kZenith(0.50f, 0.66f, 0.86f), kHorizon(0.86f, 0.90f, 0.95f);
+// Lights are fixed in the world: key from above, behind the camera's side; weak fill opposite.
+const Eigen::Vector3d kKey(-0.35, -0.55, 1.0), kFill(0.6, 0.7, 0.45);
+
+void drawSky(const View& v) {
+  const Eigen::Vector3f& zenith = kZenith;
+  const Eigen::Vector3f& horizon = kHorizon;
   // Sky: cleared to the horizon colour (also what shows beyond the ground's far edge), then a
   // gradient quad above the horizon only (the projected far point straight ahead): pixels
   // below it are the ground's, and filling them twice costs llvmpipe time.
-  const Eigen::Vector3f zenith(0.50f, 0.66f, 0.86f), horizon(0.86f, 0.90f, 0.95f);
   glClearColor(horizon.x(), horizon.y(), horizon.z(), 1.f);
   glClearStencil(0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
@@ -466,15 +455,14 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
       glEnd();
     }
   }
+}
 
-  glMatrixMode(GL_PROJECTION);
-  glLoadMatrixd(v.projection.data());
-  glMatrixMode(GL_MODELVIEW);
-  glLoadMatrixd(v.view.data());
-
+void setLightsAndFog(const RenderOptions& o, const Camera& camera) {
+  const Eigen::Vector3d& key = kKey;
+  const Eigen::Vector3d& fill = kFill;
+  const Eigen::Vector3f& horizon = kHorizon;
   // Lights are fixed in the world: key from above, behind the camera's side; weak fill opposite.
-  const Eigen::Vector3d key(-0.35, -0.55, 1.0), fill(0.6, 0.7, 0.45);
-  if (options_.lighting) {
+  if (o.lighting) {
     glEnable(GL_LIGHTING);
     glEnable(GL_LIGHT0);
     glEnable(GL_LIGHT1);
@@ -495,7 +483,7 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
     glEnable(GL_COLOR_MATERIAL);
     glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
   }
-  if (options_.fog) {
+  if (o.fog) {
     glEnable(GL_FOG);
     const GLfloat fog_colour[4] = {horizon.x(), horizon.y(), horizon.z(), 1.f};
     glFogfv(GL_FOG_COLOR, fog_colour);
@@ -503,7 +491,10 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
     glFogf(GL_FOG_START, static_cast<GLfloat>(camera.distance * 2.5));
     glFogf(GL_FOG_END, static_cast<GLfloat>(camera.distance * 2.5 + 10.0));
   }
+}
 
+void drawGround(const Renderer::Impl& im, const RenderOptions& o, const Camera& camera,
+                const View& v) {
   // Ground: one textured quad around the look-at point, texture coordinates from world x, y.
   {
     const GLfloat no_spec[4] = {0.f, 0.f, 0.f, 1.f};
@@ -511,8 +502,8 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
     glEnable(GL_DEPTH_TEST);
     glEnable(GL_TEXTURE_2D);
     glBindTexture(GL_TEXTURE_2D, im.ground_tex);
-    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, options_.lighting ? GL_MODULATE : GL_REPLACE);
-    const double period = options_.checker_size * kSquaresPerTexture;  // [m] per texture repeat
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, o.lighting ? GL_MODULATE : GL_REPLACE);
+    const double period = o.checker_size * kSquaresPerTexture;  // [m] per texture repeat
     const double half = std::max(30.0, camera.distance * 10.0);
     const double cx = std::floor(v.center.x()), cy = std::floor(v.center.y());
     glColor3f(1.f, 1.f, 1.f);
@@ -540,10 +531,13 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
     glFogi(GL_FOG_COORD_SRC, GL_FRAGMENT_DEPTH);
     glDisable(GL_TEXTURE_2D);
   }
+}
 
+void drawShadows(const Renderer::Impl& im, const RenderOptions& o, const LinkPoses& poses) {
+  const Eigen::Vector3d& key = kKey;
   // Planar shadows: the robot squashed onto z = 0 along the key light, darkening each ground
   // pixel once (stencil), drawn before the robot so the robot covers its own shadow.
-  if (options_.shadows && options_.lighting) {
+  if (o.shadows && o.lighting) {
     const Eigen::Vector3d l = key.normalized();
     Eigen::Matrix4d s = Eigen::Matrix4d::Identity();
     s(0, 2) = -l.x() / l.z();
@@ -564,9 +558,12 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
     glDisable(GL_BLEND);
     glDisable(GL_STENCIL_TEST);
     glEnable(GL_DEPTH_TEST);
-    if (options_.lighting) glEnable(GL_LIGHTING);
+    if (o.lighting) glEnable(GL_LIGHTING);
   }
+}
 
+void drawRobotLayer(Renderer::Impl& im, const RenderOptions& o, const LinkPoses& poses,
+                    const View& v, int w, int h) {
   // The robot. Without multisampling: straight into the picture, depth-tested against the
   // ground. With it: only the robot goes through the multisampled buffer, cleared to
   // transparent inside the robot's screen rectangle, and the resolved, premultiplied result is
@@ -574,7 +571,7 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
   // texture is mipmap-filtered) and it covers most pixels, so this keeps the cost of
   // anti-aliasing proportional to the robot's area on screen (about half the frame time at
   // 640x480, 4 samples, measured). The ground never hides the robot: the robot is above z = 0.
-  if (options_.lighting) {
+  if (o.lighting) {
     const GLfloat spec[4] = {0.6f, 0.6f, 0.6f, 1.f};
     glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, spec);
     glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 40.f);
@@ -642,7 +639,9 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
       glBindTexture(GL_TEXTURE_2D, 0);
     }
   }
+}
 
+void readBack(Renderer::Impl& im, int w, int h, Image* out) {
   // Read back (GL rows are bottom-up; Image rows top-down).
   if (out->width != w || out->height != h) *out = Image(w, h);
   im.readback.resize(out->rgb.size());
@@ -653,6 +652,38 @@ void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) 
   const std::size_t rb = out->rowBytes();
   for (int y = 0; y < h; ++y)
     std::memcpy(out->row(y), im.readback.data() + static_cast<std::size_t>(h - 1 - y) * rb, rb);
+}
+
+}  // namespace
+
+void Renderer::render(const LinkPoses& poses, const Camera& camera, Image* out) {
+  const View v = view(poses, camera);
+  Impl& im = *impl_;
+  const int w = options_.width, h = options_.height;
+  im.makeCurrent(w, h);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, w, h);
+  glDisable(GL_BLEND);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_STENCIL_TEST);
+  glDisable(GL_LIGHTING);
+  glDisable(GL_TEXTURE_2D);
+  glDisable(GL_FOG);
+  glDisable(GL_CULL_FACE);
+  glDepthMask(GL_TRUE);
+  glShadeModel(GL_SMOOTH);
+  if (im.samples > 1) glEnable(GL_MULTISAMPLE);
+  drawSky(v);
+  glMatrixMode(GL_PROJECTION);
+  glLoadMatrixd(v.projection.data());
+  glMatrixMode(GL_MODELVIEW);
+  glLoadMatrixd(v.view.data());
+
+  setLightsAndFog(options_, camera);
+  drawGround(im, options_, camera, v);
+  drawShadows(im, options_, poses);
+  drawRobotLayer(im, options_, poses, v, w, h);
+  readBack(im, w, h, out);
 }
 
 // A fixed base more than this many times the size of what moves on it is not framed whole.
@@ -693,7 +724,8 @@ Camera frameRobot(const robot::RobotModel& model, const std::vector<LinkPoses>& 
               break;
             case robot::Geometry::Kind::Mesh:
               if (!g.mesh || g.mesh->vertices.empty()) continue;
-              for (const Eigen::Vector3d& p : g.mesh->vertices) box.extend(poses[i] * vis.origin * p);
+              for (const Eigen::Vector3d& p : g.mesh->vertices)
+                box.extend(poses[i] * vis.origin * p);
               continue;
           }
           const Eigen::Isometry3d to_world = poses[i] * vis.origin;
