@@ -16,7 +16,8 @@ message(STATUS "crawler: Python module for ${Python_EXECUTABLE} (${Python_VERSIO
 pybind11_add_module(crawler_python MODULE NO_EXTRAS src/module.cpp)
 set_target_properties(crawler_python PROPERTIES OUTPUT_NAME _crawler
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/crawler)
-target_link_libraries(crawler_python PRIVATE crawler_env crawler_learn crawler_io crawler_render)
+# TBB: VectorEnv steps its envs at once on an arena of its own (src/module.cpp)
+target_link_libraries(crawler_python PRIVATE crawler_env crawler_learn crawler_io crawler_render TBB::tbb)
 crawler_warnings(crawler_python)
 # The package's pure-Python part beside the extension.
 add_custom_command(TARGET crawler_python POST_BUILD
@@ -27,5 +28,13 @@ set(CRAWLER_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
 
 # Installed as PREFIX/lib/python3/dist-packages/crawler (Debian's layout; PYTHONPATH=that).
 set(CRAWLER_INSTALL_PYTHONDIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/crawler)
+# crawler.DATA_DIR (robots/, assets/), as app/data_dir.cpp finds the program's: PREFIX/share/crawler
+# beside the installed module (this relative path from its folder, so a relocated prefix works),
+# else this source tree. crawler.__version__: the project's version.
+file(RELATIVE_PATH crawler_data_from_module ${CMAKE_INSTALL_PREFIX}/${CRAWLER_INSTALL_PYTHONDIR}
+     ${CMAKE_INSTALL_PREFIX}/${CRAWLER_INSTALL_DATADIR})
+target_compile_definitions(crawler_python PRIVATE CRAWLER_PYTHON_VERSION="${PROJECT_VERSION}"
+                                                  CRAWLER_DATA_FROM_MODULE="${crawler_data_from_module}"
+                                                  CRAWLER_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}")
 install(TARGETS crawler_python LIBRARY DESTINATION ${CRAWLER_INSTALL_PYTHONDIR})
 install(FILES crawler/__init__.py DESTINATION ${CRAWLER_INSTALL_PYTHONDIR})

@@ -28,11 +28,18 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <utility>
 #include <variant>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include "crawler/core/input_file.hpp"
 #include "crawler/core/number_text.hpp"
+#include "crawler/core/output_file.hpp"
 #include "crawler/core/output_folder.hpp"
 #include "crawler/core/random.hpp"
 #include "crawler/env/crawler_env.hpp"
@@ -75,6 +82,14 @@ py::array_t<double> toArray(const Eigen::VectorXd& v) {
   py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
   std::copy(v.data(), v.data() + v.size(), a.mutable_data());
   return a;
+}
+
+// A file that cannot be written: OSError with the C++ message (it names the file and the
+// system's reason). Files that cannot be read are checked in __init__.py (_input_file), which
+// raises the OSError subclass of the errno (FileNotFoundError, PermissionError, ...).
+[[noreturn]] void throwOSError(const std::string& message) {
+  PyErr_SetString(PyExc_OSError, message.c_str());
+  throw py::error_already_set();
 }
 
 // ---- numbers -----------------------------------------------------------------------------
@@ -238,18 +253,139 @@ std::shared_ptr<const robot::RobotModel> loadModel(const std::string& urdf,
   }
 }
 
+// ---- episodes: the rules CrawlerEnv and VectorEnv share ----------------------------------
+
+// How a Python env runs an episode on top of env::CrawlerEnv (which knows no episode length):
+//  - truncated: the step that makes `max_steps` decisions since the reset (the paper's M = 20 by
+//    default, set in __init__.py), and every later one (Gymnasium's TimeLimit); none if unset;
+//  - terminated: the physics faulted (StepEnd::Fault). The walking task has no goal state, so
+//    nothing else ends an episode early; after a fault the env refuses to step until a reset;
+//  - actions: non-finite or of the wrong size are refused; outside the action box they are
+//    clipped into it (clip, the default: the C++ env clamps servo targets to [0, 1] as
+//    `crawler train` does; info "clipped" tells when it happened) or refused (ValueError).
+struct EpisodeRules {
+  std::optional<int> max_steps;
+  bool clip = true;
+};
+
+// None (no truncation) or [1, learn::kMaxEpisodeSteps], as the flags' episode lengths.
+std::optional<int> episodeLimit(const std::string& where, const py::object& v) {
+  if (v.is_none()) return std::nullopt;
+  return static_cast<int>(wholeArg(where, "max_episode_steps", v, 1, learn::kMaxEpisodeSteps));
+}
+
+// An action for the step: its size, finite, and inside `box` unless clipping. Returns whether
+// any component is outside the box (it is then clipped by the env). Called with the GIL held,
+// before any env steps, so a refused action leaves every env as it was.
+bool checkAction(const Eigen::Ref<const Eigen::VectorXd>& a, const env::Box& box,
+                 const EpisodeRules& rules, const std::string& where) {
+  if (a.size() != box.size())
+    throw py::value_error(where + ": action size " + std::to_string(a.size()) + " != " +
+                          std::to_string(box.size()));
+  bool outside = false;
+  for (Eigen::Index k = 0; k < a.size(); ++k) {
+    if (!std::isfinite(a[k]))
+      throw py::value_error(where + ": non-finite action (component " + std::to_string(k) + ")");
+    if (a[k] < box.low[k] || a[k] > box.high[k]) {
+      if (!rules.clip)
+        throw py::value_error(where + ": action component " + std::to_string(k) + " = " +
+                              core::shortestText(a[k]) + " is outside the action space [" +
+                              core::shortestText(box.low[k]) + ", " +
+                              core::shortestText(box.high[k]) +
+                              "] (clip_actions=False refuses it; True clips it)");
+      outside = true;
+    }
+  }
+  return outside;
+}
+
+// One env and its episode: what a step returns beyond env::StepResult.
+struct Episode {
+  std::unique_ptr<env::CrawlerEnv> env;
+  int steps = 0;            // decisions since the reset
+  bool was_reset = false;   // reset() was called once
+  bool can_step = false;    // reset and not faulted since
+  // rgb_array_list: the link poses at fixed simulated time (frames_dt apart), since the reset or
+  // since they were taken
+  double frames_dt = 0.0, next_frame = 0.0;
+  std::vector<render::LinkPoses> frames;
+
+  struct Step {
+    env::StepResult r;
+    bool terminated = false, truncated = false, clipped = false;
+    double sim_time = 0.0;
+  };
+
+  Eigen::VectorXd reset(std::uint64_t seed) {
+    Eigen::VectorXd obs = env->reset(seed);
+    steps = 0;
+    was_reset = can_step = true;
+    if (frames_dt > 0.0) {
+      frames.clear();
+      frames.push_back(env->linkPoses());
+      next_frame = frames_dt;
+    }
+    return obs;
+  }
+  // Without the GIL: the action was checked (checkAction).
+  Step step(const Eigen::Ref<const Eigen::VectorXd>& a, bool clipped, const EpisodeRules& rules) {
+    Step s;
+    s.r = env->step(a);
+    s.clipped = clipped;
+    ++steps;
+    s.terminated = s.r.end == env::StepEnd::Fault;
+    s.truncated = rules.max_steps && steps >= *rules.max_steps;
+    if (s.terminated) can_step = false;
+    s.sim_time = env->simTime();
+    return s;
+  }
+  void captureFrames(double fps) {
+    frames_dt = 1.0 / fps;
+    env->setSubstepObserver([this](double t) {
+      if (t >= next_frame - 1e-9) {
+        frames.push_back(env->linkPoses());
+        next_frame += frames_dt;
+      }
+    });
+  }
+};
+
+py::dict stepInfo(const Episode::Step& s, const env::CrawlerEnv& e) {
+  py::dict info;
+  info["end"] = env::toString(s.r.end);
+  info["sim_seconds"] = s.r.sim_seconds;
+  info["substeps"] = s.r.substeps;
+  info["sim_time"] = s.sim_time;
+  info["clipped"] = s.clipped;
+  if (s.terminated) info["fault"] = e.lastFault();
+  return info;
+}
+
+std::unique_ptr<env::CrawlerEnv> makeCrawlerEnv(std::shared_ptr<const robot::RobotModel> model,
+                                                const env::CrawlerEnvConfig& config) {
+  try {
+    return std::make_unique<env::CrawlerEnv>(std::move(model), config);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+}
+
 // Every call holds the env's mutex (Serial): rollout() runs without the GIL.
 class PyEnv {
  public:
   PyEnv(const std::string& urdf, const py::dict& config, const py::dict& robot,
-        const py::object& max_episode_steps)
+        const py::object& max_episode_steps, bool clip_actions, const py::object& frame_fps)
       : urdf_(urdf),
-        max_episode_steps_(episodeLimit(max_episode_steps)),
+        rules_{episodeLimit("CrawlerEnv", max_episode_steps), clip_actions},
         model_(loadModel(urdf, robotSpec(robot))) {
-    try {
-      env_ = std::make_unique<env::CrawlerEnv>(model_, envConfig(config));
-    } catch (const std::invalid_argument& e) {
-      throw py::value_error(e.what());
+    episode_.env = makeCrawlerEnv(model_, envConfig(config));
+    if (!frame_fps.is_none()) {
+      try {
+        episode_.captureFrames(core::realNumber("render_fps", sourceNumber("render_fps", frame_fps),
+                                                1e-3, 1000.0));
+      } catch (const std::invalid_argument& e) {
+        throw py::value_error(std::string("CrawlerEnv: ") + e.what());
+      }
     }
   }
 
@@ -257,31 +393,24 @@ class PyEnv {
   py::array_t<double> reset(const py::object& seed_arg) {
     const std::uint64_t seed = seed_arg.is_none() ? 0 : seedArg("CrawlerEnv.reset", seed_arg);
     Serial serial(mutex_);
-    reset_ = true;
-    return toArray(env_->reset(seed));
+    return toArray(episode_.reset(seed));
   }
 
   py::tuple step(const py::handle& action) {
     Serial serial(mutex_);
-    if (!reset_) throw py::value_error("CrawlerEnv.step: call reset() first");
+    if (!episode_.can_step)
+      throw py::value_error(episode_.was_reset
+                                ? "CrawlerEnv.step: the episode terminated (physics fault): call reset()"
+                                : "CrawlerEnv.step: call reset() first");
     const Eigen::VectorXd a = toVector(action, "CrawlerEnv.step: action");
-    env::StepResult r;
-    try {
-      r = env_->step(a);
-    } catch (const std::invalid_argument& e) {
-      throw py::value_error(e.what());
-    }
-    const bool terminated = r.end == env::StepEnd::Fault;
-    if (terminated) reset_ = false;
-    py::dict info;
-    info["end"] = env::toString(r.end);
-    info["sim_seconds"] = r.sim_seconds;
-    info["substeps"] = r.substeps;
-    info["sim_time"] = env_->simTime();
-    return py::make_tuple(toArray(r.observation), r.reward, terminated, false, info);
+    const bool clipped = checkAction(a, episode_.env->spaces().action, rules_, "CrawlerEnv.step");
+    const Episode::Step s = episode_.step(a, clipped, rules_);
+    return py::make_tuple(toArray(s.r.observation), s.r.reward, s.terminated, s.truncated,
+                          stepInfo(s, *episode_.env));
   }
 
-  // The same steps in one C++ loop: rewards (n), for the benchmark against Python's loop.
+  // The same steps in one C++ loop: rewards (n), for the benchmark against Python's loop. A
+  // fault resets (no truncation: the actions say how long the episode is).
   py::array_t<double> rollout(const py::array_t<double, py::array::c_style | py::array::forcecast>& actions,
                               const py::object& seed_arg) {
     const std::uint64_t seed = seedArg("CrawlerEnv.rollout", seed_arg);
@@ -295,15 +424,22 @@ class PyEnv {
     Serial serial(mutex_);
     {
       py::gil_scoped_release release;
-      env_->reset(seed);
+      episode_.reset(seed);
       for (py::ssize_t i = 0; i < n; ++i) {
-        const env::StepResult r = env_->step(Eigen::Map<const Eigen::VectorXd>(a + i * J, J));
+        const env::StepResult r =
+            episode_.env->step(Eigen::Map<const Eigen::VectorXd>(a + i * J, J));
+        ++episode_.steps;
         out[i] = r.reward;
-        if (r.end == env::StepEnd::Fault) env_->reset(seed);
+        if (r.end == env::StepEnd::Fault) episode_.reset(seed);
       }
     }
-    reset_ = true;
     return rewards;
+  }
+
+  // The poses captured since the reset or the last call (rgb_array_list), taken.
+  std::vector<render::LinkPoses> takeFrames() {
+    Serial serial(mutex_);
+    return std::exchange(episode_.frames, {});
   }
 
   // f(env) with the env's mutex held: the read-only properties (state another thread's
@@ -311,25 +447,21 @@ class PyEnv {
   template <class F>
   auto read(F f) {
     Serial serial(mutex_);
-    return f(static_cast<const env::CrawlerEnv&>(*env_));
+    return f(static_cast<const env::CrawlerEnv&>(*episode_.env));
   }
   const robot::RobotModel& model() const { return *model_; }
   const std::string& urdf() const { return urdf_; }
-  std::optional<int> maxEpisodeSteps() const { return max_episode_steps_; }
-
- private:
-  // None (no truncation) or [1, learn::kMaxEpisodeSteps], as the flags' episode lengths.
-  static std::optional<int> episodeLimit(const py::object& v) {
-    if (v.is_none()) return std::nullopt;
-    return static_cast<int>(
-        wholeArg("CrawlerEnv", "max_episode_steps", v, 1, learn::kMaxEpisodeSteps));
+  std::optional<int> maxEpisodeSteps() const { return rules_.max_steps; }
+  int elapsedSteps() {
+    Serial serial(mutex_);
+    return episode_.steps;
   }
 
+ private:
   std::string urdf_;
-  std::optional<int> max_episode_steps_;
+  EpisodeRules rules_;
   std::shared_ptr<const robot::RobotModel> model_;
-  std::unique_ptr<env::CrawlerEnv> env_;
-  bool reset_ = false;
+  Episode episode_;
   std::mutex mutex_;
 };
 
@@ -339,11 +471,225 @@ auto envRead(F f) {
   return [f](PyEnv& e) { return e.read(f); };
 }
 
+// ---- vector env --------------------------------------------------------------------------
+
+// n CrawlerEnvs of one robot (the model shared, read-only), stepped at once on a TBB arena of
+// `threads` with the GIL released. Every env is an Episode with the rules of CrawlerEnv, so env
+// i gives what a CrawlerEnv reset with the same seed and given the same actions gives, bit for
+// bit, whatever the threads (one env is only ever touched by one thread at a time, and nothing
+// is shared but the model). Autoreset as Gymnasium documents it:
+//  - next_step (Gymnasium 1.x's default): an env whose episode ended (terminated or truncated)
+//    is reset by the next step() instead of stepped: that call returns its reset observation,
+//    reward 0, terminated = truncated = False, and no step info; its action is ignored;
+//  - same_step (Gymnasium 0.29's SyncVectorEnv): the env is reset in the step that ended the
+//    episode; the returned observation is the reset one, the last one is in
+//    infos["final_observation"] and that step's info in infos["final_info"].
+class PyVectorEnv {
+ public:
+  PyVectorEnv(const std::string& urdf, const py::dict& config, const py::dict& robot,
+              const py::object& max_episode_steps, bool clip_actions, const py::object& num_envs,
+              const py::object& threads, const std::string& autoreset_mode)
+      : rules_{episodeLimit("VectorEnv", max_episode_steps), clip_actions} {
+    const auto n = static_cast<std::size_t>(wholeArg("VectorEnv", "num_envs", num_envs, 1, 4096));
+    if (autoreset_mode != "next_step" && autoreset_mode != "same_step")
+      throw py::value_error("VectorEnv: autoreset_mode must be 'next_step' or 'same_step', not '" +
+                            autoreset_mode + "'");
+    same_step_ = autoreset_mode == "same_step";
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    threads_ = threads.is_none() ? std::min(static_cast<int>(n), cores)
+                                 : static_cast<int>(wholeArg("VectorEnv", "threads", threads, 1, 1024));
+    const env::CrawlerEnvConfig c = envConfig(config);
+    model_ = loadModel(urdf, robotSpec(robot));
+    episodes_.resize(n);
+    for (Episode& e : episodes_) e.env = makeCrawlerEnv(model_, c);
+    autoreset_.assign(n, false);
+    if (threads_ > 1) arena_ = std::make_unique<tbb::task_arena>(threads_);
+  }
+
+  std::size_t size() const { return episodes_.size(); }
+  int threads() const { return threads_; }
+  const env::Spaces& spaces() const { return episodes_.front().env->spaces(); }
+  std::optional<int> maxEpisodeSteps() const { return rules_.max_steps; }
+  bool sameStep() const { return same_step_; }
+
+  // seed: None (every env 0, as CrawlerEnv.reset), an int s (env i: s + i, Gymnasium's
+  // SyncVectorEnv) or a list of one seed (or None) per env; each by the number rule.
+  py::array_t<double> reset(const py::object& seed) {
+    const std::size_t n = size();
+    std::vector<std::uint64_t> seeds(n, 0);
+    if (py::isinstance<py::list>(seed) || py::isinstance<py::tuple>(seed)) {
+      const auto list = py::reinterpret_borrow<py::sequence>(seed);
+      if (list.size() != n)
+        throw py::value_error("VectorEnv.reset: " + std::to_string(list.size()) +
+                              " seeds for " + std::to_string(n) + " envs");
+      for (std::size_t i = 0; i < n; ++i) {
+        const py::object s = list[i];
+        seeds[i] = s.is_none() ? 0 : seedArg("VectorEnv.reset", s);
+      }
+    } else if (!seed.is_none()) {
+      const std::uint64_t s = seedArg("VectorEnv.reset", seed);
+      if (s > std::numeric_limits<std::uint64_t>::max() - (n - 1))
+        throw py::value_error("VectorEnv.reset: seed + num_envs - 1 must fit in 64 bits, not " +
+                              std::to_string(s) + " + " + std::to_string(n - 1));
+      for (std::size_t i = 0; i < n; ++i) seeds[i] = s + i;
+    }
+    const int S = spaces().observation.size();
+    py::array_t<double> obs({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(S)});
+    double* o = obs.mutable_data();
+    Serial serial(mutex_);
+    {
+      py::gil_scoped_release release;
+      forEach([&](std::size_t i) {
+        const Eigen::VectorXd x = episodes_[i].reset(seeds[i]);
+        std::copy(x.data(), x.data() + S, o + i * S);
+      });
+    }
+    autoreset_.assign(n, false);
+    return obs;
+  }
+
+  // (obs, rewards, terminated, truncated, columns): columns holds the per-env info as arrays
+  // (__init__.py makes Gymnasium's infos of them).
+  py::tuple step(const py::handle& actions_arg) {
+    Serial serial(mutex_);
+    const std::size_t n = size();
+    const int S = spaces().observation.size(), J = spaces().action.size();
+    for (std::size_t i = 0; i < n; ++i)
+      if (!episodes_[i].was_reset) throw py::value_error("VectorEnv.step: call reset() first");
+    using Actions = py::array_t<double, py::array::c_style | py::array::forcecast>;
+    Actions actions;
+    try {
+      actions = py::cast<Actions>(actions_arg);
+    } catch (const py::cast_error&) {
+      throw py::value_error("VectorEnv.step: actions: not an array of numbers");
+    } catch (const py::error_already_set&) {
+      throw py::value_error("VectorEnv.step: actions: not an array of numbers");
+    }
+    if (actions.ndim() != 2 || actions.shape(0) != static_cast<py::ssize_t>(n) || actions.shape(1) != J) {
+      std::string shape;
+      for (py::ssize_t d = 0; d < actions.ndim(); ++d)
+        shape += (d ? ", " : "") + std::to_string(actions.shape(d));
+      throw py::value_error("VectorEnv.step: actions must be (num_envs, J) = (" +
+                            std::to_string(n) + ", " + std::to_string(J) + "), not (" + shape +
+                            (actions.ndim() == 1 ? ",)" : ")"));
+    }
+    const double* a = actions.data();
+    std::vector<char> clipped(n, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!autoreset_[i])
+        clipped[i] = checkAction(Eigen::Map<const Eigen::VectorXd>(a + i * J, J),
+                                 spaces().action, rules_,
+                                 "VectorEnv.step: env " + std::to_string(i));
+    const auto N = static_cast<py::ssize_t>(n);
+    py::array_t<double> obs({N, static_cast<py::ssize_t>(S)}), rewards(N), sim_seconds(N),
+        sim_time(N), final_obs({N, static_cast<py::ssize_t>(S)});
+    py::array_t<bool> terminated(N), truncated(N), stepped(N), clip(N), ended(N);
+    py::array_t<std::int64_t> substeps(N);
+    py::array_t<std::int8_t> end(N);
+    std::vector<std::string> faults(n);
+    {
+      double *o = obs.mutable_data(), *rw = rewards.mutable_data(), *ss = sim_seconds.mutable_data(),
+             *st = sim_time.mutable_data(), *fo = final_obs.mutable_data();
+      bool *te = terminated.mutable_data(), *tr = truncated.mutable_data(),
+           *sp = stepped.mutable_data(), *cl = clip.mutable_data(), *en = ended.mutable_data();
+      std::int64_t* sub = substeps.mutable_data();
+      std::int8_t* ed = end.mutable_data();
+      py::gil_scoped_release release;
+      forEach([&](std::size_t i) {
+        Episode& e = episodes_[i];
+        auto put = [&](double* to, const Eigen::VectorXd& x) { std::copy(x.data(), x.data() + S, to + i * S); };
+        if (autoreset_[i]) {  // next_step: this call resets the env
+          put(o, e.reset(0));
+          rw[i] = 0.0;
+          te[i] = tr[i] = sp[i] = cl[i] = en[i] = false;
+          ss[i] = st[i] = 0.0;
+          sub[i] = 0;
+          ed[i] = -1;
+          return;
+        }
+        const Episode::Step s =
+            e.step(Eigen::Map<const Eigen::VectorXd>(a + i * J, J), clipped[i] != 0, rules_);
+        rw[i] = s.r.reward;
+        te[i] = s.terminated;
+        tr[i] = s.truncated;
+        sp[i] = true;
+        cl[i] = s.clipped;
+        ss[i] = s.r.sim_seconds;
+        st[i] = s.sim_time;
+        sub[i] = s.r.substeps;
+        ed[i] = static_cast<std::int8_t>(s.r.end);
+        if (s.terminated) faults[i] = e.env->lastFault();
+        en[i] = s.terminated || s.truncated;
+        if (en[i] && same_step_) {
+          put(fo, s.r.observation);
+          put(o, e.reset(0));
+        } else {
+          put(o, s.r.observation);
+        }
+      });
+    }
+    const bool* en = ended.data();
+    for (std::size_t i = 0; i < n; ++i) autoreset_[i] = !same_step_ && en[i];
+    py::list fault_list;
+    for (const std::string& f : faults) fault_list.append(f);
+    py::dict columns;
+    columns["stepped"] = stepped;
+    columns["end"] = end;
+    columns["sim_seconds"] = sim_seconds;
+    columns["substeps"] = substeps;
+    columns["sim_time"] = sim_time;
+    columns["clipped"] = clip;
+    columns["fault"] = fault_list;
+    columns["ended"] = ended;
+    columns["final_observation"] = final_obs;
+    return py::make_tuple(obs, rewards, terminated, truncated, columns);
+  }
+
+ private:
+  // f(i) for every env, on the arena's threads (one env per task) or in order.
+  template <class F>
+  void forEach(F f) {
+    const std::size_t n = size();
+    if (!arena_) {
+      for (std::size_t i = 0; i < n; ++i) f(i);
+      return;
+    }
+    std::vector<std::exception_ptr> errors(n);
+    arena_->execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                            try {
+                              f(i);
+                            } catch (...) {
+                              errors[i] = std::current_exception();
+                            }
+                          }
+                        },
+                        tbb::simple_partitioner());
+    });
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  }
+
+  EpisodeRules rules_;
+  bool same_step_ = false;
+  int threads_ = 1;
+  std::shared_ptr<const robot::RobotModel> model_;
+  std::vector<Episode> episodes_;
+  std::vector<bool> autoreset_;
+  std::unique_ptr<tbb::task_arena> arena_;
+  std::mutex mutex_;
+};
+
 // ---- policies ----------------------------------------------------------------------------
 
 struct PyPolicy {
   std::shared_ptr<const policy::Policy> policy;  // of any class of the registry
   std::string urdf;  // the robot it was trained on, as recorded ("" when unknown)
+  // sample() without a seed draws from this generator: seed 0 at construction (every seed of
+  // the program defaults to 0), seed() reseeds it; copies and pickles carry its state.
+  core::Rng rng{0};
 
   static const policy::PolicyClass& classNamed(const std::string& name) {
     try {
@@ -399,6 +745,8 @@ void savePolicy(const PyPolicy& p, const std::string& path, const std::string& u
   f.urdf = urdf.empty() ? p.urdf : urdf;
   try {
     io::writePolicyFile(path, f);
+  } catch (const core::OutputFileError& e) {
+    throwOSError(e.what());
   } catch (const std::exception& e) {
     throw py::value_error(path + ": " + e.what());
   }
@@ -662,6 +1010,28 @@ class PyRenderer {
     }
     return frameArray(std::move(img));
   }
+  // The frames of the poses the env captured at fixed simulated time since its reset or the
+  // last call (rgb_array_list), oldest first.
+  py::list renderFrames(PyEnv& env) {
+    if (&env.model() != &model_)
+      throw py::value_error("Renderer.render: env is not the one this renderer was made for");
+    Serial serial(mutex_);
+    const std::vector<render::LinkPoses> frames = env.takeFrames();
+    py::list out;
+    if (frames.empty()) return out;
+    if (!camera_) {
+      render::Camera base;
+      if (!follow_) base.mode = render::Camera::Mode::Fixed;
+      camera_ = render::frameRobot(model_, frames.front(), base, follow_ ? 0.9 : 1.5);
+    }
+    std::vector<render::Image> imgs(frames.size());
+    {
+      py::gil_scoped_release release;
+      for (std::size_t i = 0; i < frames.size(); ++i) imgs[i] = renderer_->render(frames[i], *camera_);
+    }
+    for (render::Image& img : imgs) out.append(frameArray(std::move(img)));
+    return out;
+  }
   void resetCamera() {
     Serial serial(mutex_);
     camera_.reset();
@@ -682,12 +1052,28 @@ PYBIND11_MODULE(_crawler, m) {
   // crawler.PhysicsFault (a RuntimeError): the fault rule stopped a train (learn/fault_rule.hpp)
   py::register_exception<learn::PhysicsFault>(m, "PhysicsFault", PyExc_RuntimeError);
 
+  m.attr("_version") = CRAWLER_PYTHON_VERSION;
+  // where the installed module finds the installed data (PREFIX/share/crawler), relative to its
+  // own folder; else the source tree it was built from (as the program's app/data_dir.cpp)
+  m.attr("_data_from_module") = CRAWLER_DATA_FROM_MODULE;
+  m.attr("_source_data_dir") = CRAWLER_SOURCE_DATA_DIR;
+  {
+    py::list ends;  // VectorEnv's info "end" codes: env::StepEnd in order
+    for (env::StepEnd e : {env::StepEnd::Reached, env::StepEnd::TouchChanged, env::StepEnd::Timeout,
+                           env::StepEnd::Fault})
+      ends.append(env::toString(e));
+    m.attr("_step_ends") = ends;
+  }
+
   py::class_<PyEnv>(m, "_CrawlerEnv")
-      .def(py::init<const std::string&, const py::dict&, const py::dict&, const py::object&>(),
+      .def(py::init<const std::string&, const py::dict&, const py::dict&, const py::object&, bool,
+                    const py::object&>(),
            py::arg("urdf"), py::arg("config"), py::arg("robot") = py::dict(),
-           py::arg("max_episode_steps") = py::none())
+           py::arg("max_episode_steps") = py::none(), py::arg("clip_actions") = true,
+           py::arg("frame_fps") = py::none())
       .def("reset", &PyEnv::reset, py::arg("seed"))
       .def("step", &PyEnv::step, py::arg("action"))
+      .def_property_readonly("elapsed_steps", &PyEnv::elapsedSteps)
       .def("rollout", &PyEnv::rollout, py::arg("actions"), py::arg("seed") = 0)
       .def_property_readonly("observation_low", envRead([](const env::CrawlerEnv& x) { return toArray(x.spaces().observation.low); }))
       .def_property_readonly("observation_high", envRead([](const env::CrawlerEnv& x) { return toArray(x.spaces().observation.high); }))
@@ -702,6 +1088,22 @@ PYBIND11_MODULE(_crawler, m) {
       .def_property_readonly("joint_positions", envRead([](const env::CrawlerEnv& x) { return toArray(x.jointPositions()); }))
       .def_property_readonly("total_steps", envRead([](const env::CrawlerEnv& x) { return x.totalSteps(); }))
       .def_property_readonly("total_substeps", envRead([](const env::CrawlerEnv& x) { return x.totalSubsteps(); }));
+
+  py::class_<PyVectorEnv>(m, "_VectorEnv")
+      .def(py::init<const std::string&, const py::dict&, const py::dict&, const py::object&, bool,
+                    const py::object&, const py::object&, const std::string&>(),
+           py::arg("urdf"), py::arg("config"), py::arg("robot"), py::arg("max_episode_steps"),
+           py::arg("clip_actions"), py::arg("num_envs"), py::arg("threads"),
+           py::arg("autoreset_mode"))
+      .def("reset", &PyVectorEnv::reset, py::arg("seeds"))
+      .def("step", &PyVectorEnv::step, py::arg("actions"))
+      .def_property_readonly("num_envs", &PyVectorEnv::size)
+      .def_property_readonly("threads", &PyVectorEnv::threads)
+      .def_property_readonly("max_episode_steps", &PyVectorEnv::maxEpisodeSteps)
+      .def_property_readonly("observation_low", [](const PyVectorEnv& v) { return toArray(v.spaces().observation.low); })
+      .def_property_readonly("observation_high", [](const PyVectorEnv& v) { return toArray(v.spaces().observation.high); })
+      .def_property_readonly("action_low", [](const PyVectorEnv& v) { return toArray(v.spaces().action.low); })
+      .def_property_readonly("action_high", [](const PyVectorEnv& v) { return toArray(v.spaces().action.high); });
 
   py::class_<PyPolicy>(m, "Policy",
                        "A stochastic policy of a class of the registry (policy_class): the "
@@ -724,15 +1126,42 @@ PYBIND11_MODULE(_crawler, m) {
                                      " != " + std::to_string(p.policy->shape().observation_size));
              return toArray(p.policy->meanAt(v, stepArg("Policy.mean", t)));
            }, py::arg("observation"), py::arg("t") = 0)
-      .def("sample", [](const PyPolicy& p, const py::handle& x, const py::object& seed,
+      .def("sample", [](PyPolicy& p, const py::handle& x, const py::object& seed,
                         const py::object& t) {
-             core::Rng rng(seedArg("Policy.sample", seed));
              const Eigen::VectorXd v = toVector(x, "Policy.sample: observation");
              if (v.size() != p.policy->shape().observation_size)
                throw py::value_error("Policy.sample: observation size " + std::to_string(v.size()) +
                                      " != " + std::to_string(p.policy->shape().observation_size));
-             return toArray(p.policy->sampleAt(v, stepArg("Policy.sample", t), rng));
-           }, py::arg("observation"), py::arg("seed"), py::arg("t") = 0)
+             const int step = stepArg("Policy.sample", t);
+             if (seed.is_none()) return toArray(p.policy->sampleAt(v, step, p.rng));
+             core::Rng rng(seedArg("Policy.sample", seed));  // a generator of its own
+             return toArray(p.policy->sampleAt(v, step, rng));
+           }, py::arg("observation"), py::arg("seed") = py::none(), py::arg("t") = 0,
+           "An action drawn from the policy at `observation` (decision t): from the policy's own "
+           "generator (seed()), or, given a seed, from a new generator of that seed")
+      .def("seed", [](PyPolicy& p, const py::object& seed) {
+             p.rng.seed(seedArg("Policy.seed", seed));
+           }, py::arg("seed"), "Reseeds the generator that sample() without a seed draws from")
+      .def(py::pickle(
+          [](const PyPolicy& p) {  // its class, sizes, parameters (exact), robot and generator
+            std::ostringstream rng;
+            rng << p.rng;
+            return py::make_tuple(std::string(p.policy->shape().policy_class->name()),
+                                  p.policy->shape().observation_size,
+                                  p.policy->shape().action_size, toArray(p.policy->parameters()),
+                                  p.urdf, rng.str());
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 6) throw py::value_error("Policy: not a pickled Policy");
+            const policy::PolicyShape shape{t[1].cast<int>(), t[2].cast<int>(),
+                                            &PyPolicy::classNamed(t[0].cast<std::string>())};
+            PyPolicy p = PyPolicy::of(shape, toVector(t[3], "Policy: parameters"),
+                                      t[4].cast<std::string>());
+            std::istringstream rng(t[5].cast<std::string>());
+            rng >> p.rng;
+            if (!rng) throw py::value_error("Policy: not a pickled Policy (generator state)");
+            return p;
+          }))
       .def("save", &savePolicy, py::arg("path"), py::arg("urdf") = "",
            "Writes policy.json in the format of `crawler train` (read by crawler eval/render)");
   m.def("load_policy", &loadPolicy, py::arg("path"), "Reads a policy.json (crawler train's format)");
@@ -804,11 +1233,14 @@ PYBIND11_MODULE(_crawler, m) {
            py::arg("env"), py::arg("width"), py::arg("height"), py::arg("samples"),
            py::arg("follow"), py::keep_alive<1, 2>())  // the renderer draws the env's model
       .def("render", &PyRenderer::render, py::arg("env"))
+      .def("render_frames", &PyRenderer::renderFrames, py::arg("env"))
       .def("reset_camera", &PyRenderer::resetCamera);
   m.def("write_png", [](const std::string& path, const py::handle& frame) {
           const render::Image img = imageOf(frame);
           try {
             render::writePng(path, img);
+          } catch (const core::OutputFileError& e) {
+            throwOSError(e.what());
           } catch (const std::exception& e) {
             throw py::value_error(e.what());
           }
