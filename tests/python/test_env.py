@@ -57,7 +57,7 @@ def test_gait_moves_forward():
     # assets/gaits/crawler.gait played as `crawler gait` plays it (a keyframe is repeated until
     # it is reached or the step times out) crawls forward: +124 cm in 40 steps (README, Robots)
     keyframes = [[0, 0], [1, 0], [1, 1], [0, 1]]
-    e = crawler.CrawlerEnv(URDF)
+    e = crawler.CrawlerEnv(URDF, max_episode_steps=None)
     e.reset(seed=0)
     phase, total = 0, 0.0
     for _ in range(40):
@@ -102,7 +102,8 @@ def test_other_urdf():
 
 
 @pytest.mark.parametrize("make, exc, words", [
-    (lambda: crawler.CrawlerEnv("no/such.urdf"), ValueError, "no/such.urdf"),
+    (lambda: crawler.CrawlerEnv("no/such.urdf"), FileNotFoundError, "no/such.urdf"),
+    (lambda: crawler.CrawlerEnv("robots"), IsADirectoryError, "folder"),
     (lambda: crawler.CrawlerEnv("README.md"), ValueError, "README.md"),
     (lambda: crawler.CrawlerEnv(URDF, physics_hz=-1.0), ValueError, "physics_hz"),
     (lambda: crawler.CrawlerEnv(URDF, bogus=1), TypeError, "bogus"),
@@ -122,7 +123,11 @@ def test_bad_steps():
         e.step([0.5, 0.5])
     e.reset(seed=0)
     for bad, words in [([0.5], "size"), ([0.5, float("nan")], "non-finite"),
+                       ([0.5, 1.5], None),  # clipped (clip_actions=True), not refused
                        ("ab", "not an array of numbers"), ([[0.5, 0.5]], "1-D")]:
+        if words is None:
+            assert e.step(bad)[4]["clipped"] is True
+            continue
         with pytest.raises(ValueError, match=words) as err:
             e.step(bad)
         assert "\n" not in str(err.value)

@@ -129,7 +129,6 @@ def test_load_shipped_policy():
     (lambda: crawler.train("ga-is", steps=10, toy=True, population=1), "population"),
     (lambda: crawler.train("ga-is", steps=10, urdf="missing.urdf"), "missing.urdf"),
     (lambda: crawler.Policy(3, 2, np.zeros(5)), "14"),
-    (lambda: crawler.load_policy("missing.json"), "missing.json"),
     (lambda: crawler.load_policy("README.md"), "README.md"),
     (lambda: crawler.Policy(3, 2).mean([1.0]), "size"),
 ])

@@ -68,5 +68,5 @@ def test_bad_frames(frame, words):
 
 
 def test_bad_png_path():
-    with pytest.raises(ValueError, match="no/such/dir"):
+    with pytest.raises(OSError, match="no/such/dir"):  # a file error (issue 25)
         crawler.write_png("no/such/dir/x.png", np.zeros((4, 4, 3), np.uint8))

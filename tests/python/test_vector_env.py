@@ -1,0 +1,181 @@
+"""crawler.VectorEnv (issue 25 item 2): Gymnasium's vector API and autoreset, its envs stepped
+in C++ threads, bit for bit n single CrawlerEnvs."""
+import pickle
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import crawler
+
+URDF = "robots/crawler.urdf"
+
+
+def reference_run(n, seed, actions, mode, **kw):
+    """n CrawlerEnvs driven as Gymnasium's SyncVectorEnv drives its envs (1.x next_step, 0.29
+    same_step): the (obs, rewards, terminated, truncated) a VectorEnv must give."""
+    envs = [crawler.CrawlerEnv(URDF, **kw) for _ in range(n)]
+    obs = np.array([e.reset(seed=seed + i)[0] for i, e in enumerate(envs)])
+    out, pending = [obs], [False] * n
+    for a in actions:
+        rows = []
+        for i, e in enumerate(envs):
+            if mode == "next_step" and pending[i]:
+                rows.append((e.reset()[0], 0.0, False, False))
+                pending[i] = False
+                continue
+            o, r, te, tr, _ = e.step(a[i])
+            if mode == "same_step" and (te or tr):
+                o = e.reset()[0]
+            pending[i] = mode == "next_step" and (te or tr)
+            rows.append((o, r, te, tr))
+        out.append(tuple(np.array(c) for c in zip(*rows)))
+    return out
+
+
+@pytest.mark.parametrize("mode", ["next_step", "same_step"])
+def test_bit_for_bit_n_single_envs(mode):
+    n, steps = 3, 9
+    rng = np.random.default_rng(1)
+    actions = rng.uniform(-0.2, 1.2, size=(steps, n, 2))  # some outside the box: clipped
+    expected = reference_run(n, 5, actions, mode, max_episode_steps=3)
+    for threads in (1, 2):
+        vec = crawler.VectorEnv(n, URDF, max_episode_steps=3, threads=threads,
+                                autoreset_mode=mode)
+        obs, infos = vec.reset(seed=5)
+        np.testing.assert_array_equal(obs, expected[0])
+        assert infos == {}
+        for a, (o, r, te, tr) in zip(actions, expected[1:]):
+            got = vec.step(a)
+            for x, y in zip(got[:4], (o, r, te, tr)):
+                np.testing.assert_array_equal(x, y)
+        assert vec.threads == threads
+
+
+def test_api_spaces_and_infos():
+    vec = crawler.VectorEnv(2, URDF, max_episode_steps=2)
+    assert vec.num_envs == 2 and vec.unwrapped is vec
+    assert vec.single_observation_space.shape == (3,) and vec.single_action_space.shape == (2,)
+    assert vec.observation_space.shape == (2, 3) and vec.action_space.shape == (2, 2)
+    assert vec.metadata["autoreset_mode"] in ("next_step", getattr(
+        getattr(crawler._gym, "vector", None), "AutoresetMode", {"x": 0}).__class__)
+    obs, _ = vec.reset(seed=0)
+    assert obs.shape == (2, 3) and obs.dtype == np.float64
+    o, r, te, tr, infos = vec.step([[1.5, 0.0], [0.5, 0.5]])
+    assert r.shape == te.shape == tr.shape == (2,)
+    assert r.dtype == np.float64 and te.dtype == tr.dtype == np.bool_
+    assert list(infos["clipped"]) == [True, False] and infos["_clipped"].all()
+    assert set(infos["end"]) <= {"reached", "touch", "timeout"} and infos["substeps"].dtype == np.int64
+    o, r, te, tr, infos = vec.step(vec.action_space.sample())
+    assert tr.all()  # M = 2
+    o, r, te, tr, infos = vec.step(vec.action_space.sample())  # next_step: the autoreset
+    np.testing.assert_array_equal(o, obs)
+    assert not r.any() and not te.any() and not tr.any() and infos == {}
+
+
+def test_same_step_reports_the_final_observation():
+    vec = crawler.VectorEnv(2, URDF, max_episode_steps=1, autoreset_mode="same_step")
+    first, _ = vec.reset(seed=0)
+    o, r, te, tr, infos = vec.step([[1, 0], [0, 1]])
+    assert tr.all()
+    np.testing.assert_array_equal(o, first)  # reset in the same step
+    assert infos["_final_observation"].all() and infos["final_info"][1]["end"]
+    single = crawler.CrawlerEnv(URDF)
+    single.reset(seed=1)
+    np.testing.assert_array_equal(infos["final_observation"][1], single.step([0, 1])[0])
+
+
+def test_seeded_reset_seeds_the_spaces():
+    a, b = crawler.VectorEnv(2, URDF), crawler.VectorEnv(2, URDF)
+    a.reset(seed=7)
+    b.reset(seed=7)
+    np.testing.assert_array_equal(a.action_space.sample(), b.action_space.sample())
+    np.testing.assert_array_equal(a.single_action_space.sample(), b.single_action_space.sample())
+    assert a.np_random.random() == b.np_random.random()
+
+
+def test_pickles_as_a_fresh_vector_env():
+    vec = crawler.VectorEnv(2, URDF, max_episode_steps=4, threads=1)
+    other = pickle.loads(pickle.dumps(vec))
+    assert other.num_envs == 2 and other.max_episode_steps == 4 and other.spec == vec.spec
+    np.testing.assert_array_equal(other.reset(seed=0)[0], vec.reset(seed=0)[0])
+
+
+@pytest.mark.parametrize("call, words", [
+    (lambda v: v.step([[0.5, 0.5]]), r"actions must be \(num_envs, J\) = \(2, 2\), not \(1, 2\)"),
+    (lambda v: v.step("ab"), "not an array of numbers"),
+    (lambda v: v.step([[0.5, np.nan], [0.5, 0.5]]), "env 0: non-finite"),
+    (lambda v: v.reset(seed=[1]), "1 seeds for 2 envs"),
+    (lambda v: v.reset(seed=-1), "VectorEnv.reset: seed must be in"),
+    (lambda v: v.reset(seed=2**64 - 1), "seed \\+ num_envs - 1 must fit in 64 bits"),
+])
+def test_bad_steps_and_resets(call, words):
+    v = crawler.VectorEnv(2, URDF)
+    v.reset(seed=0)
+    with pytest.raises(ValueError, match=words):
+        call(v)
+
+
+@pytest.mark.parametrize("kw, exc, words", [
+    (dict(num_envs=0), ValueError, "VectorEnv: num_envs must be in [1, 4096], not '0'"),
+    (dict(threads=0), ValueError, "VectorEnv: threads must be in [1, 1024], not '0'"),
+    (dict(autoreset_mode="disabled"), ValueError, "autoreset_mode must be 'next_step' or 'same_step'"),
+    (dict(max_episode_steps=2.0), ValueError, "max_episode_steps must be a whole number"),
+    (dict(urdf="no/such.urdf"), FileNotFoundError, "VectorEnv: urdf"),
+    (dict(bogus=1), TypeError, "bogus"),
+])
+def test_bad_construction(kw, exc, words):
+    args = dict(num_envs=2, urdf=URDF)
+    args.update(kw)
+    with pytest.raises(exc) as e:
+        crawler.VectorEnv(**args)
+    assert words in str(e.value)
+
+
+def test_refused_out_of_box_action_steps_no_env():
+    v = crawler.VectorEnv(2, URDF, clip_actions=False)
+    v.reset(seed=0)
+    with pytest.raises(ValueError, match="env 1: action component 0 = 2 is outside"):
+        v.step([[0.5, 0.5], [2.0, 0.5]])
+    with pytest.raises(ValueError, match="call reset"):
+        crawler.VectorEnv(1, URDF).step([[0.5, 0.5]])
+    ref = crawler.VectorEnv(2, URDF)
+    ref.reset(seed=0)
+    for x, y in zip(v.step([[1, 0], [0, 1]])[:4], ref.step([[1, 0], [0, 1]])[:4]):
+        np.testing.assert_array_equal(x, y)  # nothing was stepped by the refused call
+
+
+def test_steps_release_the_gil():
+    # A Python thread runs while step() simulates (steps that run to their 0.5 s timeout at
+    # 20 kHz: 10,000 substeps each, on this thread: threads=1). With a switch interval of 30 s,
+    # the interpreter never takes the GIL from a thread that holds it: the other thread runs
+    # only when the GIL is given up, as step() does for its physics and time.sleep(0) does.
+    vec = crawler.VectorEnv(1, URDF, physics_hz=20000.0, step_timeout=0.5, threads=1,
+                            touch_debounce=100000, target_tolerance=1e-6)
+    vec.reset(seed=0)
+    count, started, stop = [0], threading.Event(), threading.Event()
+
+    def spin():
+        started.set()
+        while not stop.is_set():
+            count[0] += 1
+            time.sleep(0)  # gives the GIL back: the main thread never waits for it
+
+    interval = sys.getswitchinterval()
+    t = threading.Thread(target=spin)
+    t.start()
+    started.wait()
+    sys.setswitchinterval(30.0)
+    try:
+        ran = []
+        for a in ([[1, 1]], [[0, 0]], [[1, 0]]):
+            before = count[0]
+            vec._v.step(a)  # the C++ call alone
+            ran.append(count[0] - before)
+    finally:
+        sys.setswitchinterval(interval)
+        stop.set()
+        t.join()
+    assert min(ran) > 0, ran
