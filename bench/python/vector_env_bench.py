@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""crawler.VectorEnv(n) against n CrawlerEnvs stepped in a Python loop: env steps per second.
+
+Both step the same random actions (independent per env, uniform in the box) through episodes of
+the default M = 20 with autoreset: the vector env in one call per step (its n steps in C++ on
+`threads` threads, the GIL released; next-step autoreset), the single envs one env.step() each,
+reset by Python when an episode ends (the same episodes: the rewards must be identical). Rounds
+alternate so that a shared machine's load hits both alike; the best round of each counts. Also
+shown: the vector env on 1 thread (its own overhead, no parallelism) and one single env.
+
+    PYTHONPATH=build/python /usr/bin/python3 bench/python/vector_env_bench.py [N] [STEPS] [ROUNDS] [URDF]
+"""
+import os
+import sys
+import time
+
+import numpy as np
+
+import crawler
+
+
+def main():
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 2
+    steps = int(sys.argv[2]) if len(sys.argv) > 2 else 2000
+    rounds = int(sys.argv[3]) if len(sys.argv) > 3 else 3
+    urdf = sys.argv[4] if len(sys.argv) > 4 else "robots/crawler.urdf"
+    vec = crawler.VectorEnv(n, urdf, threads=n)
+    vec1 = crawler.VectorEnv(n, urdf, threads=1)
+    singles = [crawler.CrawlerEnv(urdf) for _ in range(n)]
+    J = vec.single_action_space.shape[0]
+    actions = np.random.default_rng(0).uniform(size=(steps, n, J))
+
+    def run_vector(v):
+        v.reset(seed=0)
+        rewards = np.empty((steps, n))
+        t0 = time.perf_counter()
+        for k in range(steps):
+            rewards[k] = v.step(actions[k])[1]
+        return time.perf_counter() - t0, rewards
+
+    def run_singles(envs):
+        for i, e in enumerate(envs):
+            e.reset(seed=i)
+        pending = [False] * len(envs)
+        rewards = np.zeros((steps, len(envs)))
+        t0 = time.perf_counter()
+        for k in range(steps):
+            for i, e in enumerate(envs):
+                if pending[i]:  # Gymnasium's next-step autoreset, as the vector env does
+                    e.reset()
+                    pending[i] = False
+                    continue
+                _, rewards[k, i], terminated, truncated, _ = e.step(actions[k, i])
+                pending[i] = terminated or truncated
+        return time.perf_counter() - t0, rewards
+
+    run_vector(vec), run_singles(singles)  # warm-up (and the arena's threads)
+    best = {"vector": np.inf, "vector1": np.inf, "singles": np.inf, "single": np.inf}
+    for _ in range(rounds):
+        t, rv = run_vector(vec)
+        best["vector"] = min(best["vector"], t)
+        t, rs = run_singles(singles)
+        best["singles"] = min(best["singles"], t)
+        t, r1 = run_vector(vec1)
+        best["vector1"] = min(best["vector1"], t)
+        t, _ = run_singles(singles[:1])
+        best["single"] = min(best["single"], t)
+    same = np.array_equal(rv, rs) and np.array_equal(rv, r1)
+    total = steps * n
+    print(f"{urdf}: {steps} calls x {n} envs, M = 20 with autoreset, best of {rounds} rounds, "
+          f"{os.cpu_count()} cores")
+    print(f"VectorEnv({n}, threads={n})      {total / best['vector']:8,.0f} env steps/s")
+    print(f"VectorEnv({n}, threads=1)      {total / best['vector1']:8,.0f} env steps/s")
+    print(f"{n} CrawlerEnvs, Python loop    {total / best['singles']:8,.0f} env steps/s")
+    print(f"1 CrawlerEnv, Python loop      {steps / best['single']:8,.0f} env steps/s")
+    print(f"ratio VectorEnv({n}, threads={n}) / {n} CrawlerEnvs: "
+          f"{best['singles'] / best['vector']:.2f}; rewards identical: {same}")
+    return 0 if same else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
