@@ -105,8 +105,12 @@ if(CRAWLER_BUILD_RENDER)
   list(APPEND CRAWLER_MODULES render)
 endif()
 # crawler_add_library(MODULE SOURCES...): the library crawler_MODULE, exported and installed as
-# crawler::MODULE, with its headers under include/crawler/MODULE/.
+# crawler::MODULE, with its headers under include/crawler/MODULE/. It is a component of the CMake
+# package (cmake/crawler_package.cmake): its targets file crawler_MODULETargets.cmake is loaded
+# only when a consumer asks for it (or for a component that links it). C++17 is a usage
+# requirement: a consumer on an older standard compiles crawler's headers as C++17.
 include(GNUInstallDirs)
+set(CRAWLER_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/crawler)
 set(CRAWLER_EXPORTED_TARGETS)
 function(crawler_add_library module)
   set(name crawler_${module})
@@ -115,9 +119,12 @@ function(crawler_add_library module)
   add_library(crawler::${module} ALIAS ${name})
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CRAWLER_INCLUDE_DIR}>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${name} PUBLIC cxx_std_17)
   crawler_warnings(${name})
-  install(TARGETS ${name} EXPORT crawlerTargets
+  install(TARGETS ${name} EXPORT crawler_${module}
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT crawler_${module} NAMESPACE crawler:: FILE crawler_${module}Targets.cmake
+          DESTINATION ${CRAWLER_INSTALL_CMAKEDIR})
   set_property(GLOBAL APPEND PROPERTY CRAWLER_EXPORTED_TARGETS ${name})
 endfunction()
 foreach(module ${CRAWLER_MODULES})
@@ -167,10 +174,10 @@ if(CRAWLER_BUILD_BENCH AND crawler_full_build)
   add_subdirectory(bench)
 endif()
 
-# The CMake package: find_package(crawler) gives crawler::core, crawler::learn, crawler::env, ...
+# The CMake package: find_package(crawler [COMPONENTS ...]) gives crawler::core, crawler::learn,
+# crawler::env, ...; the components and the packages each needs are read off the targets here.
 include(CMakePackageConfigHelpers)
-set(CRAWLER_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/crawler)
-install(EXPORT crawlerTargets NAMESPACE crawler:: DESTINATION ${CRAWLER_INSTALL_CMAKEDIR})
+include(cmake/crawler_package.cmake)
 configure_package_config_file(cmake/crawlerConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/crawlerConfig.cmake
                               INSTALL_DESTINATION ${CRAWLER_INSTALL_CMAKEDIR}

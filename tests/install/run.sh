@@ -5,9 +5,14 @@
 #  2. tests/install/consumer configured with find_package(crawler) against that prefix only,
 #     built, and run (GA-IS on the toy env and on robots/crawler.urdf, CMA-ES via crawler::peers);
 #  3. the installed program from another folder finds its robots and presets (share/crawler);
+#  3b. components: the consumer with COMPONENTS learn peers, as C++14, on a view of the machine
+#     without the packages of the simulation and the renderer (CMAKE_DISABLE_FIND_PACKAGE_...,
+#     no pkg-config): the config must not look for them, and C++17 comes with the targets; an
+#     unknown component fails naming it;
 #  4. unless CORE=0: the core alone (-DCRAWLER_BUILD_SIM=OFF ...: Eigen only) configured, built,
-#     installed and used by the same consumer (toy run only).
-#  And, when PYTHON is given, the installed Python module imports and steps the installed robot.
+#     installed and used by the same consumer (toy run only); a component it lacks is named.
+#  And, when PYTHON is given, the installed Python module imports, finds its data folder
+#  (crawler.DATA_DIR = share/crawler) and steps the installed robot named by a relative path.
 # Usage: run.sh SOURCE_DIR BUILD_DIR WORK_DIR [PYTHON]
 set -euo pipefail
 src=$1 build=$2 work=$3 python=${4:-}
@@ -24,8 +29,9 @@ for f in include/crawler/learn/learner.hpp include/crawler/env/crawler_env.hpp \
   [ -e "$prefix/$f" ] || { echo "install_test: $prefix/$f was not installed" >&2; exit 1; }
 done
 
-consumer() {  # consumer PREFIX DIR: configure, build and run the consumer against PREFIX
-  cmake -S "$src/tests/install/consumer" -B "$2" -DCMAKE_PREFIX_PATH="$1" -DCMAKE_BUILD_TYPE=Release > "$2.log"
+consumer() {  # consumer PREFIX DIR [CMAKE ARGS...]: configure, build and run the consumer against PREFIX
+  cmake -S "$src/tests/install/consumer" -B "$2" -DCMAKE_PREFIX_PATH="$1" -DCMAKE_BUILD_TYPE=Release "${@:3}" > "$2.log" ||
+    { cat "$2.log"; exit 1; }
   cmake --build "$2" -j2 >> "$2.log" || { cat "$2.log"; exit 1; }
   (cd "$2" && ./consumer)
 }
@@ -41,12 +47,36 @@ mkdir -p "$work/elsewhere"
 grep -q "robot crawler" "$work/elsewhere/inspect.txt"
 grep -q "share/crawler/robots/crawler.urdf" "$work/elsewhere/run/policy.json"
 
+step "consumer of the components learn and peers, C++14, without the simulation's packages"
+no_sim=()
+for p in urdfdom tinyxml2 assimp nlohmann_json GIF PkgConfig; do
+  no_sim+=("-DCMAKE_DISABLE_FIND_PACKAGE_$p=ON")
+done
+PKG_CONFIG_LIBDIR=/nonexistent consumer "$prefix" "$work/learn-consumer" "-DCONSUMER_COMPONENTS=learn;peers" \
+  -DCMAKE_CXX_STANDARD=14 -DCMAKE_CXX_EXTENSIONS=OFF "${no_sim[@]}"
+grep -q -- "-std=c++17" "$work/learn-consumer/CMakeFiles/consumer.dir/flags.make" ||
+  { echo "install_test: the C++14 consumer was not compiled as C++17" >&2; exit 1; }
+if grep -q "CONSUMER_URDF" "$work/learn-consumer/CMakeFiles/consumer.dir/flags.make"; then
+  echo "install_test: COMPONENTS learn peers loaded crawler::env" >&2; exit 1
+fi
+not_found() {  # not_found PREFIX COMPONENTS WORDS: configuring fails and says WORDS
+  if cmake -S "$src/tests/install/consumer" -B "$work/bad-consumer" -DCMAKE_PREFIX_PATH="$1" \
+       "-DCONSUMER_COMPONENTS=$2" > "$work/bad-consumer.log" 2>&1; then
+    echo "install_test: COMPONENTS $2 configured" >&2; exit 1
+  fi
+  grep -q "$3" "$work/bad-consumer.log" || { cat "$work/bad-consumer.log"; exit 1; }
+  rm -rf "$work/bad-consumer"
+}
+not_found "$prefix" "learn;bogus" "unknown component 'bogus'"
+
 if [ -n "$python" ]; then
   step "installed Python module"
   (cd "$work/elsewhere" && PYTHONPATH="$prefix/lib/python3/dist-packages" "$python" -c "
 import crawler, os
 assert os.path.dirname(crawler.__file__).startswith('$prefix'), crawler.__file__
-e = crawler.CrawlerEnv('$prefix/share/crawler/robots/crawler.urdf')
+assert crawler.DATA_DIR == os.path.normpath('$prefix/share/crawler'), crawler.DATA_DIR
+e = crawler.CrawlerEnv('robots/crawler.urdf')  # relative: found in DATA_DIR, as the program finds it
+assert e.urdf == '$prefix/share/crawler/robots/crawler.urdf', e.urdf
 e.reset(seed=0)
 print('installed module: reward', e.step(e.action_space.high)[1])")
 fi
@@ -64,5 +94,6 @@ if [ "${CORE:-1}" = 1 ]; then
   [ -e "$work/core-prefix/include/crawler/env/env.hpp" ] || { echo "install_test: the core build lacks env/env.hpp" >&2; exit 1; }
   step "consumer against the core package"
   consumer "$work/core-prefix" "$work/core-consumer"
+  not_found "$work/core-prefix" "learn;env" "the component 'env' is not in this build"
 fi
 step "ok"

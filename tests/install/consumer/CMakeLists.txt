@@ -1,9 +1,15 @@
 # A program outside the tree that uses the installed package, as a user would:
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=PREFIX && cmake --build build && build/consumer
+# CONSUMER_COMPONENTS=learn;peers asks the package for those components only (run.sh builds
+# that on a view without the simulation's and renderer's packages, with -DCMAKE_CXX_STANDARD=14:
+# the targets require C++17 themselves).
 cmake_minimum_required(VERSION 3.20)
 project(crawler_consumer LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 17)
-find_package(crawler 0.1 REQUIRED)
+if(CONSUMER_COMPONENTS)
+  find_package(crawler 0.1 REQUIRED COMPONENTS ${CONSUMER_COMPONENTS})
+else()
+  find_package(crawler 0.1 REQUIRED)
+endif()
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE crawler::learn crawler::peers)
 if(TARGET crawler::env)  # the package was built with the Bullet env (CRAWLER_BUILD_SIM)
