@@ -1,6 +1,10 @@
 // crawler._crawler: the C++ side of the Python module (python/crawler/__init__.py wraps it).
 //
-// Environment: _CrawlerEnv holds a CrawlerEnv; step() returns Gymnasium's 5-tuple directly.
+// Environment: _CrawlerEnv holds a CrawlerEnv and its episode (Episode: truncation at
+// max_episode_steps, terminated = physics fault, out-of-box actions clipped or refused, poses
+// captured at fixed simulated time for rgb_array_list); step() returns Gymnasium's 5-tuple.
+// _VectorEnv holds n of them and steps them at once on a TBB arena, the GIL released, with
+// Gymnasium's autoreset; __init__.py adds seeding, spaces, specs, pickling and the infos.
 // Learning: train() runs one learner for a budget (the GIL released) and returns a TrainResult
 // with the curve and the best policy as numpy arrays. Policies: Policy, load_policy(),
 // Policy.save() and TrainResult.save_policy() read and write policy.json (crawler::io, the
@@ -8,7 +12,8 @@
 // that owns the rendered image (no copy); write_png(), write_gif().
 //
 // Bad input raises ValueError (or TypeError for unknown keyword options) with the one-line
-// message the C++ code gives; numbers follow core/number_text's rule with the flags' ranges.
+// message the C++ code gives; numbers follow core/number_text's rule with the flags' ranges; a
+// file that cannot be written raises OSError (files to read are checked in __init__.py).
 // A train in which most episodes fault raises PhysicsFault (learn/fault_rule.hpp). An env and a
 // renderer serialise their calls on a mutex each (they release the GIL).
 #include <pybind11/eigen.h>
