@@ -19,11 +19,16 @@ set_target_properties(crawler_python PROPERTIES OUTPUT_NAME _crawler
 # TBB: VectorEnv steps its envs at once on an arena of its own (src/module.cpp)
 target_link_libraries(crawler_python PRIVATE crawler_env crawler_learn crawler_io crawler_render TBB::tbb)
 crawler_warnings(crawler_python)
-# The package's pure-Python part beside the extension.
-add_custom_command(TARGET crawler_python POST_BUILD
+# The package's pure-Python part beside the extension, copied whenever it changes (a build
+# step of its own: a change to __init__.py alone relinks nothing).
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/python/crawler)
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/python/crawler/__init__.py
                    COMMAND ${CMAKE_COMMAND} -E copy_if_different
                            ${CMAKE_CURRENT_SOURCE_DIR}/crawler/__init__.py
-                           ${PROJECT_BINARY_DIR}/python/crawler/__init__.py)
+                           ${PROJECT_BINARY_DIR}/python/crawler/__init__.py
+                   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crawler/__init__.py)
+add_custom_target(crawler_python_files ALL DEPENDS ${PROJECT_BINARY_DIR}/python/crawler/__init__.py)
+add_dependencies(crawler_python crawler_python_files)
 set(CRAWLER_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
 
 # Installed as PREFIX/lib/python3/dist-packages/crawler (Debian's layout; PYTHONPATH=that).

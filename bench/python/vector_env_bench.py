@@ -6,12 +6,16 @@ the default M = 20 with autoreset: the vector env in one call per step (its n st
 `threads` threads, the GIL released; next-step autoreset), the single envs one env.step() each,
 reset by Python when an episode ends (the same episodes: the rewards must be identical). Rounds
 alternate so that a shared machine's load hits both alike; the best round of each counts. Also
-shown: the vector env on 1 thread (its own overhead, no parallelism) and one single env.
+shown: the vector env on 1 thread (its own overhead, no parallelism), one single env, and what
+the machine gives two threads at the time: n CrawlerEnv.rollout() calls (C++ loops, the GIL
+released) in n Python threads against one after the other (on a machine shared with other work
+this ceiling, not the vector env, bounds the ratio).
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python/vector_env_bench.py [N] [STEPS] [ROUNDS] [URDF]
 """
 import os
 import sys
+import threading
 import time
 
 import numpy as np
@@ -54,8 +58,24 @@ def main():
                 pending[i] = terminated or truncated
         return time.perf_counter() - t0, rewards
 
+    flat = actions.reshape(steps * n, J)[:steps]
+
+    def run_rollouts(parallel):
+        t0 = time.perf_counter()
+        if parallel:
+            threads = [threading.Thread(target=e.rollout, args=(flat,)) for e in singles]
+            for t in threads:
+                t.start()
+            for t in threads:
+                t.join()
+        else:
+            for e in singles:
+                e.rollout(flat)
+        return time.perf_counter() - t0
+
     run_vector(vec), run_singles(singles)  # warm-up (and the arena's threads)
-    best = {"vector": np.inf, "vector1": np.inf, "singles": np.inf, "single": np.inf}
+    best = {"vector": np.inf, "vector1": np.inf, "singles": np.inf, "single": np.inf,
+            "rollouts": np.inf, "rollouts_parallel": np.inf}
     for _ in range(rounds):
         t, rv = run_vector(vec)
         best["vector"] = min(best["vector"], t)
@@ -65,6 +85,8 @@ def main():
         best["vector1"] = min(best["vector1"], t)
         t, _ = run_singles(singles[:1])
         best["single"] = min(best["single"], t)
+        best["rollouts"] = min(best["rollouts"], run_rollouts(False))
+        best["rollouts_parallel"] = min(best["rollouts_parallel"], run_rollouts(True))
     same = np.array_equal(rv, rs) and np.array_equal(rv, r1)
     total = steps * n
     print(f"{urdf}: {steps} calls x {n} envs, M = 20 with autoreset, best of {rounds} rounds, "
@@ -73,6 +95,8 @@ def main():
     print(f"VectorEnv({n}, threads=1)      {total / best['vector1']:8,.0f} env steps/s")
     print(f"{n} CrawlerEnvs, Python loop    {total / best['singles']:8,.0f} env steps/s")
     print(f"1 CrawlerEnv, Python loop      {steps / best['single']:8,.0f} env steps/s")
+    print(f"machine's ceiling now: {n} C++ rollouts in {n} threads / one after the other: "
+          f"{best['rollouts'] / best['rollouts_parallel']:.2f}")
     print(f"ratio VectorEnv({n}, threads={n}) / {n} CrawlerEnvs: "
           f"{best['singles'] / best['vector']:.2f}; rewards identical: {same}")
     return 0 if same else 1

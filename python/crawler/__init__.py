@@ -406,6 +406,9 @@ class CrawlerEnv(_EnvBase):
 
 _gymnasium_env.metadata = CrawlerEnv.metadata  # gymnasium.make reads the render modes here
 
+_STEP_ENDS = _np.array(list(_crawler._step_ends) + [None], dtype=object)  # by code; -1: None
+_FAULT = list(_crawler._step_ends).index("fault")
+
 _VectorBase = object
 if _gym is not None and hasattr(_gym, "vector") and hasattr(_gym.vector, "VectorEnv"):
     _VectorBase = _gym.vector.VectorEnv
@@ -492,40 +495,42 @@ class VectorEnv(_VectorBase):
     def _infos(self, c):
         # Gymnasium's _add_info: a key per info entry, its values in an array (numbers) or an
         # object array (text), and "_key" True where an env's info had it
-        n = self.num_envs
         stepped = c["stepped"]
-        ends = _np.array(_crawler._step_ends + [None], dtype=object)
-        step_cols = {"end": _np.where(stepped, ends[c["end"]], None),
-                     "sim_seconds": c["sim_seconds"], "substeps": c["substeps"],
-                     "sim_time": c["sim_time"], "clipped": c["clipped"]}
-        faulted = stepped & (c["end"] == _crawler._step_ends.index("fault"))
-        fault = _np.full(n, None, dtype=object)
-        for i in _np.flatnonzero(faulted):
-            fault[i] = c["fault"][i]
+        faulted = stepped & (c["end"] == _FAULT)
         infos = {}
         if self.autoreset_mode == "same_step":
             ended = c["ended"]
             here = stepped & ~ended  # an env reset in this step reports its (empty) reset info
-            if _np.any(ended):
-                final_obs = _np.full(n, None, dtype=object)
-                final_info = _np.full(n, None, dtype=object)
+            if ended.any():
+                final_obs = _np.full(self.num_envs, None, dtype=object)
+                final_info = _np.full(self.num_envs, None, dtype=object)
                 for i in _np.flatnonzero(ended):
                     final_obs[i] = c["final_observation"][i].copy()
-                    final_info[i] = {k: v[i].item() if hasattr(v[i], "item") else v[i]
-                                     for k, v in step_cols.items()}
+                    final_info[i] = {"end": _STEP_ENDS[c["end"][i]],
+                                     "sim_seconds": float(c["sim_seconds"][i]),
+                                     "substeps": int(c["substeps"][i]),
+                                     "sim_time": float(c["sim_time"][i]),
+                                     "clipped": bool(c["clipped"][i])}
                     if faulted[i]:
-                        final_info[i]["fault"] = fault[i]
+                        final_info[i]["fault"] = c["fault"][i]
                 infos.update(final_observation=final_obs, _final_observation=ended.copy(),
                              final_info=final_info, _final_info=ended.copy())
         else:
             here = stepped
-        if _np.any(here):
-            for k, v in step_cols.items():
-                infos[k] = _np.where(here, v, None) if v.dtype == object else _np.where(here, v, 0).astype(v.dtype)
-                infos["_" + k] = here.copy()
-            if _np.any(faulted & here):
-                infos["fault"] = _np.where(faulted & here, fault, None)
-                infos["_fault"] = faulted & here
+        if not here.any():
+            return infos
+        everywhere = bool(here.all())
+        for k in ("end", "sim_seconds", "substeps", "sim_time", "clipped"):
+            v = _STEP_ENDS[c["end"]] if k == "end" else c[k]  # code -1 (no step): None
+            if not everywhere:
+                v = _np.where(here, v, None if k == "end" else 0).astype(v.dtype)
+            infos[k] = v
+            infos["_" + k] = here.copy()
+        if (faulted & here).any():
+            fault = _np.full(self.num_envs, None, dtype=object)
+            for i in _np.flatnonzero(faulted & here):
+                fault[i] = c["fault"][i]
+            infos["fault"], infos["_fault"] = fault, faulted & here
         return infos
 
     def render(self):
