@@ -9,7 +9,9 @@ alternate so that a shared machine's load hits both alike; the best round of eac
 shown: the vector env on 1 thread (its own overhead, no parallelism), one single env, and what
 the machine gives two threads at the time: n CrawlerEnv.rollout() calls (C++ loops, the GIL
 released) in n Python threads against one after the other (on a machine shared with other work
-this ceiling, not the vector env, bounds the ratio).
+this ceiling bounds the ratio), and the lockstep bound: a vector step lasts as long as its
+longest env step, and the crawler's steps last 3 to 240 substeps, so even n free cores give at
+most (all substeps) / (the longest step's substeps, summed over the calls).
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python/vector_env_bench.py [N] [STEPS] [ROUNDS] [URDF]
 """
@@ -34,12 +36,16 @@ def main():
     J = vec.single_action_space.shape[0]
     actions = np.random.default_rng(0).uniform(size=(steps, n, J))
 
+    substeps = np.zeros((steps, n))
+
     def run_vector(v):
         v.reset(seed=0)
         rewards = np.empty((steps, n))
         t0 = time.perf_counter()
         for k in range(steps):
-            rewards[k] = v.step(actions[k])[1]
+            _, rewards[k], _, _, infos = v.step(actions[k])
+            if "substeps" in infos:
+                substeps[k] = infos["substeps"]
         return time.perf_counter() - t0, rewards
 
     def run_singles(envs):
@@ -95,6 +101,10 @@ def main():
     print(f"VectorEnv({n}, threads=1)      {total / best['vector1']:8,.0f} env steps/s")
     print(f"{n} CrawlerEnvs, Python loop    {total / best['singles']:8,.0f} env steps/s")
     print(f"1 CrawlerEnv, Python loop      {steps / best['single']:8,.0f} env steps/s")
+    # lockstep: a call lasts as long as its longest step, so with steps of unequal length even
+    # free cores cannot give more than (all substeps) / (the longest step's substeps per call)
+    bound = substeps.sum() / substeps.max(axis=1).sum()
+    print(f"lockstep bound of these episodes (substeps / longest step's per call): {bound:.2f}")
     print(f"machine's ceiling now: {n} C++ rollouts in {n} threads / one after the other: "
           f"{best['rollouts'] / best['rollouts_parallel']:.2f}")
     print(f"ratio VectorEnv({n}, threads={n}) / {n} CrawlerEnvs: "
