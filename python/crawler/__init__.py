@@ -374,7 +374,9 @@ class CrawlerEnv(_EnvBase):
         return self._renderer.render(self)
 
     def rollout(self, actions, seed=0):
-        """Resets, then steps through actions (n x J) in one C++ loop; the rewards (n)."""
+        """Resets, then steps through actions (n x J) in one C++ loop, the project's episode
+        loop: the rewards, n of them, or fewer when the physics faults (the episode ends at the
+        faulting step and, as every faulted episode, is worth 0: its rewards are all 0)."""
         return self._env.rollout(actions, seed)
 
     def close(self):
@@ -609,7 +611,9 @@ def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=
              "touch_links": touch_links}
     # the numbers as given: the C++ side applies the flags' rule and ranges (a float or bool for
     # an integer is refused, not truncated by int())
-    return _crawler._train(method, steps, seed, "" if urdf is None else str(urdf),
+    # the URDF as the program finds it (data_path), a missing or unreadable one an OSError
+    return _crawler._train(method, steps, seed,
+                           "" if urdf is None else _input_file("train: urdf", urdf),
                            bool(toy), dict(settings), eval_every, eval_episodes,
                            eval_steps, dict(env_config or {}), threads, robot,
                            str(policy_class), "" if out is None else _folder_arg("out", out),

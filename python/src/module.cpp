@@ -48,6 +48,7 @@
 #include "crawler/core/output_folder.hpp"
 #include "crawler/core/random.hpp"
 #include "crawler/env/crawler_env.hpp"
+#include "crawler/env/episode.hpp"
 #include "crawler/env/toy_env.hpp"
 #include "crawler/io/policy_file.hpp"
 #include "crawler/io/settings_json.hpp"
@@ -323,6 +324,11 @@ struct Episode {
 
   Eigen::VectorXd reset(std::uint64_t seed) {
     Eigen::VectorXd obs = env->reset(seed);
+    afterReset();
+    return obs;
+  }
+  // What follows a reset of `env`, whoever reset it (reset(), or rollout()'s episode loop).
+  void afterReset() {
     steps = 0;
     was_reset = can_step = true;
     if (frames_dt > 0.0) {
@@ -330,7 +336,6 @@ struct Episode {
       frames.push_back(env->linkPoses());
       next_frame = frames_dt;
     }
-    return obs;
   }
   // Without the GIL: the action was checked (checkAction).
   Step step(const Eigen::Ref<const Eigen::VectorXd>& a, bool clipped, const EpisodeRules& rules) {
@@ -414,8 +419,12 @@ class PyEnv {
                           stepInfo(s, *episode_.env));
   }
 
-  // The same steps in one C++ loop: rewards (n), for the benchmark against Python's loop. A
-  // fault resets (no truncation: the actions say how long the episode is).
+  // The same steps as one episode of the project's episode loop (env::runEpisode with the
+  // actions as a SequenceController): its rewards, n of them, or fewer when the physics faults
+  // (the episode ends at the faulting step and, as every faulted episode, is worth 0: its
+  // rewards are 0). For the benchmark against Python's loop. No truncation: the actions say how
+  // long the episode is. Afterwards the env is where the episode left it (step() goes on from
+  // there, unless it faulted).
   py::array_t<double> rollout(const py::array_t<double, py::array::c_style | py::array::forcecast>& actions,
                               const py::object& seed_arg) {
     const std::uint64_t seed = seedArg("CrawlerEnv.rollout", seed_arg);
@@ -423,21 +432,34 @@ class PyEnv {
     if (actions.ndim() != 2 || actions.shape(1) != J)
       throw py::value_error("CrawlerEnv.rollout: actions must be (n, " + std::to_string(J) + ")");
     const auto n = actions.shape(0);
-    py::array_t<double> rewards(n);
-    const double* a = actions.data();
-    double* out = rewards.mutable_data();
+    Eigen::MatrixXd a(J, n);  // column t: decision t
+    for (py::ssize_t i = 0; i < n; ++i)
+      for (int j = 0; j < J; ++j) a(j, i) = actions.data()[i * J + j];
     Serial serial(mutex_);
+    env::EpisodeRun run;
     {
       py::gil_scoped_release release;
-      episode_.reset(seed);
-      for (py::ssize_t i = 0; i < n; ++i) {
-        const env::StepResult r =
-            episode_.env->step(Eigen::Map<const Eigen::VectorXd>(a + i * J, J));
-        ++episode_.steps;
-        out[i] = r.reward;
-        if (r.end == env::StepEnd::Fault) episode_.reset(seed);
+      struct Bookkeeping final : env::EpisodeObserver {
+        Episode* episode = nullptr;
+        void started(const Eigen::VectorXd&) override { episode->afterReset(); }
+        bool stepped(int, const Eigen::VectorXd&, const Eigen::VectorXd&,
+                     const env::StepResult&) override {
+          ++episode->steps;
+          return true;
+        }
+      } book;
+      book.episode = &episode_;
+      if (n == 0) {
+        episode_.reset(seed);
+      } else {
+        env::SequenceController replay(std::move(a));
+        run = env::runEpisode(*episode_.env, replay, static_cast<int>(n), seed, &book);
+        if (run.episode.faulted) episode_.can_step = false;
       }
     }
+    py::array_t<double> rewards(run.episode.length());
+    std::copy(run.episode.rewards.data(), run.episode.rewards.data() + run.episode.length(),
+              rewards.mutable_data());
     return rewards;
   }
 

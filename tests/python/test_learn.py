@@ -127,7 +127,6 @@ def test_load_shipped_policy():
     (lambda: crawler.train("ga-is", steps=10), "urdf"),
     (lambda: crawler.train("ga-is", steps=10, toy=True, urdf=URDF), "exclude"),
     (lambda: crawler.train("ga-is", steps=10, toy=True, population=1), "population"),
-    (lambda: crawler.train("ga-is", steps=10, urdf="missing.urdf"), "missing.urdf"),
     (lambda: crawler.Policy(3, 2, np.zeros(5)), "14"),
     (lambda: crawler.load_policy("README.md"), "README.md"),
     (lambda: crawler.Policy(3, 2).mean([1.0]), "size"),
@@ -136,6 +135,21 @@ def test_bad_input(call, words):
     with pytest.raises(ValueError) as e:
         call()
     assert words in str(e.value) and "\n" not in str(e.value)
+
+
+def test_train_finds_its_urdf_as_the_program_does():
+    # a missing URDF is the OSError of its errno, naming the file; a relative path that does not
+    # exist from here is looked up in crawler.DATA_DIR, as `crawler train --urdf` does
+    with pytest.raises(FileNotFoundError, match="train: urdf.*missing.urdf"):
+        crawler.train("ga-is", steps=600, urdf="missing.urdf")
+    here = os.getcwd()
+    try:
+        os.chdir(TMP)
+        r = crawler.train("ga-is", steps=600, eval_every=600, eval_episodes=1,
+                          urdf="robots/crawler.urdf")
+    finally:
+        os.chdir(here)
+    assert r.env_steps == 600
 
 
 def test_bad_policy_file():
