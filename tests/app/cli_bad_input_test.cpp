@@ -1,22 +1,17 @@
 // Every broken URDF in tests/robot/bad/ (and a huge one made here) given to the real `crawler`
 // program: `inspect` and `train` exit 2 with exactly one line on stderr that names the file,
 // never die by a signal and never hang (each run is killed after a generous guard time).
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
-#include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "run_crawler.hpp"
 
 namespace {
 
@@ -25,76 +20,17 @@ namespace fs = std::filesystem;
 const std::string kBad = std::string(CRAWLER_SOURCE_DIR) + "/tests/robot/bad/";
 const fs::path kWork = fs::path(CRAWLER_BINARY_DIR) / "cli_bad_input_test";
 
-struct Outcome {
-  bool exited = false;  // ended by exit(), not by a signal
-  int code = -1;        // exit code when exited
-  int signal = 0;       // the signal that ended it, when not exited
-  bool hung = false;    // killed after the guard time
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using crawler::testing::Outcome;
 
 // Runs CRAWLER_EXE with `args`, stdin from /dev/null, CRAWLER_PACKAGE_PATH removed from its
 // environment; kills it after `guard_seconds` (a hang guard, not a timing check).
 Outcome crawler(const std::vector<std::string>& args, double guard_seconds = 120.0) {
   fs::create_directories(kWork);
-  static int counter = 0;
-  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
-  const fs::path out = kWork / ("out_" + tag), err = kWork / ("err_" + tag);
-  std::vector<std::string> argv_s{CRAWLER_EXE};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_s;
-  for (char** e = environ; *e; ++e)
-    if (std::strncmp(*e, "CRAWLER_PACKAGE_PATH=", 21) != 0) env_s.emplace_back(*e);
-  std::vector<char*> envp;
-  for (auto& e : env_s) envp.push_back(e.data());
-  envp.push_back(nullptr);
-
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int in_fd = ::open("/dev/null", O_RDONLY);
-    const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (in_fd < 0 || out_fd < 0 || err_fd < 0) ::_exit(127);
-    ::dup2(in_fd, 0);
-    ::dup2(out_fd, 1);
-    ::dup2(err_fd, 2);
-    ::execve(argv[0], argv.data(), envp.data());
-    ::_exit(127);
-  }
-  Outcome r;
-  if (pid < 0) return r;
-  int status = 0;
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(guard_seconds);
-  while (true) {
-    const pid_t done = ::waitpid(pid, &status, WNOHANG);
-    if (done == pid) break;
-    if (std::chrono::steady_clock::now() > deadline) {
-      r.hung = true;
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  r.exited = WIFEXITED(status);
-  r.code = r.exited ? WEXITSTATUS(status) : -1;
-  r.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
+  crawler::testing::Invocation run;
+  run.args = args;
+  run.guard_seconds = guard_seconds;
+  run.unset_env = {"CRAWLER_PACKAGE_PATH"};
+  return crawler::testing::runCrawler(run);
 }
 
 struct BadFile {
@@ -192,6 +128,39 @@ TEST(Cli, EveryShippedRobotInspectsCleanly) {
   const Outcome c = crawler({"inspect", std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler.urdf"});
   EXPECT_NE(c.out.find("policy class sigmoid-gaussian   parameters 14\n"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("policy class periodic-gaussian  parameters 15\n"), std::string::npos) << c.out;
+}
+
+}  // namespace
+
+namespace {
+
+// The runner's environment reaches the program: a package:// mesh is found through
+// CRAWLER_PACKAGE_PATH set for the child, and not found when the child's environment drops the
+// variable although this process has it.
+TEST(Cli, PackagePathComesFromTheEnvironment) {
+  const std::string urdf = kBad + "missing_package_mesh.urdf";
+  const fs::path pkg = kWork / "packages";
+  fs::create_directories(pkg / "no_such_package" / "meshes");
+  fs::copy_file(std::string(CRAWLER_SOURCE_DIR) + "/robots/meshes/upper_arm.stl",
+                pkg / "no_such_package" / "meshes" / "arm.stl",
+                fs::copy_options::overwrite_existing);
+  crawler::testing::Invocation found;
+  found.args = {"inspect", urdf};
+  found.set_env = {{"CRAWLER_PACKAGE_PATH", pkg.string()}};
+  const Outcome r = crawler::testing::runCrawler(found);
+  EXPECT_TRUE(r.ok()) << r.err;
+  EXPECT_NE(r.out.find("mesh triangles "), std::string::npos) << r.out;
+
+  const char* before = std::getenv("CRAWLER_PACKAGE_PATH");
+  const std::string saved = before ? before : "";
+  ::setenv("CRAWLER_PACKAGE_PATH", pkg.c_str(), 1);
+  const Outcome dropped = crawler({"inspect", urdf});  // unset_env CRAWLER_PACKAGE_PATH
+  if (before)
+    ::setenv("CRAWLER_PACKAGE_PATH", saved.c_str(), 1);
+  else
+    ::unsetenv("CRAWLER_PACKAGE_PATH");
+  expectOneLineError(dropped, urdf, "not found: no package search paths");
+  fs::remove_all(pkg);
 }
 
 }  // namespace

@@ -2,16 +2,10 @@
 // input or usage, one line on stderr), `crawler eval`, the options file (--options FILE.toml)
 // and the options.toml every run folder gets (fed back, it repeats the run), and the training
 // progress line (in place with '\r' on a terminal, absent when stdout is a pipe).
-#include <fcntl.h>
-#include <poll.h>
-#include <pty.h>
-#include <signal.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -31,7 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using Clock = std::chrono::steady_clock;
 
 // A folder of this process (ctest runs the tests in parallel processes, and output folders must
 // start empty: the output-folder policy refuses to mix runs), removed at exit.
@@ -45,54 +38,6 @@ using crawler::testing::Outcome;
 using crawler::testing::slurp;
 using crawler::testing::writeFile;
 
-std::vector<char*> argvOf(std::vector<std::string>& s) {
-  std::vector<char*> v;
-  for (auto& a : s) v.push_back(a.data());
-  v.push_back(nullptr);
-  return v;
-}
-
-// Reads the given fds until every one is at EOF (or errors, as a pty master does when the
-// child has gone) or the deadline passes.
-void drain(const std::vector<std::pair<int, std::string*>>& fds, Clock::time_point deadline,
-           bool* hung) {
-  std::vector<bool> open(fds.size(), true);
-  auto anyOpen = [&] {
-    for (bool o : open)
-      if (o) return true;
-    return false;
-  };
-  while (anyOpen()) {
-    if (Clock::now() > deadline) {
-      *hung = true;
-      return;
-    }
-    std::vector<pollfd> p;
-    std::vector<std::size_t> idx;
-    for (std::size_t i = 0; i < fds.size(); ++i)
-      if (open[i]) p.push_back({fds[i].first, POLLIN, 0}), idx.push_back(i);
-    if (::poll(p.data(), p.size(), 100) <= 0) continue;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      if (!(p[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      char buf[4096];
-      const ssize_t n = ::read(p[k].fd, buf, sizeof buf);
-      if (n > 0)
-        fds[idx[k]].second->append(buf, static_cast<std::size_t>(n));
-      else
-        open[idx[k]] = false;
-    }
-  }
-}
-
-void reap(pid_t pid, bool hung, Outcome& r) {
-  int status = 0;
-  if (hung) ::kill(pid, SIGKILL);
-  ::waitpid(pid, &status, 0);
-  r.hung = hung;
-  r.exited = !hung && WIFEXITED(status);
-  r.code = r.exited ? WEXITSTATUS(status) : -1;
-}
-
 // CRAWLER_EXE with `args`; stdout and stderr are pipes, stdin /dev/null (run_crawler.hpp).
 Outcome crawler(const std::vector<std::string>& args, double guard_seconds = 300.0,
                 const fs::path& cwd = {}) {
@@ -105,28 +50,13 @@ Outcome crawler(const std::vector<std::string>& args, double guard_seconds = 300
 
 // The same on a pseudo-terminal (stdin, stdout and stderr), 160 columns wide.
 Outcome crawlerOnTerminal(const std::vector<std::string>& args, double guard_seconds = 300.0) {
-  std::vector<std::string> s{CRAWLER_EXE};
-  s.insert(s.end(), args.begin(), args.end());
-  std::vector<char*> argv = argvOf(s);
-  winsize ws{};
-  ws.ws_row = 40;
-  ws.ws_col = 160;
-  int master = -1;
-  const pid_t pid = ::forkpty(&master, nullptr, nullptr, &ws);
-  if (pid == 0) {
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  Outcome r;
-  if (pid < 0) return r;
-  bool hung = false;
-  drain({{master, &r.out}},
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                           std::chrono::duration<double>(guard_seconds)),
-        &hung);
-  ::close(master);
-  reap(pid, hung, r);
-  return r;
+  crawler::testing::Invocation run;
+  run.args = args;
+  run.guard_seconds = guard_seconds;
+  run.terminal = true;
+  run.terminal_rows = 40;
+  run.terminal_cols = 160;
+  return crawler::testing::runCrawler(run);
 }
 
 std::vector<std::string> lines(const std::string& text) {

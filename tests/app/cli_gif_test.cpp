@@ -2,11 +2,9 @@
 // (independent of giflib) reads block by block: the screen size, a global palette, the
 // NETSCAPE2.0 loop extension, one image per frame inside the screen, frame delays that add up
 // to frames / fps, the trailer. And its bad input: --fps above 50, an unwritable file.
-#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdint>
-#include <cstdlib>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -16,6 +14,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "run_crawler.hpp"
 
 namespace {
 
@@ -30,21 +30,15 @@ class RemoveWork : public ::testing::Environment {
 };
 const auto* const kRemoveWork = ::testing::AddGlobalTestEnvironment(new RemoveWork);
 
-struct Outcome {
-  int code;
-  std::string err;
-};
+using crawler::testing::Outcome;
 
-Outcome crawler(const std::string& args, const std::string& tag) {
+// CRAWLER_EXE with `args` in the source folder (for its relative robots/ and assets/ paths).
+Outcome crawler(const std::vector<std::string>& args) {
   fs::create_directories(kWork);
-  const fs::path err = kWork / (tag + ".err");
-  const std::string cmd = std::string("cd ") + CRAWLER_SOURCE_DIR + " && " + CRAWLER_EXE + " " +
-                          args + " > /dev/null 2> " + err.string();
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(err);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
+  crawler::testing::Invocation run;
+  run.args = args;
+  run.cwd = CRAWLER_SOURCE_DIR;
+  return crawler::testing::runCrawler(run);
 }
 
 struct Gif {
@@ -117,10 +111,10 @@ std::vector<std::uint8_t> slurp(const fs::path& p) {
 TEST(CliGif, WritesALoopingAnimationAtTheFrameRate) {
   const fs::path gif = kWork / "walk.gif";
   fs::remove(gif);
-  const Outcome r = crawler("render --urdf robots/crawler.urdf --gait assets/gaits/crawler-fast.gait "
-                        "--frames 45 --fps 30 --width 64 --height 48 --samples 1 --out " +
-                            (kWork / "frames").string() + " --gif " + gif.string(),
-                        "walk");
+  const Outcome r = crawler({"render", "--urdf", "robots/crawler.urdf", "--gait",
+                             "assets/gaits/crawler-fast.gait", "--frames", "45", "--fps", "30",
+                             "--width", "64", "--height", "48", "--samples", "1", "--out",
+                             (kWork / "frames").string(), "--gif", gif.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   const Gif g = parseGif(slurp(gif));
   EXPECT_EQ(g.error, "");
@@ -143,13 +137,15 @@ TEST(CliGif, WritesALoopingAnimationAtTheFrameRate) {
 TEST(CliGif, BadInputIsOneLineAndExitTwoAnUnwritableGifExitOne) {
   // a GIF that cannot be created is an output lost (core::AtomicFile: exit 1 with the system's
   // reason), as for every other output file; a bad flag is exit 2
-  for (const auto& [args, words, code] : std::vector<std::tuple<std::string, std::string, int>>{
-           {"--fps 60 --gif " + (kWork / "fast.gif").string(), "--fps <= 50", 2},
-           {"--gif /no/such/dir/a.gif", "/no/such/dir/a.gif: cannot create", 1}}) {
-    const Outcome r = crawler("render --urdf robots/crawler.urdf --frames 2 --width 32 --height 32 "
-                          "--samples 1 --out " + (kWork / "bad").string() + " " + args,
-                          "bad");
-    EXPECT_EQ(r.code, code) << args;
+  using Args = std::vector<std::string>;
+  for (const auto& [args, words, code] : std::vector<std::tuple<Args, std::string, int>>{
+           {{"--fps", "60", "--gif", (kWork / "fast.gif").string()}, "--fps <= 50", 2},
+           {{"--gif", "/no/such/dir/a.gif"}, "/no/such/dir/a.gif: cannot create", 1}}) {
+    Args all{"render", "--urdf", "robots/crawler.urdf", "--frames", "2", "--width", "32",
+             "--height", "32", "--samples", "1", "--out", (kWork / "bad").string()};
+    all.insert(all.end(), args.begin(), args.end());
+    const Outcome r = crawler(all);
+    EXPECT_EQ(r.code, code) << args[0] << " " << args[1];
     EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;  // one line
   }

@@ -12,22 +12,17 @@
 //      valid JSON, options.toml is whole), a *.tmp left by the kill does not survive into the
 //      completed run, and the completed run folder holds exactly checkpoint.bin, curve.csv,
 //      policy.json and options.toml.
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -36,6 +31,7 @@
 #include "crawler/learn/checkpoint.hpp"
 #include "crawler/learn/curve.hpp"
 #include "crawler/learn/learner.hpp"
+#include "run_crawler.hpp"
 
 namespace {
 
@@ -44,12 +40,9 @@ using Clock = std::chrono::steady_clock;
 
 const fs::path kWork = fs::path(CRAWLER_BINARY_DIR) / "kill_resume_test";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using crawler::testing::Child;
+using crawler::testing::Outcome;
+using crawler::testing::slurp;
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
@@ -71,62 +64,20 @@ std::vector<std::uint64_t> reportedSteps(const std::string& out) {
   return steps;
 }
 
-// A running `crawler` child: stdin /dev/null, stdout and stderr to files.
-struct Child {
-  pid_t pid = -1;
-  fs::path out, err;
-};
-
-Child spawn(const std::vector<std::string>& args, const std::string& tag) {
+// `crawler ARGS` as a child process (run_crawler.hpp: stdin /dev/null, stdout and stderr
+// captured, a hang guard of 300 s).
+crawler::testing::Invocation crawlerRun(const std::vector<std::string>& args) {
   fs::create_directories(kWork);
-  Child c;
-  c.out = kWork / ("out_" + tag);
-  c.err = kWork / ("err_" + tag);
-  std::vector<std::string> argv_s{CRAWLER_EXE};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  c.pid = ::fork();
-  if (c.pid == 0) {
-    const int in_fd = ::open("/dev/null", O_RDONLY);
-    const int out_fd = ::open(c.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err_fd = ::open(c.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (in_fd < 0 || out_fd < 0 || err_fd < 0) ::_exit(127);
-    ::dup2(in_fd, 0);
-    ::dup2(out_fd, 1);
-    ::dup2(err_fd, 2);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  return c;
+  crawler::testing::Invocation run;
+  run.args = args;
+  return run;
 }
 
-// Polls until the child ends (returns its wait status) or `until()` holds (returns -1; the
-// child keeps running). A hang guard kills it after `guard_seconds`.
-template <class Until>
-int waitFor(const Child& c, Until until, double guard_seconds = 300.0) {
-  const auto deadline = Clock::now() + std::chrono::duration<double>(guard_seconds);
-  while (true) {
-    int status = 0;
-    if (::waitpid(c.pid, &status, WNOHANG) == c.pid) return status;
-    if (until()) return -1;
-    if (Clock::now() > deadline) {
-      ::kill(c.pid, SIGKILL);
-      ::waitpid(c.pid, &status, 0);
-      ADD_FAILURE() << "crawler still running after " << guard_seconds << " s (killed)";
-      return status;
-    }
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
-  }
-}
-
-int waitExit(const Child& c) {
-  return waitFor(c, [] { return false; });
-}
-
-bool exitedZero(int status) {
-  return status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+// Until the child ends: how it ended; a failure when the hang guard had to kill it.
+const Outcome& finish(Child& c) {
+  const Outcome& o = c.wait();
+  if (o.hung) ADD_FAILURE() << "crawler still running after its guard time (killed)";
+  return o;
 }
 
 std::set<std::string> names(const fs::path& dir) {
@@ -158,13 +109,13 @@ class KillResume : public ::testing::Test {
     fs::remove_all(dir);
     std::vector<std::string> args = flags;
     args.insert(args.end(), {"--out", dir.string()});
-    const Child c = spawn(args, name + "_ref");
-    int status = waitFor(c, [&] { return fs::exists(dir / "checkpoint.bin"); });
+    Child c(crawlerRun(args));
+    c.runUntil([&] { return fs::exists(dir / "checkpoint.bin"); });
     const auto first = Clock::now();
-    if (status == -1) status = waitExit(c);
+    const Outcome& o = finish(c);
     Reference r;
     r.seconds_after_first_checkpoint = std::chrono::duration<double>(Clock::now() - first).count();
-    EXPECT_TRUE(exitedZero(status)) << slurp(c.err);
+    EXPECT_TRUE(o.ok()) << o.err;
     r.curve = slurp(dir / "curve.csv");
     r.policy = slurp(dir / "policy.json");
     r.checkpoint = slurp(dir / "checkpoint.bin");
@@ -200,21 +151,18 @@ class KillResume : public ::testing::Test {
 
       // the machine is shared: should the run finish before the kill, try again sooner
       bool killed = false;
-      Child c;
+      std::optional<Child> c;
       for (int attempt = 0; attempt < 6 && !killed; ++attempt, delay /= 3) {
         fs::remove_all(dir);
-        c = spawn(args, tag);
-        int status = waitFor(c, [&] { return fs::exists(dir / "checkpoint.bin"); });
-        ASSERT_EQ(status, -1) << "the run ended before its first checkpoint: " << slurp(c.err);
+        c.emplace(crawlerRun(args));
+        ASSERT_TRUE(c->runUntil([&] { return fs::exists(dir / "checkpoint.bin"); }))
+            << "the run ended before its first checkpoint: " << c->err();
         const auto at = Clock::now() + std::chrono::duration<double>(delay);
-        status = waitFor(c, [&] { return Clock::now() >= at; });
-        if (status == -1) {
-          ::kill(c.pid, SIGKILL);
-          ::waitpid(c.pid, &status, 0);
-        }
-        killed = WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+        if (c->runUntil([&] { return Clock::now() >= at; })) c->kill(SIGKILL);
+        const Outcome& o = finish(*c);
+        killed = o.killedBy(SIGKILL);
         if (!killed) {
-          ASSERT_TRUE(exitedZero(status)) << slurp(c.err);
+          ASSERT_TRUE(o.ok()) << o.err;
         }
       }
       ASSERT_TRUE(killed) << "never killed before the run completed";
@@ -281,7 +229,7 @@ class KillResume : public ::testing::Test {
           ref.curve_lines.size() - 1, tmp_files.empty() ? " no .tmp" : tmp_files.c_str());
       // (b) nothing the killed run reported is newer than its checkpoint (a kill right at the
       // first checkpoint may come before the first progress line)
-      const std::vector<std::uint64_t> reported = reportedSteps(slurp(c.out));
+      const std::vector<std::uint64_t> reported = reportedSteps(c->out());
       if (!reported.empty()) {
         EXPECT_GE(ckpt->envSteps(), reported.back())
             << "the kill lost work already checkpointed and reported";
@@ -290,13 +238,14 @@ class KillResume : public ::testing::Test {
       // resume to completion
       std::vector<std::string> resume_args = args;
       resume_args.push_back("--resume");
-      const Child r = spawn(resume_args, tag + "_resume");
-      ASSERT_TRUE(exitedZero(waitExit(r))) << slurp(r.err);
+      Child r(crawlerRun(resume_args));
+      const Outcome& resumed = finish(r);
+      ASSERT_TRUE(resumed.ok()) << resumed.err;
       // (b) the resumed run reports exactly the records after the checkpoint
       std::vector<std::uint64_t> expected_steps;
       for (std::size_t i = records.size() + 1; i < ref.curve_lines.size(); ++i)
         expected_steps.push_back(std::stoull(ref.curve_lines[i]));
-      EXPECT_EQ(reportedSteps(slurp(r.out)), expected_steps);
+      EXPECT_EQ(reportedSteps(resumed.out), expected_steps);
       // (a) byte for byte the uninterrupted run
       EXPECT_EQ(slurp(dir / "curve.csv"), ref.curve);
       EXPECT_EQ(slurp(dir / "policy.json"), ref.policy);
@@ -306,10 +255,6 @@ class KillResume : public ::testing::Test {
       // (c) no temporary file survives into the completed run
       EXPECT_EQ(names(dir), kRunFiles);
       if (!HasFailure()) fs::remove_all(dir);
-      for (const Child* x : std::initializer_list<const Child*>{&c, &r}) {
-        fs::remove(x->out);
-        fs::remove(x->err);
-      }
     }
   }
 };
