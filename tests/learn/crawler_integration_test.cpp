@@ -1,10 +1,15 @@
-// GA-IS on the Bullet crawler (robots/crawler.urdf): a short run beats random search.
-// The only learn test that needs Bullet; about 10 s in a Release build.
+// GA-IS on the Bullet crawler (robots/crawler.urdf): short runs beat random search with the same
+// budget by a margin. The only learn test that needs Bullet; about 12 s in a Release build.
+// (At 3,000 steps a run's outcome varies too much for a margin in CI time: GA-IS 0.94 cm/step,
+// sd 0.67 per seed over 22 seeds, a quarter of them below 0.5, against random search's 0.41.)
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "crawler/core/stats.hpp"
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/learn/learner.hpp"
 #include "crawler/learn/methods/mgg_ga.hpp"
@@ -14,30 +19,60 @@
 namespace crawler::learn {
 namespace {
 
-TEST(CrawlerIntegration, ShortGaIsRunBeatsRandomSearchWithTheSameBudget) {
-  auto model = std::make_shared<const robot::RobotModel>(
+constexpr std::uint64_t kBudget = 6000;
+// Random search with kBudget env steps on the Bullet crawler (testing::randomSearchBest, its
+// best valued over 50 episodes): 0.51 cm/step, sd 0.31 per run, over 20 runs (measured by
+// DISABLED_RandomSearchBaseline below; one run's best ranged from -0.09 to 0.89).
+constexpr double kRandomSearch = 0.51;
+
+std::shared_ptr<const robot::RobotModel> crawlerModel() {
+  return std::make_shared<const robot::RobotModel>(
       robot::loadUrdfFile(std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler.urdf"));
-  env::CrawlerEnv e(model);
+}
+
+TEST(CrawlerIntegration, ShortGaIsRunBeatsRandomSearchWithTheSameBudget) {
+  env::CrawlerEnv e(crawlerModel());
   const policy::PolicyShape shape{e.spaces().observation.size(), e.spaces().action.size()};
   ASSERT_EQ(shape.parameterCount(), 14);
   LearnerConfig c;  // paper defaults: N = 30, M = 20, C = 10
   c.eval.every = 100000;
   c.eval.episodes = 1;
-  const std::uint64_t budget = 3000;
-  double random_best = 0.0, final_best = 0.0;
-  const int seeds = 2;
+  // The true value (50 episodes) of the learner's best, averaged over 4 seeds. Measured over
+  // seeds 0-15: 1.58 cm/step, sd 0.88 per seed, the lowest 0.68; over seeds 0-3 1.81. The margin,
+  // 0.20 cm/step above random search (a mean of 0.71), is what a mean of 4 seeds fell below in
+  // 0.02 % of bootstrap draws from those 16. A GA that stops after its initial population
+  // (its best 0.34, sd 0.22) passes it in 0.01 % of draws, a typical random policy (0.05) never.
+  const int seeds = 4;
+  double learnt = 0.0;
   for (int s = 0; s < seeds; ++s) {
     Learner l(c, shape, std::uint64_t(s));
-    l.run(e, budget);
-    final_best += testing::trueValue(e, shape, l.bestParameters(), 50, 20, 2000 + std::uint64_t(s));
-    const Eigen::VectorXd r =
-        testing::randomSearchBest(e, shape, budget, 20, 2.0, 3000 + std::uint64_t(s));
-    random_best += testing::trueValue(e, shape, r, 50, 20, 4000 + std::uint64_t(s));
+    l.run(e, kBudget);
+    const double v =
+        testing::trueValue(e, shape, l.bestParameters(), 50, 20, 2000 + std::uint64_t(s));
+    std::printf("  seed %d: GA-IS %.3f cm/step\n", s, v);
+    learnt += v / seeds;
   }
-  random_best /= seeds;
-  final_best /= seeds;
-  // measured (seeds 0 and 1, as in robots_test): random search 0.33, GA-IS 0.79 cm/step
-  EXPECT_GT(final_best, random_best) << "random search " << random_best << ", GA-IS " << final_best;
+  std::printf("  crawler, %llu steps: GA-IS %.3f cm/step (mean of %d seeds), random search %.2f\n",
+              static_cast<unsigned long long>(kBudget), learnt, seeds, kRandomSearch);
+  EXPECT_GE(learnt, kRandomSearch + 0.20) << "random search " << kRandomSearch << ", GA-IS " << learnt;
+}
+
+// Re-measures kRandomSearch (run with --gtest_also_run_disabled_tests): 20 runs of random search
+// with kBudget steps, each run's best valued over 50 episodes.
+TEST(CrawlerIntegration, DISABLED_RandomSearchBaseline) {
+  env::CrawlerEnv e(crawlerModel());
+  const policy::PolicyShape shape{e.spaces().observation.size(), e.spaces().action.size()};
+  std::vector<double> values;
+  for (std::uint64_t s = 0; s < 20; ++s) {
+    const Eigen::VectorXd r = testing::randomSearchBest(e, shape, kBudget, 20, 2.0, 3000 + s);
+    values.push_back(testing::trueValue(e, shape, r, 50, 20, 4000 + s));
+    std::printf("  run %llu: random search %.3f cm/step\n", static_cast<unsigned long long>(s),
+                values.back());
+  }
+  const double m = core::mean(values);
+  std::printf("  random search, %llu steps: %.3f cm/step, sd %.3f per run (%zu runs)\n",
+              static_cast<unsigned long long>(kBudget), m, core::sampleStddev(values, m),
+              values.size());
 }
 
 // Every method on the Bullet crawler, its episodes on 1 and on 2 threads: the same run bit for

@@ -144,9 +144,14 @@ TEST(GaIsArchive, RefusesAnArchiveSmallerThanThePopulationOrWithPerDecision) {
 }
 
 TEST(GaIsArchive, BeatsRandomSearchWithTheSameBudgetOnTheToyCrawler) {
+  // The true values (50 episodes) of the learner's best and of the best of random search with
+  // the same budget (learn/test_util.hpp), averaged over 3 seeds of 7,000 steps. Measured over
+  // seeds 0-19: learnt 0.279 per step (sd 0.070 per seed), random search 0.043 (0.025), the
+  // difference 0.236 (0.074); over seeds 0-2 0.267. The margin, 0.10 per step (20 % of the
+  // optimum 0.5), is what a mean of 3 seeds fell below in 0.2 % of bootstrap draws.
   const auto [learnt, random] =
       testing::learntAndRandomOnToy(archiveConfig(300, 0.0, 30), kToy, 7000, 3);
-  EXPECT_GT(learnt, random) << "random search " << random << ", learnt " << learnt;
+  EXPECT_GE(learnt - random, 0.10) << "random search " << random << ", learnt " << learnt;
 }
 
 }  // namespace

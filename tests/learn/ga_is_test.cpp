@@ -64,10 +64,14 @@ TEST(GaIs, PoolMatchesFullRecomputationAfterARun) {
 }
 
 TEST(GaIs, BeatsRandomSearchWithTheSameBudgetOnTheToyCrawler) {
-  // the true values (50 episodes) of the learner's best and of the best of random search with
-  // the same budget (learn/test_util.hpp), averaged over seeds
-  const auto [learnt, random] = testing::learntAndRandomOnToy(toyConfig("ga-is"), kToy, 7000, 3);
-  EXPECT_GT(learnt, random) << "random search " << random << ", learnt " << learnt;
+  // The true values (50 episodes) of the learner's best and of the best of random search with
+  // the same budget (learn/test_util.hpp), averaged over 6 seeds of 12,000 steps. Measured over
+  // seeds 0-39: learnt 0.244 per step (sd 0.102 per seed), random search 0.047 (0.027), the
+  // difference 0.198 (0.107); over seeds 0-5 0.232. The margin, 0.06 per step (12 % of the
+  // optimum 0.5), is what a mean of 6 seeds drawn from those 40 fell below in 0.1 % of bootstrap
+  // draws; a GA that keeps its initial population's best stays below random search (-0.015).
+  const auto [learnt, random] = testing::learntAndRandomOnToy(toyConfig("ga-is"), kToy, 12000, 6);
+  EXPECT_GE(learnt - random, 0.06) << "random search " << random << ", learnt " << learnt;
 }
 
 LearnerConfig perDecisionConfig() {
@@ -104,7 +108,7 @@ TEST(GaIs, PerDecisionValuesChildrenWithThePerDecisionMixture) {
   }
 }
 
-TEST(GaIs, PerDecisionResumesExactlyAndImprovesTheToyCrawler) {
+TEST(GaIs, PerDecisionResumesExactly) {
   const LearnerConfig c = perDecisionConfig();
   env::ToyCrawlerEnv e1, e2, e3;
   Learner whole(c, kToy, 9);
@@ -117,10 +121,16 @@ TEST(GaIs, PerDecisionResumesExactlyAndImprovesTheToyCrawler) {
   EXPECT_EQ(resumed->config().settingsAs<GaIsSettings>().estimator, "per-decision");
   resumed->run(e3, 7000);
   EXPECT_EQ(whole.serialize(), resumed->serialize());
-  // and it learns: above random search with the same budget (true values)
-  const Eigen::VectorXd r = testing::randomSearchBest(e1, kToy, 7000, 20, 2.0, 10);
-  EXPECT_GT(testing::trueValue(e1, kToy, whole.bestParameters(), 50, 20, 11),
-            testing::trueValue(e1, kToy, r, 50, 20, 12));
+}
+
+TEST(GaIs, PerDecisionBeatsRandomSearchWithTheSameBudgetOnTheToyCrawler) {
+  // As above with the per-decision estimator, 5 seeds of 7,000 steps. Measured over seeds 0-39:
+  // learnt 0.215 per step (sd 0.092 per seed), random search 0.042 (0.025), the difference 0.173
+  // (0.099); over seeds 0-4 0.188. The margin, 0.05 per step (10 % of the optimum), is what a
+  // mean of 5 seeds fell below in 0.2 % of bootstrap draws. (This was one seed's bare '>' at the
+  // end of the resume test above.)
+  const auto [learnt, random] = testing::learntAndRandomOnToy(perDecisionConfig(), kToy, 7000, 5);
+  EXPECT_GE(learnt - random, 0.05) << "random search " << random << ", learnt " << learnt;
 }
 
 TEST(GaIs, NeedsFewerEnvStepsThanNaiveGa) {

@@ -39,10 +39,14 @@ TEST(NaiveGa, BestIsTheHighestOwnValue) {
 }
 
 TEST(NaiveGa, BeatsRandomSearchWithTheSameBudgetOnTheToyCrawler) {
-  // the true values (50 episodes) of the learner's best and of the best of random search with
-  // the same budget (learn/test_util.hpp), averaged over seeds
-  const auto [learnt, random] = testing::learntAndRandomOnToy(toyConfig("naive-ga"), kToy, 40000, 3);
-  EXPECT_GT(learnt, random) << "random search " << random << ", learnt " << learnt;
+  // The true values (50 episodes) of the learner's best and of the best of random search with
+  // the same budget (learn/test_util.hpp), averaged over 6 seeds of 40,000 steps. Measured over
+  // seeds 0-39: learnt 0.254 per step (sd 0.093 per seed), random search 0.058 (0.026), the
+  // difference 0.197 (0.094); over seeds 0-5 0.205. The margin, 0.08 per step (16 % of the
+  // optimum 0.5), is what a mean of 6 seeds fell below in 0.3 % of bootstrap draws.
+  const auto [learnt, random] =
+      testing::learntAndRandomOnToy(toyConfig("naive-ga"), kToy, 40000, 6);
+  EXPECT_GE(learnt - random, 0.08) << "random search " << random << ", learnt " << learnt;
 }
 
 }  // namespace

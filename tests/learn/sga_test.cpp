@@ -34,10 +34,15 @@ TEST(Sga, StepSizeIsClipped) {
 }
 
 TEST(Sga, BeatsRandomSearchWithTheSameBudgetOnTheToyCrawler) {
-  // the true values (50 episodes) of the learner's best and of the best of random search with
-  // the same budget (learn/test_util.hpp), averaged over seeds
-  const auto [learnt, random] = testing::learntAndRandomOnToy(toyConfig("sga"), kToy, 10000, 4);
-  EXPECT_GT(learnt, random) << "random search " << random << ", learnt " << learnt;
+  // The true values (50 episodes) of the learner's best and of the best of random search with
+  // the same budget (learn/test_util.hpp), averaged over 8 seeds of 100,000 steps. At 10,000
+  // steps SGA does not beat random search (the difference 0.020 per step, sd 0.093 per seed over
+  // seeds 0-19: a seed either finds a 0.3 cycle or stays near 0). Measured at 100,000 over seeds
+  // 0-39: learnt 0.247 (sd 0.130), random search 0.067 (0.029), the difference 0.180 (0.129);
+  // over seeds 0-7 0.150. The margin, 0.05 per step (10 % of the optimum 0.5), is what a mean of
+  // 8 seeds fell below in 0.3 % of bootstrap draws (with fewer than 2 of 8 seeds learning).
+  const auto [learnt, random] = testing::learntAndRandomOnToy(toyConfig("sga"), kToy, 100000, 8);
+  EXPECT_GE(learnt - random, 0.05) << "random search " << random << ", learnt " << learnt;
 }
 
 TEST(Sga, ClimbsTheTargetTask) {

@@ -57,9 +57,12 @@ inline double trueValue(env::Env& env, const policy::PolicyShape& shape,
   return runEpisodes(env, policy::SigmoidGaussianPolicy(shape, theta), episodes, steps, rng).mean();
 }
 
+// The toy crawler's best cycle earns 0.5 per step (env/toy_env.hpp); a uniformly random policy 0.
+constexpr double kToyOptimum = 0.5;
+
 // A method against random search on the toy crawler, both with `budget` env steps (20-step
 // episodes), averaged over seeds 0..seeds-1: {learnt, random}, true values over 50 episodes.
-// Prints both.
+// Prints every seed's pair and the means.
 inline std::pair<double, double> learntAndRandomOnToy(const LearnerConfig& c,
                                                       const policy::PolicyShape& shape,
                                                       std::uint64_t budget, int seeds) {
@@ -68,12 +71,18 @@ inline std::pair<double, double> learntAndRandomOnToy(const LearnerConfig& c,
     Learner l(c, shape, seed);
     env::ToyCrawlerEnv e;
     l.run(e, budget);
-    learnt += trueValue(e, shape, l.bestParameters(), 50, 20, 100 + seed) / seeds;
+    const double v = trueValue(e, shape, l.bestParameters(), 50, 20, 100 + seed);
     const Eigen::VectorXd r = randomSearchBest(e, shape, budget, 20, 2.0, 200 + seed);
-    random += trueValue(e, shape, r, 50, 20, 300 + seed) / seeds;
+    const double rv = trueValue(e, shape, r, 50, 20, 300 + seed);
+    std::printf("  seed %llu: random search %.3f, learnt %.3f\n",
+                static_cast<unsigned long long>(seed), rv, v);
+    learnt += v / seeds;
+    random += rv / seeds;
   }
-  std::printf("  toy crawler: random search %.3f, learnt %.3f (true values, mean of seeds)\n",
-              random, learnt);
+  std::printf("  toy crawler, %s, %llu steps: random search %.3f, learnt %.3f, difference %.3f "
+              "per step (true values, mean of %d seeds)\n",
+              c.method().c_str(), static_cast<unsigned long long>(budget), random, learnt,
+              learnt - random, seeds);
   return {learnt, random};
 }
 
