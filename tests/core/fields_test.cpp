@@ -392,17 +392,17 @@ TEST(Fields, ACorruptPayloadIsACorruptDataError) {
 }  // namespace
 }  // namespace crawler::core
 
-// Known bug in lib/crawler/core/fields.cpp, reported with issue 22; enable with the fix.
 namespace crawler::core {
 namespace {
 
-// An int field without bounds takes every int from assignField, INT_MIN included, but refuses
-// INT_MIN's own text: fieldNumber clamps the range to -INT_MAX (fields.cpp:161, `-kIntMax`
-// instead of std::numeric_limits<int>::min()), so fieldText(INT_MIN) does not read back.
-TEST(Fields, DISABLED_TheLowestIntReadsBackFromItsText) {
+// An int field without bounds takes every int from assignField, INT_MIN included, and reads
+// INT_MIN back from its own text (the text range was once clamped to -INT_MAX).
+TEST(Fields, TheLowestIntReadsBackFromItsText) {
   Demo d;
   assignFieldText(d, "offset", fieldText(std::numeric_limits<int>::min()));
   EXPECT_EQ(d.offset, std::numeric_limits<int>::min());
+  const std::string below = refusal([&] { assignFieldText(d, "offset", "-2147483649"); });
+  EXPECT_TRUE(startsWith(below, "offset must be in [-2147483648, 2147483647]")) << below;
 }
 
 }  // namespace

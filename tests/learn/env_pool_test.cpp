@@ -532,17 +532,14 @@ TEST(EnvPool, SharedPoolCallerTakesNoOtherTaskWhileWaiting) {
 }  // namespace
 }  // namespace crawler::learn
 
-// Known bugs in lib/crawler/learn/env_pool.cpp, reported with issue 22; enable these tests with
-// the fix.
+// A job's exception in every kind of Batch, and through the learner.
 namespace crawler::learn {
 namespace {
 
-// A job's exception in a batch of a serial or shared pool (which runs its jobs in start()) must
-// reach the caller, from start() or from wait(). It crashes instead: start() (env_pool.cpp:134)
-// calls forEach, which throws before impl.waited is set; unwinding destroys the Batch, whose
-// destructor calls wait(), which dereferences the null arena_ of a serial or shared pool
-// (env_pool.cpp:121): SIGSEGV.
-TEST(EnvPool, DISABLED_SerialAndSharedBatchesPassAJobsExceptionOn) {
+// A job's exception in a batch of a serial or shared pool (which runs its jobs in start())
+// reaches the caller, from start() or from wait(). (It once crashed: the Batch, destroyed
+// unwaited while start() unwound, reached the null arena of a serial or shared pool.)
+TEST(EnvPool, SerialAndSharedBatchesPassAJobsExceptionOn) {
   for (int threads : {1, EnvPool::kShared}) {
     FlagEnv env;
     Factory f;
@@ -562,7 +559,7 @@ TEST(EnvPool, DISABLED_SerialAndSharedBatchesPassAJobsExceptionOn) {
 }
 
 // The same through the learner: an Env whose step throws during an evaluation episode (the
-// first thing Learner::run does) on a serial pool must make run() throw, not crash.
+// first thing Learner::run does) on a serial pool makes run() throw, not crash.
 class ThrowingEnv : public FlagEnv {
  public:
   env::StepResult step(const Eigen::VectorXd&) override {
@@ -570,18 +567,17 @@ class ThrowingEnv : public FlagEnv {
   }
 };
 
-TEST(EnvPool, DISABLED_LearnerPassesAnEvaluationEpisodesExceptionOn) {
+TEST(EnvPool, LearnerPassesAnEvaluationEpisodesExceptionOn) {
   LearnerConfig c("naive-ga");
   Learner l(c, {1, 1}, 1);
   ThrowingEnv env;
   EXPECT_THROW(l.run(env, 100000), std::runtime_error);
 }
 
-// After a parallel batch's wait() has rethrown a job's exception every job has ended, but
-// done() stays false for ever: the jobs the task group cancelled never run, so never decrement
-// Impl::left (env_pool.cpp:141-151). A caller that polls done() before wait() (the learner,
-// learner.cpp:225-233) never sees the failed evaluation end until its next due point.
-TEST(EnvPool, DISABLED_BatchIsDoneAfterAFailedWait) {
+// Once a job of a parallel batch has thrown, done() turns true (the jobs the task group cancels
+// never run), so a caller that polls done() before wait(), as the learner does, gets the
+// exception at once.
+TEST(EnvPool, BatchIsDoneAfterAFailedWait) {
   FlagEnv env;
   Factory f;
   EnvPool pool(env, f.make(), 2);
