@@ -277,6 +277,7 @@ def exploding_urdf():
                'ixx="1e-11" ixy="0" ixz="0" iyy="1e-11" iyz="0" izz="1e-11"', u)
     u = re.sub(r'effort="[0-9.]+"', 'effort="1e4"', u)
     u = re.sub(r'velocity="[0-9.]+"', 'velocity="1e4"', u)
+    os.makedirs(TMP, exist_ok=True)  # other test files call this before test_learn's fixture
     path = os.path.join(TMP, "exploding.urdf")
     with open(path, "w") as f:
         f.write(u)
