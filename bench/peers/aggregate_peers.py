@@ -110,7 +110,7 @@ def main():
                 f.write(f"# {m}\n" + "".join(f"{c} {mu}\n" for c, mu in fig5_curves[m]) + "\n\n")
     plots = [f"'{datpath}' index {i} using 1:2 with lines lw {3 if i < len(dat) else 1.5} "
              f"{'' if i < len(dat) else 'dt 2 '}title '{b}'" for i, b in enumerate(blocks)]
-    plots.append(f"{threshold} with lines lc 'gray' dt 3 title 'threshold {threshold:.2f}'")
+    plots.append(f"{threshold} with lines lc 'dark-gray' lw 1.5 dt 2 title 'threshold {threshold:.2f}'")
     plots.append(f"{random_mean} with lines lc 'black' dt 3 title 'random policy'")
     script = (f"set terminal pngcairo size 900,560\nset output '{os.path.join(args.out, 'python-peers.png')}'\n"
               "set xlabel 'charged env steps'\nset ylabel 'evaluation: mean reward per step (cm/step)'\n"
