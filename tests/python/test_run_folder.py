@@ -137,20 +137,12 @@ def test_crawler_train_resumes_a_python_run(tmp_path):
         assert read(tmp_path / "run")[f] == read(tmp_path / "whole")[f], f
 
 
-def test_rollout_is_one_episode_of_the_episode_loop(tmp_path):
+def test_rollout_is_one_episode_of_the_episode_loop():
     # CrawlerEnv.rollout runs env::runEpisode: a fault ends the episode there (it used to reset
     # and go on) and, as every faulted episode, is worth 0
-    import re
     import numpy as np
-    with open("robots/crawler.urdf") as f:
-        u = f.read()
-    u = re.sub(r'<mass value="0\.(10|08|02)"/>', '<mass value="1e-5"/>', u)
-    u = re.sub(r'ixx="[^"]+" ixy="0" ixz="0" iyy="[^"]+" iyz="0" izz="[^"]+"',
-               'ixx="1e-11" ixy="0" ixz="0" iyy="1e-11" iyz="0" izz="1e-11"', u)
-    u = re.sub(r'effort="[0-9.]+"', 'effort="1e4"', u)
-    u = re.sub(r'velocity="[0-9.]+"', 'velocity="1e4"', u)
-    (tmp_path / "exploding.urdf").write_text(u)
-    e = crawler.CrawlerEnv(str(tmp_path / "exploding.urdf"))
+    from test_learn import exploding_urdf
+    e = crawler.CrawlerEnv(exploding_urdf())
     actions = np.tile([[0.0, 1.0], [1.0, 0.0]], (20, 1))
     rewards = e.rollout(actions, seed=0)
     assert 1 <= len(rewards) < len(actions)
