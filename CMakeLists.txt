@@ -30,8 +30,20 @@ set(crawler_full_build OFF)
 if(CRAWLER_BUILD_SIM AND CRAWLER_BUILD_RENDER AND CRAWLER_BUILD_APP)
   set(crawler_full_build ON)
 endif()
-# Static libraries that a shared object (the Python module, a user's plugin) can link.
+# Shared libraries by default (CMake's BUILD_SHARED_LIBS): a library's private dependencies
+# (TBB and pagmo inside crawler_learn, Bullet inside crawler_sim, urdfdom and assimp inside
+# crawler_robot, OSMesa inside crawler_render) stay inside its .so, so a consumer of the CMake
+# package needs the -dev packages of the public ones only (crawler::learn: Eigen's; see
+# cmake/crawler_package.cmake). -DBUILD_SHARED_LIBS=OFF builds static libraries, whose consumers
+# link every private dependency too (the package then finds them all). Either way the code is
+# position independent: the Python module (and a user's plugin) can link it.
+option(BUILD_SHARED_LIBS "Build crawler's libraries as shared libraries" ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Installed programs and the Python module find the installed libraries relative to themselves
+# (bin/ and lib/python3/dist-packages/crawler/ -> lib/), so a prefix can be moved; in the build
+# tree CMake's own RPATH points at the build's libraries.
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 option(CRAWLER_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; see tests/fuzz/run.sh)" OFF)
 

@@ -1,8 +1,11 @@
 # The components of the CMake package (included by the top CMakeLists.txt after every library):
 # one per library crawler_MODULE, named MODULE. For each, read off its target: the components it
-# links (PUBLIC or PRIVATE: the libraries are static, so a consumer links them all) and the
-# packages they come from, written into crawlerConfig.cmake (CRAWLER_PACKAGE_COMPONENTS), which
-# finds the packages of the components a consumer asks for and no others. A library that links
+# links (PUBLIC or PRIVATE: their targets are loaded with it) and the packages a consumer must
+# find for it, written into crawlerConfig.cmake (CRAWLER_PACKAGE_COMPONENTS), which finds the
+# packages of the components a consumer asks for and no others. A shared library (the default)
+# needs its consumers to find only its PUBLIC packages (those its headers include or its
+# interface names: Eigen); its PRIVATE ones (TBB, pagmo, Bullet, urdfdom, ...) are resolved by the
+# .so itself at run time. A static library's consumers link all of them. A library that links
 # something not named here stops the configuration: say which package provides it.
 #
 # Every component a build of crawler may have (CRAWLER_BUILD_SIM / _RENDER decide which are built).
@@ -17,6 +20,12 @@ foreach(target IN LISTS crawler_package_targets)
     message(FATAL_ERROR "crawler: add the component '${module}' to CRAWLER_ALL_COMPONENTS (cmake/crawler_package.cmake)")
   endif()
   get_target_property(libs ${target} LINK_LIBRARIES)
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "SHARED_LIBRARY")
+    get_target_property(public ${target} INTERFACE_LINK_LIBRARIES)
+  else()
+    set(public ${libs})
+  endif()
   set(needs)
   set(finds)
   foreach(lib IN LISTS libs)
@@ -27,11 +36,17 @@ foreach(target IN LISTS crawler_package_targets)
       endif()
       list(APPEND needs ${CMAKE_MATCH_1})
     elseif(lib MATCHES "^(Eigen3|TBB|Pagmo|tinyxml2|assimp|nlohmann_json|GIF|Threads)::")
-      list(APPEND finds ${CMAKE_MATCH_1})
+      if(lib IN_LIST public)
+        list(APPEND finds ${CMAKE_MATCH_1})
+      endif()
     elseif(lib MATCHES "^PkgConfig::(BULLET|OSMESA|PNG)$")
-      list(APPEND finds ${CMAKE_MATCH_1})
+      if(lib IN_LIST public)
+        list(APPEND finds ${CMAKE_MATCH_1})
+      endif()
     elseif(lib MATCHES "urdfdom|console_bridge")  # ${urdfdom_LIBRARIES}: library files
-      list(APPEND finds urdfdom)
+      if(lib IN_LIST public)
+        list(APPEND finds urdfdom)
+      endif()
     else()
       message(FATAL_ERROR "crawler: ${target} links '${lib}': name the package it comes from in "
                           "cmake/crawler_package.cmake and cmake/crawlerConfig.cmake.in")

@@ -41,5 +41,8 @@ file(RELATIVE_PATH crawler_data_from_module ${CMAKE_INSTALL_PREFIX}/${CRAWLER_IN
 target_compile_definitions(crawler_python PRIVATE CRAWLER_PYTHON_VERSION="${PROJECT_VERSION}"
                                                   CRAWLER_DATA_FROM_MODULE="${crawler_data_from_module}"
                                                   CRAWLER_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}")
+file(RELATIVE_PATH crawler_libdir_from_module ${CMAKE_INSTALL_PREFIX}/${CRAWLER_INSTALL_PYTHONDIR}
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR})
+set_target_properties(crawler_python PROPERTIES INSTALL_RPATH "$ORIGIN/${crawler_libdir_from_module}")
 install(TARGETS crawler_python LIBRARY DESTINATION ${CRAWLER_INSTALL_PYTHONDIR})
 install(FILES crawler/__init__.py DESTINATION ${CRAWLER_INSTALL_PYTHONDIR})

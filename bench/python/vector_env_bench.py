@@ -11,7 +11,10 @@ the machine gives two threads at the time: n CrawlerEnv.rollout() calls (C++ loo
 released) in n Python threads against one after the other (on a machine shared with other work
 this ceiling bounds the ratio), and the lockstep bound: a vector step lasts as long as its
 longest env step, and the crawler's steps last 3 to 240 substeps, so even n free cores give at
-most (all substeps) / (the longest step's substeps, summed over the calls).
+most (all substeps) / (the longest step's substeps, summed over the calls). Past that bound: the vector env's
+asynchronous API (send/recv, batch_size 1: each result is answered with that env's next action
+as soon as it comes, so neither thread waits for the other's env), checked to give every env the
+same rewards as the lockstep run.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python/vector_env_bench.py [N] [STEPS] [ROUNDS] [URDF]
 """
@@ -64,6 +67,35 @@ def main():
                 pending[i] = terminated or truncated
         return time.perf_counter() - t0, rewards
 
+    vec_async = crawler.VectorEnv(n, urdf, threads=n, batch_size=1)
+    # EnvPool's usual setting: twice as many envs as threads, a batch of `threads`
+    vec_pool = crawler.VectorEnv(2 * n, urdf, threads=n, batch_size=n)
+    actions2 = np.random.default_rng(1).uniform(size=(steps, 2 * n, J))
+
+    def run_async(v, acts):
+        # every result is answered at once with that env's next action (acts[k % steps, i]
+        # for its k-th step), until steps * num_envs steps came back; then the last ones in
+        # flight are drained. Env i's first `steps` rewards are kept, to check against step().
+        m = v.num_envs
+        v.async_reset(seed=0)
+        done = [-1] * m  # per env: steps received (-1: its reset row still to come)
+        rewards = np.empty((steps, m))
+        got = 0
+        t0 = time.perf_counter()
+        while got < steps * m:
+            _, r, _, _, infos = v.recv()
+            ids = infos["env_id"].tolist()
+            for i, ri in zip(ids, r):
+                if 0 <= done[i] < steps:
+                    rewards[done[i], i] = ri
+                got += done[i] >= 0
+                done[i] += 1
+            v.send(acts[[done[i] % steps for i in ids], ids], ids)
+        t = time.perf_counter() - t0
+        for _ in range(m // v.batch_size):  # every env has one step in flight
+            v.recv()
+        return t * steps * m / got, rewards
+
     flat = actions.reshape(steps * n, J)[:steps]
 
     def run_rollouts(parallel):
@@ -79,12 +111,16 @@ def main():
                 e.rollout(flat)
         return time.perf_counter() - t0
 
-    run_vector(vec), run_singles(singles)  # warm-up (and the arena's threads)
+    run_vector(vec), run_singles(singles), run_async(vec_async, actions)  # warm-up
     best = {"vector": np.inf, "vector1": np.inf, "singles": np.inf, "single": np.inf,
-            "rollouts": np.inf, "rollouts_parallel": np.inf}
+            "rollouts": np.inf, "rollouts_parallel": np.inf, "async": np.inf, "pool": np.inf}
     for _ in range(rounds):
         t, rv = run_vector(vec)
         best["vector"] = min(best["vector"], t)
+        t, ra = run_async(vec_async, actions)
+        best["async"] = min(best["async"], t)
+        t, _ = run_async(vec_pool, actions2)
+        best["pool"] = min(best["pool"], t)
         t, rs = run_singles(singles)
         best["singles"] = min(best["singles"], t)
         t, r1 = run_vector(vec1)
@@ -93,7 +129,7 @@ def main():
         best["single"] = min(best["single"], t)
         best["rollouts"] = min(best["rollouts"], run_rollouts(False))
         best["rollouts_parallel"] = min(best["rollouts_parallel"], run_rollouts(True))
-    same = np.array_equal(rv, rs) and np.array_equal(rv, r1)
+    same = np.array_equal(rv, rs) and np.array_equal(rv, r1) and np.array_equal(rv, ra)
     total = steps * n
     print(f"{urdf}: {steps} calls x {n} envs, M = 20 with autoreset, best of {rounds} rounds, "
           f"{os.cpu_count()} cores")
@@ -107,8 +143,15 @@ def main():
     print(f"lockstep bound of these episodes (substeps / longest step's per call): {bound:.2f}")
     print(f"machine's ceiling now: {n} C++ rollouts in {n} threads / one after the other: "
           f"{best['rollouts'] / best['rollouts_parallel']:.2f}")
+    print(f"VectorEnv({n}, threads={n}, batch_size=1), send/recv {total / best['async']:8,.0f} env steps/s")
+    print(f"VectorEnv({2 * n}, threads={n}, batch_size={n}), send/recv {2 * total / best['pool']:8,.0f} env steps/s")
     print(f"ratio VectorEnv({n}, threads={n}) / {n} CrawlerEnvs: "
-          f"{best['singles'] / best['vector']:.2f}; rewards identical: {same}")
+          f"{best['singles'] / best['vector']:.2f} (lockstep step())")
+    print(f"ratio VectorEnv({n}, threads={n}, batch_size=1) send/recv / 1 CrawlerEnv: "
+          f"{(total / best['async']) / (steps / best['single']):.2f}, / {n} CrawlerEnvs: "
+          f"{best['singles'] / best['async']:.2f}; rewards identical: {same}")
+    print(f"ratio VectorEnv({2 * n}, threads={n}, batch_size={n}) send/recv / 1 CrawlerEnv: "
+          f"{(2 * total / best['pool']) / (steps / best['single']):.2f}")
     return 0 if same else 1
 
 

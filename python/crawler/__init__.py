@@ -436,11 +436,22 @@ class VectorEnv(_VectorBase):
     "next_step" (Gymnasium 1.x's default): an env whose episode ended is reset by the next
     step() (observation of the reset, reward 0, no info, its action ignored); "same_step"
     (Gymnasium 0.29): reset in the step that ended it, the last observation and info in
-    infos["final_observation"] and infos["final_info"]. No rendering."""
+    infos["final_observation"] and infos["final_info"]. No rendering.
+
+    The asynchronous API (EnvPool's): async_reset(seed=) resets as reset() does and queues the
+    reset observations; send(actions, env_id) queues steps of those envs (actions
+    (len(env_id), J); env_id None: every env) and returns at once; recv() waits for the first
+    batch_size results to finish, whichever envs they are (obs (batch_size, S), rewards,
+    terminated, truncated, infos with infos["env_id"] naming them). With batch_size < num_envs
+    the threads never wait for the slowest env of a call, so they go past step()'s lockstep
+    bound; each env still gives, bit for bit, what step() would give it for the same actions,
+    only the order in which envs return depends on timing. An env sent (or reset) must be
+    received before it is sent again; step()/reset() and send()/recv() do not mix (each
+    refuses while the other has results outstanding)."""
 
     def __init__(self, num_envs, urdf=_DEFAULT_URDF, max_episode_steps=PAPER_EPISODE_STEPS,
                  clip_actions=True, threads=None, autoreset_mode="next_step", package_paths=None,
-                 fixed_base=None, touch_links=None, **config):
+                 fixed_base=None, touch_links=None, batch_size=None, **config):
         if not isinstance(clip_actions, bool):
             raise ValueError(f"VectorEnv: clip_actions must be True or False, not {clip_actions!r}")
         if not isinstance(autoreset_mode, str):  # gymnasium's AutoresetMode
@@ -449,12 +460,13 @@ class VectorEnv(_VectorBase):
         path = _os.path.abspath(_input_file("VectorEnv: urdf", urdf))
         robot = _robot(package_paths, fixed_base, touch_links)
         self._v = _crawler._VectorEnv(path, config, robot, max_episode_steps, clip_actions,
-                                      num_envs, threads, str(autoreset_mode))
+                                      num_envs, threads, str(autoreset_mode), batch_size)
         self._kwargs = dict(num_envs=num_envs, urdf=path, max_episode_steps=max_episode_steps,
                             clip_actions=clip_actions, threads=threads,
-                            autoreset_mode=autoreset_mode, **robot, **config)
+                            autoreset_mode=autoreset_mode, batch_size=batch_size, **robot, **config)
         self.num_envs = self._v.num_envs
         self.threads = self._v.threads
+        self.batch_size = self._v.batch_size
         self.urdf = path
         self.max_episode_steps = self._v.max_episode_steps
         self.autoreset_mode = autoreset_mode
@@ -481,6 +493,10 @@ class VectorEnv(_VectorBase):
 
     def reset(self, *, seed=None, options=None):
         obs = self._v.reset(seed)  # first: the C++ side checks the seeds (the number rule)
+        self._seed(seed)
+        return obs, {}
+
+    def _seed(self, seed):
         if seed is not None and not isinstance(seed, (list, tuple)):
             self._np_random, self._np_random_seed = _np_random(int(seed))
             s = _spawned_seeds(int(seed), 4)
@@ -488,24 +504,41 @@ class VectorEnv(_VectorBase):
             self.observation_space.seed(s[1])
             self.single_action_space.seed(s[2])
             self.single_observation_space.seed(s[3])
-        return obs, {}
 
     def step(self, actions):
         obs, rewards, terminated, truncated, c = self._v.step(actions)
         return obs, rewards, terminated, truncated, self._infos(c)
 
+    def async_reset(self, *, seed=None, options=None):
+        self._v.async_reset(seed)
+        self._seed(seed)
+
+    def send(self, actions, env_id=None):
+        ids = range(self.num_envs) if env_id is None else _np.atleast_1d(env_id).tolist()
+        if _np.ndim(actions) == 1 and len(ids) == 1:  # one env's action
+            actions = _np.asarray(actions)[None]
+        self._v.send(actions, ids)
+
+    def recv(self):
+        obs, rewards, terminated, truncated, c = self._v.recv()
+        infos = self._infos(c)
+        infos["env_id"] = c["env_id"]
+        return obs, rewards, terminated, truncated, infos
+
     def _infos(self, c):
         # Gymnasium's _add_info: a key per info entry, its values in an array (numbers) or an
-        # object array (text), and "_key" True where an env's info had it
+        # object array (text), and "_key" True where an env's info had it (one row per env of
+        # the call: num_envs for step(), batch_size for recv())
         stepped = c["stepped"]
+        rows = len(stepped)
         faulted = stepped & (c["end"] == _FAULT)
         infos = {}
         if self.autoreset_mode == "same_step":
             ended = c["ended"]
             here = stepped & ~ended  # an env reset in this step reports its (empty) reset info
             if ended.any():
-                final_obs = _np.full(self.num_envs, None, dtype=object)
-                final_info = _np.full(self.num_envs, None, dtype=object)
+                final_obs = _np.full(rows, None, dtype=object)
+                final_info = _np.full(rows, None, dtype=object)
                 for i in _np.flatnonzero(ended):
                     final_obs[i] = c["final_observation"][i].copy()
                     final_info[i] = {"end": _STEP_ENDS[c["end"][i]],
@@ -529,7 +562,7 @@ class VectorEnv(_VectorBase):
             infos[k] = v
             infos["_" + k] = here.copy()
         if (faulted & here).any():
-            fault = _np.full(self.num_envs, None, dtype=object)
+            fault = _np.full(rows, None, dtype=object)
             for i in _np.flatnonzero(faulted & here):
                 fault[i] = c["fault"][i]
             infos["fault"], infos["_fault"] = fault, faulted & here

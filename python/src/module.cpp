@@ -24,6 +24,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -511,13 +514,28 @@ auto envRead(F f) {
 //  - same_step (Gymnasium 0.29's SyncVectorEnv): the env is reset in the step that ended the
 //    episode; the returned observation is the reset one, the last one is in
 //    infos["final_observation"] and that step's info in infos["final_info"].
+// Two ways to step (not mixed: each refuses while the other has steps outstanding):
+//  - step(actions): every env at once, in lockstep (Gymnasium's vector API): a call lasts as
+//    long as its slowest env's step;
+//  - asyncReset / send(actions, env_ids) / recv() (EnvPool's asynchronous API, Weng et al.
+//    2022): send queues steps of some envs and returns at once; `threads` worker threads take
+//    them in order, one env's step at a time per thread; recv returns the first `batch_size`
+//    steps to finish, whichever envs they are, with their env ids. With
+//    batch_size < num_envs no thread waits for a slower env, so the steps per second do not
+//    stop at the lockstep bound. Each env still gives what a CrawlerEnv given the same actions
+//    gives, bit for bit; only the order in which envs come back depends on the timing.
 class PyVectorEnv {
  public:
   PyVectorEnv(const std::string& urdf, const py::dict& config, const py::dict& robot,
               const py::object& max_episode_steps, bool clip_actions, const py::object& num_envs,
-              const py::object& threads, const std::string& autoreset_mode)
+              const py::object& threads, const std::string& autoreset_mode,
+              const py::object& batch_size)
       : rules_{episodeLimit("VectorEnv", max_episode_steps), clip_actions} {
     const auto n = static_cast<std::size_t>(wholeArg("VectorEnv", "num_envs", num_envs, 1, 4096));
+    batch_size_ = batch_size.is_none()
+                      ? n
+                      : static_cast<std::size_t>(wholeArg("VectorEnv", "batch_size", batch_size, 1,
+                                                          static_cast<std::int64_t>(n)));
     if (autoreset_mode != "next_step" && autoreset_mode != "same_step")
       throw py::value_error("VectorEnv: autoreset_mode must be 'next_step' or 'same_step', not '" +
                             autoreset_mode + "'");
@@ -529,8 +547,19 @@ class PyVectorEnv {
     model_ = loadModel(urdf, robotSpec(robot));
     episodes_.resize(n);
     for (Episode& e : episodes_) e.env = makeCrawlerEnv(model_, c);
-    autoreset_.assign(n, false);
+    autoreset_.assign(n, 0);
+    outstanding_.assign(n, 0);
     if (threads_ > 1) arena_ = std::make_unique<tbb::task_arena>(threads_);
+  }
+  PyVectorEnv(const PyVectorEnv&) = delete;
+  PyVectorEnv& operator=(const PyVectorEnv&) = delete;
+  ~PyVectorEnv() {  // the workers finish the step they are in; queued steps are dropped
+    {
+      std::lock_guard<std::mutex> lock(async_mutex_);
+      stopping_ = true;
+    }
+    work_cv_.notify_all();
+    for (std::thread& t : workers_) t.join();
   }
 
   std::size_t size() const { return episodes_.size(); }
@@ -538,6 +567,7 @@ class PyVectorEnv {
   const env::Spaces& spaces() const { return episodes_.front().env->spaces(); }
   std::optional<int> maxEpisodeSteps() const { return rules_.max_steps; }
   bool sameStep() const { return same_step_; }
+  std::size_t batchSize() const { return batch_size_; }
 
   // seed: None (every env 0, as CrawlerEnv.reset), an int s (env i: s + i, Gymnasium's
   // SyncVectorEnv) or a list of one seed (or None) per env; each by the number rule.
@@ -564,6 +594,7 @@ class PyVectorEnv {
     py::array_t<double> obs({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(S)});
     double* o = obs.mutable_data();
     Serial serial(mutex_);
+    refuseOutstanding("VectorEnv.reset");
     {
       py::gil_scoped_release release;
       forEach([&](std::size_t i) {
@@ -571,7 +602,7 @@ class PyVectorEnv {
         std::copy(x.data(), x.data() + S, o + i * S);
       });
     }
-    autoreset_.assign(n, false);
+    autoreset_.assign(n, 0);
     return obs;
   }
 
@@ -579,86 +610,231 @@ class PyVectorEnv {
   // (__init__.py makes Gymnasium's infos of them).
   py::tuple step(const py::handle& actions_arg) {
     Serial serial(mutex_);
+    refuseOutstanding("VectorEnv.step");
     const std::size_t n = size();
-    const int S = spaces().observation.size(), J = spaces().action.size();
-    for (std::size_t i = 0; i < n; ++i)
-      if (!episodes_[i].was_reset) throw py::value_error("VectorEnv.step: call reset() first");
+    std::vector<std::size_t> all(n);
+    for (std::size_t i = 0; i < n; ++i) all[i] = i;
+    std::vector<Job> jobs = checkedJobs("VectorEnv.step", actions_arg, all);
+    std::vector<Row> rows(n);
+    {
+      py::gil_scoped_release release;
+      forEach([&](std::size_t i) { rows[i] = stepEnv(jobs[i]); });
+    }
+    return toPython(rows, false);
+  }
+
+  // Resets every env as reset(seed) does and makes their reset observations the first results
+  // recv() returns (in env order; stepped = False, reward 0).
+  py::array_t<double> asyncReset(const py::object& seed) {
+    py::array_t<double> obs = reset(seed);  // refuses while steps are outstanding
+    Serial serial(mutex_);
+    startWorkers();  // under mutex_: the workers start only here, before any send
+    std::lock_guard<std::mutex> lock(async_mutex_);
+    const int S = spaces().observation.size();
+    for (std::size_t i = 0; i < size(); ++i) {
+      Row r;
+      r.env = i;
+      r.obs = Eigen::Map<const Eigen::VectorXd>(obs.data() + i * S, S);
+      ready_.push_back(std::move(r));
+      outstanding_[i] = 1;
+    }
+    return obs;
+  }
+
+  // Queues a step of each env in env_ids (distinct, none outstanding: every env sent or reset
+  // since its last result must be received first) with its row of actions (len(env_ids), J);
+  // returns at once. Actions are checked before any is queued, as by step().
+  void send(const py::handle& actions_arg, const py::handle& ids_arg) {
+    Serial serial(mutex_);
+    if (!async_started_) throw py::value_error("VectorEnv.send: call async_reset() first");
+    std::vector<std::size_t> ids;
+    const std::size_t n = size();
+    for (const py::handle& h : py::reinterpret_borrow<py::iterable>(ids_arg)) {
+      const auto i = static_cast<std::size_t>(
+          wholeArg("VectorEnv.send", "env_id", py::reinterpret_borrow<py::object>(h), 0,
+                   static_cast<std::int64_t>(n - 1)));
+      if (std::find(ids.begin(), ids.end(), i) != ids.end())
+        throw py::value_error("VectorEnv.send: env " + std::to_string(i) + " twice in env_ids");
+      ids.push_back(i);
+    }
+    {
+      std::lock_guard<std::mutex> lock(async_mutex_);
+      for (std::size_t i : ids)
+        if (outstanding_[i])
+          throw py::value_error("VectorEnv.send: env " + std::to_string(i) +
+                                " has a result not yet received (recv() it first)");
+    }
+    std::vector<Job> jobs = checkedJobs("VectorEnv.send", actions_arg, ids);
+    {
+      std::lock_guard<std::mutex> lock(async_mutex_);
+      for (Job& j : jobs) {
+        outstanding_[j.env] = 1;
+        queue_.push_back(std::move(j));
+      }
+    }
+    work_cv_.notify_all();
+  }
+
+  // The first batch_size results to come in (steps sent, or async_reset's observations), in
+  // the order they finished: step()'s tuple for those envs, columns["env_id"] naming them.
+  // Only the queues are touched, under async_mutex_ and never with the GIL held (a thread
+  // sending meanwhile holds the GIL while it takes async_mutex_).
+  py::tuple recv() {
+    if (!async_started_) throw py::value_error("VectorEnv.recv: call async_reset() first");
+    std::vector<Row> rows;
+    std::size_t waiting = 0;
+    {
+      py::gil_scoped_release release;
+      std::unique_lock<std::mutex> lock(async_mutex_);
+      waiting = static_cast<std::size_t>(
+          std::count(outstanding_.begin(), outstanding_.end(), char(1)));
+      if (waiting >= batch_size_) {
+        ready_cv_.wait(lock, [&] { return ready_.size() >= batch_size_; });
+        for (std::size_t k = 0; k < batch_size_; ++k) {
+          rows.push_back(std::move(ready_.front()));
+          ready_.pop_front();
+          outstanding_[rows.back().env] = 0;
+        }
+      }
+    }
+    if (rows.empty())
+      throw py::value_error("VectorEnv.recv: " + std::to_string(waiting) +
+                            " results outstanding, fewer than batch_size = " +
+                            std::to_string(batch_size_) + " (send() more steps first)");
+    for (const Row& r : rows)
+      if (r.error) std::rethrow_exception(r.error);
+    return toPython(rows, true);
+  }
+
+ private:
+  // One env's step to run: its action (checked) and whether it lies outside the box.
+  struct Job {
+    std::size_t env = 0;
+    Eigen::VectorXd action;
+    bool clipped = false;
+  };
+  // What one env's step (or next-step autoreset) gives: a row of step()'s columns.
+  struct Row {
+    std::size_t env = 0;
+    Eigen::VectorXd obs, final_obs;
+    double reward = 0.0, sim_seconds = 0.0, sim_time = 0.0;
+    bool terminated = false, truncated = false, stepped = false, clipped = false, ended = false;
+    std::int64_t substeps = 0;
+    std::int8_t end = -1;  // env::StepEnd, -1: no step (a reset)
+    std::string fault;
+    std::exception_ptr error;  // the step threw (recv rethrows it)
+  };
+
+  void refuseOutstanding(const std::string& where) {
+    std::lock_guard<std::mutex> lock(async_mutex_);
+    const auto waiting = std::count(outstanding_.begin(), outstanding_.end(), char(1));
+    if (waiting > 0)
+      throw py::value_error(where + ": " + std::to_string(waiting) +
+                            " sent steps or async_reset results not yet received (recv() them "
+                            "first: step/reset and send/recv do not mix)");
+  }
+
+  // The rows of `actions` (len(ids), J) as jobs for the envs `ids`: every env reset, every action
+  // checked (not those of envs a next-step autoreset ignores), before any env moves.
+  std::vector<Job> checkedJobs(const std::string& where, const py::handle& actions_arg,
+                               const std::vector<std::size_t>& ids) {
+    const int J = spaces().action.size();
+    for (std::size_t i : ids)
+      if (!episodes_[i].was_reset) throw py::value_error(where + ": call reset() first");
     using Actions = py::array_t<double, py::array::c_style | py::array::forcecast>;
     Actions actions;
     try {
       actions = py::cast<Actions>(actions_arg);
     } catch (const py::cast_error&) {
-      throw py::value_error("VectorEnv.step: actions: not an array of numbers");
+      throw py::value_error(where + ": actions: not an array of numbers");
     } catch (const py::error_already_set&) {
-      throw py::value_error("VectorEnv.step: actions: not an array of numbers");
+      throw py::value_error(where + ": actions: not an array of numbers");
     }
-    if (actions.ndim() != 2 || actions.shape(0) != static_cast<py::ssize_t>(n) || actions.shape(1) != J) {
+    const auto k = static_cast<py::ssize_t>(ids.size());
+    if (actions.ndim() != 2 || actions.shape(0) != k || actions.shape(1) != J) {
       std::string shape;
       for (py::ssize_t d = 0; d < actions.ndim(); ++d)
         shape += (d ? ", " : "") + std::to_string(actions.shape(d));
-      throw py::value_error("VectorEnv.step: actions must be (num_envs, J) = (" +
-                            std::to_string(n) + ", " + std::to_string(J) + "), not (" + shape +
-                            (actions.ndim() == 1 ? ",)" : ")"));
+      throw py::value_error(where + ": actions must be (" +
+                            std::string(ids.size() == size() ? "num_envs" : "len(env_ids)") +
+                            ", J) = (" + std::to_string(ids.size()) + ", " + std::to_string(J) +
+                            "), not (" + shape + (actions.ndim() == 1 ? ",)" : ")"));
     }
-    const double* a = actions.data();
-    std::vector<char> clipped(n, 0);
-    for (std::size_t i = 0; i < n; ++i)
-      if (!autoreset_[i])
-        clipped[i] = checkAction(Eigen::Map<const Eigen::VectorXd>(a + i * J, J),
-                                 spaces().action, rules_,
-                                 "VectorEnv.step: env " + std::to_string(i));
-    const auto N = static_cast<py::ssize_t>(n);
+    std::vector<Job> jobs(ids.size());
+    for (std::size_t r = 0; r < ids.size(); ++r) {
+      Job& j = jobs[r];
+      j.env = ids[r];
+      j.action = Eigen::Map<const Eigen::VectorXd>(actions.data() + r * static_cast<std::size_t>(J), J);
+      if (!autoreset_[j.env])
+        j.clipped = checkAction(j.action, spaces().action, rules_,
+                                where + ": env " + std::to_string(j.env));
+    }
+    return jobs;
+  }
+
+  // Env j.env's step, or its reset when a next-step autoreset is due. Touches that env only, so
+  // the envs of one call run on any threads at once.
+  Row stepEnv(const Job& j) {
+    Episode& e = episodes_[j.env];
+    Row row;
+    row.env = j.env;
+    if (autoreset_[j.env]) {  // next_step: this call resets the env
+      row.obs = e.reset(0);
+      autoreset_[j.env] = 0;
+      return row;
+    }
+    const Episode::Step s = e.step(j.action, j.clipped, rules_);
+    row.reward = s.r.reward;
+    row.terminated = s.terminated;
+    row.truncated = s.truncated;
+    row.stepped = true;
+    row.clipped = s.clipped;
+    row.sim_seconds = s.r.sim_seconds;
+    row.sim_time = s.sim_time;
+    row.substeps = s.r.substeps;
+    row.end = static_cast<std::int8_t>(s.r.end);
+    if (s.terminated) row.fault = e.env->lastFault();
+    row.ended = s.terminated || s.truncated;
+    if (row.ended && same_step_) {
+      row.final_obs = s.r.observation;
+      row.obs = e.reset(0);
+    } else {
+      row.obs = s.r.observation;
+    }
+    autoreset_[j.env] = !same_step_ && row.ended;
+    return row;
+  }
+
+  // (obs, rewards, terminated, truncated, columns) of these rows, in their order; with env_ids,
+  // columns["env_id"] says whose they are.
+  py::tuple toPython(const std::vector<Row>& rows, bool env_ids) const {
+    const int S = spaces().observation.size();
+    const auto N = static_cast<py::ssize_t>(rows.size());
     py::array_t<double> obs({N, static_cast<py::ssize_t>(S)}), rewards(N), sim_seconds(N),
         sim_time(N), final_obs({N, static_cast<py::ssize_t>(S)});
     py::array_t<bool> terminated(N), truncated(N), stepped(N), clip(N), ended(N);
-    py::array_t<std::int64_t> substeps(N);
+    py::array_t<std::int64_t> substeps(N), ids(N);
     py::array_t<std::int8_t> end(N);
-    std::vector<std::string> faults(n);
-    {
-      double *o = obs.mutable_data(), *rw = rewards.mutable_data(), *ss = sim_seconds.mutable_data(),
-             *st = sim_time.mutable_data(), *fo = final_obs.mutable_data();
-      bool *te = terminated.mutable_data(), *tr = truncated.mutable_data(),
-           *sp = stepped.mutable_data(), *cl = clip.mutable_data(), *en = ended.mutable_data();
-      std::int64_t* sub = substeps.mutable_data();
-      std::int8_t* ed = end.mutable_data();
-      py::gil_scoped_release release;
-      forEach([&](std::size_t i) {
-        Episode& e = episodes_[i];
-        auto put = [&](double* to, const Eigen::VectorXd& x) { std::copy(x.data(), x.data() + S, to + i * S); };
-        if (autoreset_[i]) {  // next_step: this call resets the env
-          put(o, e.reset(0));
-          rw[i] = 0.0;
-          te[i] = tr[i] = sp[i] = cl[i] = en[i] = false;
-          ss[i] = st[i] = 0.0;
-          sub[i] = 0;
-          ed[i] = -1;
-          return;
-        }
-        const Episode::Step s =
-            e.step(Eigen::Map<const Eigen::VectorXd>(a + i * J, J), clipped[i] != 0, rules_);
-        rw[i] = s.r.reward;
-        te[i] = s.terminated;
-        tr[i] = s.truncated;
-        sp[i] = true;
-        cl[i] = s.clipped;
-        ss[i] = s.r.sim_seconds;
-        st[i] = s.sim_time;
-        sub[i] = s.r.substeps;
-        ed[i] = static_cast<std::int8_t>(s.r.end);
-        if (s.terminated) faults[i] = e.env->lastFault();
-        en[i] = s.terminated || s.truncated;
-        if (en[i] && same_step_) {
-          put(fo, s.r.observation);
-          put(o, e.reset(0));
-        } else {
-          put(o, s.r.observation);
-        }
-      });
+    py::list faults;
+    double *o = obs.mutable_data(), *fo = final_obs.mutable_data();
+    std::fill(fo, fo + N * S, 0.0);
+    for (py::ssize_t r = 0; r < N; ++r) {
+      const Row& w = rows[static_cast<std::size_t>(r)];
+      std::copy(w.obs.data(), w.obs.data() + S, o + r * S);
+      if (w.final_obs.size() == S) std::copy(w.final_obs.data(), w.final_obs.data() + S, fo + r * S);
+      rewards.mutable_at(r) = w.reward;
+      sim_seconds.mutable_at(r) = w.sim_seconds;
+      sim_time.mutable_at(r) = w.sim_time;
+      terminated.mutable_at(r) = w.terminated;
+      truncated.mutable_at(r) = w.truncated;
+      stepped.mutable_at(r) = w.stepped;
+      clip.mutable_at(r) = w.clipped;
+      ended.mutable_at(r) = w.ended;
+      substeps.mutable_at(r) = w.substeps;
+      ids.mutable_at(r) = static_cast<std::int64_t>(w.env);
+      end.mutable_at(r) = w.end;
+      faults.append(w.fault);
     }
-    const bool* en = ended.data();
-    for (std::size_t i = 0; i < n; ++i) autoreset_[i] = !same_step_ && en[i];
-    py::list fault_list;
-    for (const std::string& f : faults) fault_list.append(f);
     py::dict columns;
     columns["stepped"] = stepped;
     columns["end"] = end;
@@ -666,13 +842,47 @@ class PyVectorEnv {
     columns["substeps"] = substeps;
     columns["sim_time"] = sim_time;
     columns["clipped"] = clip;
-    columns["fault"] = fault_list;
+    columns["fault"] = faults;
     columns["ended"] = ended;
     columns["final_observation"] = final_obs;
+    if (env_ids) columns["env_id"] = ids;
     return py::make_tuple(obs, rewards, terminated, truncated, columns);
   }
 
- private:
+  // A queued step, run on any thread without a lock: its row, or the error it threw.
+  Row runJob(const Job& job) {
+    try {
+      return stepEnv(job);
+    } catch (...) {
+      Row row;
+      row.env = job.env;
+      row.error = std::current_exception();
+      return row;
+    }
+  }
+
+  // The asynchronous API's `threads` workers (started by the first asyncReset): each takes the
+  // oldest queued step, runs it without the lock and posts its row.
+  void startWorkers() {
+    if (async_started_) return;
+    async_started_ = true;
+    for (int t = 0; t < threads_; ++t)
+      workers_.emplace_back([this] {
+        std::unique_lock<std::mutex> lock(async_mutex_);
+        for (;;) {
+          work_cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+          if (stopping_) return;
+          Job job = std::move(queue_.front());
+          queue_.pop_front();
+          lock.unlock();
+          Row row = runJob(job);
+          lock.lock();
+          ready_.push_back(std::move(row));
+          ready_cv_.notify_all();
+        }
+      });
+  }
+
   // f(i) for every env, on the arena's threads (one env per task) or in order.
   template <class F>
   void forEach(F f) {
@@ -704,9 +914,18 @@ class PyVectorEnv {
   int threads_ = 1;
   std::shared_ptr<const robot::RobotModel> model_;
   std::vector<Episode> episodes_;
-  std::vector<bool> autoreset_;
+  std::vector<char> autoreset_;  // per env: a next-step autoreset is due (char: envs on threads)
   std::unique_ptr<tbb::task_arena> arena_;
-  std::mutex mutex_;
+  std::mutex mutex_;  // one Python call at a time
+  // the asynchronous API: steps queued, rows finished, per env "sent or reset, not received"
+  std::size_t batch_size_ = 1;
+  std::mutex async_mutex_;
+  std::condition_variable work_cv_, ready_cv_;
+  std::deque<Job> queue_;
+  std::deque<Row> ready_;
+  std::vector<char> outstanding_;
+  std::vector<std::thread> workers_;
+  bool async_started_ = false, stopping_ = false;
 };
 
 // ---- policies ----------------------------------------------------------------------------
@@ -1118,12 +1337,16 @@ PYBIND11_MODULE(_crawler, m) {
 
   py::class_<PyVectorEnv>(m, "_VectorEnv")
       .def(py::init<const std::string&, const py::dict&, const py::dict&, const py::object&, bool,
-                    const py::object&, const py::object&, const std::string&>(),
+                    const py::object&, const py::object&, const std::string&, const py::object&>(),
            py::arg("urdf"), py::arg("config"), py::arg("robot"), py::arg("max_episode_steps"),
            py::arg("clip_actions"), py::arg("num_envs"), py::arg("threads"),
-           py::arg("autoreset_mode"))
+           py::arg("autoreset_mode"), py::arg("batch_size"))
       .def("reset", &PyVectorEnv::reset, py::arg("seeds"))
       .def("step", &PyVectorEnv::step, py::arg("actions"))
+      .def("async_reset", &PyVectorEnv::asyncReset, py::arg("seeds"))
+      .def("send", &PyVectorEnv::send, py::arg("actions"), py::arg("env_ids"))
+      .def("recv", &PyVectorEnv::recv)
+      .def_property_readonly("batch_size", &PyVectorEnv::batchSize)
       .def_property_readonly("num_envs", &PyVectorEnv::size)
       .def_property_readonly("threads", &PyVectorEnv::threads)
       .def_property_readonly("max_episode_steps", &PyVectorEnv::maxEpisodeSteps)

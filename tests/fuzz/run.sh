@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # tests/fuzz/run.sh SECONDS [BUILD_DIR]
-# Builds the URDF loader's libFuzzer target with clang (ASan + UBSan) in its own build folder
+# Builds the URDF loader's libFuzzer target with clang (ASan + UBSan; static libraries: one
+# instrumented program) in its own build folder
 # (default build-fuzz) and fuzzes for SECONDS, seeded from robots/ and tests/robot/bad/.
 # Exits non-zero when libFuzzer finds a crash, a sanitizer report, a leak or a hang; the
 # reproducer is then in BUILD_DIR/fuzz-artifacts/. The corpus it grows is kept in
@@ -11,7 +12,7 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${2:-$root/build-fuzz}
 mkdir -p "$build"
 cmake -S "$root" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCRAWLER_FUZZ=ON -DCRAWLER_WERROR=ON -DCRAWLER_BUILD_BENCH=OFF > "$build/configure.log" 2>&1 ||
+  -DCRAWLER_FUZZ=ON -DCRAWLER_WERROR=ON -DCRAWLER_BUILD_BENCH=OFF -DBUILD_SHARED_LIBS=OFF > "$build/configure.log" 2>&1 ||
   { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j2 --target urdf_fuzzer
 seeds=$build/fuzz-seeds

@@ -1,7 +1,7 @@
 # The installed package from a user's side (run.sh): install to a temporary prefix, build and
 # run tests/install/consumer with find_package(crawler), run the installed program from another
 # folder, and build + use the core alone (Eigen only). Not in sanitizer builds: the installed
-# static libraries would need the sanitizer runtime in the consumer's link too.
+# libraries would need the sanitizer runtime in the consumer's link too.
 if(CRAWLER_SANITIZE OR CRAWLER_FUZZ)
   message(STATUS "crawler: install_test skipped in a sanitizer build")
   return()

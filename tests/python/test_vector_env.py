@@ -96,6 +96,69 @@ def test_seeded_reset_seeds_the_spaces():
     assert a.np_random.random() == b.np_random.random()
 
 
+@pytest.mark.parametrize("mode", ["next_step", "same_step"])
+def test_async_gives_each_env_what_step_gives_it(mode):
+    """send/recv with batch_size 1 on 2 threads: envs come back in any order, but env i's rows
+    (its reset, then one per action sent) are those of step() with the same actions, bit for bit."""
+    n, steps = 3, 9
+    actions = np.random.default_rng(2).uniform(-0.2, 1.2, size=(steps, n, 2))
+    lock = crawler.VectorEnv(n, URDF, max_episode_steps=3, threads=1, autoreset_mode=mode)
+    first = lock.reset(seed=5)[0]
+    expected = [lock.step(a) for a in actions]
+    vec = crawler.VectorEnv(n, URDF, max_episode_steps=3, threads=2, autoreset_mode=mode,
+                            batch_size=1)
+    assert vec.batch_size == 1 and vec.spec.kwargs["batch_size"] == 1
+    vec.async_reset(seed=5)
+    done = [0] * n  # per env: its rows received after the reset row
+    seen_reset = [False] * n
+    while min(done) < steps or not all(seen_reset):
+        obs, rew, te, tr, infos = vec.recv()
+        assert obs.shape == (1, first.shape[1]) and rew.shape == (1,)
+        i = int(infos["env_id"][0])
+        if not seen_reset[i]:
+            seen_reset[i] = True
+            np.testing.assert_array_equal(obs[0], first[i])
+            assert rew[0] == 0.0 and "end" not in infos
+        else:
+            k = done[i]
+            done[i] += 1
+            for got, want in zip((obs[0], rew[0], te[0], tr[0]), expected[k][:4]):
+                np.testing.assert_array_equal(got, want[i])
+            if mode == "same_step" and expected[k][4].get("_final_observation", [False] * n)[i]:
+                np.testing.assert_array_equal(infos["final_observation"][0],
+                                              expected[k][4]["final_observation"][i])
+        if done[i] < steps:
+            vec.send(actions[done[i], i], i)
+
+
+def test_async_batches_and_refusals():
+    v = crawler.VectorEnv(2, URDF, threads=2)  # batch_size: num_envs
+    with pytest.raises(ValueError, match="call async_reset"):
+        v.send([[0.5, 0.5]], [0])
+    assert v.async_reset(seed=0) is None
+    with pytest.raises(ValueError, match="env 0 has a result not yet received"):
+        v.send([[0.5, 0.5]], [0])
+    with pytest.raises(ValueError, match="do not mix"):
+        v.step([[0.5, 0.5], [0.5, 0.5]])
+    with pytest.raises(ValueError, match="do not mix"):
+        v.reset(seed=0)
+    o, r, te, tr, infos = v.recv()
+    assert sorted(infos["env_id"].tolist()) == [0, 1] and o.shape == (2, 3)
+    with pytest.raises(ValueError, match="0 results outstanding, fewer than batch_size = 2"):
+        v.recv()
+    with pytest.raises(ValueError, match="env_id must be in"):
+        v.send([[0.5, 0.5]], [2])
+    with pytest.raises(ValueError, match="env 1 twice"):
+        v.send([[0.5, 0.5], [0.5, 0.5]], [1, 1])
+    with pytest.raises(ValueError, match=r"actions must be \(len\(env_ids\), J\) = \(1, 2\)"):
+        v.send([[0.5, 0.5], [0.5, 0.5]], [1])
+    v.send([[1.0, 0.0], [0.0, 1.0]])  # every env
+    o, r, te, tr, infos = v.recv()
+    assert infos["_end"].all() and sorted(infos["env_id"].tolist()) == [0, 1]
+    v.reset(seed=0)  # back to lockstep once nothing is outstanding
+    assert v.step([[0.5, 0.5], [0.5, 0.5]])[1].shape == (2,)
+
+
 def test_pickles_as_a_fresh_vector_env():
     vec = crawler.VectorEnv(2, URDF, max_episode_steps=4, threads=1)
     other = pickle.loads(pickle.dumps(vec))

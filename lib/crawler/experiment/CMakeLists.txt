@@ -12,7 +12,8 @@ option(CRAWLER_MPI "Build the MPI transport of `crawler experiment` when MPI is 
 if(CRAWLER_MPI AND NOT CRAWLER_SANITIZE)
   find_package(MPI COMPONENTS CXX QUIET)  # the C API, through the project's one language
   if(MPI_CXX_FOUND)
-    add_library(crawler_experiment_mpi mpi_transport.cpp)
+    # static: a part of the program (and its tests), not of the installed package
+    add_library(crawler_experiment_mpi STATIC mpi_transport.cpp)
     target_link_libraries(crawler_experiment_mpi PUBLIC crawler_experiment PRIVATE MPI::MPI_CXX)
     target_compile_definitions(crawler_experiment_mpi INTERFACE CRAWLER_HAVE_MPI=1)
     crawler_warnings(crawler_experiment_mpi)

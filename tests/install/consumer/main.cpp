@@ -14,7 +14,9 @@
 #include "crawler/learn/env_pool.hpp"
 #include "crawler/learn/learner.hpp"
 #include "crawler/learn/method.hpp"
+#ifdef CONSUMER_PEERS
 #include "crawler/peers/pagmo_ask_tell.hpp"
+#endif
 #ifdef CONSUMER_URDF
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/io/policy_file.hpp"
@@ -154,6 +156,7 @@ bool run(crawler::env::Env& env, std::uint64_t budget, const char* name) {
          std::isfinite(last.eval_mean);
 }
 
+#ifdef CONSUMER_PEERS
 // CMA-ES maximising -|x|^2 in 5 dimensions from the corner (1, ..., 1) of the box [-2, 2]^5.
 bool peers() {
   crawler::peers::PeerSettings s;
@@ -171,6 +174,7 @@ bool peers() {
               static_cast<unsigned long long>(o.generations()), o.bestValue());
   return o.bestValue() > -1e-6;
 }
+#endif
 
 }  // namespace
 
@@ -179,7 +183,9 @@ int main() {
   crawler::env::ToyCrawlerEnv toy;
   ok = run(toy, 2000, "toy") && ok;
   ok = ownMethod() && ok;
+#ifdef CONSUMER_PEERS
   ok = peers() && ok;
+#endif
 #ifdef CONSUMER_URDF
   auto model = std::make_shared<const crawler::robot::RobotModel>(
       crawler::robot::loadUrdfFile(CONSUMER_URDF));
