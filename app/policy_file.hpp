@@ -16,19 +16,12 @@ using io::hexDouble;
 using io::PolicyFile;
 using io::writeTextAtomic;
 
-// Reads a policy file; every problem is an InputError naming `path`.
+// io's readers (policy_file.hpp there says what they do), each problem an InputError (exit 2)
+// naming the file: the policy file, the URDF it names (looked up in the program's data folder
+// too: dataPath), the policy for the robot.
 PolicyFile loadPolicyFile(const std::string& path);
-
-// The URDF to load for a policy: `urdf_override` when given, else the one the policy file names
-// (as given to `crawler train`, so relative to where training ran; relative to the policy's
-// folder, then to the installed data folder (dataPath) are tried too). InputError when it is the
-// toy env or the file does not exist.
 std::string resolvePolicyUrdf(const std::string& policy_path, const PolicyFile& pf,
                               const std::string& urdf_override);
-
-// The policy for `model`; InputError naming `policy_path` when its sizes do not match the
-// robot's (S = J + T observations, J actions).
-// The policy is of the file's class ("kind": policy/policy.hpp's registry).
 std::unique_ptr<policy::Policy> policyForModel(const PolicyFile& pf, const std::string& policy_path,
                                                const robot::RobotModel& model,
                                                const std::string& urdf);

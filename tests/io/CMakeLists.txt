@@ -1,1 +1,2 @@
 crawler_test(training_run_test SOURCES training_run_test.cpp LIBS crawler_io crawler_env_core)
+crawler_test(policy_file_test SOURCES policy_file_test.cpp LIBS crawler_io)

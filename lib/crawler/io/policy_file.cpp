@@ -221,4 +221,41 @@ std::string hexDouble(double v) {
   return buf;
 }
 
+std::string resolvePolicyUrdf(const std::string& policy_path, const PolicyFile& pf,
+                              const std::string& urdf_override,
+                              const std::function<std::string(const std::string&)>& data_path) {
+  if (!urdf_override.empty()) return urdf_override;
+  if (pf.toy())
+    throw PolicyFileError(policy_path + ": trained on the toy env, not a URDF; pass --urdf URDF");
+  if (pf.urdf.empty()) throw PolicyFileError(policy_path + ": names no URDF; pass --urdf URDF");
+  const fs::path named(pf.urdf);
+  std::error_code ec;
+  if (fs::exists(named, ec)) return named.string();
+  const fs::path beside = fs::path(policy_path).parent_path() / named;
+  if (named.is_relative() && fs::exists(beside, ec)) return beside.string();
+  if (data_path) {
+    if (const std::string shipped = data_path(pf.urdf); fs::exists(shipped, ec)) return shipped;
+  }
+  throw PolicyFileError(policy_path + ": names URDF " + pf.urdf +
+                        ", which does not exist here; pass --urdf URDF");
+}
+
+std::unique_ptr<policy::Policy> policyFromFile(const PolicyFile& pf, const std::string& policy_path,
+                                               const robot::RobotModel& model,
+                                               const std::string& urdf) {
+  const policy::PolicyShape model_shape{model.observationSize(), model.actionSize(),
+                                        pf.shape.policy_class};
+  if (!(pf.shape == model_shape))
+    throw PolicyFileError(policy_path + ": policy for S = " +
+                          std::to_string(pf.shape.observation_size) + ", J = " +
+                          std::to_string(pf.shape.action_size) + ", but " + urdf + " has S = " +
+                          std::to_string(model_shape.observation_size) + ", J = " +
+                          std::to_string(model_shape.action_size));
+  try {
+    return pf.shape.make(pf.theta);
+  } catch (const std::invalid_argument& e) {
+    throw PolicyFileError(policy_path + ": " + e.what());
+  }
+}
+
 }  // namespace crawler::io

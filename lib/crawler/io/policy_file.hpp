@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -62,6 +64,22 @@ struct PolicyFile {
 
 // Reads a policy file; every problem is a PolicyFileError naming `path`.
 PolicyFile loadPolicyFile(const std::string& path);
+
+// The URDF to load for the policy in `policy_path`: `urdf_override` when given, else the one the
+// file names (as given to `crawler train`, so relative to where training ran), then relative to
+// the policy's folder, then `data_path(named)` (a program's installed data folder; may return
+// its argument; empty: not tried). PolicyFileError naming `policy_path` when the policy is the toy env's, names
+// no URDF, or names one found nowhere.
+std::string resolvePolicyUrdf(const std::string& policy_path, const PolicyFile& pf,
+                              const std::string& urdf_override,
+                              const std::function<std::string(const std::string&)>& data_path);
+
+// The file's policy (its class, "kind": policy/policy.hpp's registry) for `model`, loaded from
+// `urdf`: PolicyFileError naming `policy_path` when its sizes do not match the robot's
+// (S = J + T observations, J actions) or its parameters do not fit its class.
+std::unique_ptr<policy::Policy> policyFromFile(const PolicyFile& pf, const std::string& policy_path,
+                                               const robot::RobotModel& model,
+                                               const std::string& urdf);
 
 // Writes `p` (shape, theta, urdf, env, seed) to `path` atomically. With `learner`, also what
 // `crawler train` records of the run: the learner's own best value, its counters, its whole
