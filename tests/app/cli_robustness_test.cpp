@@ -390,12 +390,13 @@ TEST(OutputFolder, AnExperimentResumedReusesItsRunsAndWritesTheSameSummary) {
   const Outcome first = experiment({});
   ASSERT_TRUE(first.exited && first.code == 0) << first.err;
   const std::string summary = slurp(out / "summary.json"), curves = slurp(out / "curves.csv");
-  fs::remove(out / "sga" / "trial_1" / "run.bin");  // as if killed before its last file
+  fs::remove(out / "sga" / "trial_1" / "checkpoint.bin");  // as if killed before its first record
   fs::remove(out / "summary.json");
   const Outcome resumed = experiment({"--resume"});
   ASSERT_TRUE(resumed.exited && resumed.code == 0) << resumed.err;
   EXPECT_NE(resumed.err.find("resume: 1 of 2 runs already in"), std::string::npos) << resumed.err;
-  EXPECT_NE(resumed.err.find("trial_1/run.bin: missing (the run did not finish): running it again"),
+  EXPECT_NE(resumed.err.find("trial_1/checkpoint.bin: missing (the run had not reached its first "
+                             "record): running it again"),
             std::string::npos)
       << resumed.err;
   EXPECT_EQ(slurp(out / "summary.json"), summary);

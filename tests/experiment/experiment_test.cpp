@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "crawler/core/random.hpp"
 #include "crawler/learn/methods/mgg_ga.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/robot/robot_model.hpp"
@@ -400,6 +401,7 @@ TEST(Transport, RunsRoundTripBitForBitAndAMalformedPayloadIsAnError) {
   rec.ess_min = std::nan("");
   rec.faulted_episodes = 2;
   a.records = {rec, rec};
+  a.state = std::string("learner\0state", 13);
   const std::string bytes = serializeRuns({{5, a}, {9, RunResult{}}});
   const auto back = parseRuns(bytes, "test");
   ASSERT_EQ(back.size(), 2u);
@@ -410,6 +412,7 @@ TEST(Transport, RunsRoundTripBitForBitAndAMalformedPayloadIsAnError) {
   EXPECT_EQ(back[0].second.wall_seconds, a.wall_seconds);
   ASSERT_EQ(back[0].second.records.size(), 2u);
   EXPECT_TRUE(back[0].second.records[1] == rec);  // bit for bit, NaN included
+  EXPECT_EQ(back[0].second.state, a.state);
   EXPECT_EQ(back[1].first, 9u);
   EXPECT_THROW(parseRuns(bytes.substr(0, bytes.size() - 3), "test"), std::runtime_error);
   EXPECT_THROW(parseRuns(bytes + "x", "test"), std::runtime_error);
@@ -480,8 +483,12 @@ TEST(Transport, TwoRanksWriteTheBytesOfOneProcess) {
     std::ifstream in(p, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
+  // rank 1's trial (naive-ga-1's) written by rank 0 from the learner state it sent: the same
+  // training run folder
   for (const char* f : {"summary.json", "curves.csv", "figure6.csv", "config.json",
-                        "ga-is/trial_0/curve.csv", "naive-ga-1/trial_0/curve.csv"})
+                        "ga-is/trial_0/curve.csv", "naive-ga-1/trial_0/curve.csv",
+                        "ga-is/trial_0/checkpoint.bin", "naive-ga-1/trial_0/checkpoint.bin",
+                        "naive-ga-1/trial_0/policy.json"})
     EXPECT_EQ(slurp(base / "two" / f), slurp(base / "one" / f)) << f;
   EXPECT_FALSE(slurp(base / "two" / "summary.json").empty());
   fs::remove_all(base);
@@ -492,9 +499,10 @@ std::string slurpFile(const fs::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// --resume: finished runs are taken from the folder, incomplete and corrupt ones are run again
-// (saying so, naming the file), and the outputs are the bytes of a run from scratch; on one
-// process and on two ranks (rank 0 decides what is missing).
+// --resume: finished trials are taken from the folder, an unfinished one continues from its
+// checkpoint, missing and corrupt ones are run again (saying so, naming the file), and the
+// outputs are the bytes of a run from scratch; on one process and on two ranks (rank 0 decides
+// what is left and continues the unfinished trial). Each trial folder is a training run's.
 TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
   ExperimentConfig c = loadExperimentConfig(kSource + "/assets/experiments/quick.json");
   c.trials = 2;
@@ -505,19 +513,54 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
   const fs::path base = fs::path(CRAWLER_BINARY_DIR) / "experiment_test_resume";
   fs::remove_all(base);
   const ExperimentResult scratch = runExperiment(c, (base / "scratch").string(), 2);
-  for (const char* f : {"ga-is/trial_0/run.bin", "naive-ga-1/trial_1/run.bin",
+  for (const char* f : {"ga-is/trial_0/checkpoint.bin", "ga-is/trial_0/policy.json",
+                        "naive-ga-1/trial_1/curve.csv", "naive-ga-1/trial_1/timing.json",
                         "ga-is/trial_0/figure6.bin", "ga-is/trial_1/figure6.bin"})
     EXPECT_TRUE(fs::exists(base / "scratch" / f)) << f;
+  EXPECT_FALSE(fs::exists(base / "scratch" / "ga-is/trial_0/run.bin"));
+  // a trial's policy file is `crawler train`'s: its robot by absolute path, its last evaluation
+  const io::PolicyFile pf =
+      io::loadPolicyFile((base / "scratch" / "naive-ga-1/trial_1/policy.json").string());
+  EXPECT_EQ(pf.urdf, fs::absolute(c.urdf).lexically_normal().string());
+  ASSERT_TRUE(pf.final_eval_mean);
+  for (const RunResult& run : scratch.runs)
+    if (run.method == "naive-ga-1" && run.trial == 1) {
+      EXPECT_EQ(*pf.final_eval_mean, run.records.back().eval_mean);
+    }
 
-  // what a killed experiment leaves: some runs whole, one without its run.bin (killed between
-  // its two files), one corrupt, one never started, no summary
+  // naive-ga-1 trial 0 as a kill leaves it: its checkpoint at 1000 of 1200 env steps
+  auto stopEarly = [&](const fs::path& dir) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const MethodSpec& m = c.methods[1];
+    const auto model = std::make_shared<const robot::RobotModel>(
+        robot::loadUrdfFile(c.urdf, io::loadOptionsOf(c.robot)));
+    env::CrawlerEnv e(model, c.env);
+    learn::EnvPool pool(e);
+    learn::LearnerConfig lc = m.config;
+    lc.eval = c.eval;
+    const policy::PolicyShape shape{e.spaces().observation.size(), e.spaces().action.size(),
+                                    m.policy_class};
+    io::TrainingRun run = io::TrainingRun::start(dir, lc, shape, core::mixSeed(c.seed, 0),
+                                                 c.steps, trialSubject(c, e));
+    int iterations = 0;
+    EXPECT_EQ(run.run(pool, c.steps, {}, [&](const learn::Learner&) { return ++iterations < 3; }),
+              io::TrainingRun::End::Stopped);
+    EXPECT_FALSE(run.finished(c.steps));
+  };
+  // what a killed experiment leaves: a trial whole, one stopped early, one corrupt ("one") or
+  // without its checkpoint ("two"), one never started, no summary
   auto damaged = [&](const std::string& name) {
     const fs::path d = base / name;
     fs::copy(base / "scratch", d, fs::copy_options::recursive);
-    fs::remove(d / "naive-ga-1/trial_0/run.bin");
-    std::string bytes = slurpFile(d / "ga-is/trial_1/run.bin");
-    bytes[bytes.size() / 2] ^= 0x5a;
-    std::ofstream(d / "ga-is/trial_1/run.bin", std::ios::binary) << bytes;
+    stopEarly(d / "naive-ga-1/trial_0");
+    if (name == "one") {
+      std::string bytes = slurpFile(d / "ga-is/trial_1/checkpoint.bin");
+      bytes[bytes.size() / 2] ^= 0x5a;
+      std::ofstream(d / "ga-is/trial_1/checkpoint.bin", std::ios::binary) << bytes;
+    } else {
+      fs::remove(d / "ga-is/trial_1/checkpoint.bin");
+    }
     fs::remove_all(d / "naive-ga-1/trial_1");
     // trial 1's Figure 6: corrupt in "one", another trial's data (trial 0's copied) in "two"
     if (name == "one") {
@@ -534,13 +577,16 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
     return d;
   };
   auto expectSameOutputs = [&](const fs::path& d) {
-    for (const char* f :
-         {"summary.json", "curves.csv", "figure6.csv", "config.json", "figure6_trials.csv",
-          "ga-is/trial_0/curve.csv", "ga-is/trial_1/curve.csv", "naive-ga-1/trial_0/curve.csv",
-          "naive-ga-1/trial_1/curve.csv"})
+    std::vector<std::string> files{"summary.json", "curves.csv", "figure6.csv", "config.json",
+                                   "figure6_trials.csv"};
+    for (const char* trial : {"ga-is/trial_0/", "ga-is/trial_1/", "naive-ga-1/trial_0/",
+                              "naive-ga-1/trial_1/"})
+      for (const char* f : {"curve.csv", "checkpoint.bin", "policy.json"})
+        files.push_back(std::string(trial) + f);
+    for (const std::string& f : files)
       EXPECT_EQ(slurpFile(d / f), slurpFile(base / "scratch" / f)) << d << " " << f;
     EXPECT_FALSE(slurpFile(d / "summary.json").empty());
-    EXPECT_TRUE(fs::exists(d / "naive-ga-1/trial_1/run.bin"));  // (it holds a wall time)
+    EXPECT_TRUE(fs::exists(d / "naive-ga-1/trial_1/timing.json"));  // (it holds a wall time)
   };
 
   const fs::path one = damaged("one");
@@ -553,14 +599,14 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
       if (l.find(what) != std::string::npos) return true;
     return false;
   };
-  EXPECT_TRUE(said((one / "ga-is/trial_1/run.bin").string() +
+  EXPECT_TRUE(said((one / "ga-is/trial_1/checkpoint.bin").string() +
                    ": corrupt checkpoint (checksum mismatch): running it again"));
-  EXPECT_TRUE(said((one / "naive-ga-1/trial_0/run.bin").string() +
-                   ": missing (the run did not finish): running it again"));
   EXPECT_TRUE(said((one / "ga-is/trial_1/figure6.bin").string() +
                    ": corrupt checkpoint (checksum mismatch): running it again"));
-  // of 4 runs and 2 Figure-6 runs only ga-is trial 0's run and its Figure 6 are intact
-  EXPECT_TRUE(said("resume: 2 of 6 runs already in"));
+  // of 4 runs and 2 Figure-6 runs only ga-is trial 0's run and its Figure 6 are intact, and
+  // naive-ga-1 trial 0 goes on from its checkpoint
+  EXPECT_TRUE(said("resume: 2 of 6 runs already in " + one.string() +
+                   ", continuing 1 from its checkpoint, running 3"));
   // a reused run is the stored one (its wall time too), not run again
   auto wallOf = [](const ExperimentResult& x) {
     for (const RunResult& run : x.runs)
@@ -570,7 +616,8 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
   EXPECT_EQ(wallOf(r), wallOf(scratch));
   EXPECT_GT(wallOf(r), 0.0);
 
-  // two ranks: rank 0 reads the folder and tells rank 1 what is left
+  // two ranks: rank 0 reads the folder, continues the unfinished trial and tells rank 1 what
+  // is left
   const fs::path two = damaged("two");
   Mailbox box, broadcast;
   ThreadTransport r0(0, box, broadcast), r1(1, box, broadcast);
@@ -582,7 +629,23 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
   expectSameOutputs(two);
   EXPECT_TRUE(said((two / "ga-is/trial_1/figure6.bin").string() +
                    ": holds Figure 6 of ga-is trial 0, not of ga-is trial 1"));
+  EXPECT_TRUE(said((two / "ga-is/trial_1/checkpoint.bin").string() +
+                   ": missing (the run had not reached its first record): running it again"));
+  EXPECT_TRUE(said("continuing 1 from its checkpoint"));
   EXPECT_FALSE(fs::exists(base / "rank1")) << "a rank > 0 wrote files";
+
+  // a folder of an older crawler (a trial in run.bin): refused, naming the trial's folder
+  std::ofstream(one / "naive-ga-1/trial_1/run.bin") << "old";
+  try {
+    runExperiment(c, one.string(), 1, {}, nullptr, true);
+    ADD_FAILURE() << "resumed a folder with run.bin";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find((one / "naive-ga-1/trial_1").string() +
+                                         ": a trial folder of an older crawler (run.bin)"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove(one / "naive-ga-1/trial_1/run.bin");
 
   // another experiment in the folder: refused, naming config.json and the difference (a folder
   // without config.json starts from the beginning: cli_robustness_test's

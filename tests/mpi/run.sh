@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `mpirun -np 2 crawler experiment` against the same experiment in one process: summary.json,
-# curves.csv, figure6.csv, config.json and every run's curve.csv must be byte-identical; a
-# refused experiment must fail every rank with the one-line error and a non-zero exit.
+# curves.csv, figure6.csv, config.json and every trial's curve.csv, checkpoint.bin and policy.json
+# must be byte-identical; a refused experiment must fail every rank with the one-line error and
+# a non-zero exit.
 # Usage: run.sh CRAWLER_EXE WORK_DIR
 set -euo pipefail
 exe=$1
@@ -21,21 +22,22 @@ for f in summary.json curves.csv figure6.csv config.json; do
   cmp "$work/mpi/$f" "$work/one/$f" || { echo "FAIL: $f differs"; exit 1; }
 done
 n=0
-for c in "$work"/one/*/trial_*/curve.csv; do
+for c in "$work"/one/*/trial_*/curve.csv "$work"/one/*/trial_*/checkpoint.bin "$work"/one/*/trial_*/policy.json; do
   rel=${c#"$work/one/"}
   cmp "$c" "$work/mpi/$rel" || { echo "FAIL: $rel differs"; exit 1; }
   n=$((n + 1))
 done
-[ "$n" -eq 8 ] || { echo "FAIL: $n run curves, expected 8"; exit 1; }
+[ "$n" -eq 24 ] || { echo "FAIL: $n trial files, expected 8 trials x 3"; exit 1; }
 
 # --resume on 2 ranks: rank 0 finds the runs that are missing or incomplete (one folder gone,
-# one without its run.bin) and the ranks run only those; the outputs are the same bytes again
-rm -rf "$work/mpi/ga-is/trial_1" "$work/mpi/naive-ga-1/trial_0/run.bin" "$work/mpi/summary.json" "$work/mpi/curves.csv"
+# one without its checkpoint.bin) and the ranks run only those; the outputs are the same bytes again
+rm -rf "$work/mpi/ga-is/trial_1" "$work/mpi/naive-ga-1/trial_0/checkpoint.bin" "$work/mpi/summary.json" "$work/mpi/curves.csv"
 mpirun -np 2 "$exe" "${base[@]}" --out "$work/mpi" --resume > "$work/resume.out" 2> "$work/resume.err"
 grep -q "resume: 7 of 9 runs already in" "$work/resume.err" || { echo "FAIL: resume did not reuse 7 runs:"; cat "$work/resume.err"; exit 1; }
-grep -q "naive-ga-1/trial_0/run.bin: missing (the run did not finish): running it again" "$work/resume.err" ||
+grep -q "naive-ga-1/trial_0/checkpoint.bin: missing (the run had not reached its first record): running it again" "$work/resume.err" ||
   { echo "FAIL: the incomplete run was not named:"; cat "$work/resume.err"; exit 1; }
-for f in summary.json curves.csv figure6.csv config.json ga-is/trial_1/curve.csv naive-ga-1/trial_0/curve.csv; do
+for f in summary.json curves.csv figure6.csv config.json ga-is/trial_1/curve.csv naive-ga-1/trial_0/curve.csv \
+         ga-is/trial_1/checkpoint.bin naive-ga-1/trial_0/policy.json; do
   cmp "$work/mpi/$f" "$work/one/$f" || { echo "FAIL: $f differs after --resume"; exit 1; }
 done
 

@@ -455,7 +455,7 @@ Speedups computeSpeedups(const std::vector<RunResult>& runs, const Reference& re
 
 std::string serializeRuns(const std::vector<std::pair<std::size_t, RunResult>>& runs) {
   learn::BinaryWriter w;
-  w.str("crawler-runs-1");
+  w.str("crawler-runs-2");
   w.u64(runs.size());
   for (const auto& [task, r] : runs) {
     w.u64(task);
@@ -465,6 +465,7 @@ std::string serializeRuns(const std::vector<std::pair<std::size_t, RunResult>>& 
     w.f64(r.wall_seconds);
     w.u64(r.records.size());
     for (const learn::Record& rec : r.records) learn::writeRecord(w, rec);
+    w.str(r.state);
   }
   return w.bytes();
 }
@@ -472,7 +473,7 @@ std::string serializeRuns(const std::vector<std::pair<std::size_t, RunResult>>& 
 std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& bytes,
                                                          const std::string& source) {
   learn::BinaryReader rd(bytes, source);
-  if (rd.str() != "crawler-runs-1") rd.fail("not a runs payload");
+  if (rd.str() != "crawler-runs-2") rd.fail("not a runs payload");
   const std::uint64_t n = rd.u64();
   if (n > bytes.size()) rd.fail("run count larger than the payload");
   std::vector<std::pair<std::size_t, RunResult>> out;
@@ -486,6 +487,7 @@ std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& byte
     const std::uint64_t m = rd.u64();
     if (m > bytes.size()) rd.fail("record count larger than the payload");
     for (std::uint64_t j = 0; j < m; ++j) p.second.records.push_back(learn::readRecord(rd));
+    p.second.state = rd.str();
     out.push_back(std::move(p));
   }
   if (!rd.atEnd()) rd.fail("trailing bytes");
@@ -494,52 +496,56 @@ std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& byte
 
 namespace {
 
-// A finished run's folder: curve.csv, then run.bin (the run bit for bit, in a checkpoint
-// container: magic, version, checksum) written last, each atomically. So a folder holding a
-// readable run.bin is complete; anything else is a run to do again.
-constexpr const char* kRunFile = "run.bin";
+// A trial's folder is a training run's (io::TrainingRun: checkpoint.bin, curve.csv,
+// policy.json), plus timing.json (its wall seconds) and, for a trial Figure 6 examines,
+// figure6.bin. Folders of an older crawler kept a finished trial in run.bin: refused.
+constexpr const char* kLegacyRunFile = "run.bin";
+constexpr const char* kTrialTiming = "timing.json";
 constexpr const char* kFigure6File = "figure6.bin";  // Figure 6's data, in a trial folder
 
 fs::path runFolder(const fs::path& out, const std::string& method, int trial) {
   return out / method / ("trial_" + std::to_string(trial));
 }
 
-void writeRunFolder(const fs::path& out, const RunResult& run) {
-  const fs::path dir = runFolder(out, run.method, run.trial);
-  core::noteOutput(dir);
-  fs::create_directories(dir);
-  learn::writeCurveCsvFile((dir / "curve.csv").string(), run.records);
-  learn::writeCheckpointFile((dir / kRunFile).string(), serializeRuns({{0, run}}));
+void writeTrialTiming(const fs::path& dir, double wall_seconds) {
+  writeFileAtomic(dir / kTrialTiming, json{{"wall_seconds", wall_seconds}}.dump() + "\n");
 }
 
-// The run in `dir` when it is complete and is the one expected; else why not (one line naming
-// the file), and nullopt.
-std::optional<RunResult> readRunFolder(const fs::path& dir, const std::string& method, int trial,
-                                       std::uint64_t seed, std::string& why) {
-  const fs::path file = dir / kRunFile;
-  std::error_code ec;
-  if (!fs::exists(file, ec)) {
-    if (fs::exists(dir, ec)) why = file.string() + ": missing (the run did not finish)";
-    return std::nullopt;
-  }
+// The wall seconds a resumed trial had taken (0 when its timing.json is missing or unreadable).
+double readTrialTiming(const fs::path& dir) {
   try {
-    auto runs = parseRuns(learn::readCheckpointFile(file.string()), file.string());
-    if (runs.size() != 1 || runs[0].second.records.empty()) {
-      why = file.string() + ": holds no finished run";
-      return std::nullopt;
-    }
-    RunResult& r = runs[0].second;
-    if (r.method != method || r.trial != trial || r.seed != seed) {
-      why = file.string() + ": holds " + r.method + " trial " + std::to_string(r.trial) +
-            " (seed " + std::to_string(r.seed) + "), not this experiment's " + method + " trial " +
-            std::to_string(trial) + " (seed " + std::to_string(seed) + ")";
-      return std::nullopt;
-    }
-    return std::move(r);
-  } catch (const std::exception& e) {
-    why = e.what();
-    return std::nullopt;
+    std::ifstream in(dir / kTrialTiming);
+    if (!in) return 0.0;
+    return json::parse(in).value("wall_seconds", 0.0);
+  } catch (const json::exception&) {
+    return 0.0;
   }
+}
+
+// The trial's training run, its learner and seed as the experiment makes them.
+struct TrialSetup {
+  learn::LearnerConfig config;
+  policy::PolicyShape shape;
+  std::uint64_t seed = 0;
+};
+TrialSetup trialSetup(const ExperimentConfig& config, const MethodSpec& method, int trial,
+                      const env::Env& e) {
+  TrialSetup t;
+  t.config = method.config;
+  t.config.eval = config.eval;
+  t.shape = shapeOf(e, method.policy_class);
+  t.seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(trial));
+  return t;
+}
+
+// How a trial's messages name what differs (a trial's settings are its method entry's).
+io::RunNames trialNames(const MethodSpec& method) {
+  io::RunNames n;
+  n.name = [name = method.name](const std::string& key) {
+    return key == "seed" || key == "steps" ? key : "methods." + name + "." + key;
+  };
+  n.again = "the trial runs again";
+  return n;
 }
 
 // A Figure-6 run's data: in its method's trial folder (the learner's seed is that trial's), written
@@ -682,6 +688,15 @@ std::optional<json> checkResumable(const fs::path& out, const json& now) {
 
 }  // namespace
 
+io::RunSubject trialSubject(const ExperimentConfig& config, const env::Env& env) {
+  io::RunSubject s;
+  s.urdf = fs::absolute(config.urdf).lexically_normal().string();
+  s.env_description = env.describe();
+  s.robot = config.robot;
+  s.env_config = io::fieldsToJson(config.env);
+  return s;
+}
+
 namespace {
 
 // ---- the stages of an experiment: plan, reuse, execute, gather, aggregate, write, plot ------
@@ -698,7 +713,7 @@ struct Plan {
   std::vector<Task> tasks;
   std::vector<const MethodSpec*> fig6;  // the methods Figure 6 examines
   std::vector<Figure6Data> figure6;     // their trials' data, filled by the tasks
-  std::string finished;                 // '1' for a task already in the output folder
+  std::string finished;                 // per task: kToRun, kFinished or kPartial
 };
 
 // Costliest first (MethodInfo::task_cost), so the last task to finish is short: every run
@@ -717,17 +732,60 @@ Plan planTasks(const ExperimentConfig& config) {
   };
   std::stable_sort(p.tasks.begin(), p.tasks.end(),
                    [&](const Task& a, const Task& b) { return cost(a) > cost(b); });
-  p.finished.assign(p.tasks.size(), '0');
+  p.finished.assign(p.tasks.size(), '0');  // kToRun
   return p;
 }
 
 using Say = std::function<void(const std::string&)>;
 
+// Plan::finished, per task: what the output folder holds of it.
+constexpr char kToRun = '0';     // nothing usable: run from the start
+constexpr char kFinished = '1';  // done: taken as it is
+constexpr char kPartial = '2';   // a trial's checkpoint short of the budget: continued (rank 0)
+
+// --resume, on rank 0, one trial's folder: its run when finished (records and wall time taken,
+// its files saved again, in case the run was killed between them), kPartial when its checkpoint
+// is short of the budget, else kToRun and, when the folder holds something unusable, `why`.
+char reuseTrial(const ExperimentConfig& config, const MethodSpec& method, int trial,
+                const fs::path& dir, const env::Env& e, RunResult& run, std::string& why) {
+  std::error_code ec;
+  if (fs::exists(dir / kLegacyRunFile, ec))
+    throw std::invalid_argument(
+        dir.string() + ": a trial folder of an older crawler (run.bin); this one keeps each " +
+        "trial as a training run (checkpoint.bin, curve.csv, policy.json): resume the experiment " +
+        "with the crawler that began it, or run it again into a new --out");
+  if (!fs::exists(dir / io::TrainingRun::kCheckpoint, ec)) {
+    if (fs::exists(dir, ec))
+      why = (dir / io::TrainingRun::kCheckpoint).string() +
+            ": missing (the run had not reached its first record)";
+    return kToRun;
+  }
+  const TrialSetup t = trialSetup(config, method, trial, e);
+  try {
+    io::TrainingRun tr = io::TrainingRun::resume(dir, t.config, t.shape, t.seed, config.steps,
+                                                 trialSubject(config, e), trialNames(method));
+    if (!tr.finished(config.steps)) return kPartial;
+    tr.save();
+    run.method = method.name;
+    run.trial = trial;
+    run.seed = t.seed;
+    run.records = tr.learner().records();
+    run.wall_seconds = readTrialTiming(dir);
+    return kFinished;
+  } catch (const io::TrainingRunError& err) {
+    why = err.what();
+    return kToRun;
+  }
+}
+
 // --resume, on rank 0: a finished run in the folder is taken as it is (every run is a function
-// of its seed); a missing or unreadable one is run again.
-void reuseFinished(const ExperimentConfig& config, const std::string& out, Plan& plan,
+// of its seed), an unfinished one continues from its checkpoint; a missing or unreadable one is
+// run again.
+void reuseFinished(const ExperimentConfig& config, const std::string& out,
+                   const std::shared_ptr<const robot::RobotModel>& model, Plan& plan,
                    std::vector<RunResult>& runs, const Say& say) {
-  std::size_t reused = 0;
+  const env::CrawlerEnv e(model, config.env);
+  std::size_t reused = 0, partial = 0;
   for (std::size_t t = 0; t < plan.tasks.size(); ++t) {
     const Task& task = plan.tasks[t];
     std::string why;
@@ -735,30 +793,31 @@ void reuseFinished(const ExperimentConfig& config, const std::string& out, Plan&
       const std::string& name = task.figure6_method->name;
       if (auto f = readFigure6(figure6File(out, name, task.trial), name, task.trial, why)) {
         plan.figure6[task.figure6] = std::move(*f);
-        plan.finished[t] = '1';
+        plan.finished[t] = kFinished;
       }
     } else {
-      const std::uint64_t seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(task.trial));
-      if (auto r = readRunFolder(runFolder(out, task.method->name, task.trial), task.method->name,
-                                 task.trial, seed, why)) {
-        runs[t] = std::move(*r);
-        plan.finished[t] = '1';
-      }
+      plan.finished[t] = reuseTrial(config, *task.method, task.trial,
+                                    runFolder(out, task.method->name, task.trial), e, runs[t], why);
     }
-    if (plan.finished[t] == '1') ++reused;
+    reused += plan.finished[t] == kFinished;
+    partial += plan.finished[t] == kPartial;
     if (!why.empty()) say(why + ": running it again");
   }
   say("resume: " + std::to_string(reused) + " of " + std::to_string(plan.tasks.size()) +
-      " runs already in " + out + ", running " + std::to_string(plan.tasks.size() - reused));
+      " runs already in " + out +
+      (partial ? ", continuing " + std::to_string(partial) +
+                     (partial == 1 ? " from its checkpoint" : " from their checkpoints")
+               : std::string()) +
+      ", running " + std::to_string(plan.tasks.size() - reused - partial));
 }
 
-// This process's share of what is left: the Figure-6 runs on rank 0, the runs round-robin over
-// the ranks.
+// This process's share of what is left: the Figure-6 runs and the trials continued from their
+// checkpoints (the folder is rank 0's) on rank 0, the other runs round-robin over the ranks.
 std::vector<std::size_t> shareOf(const Plan& plan, int rank, int ranks) {
   std::vector<std::size_t> mine;
   for (std::size_t t = 0, k = 0; t < plan.tasks.size(); ++t) {
-    if (plan.finished[t] == '1') continue;
-    if (!plan.tasks[t].method) {
+    if (plan.finished[t] == kFinished) continue;
+    if (!plan.tasks[t].method || plan.finished[t] == kPartial) {
       if (rank == 0) mine.push_back(t);
       continue;
     }
@@ -767,42 +826,63 @@ std::vector<std::size_t> shareOf(const Plan& plan, int rank, int ranks) {
   return mine;
 }
 
-// One trial of one method, its episodes on the enclosing arena's workers (a long generation is
-// not one task). The fault rule of `crawler train` (learn/fault_rule.hpp): a run whose episodes
-// mostly fault says nothing; the experiment stops naming it (the runs done are kept).
+// One trial of one method as a training run in `dir` (empty: in memory, on a rank > 0; its
+// learner's state then goes to rank 0 in the RunResult), continued from its checkpoint when
+// `resume`; its episodes on the enclosing arena's workers (a long generation is not one task).
+// The fault rule of `crawler train` (learn/fault_rule.hpp): a run whose episodes mostly fault
+// says nothing; the experiment stops naming it (the runs done are kept).
 RunResult runTrial(const ExperimentConfig& config, const MethodSpec& method, int trial,
-                   const std::shared_ptr<const robot::RobotModel>& model) {
+                   const std::shared_ptr<const robot::RobotModel>& model, const fs::path& dir,
+                   bool resume) {
   const auto t0 = Clock::now();
   env::CrawlerEnv e(model, config.env);
   learn::EnvPool pool(e, envFactory(config, model), learn::EnvPool::kShared);
-  learn::LearnerConfig lc = method.config;
-  lc.eval = config.eval;
+  const TrialSetup t = trialSetup(config, method, trial, e);
+  double before = 0.0;  // a continued trial's wall seconds so far
+  std::optional<io::TrainingRun> tr;
+  if (resume) {
+    tr.emplace(io::TrainingRun::resume(dir, t.config, t.shape, t.seed, config.steps,
+                                       trialSubject(config, e), trialNames(method)));
+    before = readTrialTiming(dir);
+  } else {
+    if (!dir.empty()) {
+      core::noteOutput(dir);
+      fs::create_directories(dir);
+    }
+    tr.emplace(io::TrainingRun::start(dir, t.config, t.shape, t.seed, config.steps,
+                                      trialSubject(config, e), trialNames(method)));
+  }
+  auto wall = [&] { return before + seconds(t0); };
+  const io::TrainingRun::End end = tr->run(pool, config.steps, [&](const learn::Record&) {
+    if (!dir.empty()) writeTrialTiming(dir, wall());
+  });
   RunResult run;
   run.method = method.name;
   run.trial = trial;
-  run.seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(trial));
-  auto learner = learn::makeLearner(lc, shapeOf(e, method.policy_class), run.seed);
-  const bool spent =
-      learner->run(pool, config.steps, {}, [&] { return !learn::learnerMostFaulted(*learner); });
-  if (!spent && learn::learnerMostFaulted(*learner))
+  run.seed = t.seed;
+  if (end == io::TrainingRun::End::Faults)
     throw learn::PhysicsFault(learn::faultMessage(
-        config.urdf, learner->faultedEpisodes(), learner->episodes(),
+        config.urdf, tr->learner().faultedEpisodes(), tr->learner().episodes(),
         "training episodes of " + run.method + " trial " + std::to_string(run.trial),
         e.lastFault()));
-  run.records = learner->records();
-  run.wall_seconds = seconds(t0);
+  run.records = tr->learner().records();
+  run.wall_seconds = wall();
+  if (dir.empty())
+    run.state = tr->learner().serialize();
+  else
+    writeTrialTiming(dir, run.wall_seconds);
   return run;
 }
 
-// The share's tasks at once on the arena; rank 0 writes each run's folder as soon as it is done
-// (--resume reuses it).
+// The share's tasks at once on the arena; rank 0 runs each trial in its folder (--resume
+// reuses or continues it), the other ranks in memory.
 void executeTasks(const ExperimentConfig& config, const std::string& out,
                   const std::shared_ptr<const robot::RobotModel>& model, Plan& plan,
                   const std::vector<std::size_t>& mine, std::vector<RunResult>& runs, int rank,
                   tbb::task_arena& arena, const Progress& progress, const std::string& unit) {
   std::mutex mutex;
   std::size_t done =
-      static_cast<std::size_t>(std::count(plan.finished.begin(), plan.finished.end(), '1'));
+      static_cast<std::size_t>(std::count(plan.finished.begin(), plan.finished.end(), kFinished));
   const std::size_t total = plan.tasks.size();
   auto tell = [&](const std::string& what) {  // with the mutex held
     ++done;
@@ -827,8 +907,10 @@ void executeTasks(const ExperimentConfig& config, const std::string& out,
                  " (" + fmt(seconds(t0)) + " s)");
             return;
           }
-          RunResult run = runTrial(config, *task.method, task.trial, model);
-          if (rank == 0) writeRunFolder(out, run);
+          const fs::path dir =
+              rank == 0 ? runFolder(out, task.method->name, task.trial) : fs::path();
+          RunResult run = runTrial(config, *task.method, task.trial, model, dir,
+                                   plan.finished[t] == kPartial);
           std::lock_guard<std::mutex> lock(mutex);
           runs[t] = std::move(run);
           const RunResult& r = runs[t];
@@ -839,17 +921,25 @@ void executeTasks(const ExperimentConfig& config, const std::string& out,
   });
 }
 
-// Rank 0 receives the runs of every other rank once (and writes their folders).
-void gatherRuns(const Plan& plan, const std::string& out, Transport& transport,
+// Rank 0 receives the runs of every other rank once and writes their trial folders.
+void gatherRuns(const ExperimentConfig& config, const Plan& plan, const std::string& out,
+                const std::shared_ptr<const robot::RobotModel>& model, Transport& transport,
                 std::vector<RunResult>& runs, const Say& say) {
+  const env::CrawlerEnv e(model, config.env);
+  const io::RunSubject subject = trialSubject(config, e);
   for (int r = 1; r < transport.size(); ++r) {
     const std::string source = "the runs of rank " + std::to_string(r);
     for (auto& [t, run] : parseRuns(transport.receiveFrom(r), source)) {
       if (t >= plan.tasks.size() || !plan.tasks[t].method || !runs[t].method.empty() ||
           run.method != plan.tasks[t].method->name || run.trial != plan.tasks[t].trial)
         throw std::runtime_error(source + ": a run this rank was not given");
+      const fs::path dir = runFolder(out, run.method, run.trial);
+      core::noteOutput(dir);
+      fs::create_directories(dir);
+      io::TrainingRun::adopt(dir, learn::Learner::deserialize(run.state, source), subject).save();
+      writeTrialTiming(dir, run.wall_seconds);
+      run.state.clear();
       runs[t] = std::move(run);
-      writeRunFolder(out, runs[t]);
     }
     say("received the runs of rank " + std::to_string(r));
   }
@@ -1172,7 +1262,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   say(referenceLine(config, result));
   Plan plan = planTasks(config);
   result.runs.resize(plan.tasks.size());
-  if (resume && rank == 0) reuseFinished(config, out, plan, result.runs, say);
+  if (resume && rank == 0) reuseFinished(config, out, model, plan, result.runs, say);
   if (resume && transport) plan.finished = transport->broadcastFromRoot(plan.finished);
   if (plan.finished.size() != plan.tasks.size())
     throw std::runtime_error("the task list of rank 0 differs from this rank's");
@@ -1190,7 +1280,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     return result;
   }
   result.figure6_trials = std::move(plan.figure6);
-  if (transport) gatherRuns(plan, out, *transport, result.runs, say);
+  if (transport) gatherRuns(config, plan, out, model, *transport, result.runs, say);
   result.runs.erase(std::remove_if(result.runs.begin(), result.runs.end(),
                                    [](const RunResult& r) { return r.method.empty(); }),
                     result.runs.end());

@@ -22,6 +22,7 @@
 
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/io/policy_file.hpp"
+#include "crawler/io/training_run.hpp"
 #include "crawler/learn/learner.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 
@@ -79,7 +80,10 @@ struct RunResult {
   int trial = 0;
   std::uint64_t seed = 0;
   std::vector<learn::Record> records;
-  double wall_seconds = 0.0;
+  double wall_seconds = 0.0;  // over every process that ran it (a resumed trial's included)
+  // The learner's whole state (learn::Learner::serialize) of a run made on a rank > 0, for rank
+  // 0 to write its trial folder; empty otherwise.
+  std::string state;
 };
 
 struct Reference {
@@ -180,24 +184,33 @@ class Transport {
 };
 
 // Runs everything with `jobs` worker threads (per process, with a Transport) and writes into
-// `out`: <method>/trial_<k>/curve.csv, curves.csv, summary.json, figure6.csv, config.json,
-// timing.json (wall times, jobs, ranks: all that differs between two runs of one experiment),
-// figure5.png and figure6.png (when gnuplot is there; otherwise `progress` says so).
+// `out`: <method>/trial_<k>/ (each trial a training run, io::TrainingRun's folder), curves.csv,
+// summary.json, figure6.csv, config.json, timing.json (wall times, jobs, ranks: all that differs
+// between two runs of one experiment), figure5.png and figure6.png (when gnuplot is there;
+// otherwise `progress` says so).
 //
-// config.json is written before the first run, and each run's folder <method>/trial_<k>/ as
-// soon as the run is done (by rank 0): curve.csv, then run.bin last (the run bit for bit,
-// checksummed), each file atomically, so a folder with a readable run.bin is complete (Figure
-// 6's data likewise in figure6.bin). `resume`: `out` must hold this experiment (its config.json,
-// the description aside; else std::invalid_argument naming the file and the first difference);
-// rank 0 takes every complete run from the folder and says, naming the file, which folder is
-// incomplete or corrupt; only the other runs are run (shared among the ranks), and every output
-// is the same bytes as a run from scratch (timing.json aside).
+// config.json is written before the first run. A trial's folder <method>/trial_<k>/ is the
+// folder `crawler train --out` writes (checkpoint.bin, curve.csv, policy.json, saved atomically
+// at every evaluation record and when the run ends; `crawler eval --policy` reads its
+// policy.json), plus timing.json (the trial's wall seconds) and, for a trial Figure 6 examines,
+// figure6.bin (its children's IS values and real episodes, written when done). Trials run on a
+// rank > 0 are kept in memory and written by rank 0. `resume`: `out` must hold this experiment
+// (its config.json, the description aside; else std::invalid_argument naming the file and the
+// first difference); rank 0 takes every finished trial from its checkpoint, continues every
+// unfinished one from its checkpoint (bit for bit, on rank 0), says, naming the file, which
+// checkpoint is missing, corrupt or another run's (that trial runs again from its start), and
+// refuses (std::invalid_argument naming the folder) a trial folder of an older crawler (run.bin);
+// every output is the same bytes as a run from scratch (timing.json aside).
 ExperimentResult runExperiment(const ExperimentConfig& config, const std::string& out, int jobs,
                                const Progress& progress = {}, Transport* transport = nullptr,
                                bool resume = false);
 
-// A rank's runs as bytes and back (Transport payloads): task index and RunResult, records bit
-// for bit. parseRuns throws std::runtime_error naming `source` on a malformed payload.
+// What a trial's policy.json records of the robot and env it trained on (urdf absolute, the
+// env's description and settings, how the robot was loaded); `env` is one of the experiment's.
+io::RunSubject trialSubject(const ExperimentConfig& config, const env::Env& env);
+
+// A rank's runs as bytes and back (Transport payloads): task index and RunResult (its learner
+// state included), records bit for bit. parseRuns throws std::runtime_error naming `source` on a malformed payload.
 std::string serializeRuns(const std::vector<std::pair<std::size_t, RunResult>>& runs);
 std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& bytes,
                                                          const std::string& source);

@@ -133,6 +133,17 @@ TrainingRun TrainingRun::resume(fs::path dir, const learn::LearnerConfig& config
   return TrainingRun(std::move(dir), std::move(learner), std::move(subject));
 }
 
+TrainingRun TrainingRun::adopt(fs::path dir, std::unique_ptr<learn::Learner> learner,
+                               RunSubject subject) {
+  return TrainingRun(std::move(dir), std::move(learner), std::move(subject));
+}
+
+bool TrainingRun::finished(std::uint64_t budget) const {
+  const learn::Learner& l = *learner_;
+  return !l.nextIterationFits(budget) && !l.records().empty() &&
+         l.records().back().env_steps == l.envSteps();
+}
+
 void TrainingRun::save() const {
   if (dir_.empty()) return;
   learner_->save(checkpointPath().string());

@@ -76,6 +76,10 @@ class TrainingRun {
   static TrainingRun resume(std::filesystem::path dir, const learn::LearnerConfig& config,
                             const policy::PolicyShape& shape, std::uint64_t seed,
                             std::uint64_t budget, RunSubject subject, const RunNames& names = {});
+  // The run of a learner trained elsewhere (an experiment's trial run by another MPI rank,
+  // its state sent as learn::Learner::serialize()), to be saved in `dir`.
+  static TrainingRun adopt(std::filesystem::path dir, std::unique_ptr<learn::Learner> learner,
+                           RunSubject subject);
 
   // Writes the checkpoint, the curve and the policy file (each atomically); nothing for a run
   // without a folder.
@@ -91,6 +95,8 @@ class TrainingRun {
           const Progress& progress = {});
   // learn::faultMessage for this run's training episodes, and where the run so far is.
   std::string faultMessage(const std::string& last_fault) const;
+  // Whether the run has spent `budget`: no further iteration fits, and its final record is in.
+  bool finished(std::uint64_t budget) const;
 
   // The learner, for a caller that keeps it after the run (the run is empty afterwards).
   std::unique_ptr<learn::Learner> takeLearner() && { return std::move(learner_); }
