@@ -1,4 +1,5 @@
 // `crawler experiment`: the paper's comparison (Figures 5 and 6) as seeded runs in parallel.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -121,6 +122,13 @@ void addExperimentCommand(CLI::App& app) {
         if (!found) throw InputError(path + ": no method '" + w + "' in this experiment");
       }
       c.methods = kept;
+      if (c.speedup)  // the pairs of the methods left
+        c.speedup->erase(std::remove_if(c.speedup->begin(), c.speedup->end(),
+                                        [&](const experiment::SpeedupPair& p) {
+                                          return !wanted.count(p.method) ||
+                                                 !wanted.count(p.baseline);
+                                        }),
+                         c.speedup->end());
     }
     c.validate();  // the overrides above, before the folder is touched
     // Under mpirun / srun the ranks share the runs (experiment::Transport); rank 0 owns the
@@ -210,29 +218,34 @@ void addExperimentCommand(CLI::App& app) {
                   m.name.c_str(), m.final_eval_mean, m.final_eval_std, unit, reach.c_str(),
                   m.trials_reaching, m.trial_steps_to_threshold.size());
     }
-    if (result.speedup_ga_is_vs_naive_ga_1)
-      std::printf("speedup ga-is vs naive-ga-1 (steps to threshold): %.2f\n", *result.speedup_ga_is_vs_naive_ga_1);
-    else if (result.speedup_lower_bound)
-      std::printf("speedup ga-is vs naive-ga-1: naive-ga-1 never reaches the threshold, so at least %.2f\n",
-                  *result.speedup_lower_bound);
-    const experiment::Speedups& sp = result.speedups;
     auto ratio2 = [](double v) {
       char buf[32];
       std::snprintf(buf, sizeof buf, "%.2f", v);
       return std::string(buf);
     };
-    if (!sp.trials.empty())
-      std::printf("per-trial speedup: median %s (%d of %zu trial pairs both reach the threshold)\n",
-                  sp.trials_median ? ratio2(*sp.trials_median).c_str() : "-", sp.trials_reaching_both,
-                  sp.trials.size());
-    for (const auto& f : sp.by_fraction) {
-      auto steps = [](const std::optional<std::uint64_t>& s) { return s ? std::to_string(*s) : std::string("never"); };
-      const std::string ratio = f.speedup               ? ratio2(*f.speedup)
-                                : f.speedup_lower_bound ? "at least " + ratio2(*f.speedup_lower_bound)
-                                                        : std::string("-");
-      std::printf("  at %.2f of the way to the %s (%.3f %s): ga-is %s, naive-ga-1 %s env steps, speedup %s\n",
-                  f.fraction, top, f.threshold, unit, steps(f.ga_is_steps).c_str(),
-                  steps(f.naive_ga_1_steps).c_str(), ratio.c_str());
+    for (const experiment::Speedups& sp : result.speedups) {
+      const char* a = sp.pair.method.c_str();
+      const char* b = sp.pair.baseline.c_str();
+      if (sp.speedup)
+        std::printf("speedup %s vs %s (steps to threshold): %.2f\n", a, b, *sp.speedup);
+      else if (sp.lower_bound)
+        std::printf("speedup %s vs %s: %s never reaches the threshold, so at least %.2f\n", a, b,
+                    b, *sp.lower_bound);
+      if (!sp.trials.empty())
+        std::printf("per-trial speedup: median %s (%d of %zu trial pairs both reach the threshold)\n",
+                    sp.trials_median ? ratio2(*sp.trials_median).c_str() : "-",
+                    sp.trials_reaching_both, sp.trials.size());
+      for (const auto& f : sp.by_fraction) {
+        auto steps = [](const std::optional<std::uint64_t>& s) {
+          return s ? std::to_string(*s) : std::string("never");
+        };
+        const std::string ratio = f.speedup               ? ratio2(*f.speedup)
+                                  : f.speedup_lower_bound ? "at least " + ratio2(*f.speedup_lower_bound)
+                                                          : std::string("-");
+        std::printf("  at %.2f of the way to the %s (%.3f %s): %s %s, %s %s env steps, speedup %s\n",
+                    f.fraction, top, f.threshold, unit, a, steps(f.method_steps).c_str(), b,
+                    steps(f.baseline_steps).c_str(), ratio.c_str());
+      }
     }
   });
 }

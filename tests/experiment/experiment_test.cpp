@@ -87,6 +87,8 @@ RunResult run(const std::string& method, int trial, std::vector<learn::Record> r
 // ignored): fractions 0.25, 0.5, 0.75 are thresholds 2, 4, 6; the threshold is 4.
 //   ga-is mean curve 0, 3, 4, 17/3 (trial 2's 3100 record is past the budget);
 //   naive-ga-1 mean curve 0, 2/3, 2, 3.
+const SpeedupPair kPaper{"ga-is", "naive-ga-1"};
+
 TEST(Speedups, PerTrialAndByFractionArithmetic) {
   Reference ref;
   ref.random_mean = 0.0;
@@ -104,7 +106,7 @@ TEST(Speedups, PerTrialAndByFractionArithmetic) {
   };
   const double threshold = *derivedThreshold(ref, 0.5);
   EXPECT_DOUBLE_EQ(threshold, 4.0);
-  const Speedups s = computeSpeedups(runs, ref, threshold, 1000, 3000);
+  const Speedups s = computeSpeedups(runs, kPaper, ref, threshold, 1000, 3000);
   // mean curves: ga-is reaches 4 at 2000, naive-ga-1 never (3 at the budget)
   EXPECT_EQ(s.speedup, std::nullopt);
   ASSERT_TRUE(s.lower_bound);
@@ -122,38 +124,45 @@ TEST(Speedups, PerTrialAndByFractionArithmetic) {
   const FractionSpeedup &q = s.by_fraction[0], &h = s.by_fraction[1], &t = s.by_fraction[2];
   EXPECT_DOUBLE_EQ(q.fraction, 0.25);
   EXPECT_DOUBLE_EQ(q.threshold, 2.0);
-  EXPECT_EQ(q.ga_is_steps, std::optional<std::uint64_t>(1000));
-  EXPECT_EQ(q.naive_ga_1_steps, std::optional<std::uint64_t>(2000));
+  EXPECT_EQ(q.method_steps, std::optional<std::uint64_t>(1000));
+  EXPECT_EQ(q.baseline_steps, std::optional<std::uint64_t>(2000));
   ASSERT_TRUE(q.speedup);
   EXPECT_DOUBLE_EQ(*q.speedup, 2.0);
   EXPECT_EQ(q.speedup_lower_bound, std::nullopt);
   // 0.5 is the threshold itself
   EXPECT_EQ(h.threshold, threshold);
-  EXPECT_EQ(h.ga_is_steps, std::optional<std::uint64_t>(2000));
-  EXPECT_EQ(h.naive_ga_1_steps, std::nullopt);
+  EXPECT_EQ(h.method_steps, std::optional<std::uint64_t>(2000));
+  EXPECT_EQ(h.baseline_steps, std::nullopt);
   EXPECT_EQ(h.speedup, std::nullopt);
   EXPECT_EQ(h.speedup_lower_bound, s.lower_bound);
   EXPECT_DOUBLE_EQ(t.threshold, 6.0);
-  EXPECT_EQ(t.ga_is_steps, std::nullopt);
-  EXPECT_EQ(t.naive_ga_1_steps, std::nullopt);
+  EXPECT_EQ(t.method_steps, std::nullopt);
+  EXPECT_EQ(t.baseline_steps, std::nullopt);
   EXPECT_EQ(t.speedup, std::nullopt);
   EXPECT_EQ(t.speedup_lower_bound, std::nullopt);
 
   // without the ceiling the top is the gait: thresholds 25, 50, 75, reached by neither
   ref.ceiling_mean.reset();
-  const Speedups g = computeSpeedups(runs, ref, threshold, 1000, 3000);
+  const Speedups g = computeSpeedups(runs, kPaper, ref, threshold, 1000, 3000);
   ASSERT_EQ(g.by_fraction.size(), 3u);
   EXPECT_DOUBLE_EQ(g.by_fraction[1].threshold, 50.0);
-  EXPECT_EQ(g.by_fraction[0].ga_is_steps, std::nullopt);
+  EXPECT_EQ(g.by_fraction[0].method_steps, std::nullopt);
   EXPECT_EQ(g.trials, s.trials);  // per-trial speedups are at the given threshold
   // no top reference: no fractions; no naive-ga-1: nothing
   ref.gait_mean.reset();
-  EXPECT_TRUE(computeSpeedups(runs, ref, threshold, 1000, 3000).by_fraction.empty());
+  EXPECT_TRUE(computeSpeedups(runs, kPaper, ref, threshold, 1000, 3000).by_fraction.empty());
   const std::vector<RunResult> only_ga_is(runs.begin() + 5, runs.end());
-  const Speedups none = computeSpeedups(only_ga_is, ref, threshold, 1000, 3000);
+  const Speedups none = computeSpeedups(only_ga_is, kPaper, ref, threshold, 1000, 3000);
   EXPECT_EQ(none.speedup, std::nullopt);
   EXPECT_EQ(none.lower_bound, std::nullopt);
   EXPECT_TRUE(none.trials.empty());
+  // the pair is data: the same arithmetic for any two methods, either way round
+  const Speedups back = computeSpeedups(runs, {"naive-ga-1", "ga-is"}, ref, threshold, 1000, 3000);
+  EXPECT_EQ(back.pair, (SpeedupPair{"naive-ga-1", "ga-is"}));
+  EXPECT_EQ(back.speedup, std::nullopt);  // naive-ga-1's mean curve never reaches 4
+  EXPECT_EQ(back.lower_bound, std::nullopt);
+  ASSERT_EQ(back.trials.size(), 3u);
+  EXPECT_DOUBLE_EQ(back.trials[0].value_or(0.0), 0.5);  // 1000 / 2000
 }
 
 TEST(Speedups, BothMeanCurvesReachingGiveTheRatio) {
@@ -166,7 +175,7 @@ TEST(Speedups, BothMeanCurvesReachingGiveTheRatio) {
       run("ga-is", 1, {rec(0, 6), rec(500, 6), rec(1000, 6)}),
       run("naive-ga-1", 1, {rec(0, 0), rec(500, 6), rec(1000, 6)}),
   };
-  const Speedups s = computeSpeedups(runs, ref, 5.0, 250, 1000);
+  const Speedups s = computeSpeedups(runs, kPaper, ref, 5.0, 250, 1000);
   // mean curves: ga-is 3, 3, 6 (at 500); naive-ga-1 0, 0, 3.5, 3.5, 6 (at 1000)
   ASSERT_TRUE(s.speedup);
   EXPECT_DOUBLE_EQ(*s.speedup, 2.0);  // 1000 / 500
@@ -276,6 +285,32 @@ TEST(ExperimentConfig, ErrorsNameTheFileAndTheKey) {
   expectError(R"({"methods": {"g": {"method": "ga-is", "policy_class": "cpg"}}})",
               "methods.g: unknown policy kind 'cpg'");
   expectError(R"({"methods": {"g": {"method": "ga-is", "archive": -1}}})", "archive");
+  // speedup pairs name methods of the experiment
+  expectError(R"({"speedup": [{"method": "g", "baseline": "naive-ga-1"}], )" + ok_methods + "}",
+              ": speedup: 'naive-ga-1' is not one of the methods (g)");
+  expectError(R"({"speedup": {"method": "g", "baseline": "g"}, )" + ok_methods + "}",
+              ": speedup must be a list of {\"method\": NAME, \"baseline\": NAME}");
+  expectError(R"({"speedup": [{"method": "g", "base": "g"}], )" + ok_methods + "}",
+              "speedup must be a list");
+  expectError(R"({"speedup": [{"method": "g", "baseline": "g"}], )" + ok_methods + "}",
+              "speedup: 'g' against itself");
+}
+
+TEST(ExperimentConfig, SpeedupPairsComeFromThePresetElseTheyAreGaIsVsNaiveGa1) {
+  const std::string dir = kSource + "/assets/experiments/";
+  ExperimentConfig q = loadExperimentConfig(dir + "quick.json");
+  EXPECT_FALSE(q.speedup);
+  EXPECT_EQ(q.speedupPairs(), (std::vector<SpeedupPair>{{"ga-is", "naive-ga-1"}}));
+  EXPECT_TRUE(loadExperimentConfig(dir + "episode-length.json").speedupPairs().empty());
+  const ExperimentConfig two = loadExperimentConfig(writeTemp(
+      "speedup_pairs.json",
+      R"({"speedup": [{"method": "b", "baseline": "a"}, {"method": "a", "baseline": "b"}],
+          "methods": {"a": {"method": "naive-ga"}, "b": {"method": "sga"}}})"));
+  EXPECT_EQ(two.speedupPairs(), (std::vector<SpeedupPair>{{"b", "a"}, {"a", "b"}}));
+  q.speedup = std::vector<SpeedupPair>{};  // none, though both methods are there
+  EXPECT_TRUE(q.speedupPairs().empty());
+  q.speedup = std::vector<SpeedupPair>{{"ga-is", "nope"}};
+  EXPECT_THROW(q.validate(), std::invalid_argument);
 }
 
 TEST(Figure6Accuracy, CorrelationBiasAndErrorOverEveryTrialsChildren) {
@@ -815,6 +850,7 @@ TEST(ExperimentIntegration, ClassCeilingIsMeasuredAndTopsTheThreshold) {
   for (const MethodSpec& m : c.methods)
     if (m.name == "ga-is" || m.name == "naive-ga-1") kept.push_back(m);
   c.methods = kept;
+  c.speedup = std::vector<SpeedupPair>{{"naive-ga-1", "ga-is"}, kPaper};  // two pairs, as data
   const robot::RobotModel model = robot::loadUrdfFile(c.urdf);
   const policy::PolicyShape shape{model.observationSize(), model.actionSize()};
   c.ceiling = writeTemp("ceiling_run.json", policyJson(shape.observation_size, shape.action_size,
@@ -842,11 +878,23 @@ TEST(ExperimentIntegration, ClassCeilingIsMeasuredAndTopsTheThreshold) {
   EXPECT_NE(s["threshold_rule"].get<std::string>().find("class ceiling"), std::string::npos);
   EXPECT_DOUBLE_EQ(s["speedup_by_fraction"]["0.25"]["threshold"].get<double>(),
                    *derivedThreshold(r.reference, 0.25));
+  // the first pair's keys at the top, named after it; the second under other_speedups
+  ASSERT_EQ(r.speedups.size(), 2u);
+  EXPECT_TRUE(s.contains("speedup_naive_ga_1_vs_ga_is"));
+  EXPECT_FALSE(s.contains("speedup_ga_is_vs_naive_ga_1"));
+  EXPECT_TRUE(s["speedup_by_fraction"]["0.25"].contains("naive_ga_1_steps"));
+  EXPECT_EQ(s["speedup_rule"].get<std::string>().rfind("steps at which ga-is's mean curve", 0), 0u);
+  const auto& paper = s["other_speedups"]["ga-is vs naive-ga-1"];
+  EXPECT_TRUE(paper.contains("speedup_ga_is_vs_naive_ga_1"));
+  EXPECT_EQ(paper["speedup_trials"].size(), 1u);
+  EXPECT_EQ(paper["speedup_by_fraction"]["0.5"]["ga_is_steps"],
+            s["speedup_by_fraction"]["0.5"]["ga_is_steps"]);
   std::ifstream gp(out / "figure5.gp");
   const std::string script((std::istreambuf_iterator<char>(gp)), std::istreambuf_iterator<char>());
   EXPECT_NE(script.find("class ceiling (search)"), std::string::npos);
   const ExperimentConfig back = loadExperimentConfig((out / "config.json").string());
   EXPECT_EQ(fs::canonical(back.ceiling), fs::canonical(c.ceiling));
+  EXPECT_EQ(back.speedupPairs(), c.speedupPairs());
   // the ceiling is measured on its own seed stream: the same run gives the same value
   const ExperimentResult again = runExperiment(c, out.string(), 1);
   EXPECT_EQ(again.reference.ceiling_mean, r.reference.ceiling_mean);

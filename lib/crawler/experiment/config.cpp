@@ -126,6 +126,36 @@ policy::SigmoidGaussianPolicy loadCeilingPolicy(const std::string& path,
   return policy::SigmoidGaussianPolicy(f.shape, f.theta);
 }
 
+std::vector<SpeedupPair> ExperimentConfig::speedupPairs() const {
+  if (speedup) return *speedup;
+  const SpeedupPair standard{"ga-is", "naive-ga-1"};  // the paper's comparison
+  bool method = false, baseline = false;
+  for (const auto& m : methods) {
+    method |= m.name == standard.method;
+    baseline |= m.name == standard.baseline;
+  }
+  if (method && baseline) return {standard};
+  return {};
+}
+
+namespace {
+// Why `pair` is not one of `methods`' speedups ("" when it is).
+std::string badPair(const SpeedupPair& pair, const std::vector<MethodSpec>& methods) {
+  std::string names;
+  bool method = false, baseline = false;
+  for (const auto& m : methods) {
+    names += (names.empty() ? "" : ", ") + m.name;
+    method |= m.name == pair.method;
+    baseline |= m.name == pair.baseline;
+  }
+  if (!method || !baseline)
+    return "speedup: '" + (method ? pair.baseline : pair.method) +
+           "' is not one of the methods (" + names + ")";
+  if (pair.method == pair.baseline) return "speedup: '" + pair.method + "' against itself";
+  return "";
+}
+}  // namespace
+
 void ExperimentConfig::validate() const {
   if (methods.empty()) fail(name, "no methods");
   if (trials < 1) fail(name, "trials must be >= 1");
@@ -154,6 +184,13 @@ void ExperimentConfig::validate() const {
     if (learn::firstIterationSteps(m.config) > steps)
       fail(name, "method '" + m.name + "': " + learn::describeFirstIteration(m.config) +
                      " does not fit in the budget of " + std::to_string(steps) + " steps");
+  }
+  std::set<std::pair<std::string, std::string>> pairs;
+  for (const SpeedupPair& p : speedup.value_or(std::vector<SpeedupPair>{})) {
+    const std::string why = badPair(p, methods);
+    if (!why.empty()) fail(name, why);
+    if (!pairs.insert({p.method, p.baseline}).second)
+      fail(name, "speedup: " + p.method + " vs " + p.baseline + " given twice");
   }
   if (threshold && !std::isfinite(*threshold)) fail(name, "threshold must be finite");
   if (!(threshold_fraction > 0.0 && threshold_fraction <= 1.0))
@@ -184,7 +221,7 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
   onlyKeys(path, j,
            {"description", "urdf", "gait", "ceiling", "trials", "steps", "seed", "eval",
             "threshold", "threshold_fraction", "random_policies", "figure6", "env", "robot",
-            "methods"});
+            "methods", "speedup"});
   ExperimentConfig c;
   c.name = path;
   get(path, j, "urdf", c.urdf);
@@ -252,6 +289,21 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
       entry.erase("policy_class");
     }
     c.methods.push_back({it.key(), io::methodFromJson(where, entry), policy_class});
+  }
+  if (j.contains("speedup")) {
+    // [{"method": NAME, "baseline": NAME}, ...], names of the methods above
+    const json& sp = j["speedup"];
+    const char* form = "speedup must be a list of {\"method\": NAME, \"baseline\": NAME}";
+    if (!sp.is_array()) src.fail("", "speedup", form);
+    c.speedup.emplace();
+    for (const json& e : sp) {
+      if (!e.is_object() || !e.contains("method") || !e.contains("baseline") ||
+          !e["method"].is_string() || !e["baseline"].is_string() || e.size() != 2)
+        src.fail("", "speedup", form);
+      c.speedup->push_back({e["method"].get<std::string>(), e["baseline"].get<std::string>()});
+      const std::string why = badPair(c.speedup->back(), c.methods);
+      if (!why.empty()) src.fail("", "speedup", why);
+    }
   }
   c.validate();
   return c;

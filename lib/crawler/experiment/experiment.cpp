@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <exception>
 #include <filesystem>
@@ -389,27 +390,29 @@ std::optional<double> derivedThreshold(const Reference& reference, double fracti
   return reference.random_mean + fraction * (*top - reference.random_mean);
 }
 
-Speedups computeSpeedups(const std::vector<RunResult>& runs, const Reference& reference,
-                         double threshold, std::uint64_t every, std::uint64_t budget) {
-  std::vector<const RunResult*> ga_is, naive1;
+Speedups computeSpeedups(const std::vector<RunResult>& runs, const SpeedupPair& pair,
+                         const Reference& reference, double threshold, std::uint64_t every,
+                         std::uint64_t budget) {
+  std::vector<const RunResult*> ga_is, naive1;  // the method's runs, the baseline's
   for (const auto& r : runs) {
-    if (r.method == "ga-is") ga_is.push_back(&r);
-    if (r.method == "naive-ga-1") naive1.push_back(&r);
+    if (r.method == pair.method) ga_is.push_back(&r);
+    if (r.method == pair.baseline) naive1.push_back(&r);
   }
   Speedups out;
+  out.pair = pair;
   if (ga_is.empty() || naive1.empty()) return out;
   const auto ga_curve = aggregate(ga_is, every, budget);
   const auto naive_curve = aggregate(naive1, every, budget);
-  // ratio of the mean curves' steps, or the lower bound when only ga-is reaches it
+  // ratio of the mean curves' steps, or the lower bound when only the method reaches it
   auto atThreshold = [&](double t, FractionSpeedup& f) {
     f.threshold = t;
-    f.ga_is_steps = firstReaching(ga_curve, t);
-    f.naive_ga_1_steps = firstReaching(naive_curve, t);
-    if (!f.ga_is_steps || *f.ga_is_steps == 0) return;
-    if (f.naive_ga_1_steps)
-      f.speedup = static_cast<double>(*f.naive_ga_1_steps) / static_cast<double>(*f.ga_is_steps);
+    f.method_steps = firstReaching(ga_curve, t);
+    f.baseline_steps = firstReaching(naive_curve, t);
+    if (!f.method_steps || *f.method_steps == 0) return;
+    if (f.baseline_steps)
+      f.speedup = static_cast<double>(*f.baseline_steps) / static_cast<double>(*f.method_steps);
     else
-      f.speedup_lower_bound = static_cast<double>(budget) / static_cast<double>(*f.ga_is_steps);
+      f.speedup_lower_bound = static_cast<double>(budget) / static_cast<double>(*f.method_steps);
   };
   FractionSpeedup given;
   atThreshold(threshold, given);
@@ -440,7 +443,7 @@ Speedups computeSpeedups(const std::vector<RunResult>& runs, const Reference& re
       const auto sa = trialSteps(*a), sb = trialSteps(*b);
       if (!sa || !sb) continue;
       ++out.trials_reaching_both;
-      if (*sa == 0) continue;  // no ratio when ga-is is there from the start
+      if (*sa == 0) continue;  // no ratio when the method is there from the start
       const double v = static_cast<double>(*sb) / static_cast<double>(*sa);
       out.trials[static_cast<std::size_t>(a->trial)] = v;
       reached.push_back(v);
@@ -631,6 +634,13 @@ json effectiveConfig(const ExperimentConfig& config) {
                     {"episodes", config.figure6.episodes}};
   if (!config.figure6.methods.empty()) cfg["figure6"]["methods"] = config.figure6.methods;
   if (config.figure6.trials != 1) cfg["figure6"]["trials"] = config.figure6.trials;
+  // only when given: the committed results' config.json files keep their bytes
+  if (config.speedup) {
+    json pairs = json::array();
+    for (const SpeedupPair& p : *config.speedup)
+      pairs.push_back({{"method", p.method}, {"baseline", p.baseline}});
+    cfg["speedup"] = pairs;
+  }
   const env::CrawlerEnvConfig& ec = config.env;
   cfg["env"] = io::fieldsToJson(ec);
   // only when set: the committed results' config.json files stay the same bytes
@@ -987,10 +997,9 @@ Aggregates aggregateMethods(const ExperimentConfig& config, ExperimentResult& re
     }
     dat << "\n\n";
   }
-  result.speedups = computeSpeedups(result.runs, result.reference, result.threshold,
-                                    config.eval.every, config.steps);
-  result.speedup_ga_is_vs_naive_ga_1 = result.speedups.speedup;
-  result.speedup_lower_bound = result.speedups.lower_bound;
+  for (const SpeedupPair& pair : config.speedupPairs())
+    result.speedups.push_back(computeSpeedups(result.runs, pair, result.reference,
+                                              result.threshold, config.eval.every, config.steps));
   return {curves.str(), dat.str()};
 }
 
@@ -1010,10 +1019,10 @@ std::string referenceLine(const ExperimentConfig& config, const ExperimentResult
               : " (" + fmt(config.threshold_fraction) + " of the way to " + topName(ref) + ")");
 }
 
-std::string speedupLine(const ExperimentResult& result) {
-  std::string line = "speedup ga-is vs naive-ga-1 by fraction of the way to " +
-                     std::string(topName(result.reference)) + ":";
-  for (const auto& f : result.speedups.by_fraction)
+std::string speedupLine(const ExperimentResult& result, const Speedups& sp) {
+  std::string line = "speedup " + sp.pair.method + " vs " + sp.pair.baseline +
+                     " by fraction of the way to " + std::string(topName(result.reference)) + ":";
+  for (const auto& f : sp.by_fraction)
     line += " " + fmt(f.fraction) + " (" + fmt(f.threshold) + " " + result.reference.unit + ") " +
             (f.speedup               ? fmt(*f.speedup)
              : f.speedup_lower_bound ? ">= " + fmt(*f.speedup_lower_bound)
@@ -1023,8 +1032,25 @@ std::string speedupLine(const ExperimentResult& result) {
   return line;
 }
 
+// A method's name as a summary.json key: "ga-is" -> "ga_is".
+std::string keyOf(const std::string& name) {
+  std::string k = name;
+  for (char& ch : k)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return k;
+}
+
+// The pair's speedup keys. A summary without a pair keeps the default pair's keys, null (the
+// same keys in every summary, and the bytes of the summaries written before pairs were data).
 json speedupJson(const Speedups& sp) {
+  const std::string m = keyOf(sp.pair.method), b = keyOf(sp.pair.baseline);
   json out;
+  out["speedup_" + m + "_vs_" + b] = optionalValue(sp.speedup);
+  out["speedup_lower_bound"] = optionalValue(sp.lower_bound);
+  out["speedup_rule"] = "steps at which " + sp.pair.baseline +
+                        "'s mean curve first reaches the threshold / the same for " +
+                        sp.pair.method + "; when only " + sp.pair.method +
+                        " reaches it, speedup_lower_bound = budget / " + sp.pair.method + " steps";
   json trials = json::array();
   for (const auto& v : sp.trials) trials.push_back(optionalValue(v));
   out["speedup_trials"] = trials;
@@ -1033,11 +1059,18 @@ json speedupJson(const Speedups& sp) {
   json by_fraction = json::object();
   for (const auto& f : sp.by_fraction)
     by_fraction[fmt(f.fraction)] = {{"threshold", f.threshold},
-                                    {"ga_is_steps", optionalSteps(f.ga_is_steps)},
-                                    {"naive_ga_1_steps", optionalSteps(f.naive_ga_1_steps)},
+                                    {m + "_steps", optionalSteps(f.method_steps)},
+                                    {b + "_steps", optionalSteps(f.baseline_steps)},
                                     {"speedup", optionalValue(f.speedup)},
                                     {"speedup_lower_bound", optionalValue(f.speedup_lower_bound)}};
   out["speedup_by_fraction"] = sp.by_fraction.empty() ? json(nullptr) : by_fraction;
+  out["speedup_trials_rule"] =
+      "speedup_trials[k] = " + sp.pair.baseline + " trial k's steps to the threshold / " +
+      sp.pair.method + " trial k's, null unless both reach it within the budget (or " +
+      sp.pair.method +
+      " does at step 0); speedup_trials_reaching_both counts the pairs that reach it; "
+      "speedup_by_fraction: the speedup rule at the threshold f of the way from the random "
+      "policy to the top reference (null without one)";
   return out;
 }
 
@@ -1095,22 +1128,20 @@ json summaryJson(const ExperimentConfig& config, const Plan& plan, const Experim
   }
   summary["methods"] = methods;
   if (!result.figure6_trials.empty()) summary["figure6"] = figure6Json(config, plan, result);
-  summary["speedup_ga_is_vs_naive_ga_1"] = result.speedup_ga_is_vs_naive_ga_1
-                                               ? json(*result.speedup_ga_is_vs_naive_ga_1)
-                                               : json(nullptr);
-  summary["speedup_lower_bound"] =
-      result.speedup_lower_bound ? json(*result.speedup_lower_bound) : json(nullptr);
-  summary["speedup_rule"] =
-      "steps at which naive-ga-1's mean curve first reaches the threshold / the same for ga-is; "
-      "when only ga-is reaches it, speedup_lower_bound = budget / ga-is steps";
-  const json speedups = speedupJson(result.speedups);
-  for (const auto& [key, value] : speedups.items()) summary[key] = value;
-  summary["speedup_trials_rule"] =
-      "speedup_trials[k] = naive-ga-1 trial k's steps to the threshold / ga-is trial k's, null "
-      "unless both reach it within the budget (or ga-is does at step 0); "
-      "speedup_trials_reaching_both counts the pairs that reach it; speedup_by_fraction: the "
-      "speedup rule at the threshold f of the way from the random policy to the top reference "
-      "(null without one)";
+  // the first pair's keys at the top level (the default pair's, null, when there is none);
+  // every further pair's under other_speedups
+  Speedups none;
+  none.pair = {"ga-is", "naive-ga-1"};
+  const json first = speedupJson(result.speedups.empty() ? none : result.speedups.front());
+  for (const auto& [key, value] : first.items()) summary[key] = value;
+  if (result.speedups.size() > 1) {
+    json more = json::object();
+    for (std::size_t k = 1; k < result.speedups.size(); ++k) {
+      const Speedups& sp = result.speedups[k];
+      more[sp.pair.method + " vs " + sp.pair.baseline] = speedupJson(sp);
+    }
+    summary["other_speedups"] = more;
+  }
   summary["config"] = cfg;
   return summary;
 }
@@ -1287,7 +1318,8 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
 
   // aggregate, write, plot
   const Aggregates agg = aggregateMethods(config, result);
-  if (!result.speedups.by_fraction.empty()) say(speedupLine(result));
+  for (const Speedups& sp : result.speedups)
+    if (!sp.by_fraction.empty()) say(speedupLine(result, sp));
   result.wall_seconds = seconds(start);
   writeFileAtomic(fs::path(out) / "curves.csv", agg.curves_csv);
   writeFileAtomic(fs::path(out) / "figure5.dat", agg.figure5_dat);

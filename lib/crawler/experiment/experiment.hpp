@@ -47,6 +47,15 @@ struct Figure6Spec {
                    // pool every trial's children
 };
 
+// A speedup to report: how many times fewer env steps `method`'s curves need than
+// `baseline`'s to reach the threshold (both names of the experiment's methods).
+struct SpeedupPair {
+  std::string method, baseline;
+  bool operator==(const SpeedupPair& o) const {
+    return method == o.method && baseline == o.baseline;
+  }
+};
+
 struct ExperimentConfig {
   std::string name;                 // preset name or config file
   std::string urdf = "robots/crawler.urdf";
@@ -64,6 +73,9 @@ struct ExperimentConfig {
   double threshold_fraction = 0.5;
   int random_policies = 30;         // random-policy reference: policies x eval.episodes
   Figure6Spec figure6;
+  // The config's "speedup" list; unset: ga-is vs naive-ga-1 when both are methods (speedupPairs).
+  std::optional<std::vector<SpeedupPair>> speedup;
+  std::vector<SpeedupPair> speedupPairs() const;
   void validate() const;            // throws std::invalid_argument naming the field
 };
 
@@ -125,20 +137,22 @@ struct MethodSummary {
   double final_eval_mean = 0.0, final_eval_std = 0.0;  // over trials
 };
 
-// ga-is vs naive-ga-1 at one threshold `fraction` of the way from the random policy to the top.
+// A pair's method vs its baseline at one threshold `fraction` of the way from the random policy
+// to the top.
 struct FractionSpeedup {
   double fraction = 0.0, threshold = 0.0;
-  std::optional<std::uint64_t> ga_is_steps, naive_ga_1_steps;  // of the mean curves
+  std::optional<std::uint64_t> method_steps, baseline_steps;  // of the mean curves
   std::optional<double> speedup;
-  std::optional<double> speedup_lower_bound;  // budget / ga-is steps when only ga-is reaches it
+  std::optional<double> speedup_lower_bound;  // budget / method steps when only it reaches it
 };
 
 struct Speedups {
-  // At the threshold, from the mean curves. When ga-is reaches the threshold and naive-ga-1
-  // never does within the budget: the speedup is at least budget / ga-is steps.
+  SpeedupPair pair;
+  // At the threshold, from the mean curves. When the method reaches the threshold and the
+  // baseline never does within the budget: the speedup is at least budget / method steps.
   std::optional<double> speedup, lower_bound;
-  // Per trial index k: naive-ga-1 trial k's steps / ga-is trial k's (null unless both reach it,
-  // and when ga-is does at step 0)
+  // Per trial index k: the baseline's trial k's steps / the method's trial k's (null unless
+  // both reach it, and when the method does at step 0)
   std::vector<std::optional<double>> trials;
   std::optional<double> trials_median;  // over the non-null ones
   int trials_reaching_both = 0;         // pairs (k) whose two trials both reach it
@@ -150,9 +164,7 @@ struct ExperimentResult {
   Reference reference;
   double threshold = 0.0;
   std::vector<MethodSummary> methods;
-  std::optional<double> speedup_ga_is_vs_naive_ga_1;  // = speedups.speedup
-  std::optional<double> speedup_lower_bound;          // = speedups.lower_bound
-  Speedups speedups;
+  std::vector<Speedups> speedups;  // one per ExperimentConfig::speedupPairs(), in their order
   std::vector<Figure6Data> figure6_trials;  // every examined method and trial, in that order
   // The first method's trial 0 (figure6.png), null without Figure 6.
   const Figure6Data* figure6() const {
@@ -230,11 +242,12 @@ std::optional<std::uint64_t> firstReaching(const std::vector<learn::Record>& rec
 // Threshold rule, exposed for tests: `fraction` of the way from the random policy to
 // reference.top(); nullopt when there is no top reference.
 std::optional<double> derivedThreshold(const Reference& reference, double fraction);
-// Speedup arithmetic, exposed for tests: ga-is vs naive-ga-1 runs (found by method name in
-// `runs`, trials matched by RunResult::trial) at `threshold` and at derivedThreshold(reference,
-// f) for f = 0.25, 0.5, 0.75, curves aggregated every `every` steps up to `budget`. A trial's
-// first record past the budget does not count.
-Speedups computeSpeedups(const std::vector<RunResult>& runs, const Reference& reference,
-                         double threshold, std::uint64_t every, std::uint64_t budget);
+// Speedup arithmetic, exposed for tests: the pair's method vs its baseline (their runs found by
+// method name in `runs`, trials matched by RunResult::trial) at `threshold` and at
+// derivedThreshold(reference, f) for f = 0.25, 0.5, 0.75, curves aggregated every `every`
+// steps up to `budget`. A trial's first record past the budget does not count.
+Speedups computeSpeedups(const std::vector<RunResult>& runs, const SpeedupPair& pair,
+                         const Reference& reference, double threshold, std::uint64_t every,
+                         std::uint64_t budget);
 
 }  // namespace crawler::experiment
