@@ -237,7 +237,8 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
                     "steps %8llu  eval %s +- %s  best(own) %s  ess %s (min %s)\n",
                     static_cast<unsigned long long>(r.env_steps), fmt(r.eval_mean).c_str(),
                     fmt(r.eval_std).c_str(), fmt(r.best_value).c_str(),
-                    fmt(r.ess_mean, "%.2f").c_str(), fmt(r.ess_min, "%.2f").c_str());
+                    fmt(r.diagnostics[learn::kEssMean], "%.2f").c_str(),
+                    fmt(r.diagnostics[learn::kEssMin], "%.2f").c_str());
       progress.printAbove(line);
     }
     std::fflush(stdout);

@@ -804,18 +804,23 @@ py::dict curveOf(const learn::Learner& l) {
   d["eval_env_steps"] = column([](const learn::Record& r) { return static_cast<double>(r.eval_env_steps); });
   d["iteration"] = column([](const learn::Record& r) { return static_cast<double>(r.iteration); });
   d["best_value"] = column([](const learn::Record& r) { return r.best_value; });
-  d["population_mean"] = column([](const learn::Record& r) { return r.population_mean; });
-  d["ess_mean"] = column([](const learn::Record& r) { return r.ess_mean; });
-  d["ess_min"] = column([](const learn::Record& r) { return r.ess_min; });
-  d["experience"] =
-      column([](const learn::Record& r) { return static_cast<double>(r.experience); });
-  d["guard_excluded"] =
-      column([](const learn::Record& r) { return static_cast<double>(r.guard_excluded); });
+  // the method's diagnostic columns (learn/method.hpp), the shared ones between best_value and
+  // episodes and its own after eval_faulted, as in curve.csv
+  const std::vector<learn::DiagnosticColumn> diagnostics = learn::diagnosticColumns(l.method());
+  auto diagnostic = [&](std::size_t k) {
+    return column([k](const learn::Record& r) {
+      return k < r.diagnostics.size() ? r.diagnostics[k] : std::nan("");
+    });
+  };
+  for (std::size_t k = 0; k < learn::kSharedDiagnostics; ++k)
+    d[diagnostics[k].name.c_str()] = diagnostic(k);
   d["episodes"] = column([](const learn::Record& r) { return static_cast<double>(r.episodes); });
   d["faulted_episodes"] =
       column([](const learn::Record& r) { return static_cast<double>(r.faulted_episodes); });
   d["eval_faulted"] =
       column([](const learn::Record& r) { return static_cast<double>(r.eval_faulted); });
+  for (std::size_t k = learn::kSharedDiagnostics; k < diagnostics.size(); ++k)
+    d[diagnostics[k].name.c_str()] = diagnostic(k);
   return d;
 }
 
@@ -944,7 +949,7 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
             d["eval_mean"] = r.eval_mean;
             d["eval_std"] = r.eval_std;
             d["best_value"] = r.best_value;
-            d["ess_mean"] = r.ess_mean;
+            d["ess_mean"] = r.diagnostics[learn::kEssMean];
             d["faulted_episodes"] = r.faulted_episodes;
             progress(d);
           } catch (py::error_already_set& err) {
@@ -1212,7 +1217,7 @@ PYBIND11_MODULE(_crawler, m) {
            })
       .def("curve_csv", [](const TrainResult& r) {
              std::ostringstream s;
-             learn::writeCurveCsv(s, r.learner->records());
+             learn::writeCurveCsv(s, r.learner->records(), r.learner->method());
              return s.str();
            }, "the curve as `crawler train` writes curve.csv")
       .def("save_policy", [](const TrainResult& r, const std::string& path) {

@@ -433,7 +433,7 @@ TEST(Transport, RunsRoundTripBitForBitAndAMalformedPayloadIsAnError) {
   learn::Record rec;
   rec.env_steps = 640;
   rec.eval_mean = -0.1;
-  rec.ess_min = std::nan("");
+  rec.diagnostics[learn::kEssMin] = std::nan("");
   rec.faulted_episodes = 2;
   a.records = {rec, rec};
   a.state = std::string("learner\0state", 13);

@@ -52,7 +52,7 @@ TEST(GaIsArchive, KeepsTheLastKEpisodesAndValuesEveryoneOverAllOfThem) {
   l.run(e, 600 + 40 * 40);  // full: the oldest are replaced
   const ArchiveValuation& v = archiveOf(l);
   ASSERT_EQ(v.archive().size(), 50);
-  EXPECT_EQ(l.records().back().experience, 50u);
+  EXPECT_EQ(l.records().back().diagnostics[kExperience], 50.0);
   // the archive matrix and every member's column against recomputation (same arithmetic)
   EXPECT_EQ(v.archive().logLikelihoods(), v.archive().recomputeMatrix());
   const std::vector<is::Estimate> members = v.memberEstimates();
@@ -114,8 +114,9 @@ TEST(GaIsArchive, TheEssGuardKeepsLowEssChildrenFromReplacingParents) {
   l.run(e, 600 + 150 * 40);
   EXPECT_GT(excluded, 0u);                 // the guard fired
   EXPECT_GT(survivors_from_children, 0u);  // and children still got in
-  EXPECT_EQ(l.records().back().guard_excluded, excluded);
-  EXPECT_EQ(l.algorithm().diagnostics().guard_excluded, excluded);
+  EXPECT_EQ(l.records().back().diagnostics[kGuardExcluded], double(excluded));
+  const std::vector<double> now = diagnosticValues(l.method(), l.algorithm().diagnostics());
+  EXPECT_EQ(now[kGuardExcluded], double(excluded));
 }
 
 TEST(GaIsArchive, ResumesExactlyFromACheckpoint) {

@@ -292,18 +292,20 @@ json isDiagnostics(const std::vector<const RunResult*>& runs) {
   std::uint64_t last = 0;
   for (const RunResult* r : runs) {
     for (const learn::Record& rec : r->records) last = std::max(last, rec.env_steps);
-    if (!r->records.empty()) excluded += r->records.back().guard_excluded;
+    if (!r->records.empty())
+      excluded += std::uint64_t(r->records.back().diagnostics[learn::kGuardExcluded]);
   }
   for (const RunResult* r : runs)
     for (const learn::Record& rec : r->records) {
       if (rec.env_steps > 0) gap.push_back(rec.best_value - rec.eval_mean);
-      if (std::isnan(rec.ess_mean)) continue;
+      const double ess = rec.diagnostics[learn::kEssMean];
+      if (std::isnan(ess)) continue;
       ++with_ess;
-      at_least_10 += rec.ess_mean >= 10.0 ? 1 : 0;
-      all.push_back(rec.ess_mean);
-      lowest = std::min(lowest, rec.ess_mean);
-      if (rec.env_steps <= 5000) early.push_back(rec.ess_mean);
-      if (last >= 5000 && rec.env_steps >= last - 5000) late.push_back(rec.ess_mean);
+      at_least_10 += ess >= 10.0 ? 1 : 0;
+      all.push_back(ess);
+      lowest = std::min(lowest, ess);
+      if (rec.env_steps <= 5000) early.push_back(ess);
+      if (last >= 5000 && rec.env_steps >= last - 5000) late.push_back(ess);
     }
   if (with_ess == 0) return nullptr;
   auto meanOr = [](const std::vector<double>& v) {

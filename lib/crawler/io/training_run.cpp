@@ -147,7 +147,7 @@ bool TrainingRun::finished(std::uint64_t budget) const {
 void TrainingRun::save() const {
   if (dir_.empty()) return;
   learner_->save(checkpointPath().string());
-  learn::writeCurveCsvFile(curvePath().string(), learner_->records());
+  learn::writeCurveCsvFile(curvePath().string(), learner_->records(), learner_->method());
   PolicyFile pf = policyFileOf(*learner_, subject_.urdf, subject_.env_description);
   pf.robot = subject_.robot;
   pf.env_config = subject_.env_config;

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -35,13 +36,20 @@ struct EpisodeRequest {
       after_step;  // x and a at decision t of the episode
 };
 
-// What a record shows of an algorithm's state (NaN where it does not apply).
-struct Diagnostics {
-  double population_mean = std::numeric_limits<double>::quiet_NaN();  // mean own member value
-  double ess_mean = std::numeric_limits<double>::quiet_NaN();  // children's ESS, last generation
-  double ess_min = std::numeric_limits<double>::quiet_NaN();
-  int experience = 0;                // GA-IS: episodes its estimates use (pool or archive)
-  std::uint64_t guard_excluded = 0;  // GA-IS: children the ESS guard kept out, so far
+// What a record shows of an algorithm's state: named values. A name is one of the shared
+// diagnostic columns (learn/method.hpp: sharedDiagnostics(), the columns every curve.csv has) or
+// one the method declares (MethodInfo::diagnostics); a column the algorithm leaves out shows its
+// missing value (NaN, or 0 for a count).
+struct Diagnostic {
+  std::string name;
+  double value = 0.0;
+};
+using Diagnostics = std::vector<Diagnostic>;
+
+// A diagnostic column of the records (curve.csv's header, Python's curve keys).
+struct DiagnosticColumn {
+  std::string name;
+  double missing = std::numeric_limits<double>::quiet_NaN();  // when no value is given
 };
 
 // Candidates a method valued without running them (GA-IS's children, valued by importance

@@ -7,16 +7,21 @@
 #include <vector>
 
 #include "crawler/learn/learner.hpp"
+#include "crawler/learn/method.hpp"
 
 namespace crawler::learn {
 
-// "env_steps,eval_mean,eval_std,eval_env_steps,iteration,best_value,population_mean,ess_mean,ess_min,
-//  episodes,faulted_episodes,eval_faulted" (training episodes and faulted ones so far; faulted
-//  episodes of the record's evaluation)
-std::string curveCsvHeader();
+// "env_steps,eval_mean,eval_std,eval_env_steps,iteration,best_value,population_mean,ess_mean,
+//  ess_min,experience,guard_excluded,episodes,faulted_episodes,eval_faulted" (training episodes
+//  and faulted ones so far; faulted episodes of the record's evaluation), then the method's own
+//  diagnostic columns (MethodInfo::diagnostics); the diagnostics between best_value and
+//  episodes are the shared ones (learn/method.hpp: sharedDiagnostics()).
+std::string curveCsvHeader(const MethodInfo& method);
 std::string curveCsvRow(const Record& r);
-void writeCurveCsv(std::ostream& out, const std::vector<Record>& records);
+void writeCurveCsv(std::ostream& out, const std::vector<Record>& records,
+                   const MethodInfo& method);
 // Writes the whole curve to `path` atomically (temp file + rename).
-void writeCurveCsvFile(const std::string& path, const std::vector<Record>& records);
+void writeCurveCsvFile(const std::string& path, const std::vector<Record>& records,
+                       const MethodInfo& method);
 
 }  // namespace crawler::learn

@@ -12,6 +12,8 @@ namespace crawler::learn {
 
 namespace {
 
+constexpr std::uint64_t kMaxDiagnostics = 1000;  // per record, in a checkpoint
+
 bool sameBits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
@@ -29,14 +31,11 @@ void writeRecord(BinaryWriter& w, const Record& r) {
   w.f64(r.eval_mean);
   w.f64(r.eval_std);
   w.f64(r.best_value);
-  w.f64(r.population_mean);
-  w.f64(r.ess_mean);
-  w.f64(r.ess_min);
-  w.u64(r.experience);
-  w.u64(r.guard_excluded);
   w.u64(r.episodes);
   w.u64(r.faulted_episodes);
   w.u64(r.eval_faulted);
+  w.u64(r.diagnostics.size());
+  for (double v : r.diagnostics) w.f64(v);
 }
 
 Record readRecord(BinaryReader& rd) {
@@ -47,14 +46,13 @@ Record readRecord(BinaryReader& rd) {
   r.eval_mean = rd.f64();
   r.eval_std = rd.f64();
   r.best_value = rd.f64();
-  r.population_mean = rd.f64();
-  r.ess_mean = rd.f64();
-  r.ess_min = rd.f64();
-  r.experience = rd.u64();
-  r.guard_excluded = rd.u64();
   r.episodes = rd.u64();
   r.faulted_episodes = rd.u64();
   r.eval_faulted = rd.u64();
+  const std::uint64_t n = rd.u64();
+  if (n < kSharedDiagnostics || n > kMaxDiagnostics) rd.fail("implausible diagnostic count");
+  r.diagnostics.assign(static_cast<std::size_t>(n), 0.0);
+  for (double& v : r.diagnostics) v = rd.f64();
   return r;
 }
 
@@ -100,10 +98,11 @@ bool Record::operator==(const Record& o) const {
   return env_steps == o.env_steps && eval_env_steps == o.eval_env_steps &&
          iteration == o.iteration && sameBits(eval_mean, o.eval_mean) &&
          sameBits(eval_std, o.eval_std) && sameBits(best_value, o.best_value) &&
-         sameBits(population_mean, o.population_mean) && sameBits(ess_mean, o.ess_mean) &&
-         sameBits(ess_min, o.ess_min) && experience == o.experience &&
-         guard_excluded == o.guard_excluded && episodes == o.episodes &&
-         faulted_episodes == o.faulted_episodes && eval_faulted == o.eval_faulted;
+         diagnostics.size() == o.diagnostics.size() &&
+         std::equal(diagnostics.begin(), diagnostics.end(), o.diagnostics.begin(),
+                    [](double a, double b) { return sameBits(a, b); }) &&
+         episodes == o.episodes && faulted_episodes == o.faulted_episodes &&
+         eval_faulted == o.eval_faulted;
 }
 
 Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed)
@@ -155,12 +154,7 @@ std::unique_ptr<Learner::Evaluation> Learner::startEvaluation(EnvPool& pool) {
   r.env_steps = env_steps_;
   r.iteration = iterations_;
   r.best_value = bestValue();
-  const Diagnostics d = algorithm_->diagnostics();
-  r.population_mean = d.population_mean;
-  r.ess_mean = d.ess_mean;
-  r.ess_min = d.ess_min;
-  r.experience = std::uint64_t(d.experience);
-  r.guard_excluded = d.guard_excluded;
+  r.diagnostics = diagnosticValues(config_.info(), algorithm_->diagnostics());
   r.episodes = episodes_;
   r.faulted_episodes = faulted_episodes_;
   ev->policy = shape_.make(bestParameters());

@@ -116,11 +116,10 @@ struct Record {
   double eval_mean = 0.0;            // mean episode value (mean reward per step) of evaluation
   double eval_std = 0.0;             // sample standard deviation over the evaluation episodes
   double best_value = 0.0;           // the learner's own value of the evaluated policy
-  double population_mean = std::numeric_limits<double>::quiet_NaN();  // GA: mean own value
-  double ess_mean = std::numeric_limits<double>::quiet_NaN();  // GA-IS: children's ESS, last gen
-  double ess_min = std::numeric_limits<double>::quiet_NaN();
-  std::uint64_t experience = 0;      // GA-IS: episodes its estimates use (pool or archive)
-  std::uint64_t guard_excluded = 0;  // GA-IS: children the ESS guard kept out, so far
+  // The algorithm's diagnostics (Algorithm::diagnostics()): one value per column of
+  // diagnosticColumns(method) (learn/method.hpp), in that order; the shared ones first
+  // (diagnostics[kEssMean], ...), so a record of no method has them, missing.
+  std::vector<double> diagnostics = missingDiagnostics();
   // Faults (learn/rollout.hpp: a faulted episode is worth 0): training episodes so far and how
   // many of them faulted, and the faulted episodes of this record's evaluation.
   std::uint64_t episodes = 0;

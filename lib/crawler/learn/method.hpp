@@ -40,7 +40,34 @@ struct MethodInfo {
   // Figure 6 examines this method when an experiment names none: its Algorithm values
   // candidates by estimate (Algorithm::observeValuations).
   bool examined_by_figure6 = false;
+  // The method's own diagnostic columns (curve.csv after the shared ones and the fault counts,
+  // Python's curve keys), each filled from the value of that name in Algorithm::diagnostics():
+  // adding a diagnostic is one entry here and one value there, in the method's file.
+  std::vector<DiagnosticColumn> diagnostics;
 };
+
+// The diagnostic columns every method's records have, so that every curve.csv has the columns
+// it always had: population_mean (the population's mean own value), ess_mean and ess_min (the
+// last generation's children's ESS), NaN when a method gives none; experience (the episodes
+// GA-IS's estimates use) and guard_excluded (children its ESS guard kept out so far), 0.
+const std::vector<DiagnosticColumn>& sharedDiagnostics();
+// Their positions in Record::diagnostics.
+enum SharedDiagnostic : std::size_t {
+  kPopulationMean = 0,
+  kEssMean,
+  kEssMin,
+  kExperience,
+  kGuardExcluded,
+  kSharedDiagnostics
+};
+// The shared columns' missing values (a Record's diagnostics before it is filled).
+std::vector<double> missingDiagnostics();
+// A method's diagnostic columns: the shared ones, then its own.
+std::vector<DiagnosticColumn> diagnosticColumns(const MethodInfo& method);
+// `given` (Algorithm::diagnostics()) as one value per column of diagnosticColumns(method), the
+// column's missing value where none is given; std::logic_error naming the method and the name
+// for a value of a column the method does not declare.
+std::vector<double> diagnosticValues(const MethodInfo& method, const Diagnostics& given);
 
 // Every method, in registration order: the shipped ones, then those registered.
 const std::deque<MethodInfo>& methods();
@@ -48,7 +75,8 @@ const std::deque<MethodInfo>& methods();
 // LearnerConfig, makeLearner, checkpoints (Learner::load finds it by name), io::TrainingRun and
 // the experiment take it as a shipped one, with the driver's budget, evaluation, records,
 // threads and checkpoints. Register at start-up, before any thread looks methods up.
-// std::invalid_argument when the name is taken or one of its functions is missing.
+// std::invalid_argument when the name is taken, one of its functions is missing or a diagnostic
+// column's name is another column's.
 void registerMethod(MethodInfo method);
 // The method called `name`; throws std::invalid_argument listing the known names.
 const MethodInfo& findMethod(const std::string& name);

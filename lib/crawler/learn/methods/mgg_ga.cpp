@@ -380,15 +380,14 @@ void MggGa::tell(std::vector<core::Episode> episodes, core::Rng& rng) {
 }
 
 Diagnostics MggGa::diagnostics() const {
-  Diagnostics d;
-  d.ess_mean = last_ess_mean_;
-  d.ess_min = last_ess_min_;
-  d.guard_excluded = guard_excluded_;
+  Diagnostics d = {{"ess_mean", last_ess_mean_},
+                   {"ess_min", last_ess_min_},
+                   {"guard_excluded", double(guard_excluded_)}};
   if (initialised_) {
-    d.experience = valuation_->experience();
+    d.push_back({"experience", double(valuation_->experience())});
     std::vector<double> v;
     for (const is::Estimate& e : valuation_->memberEstimates()) v.push_back(e.value);
-    d.population_mean = core::mean(v);
+    d.push_back({"population_mean", core::mean(v)});
   }
   return d;
 }

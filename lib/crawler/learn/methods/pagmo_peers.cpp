@@ -76,9 +76,8 @@ class PeerSearch : public Algorithm {
     return std::uint64_t(settings_.population) * std::uint64_t(settings_.episode_steps);
   }
   Diagnostics diagnostics() const override {
-    Diagnostics d;
-    if (!last_values_.empty()) d.population_mean = core::mean(last_values_);
-    return d;
+    if (last_values_.empty()) return {};
+    return {{"population_mean", core::mean(last_values_)}};
   }
 
   void save(core::BinaryWriter& w) const override {
