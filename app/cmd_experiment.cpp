@@ -232,17 +232,20 @@ void addExperimentCommand(CLI::App& app) {
         std::printf("speedup %s vs %s: %s never reaches the threshold, so at least %.2f\n", a, b,
                     b, *sp.lower_bound);
       if (!sp.trials.empty())
-        std::printf("per-trial speedup: median %s (%d of %zu trial pairs both reach the threshold)\n",
+        std::printf(
+            "per-trial speedup: median %s (%d of %zu trial pairs both reach the threshold)\n",
                     sp.trials_median ? ratio2(*sp.trials_median).c_str() : "-",
                     sp.trials_reaching_both, sp.trials.size());
       for (const auto& f : sp.by_fraction) {
         auto steps = [](const std::optional<std::uint64_t>& s) {
           return s ? std::to_string(*s) : std::string("never");
         };
-        const std::string ratio = f.speedup               ? ratio2(*f.speedup)
-                                  : f.speedup_lower_bound ? "at least " + ratio2(*f.speedup_lower_bound)
-                                                          : std::string("-");
-        std::printf("  at %.2f of the way to the %s (%.3f %s): %s %s, %s %s env steps, speedup %s\n",
+        const std::string ratio =
+            f.speedup               ? ratio2(*f.speedup)
+            : f.speedup_lower_bound ? "at least " + ratio2(*f.speedup_lower_bound)
+                                    : std::string("-");
+        std::printf("  at %.2f of the way to the %s (%.3f %s): %s %s, %s %s env steps, "
+                    "speedup %s\n",
                     f.fraction, top, f.threshold, unit, a, steps(f.method_steps).c_str(), b,
                     steps(f.baseline_steps).c_str(), ratio.c_str());
       }

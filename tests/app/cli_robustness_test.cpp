@@ -390,6 +390,11 @@ TEST(OutputFolder, AnExperimentResumedReusesItsRunsAndWritesTheSameSummary) {
   const Outcome first = experiment({});
   ASSERT_TRUE(first.exited && first.code == 0) << first.err;
   const std::string summary = slurp(out / "summary.json"), curves = slurp(out / "curves.csv");
+  // a trial folder is a training run's: `crawler eval` takes its policy.json
+  const Outcome eval = runCrawler(
+      {"eval", "--policy", (out / "sga" / "trial_0" / "policy.json").string(), "--episodes", "2"});
+  EXPECT_TRUE(eval.exited && eval.code == 0) << eval.err;
+  EXPECT_NE(eval.out.find("episode value"), std::string::npos) << eval.out;
   fs::remove(out / "sga" / "trial_1" / "checkpoint.bin");  // as if killed before its first record
   fs::remove(out / "summary.json");
   const Outcome resumed = experiment({"--resume"});

@@ -222,7 +222,8 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
 io::RunSubject trialSubject(const ExperimentConfig& config, const env::Env& env);
 
 // A rank's runs as bytes and back (Transport payloads): task index and RunResult (its learner
-// state included), records bit for bit. parseRuns throws std::runtime_error naming `source` on a malformed payload.
+// state included), records bit for bit. parseRuns throws std::runtime_error naming `source` on
+// a malformed payload.
 std::string serializeRuns(const std::vector<std::pair<std::size_t, RunResult>>& runs);
 std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& bytes,
                                                          const std::string& source);
