@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "crawler/core/random.hpp"
 #include "crawler/learn/methods/mgg_ga.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/robot/robot_model.hpp"
@@ -86,6 +87,8 @@ RunResult run(const std::string& method, int trial, std::vector<learn::Record> r
 // ignored): fractions 0.25, 0.5, 0.75 are thresholds 2, 4, 6; the threshold is 4.
 //   ga-is mean curve 0, 3, 4, 17/3 (trial 2's 3100 record is past the budget);
 //   naive-ga-1 mean curve 0, 2/3, 2, 3.
+const SpeedupPair kPaper{"ga-is", "naive-ga-1"};
+
 TEST(Speedups, PerTrialAndByFractionArithmetic) {
   Reference ref;
   ref.random_mean = 0.0;
@@ -103,7 +106,7 @@ TEST(Speedups, PerTrialAndByFractionArithmetic) {
   };
   const double threshold = *derivedThreshold(ref, 0.5);
   EXPECT_DOUBLE_EQ(threshold, 4.0);
-  const Speedups s = computeSpeedups(runs, ref, threshold, 1000, 3000);
+  const Speedups s = computeSpeedups(runs, kPaper, ref, threshold, 1000, 3000);
   // mean curves: ga-is reaches 4 at 2000, naive-ga-1 never (3 at the budget)
   EXPECT_EQ(s.speedup, std::nullopt);
   ASSERT_TRUE(s.lower_bound);
@@ -121,38 +124,45 @@ TEST(Speedups, PerTrialAndByFractionArithmetic) {
   const FractionSpeedup &q = s.by_fraction[0], &h = s.by_fraction[1], &t = s.by_fraction[2];
   EXPECT_DOUBLE_EQ(q.fraction, 0.25);
   EXPECT_DOUBLE_EQ(q.threshold, 2.0);
-  EXPECT_EQ(q.ga_is_steps, std::optional<std::uint64_t>(1000));
-  EXPECT_EQ(q.naive_ga_1_steps, std::optional<std::uint64_t>(2000));
+  EXPECT_EQ(q.method_steps, std::optional<std::uint64_t>(1000));
+  EXPECT_EQ(q.baseline_steps, std::optional<std::uint64_t>(2000));
   ASSERT_TRUE(q.speedup);
   EXPECT_DOUBLE_EQ(*q.speedup, 2.0);
   EXPECT_EQ(q.speedup_lower_bound, std::nullopt);
   // 0.5 is the threshold itself
   EXPECT_EQ(h.threshold, threshold);
-  EXPECT_EQ(h.ga_is_steps, std::optional<std::uint64_t>(2000));
-  EXPECT_EQ(h.naive_ga_1_steps, std::nullopt);
+  EXPECT_EQ(h.method_steps, std::optional<std::uint64_t>(2000));
+  EXPECT_EQ(h.baseline_steps, std::nullopt);
   EXPECT_EQ(h.speedup, std::nullopt);
   EXPECT_EQ(h.speedup_lower_bound, s.lower_bound);
   EXPECT_DOUBLE_EQ(t.threshold, 6.0);
-  EXPECT_EQ(t.ga_is_steps, std::nullopt);
-  EXPECT_EQ(t.naive_ga_1_steps, std::nullopt);
+  EXPECT_EQ(t.method_steps, std::nullopt);
+  EXPECT_EQ(t.baseline_steps, std::nullopt);
   EXPECT_EQ(t.speedup, std::nullopt);
   EXPECT_EQ(t.speedup_lower_bound, std::nullopt);
 
   // without the ceiling the top is the gait: thresholds 25, 50, 75, reached by neither
   ref.ceiling_mean.reset();
-  const Speedups g = computeSpeedups(runs, ref, threshold, 1000, 3000);
+  const Speedups g = computeSpeedups(runs, kPaper, ref, threshold, 1000, 3000);
   ASSERT_EQ(g.by_fraction.size(), 3u);
   EXPECT_DOUBLE_EQ(g.by_fraction[1].threshold, 50.0);
-  EXPECT_EQ(g.by_fraction[0].ga_is_steps, std::nullopt);
+  EXPECT_EQ(g.by_fraction[0].method_steps, std::nullopt);
   EXPECT_EQ(g.trials, s.trials);  // per-trial speedups are at the given threshold
   // no top reference: no fractions; no naive-ga-1: nothing
   ref.gait_mean.reset();
-  EXPECT_TRUE(computeSpeedups(runs, ref, threshold, 1000, 3000).by_fraction.empty());
+  EXPECT_TRUE(computeSpeedups(runs, kPaper, ref, threshold, 1000, 3000).by_fraction.empty());
   const std::vector<RunResult> only_ga_is(runs.begin() + 5, runs.end());
-  const Speedups none = computeSpeedups(only_ga_is, ref, threshold, 1000, 3000);
+  const Speedups none = computeSpeedups(only_ga_is, kPaper, ref, threshold, 1000, 3000);
   EXPECT_EQ(none.speedup, std::nullopt);
   EXPECT_EQ(none.lower_bound, std::nullopt);
   EXPECT_TRUE(none.trials.empty());
+  // the pair is data: the same arithmetic for any two methods, either way round
+  const Speedups back = computeSpeedups(runs, {"naive-ga-1", "ga-is"}, ref, threshold, 1000, 3000);
+  EXPECT_EQ(back.pair, (SpeedupPair{"naive-ga-1", "ga-is"}));
+  EXPECT_EQ(back.speedup, std::nullopt);  // naive-ga-1's mean curve never reaches 4
+  EXPECT_EQ(back.lower_bound, std::nullopt);
+  ASSERT_EQ(back.trials.size(), 3u);
+  EXPECT_DOUBLE_EQ(back.trials[0].value_or(0.0), 0.5);  // 1000 / 2000
 }
 
 TEST(Speedups, BothMeanCurvesReachingGiveTheRatio) {
@@ -165,7 +175,7 @@ TEST(Speedups, BothMeanCurvesReachingGiveTheRatio) {
       run("ga-is", 1, {rec(0, 6), rec(500, 6), rec(1000, 6)}),
       run("naive-ga-1", 1, {rec(0, 0), rec(500, 6), rec(1000, 6)}),
   };
-  const Speedups s = computeSpeedups(runs, ref, 5.0, 250, 1000);
+  const Speedups s = computeSpeedups(runs, kPaper, ref, 5.0, 250, 1000);
   // mean curves: ga-is 3, 3, 6 (at 500); naive-ga-1 0, 0, 3.5, 3.5, 6 (at 1000)
   ASSERT_TRUE(s.speedup);
   EXPECT_DOUBLE_EQ(*s.speedup, 2.0);  // 1000 / 500
@@ -275,6 +285,32 @@ TEST(ExperimentConfig, ErrorsNameTheFileAndTheKey) {
   expectError(R"({"methods": {"g": {"method": "ga-is", "policy_class": "cpg"}}})",
               "methods.g: unknown policy kind 'cpg'");
   expectError(R"({"methods": {"g": {"method": "ga-is", "archive": -1}}})", "archive");
+  // speedup pairs name methods of the experiment
+  expectError(R"({"speedup": [{"method": "g", "baseline": "naive-ga-1"}], )" + ok_methods + "}",
+              ": speedup: 'naive-ga-1' is not one of the methods (g)");
+  expectError(R"({"speedup": {"method": "g", "baseline": "g"}, )" + ok_methods + "}",
+              ": speedup must be a list of {\"method\": NAME, \"baseline\": NAME}");
+  expectError(R"({"speedup": [{"method": "g", "base": "g"}], )" + ok_methods + "}",
+              "speedup must be a list");
+  expectError(R"({"speedup": [{"method": "g", "baseline": "g"}], )" + ok_methods + "}",
+              "speedup: 'g' against itself");
+}
+
+TEST(ExperimentConfig, SpeedupPairsComeFromThePresetElseTheyAreGaIsVsNaiveGa1) {
+  const std::string dir = kSource + "/assets/experiments/";
+  ExperimentConfig q = loadExperimentConfig(dir + "quick.json");
+  EXPECT_FALSE(q.speedup);
+  EXPECT_EQ(q.speedupPairs(), (std::vector<SpeedupPair>{{"ga-is", "naive-ga-1"}}));
+  EXPECT_TRUE(loadExperimentConfig(dir + "episode-length.json").speedupPairs().empty());
+  const ExperimentConfig two = loadExperimentConfig(writeTemp(
+      "speedup_pairs.json",
+      R"({"speedup": [{"method": "b", "baseline": "a"}, {"method": "a", "baseline": "b"}],
+          "methods": {"a": {"method": "naive-ga"}, "b": {"method": "sga"}}})"));
+  EXPECT_EQ(two.speedupPairs(), (std::vector<SpeedupPair>{{"b", "a"}, {"a", "b"}}));
+  q.speedup = std::vector<SpeedupPair>{};  // none, though both methods are there
+  EXPECT_TRUE(q.speedupPairs().empty());
+  q.speedup = std::vector<SpeedupPair>{{"ga-is", "nope"}};
+  EXPECT_THROW(q.validate(), std::invalid_argument);
 }
 
 TEST(Figure6Accuracy, CorrelationBiasAndErrorOverEveryTrialsChildren) {
@@ -397,9 +433,10 @@ TEST(Transport, RunsRoundTripBitForBitAndAMalformedPayloadIsAnError) {
   learn::Record rec;
   rec.env_steps = 640;
   rec.eval_mean = -0.1;
-  rec.ess_min = std::nan("");
+  rec.diagnostics[learn::kEssMin] = std::nan("");
   rec.faulted_episodes = 2;
   a.records = {rec, rec};
+  a.state = std::string("learner\0state", 13);
   const std::string bytes = serializeRuns({{5, a}, {9, RunResult{}}});
   const auto back = parseRuns(bytes, "test");
   ASSERT_EQ(back.size(), 2u);
@@ -410,6 +447,7 @@ TEST(Transport, RunsRoundTripBitForBitAndAMalformedPayloadIsAnError) {
   EXPECT_EQ(back[0].second.wall_seconds, a.wall_seconds);
   ASSERT_EQ(back[0].second.records.size(), 2u);
   EXPECT_TRUE(back[0].second.records[1] == rec);  // bit for bit, NaN included
+  EXPECT_EQ(back[0].second.state, a.state);
   EXPECT_EQ(back[1].first, 9u);
   EXPECT_THROW(parseRuns(bytes.substr(0, bytes.size() - 3), "test"), std::runtime_error);
   EXPECT_THROW(parseRuns(bytes + "x", "test"), std::runtime_error);
@@ -480,8 +518,12 @@ TEST(Transport, TwoRanksWriteTheBytesOfOneProcess) {
     std::ifstream in(p, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
+  // rank 1's trial (naive-ga-1's) written by rank 0 from the learner state it sent: the same
+  // training run folder
   for (const char* f : {"summary.json", "curves.csv", "figure6.csv", "config.json",
-                        "ga-is/trial_0/curve.csv", "naive-ga-1/trial_0/curve.csv"})
+                        "ga-is/trial_0/curve.csv", "naive-ga-1/trial_0/curve.csv",
+                        "ga-is/trial_0/checkpoint.bin", "naive-ga-1/trial_0/checkpoint.bin",
+                        "naive-ga-1/trial_0/policy.json"})
     EXPECT_EQ(slurp(base / "two" / f), slurp(base / "one" / f)) << f;
   EXPECT_FALSE(slurp(base / "two" / "summary.json").empty());
   fs::remove_all(base);
@@ -492,9 +534,10 @@ std::string slurpFile(const fs::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// --resume: finished runs are taken from the folder, incomplete and corrupt ones are run again
-// (saying so, naming the file), and the outputs are the bytes of a run from scratch; on one
-// process and on two ranks (rank 0 decides what is missing).
+// --resume: finished trials are taken from the folder, an unfinished one continues from its
+// checkpoint, missing and corrupt ones are run again (saying so, naming the file), and the
+// outputs are the bytes of a run from scratch; on one process and on two ranks (rank 0 decides
+// what is left and continues the unfinished trial). Each trial folder is a training run's.
 TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
   ExperimentConfig c = loadExperimentConfig(kSource + "/assets/experiments/quick.json");
   c.trials = 2;
@@ -505,19 +548,54 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
   const fs::path base = fs::path(CRAWLER_BINARY_DIR) / "experiment_test_resume";
   fs::remove_all(base);
   const ExperimentResult scratch = runExperiment(c, (base / "scratch").string(), 2);
-  for (const char* f : {"ga-is/trial_0/run.bin", "naive-ga-1/trial_1/run.bin",
+  for (const char* f : {"ga-is/trial_0/checkpoint.bin", "ga-is/trial_0/policy.json",
+                        "naive-ga-1/trial_1/curve.csv", "naive-ga-1/trial_1/timing.json",
                         "ga-is/trial_0/figure6.bin", "ga-is/trial_1/figure6.bin"})
     EXPECT_TRUE(fs::exists(base / "scratch" / f)) << f;
+  EXPECT_FALSE(fs::exists(base / "scratch" / "ga-is/trial_0/run.bin"));
+  // a trial's policy file is `crawler train`'s: its robot by absolute path, its last evaluation
+  const io::PolicyFile pf =
+      io::loadPolicyFile((base / "scratch" / "naive-ga-1/trial_1/policy.json").string());
+  EXPECT_EQ(pf.urdf, fs::absolute(c.urdf).lexically_normal().string());
+  ASSERT_TRUE(pf.final_eval_mean);
+  for (const RunResult& run : scratch.runs)
+    if (run.method == "naive-ga-1" && run.trial == 1) {
+      EXPECT_EQ(*pf.final_eval_mean, run.records.back().eval_mean);
+    }
 
-  // what a killed experiment leaves: some runs whole, one without its run.bin (killed between
-  // its two files), one corrupt, one never started, no summary
+  // naive-ga-1 trial 0 as a kill leaves it: its checkpoint at 1000 of 1200 env steps
+  auto stopEarly = [&](const fs::path& dir) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const MethodSpec& m = c.methods[1];
+    const auto model = std::make_shared<const robot::RobotModel>(
+        robot::loadUrdfFile(c.urdf, io::loadOptionsOf(c.robot)));
+    env::CrawlerEnv e(model, c.env);
+    learn::EnvPool pool(e);
+    learn::LearnerConfig lc = m.config;
+    lc.eval = c.eval;
+    const policy::PolicyShape shape{e.spaces().observation.size(), e.spaces().action.size(),
+                                    m.policy_class};
+    io::TrainingRun run = io::TrainingRun::start(dir, lc, shape, core::mixSeed(c.seed, 0),
+                                                 c.steps, trialSubject(c, e));
+    int iterations = 0;
+    EXPECT_EQ(run.run(pool, c.steps, {}, [&](const learn::Learner&) { return ++iterations < 3; }),
+              io::TrainingRun::End::Stopped);
+    EXPECT_FALSE(run.finished(c.steps));
+  };
+  // what a killed experiment leaves: a trial whole, one stopped early, one corrupt ("one") or
+  // without its checkpoint ("two"), one never started, no summary
   auto damaged = [&](const std::string& name) {
     const fs::path d = base / name;
     fs::copy(base / "scratch", d, fs::copy_options::recursive);
-    fs::remove(d / "naive-ga-1/trial_0/run.bin");
-    std::string bytes = slurpFile(d / "ga-is/trial_1/run.bin");
-    bytes[bytes.size() / 2] ^= 0x5a;
-    std::ofstream(d / "ga-is/trial_1/run.bin", std::ios::binary) << bytes;
+    stopEarly(d / "naive-ga-1/trial_0");
+    if (name == "one") {
+      std::string bytes = slurpFile(d / "ga-is/trial_1/checkpoint.bin");
+      bytes[bytes.size() / 2] ^= 0x5a;
+      std::ofstream(d / "ga-is/trial_1/checkpoint.bin", std::ios::binary) << bytes;
+    } else {
+      fs::remove(d / "ga-is/trial_1/checkpoint.bin");
+    }
     fs::remove_all(d / "naive-ga-1/trial_1");
     // trial 1's Figure 6: corrupt in "one", another trial's data (trial 0's copied) in "two"
     if (name == "one") {
@@ -534,13 +612,16 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
     return d;
   };
   auto expectSameOutputs = [&](const fs::path& d) {
-    for (const char* f :
-         {"summary.json", "curves.csv", "figure6.csv", "config.json", "figure6_trials.csv",
-          "ga-is/trial_0/curve.csv", "ga-is/trial_1/curve.csv", "naive-ga-1/trial_0/curve.csv",
-          "naive-ga-1/trial_1/curve.csv"})
+    std::vector<std::string> files{"summary.json", "curves.csv", "figure6.csv", "config.json",
+                                   "figure6_trials.csv"};
+    for (const char* trial : {"ga-is/trial_0/", "ga-is/trial_1/", "naive-ga-1/trial_0/",
+                              "naive-ga-1/trial_1/"})
+      for (const char* f : {"curve.csv", "checkpoint.bin", "policy.json"})
+        files.push_back(std::string(trial) + f);
+    for (const std::string& f : files)
       EXPECT_EQ(slurpFile(d / f), slurpFile(base / "scratch" / f)) << d << " " << f;
     EXPECT_FALSE(slurpFile(d / "summary.json").empty());
-    EXPECT_TRUE(fs::exists(d / "naive-ga-1/trial_1/run.bin"));  // (it holds a wall time)
+    EXPECT_TRUE(fs::exists(d / "naive-ga-1/trial_1/timing.json"));  // (it holds a wall time)
   };
 
   const fs::path one = damaged("one");
@@ -553,14 +634,14 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
       if (l.find(what) != std::string::npos) return true;
     return false;
   };
-  EXPECT_TRUE(said((one / "ga-is/trial_1/run.bin").string() +
+  EXPECT_TRUE(said((one / "ga-is/trial_1/checkpoint.bin").string() +
                    ": corrupt checkpoint (checksum mismatch): running it again"));
-  EXPECT_TRUE(said((one / "naive-ga-1/trial_0/run.bin").string() +
-                   ": missing (the run did not finish): running it again"));
   EXPECT_TRUE(said((one / "ga-is/trial_1/figure6.bin").string() +
                    ": corrupt checkpoint (checksum mismatch): running it again"));
-  // of 4 runs and 2 Figure-6 runs only ga-is trial 0's run and its Figure 6 are intact
-  EXPECT_TRUE(said("resume: 2 of 6 runs already in"));
+  // of 4 runs and 2 Figure-6 runs only ga-is trial 0's run and its Figure 6 are intact, and
+  // naive-ga-1 trial 0 goes on from its checkpoint
+  EXPECT_TRUE(said("resume: 2 of 6 runs already in " + one.string() +
+                   ", continuing 1 from its checkpoint, running 3"));
   // a reused run is the stored one (its wall time too), not run again
   auto wallOf = [](const ExperimentResult& x) {
     for (const RunResult& run : x.runs)
@@ -570,7 +651,8 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
   EXPECT_EQ(wallOf(r), wallOf(scratch));
   EXPECT_GT(wallOf(r), 0.0);
 
-  // two ranks: rank 0 reads the folder and tells rank 1 what is left
+  // two ranks: rank 0 reads the folder, continues the unfinished trial and tells rank 1 what
+  // is left
   const fs::path two = damaged("two");
   Mailbox box, broadcast;
   ThreadTransport r0(0, box, broadcast), r1(1, box, broadcast);
@@ -582,7 +664,23 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
   expectSameOutputs(two);
   EXPECT_TRUE(said((two / "ga-is/trial_1/figure6.bin").string() +
                    ": holds Figure 6 of ga-is trial 0, not of ga-is trial 1"));
+  EXPECT_TRUE(said((two / "ga-is/trial_1/checkpoint.bin").string() +
+                   ": missing (the run had not reached its first record): running it again"));
+  EXPECT_TRUE(said("continuing 1 from its checkpoint"));
   EXPECT_FALSE(fs::exists(base / "rank1")) << "a rank > 0 wrote files";
+
+  // a folder of an older crawler (a trial in run.bin): refused, naming the trial's folder
+  std::ofstream(one / "naive-ga-1/trial_1/run.bin") << "old";
+  try {
+    runExperiment(c, one.string(), 1, {}, nullptr, true);
+    ADD_FAILURE() << "resumed a folder with run.bin";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find((one / "naive-ga-1/trial_1").string() +
+                                         ": a trial folder of an older crawler (run.bin)"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove(one / "naive-ga-1/trial_1/run.bin");
 
   // another experiment in the folder: refused, naming config.json and the difference (a folder
   // without config.json starts from the beginning: cli_robustness_test's
@@ -752,6 +850,7 @@ TEST(ExperimentIntegration, ClassCeilingIsMeasuredAndTopsTheThreshold) {
   for (const MethodSpec& m : c.methods)
     if (m.name == "ga-is" || m.name == "naive-ga-1") kept.push_back(m);
   c.methods = kept;
+  c.speedup = std::vector<SpeedupPair>{{"naive-ga-1", "ga-is"}, kPaper};  // two pairs, as data
   const robot::RobotModel model = robot::loadUrdfFile(c.urdf);
   const policy::PolicyShape shape{model.observationSize(), model.actionSize()};
   c.ceiling = writeTemp("ceiling_run.json", policyJson(shape.observation_size, shape.action_size,
@@ -779,11 +878,23 @@ TEST(ExperimentIntegration, ClassCeilingIsMeasuredAndTopsTheThreshold) {
   EXPECT_NE(s["threshold_rule"].get<std::string>().find("class ceiling"), std::string::npos);
   EXPECT_DOUBLE_EQ(s["speedup_by_fraction"]["0.25"]["threshold"].get<double>(),
                    *derivedThreshold(r.reference, 0.25));
+  // the first pair's keys at the top, named after it; the second under other_speedups
+  ASSERT_EQ(r.speedups.size(), 2u);
+  EXPECT_TRUE(s.contains("speedup_naive_ga_1_vs_ga_is"));
+  EXPECT_FALSE(s.contains("speedup_ga_is_vs_naive_ga_1"));
+  EXPECT_TRUE(s["speedup_by_fraction"]["0.25"].contains("naive_ga_1_steps"));
+  EXPECT_EQ(s["speedup_rule"].get<std::string>().rfind("steps at which ga-is's mean curve", 0), 0u);
+  const auto& paper = s["other_speedups"]["ga-is vs naive-ga-1"];
+  EXPECT_TRUE(paper.contains("speedup_ga_is_vs_naive_ga_1"));
+  EXPECT_EQ(paper["speedup_trials"].size(), 1u);
+  EXPECT_EQ(paper["speedup_by_fraction"]["0.5"]["ga_is_steps"],
+            s["speedup_by_fraction"]["0.5"]["ga_is_steps"]);
   std::ifstream gp(out / "figure5.gp");
   const std::string script((std::istreambuf_iterator<char>(gp)), std::istreambuf_iterator<char>());
   EXPECT_NE(script.find("class ceiling (search)"), std::string::npos);
   const ExperimentConfig back = loadExperimentConfig((out / "config.json").string());
   EXPECT_EQ(fs::canonical(back.ceiling), fs::canonical(c.ceiling));
+  EXPECT_EQ(back.speedupPairs(), c.speedupPairs());
   // the ceiling is measured on its own seed stream: the same run gives the same value
   const ExperimentResult again = runExperiment(c, out.string(), 1);
   EXPECT_EQ(again.reference.ceiling_mean, r.reference.ceiling_mean);

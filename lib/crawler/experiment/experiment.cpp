@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <exception>
 #include <filesystem>
@@ -291,18 +292,20 @@ json isDiagnostics(const std::vector<const RunResult*>& runs) {
   std::uint64_t last = 0;
   for (const RunResult* r : runs) {
     for (const learn::Record& rec : r->records) last = std::max(last, rec.env_steps);
-    if (!r->records.empty()) excluded += r->records.back().guard_excluded;
+    if (!r->records.empty())
+      excluded += std::uint64_t(r->records.back().diagnostics[learn::kGuardExcluded]);
   }
   for (const RunResult* r : runs)
     for (const learn::Record& rec : r->records) {
       if (rec.env_steps > 0) gap.push_back(rec.best_value - rec.eval_mean);
-      if (std::isnan(rec.ess_mean)) continue;
+      const double ess = rec.diagnostics[learn::kEssMean];
+      if (std::isnan(ess)) continue;
       ++with_ess;
-      at_least_10 += rec.ess_mean >= 10.0 ? 1 : 0;
-      all.push_back(rec.ess_mean);
-      lowest = std::min(lowest, rec.ess_mean);
-      if (rec.env_steps <= 5000) early.push_back(rec.ess_mean);
-      if (last >= 5000 && rec.env_steps >= last - 5000) late.push_back(rec.ess_mean);
+      at_least_10 += ess >= 10.0 ? 1 : 0;
+      all.push_back(ess);
+      lowest = std::min(lowest, ess);
+      if (rec.env_steps <= 5000) early.push_back(ess);
+      if (last >= 5000 && rec.env_steps >= last - 5000) late.push_back(ess);
     }
   if (with_ess == 0) return nullptr;
   auto meanOr = [](const std::vector<double>& v) {
@@ -389,27 +392,29 @@ std::optional<double> derivedThreshold(const Reference& reference, double fracti
   return reference.random_mean + fraction * (*top - reference.random_mean);
 }
 
-Speedups computeSpeedups(const std::vector<RunResult>& runs, const Reference& reference,
-                         double threshold, std::uint64_t every, std::uint64_t budget) {
-  std::vector<const RunResult*> ga_is, naive1;
+Speedups computeSpeedups(const std::vector<RunResult>& runs, const SpeedupPair& pair,
+                         const Reference& reference, double threshold, std::uint64_t every,
+                         std::uint64_t budget) {
+  std::vector<const RunResult*> ga_is, naive1;  // the method's runs, the baseline's
   for (const auto& r : runs) {
-    if (r.method == "ga-is") ga_is.push_back(&r);
-    if (r.method == "naive-ga-1") naive1.push_back(&r);
+    if (r.method == pair.method) ga_is.push_back(&r);
+    if (r.method == pair.baseline) naive1.push_back(&r);
   }
   Speedups out;
+  out.pair = pair;
   if (ga_is.empty() || naive1.empty()) return out;
   const auto ga_curve = aggregate(ga_is, every, budget);
   const auto naive_curve = aggregate(naive1, every, budget);
-  // ratio of the mean curves' steps, or the lower bound when only ga-is reaches it
+  // ratio of the mean curves' steps, or the lower bound when only the method reaches it
   auto atThreshold = [&](double t, FractionSpeedup& f) {
     f.threshold = t;
-    f.ga_is_steps = firstReaching(ga_curve, t);
-    f.naive_ga_1_steps = firstReaching(naive_curve, t);
-    if (!f.ga_is_steps || *f.ga_is_steps == 0) return;
-    if (f.naive_ga_1_steps)
-      f.speedup = static_cast<double>(*f.naive_ga_1_steps) / static_cast<double>(*f.ga_is_steps);
+    f.method_steps = firstReaching(ga_curve, t);
+    f.baseline_steps = firstReaching(naive_curve, t);
+    if (!f.method_steps || *f.method_steps == 0) return;
+    if (f.baseline_steps)
+      f.speedup = static_cast<double>(*f.baseline_steps) / static_cast<double>(*f.method_steps);
     else
-      f.speedup_lower_bound = static_cast<double>(budget) / static_cast<double>(*f.ga_is_steps);
+      f.speedup_lower_bound = static_cast<double>(budget) / static_cast<double>(*f.method_steps);
   };
   FractionSpeedup given;
   atThreshold(threshold, given);
@@ -440,7 +445,7 @@ Speedups computeSpeedups(const std::vector<RunResult>& runs, const Reference& re
       const auto sa = trialSteps(*a), sb = trialSteps(*b);
       if (!sa || !sb) continue;
       ++out.trials_reaching_both;
-      if (*sa == 0) continue;  // no ratio when ga-is is there from the start
+      if (*sa == 0) continue;  // no ratio when the method is there from the start
       const double v = static_cast<double>(*sb) / static_cast<double>(*sa);
       out.trials[static_cast<std::size_t>(a->trial)] = v;
       reached.push_back(v);
@@ -455,7 +460,7 @@ Speedups computeSpeedups(const std::vector<RunResult>& runs, const Reference& re
 
 std::string serializeRuns(const std::vector<std::pair<std::size_t, RunResult>>& runs) {
   learn::BinaryWriter w;
-  w.str("crawler-runs-1");
+  w.str("crawler-runs-2");
   w.u64(runs.size());
   for (const auto& [task, r] : runs) {
     w.u64(task);
@@ -465,6 +470,7 @@ std::string serializeRuns(const std::vector<std::pair<std::size_t, RunResult>>& 
     w.f64(r.wall_seconds);
     w.u64(r.records.size());
     for (const learn::Record& rec : r.records) learn::writeRecord(w, rec);
+    w.str(r.state);
   }
   return w.bytes();
 }
@@ -472,7 +478,7 @@ std::string serializeRuns(const std::vector<std::pair<std::size_t, RunResult>>& 
 std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& bytes,
                                                          const std::string& source) {
   learn::BinaryReader rd(bytes, source);
-  if (rd.str() != "crawler-runs-1") rd.fail("not a runs payload");
+  if (rd.str() != "crawler-runs-2") rd.fail("not a runs payload");
   const std::uint64_t n = rd.u64();
   if (n > bytes.size()) rd.fail("run count larger than the payload");
   std::vector<std::pair<std::size_t, RunResult>> out;
@@ -486,6 +492,7 @@ std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& byte
     const std::uint64_t m = rd.u64();
     if (m > bytes.size()) rd.fail("record count larger than the payload");
     for (std::uint64_t j = 0; j < m; ++j) p.second.records.push_back(learn::readRecord(rd));
+    p.second.state = rd.str();
     out.push_back(std::move(p));
   }
   if (!rd.atEnd()) rd.fail("trailing bytes");
@@ -494,52 +501,56 @@ std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& byte
 
 namespace {
 
-// A finished run's folder: curve.csv, then run.bin (the run bit for bit, in a checkpoint
-// container: magic, version, checksum) written last, each atomically. So a folder holding a
-// readable run.bin is complete; anything else is a run to do again.
-constexpr const char* kRunFile = "run.bin";
+// A trial's folder is a training run's (io::TrainingRun: checkpoint.bin, curve.csv,
+// policy.json), plus timing.json (its wall seconds) and, for a trial Figure 6 examines,
+// figure6.bin. Folders of an older crawler kept a finished trial in run.bin: refused.
+constexpr const char* kLegacyRunFile = "run.bin";
+constexpr const char* kTrialTiming = "timing.json";
 constexpr const char* kFigure6File = "figure6.bin";  // Figure 6's data, in a trial folder
 
 fs::path runFolder(const fs::path& out, const std::string& method, int trial) {
   return out / method / ("trial_" + std::to_string(trial));
 }
 
-void writeRunFolder(const fs::path& out, const RunResult& run) {
-  const fs::path dir = runFolder(out, run.method, run.trial);
-  core::noteOutput(dir);
-  fs::create_directories(dir);
-  learn::writeCurveCsvFile((dir / "curve.csv").string(), run.records);
-  learn::writeCheckpointFile((dir / kRunFile).string(), serializeRuns({{0, run}}));
+void writeTrialTiming(const fs::path& dir, double wall_seconds) {
+  writeFileAtomic(dir / kTrialTiming, json{{"wall_seconds", wall_seconds}}.dump() + "\n");
 }
 
-// The run in `dir` when it is complete and is the one expected; else why not (one line naming
-// the file), and nullopt.
-std::optional<RunResult> readRunFolder(const fs::path& dir, const std::string& method, int trial,
-                                       std::uint64_t seed, std::string& why) {
-  const fs::path file = dir / kRunFile;
-  std::error_code ec;
-  if (!fs::exists(file, ec)) {
-    if (fs::exists(dir, ec)) why = file.string() + ": missing (the run did not finish)";
-    return std::nullopt;
-  }
+// The wall seconds a resumed trial had taken (0 when its timing.json is missing or unreadable).
+double readTrialTiming(const fs::path& dir) {
   try {
-    auto runs = parseRuns(learn::readCheckpointFile(file.string()), file.string());
-    if (runs.size() != 1 || runs[0].second.records.empty()) {
-      why = file.string() + ": holds no finished run";
-      return std::nullopt;
-    }
-    RunResult& r = runs[0].second;
-    if (r.method != method || r.trial != trial || r.seed != seed) {
-      why = file.string() + ": holds " + r.method + " trial " + std::to_string(r.trial) +
-            " (seed " + std::to_string(r.seed) + "), not this experiment's " + method + " trial " +
-            std::to_string(trial) + " (seed " + std::to_string(seed) + ")";
-      return std::nullopt;
-    }
-    return std::move(r);
-  } catch (const std::exception& e) {
-    why = e.what();
-    return std::nullopt;
+    std::ifstream in(dir / kTrialTiming);
+    if (!in) return 0.0;
+    return json::parse(in).value("wall_seconds", 0.0);
+  } catch (const json::exception&) {
+    return 0.0;
   }
+}
+
+// The trial's training run, its learner and seed as the experiment makes them.
+struct TrialSetup {
+  learn::LearnerConfig config;
+  policy::PolicyShape shape;
+  std::uint64_t seed = 0;
+};
+TrialSetup trialSetup(const ExperimentConfig& config, const MethodSpec& method, int trial,
+                      const env::Env& e) {
+  TrialSetup t;
+  t.config = method.config;
+  t.config.eval = config.eval;
+  t.shape = shapeOf(e, method.policy_class);
+  t.seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(trial));
+  return t;
+}
+
+// How a trial's messages name what differs (a trial's settings are its method entry's).
+io::RunNames trialNames(const MethodSpec& method) {
+  io::RunNames n;
+  n.name = [name = method.name](const std::string& key) {
+    return key == "seed" || key == "steps" ? key : "methods." + name + "." + key;
+  };
+  n.again = "the trial runs again";
+  return n;
 }
 
 // A Figure-6 run's data: in its method's trial folder (the learner's seed is that trial's), written
@@ -625,6 +636,13 @@ json effectiveConfig(const ExperimentConfig& config) {
                     {"episodes", config.figure6.episodes}};
   if (!config.figure6.methods.empty()) cfg["figure6"]["methods"] = config.figure6.methods;
   if (config.figure6.trials != 1) cfg["figure6"]["trials"] = config.figure6.trials;
+  // only when given: the committed results' config.json files keep their bytes
+  if (config.speedup) {
+    json pairs = json::array();
+    for (const SpeedupPair& p : *config.speedup)
+      pairs.push_back({{"method", p.method}, {"baseline", p.baseline}});
+    cfg["speedup"] = pairs;
+  }
   const env::CrawlerEnvConfig& ec = config.env;
   cfg["env"] = io::fieldsToJson(ec);
   // only when set: the committed results' config.json files stay the same bytes
@@ -682,6 +700,15 @@ std::optional<json> checkResumable(const fs::path& out, const json& now) {
 
 }  // namespace
 
+io::RunSubject trialSubject(const ExperimentConfig& config, const env::Env& env) {
+  io::RunSubject s;
+  s.urdf = fs::absolute(config.urdf).lexically_normal().string();
+  s.env_description = env.describe();
+  s.robot = config.robot;
+  s.env_config = io::fieldsToJson(config.env);
+  return s;
+}
+
 namespace {
 
 // ---- the stages of an experiment: plan, reuse, execute, gather, aggregate, write, plot ------
@@ -698,7 +725,7 @@ struct Plan {
   std::vector<Task> tasks;
   std::vector<const MethodSpec*> fig6;  // the methods Figure 6 examines
   std::vector<Figure6Data> figure6;     // their trials' data, filled by the tasks
-  std::string finished;                 // '1' for a task already in the output folder
+  std::string finished;                 // per task: kToRun, kFinished or kPartial
 };
 
 // Costliest first (MethodInfo::task_cost), so the last task to finish is short: every run
@@ -717,17 +744,60 @@ Plan planTasks(const ExperimentConfig& config) {
   };
   std::stable_sort(p.tasks.begin(), p.tasks.end(),
                    [&](const Task& a, const Task& b) { return cost(a) > cost(b); });
-  p.finished.assign(p.tasks.size(), '0');
+  p.finished.assign(p.tasks.size(), '0');  // kToRun
   return p;
 }
 
 using Say = std::function<void(const std::string&)>;
 
+// Plan::finished, per task: what the output folder holds of it.
+constexpr char kToRun = '0';     // nothing usable: run from the start
+constexpr char kFinished = '1';  // done: taken as it is
+constexpr char kPartial = '2';   // a trial's checkpoint short of the budget: continued (rank 0)
+
+// --resume, on rank 0, one trial's folder: its run when finished (records and wall time taken,
+// its files saved again, in case the run was killed between them), kPartial when its checkpoint
+// is short of the budget, else kToRun and, when the folder holds something unusable, `why`.
+char reuseTrial(const ExperimentConfig& config, const MethodSpec& method, int trial,
+                const fs::path& dir, const env::Env& e, RunResult& run, std::string& why) {
+  std::error_code ec;
+  if (fs::exists(dir / kLegacyRunFile, ec))
+    throw std::invalid_argument(
+        dir.string() + ": a trial folder of an older crawler (run.bin); this one keeps each " +
+        "trial as a training run (checkpoint.bin, curve.csv, policy.json): resume the experiment " +
+        "with the crawler that began it, or run it again into a new --out");
+  if (!fs::exists(dir / io::TrainingRun::kCheckpoint, ec)) {
+    if (fs::exists(dir, ec))
+      why = (dir / io::TrainingRun::kCheckpoint).string() +
+            ": missing (the run had not reached its first record)";
+    return kToRun;
+  }
+  const TrialSetup t = trialSetup(config, method, trial, e);
+  try {
+    io::TrainingRun tr = io::TrainingRun::resume(dir, t.config, t.shape, t.seed, config.steps,
+                                                 trialSubject(config, e), trialNames(method));
+    if (!tr.finished(config.steps)) return kPartial;
+    tr.save();
+    run.method = method.name;
+    run.trial = trial;
+    run.seed = t.seed;
+    run.records = tr.learner().records();
+    run.wall_seconds = readTrialTiming(dir);
+    return kFinished;
+  } catch (const io::TrainingRunError& err) {
+    why = err.what();
+    return kToRun;
+  }
+}
+
 // --resume, on rank 0: a finished run in the folder is taken as it is (every run is a function
-// of its seed); a missing or unreadable one is run again.
-void reuseFinished(const ExperimentConfig& config, const std::string& out, Plan& plan,
+// of its seed), an unfinished one continues from its checkpoint; a missing or unreadable one is
+// run again.
+void reuseFinished(const ExperimentConfig& config, const std::string& out,
+                   const std::shared_ptr<const robot::RobotModel>& model, Plan& plan,
                    std::vector<RunResult>& runs, const Say& say) {
-  std::size_t reused = 0;
+  const env::CrawlerEnv e(model, config.env);
+  std::size_t reused = 0, partial = 0;
   for (std::size_t t = 0; t < plan.tasks.size(); ++t) {
     const Task& task = plan.tasks[t];
     std::string why;
@@ -735,30 +805,31 @@ void reuseFinished(const ExperimentConfig& config, const std::string& out, Plan&
       const std::string& name = task.figure6_method->name;
       if (auto f = readFigure6(figure6File(out, name, task.trial), name, task.trial, why)) {
         plan.figure6[task.figure6] = std::move(*f);
-        plan.finished[t] = '1';
+        plan.finished[t] = kFinished;
       }
     } else {
-      const std::uint64_t seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(task.trial));
-      if (auto r = readRunFolder(runFolder(out, task.method->name, task.trial), task.method->name,
-                                 task.trial, seed, why)) {
-        runs[t] = std::move(*r);
-        plan.finished[t] = '1';
-      }
+      plan.finished[t] = reuseTrial(config, *task.method, task.trial,
+                                    runFolder(out, task.method->name, task.trial), e, runs[t], why);
     }
-    if (plan.finished[t] == '1') ++reused;
+    reused += plan.finished[t] == kFinished;
+    partial += plan.finished[t] == kPartial;
     if (!why.empty()) say(why + ": running it again");
   }
   say("resume: " + std::to_string(reused) + " of " + std::to_string(plan.tasks.size()) +
-      " runs already in " + out + ", running " + std::to_string(plan.tasks.size() - reused));
+      " runs already in " + out +
+      (partial ? ", continuing " + std::to_string(partial) +
+                     (partial == 1 ? " from its checkpoint" : " from their checkpoints")
+               : std::string()) +
+      ", running " + std::to_string(plan.tasks.size() - reused - partial));
 }
 
-// This process's share of what is left: the Figure-6 runs on rank 0, the runs round-robin over
-// the ranks.
+// This process's share of what is left: the Figure-6 runs and the trials continued from their
+// checkpoints (the folder is rank 0's) on rank 0, the other runs round-robin over the ranks.
 std::vector<std::size_t> shareOf(const Plan& plan, int rank, int ranks) {
   std::vector<std::size_t> mine;
   for (std::size_t t = 0, k = 0; t < plan.tasks.size(); ++t) {
-    if (plan.finished[t] == '1') continue;
-    if (!plan.tasks[t].method) {
+    if (plan.finished[t] == kFinished) continue;
+    if (!plan.tasks[t].method || plan.finished[t] == kPartial) {
       if (rank == 0) mine.push_back(t);
       continue;
     }
@@ -767,42 +838,63 @@ std::vector<std::size_t> shareOf(const Plan& plan, int rank, int ranks) {
   return mine;
 }
 
-// One trial of one method, its episodes on the enclosing arena's workers (a long generation is
-// not one task). The fault rule of `crawler train` (learn/fault_rule.hpp): a run whose episodes
-// mostly fault says nothing; the experiment stops naming it (the runs done are kept).
+// One trial of one method as a training run in `dir` (empty: in memory, on a rank > 0; its
+// learner's state then goes to rank 0 in the RunResult), continued from its checkpoint when
+// `resume`; its episodes on the enclosing arena's workers (a long generation is not one task).
+// The fault rule of `crawler train` (learn/fault_rule.hpp): a run whose episodes mostly fault
+// says nothing; the experiment stops naming it (the runs done are kept).
 RunResult runTrial(const ExperimentConfig& config, const MethodSpec& method, int trial,
-                   const std::shared_ptr<const robot::RobotModel>& model) {
+                   const std::shared_ptr<const robot::RobotModel>& model, const fs::path& dir,
+                   bool resume) {
   const auto t0 = Clock::now();
   env::CrawlerEnv e(model, config.env);
   learn::EnvPool pool(e, envFactory(config, model), learn::EnvPool::kShared);
-  learn::LearnerConfig lc = method.config;
-  lc.eval = config.eval;
+  const TrialSetup t = trialSetup(config, method, trial, e);
+  double before = 0.0;  // a continued trial's wall seconds so far
+  std::optional<io::TrainingRun> tr;
+  if (resume) {
+    tr.emplace(io::TrainingRun::resume(dir, t.config, t.shape, t.seed, config.steps,
+                                       trialSubject(config, e), trialNames(method)));
+    before = readTrialTiming(dir);
+  } else {
+    if (!dir.empty()) {
+      core::noteOutput(dir);
+      fs::create_directories(dir);
+    }
+    tr.emplace(io::TrainingRun::start(dir, t.config, t.shape, t.seed, config.steps,
+                                      trialSubject(config, e), trialNames(method)));
+  }
+  auto wall = [&] { return before + seconds(t0); };
+  const io::TrainingRun::End end = tr->run(pool, config.steps, [&](const learn::Record&) {
+    if (!dir.empty()) writeTrialTiming(dir, wall());
+  });
   RunResult run;
   run.method = method.name;
   run.trial = trial;
-  run.seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(trial));
-  auto learner = learn::makeLearner(lc, shapeOf(e, method.policy_class), run.seed);
-  const bool spent =
-      learner->run(pool, config.steps, {}, [&] { return !learn::learnerMostFaulted(*learner); });
-  if (!spent && learn::learnerMostFaulted(*learner))
+  run.seed = t.seed;
+  if (end == io::TrainingRun::End::Faults)
     throw learn::PhysicsFault(learn::faultMessage(
-        config.urdf, learner->faultedEpisodes(), learner->episodes(),
+        config.urdf, tr->learner().faultedEpisodes(), tr->learner().episodes(),
         "training episodes of " + run.method + " trial " + std::to_string(run.trial),
         e.lastFault()));
-  run.records = learner->records();
-  run.wall_seconds = seconds(t0);
+  run.records = tr->learner().records();
+  run.wall_seconds = wall();
+  if (dir.empty())
+    run.state = tr->learner().serialize();
+  else
+    writeTrialTiming(dir, run.wall_seconds);
   return run;
 }
 
-// The share's tasks at once on the arena; rank 0 writes each run's folder as soon as it is done
-// (--resume reuses it).
+// The share's tasks at once on the arena; rank 0 runs each trial in its folder (--resume
+// reuses or continues it), the other ranks in memory.
 void executeTasks(const ExperimentConfig& config, const std::string& out,
                   const std::shared_ptr<const robot::RobotModel>& model, Plan& plan,
                   const std::vector<std::size_t>& mine, std::vector<RunResult>& runs, int rank,
                   tbb::task_arena& arena, const Progress& progress, const std::string& unit) {
   std::mutex mutex;
   std::size_t done =
-      static_cast<std::size_t>(std::count(plan.finished.begin(), plan.finished.end(), '1'));
+      static_cast<std::size_t>(std::count(plan.finished.begin(), plan.finished.end(), kFinished));
   const std::size_t total = plan.tasks.size();
   auto tell = [&](const std::string& what) {  // with the mutex held
     ++done;
@@ -827,8 +919,10 @@ void executeTasks(const ExperimentConfig& config, const std::string& out,
                  " (" + fmt(seconds(t0)) + " s)");
             return;
           }
-          RunResult run = runTrial(config, *task.method, task.trial, model);
-          if (rank == 0) writeRunFolder(out, run);
+          const fs::path dir =
+              rank == 0 ? runFolder(out, task.method->name, task.trial) : fs::path();
+          RunResult run = runTrial(config, *task.method, task.trial, model, dir,
+                                   plan.finished[t] == kPartial);
           std::lock_guard<std::mutex> lock(mutex);
           runs[t] = std::move(run);
           const RunResult& r = runs[t];
@@ -839,17 +933,25 @@ void executeTasks(const ExperimentConfig& config, const std::string& out,
   });
 }
 
-// Rank 0 receives the runs of every other rank once (and writes their folders).
-void gatherRuns(const Plan& plan, const std::string& out, Transport& transport,
+// Rank 0 receives the runs of every other rank once and writes their trial folders.
+void gatherRuns(const ExperimentConfig& config, const Plan& plan, const std::string& out,
+                const std::shared_ptr<const robot::RobotModel>& model, Transport& transport,
                 std::vector<RunResult>& runs, const Say& say) {
+  const env::CrawlerEnv e(model, config.env);
+  const io::RunSubject subject = trialSubject(config, e);
   for (int r = 1; r < transport.size(); ++r) {
     const std::string source = "the runs of rank " + std::to_string(r);
     for (auto& [t, run] : parseRuns(transport.receiveFrom(r), source)) {
       if (t >= plan.tasks.size() || !plan.tasks[t].method || !runs[t].method.empty() ||
           run.method != plan.tasks[t].method->name || run.trial != plan.tasks[t].trial)
         throw std::runtime_error(source + ": a run this rank was not given");
+      const fs::path dir = runFolder(out, run.method, run.trial);
+      core::noteOutput(dir);
+      fs::create_directories(dir);
+      io::TrainingRun::adopt(dir, learn::Learner::deserialize(run.state, source), subject).save();
+      writeTrialTiming(dir, run.wall_seconds);
+      run.state.clear();
       runs[t] = std::move(run);
-      writeRunFolder(out, runs[t]);
     }
     say("received the runs of rank " + std::to_string(r));
   }
@@ -897,10 +999,9 @@ Aggregates aggregateMethods(const ExperimentConfig& config, ExperimentResult& re
     }
     dat << "\n\n";
   }
-  result.speedups = computeSpeedups(result.runs, result.reference, result.threshold,
-                                    config.eval.every, config.steps);
-  result.speedup_ga_is_vs_naive_ga_1 = result.speedups.speedup;
-  result.speedup_lower_bound = result.speedups.lower_bound;
+  for (const SpeedupPair& pair : config.speedupPairs())
+    result.speedups.push_back(computeSpeedups(result.runs, pair, result.reference,
+                                              result.threshold, config.eval.every, config.steps));
   return {curves.str(), dat.str()};
 }
 
@@ -920,10 +1021,10 @@ std::string referenceLine(const ExperimentConfig& config, const ExperimentResult
               : " (" + fmt(config.threshold_fraction) + " of the way to " + topName(ref) + ")");
 }
 
-std::string speedupLine(const ExperimentResult& result) {
-  std::string line = "speedup ga-is vs naive-ga-1 by fraction of the way to " +
-                     std::string(topName(result.reference)) + ":";
-  for (const auto& f : result.speedups.by_fraction)
+std::string speedupLine(const ExperimentResult& result, const Speedups& sp) {
+  std::string line = "speedup " + sp.pair.method + " vs " + sp.pair.baseline +
+                     " by fraction of the way to " + std::string(topName(result.reference)) + ":";
+  for (const auto& f : sp.by_fraction)
     line += " " + fmt(f.fraction) + " (" + fmt(f.threshold) + " " + result.reference.unit + ") " +
             (f.speedup               ? fmt(*f.speedup)
              : f.speedup_lower_bound ? ">= " + fmt(*f.speedup_lower_bound)
@@ -933,8 +1034,25 @@ std::string speedupLine(const ExperimentResult& result) {
   return line;
 }
 
+// A method's name as a summary.json key: "ga-is" -> "ga_is".
+std::string keyOf(const std::string& name) {
+  std::string k = name;
+  for (char& ch : k)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return k;
+}
+
+// The pair's speedup keys. A summary without a pair keeps the default pair's keys, null (the
+// same keys in every summary, and the bytes of the summaries written before pairs were data).
 json speedupJson(const Speedups& sp) {
+  const std::string m = keyOf(sp.pair.method), b = keyOf(sp.pair.baseline);
   json out;
+  out["speedup_" + m + "_vs_" + b] = optionalValue(sp.speedup);
+  out["speedup_lower_bound"] = optionalValue(sp.lower_bound);
+  out["speedup_rule"] = "steps at which " + sp.pair.baseline +
+                        "'s mean curve first reaches the threshold / the same for " +
+                        sp.pair.method + "; when only " + sp.pair.method +
+                        " reaches it, speedup_lower_bound = budget / " + sp.pair.method + " steps";
   json trials = json::array();
   for (const auto& v : sp.trials) trials.push_back(optionalValue(v));
   out["speedup_trials"] = trials;
@@ -943,11 +1061,18 @@ json speedupJson(const Speedups& sp) {
   json by_fraction = json::object();
   for (const auto& f : sp.by_fraction)
     by_fraction[fmt(f.fraction)] = {{"threshold", f.threshold},
-                                    {"ga_is_steps", optionalSteps(f.ga_is_steps)},
-                                    {"naive_ga_1_steps", optionalSteps(f.naive_ga_1_steps)},
+                                    {m + "_steps", optionalSteps(f.method_steps)},
+                                    {b + "_steps", optionalSteps(f.baseline_steps)},
                                     {"speedup", optionalValue(f.speedup)},
                                     {"speedup_lower_bound", optionalValue(f.speedup_lower_bound)}};
   out["speedup_by_fraction"] = sp.by_fraction.empty() ? json(nullptr) : by_fraction;
+  out["speedup_trials_rule"] =
+      "speedup_trials[k] = " + sp.pair.baseline + " trial k's steps to the threshold / " +
+      sp.pair.method + " trial k's, null unless both reach it within the budget (or " +
+      sp.pair.method +
+      " does at step 0); speedup_trials_reaching_both counts the pairs that reach it; "
+      "speedup_by_fraction: the speedup rule at the threshold f of the way from the random "
+      "policy to the top reference (null without one)";
   return out;
 }
 
@@ -1005,22 +1130,20 @@ json summaryJson(const ExperimentConfig& config, const Plan& plan, const Experim
   }
   summary["methods"] = methods;
   if (!result.figure6_trials.empty()) summary["figure6"] = figure6Json(config, plan, result);
-  summary["speedup_ga_is_vs_naive_ga_1"] = result.speedup_ga_is_vs_naive_ga_1
-                                               ? json(*result.speedup_ga_is_vs_naive_ga_1)
-                                               : json(nullptr);
-  summary["speedup_lower_bound"] =
-      result.speedup_lower_bound ? json(*result.speedup_lower_bound) : json(nullptr);
-  summary["speedup_rule"] =
-      "steps at which naive-ga-1's mean curve first reaches the threshold / the same for ga-is; "
-      "when only ga-is reaches it, speedup_lower_bound = budget / ga-is steps";
-  const json speedups = speedupJson(result.speedups);
-  for (const auto& [key, value] : speedups.items()) summary[key] = value;
-  summary["speedup_trials_rule"] =
-      "speedup_trials[k] = naive-ga-1 trial k's steps to the threshold / ga-is trial k's, null "
-      "unless both reach it within the budget (or ga-is does at step 0); "
-      "speedup_trials_reaching_both counts the pairs that reach it; speedup_by_fraction: the "
-      "speedup rule at the threshold f of the way from the random policy to the top reference "
-      "(null without one)";
+  // the first pair's keys at the top level (the default pair's, null, when there is none);
+  // every further pair's under other_speedups
+  Speedups none;
+  none.pair = {"ga-is", "naive-ga-1"};
+  const json first = speedupJson(result.speedups.empty() ? none : result.speedups.front());
+  for (const auto& [key, value] : first.items()) summary[key] = value;
+  if (result.speedups.size() > 1) {
+    json more = json::object();
+    for (std::size_t k = 1; k < result.speedups.size(); ++k) {
+      const Speedups& sp = result.speedups[k];
+      more[sp.pair.method + " vs " + sp.pair.baseline] = speedupJson(sp);
+    }
+    summary["other_speedups"] = more;
+  }
   summary["config"] = cfg;
   return summary;
 }
@@ -1172,7 +1295,7 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
   say(referenceLine(config, result));
   Plan plan = planTasks(config);
   result.runs.resize(plan.tasks.size());
-  if (resume && rank == 0) reuseFinished(config, out, plan, result.runs, say);
+  if (resume && rank == 0) reuseFinished(config, out, model, plan, result.runs, say);
   if (resume && transport) plan.finished = transport->broadcastFromRoot(plan.finished);
   if (plan.finished.size() != plan.tasks.size())
     throw std::runtime_error("the task list of rank 0 differs from this rank's");
@@ -1190,14 +1313,15 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const std::string
     return result;
   }
   result.figure6_trials = std::move(plan.figure6);
-  if (transport) gatherRuns(plan, out, *transport, result.runs, say);
+  if (transport) gatherRuns(config, plan, out, model, *transport, result.runs, say);
   result.runs.erase(std::remove_if(result.runs.begin(), result.runs.end(),
                                    [](const RunResult& r) { return r.method.empty(); }),
                     result.runs.end());
 
   // aggregate, write, plot
   const Aggregates agg = aggregateMethods(config, result);
-  if (!result.speedups.by_fraction.empty()) say(speedupLine(result));
+  for (const Speedups& sp : result.speedups)
+    if (!sp.by_fraction.empty()) say(speedupLine(result, sp));
   result.wall_seconds = seconds(start);
   writeFileAtomic(fs::path(out) / "curves.csv", agg.curves_csv);
   writeFileAtomic(fs::path(out) / "figure5.dat", agg.figure5_dat);

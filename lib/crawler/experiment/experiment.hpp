@@ -22,6 +22,7 @@
 
 #include "crawler/env/crawler_env.hpp"
 #include "crawler/io/policy_file.hpp"
+#include "crawler/io/training_run.hpp"
 #include "crawler/learn/learner.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 
@@ -46,6 +47,15 @@ struct Figure6Spec {
                    // pool every trial's children
 };
 
+// A speedup to report: how many times fewer env steps `method`'s curves need than
+// `baseline`'s to reach the threshold (both names of the experiment's methods).
+struct SpeedupPair {
+  std::string method, baseline;
+  bool operator==(const SpeedupPair& o) const {
+    return method == o.method && baseline == o.baseline;
+  }
+};
+
 struct ExperimentConfig {
   std::string name;                 // preset name or config file
   std::string urdf = "robots/crawler.urdf";
@@ -63,6 +73,9 @@ struct ExperimentConfig {
   double threshold_fraction = 0.5;
   int random_policies = 30;         // random-policy reference: policies x eval.episodes
   Figure6Spec figure6;
+  // The config's "speedup" list; unset: ga-is vs naive-ga-1 when both are methods (speedupPairs).
+  std::optional<std::vector<SpeedupPair>> speedup;
+  std::vector<SpeedupPair> speedupPairs() const;
   void validate() const;            // throws std::invalid_argument naming the field
 };
 
@@ -79,7 +92,10 @@ struct RunResult {
   int trial = 0;
   std::uint64_t seed = 0;
   std::vector<learn::Record> records;
-  double wall_seconds = 0.0;
+  double wall_seconds = 0.0;  // over every process that ran it (a resumed trial's included)
+  // The learner's whole state (learn::Learner::serialize) of a run made on a rank > 0, for rank
+  // 0 to write its trial folder; empty otherwise.
+  std::string state;
 };
 
 struct Reference {
@@ -121,20 +137,22 @@ struct MethodSummary {
   double final_eval_mean = 0.0, final_eval_std = 0.0;  // over trials
 };
 
-// ga-is vs naive-ga-1 at one threshold `fraction` of the way from the random policy to the top.
+// A pair's method vs its baseline at one threshold `fraction` of the way from the random policy
+// to the top.
 struct FractionSpeedup {
   double fraction = 0.0, threshold = 0.0;
-  std::optional<std::uint64_t> ga_is_steps, naive_ga_1_steps;  // of the mean curves
+  std::optional<std::uint64_t> method_steps, baseline_steps;  // of the mean curves
   std::optional<double> speedup;
-  std::optional<double> speedup_lower_bound;  // budget / ga-is steps when only ga-is reaches it
+  std::optional<double> speedup_lower_bound;  // budget / method steps when only it reaches it
 };
 
 struct Speedups {
-  // At the threshold, from the mean curves. When ga-is reaches the threshold and naive-ga-1
-  // never does within the budget: the speedup is at least budget / ga-is steps.
+  SpeedupPair pair;
+  // At the threshold, from the mean curves. When the method reaches the threshold and the
+  // baseline never does within the budget: the speedup is at least budget / method steps.
   std::optional<double> speedup, lower_bound;
-  // Per trial index k: naive-ga-1 trial k's steps / ga-is trial k's (null unless both reach it,
-  // and when ga-is does at step 0)
+  // Per trial index k: the baseline's trial k's steps / the method's trial k's (null unless
+  // both reach it, and when the method does at step 0)
   std::vector<std::optional<double>> trials;
   std::optional<double> trials_median;  // over the non-null ones
   int trials_reaching_both = 0;         // pairs (k) whose two trials both reach it
@@ -146,9 +164,7 @@ struct ExperimentResult {
   Reference reference;
   double threshold = 0.0;
   std::vector<MethodSummary> methods;
-  std::optional<double> speedup_ga_is_vs_naive_ga_1;  // = speedups.speedup
-  std::optional<double> speedup_lower_bound;          // = speedups.lower_bound
-  Speedups speedups;
+  std::vector<Speedups> speedups;  // one per ExperimentConfig::speedupPairs(), in their order
   std::vector<Figure6Data> figure6_trials;  // every examined method and trial, in that order
   // The first method's trial 0 (figure6.png), null without Figure 6.
   const Figure6Data* figure6() const {
@@ -180,24 +196,34 @@ class Transport {
 };
 
 // Runs everything with `jobs` worker threads (per process, with a Transport) and writes into
-// `out`: <method>/trial_<k>/curve.csv, curves.csv, summary.json, figure6.csv, config.json,
-// timing.json (wall times, jobs, ranks: all that differs between two runs of one experiment),
-// figure5.png and figure6.png (when gnuplot is there; otherwise `progress` says so).
+// `out`: <method>/trial_<k>/ (each trial a training run, io::TrainingRun's folder), curves.csv,
+// summary.json, figure6.csv, config.json, timing.json (wall times, jobs, ranks: all that differs
+// between two runs of one experiment), figure5.png and figure6.png (when gnuplot is there;
+// otherwise `progress` says so).
 //
-// config.json is written before the first run, and each run's folder <method>/trial_<k>/ as
-// soon as the run is done (by rank 0): curve.csv, then run.bin last (the run bit for bit,
-// checksummed), each file atomically, so a folder with a readable run.bin is complete (Figure
-// 6's data likewise in figure6.bin). `resume`: `out` must hold this experiment (its config.json,
-// the description aside; else std::invalid_argument naming the file and the first difference);
-// rank 0 takes every complete run from the folder and says, naming the file, which folder is
-// incomplete or corrupt; only the other runs are run (shared among the ranks), and every output
-// is the same bytes as a run from scratch (timing.json aside).
+// config.json is written before the first run. A trial's folder <method>/trial_<k>/ is the
+// folder `crawler train --out` writes (checkpoint.bin, curve.csv, policy.json, saved atomically
+// at every evaluation record and when the run ends; `crawler eval --policy` reads its
+// policy.json), plus timing.json (the trial's wall seconds) and, for a trial Figure 6 examines,
+// figure6.bin (its children's IS values and real episodes, written when done). Trials run on a
+// rank > 0 are kept in memory and written by rank 0. `resume`: `out` must hold this experiment
+// (its config.json, the description aside; else std::invalid_argument naming the file and the
+// first difference); rank 0 takes every finished trial from its checkpoint, continues every
+// unfinished one from its checkpoint (bit for bit, on rank 0), says, naming the file, which
+// checkpoint is missing, corrupt or another run's (that trial runs again from its start), and
+// refuses (std::invalid_argument naming the folder) a trial folder of an older crawler (run.bin);
+// every output is the same bytes as a run from scratch (timing.json aside).
 ExperimentResult runExperiment(const ExperimentConfig& config, const std::string& out, int jobs,
                                const Progress& progress = {}, Transport* transport = nullptr,
                                bool resume = false);
 
-// A rank's runs as bytes and back (Transport payloads): task index and RunResult, records bit
-// for bit. parseRuns throws std::runtime_error naming `source` on a malformed payload.
+// What a trial's policy.json records of the robot and env it trained on (urdf absolute, the
+// env's description and settings, how the robot was loaded); `env` is one of the experiment's.
+io::RunSubject trialSubject(const ExperimentConfig& config, const env::Env& env);
+
+// A rank's runs as bytes and back (Transport payloads): task index and RunResult (its learner
+// state included), records bit for bit. parseRuns throws std::runtime_error naming `source` on
+// a malformed payload.
 std::string serializeRuns(const std::vector<std::pair<std::size_t, RunResult>>& runs);
 std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& bytes,
                                                          const std::string& source);
@@ -217,11 +243,12 @@ std::optional<std::uint64_t> firstReaching(const std::vector<learn::Record>& rec
 // Threshold rule, exposed for tests: `fraction` of the way from the random policy to
 // reference.top(); nullopt when there is no top reference.
 std::optional<double> derivedThreshold(const Reference& reference, double fraction);
-// Speedup arithmetic, exposed for tests: ga-is vs naive-ga-1 runs (found by method name in
-// `runs`, trials matched by RunResult::trial) at `threshold` and at derivedThreshold(reference,
-// f) for f = 0.25, 0.5, 0.75, curves aggregated every `every` steps up to `budget`. A trial's
-// first record past the budget does not count.
-Speedups computeSpeedups(const std::vector<RunResult>& runs, const Reference& reference,
-                         double threshold, std::uint64_t every, std::uint64_t budget);
+// Speedup arithmetic, exposed for tests: the pair's method vs its baseline (their runs found by
+// method name in `runs`, trials matched by RunResult::trial) at `threshold` and at
+// derivedThreshold(reference, f) for f = 0.25, 0.5, 0.75, curves aggregated every `every`
+// steps up to `budget`. A trial's first record past the budget does not count.
+Speedups computeSpeedups(const std::vector<RunResult>& runs, const SpeedupPair& pair,
+                         const Reference& reference, double threshold, std::uint64_t every,
+                         std::uint64_t budget);
 
 }  // namespace crawler::experiment
