@@ -83,12 +83,16 @@ TEST(CrawlerIntegration, EveryMethodIsBitIdenticalOnOneAndTwoThreads) {
   const env::EnvFactory make = [model] { return std::make_unique<env::CrawlerEnv>(model); };
   for (const std::string& method : methodNames()) {
     LearnerConfig c(method);
+    if (method == "cem") {  // rounds of 10 x 1 x 20 = 200 env steps: four of them
+      c.set("population", 10);
+      c.set("episodes", 1);
+    }
     c.eval.every = 400;
     c.eval.episodes = 4;
     const std::uint64_t budget = 800;
     env::CrawlerEnv e1(model), e2(model);
     const policy::PolicyShape shape{e1.spaces().observation.size(), e1.spaces().action.size()};
-    Learner serial(c, shape, 3), parallel(c, shape, 3);
+    Learner serial(c, shape, 3, budget), parallel(c, shape, 3, budget);
     serial.run(e1, budget);
     EnvPool pool(e2, make, 2);
     parallel.run(pool, budget);

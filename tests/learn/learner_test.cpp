@@ -26,9 +26,10 @@ std::uint64_t budgetFor(const std::string& m) {
 TEST_P(AllMethods, SameSeedSameRecordsBitForBit) {
   const LearnerConfig c = toyConfig(GetParam());
   env::ToyCrawlerEnv e1, e2, e3;
-  auto a = makeLearner(c, kToy, 0);
-  auto b = makeLearner(c, kToy, 0);
-  auto other = makeLearner(c, kToy, 1);
+  const std::uint64_t budget = budgetFor(GetParam());
+  auto a = makeLearner(c, kToy, 0, budget);
+  auto b = makeLearner(c, kToy, 0, budget);
+  auto other = makeLearner(c, kToy, 1, budget);
   std::vector<Record> streamed;
   a->run(e1, budgetFor(GetParam()), [&](const Record& r) { streamed.push_back(r); });
   b->run(e2, budgetFor(GetParam()));
@@ -46,10 +47,10 @@ TEST_P(AllMethods, ResumedRunEqualsUninterruptedRun) {
   const LearnerConfig c = toyConfig(GetParam());
   const std::uint64_t budget = budgetFor(GetParam());
   env::ToyCrawlerEnv e1, e2;
-  auto whole = makeLearner(c, kToy, 42);
+  auto whole = makeLearner(c, kToy, 42, budget);
   whole->run(e1, budget);
 
-  auto first = makeLearner(c, kToy, 42);
+  auto first = makeLearner(c, kToy, 42, budget);
   EXPECT_FALSE(first->run(e2, budget, {}, 3));  // interrupted after 3 iterations
   const std::string path = testing::tempPath(GetParam() + "_resume.ckpt");
   first->save(path);
@@ -85,13 +86,13 @@ TEST_P(AllMethods, ThreadsChangeNothing) {
   const LearnerConfig c = toyConfig(GetParam());
   const std::uint64_t budget = budgetFor(GetParam());
   env::ToyCrawlerEnv e1;
-  auto serial = makeLearner(c, kToy, 9);
+  auto serial = makeLearner(c, kToy, 9, budget);
   serial->run(e1, budget);
   auto toyFactory = [] { return std::make_unique<env::ToyCrawlerEnv>(); };
   for (int threads : {2, 3}) {
     env::ToyCrawlerEnv e2;
     EnvPool pool(e2, toyFactory, threads);
-    auto parallel = makeLearner(c, kToy, 9);
+    auto parallel = makeLearner(c, kToy, 9, budget);
     parallel->run(pool, budget);
     ASSERT_EQ(serial->records().size(), parallel->records().size()) << threads;
     for (std::size_t i = 0; i < serial->records().size(); ++i)
@@ -106,7 +107,7 @@ TEST_P(AllMethods, ThreadsChangeNothing) {
   // interrupted with 2 threads, resumed with 1: the serial run
   env::ToyCrawlerEnv e3;
   EnvPool pool(e3, toyFactory, 2);
-  auto first = makeLearner(c, kToy, 9);
+  auto first = makeLearner(c, kToy, 9, budget);
   EXPECT_FALSE(first->run(pool, budget, {}, 3));
   const std::string path = testing::tempPath(GetParam() + "_threads.ckpt");
   first->save(path);

@@ -1,5 +1,6 @@
-// Tests of lib/crawler/learn/search.hpp: the cross-entropy search behind `crawler search`, on analytic
-// objectives with known optima and on the toy crawler, whose best 4-keyframe gait is known.
+// Tests of lib/crawler/learn/search.hpp: the cross-entropy search behind `crawler search --space
+// gait`, on analytic objectives with known optima and on the toy crawler, whose best 4-keyframe
+// gait is known.
 #include "crawler/learn/search.hpp"
 
 #include <algorithm>
@@ -188,33 +189,47 @@ TEST(GaitSearch, FindsTheToyCrawlersBestCycle) {
   EXPECT_GT(r.best_value, 0.45) << r.best.transpose();
 }
 
-TEST(PolicySearch, LearnsTheToyCrawler) {
-  // a random policy earns ~0 on the toy crawler; the best cycle 0.5 per step
-  env::ToyCrawlerEnv e;
-  const policy::PolicyShape shape{2, 2};
+// The gait space's driver values a round at once (a BatchObjective: learn::runGaitEpisodes of
+// every candidate on an EnvPool): on 2 threads the same search, bit for bit, as one candidate
+// after another on one env. (The policy space is the method cem: tests/learn/cem_test.cpp.)
+TEST(GaitSearch, ARoundOnTwoThreadsIsTheSerialSearch) {
   CemConfig cfg;
-  cfg.candidate_steps = 5 * 20;
-  cfg.final_steps = 50 * 20;
-  cfg.init_stddev = 5.0;
-  const SearchObjective f = [&](const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps,
-                                bool fin) {
-    const EpisodeValues v =
-        runEpisodes(e, policy::SigmoidGaussianPolicy(shape, x), fin ? 50 : 5, 20, rng);
+  cfg.population = 10;
+  cfg.candidate_steps = cfg.final_steps = 2 * 20;
+  cfg.lower = 0.0;
+  cfg.upper = 1.0;
+  cfg.init_stddev = 0.3;
+  env::ToyCrawlerEnv serial_env, first;
+  const SearchObjective one = [&](const Eigen::VectorXd& x, core::Rng& rng, std::uint64_t& steps,
+                                  bool) {
+    const GaitValues v = runGaitEpisodes(serial_env, gaitFromVector(x, 2), 2, 20, 0.1, rng);
     steps += v.env_steps;
     return v.mean();
   };
-  // the median of 5 seeds, not one seed's luck: measured 0.315, 0.335, 0.232, 0.341, 0.109 for
-  // seeds 0-4 (10 of seeds 0-11 above 0.3, two stuck near 0.11)
-  std::vector<double> best;
-  for (std::uint64_t seed = 0; seed < 5; ++seed)
-    best.push_back(
-        crossEntropySearch(cfg, Eigen::VectorXd::Zero(shape.parameterCount()), f, 60000, seed)
-            .best_value);
-  std::sort(best.begin(), best.end());
-  std::printf(
-      "  toy policy search: median %.3f per step over 5 seeds (random ~0, best cycle 0.5)\n",
-      best[2]);
-  EXPECT_GT(best[2], 0.2);
+  EnvPool pool(first, [] { return std::make_unique<env::ToyCrawlerEnv>(); }, 2);
+  const BatchObjective batch = [&](const std::vector<Eigen::VectorXd>& xs, core::Rng& rng,
+                                   std::uint64_t& steps, bool) {
+    std::vector<env::KeyframeGait> gaits;
+    for (const Eigen::VectorXd& x : xs) gaits.push_back(gaitFromVector(x, 2));
+    std::vector<double> out;
+    for (const GaitValues& v : runGaitEpisodes(pool, gaits, 2, 20, 0.1, rng)) {
+      steps += v.env_steps;
+      out.push_back(v.mean());
+    }
+    return out;
+  };
+  const Eigen::VectorXd init = Eigen::VectorXd::Constant(8, 0.5);
+  const CemResult a = crossEntropySearch(cfg, init, one, 5000, 4);
+  const CemResult b = crossEntropySearch(cfg, init, batch, 5000, 4);
+  ASSERT_EQ(a.rounds.size(), b.rounds.size());
+  EXPECT_EQ(a.rounds.size(), 12u);  // rounds of 400 while the 3 x 40 re-valuation fits
+  for (std::size_t k = 0; k < a.rounds.size(); ++k) {
+    EXPECT_EQ(a.rounds[k].elite_mean, b.rounds[k].elite_mean) << k;
+    EXPECT_EQ(a.rounds[k].stddev_mean, b.rounds[k].stddev_mean) << k;
+  }
+  EXPECT_EQ(a.best, b.best);
+  EXPECT_EQ(a.best_value, b.best_value);
+  EXPECT_EQ(a.env_steps, b.env_steps);
 }
 
 }  // namespace

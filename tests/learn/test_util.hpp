@@ -22,6 +22,10 @@ inline LearnerConfig toyConfig(const std::string& method) {
   if (method == "sga")
     c.set("sga_rate", 0.1);  // tuned for the toy tasks (rewards in [0, 1];
                              // the crawler's: 0.01)
+  if (method == "cem") {     // rounds of 10 x 2 x 20 = 400 env steps (search's: 4000)
+    c.set("population", 10);
+    c.set("episodes", 2);
+  }
   return c;
 }
 

@@ -23,12 +23,14 @@ def tmpdir_():
 
 @pytest.mark.parametrize("method", crawler.METHODS)
 def test_train_toy(method):
-    r = crawler.train(method, steps=3000, seed=1, toy=True, eval_every=1000)
+    # CEM's rounds are 40 x 5 x 20 = 4000 steps by default: 10 x 1 x 20 = 200 here
+    small = {"population": 10, "episodes": 1} if method == "cem" else {}
+    r = crawler.train(method, steps=3000, seed=1, toy=True, eval_every=1000, **small)
     assert r.method == method and r.seed == 1
     c = r.curve
     assert list(c["env_steps"][:1]) == [0]
     # the budget is a hard cap: the run ends at the last whole iteration that fits (the GAs' and
-    # SGA's fit 3000 exactly; a CMA-ES / xNES generation is 14 x 20 = 280 steps: 2800)
+    # SGA's and CEM's fit 3000 exactly; a CMA-ES / xNES generation is 14 x 20 = 280 steps: 2800)
     expected = 2800 if method in ("cmaes", "xnes") else 3000
     assert c["env_steps"][-1] == expected and r.env_steps == expected
     assert len(c["eval_mean"]) == len(c["env_steps"]) >= 4

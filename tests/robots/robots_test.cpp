@@ -181,6 +181,10 @@ TEST_P(ShippedRobot, EveryMethodRunsAndResumesExactly) {
   const policy::PolicyShape shape{env.spaces().observation.size(), env.spaces().action.size()};
   for (const std::string& method : learn::methodNames()) {
     learn::LearnerConfig c(method);
+    if (method == "cem") {  // rounds of 10 x 1 x 20 env steps (search's: 40 x 5 x 20)
+      c.set("population", 10);
+      c.set("episodes", 1);
+    }
     c.eval.every = 1u << 30;
     c.eval.episodes = 2;
     learn::Learner whole(c, shape, 7);

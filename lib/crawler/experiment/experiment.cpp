@@ -781,7 +781,7 @@ RunResult runTrial(const ExperimentConfig& config, const MethodSpec& method, int
   run.method = method.name;
   run.trial = trial;
   run.seed = core::mixSeed(config.seed, static_cast<std::uint64_t>(trial));
-  auto learner = learn::makeLearner(lc, shapeOf(e, method.policy_class), run.seed);
+  auto learner = learn::makeLearner(lc, shapeOf(e, method.policy_class), run.seed, config.steps);
   const bool spent =
       learner->run(pool, config.steps, {}, [&] { return !learn::learnerMostFaulted(*learner); });
   if (!spent && learn::learnerMostFaulted(*learner))

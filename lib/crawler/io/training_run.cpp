@@ -78,7 +78,7 @@ void checkSubject(const fs::path& policy_json, const RunSubject& now, const RunN
 std::string smallerFirstIteration(const learn::LearnerConfig& c, const RunNames& names) {
   std::string keys;
   for (const core::Field& s : core::listFields(c.settings()))
-    for (const char* key : {"population", "episode_steps"})
+    for (const char* key : {"population", "episodes", "episode_steps"})
       if (std::string(s.spec.name) == key) keys += (keys.empty() ? "" : " / ") + names.of(key);
   return keys.empty() ? std::string() : " or a smaller " + keys;
 }
@@ -101,7 +101,7 @@ TrainingRun TrainingRun::start(fs::path dir, const learn::LearnerConfig& config,
                                const policy::PolicyShape& shape, std::uint64_t seed,
                                std::uint64_t budget, RunSubject subject, const RunNames& names) {
   checkBudget(config, budget, names);
-  return TrainingRun(std::move(dir), learn::makeLearner(config, shape, seed), std::move(subject));
+  return TrainingRun(std::move(dir), learn::makeLearner(config, shape, seed, budget), std::move(subject));
 }
 
 TrainingRun TrainingRun::resume(fs::path dir, const learn::LearnerConfig& config,

@@ -106,16 +106,18 @@ bool Record::operator==(const Record& o) const {
          faulted_episodes == o.faulted_episodes && eval_faulted == o.eval_faulted;
 }
 
-Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed)
+Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed,
+                 std::uint64_t budget)
     : config_(config),
       shape_(shape),
       seed_(seed),
+      budget_(budget),
       rng_(core::mixSeed(seed, core::stream::kLearner)),
       eval_rng_(core::mixSeed(seed, core::stream::kEvaluation)) {
   config_.validate();
   if (shape_.observation_size < 1 || shape_.action_size < 1)
     throw std::invalid_argument("Learner: policy shape needs S >= 1 and J >= 1");
-  algorithm_ = config_.info().make(config_.settings(), shape_, rng_);
+  algorithm_ = config_.info().make(MethodContext{config_.settings(), shape_, rng_, budget_});
 }
 
 bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
@@ -315,6 +317,7 @@ std::string Learner::serialize() const {
   w.i64(shape_.observation_size);
   w.i64(shape_.action_size);
   w.u64(seed_);
+  w.u64(budget_);
   w.rng(rng_);
   w.rng(eval_rng_);
   w.u64(env_steps_);
@@ -348,9 +351,10 @@ std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const st
       shape.action_size > 100000)
     r.fail("implausible policy shape");
   const std::uint64_t seed = r.u64();
+  const std::uint64_t budget = r.u64();
   std::unique_ptr<Learner> l;
   try {
-    l = makeLearner(config, shape, seed);
+    l = makeLearner(config, shape, seed, budget);
   } catch (const std::invalid_argument& e) {
     r.fail(std::string("bad configuration: ") + e.what());
   }
@@ -379,8 +383,8 @@ std::unique_ptr<Learner> Learner::load(const std::string& path) {
 }
 
 std::unique_ptr<Learner> makeLearner(const LearnerConfig& config, policy::PolicyShape shape,
-                                     std::uint64_t seed) {
-  return std::make_unique<Learner>(config, shape, seed);
+                                     std::uint64_t seed, std::uint64_t budget) {
+  return std::make_unique<Learner>(config, shape, seed, budget);
 }
 
 }  // namespace crawler::learn

@@ -19,16 +19,28 @@
 
 namespace crawler::learn {
 
+// What a method's factory is given to build a fresh Algorithm.
+struct MethodContext {
+  const MethodSettings& settings;    // validated, of the method's own type
+  const policy::PolicyShape& shape;  // the parameter space
+  core::Rng& rng;                    // the learner stream: a method's initial draws come from it
+  // The env steps the run is made for (Learner's budget: `crawler train --steps`, an
+  // experiment's steps, Python's steps=), for a method whose schedule depends on it (CEM's extra
+  // noise decays linearly to 0 over it); 0 when the caller did not say (a method then falls back
+  // to a schedule of its own and says so in its header). The learner keeps it in its
+  // checkpoint: a resumed run is rebuilt with the budget it was made with, also when it resumes
+  // to a larger one.
+  std::uint64_t budget = 0;
+};
+
 struct MethodInfo {
   std::string name;         // "ga-is": --method, JSON "method", checkpoints
   std::string description;  // one line
   std::string iteration;    // what one iteration is called: "generation", "episode"
   std::function<std::unique_ptr<MethodSettings>()> defaults;
-  // A fresh algorithm; its initial draws (an initial population) come from `rng`, the learner
-  // stream. `settings` are validated and of the method's own type.
-  std::function<std::unique_ptr<Algorithm>(const MethodSettings& settings,
-                                           const policy::PolicyShape& shape, core::Rng& rng)>
-      make;
+  // A fresh algorithm (MethodContext: its settings, shape, the learner stream its initial
+  // draws come from, and the run's budget).
+  std::function<std::unique_ptr<Algorithm>(const MethodContext& context)> make;
   // The env steps of a fresh algorithm's first iteration, and the same in words: "the first
   // generation (30 x 20 = 600 env steps)".
   std::function<std::uint64_t(const MethodSettings& settings)> first_iteration_steps;

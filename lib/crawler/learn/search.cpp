@@ -3,6 +3,7 @@
 #include "crawler/core/stats.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -13,28 +14,139 @@
 
 namespace crawler::learn {
 
-void CemConfig::validate() const {
-  auto bad = [](const char* field, const char* why) {
-    throw std::invalid_argument(std::string("search config: ") + field + " " + why);
-  };
-  if (population < 2) bad("population", "must be >= 2");
-  if (!(elite_fraction > 0.0 && elite_fraction <= 1.0)) bad("elite_fraction", "must be in (0, 1]");
-  if (!(smoothing > 0.0 && smoothing <= 1.0)) bad("smoothing", "must be in (0, 1]");
-  if (!(init_stddev > 0.0 && std::isfinite(init_stddev))) bad("init_stddev", "must be > 0");
-  if (!(extra_stddev >= 0.0 && std::isfinite(extra_stddev))) bad("extra_stddev", "must be >= 0");
-  if (lower && upper && !(*lower < *upper)) bad("lower", "must be < upper");
-  if (final_candidates < 0) bad("final_candidates", "must be >= 0");
-  if (candidate_steps < 1) bad("candidate_steps", "must be >= 1");
-  if (final_steps < 1) bad("final_steps", "must be >= 1");
+namespace {
+
+[[noreturn]] void badField(const char* field, const char* why) {
+  throw std::invalid_argument(std::string("search config: ") + field + " " + why);
 }
+
+}  // namespace
+
+int CemRule::eliteCount() const {
+  return std::max(1, static_cast<int>(std::ceil(elite_fraction * population)));
+}
+
+void CemRule::validateRule() const {
+  if (population < 2) badField("population", "must be >= 2");
+  if (!(elite_fraction > 0.0 && elite_fraction <= 1.0))
+    badField("elite_fraction", "must be in (0, 1]");
+  if (!(smoothing > 0.0 && smoothing <= 1.0)) badField("smoothing", "must be in (0, 1]");
+  if (!(init_stddev > 0.0 && std::isfinite(init_stddev))) badField("init_stddev", "must be > 0");
+  if (!(extra_stddev >= 0.0 && std::isfinite(extra_stddev)))
+    badField("extra_stddev", "must be >= 0");
+  if (lower && upper && !(*lower < *upper)) badField("lower", "must be < upper");
+}
+
+void CemConfig::validate() const {
+  validateRule();
+  if (final_candidates < 0) badField("final_candidates", "must be >= 0");
+  if (candidate_steps < 1) badField("candidate_steps", "must be >= 1");
+  if (final_steps < 1) badField("final_steps", "must be >= 1");
+}
+
+// ---- the round ----
+
+CemState::CemState(const CemRule& rule, const Eigen::VectorXd& init_mean) : rule_(rule) {
+  rule_.validateRule();
+  if (init_mean.size() < 1) throw std::invalid_argument("CEM: empty search space");
+  m_ = clip(init_mean);
+  s_ = Eigen::VectorXd::Constant(init_mean.size(), rule_.init_stddev);
+}
+
+Eigen::VectorXd CemState::clip(Eigen::VectorXd x) const {
+  if (rule_.lower) x = x.cwiseMax(*rule_.lower);
+  if (rule_.upper) x = x.cwiseMin(*rule_.upper);
+  return x;
+}
+
+const std::vector<Eigen::VectorXd>& CemState::sample(core::Rng& rng, double progress) {
+  const double extra = rule_.extra_stddev * std::max(0.0, 1.0 - progress);
+  const Eigen::Index d = m_.size();
+  candidates_.resize(static_cast<std::size_t>(rule_.population));
+  for (Eigen::VectorXd& c : candidates_) {
+    Eigen::VectorXd x(d);
+    for (Eigen::Index i = 0; i < d; ++i)
+      x[i] = m_[i] + std::sqrt(s_[i] * s_[i] + extra * extra) * core::standardNormal(rng);
+    c = clip(std::move(x));
+  }
+  return candidates_;
+}
+
+const CemRound& CemState::refit(const std::vector<double>& values, std::uint64_t env_steps) {
+  if (values.size() != candidates_.size() || values.empty())
+    throw std::logic_error("CemState::refit: " + std::to_string(values.size()) +
+                           " values for " + std::to_string(candidates_.size()) + " candidates");
+  const Eigen::Index d = m_.size();
+  const int n_elite = rule_.eliteCount();
+  std::vector<int> order(values.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return values[static_cast<std::size_t>(a)] > values[static_cast<std::size_t>(b)];
+  });
+  Eigen::VectorXd em = Eigen::VectorXd::Zero(d), ev = Eigen::VectorXd::Zero(d);
+  elite_.clear();
+  double elite_sum = 0.0;
+  for (int r = 0; r < n_elite; ++r) {
+    const auto k = static_cast<std::size_t>(order[static_cast<std::size_t>(r)]);
+    elite_.push_back(candidates_[k]);
+    em += elite_.back();
+    elite_sum += values[k];
+  }
+  em /= n_elite;
+  for (const auto& e : elite_) ev += (e - em).cwiseAbs2();
+  ev /= n_elite;
+  m_ = clip(rule_.smoothing * em + (1.0 - rule_.smoothing) * m_);
+  s_ = (rule_.smoothing * ev.cwiseSqrt() + (1.0 - rule_.smoothing) * s_).eval();
+  last_.round += 1;
+  last_.env_steps = env_steps;
+  last_.best = values[static_cast<std::size_t>(order[0])];
+  last_.elite_mean = elite_sum / n_elite;
+  last_.population_mean =
+      std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+  last_.stddev_mean = s_.mean();
+  return last_;
+}
+
+void CemState::save(core::BinaryWriter& w) const {
+  w.vec(m_);
+  w.vec(s_);
+  w.u64(elite_.size());
+  for (const Eigen::VectorXd& e : elite_) w.vec(e);
+  w.i64(last_.round);
+  w.u64(last_.env_steps);
+  w.f64(last_.best);
+  w.f64(last_.elite_mean);
+  w.f64(last_.population_mean);
+  w.f64(last_.stddev_mean);
+}
+
+void CemState::load(core::BinaryReader& r) {
+  const Eigen::Index d = m_.size();
+  m_ = r.vec();
+  s_ = r.vec();
+  if (m_.size() != d || s_.size() != d) r.fail("CEM state of another dimension");
+  const std::uint64_t n = r.u64();
+  if (n > static_cast<std::uint64_t>(rule_.population)) r.fail("CEM elite larger than the population");
+  elite_.clear();
+  for (std::uint64_t k = 0; k < n; ++k) {
+    elite_.push_back(r.vec());
+    if (elite_.back().size() != d) r.fail("CEM elite member of another dimension");
+  }
+  last_.round = r.i32();
+  last_.env_steps = r.u64();
+  last_.best = r.f64();
+  last_.elite_mean = r.f64();
+  last_.population_mean = r.f64();
+  last_.stddev_mean = r.f64();
+  candidates_.clear();
+}
+
+// ---- the gait space's driver ----
 
 namespace {
 
-int eliteCount(const CemConfig& c) {
-  return std::max(1, static_cast<int>(std::ceil(c.elite_fraction * c.population)));
-}
 std::uint64_t finalists(const CemConfig& c) {
-  return 1 + static_cast<std::uint64_t>(std::min(c.final_candidates, eliteCount(c)));
+  return 1 + static_cast<std::uint64_t>(std::min(c.final_candidates, c.eliteCount()));
 }
 std::uint64_t roundSteps(const CemConfig& c) {
   return static_cast<std::uint64_t>(c.population) * c.candidate_steps;
@@ -57,91 +169,62 @@ std::string describeCemMinimum(const CemConfig& c) {
 }
 
 CemResult crossEntropySearch(const CemConfig& c, const Eigen::VectorXd& init_mean,
-                             const SearchObjective& objective, std::uint64_t budget,
+                             const BatchObjective& objective, std::uint64_t budget,
                              std::uint64_t seed, const RoundSink& sink) {
   c.validate();
-  const Eigen::Index d = init_mean.size();
-  if (d < 1) throw std::invalid_argument("crossEntropySearch: empty search space");
-  core::Rng sample_rng(core::mixSeed(seed, core::stream::kSearchCandidates));
-  core::Rng value_rng(core::mixSeed(seed, core::stream::kSearchEpisodes));
-  auto clip = [&](Eigen::VectorXd x) {
-    if (c.lower) x = x.cwiseMax(*c.lower);
-    if (c.upper) x = x.cwiseMin(*c.upper);
-    return x;
-  };
-  Eigen::VectorXd m = clip(init_mean);
-  Eigen::VectorXd s = Eigen::VectorXd::Constant(d, c.init_stddev);
-  const int n_elite = eliteCount(c);
+  if (init_mean.size() < 1) throw std::invalid_argument("crossEntropySearch: empty search space");
   if (budget < cemMinimumBudget(c))
     throw std::invalid_argument("search: a budget of " + std::to_string(budget) +
                                 " env steps does not cover " + describeCemMinimum(c));
+  core::Rng sample_rng(core::mixSeed(seed, core::stream::kSearchCandidates));
+  core::Rng value_rng(core::mixSeed(seed, core::stream::kSearchEpisodes));
+  CemState state(c, init_mean);
   CemResult out;
   // an objective charging more than it declared would break the cap
-  auto value = [&](const Eigen::VectorXd& x, bool fin) {
+  auto value = [&](const std::vector<Eigen::VectorXd>& xs, bool fin) {
     const std::uint64_t before = out.env_steps;
-    const double v = objective(x, value_rng, out.env_steps, fin);
-    if (out.env_steps - before > (fin ? c.final_steps : c.candidate_steps))
-      throw std::logic_error("search: a valuation charged " +
-                             std::to_string(out.env_steps - before) + " env steps, more than the " +
-                             std::to_string(fin ? c.final_steps : c.candidate_steps) + " declared");
+    std::vector<double> v = objective(xs, value_rng, out.env_steps, fin);
+    const std::uint64_t declared = xs.size() * (fin ? c.final_steps : c.candidate_steps);
+    if (out.env_steps - before > declared)
+      throw std::logic_error("search: " + std::to_string(xs.size()) + " valuations charged " +
+                             std::to_string(out.env_steps - before) +
+                             " env steps, more than the " + std::to_string(declared) +
+                             " declared");
+    if (v.size() != xs.size()) throw std::logic_error("search: an objective lost values");
     return v;
   };
-  std::vector<Eigen::VectorXd> cand(static_cast<std::size_t>(c.population));
-  std::vector<double> values(static_cast<std::size_t>(c.population));
-  std::vector<int> order(static_cast<std::size_t>(c.population));
-  std::vector<Eigen::VectorXd> elite;
-  int round = 0;
   while (out.env_steps + roundSteps(c) + finalSteps(c) <= budget) {
     const double progress = static_cast<double>(out.env_steps) / static_cast<double>(budget);
-    const double extra = c.extra_stddev * std::max(0.0, 1.0 - progress);
-    for (int k = 0; k < c.population; ++k) {
-      Eigen::VectorXd x(d);
-      for (Eigen::Index i = 0; i < d; ++i)
-        x[i] = m[i] + std::sqrt(s[i] * s[i] + extra * extra) * core::standardNormal(sample_rng);
-      cand[static_cast<std::size_t>(k)] = clip(std::move(x));
-      values[static_cast<std::size_t>(k)] = value(cand[static_cast<std::size_t>(k)], false);
-    }
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return values[static_cast<std::size_t>(a)] > values[static_cast<std::size_t>(b)];
-    });
-    Eigen::VectorXd em = Eigen::VectorXd::Zero(d), ev = Eigen::VectorXd::Zero(d);
-    elite.clear();
-    double elite_sum = 0.0;
-    for (int r = 0; r < n_elite; ++r) {
-      elite.push_back(cand[static_cast<std::size_t>(order[static_cast<std::size_t>(r)])]);
-      em += elite.back();
-      elite_sum += values[static_cast<std::size_t>(order[static_cast<std::size_t>(r)])];
-    }
-    em /= n_elite;
-    for (const auto& e : elite) ev += (e - em).cwiseAbs2();
-    ev /= n_elite;
-    m = clip(c.smoothing * em + (1.0 - c.smoothing) * m);
-    s = (c.smoothing * ev.cwiseSqrt() + (1.0 - c.smoothing) * s).eval();
-    CemRound rec;
-    rec.round = ++round;
-    rec.env_steps = out.env_steps;
-    rec.best = values[static_cast<std::size_t>(order[0])];
-    rec.elite_mean = elite_sum / n_elite;
-    rec.population_mean =
-        std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(c.population);
-    rec.stddev_mean = s.mean();
-    out.rounds.push_back(rec);
-    if (sink) sink(rec);
+    const std::vector<Eigen::VectorXd>& cand = state.sample(sample_rng, progress);
+    const std::vector<double> values = value(cand, false);
+    out.rounds.push_back(state.refit(values, out.env_steps));
+    if (sink) sink(out.rounds.back());
   }
   // the incumbent: the final mean and the best of the last elite, re-valued on fresh episodes
-  std::vector<Eigen::VectorXd> finalists{m};
+  std::vector<Eigen::VectorXd> fin{state.mean()};
+  const std::vector<Eigen::VectorXd>& elite = state.elite();
   for (int r = 0; r < std::min<int>(c.final_candidates, static_cast<int>(elite.size())); ++r)
-    finalists.push_back(elite[static_cast<std::size_t>(r)]);
+    fin.push_back(elite[static_cast<std::size_t>(r)]);
+  const std::vector<double> v = value(fin, true);
   out.best_value = -std::numeric_limits<double>::infinity();
-  for (const auto& f : finalists) {
-    const double v = value(f, true);
-    if (v > out.best_value) {
-      out.best_value = v;
-      out.best = f;
+  for (std::size_t k = 0; k < fin.size(); ++k)
+    if (v[k] > out.best_value) {
+      out.best_value = v[k];
+      out.best = fin[k];
     }
-  }
   return out;
+}
+
+CemResult crossEntropySearch(const CemConfig& c, const Eigen::VectorXd& init_mean,
+                             const SearchObjective& objective, std::uint64_t budget,
+                             std::uint64_t seed, const RoundSink& sink) {
+  const BatchObjective one_by_one = [&objective](const std::vector<Eigen::VectorXd>& xs,
+                                                 core::Rng& rng, std::uint64_t& steps, bool fin) {
+    std::vector<double> v;
+    for (const Eigen::VectorXd& x : xs) v.push_back(objective(x, rng, steps, fin));
+    return v;
+  };
+  return crossEntropySearch(c, init_mean, one_by_one, budget, seed, sink);
 }
 
 env::KeyframeGait gaitFromVector(const Eigen::VectorXd& x, int action_size) {
@@ -183,29 +266,43 @@ class NoisyGait final : public env::Controller {
 
 }  // namespace
 
-GaitValues runGaitEpisodes(EnvPool& pool, const env::KeyframeGait& gait, int episodes,
-                           int steps, double noise, core::Rng& rng) {
-  if (gait.keyframes()[0].size() != pool.first().spaces().action.size())
-    throw std::invalid_argument("gait: keyframe size does not match the robot's action size " +
-                                std::to_string(pool.first().spaces().action.size()));
+std::vector<GaitValues> runGaitEpisodes(EnvPool& pool, const std::vector<env::KeyframeGait>& gaits,
+                                        int episodes, int steps, double noise, core::Rng& rng) {
+  const int J = pool.first().spaces().action.size();
+  for (const env::KeyframeGait& gait : gaits)
+    if (gait.keyframes()[0].size() != J)
+      throw std::invalid_argument("gait: keyframe size does not match the robot's action size " +
+                                  std::to_string(J));
   if (!(noise >= 0.0 && std::isfinite(noise)))
     throw std::invalid_argument("gait: noise must be a finite value >= 0");
-  const std::vector<EpisodeSeeds> seeds = drawEpisodeSeeds(rng, episodes);
+  // gait g's episodes, in order, after gait g-1's: the seeds of one call per gait
+  const std::size_t per = static_cast<std::size_t>(std::max(episodes, 0));
+  const std::vector<EpisodeSeeds> seeds =
+      drawEpisodeSeeds(rng, static_cast<int>(gaits.size() * per));
   std::vector<env::EpisodeRun> runs(seeds.size());
   pool.forEach(seeds.size(), [&](env::Env& env, std::size_t k) {
+    const env::KeyframeGait& gait = gaits[k / per];
     core::Rng noise_rng(seeds[k].actions);
     env::KeyframeGait exact = gait;
     NoisyGait noisy(gait, noise, noise_rng);
     env::Controller& c = noise > 0.0 ? static_cast<env::Controller&>(noisy) : exact;
     runs[k] = env::runEpisode(env, c, steps, seeds[k].reset);
   });
-  GaitValues out;
-  for (const env::EpisodeRun& r : runs) {
-    out.env_steps += static_cast<std::uint64_t>(r.episode.length());
-    out.sim_seconds += r.sim_seconds;
-    out.values.push_back(env::inOrderMean(r.episode));
+  std::vector<GaitValues> out(gaits.size());
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    GaitValues& g = out[k / per];
+    g.env_steps += static_cast<std::uint64_t>(runs[k].episode.length());
+    g.sim_seconds += runs[k].sim_seconds;
+    g.values.push_back(env::inOrderMean(runs[k].episode));
   }
   return out;
+}
+
+GaitValues runGaitEpisodes(EnvPool& pool, const env::KeyframeGait& gait, int episodes,
+                           int steps, double noise, core::Rng& rng) {
+  return std::move(runGaitEpisodes(pool, std::vector<env::KeyframeGait>{gait}, episodes, steps,
+                                   noise, rng)
+                       .front());
 }
 
 GaitValues runGaitEpisodes(env::Env& env, const env::KeyframeGait& gait, int episodes, int steps,

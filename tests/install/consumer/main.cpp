@@ -92,9 +92,9 @@ void registerLocalSearch() {
   m.description = "(1, lambda) random search around the best policy (a consumer's own method)";
   m.iteration = "round";
   m.defaults = [] { return std::make_unique<LocalSearchSettings>(); };
-  m.make = [](const learn::MethodSettings& s, const crawler::policy::PolicyShape& shape,
-              crawler::core::Rng&) -> std::unique_ptr<learn::Algorithm> {
-    return std::make_unique<LocalSearch>(dynamic_cast<const LocalSearchSettings&>(s), shape);
+  m.make = [](const learn::MethodContext& ctx) -> std::unique_ptr<learn::Algorithm> {
+    return std::make_unique<LocalSearch>(dynamic_cast<const LocalSearchSettings&>(ctx.settings),
+                                         ctx.shape);
   };
   m.first_iteration_steps = [](const learn::MethodSettings& s) {
     const auto& l = dynamic_cast<const LocalSearchSettings&>(s);

@@ -433,8 +433,9 @@ MethodInfo gaIsMethod() {
   m.task_cost = 2.0;  // the importance-sampling valuation beside the env steps (experiments)
   m.examined_by_figure6 = true;
   m.defaults = [] { return std::make_unique<GaIsSettings>(); };
-  m.make = [](const MethodSettings& s, const policy::PolicyShape& shape, core::Rng& rng) {
-    const auto& g = dynamic_cast<const GaIsSettings&>(s);
+  m.make = [](const MethodContext& ctx) -> std::unique_ptr<Algorithm> {
+    const policy::PolicyShape& shape = ctx.shape;
+    const auto& g = dynamic_cast<const GaIsSettings&>(ctx.settings);
     std::unique_ptr<FamilyValuation> valuation;
     if (g.archive > 0 && g.archive < g.population)
       throw std::invalid_argument("ga-is: archive " + std::to_string(g.archive) +
@@ -449,7 +450,7 @@ MethodInfo gaIsMethod() {
                                                            : PoolValuation::Estimator::Shelton;
       valuation = std::make_unique<PoolValuation>(shape, estimator, g.ess_guard);
     }
-    return std::make_unique<MggGa>(g, std::move(valuation), shape, rng);
+    return std::make_unique<MggGa>(g, std::move(valuation), shape, ctx.rng);
   };
   m.first_iteration_steps = [](const MethodSettings& s) {
     return gaFirstSteps(dynamic_cast<const GaSettings&>(s));
@@ -466,9 +467,9 @@ MethodInfo naiveGaMethod() {
   m.description = "the paper's naive GA: every child valued by one episode of its own";
   m.iteration = "generation";
   m.defaults = [] { return std::make_unique<GaSettings>(); };
-  m.make = [](const MethodSettings& s, const policy::PolicyShape& shape, core::Rng& rng) {
-    return std::make_unique<MggGa>(dynamic_cast<const GaSettings&>(s),
-                                   std::make_unique<EpisodeValuation>(), shape, rng);
+  m.make = [](const MethodContext& ctx) -> std::unique_ptr<Algorithm> {
+    return std::make_unique<MggGa>(dynamic_cast<const GaSettings&>(ctx.settings),
+                                   std::make_unique<EpisodeValuation>(), ctx.shape, ctx.rng);
   };
   m.first_iteration_steps = [](const MethodSettings& s) {
     return gaFirstSteps(dynamic_cast<const GaSettings&>(s));

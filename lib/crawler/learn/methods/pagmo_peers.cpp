@@ -130,14 +130,13 @@ MethodInfo peerMethod(peers::PeerAlgorithm algorithm, const char* description) {
   m.description = description;
   m.iteration = "generation";
   m.defaults = [] { return std::make_unique<PeerSearchSettings>(); };
-  m.make = [algorithm](const MethodSettings& s, const policy::PolicyShape& shape,
-                       core::Rng& rng) -> std::unique_ptr<Algorithm> {
-    const auto& p = dynamic_cast<const PeerSearchSettings&>(s);
+  m.make = [algorithm](const MethodContext& ctx) -> std::unique_ptr<Algorithm> {
+    const auto& p = dynamic_cast<const PeerSearchSettings&>(ctx.settings);
     if (p.population < peers::minimumPopulation(algorithm))
       throw std::invalid_argument(
           std::string(peers::toString(algorithm)) +
           " needs population >= " + std::to_string(peers::minimumPopulation(algorithm)));
-    return std::make_unique<PeerSearch>(algorithm, p, shape, rng);
+    return std::make_unique<PeerSearch>(algorithm, p, ctx.shape, ctx.rng);
   };
   m.first_iteration_steps = [](const MethodSettings& s) {
     const auto& p = dynamic_cast<const PeerSearchSettings&>(s);

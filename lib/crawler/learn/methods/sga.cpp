@@ -81,8 +81,9 @@ MethodInfo sgaMethod() {
   m.description = "Kimura's stochastic gradient ascent with an eligibility trace (per step)";
   m.iteration = "episode";
   m.defaults = [] { return std::make_unique<SgaSettings>(); };
-  m.make = [](const MethodSettings& s, const policy::PolicyShape& shape, core::Rng& rng) {
-    return std::make_unique<Sga>(dynamic_cast<const SgaSettings&>(s), shape, rng);
+  m.make = [](const MethodContext& ctx) -> std::unique_ptr<Algorithm> {
+    return std::make_unique<Sga>(dynamic_cast<const SgaSettings&>(ctx.settings), ctx.shape,
+                                 ctx.rng);
   };
   m.first_iteration_steps = [](const MethodSettings& s) {
     return static_cast<std::uint64_t>(dynamic_cast<const SgaSettings&>(s).episode_steps);
