@@ -189,10 +189,16 @@ INSTANTIATE_TEST_SUITE_P(
                   {"train", "--steps", "600", "--toy", "--population", "3e1", "--out", "unused"},
                   "--population: value must be a whole number in"},
         // issue 23 finding 8: search's budget is a cap; below one round it is refused at once
+        // (--space policy is train --method cem: the learner's first iteration must fit)
         UsageCase{"search_budget_below_one_round",
                   {"search", "--space", "policy", "--steps", "1000", "--out", "unused"},
-                  "--steps 1000 does not cover one round (40 candidates x 100 steps) and the final "
-                  "re-valuation (6 x 4000 steps) = 28000 env steps"},
+                  "--steps 1000 does not cover the first round (40 candidates x 5 episodes x 20 = "
+                  "4000 env steps): give --steps >= 4000 or a smaller --population / --episodes / "
+                  "--episode-steps"},
+        UsageCase{"search_gait_budget_below_one_round",
+                  {"search", "--space", "gait", "--steps", "500", "--out", "unused"},
+                  "--steps 500 does not cover one round (40 candidates x 20 steps) and the final "
+                  "re-valuation (6 x 20 steps) = 920 env steps"},
         UsageCase{"unknown_subcommand", {"frobnicate"}, "unknown subcommand 'frobnicate'"},
         UsageCase{"unknown_flag", {"train", "--bogus"}, "'--bogus'"},
         UsageCase{"unknown_flag_with_required_given",
