@@ -210,21 +210,10 @@ void searchGait(const SearchOptions& o, const CLI::App& cmd, SearchSetup& s) {
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
-  const learn::BatchObjective objective = [&](const std::vector<Eigen::VectorXd>& xs,
-                                              core::Rng& rng, std::uint64_t& steps, bool fin) {
-    std::vector<env::KeyframeGait> gaits;
-    for (const Eigen::VectorXd& x : xs) gaits.push_back(learn::gaitFromVector(x, J));
-    std::vector<double> values;
-    for (const learn::GaitValues& v :
-         learn::runGaitEpisodes(*s.pool, gaits, fin ? final_episodes : episodes, o.episode_steps,
-                                o.noise, rng)) {
-      steps += v.env_steps;
-      values.push_back(v.mean());
-    }
-    return values;
-  };
   const learn::CemResult result = learn::crossEntropySearch(
-      cem, Eigen::VectorXd::Constant(o.keyframes * J, 0.5), objective, o.steps, o.seed,
+      cem, Eigen::VectorXd::Constant(o.keyframes * J, 0.5),
+      learn::gaitObjective(*s.pool, J, episodes, final_episodes, o.episode_steps, o.noise), o.steps,
+      o.seed,
       [&](const learn::CemRound& r) { s.addRound(r, o.quiet); });
   const fs::path dir(o.out);
   writeTextAtomic(dir / "search.csv", s.csv.str());

@@ -189,8 +189,8 @@ TEST(GaitSearch, FindsTheToyCrawlersBestCycle) {
   EXPECT_GT(r.best_value, 0.45) << r.best.transpose();
 }
 
-// The gait space's driver values a round at once (a BatchObjective: learn::runGaitEpisodes of
-// every candidate on an EnvPool): on 2 threads the same search, bit for bit, as one candidate
+// The gait space's driver values a round at once (gaitObjective: learn::runGaitEpisodes of every
+// candidate on an EnvPool): on 2 threads the same search, bit for bit, as one candidate
 // after another on one env. (The policy space is the method cem: tests/learn/cem_test.cpp.)
 TEST(GaitSearch, ARoundOnTwoThreadsIsTheSerialSearch) {
   CemConfig cfg;
@@ -207,17 +207,7 @@ TEST(GaitSearch, ARoundOnTwoThreadsIsTheSerialSearch) {
     return v.mean();
   };
   EnvPool pool(first, [] { return std::make_unique<env::ToyCrawlerEnv>(); }, 2);
-  const BatchObjective batch = [&](const std::vector<Eigen::VectorXd>& xs, core::Rng& rng,
-                                   std::uint64_t& steps, bool) {
-    std::vector<env::KeyframeGait> gaits;
-    for (const Eigen::VectorXd& x : xs) gaits.push_back(gaitFromVector(x, 2));
-    std::vector<double> out;
-    for (const GaitValues& v : runGaitEpisodes(pool, gaits, 2, 20, 0.1, rng)) {
-      steps += v.env_steps;
-      out.push_back(v.mean());
-    }
-    return out;
-  };
+  const BatchObjective batch = gaitObjective(pool, 2, 2, 2, 20, 0.1);
   const Eigen::VectorXd init = Eigen::VectorXd::Constant(8, 0.5);
   const CemResult a = crossEntropySearch(cfg, init, one, 5000, 4);
   const CemResult b = crossEntropySearch(cfg, init, batch, 5000, 4);

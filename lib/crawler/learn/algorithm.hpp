@@ -6,7 +6,9 @@
 // An Algorithm never sees an Env and owns no random engine: ask() and tell() draw from the
 // learner stream the driver passes in (the same stream the driver draws each episode's reset
 // and action seeds from, between ask() and the episodes: learn/rollout.hpp), so a run is a
-// deterministic function of the seed.
+// deterministic function of the seed. An Algorithm is built (learn/method.hpp's MethodInfo::make)
+// from a MethodContext that also names the run's budget, for a method whose schedule depends on
+// it (CEM's extra spread); the driver still decides when the budget is spent.
 #pragma once
 
 #include <cstdint>

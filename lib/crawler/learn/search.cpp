@@ -305,6 +305,23 @@ GaitValues runGaitEpisodes(EnvPool& pool, const env::KeyframeGait& gait, int epi
                        .front());
 }
 
+BatchObjective gaitObjective(EnvPool& pool, int action_size, int episodes, int final_episodes,
+                             int steps, double noise) {
+  return [&pool, action_size, episodes, final_episodes, steps, noise](
+             const std::vector<Eigen::VectorXd>& xs, core::Rng& rng, std::uint64_t& charged,
+             bool fin) {
+    std::vector<env::KeyframeGait> gaits;
+    for (const Eigen::VectorXd& x : xs) gaits.push_back(gaitFromVector(x, action_size));
+    std::vector<double> values;
+    for (const GaitValues& v :
+         runGaitEpisodes(pool, gaits, fin ? final_episodes : episodes, steps, noise, rng)) {
+      charged += v.env_steps;
+      values.push_back(v.mean());
+    }
+    return values;
+  };
+}
+
 GaitValues runGaitEpisodes(env::Env& env, const env::KeyframeGait& gait, int episodes, int steps,
                            double noise, core::Rng& rng) {
   EnvPool serial(env);

@@ -162,4 +162,10 @@ std::vector<GaitValues> runGaitEpisodes(EnvPool& pool, const std::vector<env::Ke
 GaitValues runGaitEpisodes(env::Env& env, const env::KeyframeGait& gait, int episodes, int steps,
                            double noise, core::Rng& rng);  // serial
 
+// The gait space's objective: each candidate a gait (gaitFromVector with `action_size`), run
+// `episodes` times (`final_episodes` in the final pass) for `steps` decisions with `noise`, its
+// value the mean (runGaitEpisodes over the batch on `pool`, which must outlive the objective).
+BatchObjective gaitObjective(EnvPool& pool, int action_size, int episodes, int final_episodes,
+                             int steps, double noise);
+
 }  // namespace crawler::learn
