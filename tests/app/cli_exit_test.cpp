@@ -741,7 +741,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadOptionsFile{"nan_value", "[train]\nsteps = 10\ninit-stddev = nan\n",
                        "--init-stddev: value must be a decimal number, not 'nan'"},
         BadOptionsFile{"out_of_range", "[train]\nsteps = 10\npopulation = 1\n", "--population"},
-        BadOptionsFile{"bad_choice", "[train]\nsteps = 10\nmethod = \"cem\"\n", "--method"},
+        BadOptionsFile{"bad_choice", "[train]\nsteps = 10\nmethod = \"cma\"\n", "--method"},
         BadOptionsFile{"not_settable", "[train]\nsteps = 10\nhelp = true\n", "help"}),
     [](const ::testing::TestParamInfo<BadOptionsFile>& p) { return p.param.name; });
 

@@ -115,7 +115,7 @@ TEST(CemMethod, AResumedRunEqualsTheUninterruptedOneAndThreadsChangeNothing) {
   first->save(path);
   first.reset();
   auto resumed = Learner::load(path);
-  EXPECT_EQ(resumed->plannedBudget(), budget);
+  EXPECT_EQ(resumed->algorithmAs<Cem>().budget(), budget) << "the schedule's budget is restored";
   env::ToyCrawlerEnv e3;
   EXPECT_TRUE(resumed->run(e3, budget));  // the rest on 1 thread
   ASSERT_EQ(whole->records().size(), resumed->records().size());

@@ -24,9 +24,8 @@ using core::BinaryWriter;
 // archive and ESS guard (settings, state, Record::experience and guard_excluded); 6: the episode
 // seeds of a generation drawn before it runs, each episode's actions on its own stream
 // (learn/rollout.hpp): the stored engine states mean something else, so an older run would
-// resume differently from how it began, and is refused; 7: the budget the run was made for
-// (MethodContext::budget, after the seed)
-constexpr std::uint32_t kCheckpointVersion = 7;
+// resume differently from how it began, and is refused
+constexpr std::uint32_t kCheckpointVersion = 6;
 
 // Wraps the payload (magic, version, size, checksum) and writes it atomically.
 void writeCheckpointFile(const std::string& path, const std::string& payload);

@@ -111,13 +111,12 @@ Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::ui
     : config_(config),
       shape_(shape),
       seed_(seed),
-      budget_(budget),
       rng_(core::mixSeed(seed, core::stream::kLearner)),
       eval_rng_(core::mixSeed(seed, core::stream::kEvaluation)) {
   config_.validate();
   if (shape_.observation_size < 1 || shape_.action_size < 1)
     throw std::invalid_argument("Learner: policy shape needs S >= 1 and J >= 1");
-  algorithm_ = config_.info().make(MethodContext{config_.settings(), shape_, rng_, budget_});
+  algorithm_ = config_.info().make(MethodContext{config_.settings(), shape_, rng_, budget});
 }
 
 bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
@@ -317,7 +316,6 @@ std::string Learner::serialize() const {
   w.i64(shape_.observation_size);
   w.i64(shape_.action_size);
   w.u64(seed_);
-  w.u64(budget_);
   w.rng(rng_);
   w.rng(eval_rng_);
   w.u64(env_steps_);
@@ -351,10 +349,9 @@ std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const st
       shape.action_size > 100000)
     r.fail("implausible policy shape");
   const std::uint64_t seed = r.u64();
-  const std::uint64_t budget = r.u64();
   std::unique_ptr<Learner> l;
   try {
-    l = makeLearner(config, shape, seed, budget);
+    l = makeLearner(config, shape, seed);  // budget 0: the method's state says its own
   } catch (const std::invalid_argument& e) {
     r.fail(std::string("bad configuration: ") + e.what());
   }

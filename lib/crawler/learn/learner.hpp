@@ -133,8 +133,10 @@ using RecordSink = std::function<void(const Record&)>;
 class Learner {
  public:
   // `budget`: the env steps the run is made for, given to the method as it is built
-  // (MethodContext::budget: CEM's noise schedule) and kept in the checkpoint; 0 when not said.
-  // run() takes the budget it runs to (a resumed run may go further than it was made for).
+  // (MethodContext::budget: CEM's noise schedule; 0 when not said). run() takes the budget it
+  // runs to (a resumed run may go further than it was made for). A learner restored from a
+  // checkpoint rebuilds its method with budget 0, then loads the method's state, which holds
+  // the budget when the method uses it.
   Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed,
           std::uint64_t budget = 0);
   Learner(const Learner&) = delete;
@@ -144,7 +146,6 @@ class Learner {
   const MethodInfo& method() const { return config_.info(); }
   const policy::PolicyShape& shape() const { return shape_; }
   std::uint64_t seed() const { return seed_; }
-  std::uint64_t plannedBudget() const { return budget_; }  // as made (0: not said)
 
   // Runs iterations while the next one fits in the budget, or until `max_iterations` iterations
   // were done by this call. Returns true when the budget is spent (no further iteration fits).
@@ -214,7 +215,6 @@ class Learner {
   LearnerConfig config_;
   policy::PolicyShape shape_;
   std::uint64_t seed_;
-  std::uint64_t budget_;  // planned (MethodContext::budget)
   core::Rng rng_;       // the learner stream: the algorithm's draws, episode seeds
   core::Rng eval_rng_;  // evaluation stream
   std::unique_ptr<Algorithm> algorithm_;

@@ -27,9 +27,11 @@ struct MethodContext {
   // The env steps the run is made for (Learner's budget: `crawler train --steps`, an
   // experiment's steps, Python's steps=), for a method whose schedule depends on it (CEM's extra
   // noise decays linearly to 0 over it); 0 when the caller did not say (a method then falls back
-  // to a schedule of its own and says so in its header). The learner keeps it in its
-  // checkpoint: a resumed run is rebuilt with the budget it was made with, also when it resumes
-  // to a larger one.
+  // to a schedule of its own and says so in its header). A learner restored from a checkpoint
+  // builds its method with budget 0 and then load()s the method's state: a method that uses the
+  // budget keeps it in that state (Cem does), so a resumed run keeps the schedule it began with,
+  // also when it resumes to a larger budget, and the checkpoints of methods that do not use it
+  // do not depend on it.
   std::uint64_t budget = 0;
 };
 

@@ -80,11 +80,13 @@ Diagnostics Cem::diagnostics() const {
 void Cem::save(core::BinaryWriter& w) const {
   state_.save(w);
   w.u64(spent_);
+  w.u64(budget_);
 }
 
 void Cem::load(core::BinaryReader& r) {
   state_.load(r);
   spent_ = r.u64();
+  budget_ = r.u64();
 }
 
 MethodInfo cemMethod() {

@@ -8,7 +8,8 @@
 // `episode_steps` steps (population x episodes x episode_steps env steps; the requests are
 // candidate 0's episodes, then candidate 1's, ...), then m and s are refit to the elite. The
 // extra spread decays linearly from extra_stddev to 0 over the run's budget (the share of it the
-// rounds so far spent, at the round's start): the budget comes from MethodContext::budget. A
+// rounds so far spent, at the round's start): the budget comes from MethodContext::budget and is
+// kept in the state, so a run resumed to a larger budget keeps the schedule it began with. A
 // learner made without one (budget 0: a test, a program that does not say) keeps extra_stddev
 // for the whole run.
 //
@@ -58,10 +59,11 @@ class Cem : public Algorithm {
 
   const CemState& state() const { return state_; }
   std::uint64_t spentSteps() const { return spent_; }  // charged by the rounds so far
+  std::uint64_t budget() const { return budget_; }     // the schedule's (kept in the state)
 
  private:
   CemSettings settings_;
-  std::uint64_t budget_;  // MethodContext::budget (0: not said)
+  std::uint64_t budget_;  // MethodContext::budget (0: not said), saved with the state
   CemState state_;
   std::uint64_t spent_ = 0;
 };
