@@ -102,9 +102,8 @@ TEST(Curve, AMethodsOwnDiagnosticIsAColumnItDeclares) {
   MethodInfo m = findMethod("sga");
   m.name = "sga-counting";
   m.diagnostics = {{"episodes_told"}};
-  m.make = [make = m.make](const MethodSettings& s, const policy::PolicyShape& shape,
-                           core::Rng& rng) {
-    auto a = std::make_unique<Counting>(make(s, shape, rng));
+  m.make = [make = m.make](const MethodContext& c) {
+    auto a = std::make_unique<Counting>(make(c));
     a->name_ = reported;
     return a;
   };

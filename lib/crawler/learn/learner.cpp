@@ -105,7 +105,8 @@ bool Record::operator==(const Record& o) const {
          eval_faulted == o.eval_faulted;
 }
 
-Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed)
+Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed,
+                 std::uint64_t budget)
     : config_(config),
       shape_(shape),
       seed_(seed),
@@ -114,7 +115,7 @@ Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::ui
   config_.validate();
   if (shape_.observation_size < 1 || shape_.action_size < 1)
     throw std::invalid_argument("Learner: policy shape needs S >= 1 and J >= 1");
-  algorithm_ = config_.info().make(config_.settings(), shape_, rng_);
+  algorithm_ = config_.info().make(MethodContext{config_.settings(), shape_, rng_, budget});
 }
 
 bool Learner::run(env::Env& env, std::uint64_t budget, const RecordSink& sink,
@@ -344,7 +345,7 @@ std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const st
   const std::uint64_t seed = r.u64();
   std::unique_ptr<Learner> l;
   try {
-    l = makeLearner(config, shape, seed);
+    l = makeLearner(config, shape, seed);  // budget 0: the method's state says its own
   } catch (const std::invalid_argument& e) {
     r.fail(std::string("bad configuration: ") + e.what());
   }
@@ -373,8 +374,8 @@ std::unique_ptr<Learner> Learner::load(const std::string& path) {
 }
 
 std::unique_ptr<Learner> makeLearner(const LearnerConfig& config, policy::PolicyShape shape,
-                                     std::uint64_t seed) {
-  return std::make_unique<Learner>(config, shape, seed);
+                                     std::uint64_t seed, std::uint64_t budget) {
+  return std::make_unique<Learner>(config, shape, seed, budget);
 }
 
 }  // namespace crawler::learn

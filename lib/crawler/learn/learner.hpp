@@ -131,7 +131,13 @@ using RecordSink = std::function<void(const Record&)>;
 
 class Learner {
  public:
-  Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed);
+  // `budget`: the env steps the run is made for, given to the method as it is built
+  // (MethodContext::budget: CEM's noise schedule; 0 when not said). run() takes the budget it
+  // runs to (a resumed run may go further than it was made for). A learner restored from a
+  // checkpoint rebuilds its method with budget 0, then loads the method's state, which holds
+  // the budget when the method uses it.
+  Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed,
+          std::uint64_t budget = 0);
   Learner(const Learner&) = delete;
   Learner& operator=(const Learner&) = delete;
 
@@ -218,7 +224,7 @@ class Learner {
 
 // A fresh learner (the same as constructing one).
 std::unique_ptr<Learner> makeLearner(const LearnerConfig& config, policy::PolicyShape shape,
-                                     std::uint64_t seed);
+                                     std::uint64_t seed, std::uint64_t budget = 0);
 
 // The env steps of a fresh learner's first iteration (GA: the initial population, N M; SGA:
 // one episode, M), and the same said in words: "the first generation (30 x 20 = 600 env steps)".
