@@ -1002,7 +1002,10 @@ TEST(PublishedRobots, TheShippedRobotsLoadAsBefore) {
        {Expected{"crawler.urdf", 4, 2, 3, 1.2}, Expected{"crawler_arm3.urdf", 5, 3, 4, 1.22},
         Expected{"crawler_cylinder.urdf", 4, 2, 3, 1.425},
         Expected{"crawler_mesh.urdf", 4, 2, 3, 1.2},
-        Expected{"crawler_twin.urdf", 7, 4, 6, 1.56}}) {
+        Expected{"crawler_twin.urdf", 7, 4, 6, 1.56},
+        Expected{"quadruped8.urdf", 13, 8, 12, 1.48},
+        Expected{"quadruped12.urdf", 17, 12, 16, 1.6},
+        Expected{"hexapod.urdf", 19, 12, 18, 1.92}}) {
     const RobotModel m = loadUrdfFile(kRobots + e.file);
     EXPECT_EQ(m.links().size(), e.links) << e.file;
     EXPECT_EQ(m.actionSize(), e.action) << e.file;

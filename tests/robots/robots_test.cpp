@@ -68,6 +68,15 @@ const Learning kMeshLearning{
     "(difference 0.09, sd 0.30 per seed, 10 seeds, 4 below); 0.84 against 0.61 at 10,000 (4 "
     "seeds, one at 0.18)"};
 
+// The legged robots (issue 24): no CI-sized learning test yet. With 8-12 joints a 20-step episode
+// draws 160-240 actions and the children's ESS is about 1 (README, Robots from elsewhere), so a
+// 3,000-step GA-IS run is not expected to beat random search; measured as issue 24 asks, they get
+// a margin here.
+const Learning kLeggedLearning{
+    3000, 0, 0.0, 0.0,
+    "not measured in CI time: a legged robot of 8-12 joints is issue 24's regime (children's ESS "
+    "about 1)"};
+
 void PrintTo(const Robot& r, std::ostream* os) {
   *os << r.name;
 }
@@ -241,14 +250,17 @@ INSTANTIATE_TEST_SUITE_P(Robots, ShippedRobot,
                                            Robot{"crawler_arm3", 3, 1, kArm3Learning},
                                            Robot{"crawler_cylinder", 2, 1, kCylinderLearning},
                                            Robot{"crawler_twin", 4, 2, kTwinLearning},
-                                           Robot{"crawler_mesh", 2, 1, kMeshLearning}),
+                                           Robot{"crawler_mesh", 2, 1, kMeshLearning},
+                                           Robot{"quadruped8", 8, 4, kLeggedLearning},
+                                           Robot{"quadruped12", 12, 4, kLeggedLearning},
+                                           Robot{"hexapod", 12, 6, kLeggedLearning}),
                          [](const ::testing::TestParamInfo<Robot>& p) { return p.param.name; });
 
 TEST(ShippedRobots, EveryUrdfInRobotsIsCovered) {
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(kSource + "/robots"))
     if (e.path().extension() == ".urdf") ++n;
-  EXPECT_EQ(n, 5) << "a new robot in robots/ belongs in this test's list";
+  EXPECT_EQ(n, 8) << "a new robot in robots/ belongs in this test's list";
 }
 
 }  // namespace

@@ -1017,26 +1017,68 @@ class ModelBuilder {
     }
   }
 
-  // Merges massless frames, decides the fixed base, gives the remaining massless links a tiny
-  // mass, then builds the final index space, mimic joints, sensors and frames.
-  void finish() {
-    auto& links = model_.links_;
-    auto& joints = model_.joints_;
-    const std::size_t n = links.size();
-    std::vector<int> parent_joint(n, -1);
-    for (std::size_t j = 0; j < joints.size(); ++j)
-      parent_joint[static_cast<std::size_t>(joints[j].child_link)] = static_cast<int>(j);
-    int root = -1;
-    for (std::size_t i = 0; i < n; ++i)
-      if (parent_joint[i] < 0) root = static_cast<int>(i);
-    const auto ur = static_cast<std::size_t>(root);
-    std::vector<bool> massless(n), link_alive(n, true), joint_alive(joints.size(), true);
-    for (std::size_t i = 0; i < n; ++i) massless[i] = links_[i].massless;
-    std::vector<int> frame_link(n);
-    std::vector<Eigen::Isometry3d> frame_offset(n, Eigen::Isometry3d::Identity());
-    for (std::size_t i = 0; i < n; ++i) frame_link[i] = static_cast<int>(i);
+  // The link tree while massless frames merge, per URDF link: the joint above it, whether it and
+  // each joint still live (a merged link and its fixed joint do not), whether it is massless, and
+  // the link its frame lives in now with the frame's offset there.
+  struct Tree {
+    std::size_t n = 0, root = 0;
+    std::vector<int> parent_joint;
+    std::vector<bool> massless, link_alive, joint_alive;
+    std::vector<int> frame_link;
+    std::vector<Eigen::Isometry3d> frame_offset;
+  };
+  // Old index -> final index (-1: merged away), for links and joints.
+  struct Renumbering {
+    std::vector<int> link, joint;
+  };
 
-    // fixed base
+  // Decides the fixed base, merges massless frames, gives the remaining massless links a tiny
+  // mass, then builds the final index space, mimic joints, drives, frames and sensors.
+  void finish() {
+    Tree tree = linkTree();
+    const bool fixed = decideFixedBase(tree.root);
+    mergeMasslessFrames(tree, fixed);
+    giveTinyMasses(tree, fixed);
+    const Renumbering r = renumber(tree);
+    resolveMimics(r.joint);
+    const auto& joints = model_.joints_;
+    for (std::size_t k = 0; k < joints.size(); ++k)
+      if (joints[k].type != JointType::Fixed && !joints[k].mimic)
+        model_.actuated_.push_back(static_cast<int>(k));
+    if (model_.actuated_.empty())
+      problem("robot", "no actuated joint (revolute, continuous or prismatic, not a mimic)");
+    // frames: every URDF link, where it lives now
+    for (std::size_t i = 0; i < tree.n; ++i)
+      model_.frames_.push_back(Frame{links_[i].name,
+                                     r.link[static_cast<std::size_t>(tree.frame_link[i])],
+                                     tree.frame_offset[i]});
+    driveContinuousJoints();
+    addSensors();
+  }
+
+  Tree linkTree() const {
+    Tree t;
+    t.n = model_.links_.size();
+    t.parent_joint.assign(t.n, -1);
+    const auto& joints = model_.joints_;
+    for (std::size_t j = 0; j < joints.size(); ++j)
+      t.parent_joint[static_cast<std::size_t>(joints[j].child_link)] = static_cast<int>(j);
+    int root = -1;
+    for (std::size_t i = 0; i < t.n; ++i)
+      if (t.parent_joint[i] < 0) root = static_cast<int>(i);
+    t.root = static_cast<std::size_t>(root);
+    t.massless.resize(t.n);
+    t.link_alive.assign(t.n, true);
+    t.joint_alive.assign(joints.size(), true);
+    for (std::size_t i = 0; i < t.n; ++i) t.massless[i] = links_[i].massless;
+    t.frame_link.resize(t.n);
+    t.frame_offset.assign(t.n, Eigen::Isometry3d::Identity());
+    for (std::size_t i = 0; i < t.n; ++i) t.frame_link[i] = static_cast<int>(i);
+    return t;
+  }
+
+  // A `world` or mass-0 root fixes the base, unless LoadOptions::fixed_base says otherwise.
+  bool decideFixedBase(std::size_t ur) {
     bool fixed = false;
     std::string why;
     if (links_[ur].name == "world") {
@@ -1055,79 +1097,96 @@ class ModelBuilder {
       note("robot", why + ": fixed to the world");
     }
     model_.fixed_base_ = fixed;
+    return fixed;
+  }
 
-    auto massNote = [&](std::size_t i) {
-      return links_[i].zero_mass ? std::string("mass 0") : std::string("no <inertial>");
-    };
-    // Moves link c (and everything living in it) into its parent p over fixed joint j.
-    auto mergeInto = [&](std::size_t c, std::size_t p, std::size_t j, bool combine) {
-      const Eigen::Isometry3d t = joints[j].origin;
-      Link& to = links[p];
-      Link& from = links[c];
-      for (Visual v : from.visuals) {
-        v.origin = t * v.origin;
-        to.visuals.push_back(std::move(v));
+  std::string massNote(std::size_t i) const {
+    return links_[i].zero_mass ? std::string("mass 0") : std::string("no <inertial>");
+  }
+
+  // Moves link c (and everything living in it) into its parent p over fixed joint j.
+  void mergeInto(Tree& tree, std::size_t c, std::size_t p, std::size_t j, bool combine) {
+    auto& links = model_.links_;
+    auto& joints = model_.joints_;
+    const std::size_t n = tree.n;
+    const Eigen::Isometry3d t = joints[j].origin;
+    Link& to = links[p];
+    Link& from = links[c];
+    for (Visual v : from.visuals) {
+      v.origin = t * v.origin;
+      to.visuals.push_back(std::move(v));
+    }
+    for (Collision col : from.collisions) {
+      col.origin = t * col.origin;
+      to.collisions.push_back(std::move(col));
+    }
+    if (!to.lateral_friction && from.lateral_friction)
+      to.lateral_friction = from.lateral_friction;
+    if (combine) to.inertial = combineInertials(to.inertial, from.inertial, t);
+    for (std::size_t k = 0; k < joints.size(); ++k)
+      if (tree.joint_alive[k] && joints[k].parent_link == static_cast<int>(c)) {
+        joints[k].origin = t * joints[k].origin;
+        joints[k].parent_link = static_cast<int>(p);
       }
-      for (Collision col : from.collisions) {
-        col.origin = t * col.origin;
-        to.collisions.push_back(std::move(col));
+    for (std::size_t f = 0; f < n; ++f)
+      if (tree.frame_link[f] == static_cast<int>(c)) {
+        tree.frame_link[f] = static_cast<int>(p);
+        tree.frame_offset[f] = t * tree.frame_offset[f];
       }
-      if (!to.lateral_friction && from.lateral_friction)
-        to.lateral_friction = from.lateral_friction;
-      if (combine) to.inertial = combineInertials(to.inertial, from.inertial, t);
-      for (std::size_t k = 0; k < joints.size(); ++k)
-        if (joint_alive[k] && joints[k].parent_link == static_cast<int>(c)) {
-          joints[k].origin = t * joints[k].origin;
-          joints[k].parent_link = static_cast<int>(p);
-        }
-      for (std::size_t f = 0; f < n; ++f)
-        if (frame_link[f] == static_cast<int>(c)) {
-          frame_link[f] = static_cast<int>(p);
-          frame_offset[f] = t * frame_offset[f];
-        }
-      link_alive[c] = false;
-      joint_alive[j] = false;
-    };
-    // parents first, over the links still alive
-    auto topo = [&]() {
-      std::vector<std::vector<std::size_t>> kids(n);
-      for (std::size_t k = 0; k < joints.size(); ++k)
-        if (joint_alive[k])
-          kids[static_cast<std::size_t>(joints[k].parent_link)].push_back(
-              static_cast<std::size_t>(joints[k].child_link));
-      std::vector<std::size_t> order, stack{ur};
-      while (!stack.empty()) {
-        const std::size_t l = stack.back();
-        stack.pop_back();
-        order.push_back(l);
-        for (auto it = kids[l].rbegin(); it != kids[l].rend(); ++it) stack.push_back(*it);
-      }
-      return order;
-    };
+    tree.link_alive[c] = false;
+    tree.joint_alive[j] = false;
+  }
+
+  // The links still alive, parents first.
+  std::vector<std::size_t> topo(const Tree& tree) const {
+    const auto& joints = model_.joints_;
+    const std::size_t n = tree.n, ur = tree.root;
+    std::vector<std::vector<std::size_t>> kids(n);
+    for (std::size_t k = 0; k < joints.size(); ++k)
+      if (tree.joint_alive[k])
+        kids[static_cast<std::size_t>(joints[k].parent_link)].push_back(
+            static_cast<std::size_t>(joints[k].child_link));
+    std::vector<std::size_t> order, stack{ur};
+    while (!stack.empty()) {
+      const std::size_t l = stack.back();
+      stack.pop_back();
+      order.push_back(l);
+      for (auto it = kids[l].rbegin(); it != kids[l].rend(); ++it) stack.push_back(*it);
+    }
+    return order;
+  }
+
+  // Until nothing changes: a massless link on a fixed joint merges into its parent; a massless
+  // link that cannot merge up (a floating root, or on a moving joint) takes in the massive links
+  // fixed to it; a fixed-base root stays a massless link of its own.
+  void mergeMasslessFrames(Tree& tree, bool fixed) {
+    const auto& links = model_.links_;
+    const auto& joints = model_.joints_;
+    const std::size_t ur = tree.root;
     for (bool changed = true; changed;) {
       changed = false;
       // a massless link on a fixed joint merges into its parent
-      for (std::size_t c : topo()) {
-        if (c == ur || !massless[c]) continue;
-        const auto j = static_cast<std::size_t>(parent_joint[c]);
+      for (std::size_t c : topo(tree)) {
+        if (c == ur || !tree.massless[c]) continue;
+        const auto j = static_cast<std::size_t>(tree.parent_joint[c]);
         if (joints[j].type != JointType::Fixed) continue;
         const auto p = static_cast<std::size_t>(joints[j].parent_link);
         note("link '" + links[c].name + "'", massNote(c) + ", on fixed joint '" + joints[j].name +
                                                  "': merged into '" + links[p].name + "'");
-        mergeInto(c, p, j, false);
+        mergeInto(tree, c, p, j, false);
         changed = true;
       }
       // a massless link that cannot merge up (a floating root, or on a moving joint) takes in
       // the massive links fixed to it; a fixed-base root stays a massless link of its own
-      for (std::size_t p : topo()) {
-        if (!massless[p] || (p == ur && fixed)) continue;
-        if (p != ur && joints[static_cast<std::size_t>(parent_joint[p])].type == JointType::Fixed)
+      for (std::size_t p : topo(tree)) {
+        if (!tree.massless[p] || (p == ur && fixed)) continue;
+        if (p != ur && joints[static_cast<std::size_t>(tree.parent_joint[p])].type == JointType::Fixed)
           continue;
         std::vector<std::size_t> take;
         for (std::size_t k = 0; k < joints.size(); ++k)
-          if (joint_alive[k] && joints[k].parent_link == static_cast<int>(p) &&
+          if (tree.joint_alive[k] && joints[k].parent_link == static_cast<int>(p) &&
               joints[k].type == JointType::Fixed &&
-              !massless[static_cast<std::size_t>(joints[k].child_link)])
+              !tree.massless[static_cast<std::size_t>(joints[k].child_link)])
             take.push_back(k);
         for (std::size_t k : take) {
           const auto c = static_cast<std::size_t>(joints[k].child_link);
@@ -1135,14 +1194,21 @@ class ModelBuilder {
                "on fixed joint '" + joints[k].name + "' under massless '" + links[p].name + "' (" +
                    massNote(p) + "): merged into '" + links[p].name +
                    "', which takes its mass and inertia");
-          mergeInto(c, p, k, true);
-          massless[p] = false;
+          mergeInto(tree, c, p, k, true);
+          tree.massless[p] = false;
           changed = true;
         }
       }
     }
+  }
+
+  // Every massless link left, but a fixed base, gets a tiny mass and inertia (and a note).
+  void giveTinyMasses(const Tree& tree, bool fixed) {
+    auto& links = model_.links_;
+    const auto& joints = model_.joints_;
+    const std::size_t n = tree.n, ur = tree.root;
     for (std::size_t i = 0; i < n; ++i) {
-      if (!link_alive[i] || !massless[i]) continue;
+      if (!tree.link_alive[i] || !tree.massless[i]) continue;
       Inertial& in = links[i].inertial;
       in = Inertial{};
       if (i == ur && fixed) continue;  // a massless fixed base: mass 0, inertia zero
@@ -1152,16 +1218,22 @@ class ModelBuilder {
            massNote(i) +
                (i == ur ? ", a floating root"
                         : ", on moving joint '" +
-                              joints[static_cast<std::size_t>(parent_joint[i])].name + "'") +
+                              joints[static_cast<std::size_t>(tree.parent_joint[i])].name + "'") +
                ": given mass " + num(kTinyMass) + " kg and inertia " + num(kTinyInertia) +
                " kg m^2 (diagonal)");
     }
+  }
 
-    // the final index space: surviving links and joints in file order
+  // The final index space: surviving links and joints in file order, the tree's links depth
+  // first (children in file order; iterative, so a long chain cannot exhaust the stack).
+  Renumbering renumber(const Tree& tree) {
+    auto& links = model_.links_;
+    auto& joints = model_.joints_;
+    const std::size_t n = tree.n, ur = tree.root;
     std::vector<int> new_link(n, -1), new_joint(joints.size(), -1);
     std::vector<Link> out_links;
     for (std::size_t i = 0; i < n; ++i) {
-      if (!link_alive[i]) continue;
+      if (!tree.link_alive[i]) continue;
       new_link[i] = static_cast<int>(out_links.size());
       out_links.push_back(std::move(links[i]));
       out_links.back().parent_joint = -1;
@@ -1169,7 +1241,7 @@ class ModelBuilder {
     }
     std::vector<Joint> out_joints;
     for (std::size_t k = 0; k < joints.size(); ++k) {
-      if (!joint_alive[k]) continue;
+      if (!tree.joint_alive[k]) continue;
       new_joint[k] = static_cast<int>(out_joints.size());
       Joint j = joints[k];
       j.parent_link = new_link[static_cast<std::size_t>(j.parent_link)];
@@ -1195,8 +1267,12 @@ class ModelBuilder {
       for (auto it = children.rbegin(); it != children.rend(); ++it)
         stack.push_back(joints[static_cast<std::size_t>(*it)].child_link);
     }
+    return {new_link, new_joint};
+  }
 
-    // mimic joints: a mimic of a mimic follows the root leader, multipliers and offsets composed
+  // Mimic joints: a mimic of a mimic follows the root leader, multipliers and offsets composed.
+  void resolveMimics(const std::vector<int>& new_joint) {
+    auto& joints = model_.joints_;
     for (std::size_t k = 0; k < joints_.size(); ++k) {
       const JointInfo& ji = joints_[k];
       if (new_joint[k] < 0 || !ji.has_mimic) continue;
@@ -1225,18 +1301,13 @@ class ModelBuilder {
       joints[static_cast<std::size_t>(new_joint[k])].mimic = m;
       model_.mimic_.push_back(new_joint[k]);
     }
-    for (std::size_t k = 0; k < joints.size(); ++k)
-      if (joints[k].type != JointType::Fixed && !joints[k].mimic)
-        model_.actuated_.push_back(static_cast<int>(k));
-    if (model_.actuated_.empty())
-      problem("robot", "no actuated joint (revolute, continuous or prismatic, not a mimic)");
+  }
 
-    // frames: every URDF link, where it lives now
-    for (std::size_t i = 0; i < n; ++i)
-      model_.frames_.push_back(Frame{
-          links_[i].name, new_link[static_cast<std::size_t>(frame_link[i])], frame_offset[i]});
-    // continuous joints: a wheel (its link round about the joint axis) is a velocity servo; any
-    // other (a leg joint declared continuous) a position servo over [-pi, pi], wrapped
+  // Continuous joints: a wheel (its link round about the joint axis) is a velocity servo; any
+  // other (a leg joint declared continuous) a position servo over [-pi, pi], wrapped.
+  void driveContinuousJoints() {
+    const auto& links = model_.links_;
+    auto& joints = model_.joints_;
     for (Joint& j : joints) {
       if (j.type != JointType::Continuous) continue;
       const Link& child = links[static_cast<std::size_t>(j.child_link)];
@@ -1265,6 +1336,11 @@ class ModelBuilder {
                                            "[-pi, pi]");
       }
     }
+  }
+
+  // The file's <sensor type="contact"> and LoadOptions::touch_links, on links that can touch.
+  void addSensors() {
+    const auto& links = model_.links_;
     for (const auto& [sname, ref] : sensors_) {
       const Frame* f = model_.frame(ref);
       if (!f) {
