@@ -155,6 +155,9 @@ struct Renderer::Impl {
   std::vector<Eigen::AlignedBox3d> link_boxes;  // of each link's visuals, in the link frame
   std::vector<std::uint8_t> readback;           // RGB bottom-up
 
+  void makeTargets(int w, int h, int wanted);
+  void makeGroundTexture();
+  void uploadVisuals(const robot::RobotModel& model);
   void makeCurrent(int w, int h) {
     if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, w, h))
       throw RenderError("OSMesaMakeCurrent failed");
@@ -177,6 +180,113 @@ struct Renderer::Impl {
     OSMesaDestroyContext(ctx);
   }
 };
+
+// Multisampled off-screen framebuffer (`wanted` samples, at most GL_MAX_SAMPLES), resolved into
+// the OSMesa buffer after drawing.
+void Renderer::Impl::makeTargets(int w, int h, int wanted) {
+  GLint max_samples = 1;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  samples = std::min(wanted, static_cast<int>(max_samples));
+  if (samples > 1) {
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glGenRenderbuffers(1, &colour_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, colour_rb);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_rb);
+    glGenRenderbuffers(1, &depth_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, depth_rb);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH24_STENCIL8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                              depth_rb);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw RenderError("OSMesa: multisampled framebuffer incomplete (" +
+                        std::to_string(samples) + " samples)");
+    glGenTextures(1, &resolve_tex);
+    glBindTexture(GL_TEXTURE_2D, resolve_tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glGenFramebuffers(1, &resolve_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, resolve_tex, 0);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw RenderError("OSMesa: resolve framebuffer incomplete");
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+}
+
+// The ground texture with mipmaps: far squares blend to grey instead of shimmering.
+void Renderer::Impl::makeGroundTexture() {
+  const std::vector<std::uint8_t> tex = groundTexture();
+  const int tn = kSquaresPerTexture * kTexelsPerSquare;
+  glGenTextures(1, &ground_tex);
+  glBindTexture(GL_TEXTURE_2D, ground_tex);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, tn, tn, 0, GL_RGB, GL_UNSIGNED_BYTE, tex.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  // No anisotropic filtering: llvmpipe (Mesa 22.3) spent a minute on one 160x120 frame with
+  // it, in texels near the horizon; trilinear mipmaps blur the far squares to grey instead.
+  glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+// One vertex buffer per visual, in its link's frame, and each link's bounding box.
+void Renderer::Impl::uploadVisuals(const robot::RobotModel& model) {
+  for (const robot::Link& link : model.links()) {
+    LinkDraw ld;
+    Eigen::AlignedBox3d box;
+    for (const robot::Visual& vis : link.visuals) {
+      Mesh m;
+      const robot::Geometry& g = vis.geometry;
+      switch (g.kind) {
+        case robot::Geometry::Kind::Box:
+          addBox(m, g.box_size);
+          break;
+        case robot::Geometry::Kind::Cylinder:
+          addCylinder(m, g.radius, g.length, 40);
+          break;
+        case robot::Geometry::Kind::Sphere:
+          addSphere(m, g.radius, 32, 20);
+          break;
+        case robot::Geometry::Kind::Mesh:
+          if (!g.mesh || g.mesh->triangles.empty()) {
+            ++skipped;
+            continue;
+          }
+          addTriangleMesh(m, *g.mesh);
+          break;
+      }
+      const Eigen::Matrix3d rot = vis.origin.linear();
+      for (std::size_t i = 0; i < m.data.size(); i += 6) {
+        const Eigen::Vector3d n =
+            rot * Eigen::Vector3d(m.data[i], m.data[i + 1], m.data[i + 2]).cast<double>();
+        const Eigen::Vector3d p =
+            vis.origin * Eigen::Vector3d(m.data[i + 3], m.data[i + 4], m.data[i + 5]);
+        for (int k = 0; k < 3; ++k) {
+          m.data[i + static_cast<std::size_t>(k)] = static_cast<float>(n[k]);
+          m.data[i + 3 + static_cast<std::size_t>(k)] = static_cast<float>(p[k]);
+        }
+      }
+      for (std::size_t i = 0; i < m.data.size(); i += 6)
+        box.extend(Eigen::Vector3d(m.data[i + 3], m.data[i + 4], m.data[i + 5]));
+      DrawItem d;
+      d.vertices = m.vertexCount();
+      d.rgba = vis.rgba;
+      glGenBuffers(1, &d.vbo);
+      glBindBuffer(GL_ARRAY_BUFFER, d.vbo);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.data.size() * sizeof(float)),
+                   m.data.data(), GL_STATIC_DRAW);
+      ld.items.push_back(d);
+    }
+    links.push_back(std::move(ld));
+    link_boxes.push_back(box);
+  }
+}
 
 Renderer::Renderer(const robot::RobotModel& model, RenderOptions options)
     : options_(options), impl_(std::make_unique<Impl>()) {
@@ -205,105 +315,9 @@ Renderer::Renderer(const robot::RobotModel& model, RenderOptions options)
   im.root_link = model.rootLink();
   im.link_count = model.links().size();
 
-  // Multisampled off-screen framebuffer, resolved into the OSMesa buffer after drawing.
-  GLint max_samples = 1;
-  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-  im.samples = std::min(options_.samples, static_cast<int>(max_samples));
-  if (im.samples > 1) {
-    glGenFramebuffers(1, &im.fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, im.fbo);
-    glGenRenderbuffers(1, &im.colour_rb);
-    glBindRenderbuffer(GL_RENDERBUFFER, im.colour_rb);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, im.samples, GL_RGBA8, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, im.colour_rb);
-    glGenRenderbuffers(1, &im.depth_rb);
-    glBindRenderbuffer(GL_RENDERBUFFER, im.depth_rb);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, im.samples, GL_DEPTH24_STENCIL8, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
-                              im.depth_rb);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw RenderError("OSMesa: multisampled framebuffer incomplete (" +
-                        std::to_string(im.samples) + " samples)");
-    glGenTextures(1, &im.resolve_tex);
-    glBindTexture(GL_TEXTURE_2D, im.resolve_tex);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glBindTexture(GL_TEXTURE_2D, 0);
-    glGenFramebuffers(1, &im.resolve_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, im.resolve_fbo);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, im.resolve_tex, 0);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw RenderError("OSMesa: resolve framebuffer incomplete");
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  }
-
-  // Ground texture with mipmaps: far squares blend to grey instead of shimmering.
-  const std::vector<std::uint8_t> tex = groundTexture();
-  const int tn = kSquaresPerTexture * kTexelsPerSquare;
-  glGenTextures(1, &im.ground_tex);
-  glBindTexture(GL_TEXTURE_2D, im.ground_tex);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, tn, tn, 0, GL_RGB, GL_UNSIGNED_BYTE, tex.data());
-  glGenerateMipmap(GL_TEXTURE_2D);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-  // No anisotropic filtering: llvmpipe (Mesa 22.3) spent a minute on one 160x120 frame with
-  // it, in texels near the horizon; trilinear mipmaps blur the far squares to grey instead.
-  glBindTexture(GL_TEXTURE_2D, 0);
-
-  // One vertex buffer per visual, in its link's frame.
-  for (const robot::Link& link : model.links()) {
-    LinkDraw ld;
-    Eigen::AlignedBox3d box;
-    for (const robot::Visual& vis : link.visuals) {
-      Mesh m;
-      const robot::Geometry& g = vis.geometry;
-      switch (g.kind) {
-        case robot::Geometry::Kind::Box:
-          addBox(m, g.box_size);
-          break;
-        case robot::Geometry::Kind::Cylinder:
-          addCylinder(m, g.radius, g.length, 40);
-          break;
-        case robot::Geometry::Kind::Sphere:
-          addSphere(m, g.radius, 32, 20);
-          break;
-        case robot::Geometry::Kind::Mesh:
-          if (!g.mesh || g.mesh->triangles.empty()) {
-            ++im.skipped;
-            continue;
-          }
-          addTriangleMesh(m, *g.mesh);
-          break;
-      }
-      const Eigen::Matrix3d rot = vis.origin.linear();
-      for (std::size_t i = 0; i < m.data.size(); i += 6) {
-        const Eigen::Vector3d n =
-            rot * Eigen::Vector3d(m.data[i], m.data[i + 1], m.data[i + 2]).cast<double>();
-        const Eigen::Vector3d p =
-            vis.origin * Eigen::Vector3d(m.data[i + 3], m.data[i + 4], m.data[i + 5]);
-        for (int k = 0; k < 3; ++k) {
-          m.data[i + static_cast<std::size_t>(k)] = static_cast<float>(n[k]);
-          m.data[i + 3 + static_cast<std::size_t>(k)] = static_cast<float>(p[k]);
-        }
-      }
-      for (std::size_t i = 0; i < m.data.size(); i += 6)
-        box.extend(Eigen::Vector3d(m.data[i + 3], m.data[i + 4], m.data[i + 5]));
-      DrawItem d;
-      d.vertices = m.vertexCount();
-      d.rgba = vis.rgba;
-      glGenBuffers(1, &d.vbo);
-      glBindBuffer(GL_ARRAY_BUFFER, d.vbo);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.data.size() * sizeof(float)),
-                   m.data.data(), GL_STATIC_DRAW);
-      ld.items.push_back(d);
-    }
-    im.links.push_back(std::move(ld));
-    im.link_boxes.push_back(box);
-  }
+  im.makeTargets(w, h, options_.samples);
+  im.makeGroundTexture();
+  im.uploadVisuals(model);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   if (glGetError() != GL_NO_ERROR) throw RenderError("OpenGL error while setting up the renderer");
 }
