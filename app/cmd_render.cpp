@@ -263,6 +263,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
   }
 
   const Eigen::Vector3d moved = frames.back().body - frames.front().body;
+  const double forward = env::forwardTravel(moved, environment.config().heading);  // [m]
   json meta{
       {"command", "render"},
       {"policy", o.policy.empty() ? json(nullptr) : json(o.policy)},
@@ -277,7 +278,8 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
       {"env_steps", steps},
       {"sim_seconds", frames.back().t},
       {"body_moved_m", {moved.x(), moved.y(), moved.z()}},
-      {"forward_speed_cm_per_s", frames.back().t > 0.0 ? 100.0 * moved.x() / frames.back().t : 0.0},
+      {"heading_degrees", environment.config().heading},
+      {"forward_speed_cm_per_s", frames.back().t > 0.0 ? 100.0 * forward / frames.back().t : 0.0},
       {"faulted", faulted},
       {"width", o.width},
       {"height", o.height},
@@ -305,9 +307,9 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
     const double secs = std::chrono::duration<double>(clock::now() - start).count();
     std::printf(
         "%s: %zu frame(s) %s/frame_0000.png..%04zu, %.2f s sim at %g fps, body moved "
-        "%+.1f cm\n",
+        "%+.1f cm forward\n",
         urdf.c_str(), written, dir.string().c_str(), frames.size() - 1, frames.back().t, o.fps,
-        100.0 * moved.x());
+        100.0 * forward);
     if (motion == env::Motion::Still && pol && !o.stochastic)
       std::printf(
           "note: under the mean action the joints come to rest (a fixed point of the "

@@ -1,5 +1,7 @@
 #include "crawler/env/crawler_env.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <random>
 
@@ -202,6 +204,67 @@ TEST(CrawlerEnv, SpeedRewardIsTheFlooredSpeedInCentimetresPerSecond) {
     const double dx = env.bodyPosition().x() - x0;
     EXPECT_NEAR(r.reward, 100.0 * dx / std::max(r.sim_seconds, c.min_reward_duration), 1e-9);
   }
+}
+
+
+TEST(CrawlerEnv, HeadingTurnsTheForwardDirectionOfTheReward) {
+  // forwardTravel is the displacement projected on the heading, exactly x at heading 0
+  const Eigen::Vector3d moved(0.3, -0.2, 0.7);
+  EXPECT_EQ(forwardTravel(moved, 0.0), 0.3);
+  EXPECT_NEAR(forwardTravel(moved, 90.0), -0.2, 1e-15);
+  EXPECT_NEAR(forwardTravel(moved, 180.0), -0.3, 1e-15);
+  EXPECT_NEAR(forwardTravel(moved, -90.0), 0.2, 1e-15);
+  EXPECT_NEAR(forwardTravel(moved, 45.0), (0.3 - 0.2) / std::sqrt(2.0), 1e-15);
+  // the same gait earns the x travel at heading 0, its negative at 180, the y travel at 90
+  for (double heading : {0.0, 90.0, 180.0}) {
+    CrawlerEnvConfig c;
+    c.heading = heading;
+    CrawlerEnv env(crawler(), c);
+    env.reset(0);
+    double sum = 0.0;
+    const Eigen::Vector3d start = env.bodyPosition();
+    for (int k = 0; k < 20; ++k)
+      sum += env.step(handGait().keyframes()[static_cast<std::size_t>(k % 4)]).reward;
+    const Eigen::Vector3d travel = env.bodyPosition() - start;
+    const double expected = heading == 0.0 ? travel.x() : heading == 90.0 ? travel.y() : -travel.x();
+    EXPECT_NEAR(sum, 100.0 * expected, 1e-9) << "heading " << heading;
+    if (heading == 180.0) {
+      EXPECT_LT(sum, -10.0) << "the hand gait crawls backward seen from +x turned round";
+    }
+  }
+  CrawlerEnvConfig bad;
+  bad.heading = 400.0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+TEST(CrawlerEnv, ActionRangeNarrowsEachPositionServoAroundItsRestTarget) {
+  // the crawler's joints: rest target 0 inside each range; action 0 and 1 reach
+  // rest - f (rest - lower) and rest + f (upper - rest)
+  const auto model = crawler();
+  for (double f : {1.0, 0.25}) {
+    CrawlerEnvConfig c;
+    c.action_range = f;
+    c.step_timeout = 5.0;
+    CrawlerEnv env(model, c);
+    for (double a : {0.0, 1.0}) {
+      env.reset(0);
+      // a touch change ends a step early: hold the action until it is reached
+      StepResult r = env.step(vec(a, a));
+      for (int k = 0; k < 10 && r.end != StepEnd::Reached; ++k) r = env.step(vec(a, a));
+      ASSERT_EQ(r.end, StepEnd::Reached) << "f " << f << " action " << a;
+      const Eigen::VectorXd q = env.jointPositions();
+      for (int i = 0; i < 2; ++i) {
+        const auto& j = model->joints()[static_cast<std::size_t>(model->actuatedJoints()[static_cast<std::size_t>(i)])];
+        const double rest = std::clamp(0.0, j.lower, j.upper);
+        const double target = a == 0.0 ? rest - f * (rest - j.lower) : rest + f * (j.upper - rest);
+        EXPECT_NEAR(q[i], target, c.target_tolerance * f * (j.upper - j.lower) + 1e-9)
+            << "f " << f << " action " << a << " joint " << i;
+      }
+    }
+  }
+  CrawlerEnvConfig bad;
+  bad.action_range = 0.0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
 }  // namespace

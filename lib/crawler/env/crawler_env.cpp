@@ -46,6 +46,13 @@ double lowestPoint(const robot::Link& link, const Eigen::Isometry3d& pose) {
 
 }  // namespace
 
+double forwardTravel(const Eigen::Vector3d& moved, double heading_degrees) {
+  // heading 0 is exactly the x travel (the bits of every run before the setting existed)
+  if (heading_degrees == 0.0) return moved.x();
+  const double a = heading_degrees * (3.14159265358979323846 / 180.0);
+  return std::cos(a) * moved.x() + std::sin(a) * moved.y();
+}
+
 void CrawlerEnvConfig::validate() const {
   if (!(physics_hz >= 30.0 && physics_hz <= 100000.0)) bad("physics_hz", "must be in [30, 1e5]");
   if (solver_iterations < 1) bad("solver_iterations", "must be >= 1");
@@ -65,6 +72,8 @@ void CrawlerEnvConfig::validate() const {
     bad("reach_link", "must name a link for reward reach");
   if (!std::isfinite(reach_x) || !std::isfinite(reach_y) || !std::isfinite(reach_z))
     bad("reach_x/y/z", "must be finite");
+  if (!(action_range > 0.0 && action_range <= 1.0)) bad("action_range", "must be in (0, 1]");
+  if (!(heading >= -360.0 && heading <= 360.0)) bad("heading", "must be in [-360, 360] degrees");
 }
 
 void CrawlerEnvConfig::fields(core::FieldVisitor& v) {
@@ -112,6 +121,16 @@ void CrawlerEnvConfig::fields(core::FieldVisitor& v) {
   v.visit({"reach_x", "reward reach: target x in world [m]", -1e6, 1e6}, reach_x);
   v.visit({"reach_y", "reward reach: target y in world [m]", -1e6, 1e6}, reach_y);
   v.visit({"reach_z", "reward reach: target z in world [m]", -1e6, 1e6}, reach_z);
+  v.visit({"action_range",
+           "the fraction of each position servo's range its actions span, around its rest "
+           "target (0 clamped into the range) on both sides, (0, 1]; 1: the whole range",
+           0, 1},
+          action_range);
+  v.visit({"heading",
+           "the forward direction of the displacement and speed rewards, degrees counterclockwise "
+           "from world +x in the ground plane (90: a robot that drives along +y)",
+           -360, 360},
+          heading);
 }
 
 struct CrawlerEnv::Impl {
@@ -157,9 +176,14 @@ CrawlerEnv::CrawlerEnv(std::shared_ptr<const robot::RobotModel> model, CrawlerEn
       m.range[a] = 2.0 * j.velocity;
       m.rest[a] = 0.0;
     } else {
-      m.lower[a] = j.lower;
-      m.range[a] = j.upper - j.lower;
       m.rest[a] = std::clamp(0.0, j.lower, j.upper);
+      if (config_.action_range == 1.0) {  // the whole range (the bits of before the setting)
+        m.lower[a] = j.lower;
+        m.range[a] = j.upper - j.lower;
+      } else {  // the fraction action_range of the range on each side of the rest target
+        m.lower[a] = m.rest[a] - config_.action_range * (m.rest[a] - j.lower);
+        m.range[a] = config_.action_range * (j.upper - j.lower);
+      }
       m.positional.push_back(a);
     }
   }
@@ -253,7 +277,7 @@ StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
   const Eigen::VectorXd a = action.cwiseMax(0.0).cwiseMin(1.0);
   const Eigen::VectorXd target = m.lower + a.cwiseProduct(m.range);
   m.world->setServoTargets(target);
-  const double x0 = m.world->basePosition().x();
+  const Eigen::Vector3d p0 = m.world->basePosition();
   const double t0 = m.world->time();
   const long max_substeps =
       std::max(1L, static_cast<long>(std::lround(config_.step_timeout * config_.physics_hz)));
@@ -311,7 +335,7 @@ StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
   r.sim_seconds = m.world->time() - t0;
   r.observation = observe();
   if (r.end != StepEnd::Fault) {
-    const double dx_cm = 100.0 * (m.world->basePosition().x() - x0);
+    const double dx_cm = 100.0 * forwardTravel(m.world->basePosition() - p0, config_.heading);
     switch (config_.reward) {
       case RewardKind::Displacement: r.reward = dx_cm; break;
       case RewardKind::Speed:

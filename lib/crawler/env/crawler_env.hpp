@@ -4,6 +4,9 @@
 //   touch bits (0/1) of the touch sensors, in RobotModel order.
 // action (J): servo targets in [0,1], mapped linearly onto [lower, upper] of each joint; for a
 //   velocity-driven joint (continuous, RobotModel rules) onto the speed [-velocity, +velocity].
+//   `action_range` f < 1 narrows a position servo's span to [rest - f (rest - lower),
+//   rest + f (upper - rest)] around its rest target (a leg declared continuous, [-pi, pi],
+//   commanded near the pose the URDF draws); "reached" is then judged on that span.
 // step: the servos drive toward the targets and physics runs until every position-driven joint
 //   is within `target_tolerance` of its target (Reached; velocity-driven joints keep turning,
 //   so a robot of wheels only steps until a touch change or the timeout), or a touch bit changes
@@ -12,7 +15,8 @@
 //   `fault_speed`, or a joint over max(fault_speed, fault_joint_factor x its URDF velocity);
 //   lastFault() says which).
 // reward (`reward`): Displacement (default) = forward travel of the body (root link origin,
-//   world +x) over the step in cm, so an episode's summed reward is its net progress and its
+//   along world +x, or the ground-plane direction `heading` degrees counterclockwise from it:
+//   forwardTravel) over the step in cm, so an episode's summed reward is its net progress and its
 //   mean reward is progress per decision [cm/step]; Speed = the paper's "speed of the body at
 //   each step", 100 dx / max(dt, min_reward_duration) [cm/s]. Speed is exploitable here: a
 //   policy can collect fast short forward steps and slow long backward ones, so a high mean
@@ -63,10 +67,16 @@ struct CrawlerEnvConfig : core::FieldList {
                                       // velocity limit): blow-up
   std::string reach_link;             // Reach reward: the URDF link (or merged frame) that reaches
   double reach_x = 0.0, reach_y = 0.0, reach_z = 0.0;  // Reach reward: the target in world [m]
+  double action_range = 1.0;  // position servos span this fraction of their range around rest
+  double heading = 0.0;  // forward direction: degrees counterclockwise from world +x (ground plane)
   void validate() const;              // throws std::invalid_argument naming the field
   void fields(core::FieldVisitor& v) override;
   void validateMore() const override { validate(); }
 };
+
+// The forward part of a body displacement [m]: along world +x turned `heading_degrees`
+// counterclockwise about +z (heading 0: exactly moved.x()).
+double forwardTravel(const Eigen::Vector3d& moved, double heading_degrees);
 
 // Pose of every link frame (URDF link frame, not the inertial one) in world coordinates,
 // indexed like RobotModel::links(). The renderer draws from this.
