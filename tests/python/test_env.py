@@ -93,6 +93,25 @@ def test_config_changes_the_env():
     assert slow.reward_unit == "cm/s"
 
 
+def test_heading_and_action_range_are_keywords():
+    # heading 180 earns the negative of heading 0's reward for the same actions, bit for bit
+    # in the body's motion; action_range 0.5 halves how far action 1 moves each joint
+    gait = [[1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]] * 3
+    def rewards(**config):
+        e = crawler.CrawlerEnv(URDF, max_episode_steps=None, **config)
+        e.reset(seed=0)
+        return np.array([e.step(a)[1] for a in gait])
+    np.testing.assert_allclose(rewards(heading=180.0), -rewards(), rtol=0, atol=1e-9)
+    assert rewards().sum() > 1.0
+    def reach(**config):
+        e = crawler.CrawlerEnv(URDF, step_timeout=5.0, **config)
+        e.reset(seed=0)
+        e.step([0.5, 1.0])
+        return e.step([0.5, 1.0])[0][1]  # elbow position, normalised over its whole range
+    full, half = reach(), reach(action_range=0.5)
+    assert full > 0.9 and 0.3 < half < 0.8, (full, half)
+
+
 def test_other_urdf():
     e = crawler.CrawlerEnv("robots/crawler_arm3.urdf")
     assert e.action_space.shape[0] == 3
