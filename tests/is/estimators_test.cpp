@@ -1,6 +1,7 @@
 #include "crawler/is/estimators.hpp"
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -232,6 +233,50 @@ TEST(Estimators, SheltonWithOneBehaviourIsWeightedIs) {
   const Estimate a = sheltonIs(lt, lb, r), b = weightedIs(lt - lb, r);
   EXPECT_DOUBLE_EQ(a.value, b.value);
   EXPECT_DOUBLE_EQ(a.ess, b.ess);
+}
+
+
+TEST(Estimators, TemperedWeightsReachTheTargetEssWithTheLargestExponent) {
+  // log weights spread over 60 nats: the plain weights sit on one episode
+  Eigen::VectorXd lw(6), r(6);
+  lw << 0.0, -10.0, -20.0, -30.0, -45.0, -60.0;
+  r << 5.0, 1.0, 2.0, 3.0, 4.0, 6.0;
+  const Estimate plain = weightedIs(lw, r);
+  EXPECT_LT(plain.ess, 1.0001);
+  for (double target : {1.5, 2.0, 3.0, 5.0}) {
+    double alpha = -1.0;
+    const Estimate t = temperedWeightedIs(lw, r, target, &alpha);
+    ASSERT_GT(alpha, 0.0);
+    ASSERT_LT(alpha, 1.0);
+    EXPECT_NEAR(t.ess, target, 1e-9) << "ESS is continuous in alpha: the bisection lands on it";
+    EXPECT_LT(effectiveSampleSize((alpha * 1.000001) * lw), target) << "alpha is the largest";
+    // the value is the weighted mean under w^alpha, computed directly
+    const Eigen::ArrayXd w = (alpha * lw.array()).exp();
+    EXPECT_NEAR(t.value, (w * r.array()).sum() / w.sum(), 1e-12);
+  }
+  // a target the plain weights already reach, or off: weightedIs bit for bit
+  Eigen::VectorXd flat(3), rf(3);
+  flat << -1.0, -1.1, -0.9;
+  rf << 1.0, 2.0, 3.0;
+  for (double target : {0.0, 2.0}) {
+    const Estimate a = temperedWeightedIs(flat, rf, target), b = weightedIs(flat, rf);
+    EXPECT_EQ(a.value, b.value);
+    EXPECT_EQ(a.ess, b.ess);
+  }
+  // a target above the number of non-zero weights: alpha -> 0, the plain mean of those
+  Eigen::VectorXd some(4), rs(4);
+  some << 0.0, -50.0, -std::numeric_limits<double>::infinity(), -80.0;
+  rs << 1.0, 2.0, 100.0, 3.0;
+  const Estimate all = temperedWeightedIs(some, rs, 10.0);
+  EXPECT_NEAR(all.value, 2.0, 1e-6) << "the zero-weight episode stays out";
+  EXPECT_NEAR(all.ess, 3.0, 1e-6);
+  // through Shelton's estimator
+  Eigen::VectorXd lt(3), lm(3);
+  lt << -1.0, -30.0, -60.0;
+  lm << -2.0, -2.0, -2.0;
+  const Estimate s = sheltonIs(lt, lm, rf, 2.0);
+  EXPECT_NEAR(s.ess, 2.0, 1e-9);
+  EXPECT_EQ(sheltonIs(lt, lm, rf).value, weightedIs(lt - lm, rf).value);
 }
 
 }  // namespace

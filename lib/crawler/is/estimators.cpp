@@ -1,5 +1,6 @@
 #include "crawler/is/estimators.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -65,9 +66,33 @@ Estimate weightedIs(const Eigen::VectorXd& log_w, const Eigen::VectorXd& returns
   return e;
 }
 
+Estimate temperedWeightedIs(const Eigen::VectorXd& log_w, const Eigen::VectorXd& returns,
+                            double ess_target, double* alpha_out) {
+  requireSameSize(log_w.size(), returns.size(), "temperedWeightedIs");
+  if (alpha_out) *alpha_out = 1.0;
+  Estimate plain = weightedIs(log_w, returns);
+  if (!(ess_target > 0.0) || !std::isfinite(plain.value)) return plain;
+  const double nonzero = double((log_w.array() > kNegInf).count());
+  const double target = std::min(ess_target, nonzero);
+  if (plain.ess >= target) return plain;
+  // the finite log weights only (a zero weight stays zero at every alpha > 0)
+  auto essAt = [&](double alpha) {
+    return effectiveSampleSize((log_w.array() > kNegInf).select(alpha * log_w.array(), kNegInf).matrix());
+  };
+  double lo = 0.0, hi = 1.0;  // essAt(lo) >= target > essAt(hi)
+  for (int k = 0; k < 50; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (essAt(mid) >= target ? lo : hi) = mid;
+  }
+  if (alpha_out) *alpha_out = lo;
+  const Eigen::VectorXd tempered = (log_w.array() > kNegInf).select(lo * log_w.array(), kNegInf);
+  return weightedIs(tempered, returns);
+}
+
 Estimate sheltonIs(const Eigen::VectorXd& log_target, const Eigen::VectorXd& log_mixture,
-                   const Eigen::VectorXd& returns) {
+                   const Eigen::VectorXd& returns, double ess_target) {
   requireSameSize(log_target.size(), log_mixture.size(), "sheltonIs");
+  if (ess_target > 0.0) return temperedWeightedIs(log_target - log_mixture, returns, ess_target);
   return weightedIs(log_target - log_mixture, returns);
 }
 

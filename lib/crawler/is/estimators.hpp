@@ -32,9 +32,21 @@ double effectiveSampleSize(const Eigen::Ref<const Eigen::VectorXd>& log_w);
 Estimate ordinaryIs(const Eigen::VectorXd& log_w, const Eigen::VectorXd& returns);
 Estimate weightedIs(const Eigen::VectorXd& log_w, const Eigen::VectorXd& returns);
 
+// Weighted IS with tempered weights w_i^alpha (adaptive tempering, as sequential Monte Carlo
+// samplers temper their likelihoods): alpha is the largest in [0, 1] whose weights reach
+// ESS >= min(ess_target, number of non-zero weights), found by bisection (50 halvings), and 1
+// when the plain weights already do (then the result is weightedIs's, bit for bit). alpha = 0
+// gives every episode with a non-zero weight the same weight: their plain mean. Tempering
+// trades bias (toward the mean of the nearby episodes) for variance: in high dimension the
+// plain weights fall on one episode (ESS 1), and a child is then valued by that one episode's
+// noisy return. ess_target <= 0: off. Estimate::ess is the tempered weights' ESS.
+Estimate temperedWeightedIs(const Eigen::VectorXd& log_w, const Eigen::VectorXd& returns,
+                            double ess_target, double* alpha_out = nullptr);
+
 // log_target(i) = log Pr(h_i | theta'); log_mixture(i) = log sum_j Pr(h_i | theta_j).
+// ess_target > 0: the weights tempered to reach that ESS (temperedWeightedIs).
 Estimate sheltonIs(const Eigen::VectorXd& log_target, const Eigen::VectorXd& log_mixture,
-                   const Eigen::VectorXd& returns);
+                   const Eigen::VectorXd& returns, double ess_target = 0.0);
 
 // Per-decision estimators of the value "mean reward per step". For episode i (length M_i),
 // log_ratio_prefix[i](t) = log of the importance ratio of its steps 0..t, rewards[i](t) = r_t.

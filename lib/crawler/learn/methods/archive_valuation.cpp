@@ -5,8 +5,13 @@
 
 namespace crawler::learn {
 
-ArchiveValuation::ArchiveValuation(policy::PolicyShape shape, int capacity, double ess_guard)
-    : shape_(shape), capacity_(capacity), ess_guard_(ess_guard), archive_(shape, capacity) {
+ArchiveValuation::ArchiveValuation(policy::PolicyShape shape, int capacity, double ess_guard,
+                                   double ess_target)
+    : shape_(shape),
+      capacity_(capacity),
+      ess_guard_(ess_guard),
+      ess_target_(ess_target),
+      archive_(shape, capacity) {
   if (capacity < 1) throw std::invalid_argument("ArchiveValuation: capacity must be >= 1");
 }
 
@@ -35,7 +40,7 @@ Eigen::VectorXd ArchiveValuation::memberLogLikelihoods(int j) const {
 
 is::Estimate ArchiveValuation::valueOfColumn(const Eigen::VectorXd& log_target,
                                              const Eigen::VectorXd& log_mixture) const {
-  return is::sheltonIs(log_target, log_mixture, archive_.returns());
+  return is::sheltonIs(log_target, log_mixture, archive_.returns(), ess_target_);
 }
 
 std::vector<is::Estimate> ArchiveValuation::memberEstimates() const {
@@ -107,7 +112,7 @@ std::pair<int, double> ArchiveValuation::best() const {
 
 is::Estimate ArchiveValuation::estimate(const Eigen::VectorXd& theta) const {
   if (archive_.size() == 0) return is::Estimate{};
-  return archive_.shelton(theta);
+  return valueOfColumn(archive_.logLikelihoodsUnder(theta), archive_.logMixtures());
 }
 
 void ArchiveValuation::save(core::BinaryWriter& w) const {

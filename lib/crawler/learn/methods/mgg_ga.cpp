@@ -68,6 +68,11 @@ void GaIsSettings::fields(core::FieldVisitor& v) {
   v.visit({"ess_guard", "a child whose ESS is below this may not replace a parent (0 = off)", 0,
            1000000},
           ess_guard);
+  v.visit({"ess_target",
+           "tempered weights: each IS value's weights w^alpha with the largest alpha in [0, 1] "
+           "that reaches this ESS (0 = off, the paper's weights; shelton only)",
+           0, 1000000},
+          ess_target);
 }
 
 // ---- EpisodeValuation ----
@@ -143,7 +148,7 @@ std::vector<is::Estimate> PoolValuation::memberEstimates() const {
   }
   const Eigen::VectorXd mix = pool_.logMixtures();
   for (int j = 0; j < pool_.size(); ++j)
-    out.push_back(is::sheltonIs(pool_.logLikelihoods().col(j), mix, pool_.returns()));
+    out.push_back(is::sheltonIs(pool_.logLikelihoods().col(j), mix, pool_.returns(), ess_target_));
   return out;
 }
 
@@ -159,9 +164,9 @@ std::vector<is::Estimate> PoolValuation::valueFamily(const std::array<int, 2>& p
   }
   const Eigen::VectorXd mix = pool_.logMixtures();
   for (int p : parents)
-    out.push_back(is::sheltonIs(pool_.logLikelihoods().col(p), mix, pool_.returns()));
+    out.push_back(is::sheltonIs(pool_.logLikelihoods().col(p), mix, pool_.returns(), ess_target_));
   for (const Eigen::VectorXd& c : children)
-    out.push_back(is::sheltonIs(pool_.logLikelihoodsUnder(c), mix, pool_.returns()));
+    out.push_back(is::sheltonIs(pool_.logLikelihoodsUnder(c), mix, pool_.returns(), ess_target_));
   return out;
 }
 
@@ -189,7 +194,8 @@ std::pair<int, double> PoolValuation::best() const {
 is::Estimate PoolValuation::estimate(const Eigen::VectorXd& theta) const {
   if (pool_.size() == 0) return is::Estimate{};
   if (estimator_ == Estimator::PerDecision) return is::PerDecisionMixture(pool_).estimate(theta);
-  return pool_.shelton(theta);
+  return is::sheltonIs(pool_.logLikelihoodsUnder(theta), pool_.logMixtures(), pool_.returns(),
+                       ess_target_);
 }
 
 void writeCache(core::BinaryWriter& w, const is::LikelihoodCache& cache) {
@@ -442,12 +448,15 @@ MethodInfo gaIsMethod() {
                                   std::to_string(g.population) + " episodes)");
     if (g.archive > 0 && g.estimator != "shelton")
       throw std::invalid_argument("ga-is: the archive works with estimator shelton only");
+    if (g.ess_target > 0.0 && g.estimator != "shelton")
+      throw std::invalid_argument("ga-is: tempered weights (ess_target) work with estimator "
+                                  "shelton only");
     if (g.archive > 0) {
-      valuation = std::make_unique<ArchiveValuation>(shape, g.archive, g.ess_guard);
+      valuation = std::make_unique<ArchiveValuation>(shape, g.archive, g.ess_guard, g.ess_target);
     } else {
       const auto estimator = g.estimator == "per-decision" ? PoolValuation::Estimator::PerDecision
                                                            : PoolValuation::Estimator::Shelton;
-      valuation = std::make_unique<PoolValuation>(shape, estimator, g.ess_guard);
+      valuation = std::make_unique<PoolValuation>(shape, estimator, g.ess_guard, g.ess_target);
     }
     return std::make_unique<MggGa>(g, std::move(valuation), shape, ctx.rng);
   };

@@ -56,6 +56,9 @@ struct GaIsSettings : GaSettings {
   int archive = 0;
   // ESS guard: a child whose ESS is below this may not replace a parent (0 = off).
   double ess_guard = 0.0;
+  // Tempered weights (is::temperedWeightedIs): every IS value's weights are tempered just
+  // enough to reach this ESS (0 = off: the paper's weights; shelton only).
+  double ess_target = 0.0;
   std::unique_ptr<MethodSettings> clone() const override {
     return std::make_unique<GaIsSettings>(*this);
   }
@@ -137,8 +140,9 @@ class EpisodeValuation : public FamilyValuation {
 class PoolValuation : public FamilyValuation {
  public:
   enum class Estimator { Shelton, PerDecision };
-  PoolValuation(policy::PolicyShape shape, Estimator estimator, double ess_guard = 0.0)
-      : estimator_(estimator), ess_guard_(ess_guard), pool_(shape) {}
+  PoolValuation(policy::PolicyShape shape, Estimator estimator, double ess_guard = 0.0,
+                double ess_target = 0.0)
+      : estimator_(estimator), ess_guard_(ess_guard), ess_target_(ess_target), pool_(shape) {}
   bool runsChildren() const override { return false; }
   void initialise(std::vector<Eigen::VectorXd> members,
                   std::vector<core::Episode> episodes) override;
@@ -163,6 +167,7 @@ class PoolValuation : public FamilyValuation {
  private:
   Estimator estimator_;
   double ess_guard_;
+  double ess_target_;  // tempered weights (0 = off)
   is::LikelihoodCache pool_;
 };
 
@@ -178,7 +183,8 @@ class PoolValuation : public FamilyValuation {
 // child costs one column, O(K M); a new episode one row and one column of the archive, O(K M).
 class ArchiveValuation : public FamilyValuation {
  public:
-  ArchiveValuation(policy::PolicyShape shape, int capacity, double ess_guard);
+  ArchiveValuation(policy::PolicyShape shape, int capacity, double ess_guard,
+                   double ess_target = 0.0);
   bool runsChildren() const override { return false; }
   void initialise(std::vector<Eigen::VectorXd> members,
                   std::vector<core::Episode> episodes) override;
@@ -213,6 +219,7 @@ class ArchiveValuation : public FamilyValuation {
   policy::PolicyShape shape_;
   int capacity_;
   double ess_guard_;
+  double ess_target_;  // tempered weights (0 = off)
   is::LikelihoodCache archive_;
   int oldest_ = 0;  // the slot the next episode replaces once the archive is full
   std::vector<std::unique_ptr<policy::Policy>> members_;
