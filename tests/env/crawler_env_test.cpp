@@ -267,5 +267,28 @@ TEST(CrawlerEnv, ActionRangeNarrowsEachPositionServoAroundItsRestTarget) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
+TEST(CrawlerEnv, StepEndReachedIgnoresTouchChangesButStillObservesThem) {
+  for (bool touch_ends : {true, false}) {
+    CrawlerEnvConfig c;
+    c.touch_ends_step = touch_ends;
+    CrawlerEnv env(crawler(), c);
+    env.reset(0);
+    int touch_ends_seen = 0, touch_flips = 0;
+    double last_touch = 0.0;
+    for (int k = 0; k < 40; ++k) {
+      const StepResult r = env.step(handGait().keyframes()[static_cast<std::size_t>(k % 4)]);
+      touch_ends_seen += r.end == StepEnd::TouchChanged;
+      touch_flips += r.observation[2] != last_touch;
+      last_touch = r.observation[2];
+    }
+    if (touch_ends) {
+      EXPECT_GT(touch_ends_seen, 5) << "the hand gait's tip lands and lifts: steps end on touch";
+    } else {
+      EXPECT_EQ(touch_ends_seen, 0);
+      EXPECT_GT(touch_flips, 5) << "the touch bit is still observed";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace crawler::env

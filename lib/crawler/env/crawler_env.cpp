@@ -87,6 +87,14 @@ void CrawlerEnvConfig::fields(core::FieldVisitor& v) {
            0, 0, {"displacement", "speed", "reach"}},
           r);
   reward = r == "speed" ? RewardKind::Speed : r == "reach" ? RewardKind::Reach : RewardKind::Displacement;
+  std::string end = touch_ends_step ? "touch" : "reached";
+  v.visit({"step_end",
+           "what ends a step besides the timeout and a fault: touch (the servos reach their "
+           "targets or a touch bit changes, the paper's) or reached (the servos reach their "
+           "targets; touch bits are still observed)",
+           0, 0, {"touch", "reached"}},
+          end);
+  touch_ends_step = end == "touch";
   v.visit({"physics_hz", "fixed physics rate [Hz]", 30, 100000}, physics_hz);
   v.visit({"solver_iterations", "Bullet constraint solver iterations", 1, 100000},
           solver_iterations);
@@ -311,7 +319,7 @@ StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
         m.touch_pending[s] = 0;
       }
     }
-    if (changed) {
+    if (changed && config_.touch_ends_step) {
       r.end = StepEnd::TouchChanged;
       break;
     }

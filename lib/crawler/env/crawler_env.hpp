@@ -10,7 +10,8 @@
 // step: the servos drive toward the targets and physics runs until every position-driven joint
 //   is within `target_tolerance` of its target (Reached; velocity-driven joints keep turning,
 //   so a robot of wheels only steps until a touch change or the timeout), or a touch bit changes
-//   and stays changed for `touch_debounce` substeps (TouchChanged), or `step_timeout` of sim time
+//   and stays changed for `touch_debounce` substeps (TouchChanged; not with step_end "reached",
+//   where touch bits are observed but end nothing), or `step_timeout` of sim time
 //   passes (Timeout), or the state turns non-finite or runaway (Fault: base speed or spin over
 //   `fault_speed`, or a joint over max(fault_speed, fault_joint_factor x its URDF velocity);
 //   lastFault() says which).
@@ -50,6 +51,7 @@ enum class RewardKind { Displacement, Speed, Reach };
 // Python module's CrawlerEnv(**config) all take their keys from fields().
 struct CrawlerEnvConfig : core::FieldList {
   RewardKind reward = RewardKind::Displacement;
+  bool touch_ends_step = true;        // step_end "touch" (the paper's) or "reached"
   double physics_hz = 240.0;          // fixed physics rate [Hz]
   int solver_iterations = 10;         // Bullet constraint solver iterations
   double gravity = 9.81;              // [m/s^2]
