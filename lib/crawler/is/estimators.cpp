@@ -75,18 +75,18 @@ Estimate temperedWeightedIs(const Eigen::VectorXd& log_w, const Eigen::VectorXd&
   const double nonzero = double((log_w.array() > kNegInf).count());
   const double target = std::min(ess_target, nonzero);
   if (plain.ess >= target) return plain;
-  // the finite log weights only (a zero weight stays zero at every alpha > 0)
-  auto essAt = [&](double alpha) {
-    return effectiveSampleSize((log_w.array() > kNegInf).select(alpha * log_w.array(), kNegInf).matrix());
+  // alpha scales the finite log weights only: a zero weight stays zero at every alpha
+  const auto usable = log_w.array() > kNegInf;
+  auto tempered = [&](double alpha) -> Eigen::VectorXd {
+    return usable.select(alpha * log_w.array(), kNegInf).matrix();
   };
-  double lo = 0.0, hi = 1.0;  // essAt(lo) >= target > essAt(hi)
+  double lo = 0.0, hi = 1.0;  // ESS at lo >= target > ESS at hi
   for (int k = 0; k < 50; ++k) {
     const double mid = 0.5 * (lo + hi);
-    (essAt(mid) >= target ? lo : hi) = mid;
+    (effectiveSampleSize(tempered(mid)) >= target ? lo : hi) = mid;
   }
   if (alpha_out) *alpha_out = lo;
-  const Eigen::VectorXd tempered = (log_w.array() > kNegInf).select(lo * log_w.array(), kNegInf);
-  return weightedIs(tempered, returns);
+  return weightedIs(tempered(lo), returns);
 }
 
 Estimate sheltonIs(const Eigen::VectorXd& log_target, const Eigen::VectorXd& log_mixture,
