@@ -1,3 +1,4 @@
 crawler_test(is_estimators_test SOURCES estimators_test.cpp LIBS crawler_is)
 crawler_test(is_likelihood_cache_test SOURCES likelihood_cache_test.cpp LIBS crawler_is)
 crawler_test(is_per_decision_test SOURCES per_decision_test.cpp LIBS crawler_is)
+crawler_test(is_batch_likelihood_test SOURCES batch_likelihood_test.cpp LIBS crawler_is)

@@ -37,6 +37,44 @@ void expectMatchesRecomputation(const LikelihoodCache& c) {
     ASSERT_NEAR(c.logMixture(i), mix(i), 1e-12 * std::max(1.0, std::abs(mix(i)))) << "row " << i;
 }
 
+TEST(LikelihoodCache, TheBatchKernelGivesEveryEntryOneWayAndStaysNearTheReference) {
+  // The archive's kernel: rows (a new episode under every policy) and columns (every episode
+  // under a new policy) are computed by different batch layouts, and must still agree bit for bit
+  // with the matrix recomputed column by column; against the reference kernel, within float.
+  env::ToyCrawlerEnv e;
+  Rng rng(22);
+  const int n = 20, m = 20;
+  std::vector<Eigen::VectorXd> thetas;
+  std::vector<core::Episode> eps;
+  for (int j = 0; j < n; ++j) {
+    thetas.push_back(randomTheta(rng, 1.0));
+    eps.push_back(rollout(e, thetas.back(), m, rng));
+  }
+  LikelihoodCache batch(kShape, 0, LikelihoodKernel::batch), reference(kShape);
+  ASSERT_EQ(batch.kernel(), LikelihoodKernel::batch);
+  batch.reset(thetas, eps);
+  reference.reset(thetas, eps);
+  for (int k = 0; k < 60; ++k) {
+    const int slot = static_cast<int>(core::uniformIndex(rng, n));
+    const Eigen::VectorXd t = randomTheta(rng, (k % 7 == 0) ? 8.0 : 1.0);
+    const core::Episode h = rollout(e, t, m, rng);
+    if (k % 3 == 0) {  // with the column handed in, as the archive does
+      const Eigen::VectorXd col = batch.logLikelihoodsUnder(t);
+      batch.replace(slot, t, h, col);
+    } else {
+      batch.replace(slot, t, h);
+    }
+    reference.replace(slot, t, h);
+  }
+  expectMatchesRecomputation(batch);
+  const Eigen::MatrixXd diff = batch.logLikelihoods() - reference.logLikelihoods();
+  EXPECT_LT(diff.cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_LT((batch.logMixtures() - reference.logMixtures()).cwiseAbs().maxCoeff(), 1e-4);
+  // a class without a batch form falls back to the reference
+  EXPECT_EQ(LikelihoodCache(policy::PolicyShape{2, 65}, 0, LikelihoodKernel::batch).kernel(),
+            LikelihoodKernel::reference);
+}
+
 TEST(LikelihoodCache, UpdatesMatchFullRecomputationAfterManyReplacements) {
   env::ToyCrawlerEnv e;
   Rng rng(21);

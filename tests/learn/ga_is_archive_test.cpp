@@ -30,13 +30,21 @@ const ArchiveValuation& archiveOf(Learner& l) {
 // Shelton's estimator written out over the archive, from the stored episodes and behaviour
 // policies alone: w_i = Pr(h_i | theta) / sum_k Pr(h_i | theta_k), value = sum w_i R_i / sum w_i.
 is::Estimate direct(const is::LikelihoodCache& archive, const Eigen::VectorXd& theta) {
+  // the archive's kernel (the batch kernel: is/batch_likelihood.hpp), within its float tolerance
+  // of the double-precision reference
+  EXPECT_EQ(archive.kernel(), is::LikelihoodKernel::batch);
   const int n = archive.size();
-  const auto target = kToy.make(theta);
+  const is::KernelPolicy target = archive.prepare(theta);
+  std::vector<is::KernelPolicy> behaviours;
+  for (int k = 0; k < n; ++k) behaviours.push_back(archive.prepare(archive.theta(k)));
+  std::vector<const is::KernelPolicy*> all;
+  for (const is::KernelPolicy& b : behaviours) all.push_back(&b);
   Eigen::VectorXd log_w(n), returns(n);
   for (int i = 0; i < n; ++i) {
-    Eigen::VectorXd behaviour(n);
-    for (int k = 0; k < n; ++k) behaviour(k) = archive.policy(k).logProbEpisode(archive.episode(i));
-    log_w(i) = target->logProbEpisode(archive.episode(i)) - is::logSumExp(behaviour);
+    const Eigen::VectorXd behaviour = archive.logLikelihoodsOf(all, archive.episode(i));
+    const double lik = archive.logLikelihood(target, archive.episode(i));
+    EXPECT_NEAR(lik, target.policy->logProbEpisode(archive.episode(i)), 1e-4);
+    log_w(i) = lik - is::logSumExp(behaviour);
     returns(i) = archive.episode(i).meanReward();
   }
   return is::weightedIs(log_w, returns);
@@ -58,10 +66,11 @@ TEST(GaIsArchive, KeepsTheLastKEpisodesAndValuesEveryoneOverAllOfThem) {
   const std::vector<is::Estimate> members = v.memberEstimates();
   ASSERT_EQ(members.size(), 30u);
   for (int j = 0; j < v.size(); ++j) {
-    const auto p = kToy.make(v.member(j));
+    const is::KernelPolicy p = v.archive().prepare(v.member(j));
     const Eigen::VectorXd col = v.memberLogLikelihoods(j);
     for (int i = 0; i < v.archive().size(); ++i)
-      ASSERT_EQ(col(i), p->logProbEpisode(v.archive().episode(i))) << "member " << j << " ep " << i;
+      ASSERT_EQ(col(i), v.archive().logLikelihood(p, v.archive().episode(i)))
+          << "member " << j << " ep " << i;
     // a member's value is Shelton's estimate over the whole archive, re-estimated as it changes
     const is::Estimate d = direct(v.archive(), v.member(j));
     EXPECT_NEAR(members[std::size_t(j)].value, d.value, 1e-9 * std::max(1.0, std::abs(d.value)));

@@ -13,9 +13,51 @@ constexpr double kRebaseNats = 300.0;
 constexpr double kCancelFraction = 0.25;
 }  // namespace
 
-LikelihoodCache::LikelihoodCache(policy::PolicyShape shape, int capacity) : shape_(shape) {
+LikelihoodCache::LikelihoodCache(policy::PolicyShape shape, int capacity, LikelihoodKernel kernel)
+    : shape_(shape),
+      kernel_(kernel == LikelihoodKernel::batch && batchKernelSupports(shape)
+                  ? LikelihoodKernel::batch
+                  : LikelihoodKernel::reference),
+      columns_(shape.observation_size, shape.action_size) {
   if (capacity < 0) throw std::invalid_argument("LikelihoodCache: negative capacity");
   store_.resize(capacity, capacity);
+}
+
+KernelPolicy LikelihoodCache::prepare(const Eigen::VectorXd& theta) const {
+  KernelPolicy p{shape_.make(theta), nullptr};
+  if (kernel_ == LikelihoodKernel::batch) p.batch = std::make_shared<const BatchPolicy>(*p.policy);
+  return p;
+}
+
+Eigen::VectorXd LikelihoodCache::logLikelihoodsUnder(const KernelPolicy& p) const {
+  if (kernel_ == LikelihoodKernel::batch) return batchLogLikelihoods(*p.batch, columns_);
+  Eigen::VectorXd out(size());
+  for (int i = 0; i < size(); ++i) out(i) = p.policy->logProbEpisode(episodes_[std::size_t(i)]);
+  return out;
+}
+
+Eigen::VectorXd LikelihoodCache::logLikelihoodsOf(const std::vector<const KernelPolicy*>& policies,
+                                                  const core::Episode& episode) const {
+  if (kernel_ == LikelihoodKernel::batch) {
+    std::vector<const BatchPolicy*> batch;
+    for (const KernelPolicy* p : policies) batch.push_back(p->batch.get());
+    return batchLogLikelihoods(batch, episode);
+  }
+  Eigen::VectorXd out(Eigen::Index(policies.size()));
+  for (std::size_t j = 0; j < policies.size(); ++j)
+    out(Eigen::Index(j)) = policies[j]->policy->logProbEpisode(episode);
+  return out;
+}
+
+double LikelihoodCache::logLikelihood(const KernelPolicy& p, const core::Episode& episode) const {
+  if (kernel_ == LikelihoodKernel::batch) return batchLogLikelihood(*p.batch, episode);
+  return p.policy->logProbEpisode(episode);
+}
+
+void LikelihoodCache::setEpisodes() {
+  columns_.clear();
+  if (kernel_ != LikelihoodKernel::batch) return;
+  for (std::size_t i = 0; i < episodes_.size(); ++i) columns_.set(int(i), episodes_[i]);
 }
 
 void LikelihoodCache::reserveSlots(int n) {
@@ -30,8 +72,9 @@ void LikelihoodCache::reset(std::vector<Eigen::VectorXd> thetas,
   if (thetas.size() != episodes.size())
     throw std::invalid_argument("LikelihoodCache::reset: thetas and episodes differ in number");
   policies_.clear();
-  for (auto& t : thetas) policies_.push_back(shape_.make(std::move(t)));
+  for (auto& t : thetas) policies_.push_back(prepare(t));
   episodes_ = std::move(episodes);
+  setEpisodes();
   const int n = size();
   returns_.resize(n);
   for (int i = 0; i < n; ++i) returns_(i) = episodes_[std::size_t(i)].meanReward();
@@ -48,10 +91,7 @@ void LikelihoodCache::reset(std::vector<Eigen::VectorXd> thetas,
 Eigen::MatrixXd LikelihoodCache::recomputeMatrix() const {
   const int n = size();
   Eigen::MatrixXd m(n, n);
-  for (int j = 0; j < n; ++j) {
-    const policy::Policy& pj = *policies_[std::size_t(j)];
-    for (int i = 0; i < n; ++i) m(i, j) = pj.logProbEpisode(episodes_[std::size_t(i)]);
-  }
+  for (int j = 0; j < n; ++j) m.col(j) = logLikelihoodsUnder(policies_[std::size_t(j)]);
   return m;
 }
 
@@ -116,7 +156,7 @@ void LikelihoodCache::put(int slot, Eigen::VectorXd theta, core::Episode episode
   const bool grow = slot == old_n;
   if (grow) {
     if (old_n + 1 > store_.rows()) reserveSlots(std::max(2 * old_n, old_n + 1));
-    policies_.push_back(shape_.make(std::move(theta)));
+    policies_.push_back(prepare(theta));
     episodes_.push_back(std::move(episode));
     returns_.conservativeResize(old_n + 1);
     row_ref_.conservativeResize(old_n + 1);
@@ -124,23 +164,26 @@ void LikelihoodCache::put(int slot, Eigen::VectorXd theta, core::Episode episode
     row_peak_.conservativeResize(old_n + 1);
     row_updates_.push_back(0);
   } else {
-    policies_[std::size_t(slot)] = shape_.make(std::move(theta));
+    policies_[std::size_t(slot)] = prepare(theta);
     episodes_[std::size_t(slot)] = std::move(episode);
   }
+  if (kernel_ == LikelihoodKernel::batch) columns_.set(slot, episodes_[std::size_t(slot)]);
   returns_(slot) = episodes_[std::size_t(slot)].meanReward();
   // column: every other episode under the new policy
-  const policy::Policy& p_new = *policies_[std::size_t(slot)];
+  const Eigen::VectorXd computed =
+      column ? Eigen::VectorXd() : logLikelihoodsUnder(policies_[std::size_t(slot)]);
+  const Eigen::VectorXd& col = column ? *column : computed;
   for (int i = 0; i < old_n; ++i) {
     if (i == slot) continue;
     const double old_value = grow ? kNegInf : store_(i, slot);
-    const double new_value =
-        column ? (*column)(i) : p_new.logProbEpisode(episodes_[std::size_t(i)]);
+    const double new_value = col(i);
     store_(i, slot) = new_value;
     updateRowEntry(i, old_value, new_value);
   }
   // row: the new episode under every policy (itself included)
-  const core::Episode& h = episodes_[std::size_t(slot)];
-  for (int j = 0; j < size(); ++j) store_(slot, j) = policies_[std::size_t(j)]->logProbEpisode(h);
+  std::vector<const KernelPolicy*> all;
+  for (const KernelPolicy& p : policies_) all.push_back(&p);
+  store_.row(slot).head(size()) = logLikelihoodsOf(all, episodes_[std::size_t(slot)]).transpose();
   resumRow(slot);
 }
 
@@ -156,10 +199,7 @@ Eigen::VectorXd LikelihoodCache::logMixtures() const {
 }
 
 Eigen::VectorXd LikelihoodCache::logLikelihoodsUnder(const Eigen::VectorXd& theta) const {
-  const std::unique_ptr<policy::Policy> p = shape_.make(theta);
-  Eigen::VectorXd out(size());
-  for (int i = 0; i < size(); ++i) out(i) = p->logProbEpisode(episodes_[std::size_t(i)]);
-  return out;
+  return logLikelihoodsUnder(prepare(theta));
 }
 
 Estimate LikelihoodCache::shelton(const Eigen::VectorXd& theta) const {
@@ -172,7 +212,7 @@ Estimate LikelihoodCache::sheltonMember(int j) const {
 
 LikelihoodCache::State LikelihoodCache::state() const {
   State s{{}, episodes_, logLikelihoods(), row_ref_, row_sum_, row_peak_, row_updates_};
-  for (const auto& p : policies_) s.thetas.push_back(p->parameters());
+  for (const auto& p : policies_) s.thetas.push_back(p.policy->parameters());
   return s;
 }
 
@@ -183,10 +223,15 @@ void LikelihoodCache::restore(State s) {
       s.row_ref.size() != ni || s.row_sum.size() != ni || s.row_peak.size() != ni ||
       s.row_updates.size() != n)
     throw std::invalid_argument("LikelihoodCache::restore: inconsistent sizes");
-  std::vector<std::shared_ptr<const policy::Policy>> policies;
-  for (auto& t : s.thetas) policies.push_back(shape_.make(std::move(t)));  // validates sizes
+  std::vector<KernelPolicy> policies;
+  for (auto& t : s.thetas) policies.push_back(prepare(t));  // validates sizes
+  for (const core::Episode& h : s.episodes)
+    if (h.observations.rows() != shape_.observation_size || h.actions.rows() != shape_.action_size ||
+        h.observations.cols() < h.length() || h.actions.cols() < h.length())
+      throw std::invalid_argument("LikelihoodCache::restore: an episode of the wrong shape");
   policies_ = std::move(policies);
   episodes_ = std::move(s.episodes);
+  setEpisodes();
   if (store_.rows() < ni) store_.resize(ni, ni);
   row_ref_ = std::move(s.row_ref);
   row_sum_ = std::move(s.row_sum);

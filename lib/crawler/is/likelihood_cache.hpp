@@ -17,6 +17,13 @@
 // O(N*M) too (one row and one column), never a copy of the matrix.
 //
 // Episode values R_i are Episode::meanReward (the paper's V).
+//
+// Two kernels compute the likelihoods: the reference (Policy::logProbEpisode, double precision:
+// the paper's pool) and the batch kernel (is/batch_likelihood.hpp: float, vectorised, many
+// episodes or many policies at once: the experience archive). One cache uses one of them for
+// every entry, and so does everything that asks it for likelihoods (logLikelihoodsUnder,
+// logLikelihood); a shape the batch kernel does not take (another class, more than 64 action
+// dimensions) gets the reference.
 #pragma once
 
 #include <memory>
@@ -25,15 +32,26 @@
 #include <Eigen/Core>
 
 #include "crawler/core/episode.hpp"
+#include "crawler/is/batch_likelihood.hpp"
 #include "crawler/is/estimators.hpp"
 #include "crawler/policy/policy.hpp"
 
 namespace crawler::is {
 
+enum class LikelihoodKernel { reference, batch };
+
+// A policy and, for the batch kernel, its tables: what a cache evaluates (LikelihoodCache::prepare).
+struct KernelPolicy {
+  std::shared_ptr<const policy::Policy> policy;
+  std::shared_ptr<const BatchPolicy> batch;  // null with the reference kernel
+};
+
 class LikelihoodCache {
  public:
   // Room for `capacity` slots without reallocating (reset() with more episodes makes more room).
-  explicit LikelihoodCache(policy::PolicyShape shape, int capacity = 0);
+  explicit LikelihoodCache(policy::PolicyShape shape, int capacity = 0,
+                           LikelihoodKernel kernel = LikelihoodKernel::reference);
+  LikelihoodKernel kernel() const { return kernel_; }  // the one in use
 
   // Fills the cache from scratch: O(N^2 M). thetas and episodes pair up by index.
   void reset(std::vector<Eigen::VectorXd> thetas, std::vector<core::Episode> episodes);
@@ -49,8 +67,10 @@ class LikelihoodCache {
 
   int size() const { return static_cast<int>(policies_.size()); }
   const policy::PolicyShape& shape() const { return shape_; }
-  const Eigen::VectorXd& theta(int j) const { return policies_.at(std::size_t(j))->parameters(); }
-  const policy::Policy& policy(int j) const { return *policies_.at(std::size_t(j)); }
+  const Eigen::VectorXd& theta(int j) const {
+    return policies_.at(std::size_t(j)).policy->parameters();
+  }
+  const policy::Policy& policy(int j) const { return *policies_.at(std::size_t(j)).policy; }
   const core::Episode& episode(int i) const { return episodes_.at(std::size_t(i)); }
   const Eigen::VectorXd& returns() const { return returns_; }         // R_i (N)
   using MatrixView = Eigen::Block<const Eigen::MatrixXd>;
@@ -63,6 +83,13 @@ class LikelihoodCache {
 
   // log Pr(h_i | theta) for every stored episode: the column of a new policy, O(N M).
   Eigen::VectorXd logLikelihoodsUnder(const Eigen::VectorXd& theta) const;
+  Eigen::VectorXd logLikelihoodsUnder(const KernelPolicy& p) const;
+  // The same kernel on any policies and episodes: a policy made ready for it, one episode under
+  // many policies, one pair.
+  KernelPolicy prepare(const Eigen::VectorXd& theta) const;
+  Eigen::VectorXd logLikelihoodsOf(const std::vector<const KernelPolicy*>& policies,
+                                   const core::Episode& episode) const;
+  double logLikelihood(const KernelPolicy& p, const core::Episode& episode) const;
   // Shelton's multi-policy weighted estimate of a policy's value from the pool.
   Estimate shelton(const Eigen::VectorXd& theta) const;
   // Same for member j, from its stored column (no likelihood work).
@@ -94,9 +121,13 @@ class LikelihoodCache {
   void put(int slot, Eigen::VectorXd theta, core::Episode episode, const Eigen::VectorXd* column);
   Eigen::Block<Eigen::MatrixXd> lik() { return store_.topLeftCorner(size(), size()); }
 
+  void setEpisodes();  // the batch kernel's copy of every episode, from episodes_
+
   policy::PolicyShape shape_;
-  std::vector<std::shared_ptr<const policy::Policy>> policies_;
+  LikelihoodKernel kernel_;
+  std::vector<KernelPolicy> policies_;
   std::vector<core::Episode> episodes_;
+  EpisodeColumnStore columns_;  // the batch kernel's copy of episodes_ (empty with the reference)
   Eigen::VectorXd returns_;
   Eigen::MatrixXd store_;  // capacity x capacity; L is its top-left N x N block
   Eigen::VectorXd row_ref_, row_sum_, row_peak_;

@@ -26,8 +26,10 @@ using core::BinaryWriter;
 // (learn/rollout.hpp): the stored engine states mean something else, so an older run would
 // resume differently from how it began, and is refused; 7: a record's diagnostics as the
 // method's named columns (their count, then one f64 each, the shared ones first:
-// learn/method.hpp) after its fault counts, instead of five fixed fields
-constexpr std::uint32_t kCheckpointVersion = 7;
+// learn/method.hpp) after its fault counts, instead of five fixed fields; 8: the experience
+// archive's likelihoods from the batch kernel (is/batch_likelihood.hpp) instead of the
+// reference, so a version-7 archive run would resume with values of the other kernel
+constexpr std::uint32_t kCheckpointVersion = 8;
 
 // Wraps the payload (magic, version, size, checksum) and writes it atomically.
 void writeCheckpointFile(const std::string& path, const std::string& payload);

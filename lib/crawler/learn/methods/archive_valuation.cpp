@@ -11,7 +11,7 @@ ArchiveValuation::ArchiveValuation(policy::PolicyShape shape, int capacity, doub
       capacity_(capacity),
       ess_guard_(ess_guard),
       ess_target_(ess_target),
-      archive_(shape, capacity) {
+      archive_(shape, capacity, is::LikelihoodKernel::batch) {
   if (capacity < 1) throw std::invalid_argument("ArchiveValuation: capacity must be >= 1");
 }
 
@@ -22,7 +22,7 @@ void ArchiveValuation::initialise(std::vector<Eigen::VectorXd> members,
                                 " episodes) must hold the initial population (" +
                                 std::to_string(members.size()) + ")");
   members_.clear();
-  for (const Eigen::VectorXd& t : members) members_.push_back(shape_.make(t));
+  for (const Eigen::VectorXd& t : members) members_.push_back(archive_.prepare(t));
   archive_.reset(std::move(members), std::move(episodes));
   oldest_ = 0;
   const int n = archive_.size();
@@ -31,7 +31,7 @@ void ArchiveValuation::initialise(std::vector<Eigen::VectorXd> members,
 }
 
 const Eigen::VectorXd& ArchiveValuation::member(int j) const {
-  return members_.at(std::size_t(j))->parameters();
+  return members_.at(std::size_t(j)).policy->parameters();
 }
 
 Eigen::VectorXd ArchiveValuation::memberLogLikelihoods(int j) const {
@@ -60,7 +60,7 @@ std::vector<is::Estimate> ArchiveValuation::valueFamily(
   valued_.clear();
   changed_.clear();
   for (const Eigen::VectorXd& c : children) {
-    valued_.emplace_back(c, archive_.logLikelihoodsUnder(c));
+    valued_.emplace_back(c, archive_.logLikelihoodsUnder(archive_.prepare(c)));
     out.push_back(valueOfColumn(valued_.back().second, mix));
   }
   return out;
@@ -77,9 +77,10 @@ void ArchiveValuation::addEpisode(const Eigen::VectorXd& theta, core::Episode ep
     archive_.replace(slot, theta, std::move(episode), column);
     oldest_ = (oldest_ + 1) % capacity_;
   }
-  const core::Episode& h = archive_.episode(slot);
-  for (int j = 0; j < size(); ++j)
-    member_lik_(slot, j) = members_[std::size_t(j)]->logProbEpisode(h);
+  std::vector<const is::KernelPolicy*> members;
+  for (const is::KernelPolicy& m : members_) members.push_back(&m);
+  member_lik_.row(slot).head(size()) =
+      archive_.logLikelihoodsOf(members, archive_.episode(slot)).transpose();
   changed_.push_back(slot);
 }
 
@@ -88,21 +89,23 @@ void ArchiveValuation::replace(int slot, Eigen::VectorXd theta, const is::Estima
   if (slot < 0 || slot >= size()) throw std::out_of_range("ArchiveValuation::replace: bad slot");
   const int n = archive_.size();
   Eigen::VectorXd column;
-  if (members_[std::size_t(slot)]->parameters() == theta) {
+  is::KernelPolicy prepared;
+  if (members_[std::size_t(slot)].policy->parameters() == theta) {
     column = member_lik_.col(slot).head(n);  // a parent that stays: its column is current
+    prepared = members_[std::size_t(slot)];
   } else {
+    prepared = archive_.prepare(theta);
     for (const auto& [child, child_column] : valued_) {
       if (child.size() != theta.size() || child != theta) continue;
       column = child_column;
       column.conservativeResize(n);  // the archive may have grown since
-      const std::unique_ptr<policy::Policy> p = shape_.make(theta);
-      for (int i : changed_) column(i) = p->logProbEpisode(archive_.episode(i));
+      for (int i : changed_) column(i) = archive_.logLikelihood(prepared, archive_.episode(i));
       break;
     }
-    if (column.size() == 0) column = archive_.logLikelihoodsUnder(theta);
+    if (column.size() == 0) column = archive_.logLikelihoodsUnder(prepared);
   }
   member_lik_.col(slot).head(n) = column;
-  members_[std::size_t(slot)] = shape_.make(theta);
+  members_[std::size_t(slot)] = std::move(prepared);
   addEpisode(theta, std::move(*fresh_episode), column);
 }
 
@@ -117,7 +120,7 @@ is::Estimate ArchiveValuation::estimate(const Eigen::VectorXd& theta) const {
 
 void ArchiveValuation::save(core::BinaryWriter& w) const {
   w.u64(members_.size());
-  for (const auto& m : members_) w.vec(m->parameters());
+  for (const auto& m : members_) w.vec(m.policy->parameters());
   writeCache(w, archive_);
   w.u64(std::uint64_t(oldest_));
   w.mat(member_lik_.topRows(archive_.size()));
@@ -126,12 +129,12 @@ void ArchiveValuation::save(core::BinaryWriter& w) const {
 void ArchiveValuation::load(core::BinaryReader& r, int population, Eigen::Index parameters) {
   const std::uint64_t n = r.u64();
   if (n != 0 && n != std::uint64_t(population)) r.fail("population size differs from config");
-  std::vector<std::unique_ptr<policy::Policy>> members;
+  std::vector<is::KernelPolicy> members;
   for (std::uint64_t j = 0; j < n; ++j) {
     Eigen::VectorXd t = r.vec();
     if (t.size() != parameters) r.fail("parameter vector of the wrong size");
     try {
-      members.push_back(shape_.make(std::move(t)));
+      members.push_back(archive_.prepare(t));
     } catch (const std::invalid_argument& e) {
       r.fail(e.what());
     }

@@ -181,6 +181,9 @@ class PoolValuation : public FamilyValuation {
 // protecting it once its neighbours' episodes say otherwise. The members' log-likelihoods of the
 // archive's episodes are kept as columns (one entry per new episode and member, O(N M)); a
 // child costs one column, O(K M); a new episode one row and one column of the archive, O(K M).
+// Every likelihood here comes from the batch kernel (is/batch_likelihood.hpp: float, vectorised)
+// where the policy class has one, so the archive's values differ from the reference kernel's in
+// the float rounding (~1e-5 nats per episode); the paper's pool keeps the reference.
 class ArchiveValuation : public FamilyValuation {
  public:
   ArchiveValuation(policy::PolicyShape shape, int capacity, double ess_guard,
@@ -222,7 +225,7 @@ class ArchiveValuation : public FamilyValuation {
   double ess_target_;  // tempered weights (0 = off)
   is::LikelihoodCache archive_;
   int oldest_ = 0;  // the slot the next episode replaces once the archive is full
-  std::vector<std::unique_ptr<policy::Policy>> members_;
+  std::vector<is::KernelPolicy> members_;  // prepared for the archive's kernel
   Eigen::MatrixXd member_lik_;  // capacity x N: (i, j) = log Pr(h_i | member j)
   // The last family's children and their columns, so a child that survives is not evaluated
   // again, and the archive slots changed since (their entries are refreshed). Never saved: a

@@ -1,0 +1,69 @@
+// The batch likelihood kernel: log Pr of many (policy, episode) pairs of the paper's
+// sigmoid-Gaussian class in single precision, 16 lanes at a time. Plain data in, no Eigen and no
+// inline library code, because the kernel's source is compiled twice (batch_kernel_body.inc):
+// once for any x86-64 and once with AVX-512; a function is picked at run time from the CPU.
+// Both compile the same IEEE operations in the same order (no FMA contraction, table look-ups
+// exact), so they give the same bits, and a lane's value does not depend on the other lanes.
+//
+// Arithmetic, per action dimension i of decision t (float unless said):
+//   u = bias_i + sum_k wx(i, k) x_k;   mu = 1 / (1 + exp(-u))   (own exp, 1-2 ulp)
+//   z = (a - mu) inv_sigma_i;          q += -z^2 / 2 - lsn_i    (lsn = log(sigma sqrt(2 pi)))
+//   Z(mu) from the policy's table:     16 pieces over [0, 1], degree 6 in the local coordinate
+//   log Pr = -inf when an action is outside [0, 1] (or NaN): known from the episode alone
+// per decision the lanes still running (t < steps) add q to a double sum and multiply the Z's
+// into a float product, which is logged (own log, in double) and folded into the sum before it
+// could underflow (Z >= 0.318 for every sigma of the class, so 72 factors stay normal), and at
+// the end: log Pr = sum - log(product).
+#pragma once
+
+#include <cstdint>
+
+namespace crawler::is::kernel {
+
+constexpr int kLanes = 16;
+constexpr int kZPieces = 16;   // Z(mu) pieces over [0, 1]
+constexpr int kZCoefs = 7;     // per piece, highest degree first
+constexpr int kMaxJoints = 64;  // J above this: the caller uses the reference kernel
+constexpr int kFoldFactors = 72;
+
+// One policy, rounded to float (is/batch_likelihood.hpp builds it).
+struct PolicyTables {
+  int observation_size = 0;      // S
+  int action_size = 0;           // J
+  const float* wx = nullptr;     // J x S, wx[i * S + k]
+  const float* bias = nullptr;   // J
+  const float* inv_sigma = nullptr;  // J
+  const float* lsn = nullptr;    // J
+  const float* zc = nullptr;     // J x kZCoefs x kZPieces: zc[(i * kZCoefs + c) * kZPieces + p]
+};
+
+// Episodes side by side: lane e of (decision t, observation k) at obs[(t * S + k) * lanes + e].
+struct EpisodeColumns {
+  int observation_size = 0;
+  int action_size = 0;
+  int steps = 0;   // T: decisions stored per lane
+  int lanes = 0;   // a multiple of kLanes
+  const float* obs = nullptr;    // T x S x lanes
+  const float* act = nullptr;    // T x J x lanes
+  const std::int32_t* length = nullptr;  // lanes: decisions of each episode (0: an empty lane)
+  const std::int32_t* outside = nullptr;  // lanes: 1 when an action is outside [0, 1] (or NaN)
+};
+
+// One episode, decision-major: obs[t * S + k], act[t * J + i].
+struct EpisodeRow {
+  int observation_size = 0;
+  int action_size = 0;
+  int steps = 0;
+  const float* obs = nullptr;
+  const float* act = nullptr;
+  int outside = 0;  // 1 when an action is outside [0, 1] (or NaN)
+};
+
+// out[e] = log Pr(episode e | policy) for every lane e.
+void columnGeneric(const PolicyTables& policy, const EpisodeColumns& episodes, double* out);
+void columnAvx512(const PolicyTables& policy, const EpisodeColumns& episodes, double* out);
+// out[j] = log Pr(episode | policies[j]) for j < n (same S and J for all).
+void rowGeneric(const PolicyTables* const* policies, int n, const EpisodeRow& episode, double* out);
+void rowAvx512(const PolicyTables* const* policies, int n, const EpisodeRow& episode, double* out);
+
+}  // namespace crawler::is::kernel

@@ -1,0 +1,258 @@
+// The batch kernel's body (is/batch_kernel.hpp), included by batch_kernel_generic.cpp and
+// batch_kernel_avx512.cpp with CRAWLER_KERNEL_SUFFIX naming the functions. Everything here has
+// internal linkage: the two object files must not share inline code compiled for different CPUs.
+#include <cstdint>
+#include <cstring>
+
+#include "crawler/is/batch_kernel.hpp"
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+#define CRAWLER_KERNEL_CAT2(a, b) a##b
+#define CRAWLER_KERNEL_CAT(a, b) CRAWLER_KERNEL_CAT2(a, b)
+
+namespace crawler::is::kernel {
+namespace {
+
+typedef float vf __attribute__((vector_size(4 * kLanes)));
+typedef std::int32_t vi __attribute__((vector_size(4 * kLanes)));
+typedef double vd __attribute__((vector_size(8 * kLanes)));
+typedef std::int64_t vl __attribute__((vector_size(8 * kLanes)));
+
+inline vf splat(float x) { return vf{} + x; }
+inline vd splatd(double x) { return vd{} + x; }
+inline vf loadf(const float* p) {
+  vf v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class To, class From>
+inline To bits(const From& v) {
+  static_assert(sizeof(To) == sizeof(From));
+  To t;
+  std::memcpy(&t, &v, sizeof t);
+  return t;
+}
+
+// exp(x) in float: Cody-Waite reduction by ln 2, degree-7 Taylor polynomial, 2^n by exponent bits.
+inline vf expf16(vf x) {
+  x = x < -87.0f ? splat(-87.0f) : x;
+  x = x > 87.0f ? splat(87.0f) : x;
+  const vf kf = x * 1.44269504088896341f + 12582912.0f;  // 1.5 * 2^23: rounds n to an integer
+  const vf n = kf - 12582912.0f;
+  vf r = x - n * 0.693359375f;
+  r = r - n * -2.12194440054690583e-4f;
+  vf p = splat(1.0f / 40320.0f);
+  p = p * r + 1.0f / 5040.0f;
+  p = p * r + 1.0f / 720.0f;
+  p = p * r + 1.0f / 120.0f;
+  p = p * r + 1.0f / 24.0f;
+  p = p * r + 1.0f / 6.0f;
+  p = p * r + 0.5f;
+  p = p * r + 1.0f;
+  p = p * r + 1.0f;
+  const vi e = (bits<vi>(kf) - 0x4B400000 + 127) << 23;
+  return p * bits<vf>(e);
+}
+
+// log(x) in double for normal x > 0: x = 2^e m, m in [sqrt(1/2), sqrt(2)), log m = 2 atanh(s).
+inline vd logd16(vd x) {
+  const vl b = bits<vl>(x);
+  vl e = ((b >> 52) & 0x7FF) - 1023;
+  vd m = bits<vd>((b & 0x000FFFFFFFFFFFFFLL) | 0x3FF0000000000000LL);
+  const vl big = m > 1.41421356237309505;
+  m = big ? m * 0.5 : m;
+  e = big ? e + 1 : e;
+  const vd ed = bits<vd>(e + 0x4338000000000000LL) - 6755399441055744.0;  // 1.5 * 2^52 + e, exact
+  const vd s = (m - 1.0) / (m + 1.0), s2 = s * s;
+  vd p = splatd(1.0 / 21);
+  p = p * s2 + 1.0 / 19;
+  p = p * s2 + 1.0 / 17;
+  p = p * s2 + 1.0 / 15;
+  p = p * s2 + 1.0 / 13;
+  p = p * s2 + 1.0 / 11;
+  p = p * s2 + 1.0 / 9;
+  p = p * s2 + 1.0 / 7;
+  p = p * s2 + 1.0 / 5;
+  p = p * s2 + 1.0 / 3;
+  p = p * s2 + 1.0;
+  return ed * 6.93147180369123816490e-01 + (ed * 1.90821492927058770002e-10 + 2.0 * s * p);
+}
+
+inline vd widen(vf v) { return __builtin_convertvector(v, vd); }
+
+// 16 entries of a table in a register, picked per lane (an exact copy, on every path).
+inline vf pick16(vf table, vi k) {
+#if defined(__AVX512F__)
+  return reinterpret_cast<vf>(_mm512_maskz_permutexvar_ps(0xFFFF, reinterpret_cast<__m512i>(k),
+                                                    reinterpret_cast<__m512>(table)));
+#else
+  vf r;
+  for (int l = 0; l < kLanes; ++l) r[l] = table[k[l] & (kLanes - 1)];
+  return r;
+#endif
+}
+
+// One policy for all lanes; the lanes are episodes (block b of the columns).
+struct ColumnLanes {
+  const PolicyTables& p;
+  const EpisodeColumns& e;
+  int b;
+  int S() const { return p.observation_size; }
+  vf x(int t, int k) const {
+    return loadf(e.obs + (std::size_t(t) * unsigned(S()) + unsigned(k)) * unsigned(e.lanes) +
+                 unsigned(b) * kLanes);
+  }
+  vf a(int t, int i) const {
+    return loadf(e.act + (std::size_t(t) * unsigned(p.action_size) + unsigned(i)) *
+                             unsigned(e.lanes) +
+                 unsigned(b) * kLanes);
+  }
+  vf wx(int i, int k) const { return splat(p.wx[i * S() + k]); }
+  vf bias(int i) const { return splat(p.bias[i]); }
+  vf invSigma(int i) const { return splat(p.inv_sigma[i]); }
+  vf lsn(int i) const { return splat(p.lsn[i]); }
+  vf z(int i, int c, vi k) const { return pick16(loadf(p.zc + (i * kZCoefs + c) * kZPieces), k); }
+  vi length() const {
+    vi v;
+    std::memcpy(&v, e.length + unsigned(b) * kLanes, sizeof v);
+    return v;
+  }
+  vi outside() const {
+    vi v;
+    std::memcpy(&v, e.outside + unsigned(b) * kLanes, sizeof v);
+    return v;
+  }
+};
+
+// One episode for all lanes; the lanes are policies (their parameters packed side by side).
+struct RowLanes {
+  const PolicyTables* const* p;  // kLanes policies
+  const EpisodeRow& e;
+  const float* packed;  // per parameter, kLanes values: wx (J*S), bias, inv_sigma, lsn (J each)
+  const float* packed_z;
+  int S() const { return e.observation_size; }
+  int J() const { return e.action_size; }
+  vf x(int t, int k) const { return splat(e.obs[t * S() + k]); }
+  vf a(int t, int i) const { return splat(e.act[t * J() + i]); }
+  vf wx(int i, int k) const { return loadf(packed + (i * S() + k) * kLanes); }
+  vf bias(int i) const { return loadf(packed + (J() * S() + i) * kLanes); }
+  vf invSigma(int i) const { return loadf(packed + (J() * (S() + 1) + i) * kLanes); }
+  vf lsn(int i) const { return loadf(packed + (J() * (S() + 2) + i) * kLanes); }
+  // zc of lane l's policy at piece k_l: packed_z[((i * kZCoefs + c) * kZPieces + k) * kLanes + l]
+  vf z(int i, int c, vi k) const {
+    const float* base = packed_z + (i * kZCoefs + c) * kZPieces * kLanes;
+#if defined(__AVX512F__)
+    const vi lane = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+    const vi offset = (k & (kZPieces - 1)) * kLanes + lane;
+    return reinterpret_cast<vf>(_mm512_mask_i32gather_ps(_mm512_setzero_ps(), 0xFFFF,
+                                                        reinterpret_cast<__m512i>(offset), base, 4));
+#else
+    vf r;
+    for (int l = 0; l < kLanes; ++l) r[l] = base[(k[l] & (kZPieces - 1)) * kLanes + l];
+    return r;
+#endif
+  }
+  vi length() const { return vi{} + e.steps; }
+  vi outside() const { return vi{} + e.outside; }
+};
+
+// N blocks side by side (independent lanes: two chains in flight hide the polynomials' latency).
+template <int N, class Lanes>
+void block(const Lanes* src, int S, int J, int T, double* const* out) {
+  vd sum[N];
+  vf prod[N];
+  vi length[N];
+  for (int n = 0; n < N; ++n) {
+    sum[n] = splatd(0.0);
+    prod[n] = splat(1.0f);
+    length[n] = src[n].length();
+  }
+  int factors = 0;
+  for (int t = 0; t < T; ++t) {
+    if (factors + J > kFoldFactors) {
+      for (int n = 0; n < N; ++n) {
+        sum[n] = sum[n] - logd16(widen(prod[n]));
+        prod[n] = splat(1.0f);
+      }
+      factors = 0;
+    }
+    vf q[N], keep[N];
+    for (int n = 0; n < N; ++n) {
+      q[n] = splat(0.0f);
+      keep[n] = splat(1.0f);
+    }
+    for (int i = 0; i < J; ++i) {
+      for (int n = 0; n < N; ++n) {
+        vf u = src[n].bias(i);
+        for (int k = 0; k < S; ++k) u = u + src[n].wx(i, k) * src[n].x(t, k);
+        const vf mu = 1.0f / (1.0f + expf16(-u));  // in [0, 1]
+        const vf z = (src[n].a(t, i) - mu) * src[n].invSigma(i);
+        q[n] = q[n] + (-0.5f * z * z - src[n].lsn(i));
+        vi piece = __builtin_convertvector(mu * float(kZPieces), vi);
+        piece = piece > kZPieces - 1 ? vi{} + (kZPieces - 1) : piece;
+        const vf loc = mu * float(kZPieces) - __builtin_convertvector(piece, vf) - 0.5f;
+        vf zv = src[n].z(i, 0, piece);
+        for (int c = 1; c < kZCoefs; ++c) zv = zv * loc + src[n].z(i, c, piece);
+        keep[n] = keep[n] * zv;
+      }
+    }
+    for (int n = 0; n < N; ++n) {
+      const vi on = t < length[n];
+      sum[n] = __builtin_convertvector(on, vl) != 0 ? sum[n] + widen(q[n]) : sum[n];
+      prod[n] = on ? prod[n] * keep[n] : prod[n];
+    }
+    factors += J;
+  }
+  for (int n = 0; n < N; ++n) {
+    vd v = sum[n] - logd16(widen(prod[n]));
+    // an action outside [0, 1] (or NaN) has probability 0 under every policy of the class
+    v = __builtin_convertvector(src[n].outside(), vl) != 0 ? splatd(-__builtin_inf()) : v;
+    std::memcpy(out[n], &v, sizeof v);
+  }
+}
+
+}  // namespace
+
+void CRAWLER_KERNEL_CAT(column, CRAWLER_KERNEL_SUFFIX)(const PolicyTables& policy,
+                                                       const EpisodeColumns& episodes,
+                                                       double* out) {
+  for (int b = 0; b < episodes.lanes / kLanes; ++b) {
+    const ColumnLanes src[1] = {{policy, episodes, b}};
+    double* const outs[1] = {out + b * kLanes};
+    block<1>(src, policy.observation_size, policy.action_size, episodes.steps, outs);
+  }
+}
+
+void CRAWLER_KERNEL_CAT(row, CRAWLER_KERNEL_SUFFIX)(const PolicyTables* const* policies, int n,
+                                                    const EpisodeRow& episode, double* out) {
+  const int s = episode.observation_size, j = episode.action_size;
+  const int per_lane = j * (s + 3);
+  const int zcount = j * kZCoefs * kZPieces;
+  float* buf = new float[std::size_t((per_lane + zcount) * kLanes)];
+  float* zbuf = buf + per_lane * kLanes;
+  const PolicyTables* lane_policies[kLanes];
+  double lane_out[kLanes];
+  for (int first = 0; first < n; first += kLanes) {
+    for (int l = 0; l < kLanes; ++l) {
+      const PolicyTables* p = policies[first + l < n ? first + l : n - 1];
+      lane_policies[l] = p;
+      for (int i = 0; i < j; ++i) {
+        for (int k = 0; k < s; ++k) buf[(i * s + k) * kLanes + l] = p->wx[i * s + k];
+        buf[(j * s + i) * kLanes + l] = p->bias[i];
+        buf[(j * (s + 1) + i) * kLanes + l] = p->inv_sigma[i];
+        buf[(j * (s + 2) + i) * kLanes + l] = p->lsn[i];
+      }
+      for (int z = 0; z < zcount; ++z) zbuf[z * kLanes + l] = p->zc[z];
+    }
+    const RowLanes src[1] = {{lane_policies, episode, buf, zbuf}};
+    double* const outs[1] = {lane_out};
+    block<1>(src, s, j, episode.steps, outs);
+    for (int l = 0; l < kLanes && first + l < n; ++l) out[first + l] = lane_out[l];
+  }
+  delete[] buf;
+}
+
+}  // namespace crawler::is::kernel

@@ -1,0 +1,277 @@
+#include "crawler/is/batch_likelihood.hpp"
+
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "crawler/policy/sigmoid_gaussian.hpp"
+#include "crawler/policy/truncated_normal.hpp"
+
+namespace crawler::is {
+
+namespace {
+
+using kernel::kZCoefs;
+using kernel::kZPieces;
+
+// Chebyshev nodes of degree 7 on [-1/2, 1/2] (0.5 cos((2j + 1) pi / 14)), as literals so that
+// the tables do not depend on the C library's cos.
+constexpr std::array<double, kZCoefs> kNodes = {
+    0.4874639560909118,   0.3909157412340149,  0.21694186955877906, 0.0,
+    -0.21694186955877906, -0.3909157412340149, -0.4874639560909118};
+
+// The inverse of the Vandermonde matrix V(j, d) = node_j^(6 - d), by Gauss-Jordan elimination
+// with partial pivoting: coefficients (highest degree first) = inverse * values.
+std::array<std::array<double, kZCoefs>, kZCoefs> inverseVandermonde() {
+  constexpr int n = kZCoefs;
+  std::array<std::array<double, 2 * n>, n> m{};
+  for (int j = 0; j < n; ++j) {
+    for (int d = 0; d < n; ++d) m[j][d] = std::pow(kNodes[std::size_t(j)], n - 1 - d);
+    m[j][std::size_t(n + j)] = 1.0;
+  }
+  for (int c = 0; c < n; ++c) {
+    int pivot = c;
+    for (int r = c + 1; r < n; ++r)
+      if (std::abs(m[r][c]) > std::abs(m[pivot][c])) pivot = r;
+    std::swap(m[c], m[pivot]);
+    const double d = m[c][c];
+    for (auto& v : m[c]) v /= d;
+    for (int r = 0; r < n; ++r) {
+      if (r == c) continue;
+      const double f = m[r][c];
+      for (int k = 0; k < 2 * n; ++k) m[r][k] -= f * m[c][k];
+    }
+  }
+  std::array<std::array<double, n>, n> inv{};
+  for (int r = 0; r < n; ++r)
+    for (int k = 0; k < n; ++k) inv[r][k] = m[r][n + k];
+  return inv;
+}
+
+const std::array<std::array<double, kZCoefs>, kZCoefs>& vandermondeInverse() {
+  static const auto inv = inverseVandermonde();
+  return inv;
+}
+
+std::atomic<int> g_path{int(KernelPath::automatic)};
+
+bool useAvx512() {
+  const auto p = KernelPath(g_path.load(std::memory_order_relaxed));
+  if (p == KernelPath::automatic) return avx512Available();
+  return p == KernelPath::avx512;
+}
+
+// The 16 decision steps (lanes) rounded up.
+int roundUp(int n) { return (n + kernel::kLanes - 1) / kernel::kLanes * kernel::kLanes; }
+
+std::string shapeText(const policy::PolicyShape& s) {
+  return std::string(s.policy_class->name()) + " with " + std::to_string(s.action_size) +
+         " action dimensions";
+}
+
+}  // namespace
+
+bool avx512Available() {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  static const bool has = __builtin_cpu_supports("avx512f");
+  return has;
+#else
+  return false;
+#endif
+}
+
+void setKernelPath(KernelPath path) {
+  if (path == KernelPath::avx512 && !avx512Available())
+    throw std::invalid_argument("batch kernel: this CPU has no AVX-512");
+  g_path.store(int(path), std::memory_order_relaxed);
+}
+
+const char* kernelPathName() { return useAvx512() ? "avx512" : "generic"; }
+
+bool batchKernelSupports(const policy::PolicyShape& shape) {
+  return shape.policy_class == &policy::sigmoidGaussianClass() && shape.action_size >= 1 &&
+         shape.action_size <= kernel::kMaxJoints && shape.observation_size >= 1;
+}
+
+BatchPolicy::BatchPolicy(const policy::Policy& p) {
+  const auto* sg = dynamic_cast<const policy::SigmoidGaussianPolicy*>(&p);
+  if (!sg || !batchKernelSupports(p.shape()))
+    throw std::invalid_argument("batch kernel: no batch form for " + shapeText(p.shape()));
+  const int s = p.shape().observation_size, j = p.shape().action_size;
+  const std::size_t zsize = std::size_t(j) * kZCoefs * kZPieces;
+  data_.resize(std::size_t(j) * std::size_t(s + 3) + zsize);
+  float* wx = data_.data();
+  float* bias = wx + j * s;
+  float* inv_sigma = bias + j;
+  float* lsn = inv_sigma + j;
+  float* zc = lsn + j;
+  // the same split as SigmoidGaussianPolicy's: u = (w(0:S) - w(S:2S)) . x + sum w(S:2S)
+  const Eigen::VectorXd& theta = p.parameters();
+  const auto& inv = vandermondeInverse();
+  for (int i = 0; i < j; ++i) {
+    double b = 0.0;
+    for (int k = 0; k < s; ++k) {
+      const double w_on = theta(policy::SigmoidGaussianPolicy::meanWeightIndex(s, k, i));
+      const double w_off = theta(policy::SigmoidGaussianPolicy::meanWeightIndex(s, s + k, i));
+      wx[i * s + k] = float(w_on - w_off);
+      b += w_off;
+    }
+    bias[i] = float(b);
+    const double sigma = sg->stddev()(i);
+    const double is = 1.0 / sigma;
+    inv_sigma[i] = float(is);
+    lsn[i] = float(std::log(sigma) + policy::kLogSqrt2Pi);
+    for (int piece = 0; piece < kZPieces; ++piece) {
+      std::array<double, kZCoefs> z{};
+      for (int n = 0; n < kZCoefs; ++n)
+        z[std::size_t(n)] =
+            policy::truncMassInside((piece + 0.5 + kNodes[std::size_t(n)]) / kZPieces, is);
+      for (int c = 0; c < kZCoefs; ++c) {
+        double v = 0.0;
+        for (int n = 0; n < kZCoefs; ++n) v += inv[std::size_t(c)][std::size_t(n)] * z[std::size_t(n)];
+        zc[(i * kZCoefs + c) * kZPieces + piece] = float(v);
+      }
+    }
+  }
+  tables_ = {s, j, wx, bias, inv_sigma, lsn, zc};
+}
+
+EpisodeColumnStore::EpisodeColumnStore(int observation_size, int action_size)
+    : s_(observation_size), j_(action_size) {
+  view_.observation_size = s_;
+  view_.action_size = j_;
+}
+
+void EpisodeColumnStore::clear() {
+  slots_ = 0;
+  obs_.clear();
+  act_.clear();
+  length_.clear();
+  outside_.clear();
+  view_ = kernel::EpisodeColumns{};
+  view_.observation_size = s_;
+  view_.action_size = j_;
+}
+
+void EpisodeColumnStore::reshape(int lanes, int steps) {
+  if (lanes <= view_.lanes && steps <= view_.steps) return;
+  lanes = std::max(lanes, view_.lanes);
+  steps = std::max(steps, view_.steps);
+  std::vector<float> obs(std::size_t(steps) * std::size_t(s_) * std::size_t(lanes), 0.0f);
+  std::vector<float> act(std::size_t(steps) * std::size_t(j_) * std::size_t(lanes), 0.0f);
+  for (int t = 0; t < view_.steps; ++t) {
+    for (int k = 0; k < s_; ++k)
+      std::copy_n(obs_.begin() + std::ptrdiff_t((t * s_ + k) * view_.lanes), view_.lanes,
+                  obs.begin() + std::ptrdiff_t((t * s_ + k) * lanes));
+    for (int i = 0; i < j_; ++i)
+      std::copy_n(act_.begin() + std::ptrdiff_t((t * j_ + i) * view_.lanes), view_.lanes,
+                  act.begin() + std::ptrdiff_t((t * j_ + i) * lanes));
+  }
+  obs_.swap(obs);
+  act_.swap(act);
+  length_.resize(std::size_t(lanes), 0);
+  outside_.resize(std::size_t(lanes), 0);
+  view_.lanes = lanes;
+  view_.steps = steps;
+  view_.obs = obs_.data();
+  view_.act = act_.data();
+  view_.length = length_.data();
+  view_.outside = outside_.data();
+}
+
+namespace {
+// Whether an action of the first m decisions is outside [0, 1] (or NaN).
+int anyOutside(const core::Episode& h, int m) {
+  for (int t = 0; t < m; ++t)
+    for (Eigen::Index i = 0; i < h.actions.rows(); ++i)
+      if (!(h.actions(i, t) >= 0.0 && h.actions(i, t) <= 1.0)) return 1;
+  return 0;
+}
+}  // namespace
+
+void EpisodeColumnStore::set(int slot, const core::Episode& h) {
+  const int m = h.length();
+  if (slot < 0 || h.observations.rows() != s_ || h.actions.rows() != j_ ||
+      h.observations.cols() < m || h.actions.cols() < m)
+    throw std::invalid_argument("batch kernel: episode does not match the policy's shape");
+  if (slot >= view_.lanes || m > view_.steps)
+    reshape(slot >= view_.lanes ? roundUp(std::max(slot + 1, 2 * view_.lanes)) : view_.lanes,
+            std::max(m, view_.steps));
+  const auto lanes = std::size_t(view_.lanes);
+  for (int t = 0; t < view_.steps; ++t) {
+    for (int k = 0; k < s_; ++k)
+      obs_[std::size_t(t * s_ + k) * lanes + std::size_t(slot)] =
+          t < m ? float(h.observations(k, t)) : 0.0f;
+    for (int i = 0; i < j_; ++i)
+      act_[std::size_t(t * j_ + i) * lanes + std::size_t(slot)] =
+          t < m ? float(h.actions(i, t)) : 0.0f;
+  }
+  length_[std::size_t(slot)] = m;
+  outside_[std::size_t(slot)] = anyOutside(h, m);
+  slots_ = std::max(slots_, slot + 1);
+}
+
+Eigen::VectorXd batchLogLikelihoods(const BatchPolicy& policy, const EpisodeColumnStore& store) {
+  const kernel::EpisodeColumns& v = store.view();
+  if (policy.tables().observation_size != v.observation_size ||
+      policy.tables().action_size != v.action_size)
+    throw std::invalid_argument("batch kernel: the episodes do not match the policy's shape");
+  Eigen::VectorXd all(v.lanes);
+  if (v.lanes > 0) {
+    if (useAvx512())
+      kernel::columnAvx512(policy.tables(), v, all.data());
+    else
+      kernel::columnGeneric(policy.tables(), v, all.data());
+  }
+  return all.head(store.slots());
+}
+
+namespace {
+struct RowData {
+  std::vector<float> obs, act;
+  kernel::EpisodeRow row;
+};
+RowData rowOf(const core::Episode& h, int s, int j) {
+  const int m = h.length();
+  if (h.observations.rows() != s || h.actions.rows() != j || h.observations.cols() < m ||
+      h.actions.cols() < m)
+    throw std::invalid_argument("batch kernel: episode does not match the policy's shape");
+  RowData d;
+  d.obs.resize(std::size_t(m) * std::size_t(s));
+  d.act.resize(std::size_t(m) * std::size_t(j));
+  for (int t = 0; t < m; ++t) {
+    for (int k = 0; k < s; ++k) d.obs[std::size_t(t * s + k)] = float(h.observations(k, t));
+    for (int i = 0; i < j; ++i) d.act[std::size_t(t * j + i)] = float(h.actions(i, t));
+  }
+  d.row = {s, j, m, d.obs.data(), d.act.data(), anyOutside(h, m)};
+  return d;
+}
+}  // namespace
+
+Eigen::VectorXd batchLogLikelihoods(const std::vector<const BatchPolicy*>& policies,
+                                    const core::Episode& episode) {
+  Eigen::VectorXd out(Eigen::Index(policies.size()));
+  if (policies.empty()) return out;
+  const kernel::PolicyTables& first = policies.front()->tables();
+  std::vector<const kernel::PolicyTables*> tables;
+  for (const BatchPolicy* p : policies) {
+    if (p->tables().observation_size != first.observation_size ||
+        p->tables().action_size != first.action_size)
+      throw std::invalid_argument("batch kernel: policies of different shapes");
+    tables.push_back(&p->tables());
+  }
+  const RowData d = rowOf(episode, first.observation_size, first.action_size);
+  if (useAvx512())
+    kernel::rowAvx512(tables.data(), int(tables.size()), d.row, out.data());
+  else
+    kernel::rowGeneric(tables.data(), int(tables.size()), d.row, out.data());
+  return out;
+}
+
+double batchLogLikelihood(const BatchPolicy& policy, const core::Episode& episode) {
+  return batchLogLikelihoods(std::vector<const BatchPolicy*>{&policy}, episode)(0);
+}
+
+}  // namespace crawler::is

@@ -1,0 +1,72 @@
+// Batch likelihoods: log Pr(h | theta) of the paper's sigmoid-Gaussian class for many episodes
+// or many policies at once, through the vectorised single-precision kernel of
+// is/batch_kernel.hpp (its arithmetic is described there). The experience archive uses it
+// (LikelihoodCache with LikelihoodKernel::batch); the paper's pool keeps the double-precision
+// reference kernel (Policy::logProbEpisode), so Figure 5 reruns bit for bit.
+//
+// Every value has the same bits whichever way it is computed (one episode under many policies,
+// many episodes under one policy, alone, on the AVX-512 path or the portable one). Against the
+// reference it differs by the rounding of float: about 1e-5 nats on a 20-step crawler episode
+// (tests/is/batch_likelihood_test.cpp states the tolerance).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "crawler/core/episode.hpp"
+#include "crawler/is/batch_kernel.hpp"
+#include "crawler/policy/policy.hpp"
+
+namespace crawler::is {
+
+// Whether the batch kernel takes policies of this shape: the sigmoid-Gaussian class with at most
+// kernel::kMaxJoints action dimensions.
+bool batchKernelSupports(const policy::PolicyShape& shape);
+
+// A policy in the kernel's form: its parameters rounded to float and its normaliser Z(mu) as a
+// piecewise polynomial (16 pieces of degree 6 interpolating the double-precision Z at Chebyshev
+// nodes; within 1e-7 of it for every sigma of the class).
+class BatchPolicy {
+ public:
+  explicit BatchPolicy(const policy::Policy& p);  // std::invalid_argument when not supported
+  const kernel::PolicyTables& tables() const { return tables_; }
+
+ private:
+  std::vector<float> data_;
+  kernel::PolicyTables tables_;
+};
+
+// Episodes stored side by side for the kernel, one per slot (slots grow on demand).
+class EpisodeColumnStore {
+ public:
+  EpisodeColumnStore(int observation_size, int action_size);
+  void set(int slot, const core::Episode& episode);  // std::invalid_argument on a wrong shape
+  void clear();
+  int slots() const { return slots_; }
+  const kernel::EpisodeColumns& view() const { return view_; }
+
+ private:
+  void reshape(int lanes, int steps);
+  int s_, j_, slots_ = 0;
+  std::vector<float> obs_, act_;
+  std::vector<std::int32_t> length_, outside_;
+  kernel::EpisodeColumns view_;
+};
+
+// log Pr(episode in slot i | policy) for i < store.slots().
+Eigen::VectorXd batchLogLikelihoods(const BatchPolicy& policy, const EpisodeColumnStore& store);
+// log Pr(episode | policies[j]) for every j.
+Eigen::VectorXd batchLogLikelihoods(const std::vector<const BatchPolicy*>& policies,
+                                    const core::Episode& episode);
+double batchLogLikelihood(const BatchPolicy& policy, const core::Episode& episode);
+
+// Which compiled kernel runs: the fastest the CPU has (the default), or one forced (tests and
+// benchmarks compare them). std::invalid_argument when forcing AVX-512 on a CPU without it.
+enum class KernelPath { automatic, generic, avx512 };
+void setKernelPath(KernelPath path);
+bool avx512Available();
+const char* kernelPathName();  // the path in use: "avx512" or "generic"
+
+}  // namespace crawler::is

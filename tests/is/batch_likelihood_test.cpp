@@ -1,0 +1,158 @@
+// The batch likelihood kernel (is/batch_likelihood.hpp) against the double-precision reference
+// (Policy::logProbEpisode), and against itself: the same bits whichever path, batch or lane.
+#include "crawler/is/batch_likelihood.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "crawler/env/toy_env.hpp"
+#include "crawler/policy/sigmoid_gaussian.hpp"
+#include "crawler/policy/truncated_normal.hpp"
+#include "test_rollout.hpp"
+
+namespace crawler::is {
+namespace {
+
+using core::Rng;
+
+Eigen::VectorXd randomTheta(const policy::PolicyShape& shape, Rng& rng, double scale) {
+  Eigen::VectorXd t(shape.parameterCount());
+  for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = scale * core::standardNormal(rng);
+  return t;
+}
+
+// Episodes with random observations and actions in [0, 1] (lengths 1 .. m), of any shape.
+core::Episode randomEpisode(int s, int j, int m, Rng& rng) {
+  core::Episode h;
+  h.observations.resize(s, m);
+  h.actions.resize(j, m);
+  h.rewards = Eigen::VectorXd::Zero(m);
+  for (int t = 0; t < m; ++t) {
+    for (int k = 0; k < s; ++k) h.observations(k, t) = core::uniform01(rng);
+    for (int i = 0; i < j; ++i) h.actions(i, t) = core::uniform01(rng);
+  }
+  return h;
+}
+
+struct PathGuard {
+  ~PathGuard() { setKernelPath(KernelPath::automatic); }
+};
+
+TEST(BatchLikelihood, NormaliserTableIsWithinOneMillionthOfTheExactZ) {
+  // Z(mu) = mass of N(mu, sigma^2) inside [0, 1], from the policy's piecewise polynomial, read
+  // back by a one-episode batch: log Pr of action a = mu (z = 0) is -lsn - log Z(mu).
+  const policy::PolicyShape shape{1, 1};
+  for (const double s_param : {-30.0, -2.0, 0.0, 2.0, 30.0}) {  // sigma 0.1 ... 1.1
+    for (int n = 0; n <= 200; ++n) {
+      const double u = -6.0 + 12.0 * n / 200.0;  // mean argument
+      // theta = (w_on, w_off, s): u = w_on x + w_off (1 - x) at x = 1 is w_on
+      Eigen::VectorXd theta(3);
+      theta << u, 0.0, s_param;
+      const policy::SigmoidGaussianPolicy p(shape, theta);
+      const BatchPolicy bp(p);
+      core::Episode h;
+      h.observations = Eigen::MatrixXd::Ones(1, 1);
+      h.actions.resize(1, 1);
+      h.rewards = Eigen::VectorXd::Zero(1);
+      const double mu = p.mean(h.observations.col(0))(0);
+      const double sigma = p.stddev()(0);
+      h.actions(0, 0) = mu;
+      const double got = batchLogLikelihood(bp, h);
+      const double exact = -std::log(sigma) - policy::kLogSqrt2Pi -
+                           policy::truncLogNormaliser(mu, sigma);
+      // float rounding of mu, sigma and the table: 1e-6 nats (stated tolerance)
+      EXPECT_NEAR(got, exact, 1e-6) << "u " << u << " sigma " << sigma;
+    }
+  }
+}
+
+TEST(BatchLikelihood, MatchesTheReferenceKernelOnRealAndRandomEpisodes) {
+  env::ToyCrawlerEnv e;
+  Rng rng(7);
+  const policy::PolicyShape shape{2, 2};
+  double worst = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::VectorXd theta = randomTheta(shape, rng, k % 5 == 0 ? 8.0 : 2.0);
+    const policy::SigmoidGaussianPolicy p(shape, theta);
+    const BatchPolicy bp(p);
+    const core::Episode h = testing::rollout(e, p, 20, rng);
+    const double ref = p.logProbEpisode(h), got = batchLogLikelihood(bp, h);
+    // float arithmetic on 40 terms: within 5e-5 nats of the reference (the worst seen: 5e-6)
+    EXPECT_NEAR(got, ref, 5e-5 * std::max(1.0, std::abs(ref) / 40.0)) << k;
+    worst = std::max(worst, std::abs(got - ref));
+  }
+  RecordProperty("worst_abs_error", std::to_string(worst));
+  // many joints and sensors, long episodes (the fold of the Z product every 72 factors)
+  for (const auto& [s, j, m] : {std::tuple{13, 12, 200}, std::tuple{5, 64, 30}}) {
+    const policy::PolicyShape big{s, j};
+    const policy::SigmoidGaussianPolicy p(big, randomTheta(big, rng, 1.0));
+    const core::Episode h = randomEpisode(s, j, m, rng);
+    const double ref = p.logProbEpisode(h);
+    EXPECT_NEAR(batchLogLikelihood(BatchPolicy(p), h), ref, 1e-6 * std::abs(ref))
+        << s << "x" << j << ", " << m << " steps";
+  }
+}
+
+TEST(BatchLikelihood, SameBitsAlonePerEpisodePerPolicyAndOnEveryPath) {
+  PathGuard guard;
+  Rng rng(3);
+  const policy::PolicyShape shape{3, 2};
+  std::vector<policy::SigmoidGaussianPolicy> policies;
+  std::vector<BatchPolicy> batch;
+  for (int j = 0; j < 37; ++j) policies.emplace_back(shape, randomTheta(shape, rng, 2.0));
+  for (const auto& p : policies) batch.emplace_back(p);
+  std::vector<core::Episode> episodes;
+  EpisodeColumnStore store(3, 2);
+  for (int i = 0; i < 41; ++i) {  // lengths 1 .. 25, not a multiple of the 16 lanes
+    episodes.push_back(randomEpisode(3, 2, 1 + int(core::uniformIndex(rng, 25)), rng));
+    if (i == 5) episodes.back().actions(1, 0) = 1.5;  // outside [0, 1]: -inf
+    store.set(i, episodes.back());
+  }
+  std::vector<KernelPath> paths{KernelPath::generic};
+  if (avx512Available()) paths.push_back(KernelPath::avx512);
+  Eigen::MatrixXd first;
+  for (const KernelPath path : paths) {
+    setKernelPath(path);
+    Eigen::MatrixXd by_column(41, 37), by_row(41, 37);
+    for (int j = 0; j < 37; ++j) by_column.col(j) = batchLogLikelihoods(batch[std::size_t(j)], store);
+    std::vector<const BatchPolicy*> all;
+    for (const auto& b : batch) all.push_back(&b);
+    for (int i = 0; i < 41; ++i) by_row.row(i) = batchLogLikelihoods(all, episodes[std::size_t(i)]).transpose();
+    for (int i = 0; i < 41; ++i)
+      for (int j = 0; j < 37; ++j) {
+        ASSERT_EQ(by_column(i, j), by_row(i, j)) << kernelPathName() << " " << i << "," << j;
+        if (i % 10 == 0) {
+          ASSERT_EQ(by_column(i, j), batchLogLikelihood(batch[std::size_t(j)], episodes[std::size_t(i)]));
+        }
+      }
+    EXPECT_EQ(by_column(5, 0), -std::numeric_limits<double>::infinity());
+    if (first.size() == 0) {
+      first = by_column;
+      continue;
+    }
+    for (int i = 0; i < 41; ++i)
+      for (int j = 0; j < 37; ++j) ASSERT_EQ(by_column(i, j), first(i, j)) << "path " << i << "," << j;
+  }
+  // a slot overwritten by a shorter episode keeps no trace of the longer one
+  store.set(3, episodes[7]);
+  EXPECT_EQ(batchLogLikelihoods(batch[0], store)(3), batchLogLikelihood(batch[0], episodes[7]));
+}
+
+TEST(BatchLikelihood, RefusesWhatItCannotTake) {
+  const policy::PolicyShape too_many{2, 65};
+  EXPECT_FALSE(batchKernelSupports(too_many));
+  EXPECT_TRUE(batchKernelSupports(policy::PolicyShape{2, 64}));
+  const policy::SigmoidGaussianPolicy p(too_many, Eigen::VectorXd::Zero(too_many.parameterCount()));
+  EXPECT_THROW(BatchPolicy{p}, std::invalid_argument);
+  EpisodeColumnStore store(2, 2);
+  Rng rng(1);
+  EXPECT_THROW(store.set(0, randomEpisode(3, 2, 4, rng)), std::invalid_argument);
+  if (!avx512Available()) {
+    EXPECT_THROW(setKernelPath(KernelPath::avx512), std::invalid_argument);
+  }
+}
+
+}  // namespace
+}  // namespace crawler::is
