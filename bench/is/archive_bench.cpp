@@ -18,6 +18,7 @@
 #include <benchmark/benchmark.h>
 
 #include "crawler/env/crawler_env.hpp"
+#include "crawler/is/batch_likelihood.hpp"
 #include "crawler/learn/methods/mgg_ga.hpp"
 #include "crawler/learn/rollout.hpp"
 #include "crawler/robot/robot_model.hpp"
@@ -107,6 +108,54 @@ void BM_ArchiveGeneration(benchmark::State& state) {
   }
 }
 
+// One child's column over an archive of 1000 episodes: the batch kernel against the reference
+// (double precision, Policy::logProbEpisode per episode), and the batch kernel's two layouts.
+struct ColumnFixture {
+  std::vector<Episode> episodes;
+  crawler::is::EpisodeColumnStore store{shape().observation_size, shape().action_size};
+  ColumnFixture() {
+    const auto& ex = experience();
+    for (int i = 0; i < 1000; ++i) {
+      episodes.push_back(ex[std::size_t(i) % ex.size()].second);
+      store.set(i, episodes.back());
+    }
+  }
+};
+const ColumnFixture& columns() {
+  static const ColumnFixture f;
+  return f;
+}
+
+void BM_ColumnReference(benchmark::State& state) {
+  Rng rng(9);
+  const auto p = shape().make(randomTheta(rng));
+  for (auto _ : state)
+    for (const Episode& h : columns().episodes) benchmark::DoNotOptimize(p->logProbEpisode(h));
+}
+
+void BM_ColumnBatch(benchmark::State& state) {
+  Rng rng(9);
+  const auto p = shape().make(randomTheta(rng));
+  for (auto _ : state) {
+    const crawler::is::BatchPolicy bp(*p);  // its tables included, as a child pays them
+    benchmark::DoNotOptimize(crawler::is::batchLogLikelihoods(bp, columns().store).data());
+  }
+}
+
+// One new episode under 1000 policies (an archive row).
+void BM_RowBatch(benchmark::State& state) {
+  Rng rng(9);
+  std::vector<crawler::is::BatchPolicy> ps;
+  for (int j = 0; j < 1000; ++j) ps.emplace_back(*shape().make(randomTheta(rng)));
+  std::vector<const crawler::is::BatchPolicy*> all;
+  for (const auto& b : ps) all.push_back(&b);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(crawler::is::batchLogLikelihoods(all, columns().episodes[0]).data());
+}
+
+BENCHMARK(BM_ColumnReference)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ColumnBatch)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RowBatch)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EnvGeneration)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ArchiveGeneration)
     ->ArgsProduct({{30, 100, 300, 1000, 3000}, {10, 30, 50}})
@@ -119,6 +168,10 @@ class TableReporter : public benchmark::ConsoleReporter {
     for (const Run& r : runs) {
       if (r.run_type != Run::RT_Iteration) continue;
       const std::string name = r.benchmark_name();  // "BM_ArchiveGeneration/300/10"
+      if (name.rfind("BM_Column", 0) == 0 || name.rfind("BM_Row", 0) == 0) {
+        kernel_us[name] = r.GetAdjustedRealTime();
+        continue;
+      }
       if (name.rfind("BM_EnvGeneration", 0) == 0) {
         env_us = r.GetAdjustedRealTime();
         continue;
@@ -130,13 +183,21 @@ class TableReporter : public benchmark::ConsoleReporter {
   }
   double env_us = 0.0;
   std::map<std::pair<int, int>, double> is_us;
+  std::map<std::string, double> kernel_us;
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
+  std::vector<char*> args;  // ours, then Google Benchmark's
+  for (int a = 0; a < argc; ++a)
+    if (std::string(argv[a]) != "--kernel=generic") args.push_back(argv[a]);
+  const bool generic = int(args.size()) != argc;
+  argc = int(args.size());
+  argv = args.data();
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  if (generic) crawler::is::setKernelPath(crawler::is::KernelPath::generic);
   experience();  // the episodes, before any timing
   TableReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
@@ -145,6 +206,13 @@ int main(int argc, char** argv) {
       "\nOne GA-IS generation with an archive of K episodes: N = %d, M = %d; env = its 2 "
       "episodes in the default crawler: %.3f ms\n",
       kPopulation, kSteps, reporter.env_us / 1000.0);
+  const auto k = [&](const char* n) { return reporter.kernel_us.count(n) ? reporter.kernel_us[n] : 0.0; };
+  if (k("BM_ColumnBatch") > 0)
+    std::printf(
+        "Batch kernel (%s): one child's column over 1000 episodes %.1f us against the reference's "
+        "%.1f us (%.1fx); one episode under 1000 policies %.1f us\n",
+        crawler::is::kernelPathName(), k("BM_ColumnBatch"), k("BM_ColumnReference"),
+        k("BM_ColumnReference") / k("BM_ColumnBatch"), k("BM_RowBatch"));
   std::printf("%6s  %4s  %10s  %22s  %18s\n", "K", "C", "IS [ms]", "IS share of generation",
               "IS / K [us]");
   for (const auto& [kc, us] : reporter.is_us)

@@ -6,9 +6,9 @@
 // exact), so they give the same bits, and a lane's value does not depend on the other lanes.
 //
 // Arithmetic, per action dimension i of decision t (float unless said):
-//   u = bias_i + sum_k wx(i, k) x_k;   mu = 1 / (1 + exp(-u))   (own exp, 1-2 ulp)
+//   u = bias_i + sum_k wx(i, k) x_k;   mu = 1 / (1 + exp(-u))   (own exp and reciprocal, ~2 ulp)
 //   z = (a - mu) inv_sigma_i;          q += -z^2 / 2 - lsn_i    (lsn = log(sigma sqrt(2 pi)))
-//   Z(mu) from the policy's table:     16 pieces over [0, 1], degree 6 in the local coordinate
+//   Z(mu) from the policy's table:     32 pieces over [0, 1], degree 5 in the local coordinate
 //   log Pr = -inf when an action is outside [0, 1] (or NaN): known from the episode alone
 // per decision the lanes still running (t < steps) add q to a double sum and multiply the Z's
 // into a float product, which is logged (own log, in double) and folded into the sum before it
@@ -21,8 +21,8 @@
 namespace crawler::is::kernel {
 
 constexpr int kLanes = 16;
-constexpr int kZPieces = 16;   // Z(mu) pieces over [0, 1]
-constexpr int kZCoefs = 7;     // per piece, highest degree first
+constexpr int kZPieces = 32;   // Z(mu) pieces over [0, 1]
+constexpr int kZCoefs = 6;     // per piece, highest degree first
 constexpr int kMaxJoints = 64;  // J above this: the caller uses the reference kernel
 constexpr int kFoldFactors = 72;
 
@@ -62,8 +62,11 @@ struct EpisodeRow {
 // out[e] = log Pr(episode e | policy) for every lane e.
 void columnGeneric(const PolicyTables& policy, const EpisodeColumns& episodes, double* out);
 void columnAvx512(const PolicyTables& policy, const EpisodeColumns& episodes, double* out);
-// out[j] = log Pr(episode | policies[j]) for j < n (same S and J for all).
-void rowGeneric(const PolicyTables* const* policies, int n, const EpisodeRow& episode, double* out);
-void rowAvx512(const PolicyTables* const* policies, int n, const EpisodeRow& episode, double* out);
+// Policies side by side for rows, in blocks of kLanes: block b starts at
+// packed + b * (J (S + 3) + J kZCoefs kZPieces) kLanes and holds, per parameter, the kLanes
+// policies' values: wx (J S: i * S + k), bias, inv_sigma, lsn (J each), then zc (J kZCoefs kZPieces).
+// out[j] = log Pr(episode | policy j) for j < n (lanes past n are computed and dropped).
+void rowGeneric(const float* packed, int n, const EpisodeRow& episode, double* out);
+void rowAvx512(const float* packed, int n, const EpisodeRow& episode, double* out);
 
 }  // namespace crawler::is::kernel

@@ -36,7 +36,7 @@ inline To bits(const From& v) {
   return t;
 }
 
-// exp(x) in float: Cody-Waite reduction by ln 2, degree-7 Taylor polynomial, 2^n by exponent bits.
+// exp(x) in float: Cody-Waite reduction by ln 2, a degree-7 polynomial, 2^n by exponent bits.
 inline vf expf16(vf x) {
   x = x < -87.0f ? splat(-87.0f) : x;
   x = x > 87.0f ? splat(87.0f) : x;
@@ -44,15 +44,13 @@ inline vf expf16(vf x) {
   const vf n = kf - 12582912.0f;
   vf r = x - n * 0.693359375f;
   r = r - n * -2.12194440054690583e-4f;
-  vf p = splat(1.0f / 40320.0f);
-  p = p * r + 1.0f / 5040.0f;
-  p = p * r + 1.0f / 720.0f;
-  p = p * r + 1.0f / 120.0f;
-  p = p * r + 1.0f / 24.0f;
-  p = p * r + 1.0f / 6.0f;
-  p = p * r + 0.5f;
-  p = p * r + 1.0f;
-  p = p * r + 1.0f;
+  // Cephes' expf polynomial on |r| <= ln(2) / 2 (relative error 1.7e-7), by Estrin's scheme:
+  // short dependency chains, since the kernel is bound by their latency
+  const vf r2 = r * r, r4 = r2 * r2;
+  const vf p01 = 1.9875691500e-4f * r + 1.3981999507e-3f;
+  const vf p23 = 8.3334519073e-3f * r + 4.1665795894e-2f;
+  const vf p45 = 1.6666665459e-1f * r + 5.0000001201e-1f;
+  const vf p = ((p01 * r4 + p23 * r2) + p45) * r2 + r + 1.0f;
   const vi e = (bits<vi>(kf) - 0x4B400000 + 127) << 23;
   return p * bits<vf>(e);
 }
@@ -83,14 +81,26 @@ inline vd logd16(vd x) {
 
 inline vd widen(vf v) { return __builtin_convertvector(v, vd); }
 
-// 16 entries of a table in a register, picked per lane (an exact copy, on every path).
-inline vf pick16(vf table, vi k) {
+// 1 / d for d >= 1 by Newton's iteration from an exponent-bits guess (three steps: relative error
+// 12 % -> 1.5 % -> 2e-4 -> 5e-8): multiplies instead of a divide, which holds one port for about
+// ten cycles per vector.
+inline vf reciprocal(vf d) {
+  vf r = bits<vf>(0x7EF311C3 - bits<vi>(d));
+  r = r * (2.0f - d * r);
+  r = r * (2.0f - d * r);
+  r = r * (2.0f - d * r);
+  return r;
+}
+
+// 32 entries of a table in two registers, picked per lane (an exact copy, on every path).
+inline vf pick32(const float* table, vi k) {
 #if defined(__AVX512F__)
-  return reinterpret_cast<vf>(_mm512_maskz_permutexvar_ps(0xFFFF, reinterpret_cast<__m512i>(k),
-                                                    reinterpret_cast<__m512>(table)));
+  return reinterpret_cast<vf>(_mm512_maskz_permutex2var_ps(
+      0xFFFF, reinterpret_cast<__m512>(loadf(table)), reinterpret_cast<__m512i>(k),
+      reinterpret_cast<__m512>(loadf(table + kLanes))));
 #else
   vf r;
-  for (int l = 0; l < kLanes; ++l) r[l] = table[k[l] & (kLanes - 1)];
+  for (int l = 0; l < kLanes; ++l) r[l] = table[k[l] & (kZPieces - 1)];
   return r;
 #endif
 }
@@ -114,7 +124,7 @@ struct ColumnLanes {
   vf bias(int i) const { return splat(p.bias[i]); }
   vf invSigma(int i) const { return splat(p.inv_sigma[i]); }
   vf lsn(int i) const { return splat(p.lsn[i]); }
-  vf z(int i, int c, vi k) const { return pick16(loadf(p.zc + (i * kZCoefs + c) * kZPieces), k); }
+  vf z(int i, int c, vi k) const { return pick32(p.zc + (i * kZCoefs + c) * kZPieces, k); }
   vi length() const {
     vi v;
     std::memcpy(&v, e.length + unsigned(b) * kLanes, sizeof v);
@@ -129,7 +139,6 @@ struct ColumnLanes {
 
 // One episode for all lanes; the lanes are policies (their parameters packed side by side).
 struct RowLanes {
-  const PolicyTables* const* p;  // kLanes policies
   const EpisodeRow& e;
   const float* packed;  // per parameter, kLanes values: wx (J*S), bias, inv_sigma, lsn (J each)
   const float* packed_z;
@@ -159,6 +168,26 @@ struct RowLanes {
   vi outside() const { return vi{} + e.outside; }
 };
 
+// Action dimension i of decision t for one block of lanes: adds its quadratic term to q and
+// multiplies its normaliser into keep.
+template <class Lanes>
+inline void jointStep(const Lanes& src, int S, int t, int i, vf& q, vf& keep) {
+      vf u = src.bias(i);
+      for (int k = 0; k < S; ++k) u = u + src.wx(i, k) * src.x(t, k);
+      const vf mu = 1.0f / (1.0f + expf16(-u));  // in [0, 1]
+      const vf z = (src.a(t, i) - mu) * src.invSigma(i);
+      q = q + (-0.5f * z * z - src.lsn(i));
+      vi piece = __builtin_convertvector(mu * float(kZPieces), vi);
+      piece = piece > kZPieces - 1 ? vi{} + (kZPieces - 1) : piece;
+      const vf loc = mu * float(kZPieces) - __builtin_convertvector(piece, vf) - 0.5f;
+      // degree 5 by Estrin's scheme (c0 highest): ((c0 l + c1) l^4 + (c2 l + c3) l^2) + c4 l + c5
+      const vf l2 = loc * loc, l4 = l2 * l2;
+      const vf z01 = src.z(i, 0, piece) * loc + src.z(i, 1, piece);
+      const vf z23 = src.z(i, 2, piece) * loc + src.z(i, 3, piece);
+      const vf z45 = src.z(i, 4, piece) * loc + src.z(i, 5, piece);
+      keep = keep * ((z01 * l4 + z23 * l2) + z45);
+}
+
 // N blocks side by side (independent lanes: two chains in flight hide the polynomials' latency).
 template <int N, class Lanes>
 void block(const Lanes* src, int S, int J, int T, double* const* out) {
@@ -186,23 +215,14 @@ void block(const Lanes* src, int S, int J, int T, double* const* out) {
     }
     for (int i = 0; i < J; ++i) {
       for (int n = 0; n < N; ++n) {
-        vf u = src[n].bias(i);
-        for (int k = 0; k < S; ++k) u = u + src[n].wx(i, k) * src[n].x(t, k);
-        const vf mu = 1.0f / (1.0f + expf16(-u));  // in [0, 1]
-        const vf z = (src[n].a(t, i) - mu) * src[n].invSigma(i);
-        q[n] = q[n] + (-0.5f * z * z - src[n].lsn(i));
-        vi piece = __builtin_convertvector(mu * float(kZPieces), vi);
-        piece = piece > kZPieces - 1 ? vi{} + (kZPieces - 1) : piece;
-        const vf loc = mu * float(kZPieces) - __builtin_convertvector(piece, vf) - 0.5f;
-        vf zv = src[n].z(i, 0, piece);
-        for (int c = 1; c < kZCoefs; ++c) zv = zv * loc + src[n].z(i, c, piece);
-        keep[n] = keep[n] * zv;
+        jointStep(src[n], S, t, i, q[n], keep[n]);
       }
     }
     for (int n = 0; n < N; ++n) {
+      // a lane past its episode's end adds 0 and multiplies by 1: the same bits as leaving it
       const vi on = t < length[n];
-      sum[n] = __builtin_convertvector(on, vl) != 0 ? sum[n] + widen(q[n]) : sum[n];
-      prod[n] = on ? prod[n] * keep[n] : prod[n];
+      sum[n] = sum[n] + widen(on ? q[n] : splat(0.0f));
+      prod[n] = prod[n] * (on ? keep[n] : splat(1.0f));
     }
     factors += J;
   }
@@ -216,43 +236,63 @@ void block(const Lanes* src, int S, int J, int T, double* const* out) {
 
 }  // namespace
 
+// Decision-major over all blocks (for t, for each block), the blocks' sums and products kept in
+// memory: consecutive iterations are independent, so the CPU overlaps their long dependency
+// chains. Per lane the operations and their order are block()'s, so the bits are the same.
 void CRAWLER_KERNEL_CAT(column, CRAWLER_KERNEL_SUFFIX)(const PolicyTables& policy,
                                                        const EpisodeColumns& episodes,
                                                        double* out) {
-  for (int b = 0; b < episodes.lanes / kLanes; ++b) {
-    const ColumnLanes src[1] = {{policy, episodes, b}};
-    double* const outs[1] = {out + b * kLanes};
-    block<1>(src, policy.observation_size, policy.action_size, episodes.steps, outs);
+  const int blocks = episodes.lanes / kLanes;
+  const int S = policy.observation_size, J = policy.action_size;
+  if (blocks == 0) return;
+  struct State {
+    vd sum;
+    vf prod;
+  };
+  State* state = new State[std::size_t(blocks)];
+  for (int b = 0; b < blocks; ++b) state[b] = {splatd(0.0), splat(1.0f)};
+  int factors = 0;
+  for (int t = 0; t < episodes.steps; ++t) {
+    const bool fold = factors + J > kFoldFactors;
+    for (int b = 0; b < blocks; ++b) {
+      const ColumnLanes src{policy, episodes, b};
+      State& st = state[b];
+      if (fold) {
+        st.sum = st.sum - logd16(widen(st.prod));
+        st.prod = splat(1.0f);
+      }
+      vf q = splat(0.0f), keep = splat(1.0f);
+      for (int i = 0; i < J; ++i) jointStep(src, S, t, i, q, keep);
+      // a lane past its episode's end adds 0 and multiplies by 1: the same bits as leaving it
+      const vi on = t < src.length();
+      st.sum = st.sum + widen(on ? q : splat(0.0f));
+      st.prod = st.prod * (on ? keep : splat(1.0f));
+    }
+    factors = fold ? J : factors + J;
   }
+  for (int b = 0; b < blocks; ++b) {
+    const ColumnLanes src{policy, episodes, b};
+    vd v = state[b].sum - logd16(widen(state[b].prod));
+    v = __builtin_convertvector(src.outside(), vl) != 0 ? splatd(-__builtin_inf()) : v;
+    std::memcpy(out + b * kLanes, &v, sizeof v);
+  }
+  delete[] state;
 }
 
-void CRAWLER_KERNEL_CAT(row, CRAWLER_KERNEL_SUFFIX)(const PolicyTables* const* policies, int n,
+void CRAWLER_KERNEL_CAT(row, CRAWLER_KERNEL_SUFFIX)(const float* packed, int n,
                                                     const EpisodeRow& episode, double* out) {
   const int s = episode.observation_size, j = episode.action_size;
-  const int per_lane = j * (s + 3);
-  const int zcount = j * kZCoefs * kZPieces;
-  float* buf = new float[std::size_t((per_lane + zcount) * kLanes)];
-  float* zbuf = buf + per_lane * kLanes;
-  const PolicyTables* lane_policies[kLanes];
+  const std::size_t per_lane = std::size_t(j) * std::size_t(s + 3);
+  const std::size_t block_floats =
+      (per_lane + std::size_t(j) * kZCoefs * kZPieces) * std::size_t(kLanes);
   double lane_out[kLanes];
-  for (int first = 0; first < n; first += kLanes) {
-    for (int l = 0; l < kLanes; ++l) {
-      const PolicyTables* p = policies[first + l < n ? first + l : n - 1];
-      lane_policies[l] = p;
-      for (int i = 0; i < j; ++i) {
-        for (int k = 0; k < s; ++k) buf[(i * s + k) * kLanes + l] = p->wx[i * s + k];
-        buf[(j * s + i) * kLanes + l] = p->bias[i];
-        buf[(j * (s + 1) + i) * kLanes + l] = p->inv_sigma[i];
-        buf[(j * (s + 2) + i) * kLanes + l] = p->lsn[i];
-      }
-      for (int z = 0; z < zcount; ++z) zbuf[z * kLanes + l] = p->zc[z];
-    }
-    const RowLanes src[1] = {{lane_policies, episode, buf, zbuf}};
+  for (int first = 0, b = 0; first < n; first += kLanes, ++b) {
+    const float* blk = packed + std::size_t(b) * block_floats;
+    const RowLanes src[1] = {{episode, blk, blk + per_lane * kLanes}};
     double* const outs[1] = {lane_out};
     block<1>(src, s, j, episode.steps, outs);
     for (int l = 0; l < kLanes && first + l < n; ++l) out[first + l] = lane_out[l];
   }
-  delete[] buf;
 }
 
 }  // namespace crawler::is::kernel

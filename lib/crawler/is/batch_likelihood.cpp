@@ -16,13 +16,13 @@ namespace {
 using kernel::kZCoefs;
 using kernel::kZPieces;
 
-// Chebyshev nodes of degree 7 on [-1/2, 1/2] (0.5 cos((2j + 1) pi / 14)), as literals so that
-// the tables do not depend on the C library's cos.
+// The 6 Chebyshev nodes on [-1/2, 1/2] (0.5 cos((2j + 1) pi / 12)), as literals so that the
+// tables do not depend on the C library's cos.
 constexpr std::array<double, kZCoefs> kNodes = {
-    0.4874639560909118,   0.3909157412340149,  0.21694186955877906, 0.0,
-    -0.21694186955877906, -0.3909157412340149, -0.4874639560909118};
+    0.48296291314453416,  0.3535533905932738,  0.12940952255126037,
+    -0.12940952255126037, -0.3535533905932738, -0.48296291314453416};
 
-// The inverse of the Vandermonde matrix V(j, d) = node_j^(6 - d), by Gauss-Jordan elimination
+// The inverse of the Vandermonde matrix V(j, d) = node_j^(5 - d), by Gauss-Jordan elimination
 // with partial pivoting: coefficients (highest degree first) = inverse * values.
 std::array<std::array<double, kZCoefs>, kZCoefs> inverseVandermonde() {
   constexpr int n = kZCoefs;
@@ -123,7 +123,9 @@ BatchPolicy::BatchPolicy(const policy::Policy& p) {
     const double is = 1.0 / sigma;
     inv_sigma[i] = float(is);
     lsn[i] = float(std::log(sigma) + policy::kLogSqrt2Pi);
-    for (int piece = 0; piece < kZPieces; ++piece) {
+    // Z(mu) = Z(1 - mu): the upper half of the pieces mirrors the lower (piece 31 - p at local
+    // coordinate -l), so half the normalisers are computed and the odd powers change sign
+    for (int piece = 0; piece < kZPieces / 2; ++piece) {
       std::array<double, kZCoefs> z{};
       for (int n = 0; n < kZCoefs; ++n)
         z[std::size_t(n)] =
@@ -131,7 +133,10 @@ BatchPolicy::BatchPolicy(const policy::Policy& p) {
       for (int c = 0; c < kZCoefs; ++c) {
         double v = 0.0;
         for (int n = 0; n < kZCoefs; ++n) v += inv[std::size_t(c)][std::size_t(n)] * z[std::size_t(n)];
-        zc[(i * kZCoefs + c) * kZPieces + piece] = float(v);
+        const float f = float(v);
+        const bool odd = (kZCoefs - 1 - c) % 2 == 1;  // coefficient c multiplies l^(5 - c)
+        zc[(i * kZCoefs + c) * kZPieces + piece] = f;
+        zc[(i * kZCoefs + c) * kZPieces + (kZPieces - 1 - piece)] = odd ? -f : f;
       }
     }
   }
@@ -250,24 +255,56 @@ RowData rowOf(const core::Episode& h, int s, int j) {
 }
 }  // namespace
 
+PolicyRowStore::PolicyRowStore(int observation_size, int action_size)
+    : s_(observation_size), j_(action_size) {}
+
+void PolicyRowStore::clear() {
+  slots_ = 0;
+  packed_.clear();
+}
+
+void PolicyRowStore::set(int slot, const BatchPolicy& policy) {
+  const kernel::PolicyTables& p = policy.tables();
+  if (slot < 0 || p.observation_size != s_ || p.action_size != j_)
+    throw std::invalid_argument("batch kernel: policy does not match the store's shape");
+  // the layout of kernel::rowGeneric (is/batch_kernel.hpp)
+  const std::size_t per_lane = std::size_t(j_) * std::size_t(s_ + 3);
+  const std::size_t zcount = std::size_t(j_) * kZCoefs * kZPieces;
+  const std::size_t block_floats = (per_lane + zcount) * kernel::kLanes;
+  const auto block = std::size_t(slot / kernel::kLanes), lane = std::size_t(slot % kernel::kLanes);
+  if (packed_.size() < (block + 1) * block_floats)
+    packed_.resize(std::max((block + 1) * block_floats, 2 * packed_.size()), 0.0f);
+  float* b = packed_.data() + block * block_floats;
+  const auto put = [&](std::size_t index, float v) { b[index * kernel::kLanes + lane] = v; };
+  const int s = s_, j = j_;
+  for (int i = 0; i < j; ++i) {
+    for (int k = 0; k < s; ++k) put(std::size_t(i * s + k), p.wx[i * s + k]);
+    put(std::size_t(j * s + i), p.bias[i]);
+    put(std::size_t(j * (s + 1) + i), p.inv_sigma[i]);
+    put(std::size_t(j * (s + 2) + i), p.lsn[i]);
+  }
+  for (std::size_t z = 0; z < zcount; ++z) put(per_lane + z, p.zc[z]);
+  slots_ = std::max(slots_, slot + 1);
+}
+
+Eigen::VectorXd batchLogLikelihoods(const PolicyRowStore& store, const core::Episode& episode) {
+  Eigen::VectorXd out(store.slots());
+  if (store.slots() == 0) return out;
+  const RowData d = rowOf(episode, store.observationSize(), store.actionSize());
+  if (useAvx512())
+    kernel::rowAvx512(store.data(), store.slots(), d.row, out.data());
+  else
+    kernel::rowGeneric(store.data(), store.slots(), d.row, out.data());
+  return out;
+}
+
 Eigen::VectorXd batchLogLikelihoods(const std::vector<const BatchPolicy*>& policies,
                                     const core::Episode& episode) {
-  Eigen::VectorXd out(Eigen::Index(policies.size()));
-  if (policies.empty()) return out;
-  const kernel::PolicyTables& first = policies.front()->tables();
-  std::vector<const kernel::PolicyTables*> tables;
-  for (const BatchPolicy* p : policies) {
-    if (p->tables().observation_size != first.observation_size ||
-        p->tables().action_size != first.action_size)
-      throw std::invalid_argument("batch kernel: policies of different shapes");
-    tables.push_back(&p->tables());
-  }
-  const RowData d = rowOf(episode, first.observation_size, first.action_size);
-  if (useAvx512())
-    kernel::rowAvx512(tables.data(), int(tables.size()), d.row, out.data());
-  else
-    kernel::rowGeneric(tables.data(), int(tables.size()), d.row, out.data());
-  return out;
+  if (policies.empty()) return Eigen::VectorXd(0);
+  PolicyRowStore store(policies.front()->tables().observation_size,
+                       policies.front()->tables().action_size);
+  for (std::size_t j = policies.size(); j-- > 0;) store.set(int(j), *policies[j]);  // sized once
+  return batchLogLikelihoods(store, episode);
 }
 
 double batchLogLikelihood(const BatchPolicy& policy, const core::Episode& episode) {

@@ -26,7 +26,7 @@ namespace crawler::is {
 bool batchKernelSupports(const policy::PolicyShape& shape);
 
 // A policy in the kernel's form: its parameters rounded to float and its normaliser Z(mu) as a
-// piecewise polynomial (16 pieces of degree 6 interpolating the double-precision Z at Chebyshev
+// piecewise polynomial (32 pieces of degree 5 interpolating the double-precision Z at Chebyshev
 // nodes; within 1e-7 of it for every sigma of the class).
 class BatchPolicy {
  public:
@@ -55,8 +55,26 @@ class EpisodeColumnStore {
   kernel::EpisodeColumns view_;
 };
 
+// Policies stored side by side for the kernel's rows (one episode under many), one per slot.
+class PolicyRowStore {
+ public:
+  PolicyRowStore(int observation_size, int action_size);
+  void set(int slot, const BatchPolicy& policy);  // std::invalid_argument on a wrong shape
+  void clear();
+  int slots() const { return slots_; }
+  const float* data() const { return packed_.data(); }
+  int observationSize() const { return s_; }
+  int actionSize() const { return j_; }
+
+ private:
+  int s_, j_, slots_ = 0;
+  std::vector<float> packed_;
+};
+
 // log Pr(episode in slot i | policy) for i < store.slots().
 Eigen::VectorXd batchLogLikelihoods(const BatchPolicy& policy, const EpisodeColumnStore& store);
+// log Pr(episode | policy in slot j) for j < store.slots().
+Eigen::VectorXd batchLogLikelihoods(const PolicyRowStore& store, const core::Episode& episode);
 // log Pr(episode | policies[j]) for every j.
 Eigen::VectorXd batchLogLikelihoods(const std::vector<const BatchPolicy*>& policies,
                                     const core::Episode& episode);

@@ -18,7 +18,8 @@ LikelihoodCache::LikelihoodCache(policy::PolicyShape shape, int capacity, Likeli
       kernel_(kernel == LikelihoodKernel::batch && batchKernelSupports(shape)
                   ? LikelihoodKernel::batch
                   : LikelihoodKernel::reference),
-      columns_(shape.observation_size, shape.action_size) {
+      columns_(shape.observation_size, shape.action_size),
+      rows_(shape.observation_size, shape.action_size) {
   if (capacity < 0) throw std::invalid_argument("LikelihoodCache: negative capacity");
   store_.resize(capacity, capacity);
 }
@@ -56,8 +57,12 @@ double LikelihoodCache::logLikelihood(const KernelPolicy& p, const core::Episode
 
 void LikelihoodCache::setEpisodes() {
   columns_.clear();
+  rows_.clear();
   if (kernel_ != LikelihoodKernel::batch) return;
-  for (std::size_t i = 0; i < episodes_.size(); ++i) columns_.set(int(i), episodes_[i]);
+  for (std::size_t i = 0; i < episodes_.size(); ++i) {
+    columns_.set(int(i), episodes_[i]);
+    rows_.set(int(i), *policies_[i].batch);
+  }
 }
 
 void LikelihoodCache::reserveSlots(int n) {
@@ -167,7 +172,10 @@ void LikelihoodCache::put(int slot, Eigen::VectorXd theta, core::Episode episode
     policies_[std::size_t(slot)] = prepare(theta);
     episodes_[std::size_t(slot)] = std::move(episode);
   }
-  if (kernel_ == LikelihoodKernel::batch) columns_.set(slot, episodes_[std::size_t(slot)]);
+  if (kernel_ == LikelihoodKernel::batch) {
+    columns_.set(slot, episodes_[std::size_t(slot)]);
+    rows_.set(slot, *policies_[std::size_t(slot)].batch);
+  }
   returns_(slot) = episodes_[std::size_t(slot)].meanReward();
   // column: every other episode under the new policy
   const Eigen::VectorXd computed =
@@ -181,9 +189,14 @@ void LikelihoodCache::put(int slot, Eigen::VectorXd theta, core::Episode episode
     updateRowEntry(i, old_value, new_value);
   }
   // row: the new episode under every policy (itself included)
-  std::vector<const KernelPolicy*> all;
-  for (const KernelPolicy& p : policies_) all.push_back(&p);
-  store_.row(slot).head(size()) = logLikelihoodsOf(all, episodes_[std::size_t(slot)]).transpose();
+  if (kernel_ == LikelihoodKernel::batch) {
+    store_.row(slot).head(size()) =
+        batchLogLikelihoods(rows_, episodes_[std::size_t(slot)]).transpose();
+  } else {
+    std::vector<const KernelPolicy*> all;
+    for (const KernelPolicy& p : policies_) all.push_back(&p);
+    store_.row(slot).head(size()) = logLikelihoodsOf(all, episodes_[std::size_t(slot)]).transpose();
+  }
   resumRow(slot);
 }
 

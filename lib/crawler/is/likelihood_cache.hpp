@@ -128,6 +128,7 @@ class LikelihoodCache {
   std::vector<KernelPolicy> policies_;
   std::vector<core::Episode> episodes_;
   EpisodeColumnStore columns_;  // the batch kernel's copy of episodes_ (empty with the reference)
+  PolicyRowStore rows_;         // and of the policies' tables
   Eigen::VectorXd returns_;
   Eigen::MatrixXd store_;  // capacity x capacity; L is its top-left N x N block
   Eigen::VectorXd row_ref_, row_sum_, row_peak_;
