@@ -6,10 +6,13 @@
 // initial population), reused cyclically for the larger archives.
 //   env:     2 episodes of 20 steps (CrawlerEnv, reset included)
 //   archive: valueFamily + 2 replace() with K = 30 ... 3000, C = 10, 30 and 50
+//   columns: one child's likelihoods over 1000 episodes, batch kernel against the reference
 // After the Google Benchmark output a table prints, per K and C, the IS time, its share of the
 // generation (IS / (IS + env)) and the IS time per archive episode (flat = linear in K).
+// --kernel=generic|avx512 forces a path of the batch kernel (is/batch_likelihood.hpp).
 #include <cstdio>
 #include <map>
+#include <stdexcept>
 #include <memory>
 #include <string>
 #include <utility>
@@ -190,14 +193,29 @@ class TableReporter : public benchmark::ConsoleReporter {
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  std::vector<char*> args;  // ours, then Google Benchmark's
-  for (int a = 0; a < argc; ++a)
-    if (std::string(argv[a]) != "--kernel=generic") args.push_back(argv[a]);
-  const bool generic = int(args.size()) != argc;
+  // --kernel=generic|avx512 forces a path of the batch kernel (default: the fastest the
+  // CPU has); the rest is Google Benchmark's
+  std::vector<char*> args;
+  std::string path;
+  for (int a = 0; a < argc; ++a) {
+    const std::string s = argv[a];
+    if (s.rfind("--kernel=", 0) == 0)
+      path = s.substr(9);
+    else
+      args.push_back(argv[a]);
+  }
   argc = int(args.size());
   argv = args.data();
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  if (generic) crawler::is::setKernelPath(crawler::is::KernelPath::generic);
+  try {
+    using crawler::is::KernelPath;
+    if (path == "generic") crawler::is::setKernelPath(KernelPath::generic);
+    else if (path == "avx512") crawler::is::setKernelPath(KernelPath::avx512);
+    else if (!path.empty()) throw std::invalid_argument("--kernel: generic or avx512, not " + path);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "crawler_is_archive_bench: %s\n", e.what());
+    return 2;
+  }
   experience();  // the episodes, before any timing
   TableReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);

@@ -110,8 +110,10 @@ TEST(BatchLikelihood, SameBitsAlonePerEpisodePerPolicyAndOnEveryPath) {
     if (i == 5) episodes.back().actions(1, 0) = 1.5;  // outside [0, 1]: -inf
     store.set(i, episodes.back());
   }
-  std::vector<KernelPath> paths{KernelPath::generic};
-  if (avx512Available()) paths.push_back(KernelPath::avx512);
+  std::vector<KernelPath> paths;
+  for (const KernelPath p : {KernelPath::generic, KernelPath::avx512})
+    if (kernelPathAvailable(p)) paths.push_back(p);
+  RecordProperty("paths", std::to_string(paths.size()));
   Eigen::MatrixXd first;
   for (const KernelPath path : paths) {
     setKernelPath(path);
@@ -149,9 +151,10 @@ TEST(BatchLikelihood, RefusesWhatItCannotTake) {
   EpisodeColumnStore store(2, 2);
   Rng rng(1);
   EXPECT_THROW(store.set(0, randomEpisode(3, 2, 4, rng)), std::invalid_argument);
-  if (!avx512Available()) {
-    EXPECT_THROW(setKernelPath(KernelPath::avx512), std::invalid_argument);
-  }
+  for (const KernelPath path : {KernelPath::avx512})
+    if (!kernelPathAvailable(path)) {
+      EXPECT_THROW(setKernelPath(path), std::invalid_argument);
+    }
 }
 
 }  // namespace

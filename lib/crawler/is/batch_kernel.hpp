@@ -1,9 +1,11 @@
 // The batch likelihood kernel: log Pr of many (policy, episode) pairs of the paper's
 // sigmoid-Gaussian class in single precision, 16 lanes at a time. Plain data in, no Eigen and no
 // inline library code, because the kernel's source is compiled twice (batch_kernel_body.inc):
-// once for any x86-64 and once with AVX-512; a function is picked at run time from the CPU.
-// Both compile the same IEEE operations in the same order (no FMA contraction, table look-ups
-// exact), so they give the same bits, and a lane's value does not depend on the other lanes.
+// for any CPU and with AVX-512; a function is picked at run time from the CPU. Both compile the
+// same IEEE operations in the same order (no FMA contraction, table look-ups exact), so they
+// give the same bits, and a lane's value does not depend on the other lanes. (An AVX2 build of
+// the same source was tried: GCC 12 made it slower than the portable one, 345 against 274 us
+// per 1000-episode column.)
 //
 // Arithmetic, per action dimension i of decision t (float unless said):
 //   u = bias_i + sum_k wx(i, k) x_k;   mu = 1 / (1 + exp(-u))   (own exp and reciprocal, ~2 ulp)

@@ -57,10 +57,25 @@ const std::array<std::array<double, kZCoefs>, kZCoefs>& vandermondeInverse() {
 
 std::atomic<int> g_path{int(KernelPath::automatic)};
 
-bool useAvx512() {
+KernelPath pathInUse() {
   const auto p = KernelPath(g_path.load(std::memory_order_relaxed));
-  if (p == KernelPath::automatic) return avx512Available();
-  return p == KernelPath::avx512;
+  if (p != KernelPath::automatic) return p;
+  if (kernelPathAvailable(KernelPath::avx512)) return KernelPath::avx512;
+  return KernelPath::generic;
+}
+
+void runColumn(const kernel::PolicyTables& p, const kernel::EpisodeColumns& e, double* out) {
+  switch (pathInUse()) {
+    case KernelPath::avx512: return kernel::columnAvx512(p, e, out);
+    default: return kernel::columnGeneric(p, e, out);
+  }
+}
+
+void runRow(const float* packed, int n, const kernel::EpisodeRow& e, double* out) {
+  switch (pathInUse()) {
+    case KernelPath::avx512: return kernel::rowAvx512(packed, n, e, out);
+    default: return kernel::rowGeneric(packed, n, e, out);
+  }
 }
 
 // The 16 decision steps (lanes) rounded up.
@@ -73,22 +88,32 @@ std::string shapeText(const policy::PolicyShape& s) {
 
 }  // namespace
 
-bool avx512Available() {
+bool kernelPathAvailable(KernelPath path) {
+  switch (path) {
+    case KernelPath::automatic:
+    case KernelPath::generic: return true;
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-  static const bool has = __builtin_cpu_supports("avx512f");
-  return has;
-#else
-  return false;
+    case KernelPath::avx512: {
+      static const bool has = __builtin_cpu_supports("avx512f");
+      return has;
+    }
 #endif
+    default: return false;
+  }
 }
 
 void setKernelPath(KernelPath path) {
-  if (path == KernelPath::avx512 && !avx512Available())
+  if (!kernelPathAvailable(path))
     throw std::invalid_argument("batch kernel: this CPU has no AVX-512");
   g_path.store(int(path), std::memory_order_relaxed);
 }
 
-const char* kernelPathName() { return useAvx512() ? "avx512" : "generic"; }
+const char* kernelPathName() {
+  switch (pathInUse()) {
+    case KernelPath::avx512: return "avx512";
+    default: return "generic";
+  }
+}
 
 bool batchKernelSupports(const policy::PolicyShape& shape) {
   return shape.policy_class == &policy::sigmoidGaussianClass() && shape.action_size >= 1 &&
@@ -225,10 +250,7 @@ Eigen::VectorXd batchLogLikelihoods(const BatchPolicy& policy, const EpisodeColu
     throw std::invalid_argument("batch kernel: the episodes do not match the policy's shape");
   Eigen::VectorXd all(v.lanes);
   if (v.lanes > 0) {
-    if (useAvx512())
-      kernel::columnAvx512(policy.tables(), v, all.data());
-    else
-      kernel::columnGeneric(policy.tables(), v, all.data());
+    runColumn(policy.tables(), v, all.data());
   }
   return all.head(store.slots());
 }
@@ -291,10 +313,7 @@ Eigen::VectorXd batchLogLikelihoods(const PolicyRowStore& store, const core::Epi
   Eigen::VectorXd out(store.slots());
   if (store.slots() == 0) return out;
   const RowData d = rowOf(episode, store.observationSize(), store.actionSize());
-  if (useAvx512())
-    kernel::rowAvx512(store.data(), store.slots(), d.row, out.data());
-  else
-    kernel::rowGeneric(store.data(), store.slots(), d.row, out.data());
+  runRow(store.data(), store.slots(), d.row, out.data());
   return out;
 }
 

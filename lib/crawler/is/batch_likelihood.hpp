@@ -81,10 +81,10 @@ Eigen::VectorXd batchLogLikelihoods(const std::vector<const BatchPolicy*>& polic
 double batchLogLikelihood(const BatchPolicy& policy, const core::Episode& episode);
 
 // Which compiled kernel runs: the fastest the CPU has (the default), or one forced (tests and
-// benchmarks compare them). std::invalid_argument when forcing AVX-512 on a CPU without it.
+// benchmarks compare them). std::invalid_argument when forcing a path the CPU lacks.
 enum class KernelPath { automatic, generic, avx512 };
 void setKernelPath(KernelPath path);
-bool avx512Available();
+bool kernelPathAvailable(KernelPath path);
 const char* kernelPathName();  // the path in use: "avx512" or "generic"
 
 }  // namespace crawler::is
