@@ -26,6 +26,19 @@ core::Episode rollout(env::Env& e, const Eigen::VectorXd& theta, int m, Rng& rng
   return testing::rollout(e, SigmoidGaussianPolicy(kShape, theta), m, rng);
 }
 
+// n policies, theta ~ N(0, scale^2) each, and one episode of m steps of each.
+std::pair<std::vector<Eigen::VectorXd>, std::vector<core::Episode>> experience(env::Env& e,
+                                                                              Rng& rng, int n,
+                                                                              int m, double scale) {
+  std::vector<Eigen::VectorXd> thetas;
+  std::vector<core::Episode> eps;
+  for (int j = 0; j < n; ++j) {
+    thetas.push_back(randomTheta(rng, scale));
+    eps.push_back(rollout(e, thetas.back(), m, rng));
+  }
+  return {thetas, eps};
+}
+
 void expectMatchesRecomputation(const LikelihoodCache& c) {
   const Eigen::MatrixXd full = c.recomputeMatrix();
   ASSERT_EQ(full.rows(), c.size());
@@ -44,12 +57,7 @@ TEST(LikelihoodCache, TheBatchKernelGivesEveryEntryOneWayAndStaysNearTheReferenc
   env::ToyCrawlerEnv e;
   Rng rng(22);
   const int n = 20, m = 20;
-  std::vector<Eigen::VectorXd> thetas;
-  std::vector<core::Episode> eps;
-  for (int j = 0; j < n; ++j) {
-    thetas.push_back(randomTheta(rng, 1.0));
-    eps.push_back(rollout(e, thetas.back(), m, rng));
-  }
+  auto [thetas, eps] = experience(e, rng, n, m, 1.0);
   LikelihoodCache batch(kShape, 0, LikelihoodKernel::batch), reference(kShape);
   ASSERT_EQ(batch.kernel(), LikelihoodKernel::batch);
   batch.reset(thetas, eps);
@@ -79,12 +87,7 @@ TEST(LikelihoodCache, UpdatesMatchFullRecomputationAfterManyReplacements) {
   env::ToyCrawlerEnv e;
   Rng rng(21);
   const int n = 12, m = 20;
-  std::vector<Eigen::VectorXd> thetas;
-  std::vector<core::Episode> eps;
-  for (int j = 0; j < n; ++j) {
-    thetas.push_back(randomTheta(rng, 1.0));
-    eps.push_back(rollout(e, thetas.back(), m, rng));
-  }
+  auto [thetas, eps] = experience(e, rng, n, m, 1.0);
   LikelihoodCache c(kShape);
   c.reset(thetas, eps);
   expectMatchesRecomputation(c);
@@ -106,12 +109,7 @@ TEST(LikelihoodCache, GrowsPastItsCapacityAndAKnownColumnGivesTheSameBits) {
   env::ToyCrawlerEnv e;
   Rng rng(23);
   const int m = 20;
-  std::vector<Eigen::VectorXd> thetas;
-  std::vector<core::Episode> eps;
-  for (int j = 0; j < 5; ++j) {
-    thetas.push_back(randomTheta(rng, 1.0));
-    eps.push_back(rollout(e, thetas.back(), m, rng));
-  }
+  auto [thetas, eps] = experience(e, rng, 5, m, 1.0);
   LikelihoodCache c(kShape, 8), twin(kShape, 8);
   c.reset(thetas, eps);
   twin.reset(thetas, eps);
@@ -142,12 +140,7 @@ TEST(LikelihoodCache, RemovingDominantTermsStaysAccurate) {
   env::ToyCrawlerEnv e;
   Rng rng(22);
   const int n = 6, m = 20;
-  std::vector<Eigen::VectorXd> thetas;
-  std::vector<core::Episode> eps;
-  for (int j = 0; j < n; ++j) {
-    thetas.push_back(randomTheta(rng, 0.5));
-    eps.push_back(rollout(e, thetas.back(), m, rng));
-  }
+  auto [thetas, eps] = experience(e, rng, n, m, 0.5);
   LikelihoodCache c(kShape);
   c.reset(thetas, eps);
   // slot 0's own policy dominates row 0; replacing slot 1 then slot 0 exercises removal of
@@ -166,12 +159,7 @@ TEST(LikelihoodCache, SheltonOfAMemberEqualsItsColumn) {
   env::ToyCrawlerEnv e;
   Rng rng(23);
   const int n = 8, m = 10;
-  std::vector<Eigen::VectorXd> thetas;
-  std::vector<core::Episode> eps;
-  for (int j = 0; j < n; ++j) {
-    thetas.push_back(randomTheta(rng, 1.0));
-    eps.push_back(rollout(e, thetas.back(), m, rng));
-  }
+  auto [thetas, eps] = experience(e, rng, n, m, 1.0);
   LikelihoodCache c(kShape);
   c.reset(thetas, eps);
   for (int j = 0; j < n; ++j) {
@@ -187,12 +175,7 @@ TEST(LikelihoodCache, StateRestoreContinuesIdentically) {
   env::ToyCrawlerEnv e;
   Rng rng(24);
   const int n = 5, m = 10;
-  std::vector<Eigen::VectorXd> thetas;
-  std::vector<core::Episode> eps;
-  for (int j = 0; j < n; ++j) {
-    thetas.push_back(randomTheta(rng, 1.0));
-    eps.push_back(rollout(e, thetas.back(), m, rng));
-  }
+  auto [thetas, eps] = experience(e, rng, n, m, 1.0);
   LikelihoodCache a(kShape);
   a.reset(thetas, eps);
   for (int k = 0; k < 7; ++k) {
