@@ -6,7 +6,8 @@
 // initial population), reused cyclically for the larger archives.
 //   env:     2 episodes of 20 steps (CrawlerEnv, reset included)
 //   archive: valueFamily + 2 replace() with K = 30 ... 3000, C = 10, 30 and 50
-//   columns: one child's likelihoods over 1000 episodes, batch kernel against the reference
+//   columns: one child's likelihoods over 1000 episodes, batch kernel against the reference;
+//            and on other shapes (M, S, J), time per decision and action dimension
 // After the Google Benchmark output a table prints, per K and C, the IS time, its share of the
 // generation (IS / (IS + env)) and the IS time per archive episode (flat = linear in K).
 // --kernel=generic|avx512 forces a path of the batch kernel (is/batch_likelihood.hpp).
@@ -156,6 +157,41 @@ void BM_RowBatch(benchmark::State& state) {
     benchmark::DoNotOptimize(crawler::is::batchLogLikelihoods(all, columns().episodes[0]).data());
 }
 
+// The batch kernel's column on other shapes (random episodes of 1000 x M decisions, S
+// observations, J action dimensions): time per decision and action dimension shows whether it
+// stays linear in M and J.
+void BM_ColumnShape(benchmark::State& state) {
+  const int s = int(state.range(0)), j = int(state.range(1)), m = int(state.range(2));
+  const crawler::policy::PolicyShape sh{s, j};
+  Rng rng(13);
+  crawler::is::EpisodeColumnStore store(s, j);
+  for (int i = 0; i < 1000; ++i) {
+    Episode h;
+    h.observations.resize(s, m);
+    h.actions.resize(j, m);
+    h.rewards = Eigen::VectorXd::Zero(m);
+    for (int t = 0; t < m; ++t) {
+      for (int k = 0; k < s; ++k) h.observations(k, t) = crawler::core::uniform01(rng);
+      for (int i2 = 0; i2 < j; ++i2) h.actions(i2, t) = crawler::core::uniform01(rng);
+    }
+    store.set(i, h);
+  }
+  Eigen::VectorXd theta(sh.parameterCount());
+  for (Eigen::Index k = 0; k < theta.size(); ++k) theta(k) = crawler::core::standardNormal(rng);
+  const crawler::is::BatchPolicy bp(*sh.make(theta));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(crawler::is::batchLogLikelihoods(bp, store).data());
+  state.counters["ns_per_decision_dim"] = benchmark::Counter(
+      double(state.iterations()) * 1000.0 * m * j,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+BENCHMARK(BM_ColumnShape)
+    ->Args({3, 2, 20})    // the crawler
+    ->Args({3, 2, 80})    // four times the episode
+    ->Args({16, 12, 20})  // quadruped12's shape
+    ->Args({18, 12, 20})  // hexapod's
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ColumnReference)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ColumnBatch)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RowBatch)->Unit(benchmark::kMicrosecond);
@@ -171,6 +207,7 @@ class TableReporter : public benchmark::ConsoleReporter {
     for (const Run& r : runs) {
       if (r.run_type != Run::RT_Iteration) continue;
       const std::string name = r.benchmark_name();  // "BM_ArchiveGeneration/300/10"
+      if (name.rfind("BM_ColumnShape", 0) == 0) continue;  // its counter is in the output
       if (name.rfind("BM_Column", 0) == 0 || name.rfind("BM_Row", 0) == 0) {
         kernel_us[name] = r.GetAdjustedRealTime();
         continue;
