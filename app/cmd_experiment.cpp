@@ -55,7 +55,7 @@ void addExperimentCommand(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* preset = cmd->add_option("--preset", o->preset,
                                  "preset name in assets/experiments/ (figure5, quick, "
-                                 "episode-length, is-variants, physics-120hz)");
+                                 "episode-length, is-variants, physics-120hz, figure5-random-search)");
   cmd->add_option("--config", o->config, "experiment config file (JSON, as the presets; not the --options file)")->excludes(preset)
       ->transform(dataFile());
   cmd->add_option("--out", o->out, "output folder")->required();

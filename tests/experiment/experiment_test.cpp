@@ -422,6 +422,19 @@ TEST(ExperimentConfig, ShippedPresetsSayWhatTheDocsSay) {
   EXPECT_EQ(g.episode_steps, 20);
   EXPECT_EQ(g.children, 10);
   EXPECT_EQ(g.archive, 0);
+  // figure5-random-search: Figure 5's protocol, reference lines and seeds, random search alone
+  const ExperimentConfig rs = loadExperimentConfig(dir + "figure5-random-search.json");
+  EXPECT_EQ(rs.urdf, f5.urdf);
+  EXPECT_EQ(rs.gait, f5.gait);
+  EXPECT_EQ(rs.ceiling, f5.ceiling);
+  EXPECT_EQ(rs.trials, f5.trials);
+  EXPECT_EQ(rs.steps, f5.steps);
+  EXPECT_EQ(rs.seed, f5.seed);
+  EXPECT_EQ(rs.eval.every, f5.eval.every);
+  EXPECT_EQ(rs.eval.episodes, f5.eval.episodes);
+  EXPECT_EQ(rs.threshold_fraction, f5.threshold_fraction);
+  ASSERT_EQ(rs.methods.size(), 1u);
+  EXPECT_EQ(rs.methods[0].config.method(), "random-search");
 }
 
 TEST(Transport, RunsRoundTripBitForBitAndAMalformedPayloadIsAnError) {
