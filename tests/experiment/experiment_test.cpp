@@ -354,6 +354,16 @@ TEST(ExperimentConfig, CeilingResolvesAgainstTheConfigFile) {
   expectError(R"({"ceiling": 3, "methods": {"g": {"method": "ga-is"}}})", "ceiling");
 }
 
+// Two experiments share a protocol: trials, budget, seed, evaluation and threshold rule.
+void expectSameProtocol(const ExperimentConfig& a, const ExperimentConfig& b) {
+  EXPECT_EQ(a.trials, b.trials);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.eval.every, b.eval.every);
+  EXPECT_EQ(a.eval.episodes, b.eval.episodes);
+  EXPECT_EQ(a.threshold_fraction, b.threshold_fraction);
+}
+
 TEST(ExperimentConfig, ShippedPresetsSayWhatTheDocsSay) {
   const std::string dir = kSource + "/assets/experiments/";
   const ExperimentConfig f5 = loadExperimentConfig(dir + "figure5.json");
@@ -411,11 +421,7 @@ TEST(ExperimentConfig, ShippedPresetsSayWhatTheDocsSay) {
   const ExperimentConfig hz = loadExperimentConfig(dir + "physics-120hz.json");
   EXPECT_EQ(hz.env.physics_hz, 120.0);
   EXPECT_EQ(el.env.physics_hz, 240.0);
-  EXPECT_EQ(hz.trials, el.trials);
-  EXPECT_EQ(hz.steps, el.steps);
-  EXPECT_EQ(hz.seed, el.seed);
-  EXPECT_EQ(hz.eval.every, el.eval.every);
-  EXPECT_EQ(hz.eval.episodes, el.eval.episodes);
+  expectSameProtocol(hz, el);
   ASSERT_EQ(hz.methods.size(), 1u);
   const auto& g = hz.methods[0].config.settingsAs<learn::GaIsSettings>();
   EXPECT_EQ(hz.methods[0].name, "ga-is");
@@ -427,12 +433,7 @@ TEST(ExperimentConfig, ShippedPresetsSayWhatTheDocsSay) {
   EXPECT_EQ(rs.urdf, f5.urdf);
   EXPECT_EQ(rs.gait, f5.gait);
   EXPECT_EQ(rs.ceiling, f5.ceiling);
-  EXPECT_EQ(rs.trials, f5.trials);
-  EXPECT_EQ(rs.steps, f5.steps);
-  EXPECT_EQ(rs.seed, f5.seed);
-  EXPECT_EQ(rs.eval.every, f5.eval.every);
-  EXPECT_EQ(rs.eval.episodes, f5.eval.episodes);
-  EXPECT_EQ(rs.threshold_fraction, f5.threshold_fraction);
+  expectSameProtocol(rs, f5);
   ASSERT_EQ(rs.methods.size(), 1u);
   EXPECT_EQ(rs.methods[0].config.method(), "random-search");
 }
@@ -776,10 +777,7 @@ TEST(ExperimentIntegration, QuickPresetWritesEveryOutput) {
   EXPECT_EQ(rows, 1 + 4 * int(c.steps / c.eval.every + 1));
   // config.json is the effective experiment in the config-file format: it loads back equal
   const ExperimentConfig back = loadExperimentConfig((out / "config.json").string());
-  EXPECT_EQ(back.trials, c.trials);
-  EXPECT_EQ(back.steps, c.steps);
-  EXPECT_EQ(back.seed, c.seed);
-  EXPECT_EQ(back.threshold_fraction, c.threshold_fraction);
+  expectSameProtocol(back, c);
   EXPECT_EQ(back.random_policies, c.random_policies);
   EXPECT_EQ(back.env.physics_hz, c.env.physics_hz);
   EXPECT_EQ(fs::canonical(back.urdf), fs::canonical(c.urdf));
