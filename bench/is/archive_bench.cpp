@@ -146,15 +146,15 @@ void BM_ColumnBatch(benchmark::State& state) {
   }
 }
 
-// One new episode under 1000 policies (an archive row).
+// One new episode under 1000 policies (an archive row), from the policies packed once, as the
+// archive keeps them (is::PolicyRowStore).
 void BM_RowBatch(benchmark::State& state) {
   Rng rng(9);
-  std::vector<crawler::is::BatchPolicy> ps;
-  for (int j = 0; j < 1000; ++j) ps.emplace_back(*shape().make(randomTheta(rng)));
-  std::vector<const crawler::is::BatchPolicy*> all;
-  for (const auto& b : ps) all.push_back(&b);
+  crawler::is::PolicyRowStore rows(shape().observation_size, shape().action_size);
+  for (int j = 0; j < 1000; ++j)
+    rows.set(j, crawler::is::BatchPolicy(*shape().make(randomTheta(rng))));
   for (auto _ : state)
-    benchmark::DoNotOptimize(crawler::is::batchLogLikelihoods(all, columns().episodes[0]).data());
+    benchmark::DoNotOptimize(crawler::is::batchLogLikelihoods(rows, columns().episodes[0]).data());
 }
 
 // The batch kernel's column on other shapes (random episodes of 1000 x M decisions, S

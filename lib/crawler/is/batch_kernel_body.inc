@@ -188,94 +188,63 @@ inline void jointStep(const Lanes& src, int S, int t, int i, vf& q, vf& keep) {
       keep = keep * ((z01 * l4 + z23 * l2) + z45);
 }
 
-// N blocks side by side (independent lanes: two chains in flight hide the polynomials' latency).
-template <int N, class Lanes>
-void block(const Lanes* src, int S, int J, int T, double* const* out) {
-  vd sum[N];
-  vf prod[N];
-  vi length[N];
-  for (int n = 0; n < N; ++n) {
-    sum[n] = splatd(0.0);
-    prod[n] = splat(1.0f);
-    length[n] = src[n].length();
+// One block's log-likelihood so far: the double sum of its quadratic terms and the float
+// product of its normalisers, logged into the sum when a fold is due.
+struct Running {
+  vd sum = splatd(0.0);
+  vf prod = splat(1.0f);
+};
+
+// Whether the product is folded before the next decision (the same for every lane: Z >= 0.318,
+// so kFoldFactors factors stay normal), counting its J factors in.
+inline bool foldBefore(int& factors, int J) {
+  const bool fold = factors + J > kFoldFactors;
+  factors = fold ? J : factors + J;
+  return fold;
+}
+
+// Decision t of one block of lanes.
+template <class Lanes>
+inline void decide(const Lanes& src, int S, int J, int t, bool fold, Running& r) {
+  if (fold) {
+    r.sum = r.sum - logd16(widen(r.prod));
+    r.prod = splat(1.0f);
   }
-  int factors = 0;
-  for (int t = 0; t < T; ++t) {
-    if (factors + J > kFoldFactors) {
-      for (int n = 0; n < N; ++n) {
-        sum[n] = sum[n] - logd16(widen(prod[n]));
-        prod[n] = splat(1.0f);
-      }
-      factors = 0;
-    }
-    vf q[N], keep[N];
-    for (int n = 0; n < N; ++n) {
-      q[n] = splat(0.0f);
-      keep[n] = splat(1.0f);
-    }
-    for (int i = 0; i < J; ++i) {
-      for (int n = 0; n < N; ++n) {
-        jointStep(src[n], S, t, i, q[n], keep[n]);
-      }
-    }
-    for (int n = 0; n < N; ++n) {
-      // a lane past its episode's end adds 0 and multiplies by 1: the same bits as leaving it
-      const vi on = t < length[n];
-      sum[n] = sum[n] + widen(on ? q[n] : splat(0.0f));
-      prod[n] = prod[n] * (on ? keep[n] : splat(1.0f));
-    }
-    factors += J;
-  }
-  for (int n = 0; n < N; ++n) {
-    vd v = sum[n] - logd16(widen(prod[n]));
-    // an action outside [0, 1] (or NaN) has probability 0 under every policy of the class
-    v = __builtin_convertvector(src[n].outside(), vl) != 0 ? splatd(-__builtin_inf()) : v;
-    std::memcpy(out[n], &v, sizeof v);
-  }
+  vf q = splat(0.0f), keep = splat(1.0f);
+  for (int i = 0; i < J; ++i) jointStep(src, S, t, i, q, keep);
+  // a lane past its episode's end adds 0 and multiplies by 1: the same bits as leaving it
+  const vi on = t < src.length();
+  r.sum = r.sum + widen(on ? q : splat(0.0f));
+  r.prod = r.prod * (on ? keep : splat(1.0f));
+}
+
+// log Pr of the block's lanes into out (kLanes values).
+template <class Lanes>
+inline void finish(const Lanes& src, const Running& r, double* out) {
+  vd v = r.sum - logd16(widen(r.prod));
+  // an action outside [0, 1] (or NaN) has probability 0 under every policy of the class
+  v = __builtin_convertvector(src.outside(), vl) != 0 ? splatd(-__builtin_inf()) : v;
+  std::memcpy(out, &v, sizeof v);
 }
 
 }  // namespace
 
 // Decision-major over all blocks (for t, for each block), the blocks' sums and products kept in
 // memory: consecutive iterations are independent, so the CPU overlaps their long dependency
-// chains. Per lane the operations and their order are block()'s, so the bits are the same.
+// chains. Per lane the operations and their order are the rows', so the bits are the same.
 void CRAWLER_KERNEL_CAT(column, CRAWLER_KERNEL_SUFFIX)(const PolicyTables& policy,
                                                        const EpisodeColumns& episodes,
                                                        double* out) {
   const int blocks = episodes.lanes / kLanes;
   const int S = policy.observation_size, J = policy.action_size;
   if (blocks == 0) return;
-  struct State {
-    vd sum;
-    vf prod;
-  };
-  State* state = new State[std::size_t(blocks)];
-  for (int b = 0; b < blocks; ++b) state[b] = {splatd(0.0), splat(1.0f)};
+  Running* state = new Running[std::size_t(blocks)];
   int factors = 0;
   for (int t = 0; t < episodes.steps; ++t) {
-    const bool fold = factors + J > kFoldFactors;
-    for (int b = 0; b < blocks; ++b) {
-      const ColumnLanes src{policy, episodes, b};
-      State& st = state[b];
-      if (fold) {
-        st.sum = st.sum - logd16(widen(st.prod));
-        st.prod = splat(1.0f);
-      }
-      vf q = splat(0.0f), keep = splat(1.0f);
-      for (int i = 0; i < J; ++i) jointStep(src, S, t, i, q, keep);
-      // a lane past its episode's end adds 0 and multiplies by 1: the same bits as leaving it
-      const vi on = t < src.length();
-      st.sum = st.sum + widen(on ? q : splat(0.0f));
-      st.prod = st.prod * (on ? keep : splat(1.0f));
-    }
-    factors = fold ? J : factors + J;
+    const bool fold = foldBefore(factors, J);
+    for (int b = 0; b < blocks; ++b) decide(ColumnLanes{policy, episodes, b}, S, J, t, fold, state[b]);
   }
-  for (int b = 0; b < blocks; ++b) {
-    const ColumnLanes src{policy, episodes, b};
-    vd v = state[b].sum - logd16(widen(state[b].prod));
-    v = __builtin_convertvector(src.outside(), vl) != 0 ? splatd(-__builtin_inf()) : v;
-    std::memcpy(out + b * kLanes, &v, sizeof v);
-  }
+  for (int b = 0; b < blocks; ++b) finish(ColumnLanes{policy, episodes, b}, state[b], out + b * kLanes);
   delete[] state;
 }
 
@@ -288,9 +257,11 @@ void CRAWLER_KERNEL_CAT(row, CRAWLER_KERNEL_SUFFIX)(const float* packed, int n,
   double lane_out[kLanes];
   for (int first = 0, b = 0; first < n; first += kLanes, ++b) {
     const float* blk = packed + std::size_t(b) * block_floats;
-    const RowLanes src[1] = {{episode, blk, blk + per_lane * kLanes}};
-    double* const outs[1] = {lane_out};
-    block<1>(src, s, j, episode.steps, outs);
+    const RowLanes src{episode, blk, blk + per_lane * kLanes};
+    Running r;
+    int factors = 0;
+    for (int t = 0; t < episode.steps; ++t) decide(src, s, j, t, foldBefore(factors, j), r);
+    finish(src, r, lane_out);
     for (int l = 0; l < kLanes && first + l < n; ++l) out[first + l] = lane_out[l];
   }
 }

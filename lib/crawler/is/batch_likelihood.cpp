@@ -78,7 +78,7 @@ void runRow(const float* packed, int n, const kernel::EpisodeRow& e, double* out
   }
 }
 
-// The 16 decision steps (lanes) rounded up.
+// n rounded up to whole blocks of kLanes.
 int roundUp(int n) { return (n + kernel::kLanes - 1) / kernel::kLanes * kernel::kLanes; }
 
 std::string shapeText(const policy::PolicyShape& s) {
