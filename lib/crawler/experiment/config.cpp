@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <cctype>
+#include <utility>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -205,25 +207,18 @@ void ExperimentConfig::validate() const {
   }
 }
 
-ExperimentConfig loadExperimentConfig(const std::string& path) {
-  std::string in;
-  try {
-    in = core::readInputFile(path, kMaxInputBytes);
-  } catch (const core::InputFileError& e) {
-    fail(path, std::string("experiment config ") + e.what());
-  }
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    fail(path, std::string("not valid JSON: ") + e.what());
-  }
+namespace {
+
+// One experiment from its JSON object `j` (the whole file's, or a suite's robot's view of it);
+// `in` is the file's text (for the lines in messages), `name` the experiment's name.
+ExperimentConfig configFromJson(const std::string& path, const std::string& in, const json& j,
+                                const std::string& name) {
   onlyKeys(path, j,
            {"description", "urdf", "gait", "ceiling", "trials", "steps", "seed", "eval",
             "threshold", "threshold_fraction", "random_policies", "figure6", "env", "robot",
             "methods", "speedup"});
   ExperimentConfig c;
-  c.name = path;
+  c.name = name;
   get(path, j, "urdf", c.urdf);
   get(path, j, "gait", c.gait);
   get(path, j, "ceiling", c.ceiling);
@@ -307,6 +302,93 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
   }
   c.validate();
   return c;
+}
+
+// The config file's text and JSON.
+std::pair<std::string, json> readConfig(const std::string& path) {
+  std::string in;
+  try {
+    in = core::readInputFile(path, kMaxInputBytes);
+  } catch (const core::InputFileError& e) {
+    fail(path, std::string("experiment config ") + e.what());
+  }
+  try {
+    return {in, json::parse(in)};
+  } catch (const json::parse_error& e) {
+    fail(path, std::string("not valid JSON: ") + e.what());
+  }
+}
+
+// A robot's name names its folder: letters, digits, '_', '-', '.', not first.
+bool goodRobotName(const std::string& n) {
+  if (n.empty() || n[0] == '.' || n.size() > 100) return false;
+  for (const char ch : n)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.'))
+      return false;
+  return true;
+}
+
+}  // namespace
+
+ExperimentSuite loadExperimentSuite(const std::string& path) {
+  const auto [in, j] = readConfig(path);
+  ExperimentSuite s;
+  s.name = path;
+  if (!j.is_object() || !j.contains("robots")) {
+    s.configs.push_back(configFromJson(path, in, j, path));
+    return s;
+  }
+  const json& robots = j["robots"];
+  if (!robots.is_object() || robots.empty())
+    fail(path, "\"robots\" must be an object {NAME: {\"urdf\": FILE, ...}} of at least one robot");
+  for (const char* key : {"urdf", "gait", "ceiling", "threshold"})
+    if (j.contains(key))
+      fail(path, std::string("'") + key + "' belongs in each robot's entry of \"robots\"");
+  for (auto it = robots.begin(); it != robots.end(); ++it) {
+    const std::string where = path + ": robots." + it.key();
+    if (!goodRobotName(it.key()))
+      fail(path, "robots: bad robot name '" + it.key() +
+                     "' (it names a folder: letters, digits, '_', '-', '.', not first)");
+    const json& entry = it.value();
+    onlyKeys(where, entry, {"urdf", "gait", "ceiling", "threshold", "env", "robot"});
+    if (!entry.contains("urdf") || !entry["urdf"].is_string())
+      fail(where, "needs \"urdf\": FILE");
+    // the robot's view: the shared keys, its own, its "env" keys over the shared "env"
+    json one = j;
+    one.erase("robots");
+    for (const char* key : {"urdf", "gait", "ceiling", "threshold", "robot"})
+      if (entry.contains(key)) one[key] = entry[key];
+    if (entry.contains("env")) {
+      if (!entry["env"].is_object()) fail(where, "env must be a JSON object");
+      if (!one.contains("env")) one["env"] = json::object();
+      if (!one["env"].is_object()) fail(path, "env must be a JSON object");
+      for (auto e = entry["env"].begin(); e != entry["env"].end(); ++e) one["env"][e.key()] = e.value();
+    }
+    const std::string name = path + " (robot " + it.key() + ")";
+    try {
+      s.configs.push_back(configFromJson(path, in, one, name));
+    } catch (const std::invalid_argument& e) {
+      // "PATH[:LINE]: problem" and "NAME: problem" -> "PATH[:LINE]: robots.NAME: problem"
+      std::string m = e.what();
+      if (m.compare(0, name.size(), name) == 0) m = path + m.substr(name.size());
+      const std::size_t colon = m.compare(0, path.size(), path) == 0 ? m.find(": ", path.size())
+                                                                     : std::string::npos;
+      throw std::invalid_argument(colon == std::string::npos
+                                      ? where + ": " + m
+                                      : m.substr(0, colon + 2) + "robots." + it.key() + ": " +
+                                            m.substr(colon + 2));
+    }
+    s.robots.push_back(it.key());
+  }
+  return s;
+}
+
+ExperimentConfig loadExperimentConfig(const std::string& path) {
+  ExperimentSuite s = loadExperimentSuite(path);
+  if (!s.robots.empty())
+    fail(path, "runs " + std::to_string(s.robots.size()) +
+                   " robots (\"robots\"): one experiment per robot, loaded by loadExperimentSuite");
+  return std::move(s.configs.front());
 }
 
 }  // namespace crawler::experiment

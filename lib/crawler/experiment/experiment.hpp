@@ -79,7 +79,19 @@ struct ExperimentConfig {
   void validate() const;            // throws std::invalid_argument naming the field
 };
 
-// Reads a preset / config file (JSON). Errors name the file and the key.
+// Experiments over several robots: a config with "robots": {NAME: {"urdf": FILE, and as it
+// needs "gait", "ceiling", "threshold", "env", "robot"}} is one experiment per robot, every other
+// key shared; a robot's "env" keys go over the shared "env", its "robot" replaces the shared
+// one. A config without "robots" is a suite of one unnamed experiment. Errors name the file and
+// "robots.NAME".
+struct ExperimentSuite {
+  std::string name;                       // the config file
+  std::vector<std::string> robots;        // empty: one experiment, not a suite (configs[0])
+  std::vector<ExperimentConfig> configs;  // one per robot, in the file's order
+};
+ExperimentSuite loadExperimentSuite(const std::string& path);
+// Reads a preset / config file (JSON) of one experiment (a config with "robots" is refused,
+// naming the file). Errors name the file and the key.
 ExperimentConfig loadExperimentConfig(const std::string& path);
 // The class-ceiling policy (format crawler-policy-1: observation_size, action_size,
 // parameters_hex or parameters) for a robot of `shape` (from `urdf`). Every problem, a size
@@ -216,6 +228,36 @@ class Transport {
 ExperimentResult runExperiment(const ExperimentConfig& config, const std::string& out, int jobs,
                                const Progress& progress = {}, Transport* transport = nullptr,
                                bool resume = false);
+
+// A suite's robots compared (OUT/robots.csv), one row per robot and method: its final value
+// (mean, sd and standard error over the trials), the robot's reference lines, the final value as
+// a fraction of the top one (class ceiling, else hand gait), and how many standard errors of the
+// difference it lies above the suite's random-search method of the same policy class (the
+// method entry whose method is random-search; none, no figure).
+struct SuiteRow {
+  std::string robot, method, method_kind, policy_class;  // kind: its method ("ga-is", ...)
+  int trials = 0;
+  double final_mean = 0.0, final_sd = 0.0, final_se = 0.0;
+  std::optional<std::uint64_t> steps_to_threshold;  // of the mean curve
+  int trials_reaching = 0;
+  double random_policy = 0.0;
+  std::optional<double> hand_gait, class_ceiling, fraction_of_top;
+  std::string versus;              // the random-search method compared with ("" when none)
+  std::optional<double> ahead_se;  // (final - its final) / sqrt(se^2 + its se^2)
+};
+std::vector<SuiteRow> suiteRows(const ExperimentSuite& suite,
+                                const std::vector<ExperimentResult>& results);
+std::string suiteCsv(const std::vector<SuiteRow>& rows);
+
+// Runs a suite's robots one after the other, each by runExperiment into OUT/NAME (`resume` per
+// robot: one with no folder yet starts from its beginning; progress lines begin "[NAME] "), then
+// writes OUT/robots.csv and OUT/robots.png (every method's final value as a fraction of its
+// robot's top reference). The results in the suite's order; a worker rank's are its own.
+std::vector<ExperimentResult> runExperimentSuite(const ExperimentSuite& suite,
+                                                 const std::string& out, int jobs,
+                                                 const Progress& progress = {},
+                                                 Transport* transport = nullptr,
+                                                 bool resume = false);
 
 // What a trial's policy.json records of the robot and env it trained on (urdf absolute, the
 // env's description and settings, how the robot was loaded); `env` is one of the experiment's.
