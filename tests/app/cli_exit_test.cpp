@@ -428,6 +428,23 @@ TEST(Experiment, MissingUrdfIsNotFoundAndAFailedExperimentLeavesNoFolder) {
   fs::remove(bad);
 }
 
+// A preset over several robots: the robots' own flags refused, --robots checked, nothing
+// written.
+TEST(Experiment, SuiteFlagsAreCheckedBeforeAnyFolder) {
+  const fs::path out = kWork / ("suite_flags_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  expectOneLineError(crawler({"experiment", "--preset", "robots", "--urdf",
+                              kUrdf, "--out", out.string()}),
+                     "robots.json: runs 8 robots, each with its own --urdf", "--urdf on a suite");
+  expectOneLineError(crawler({"experiment", "--preset", "robots", "--robots", "crawler", "nope",
+                              "--out", out.string()}),
+                     "robots.json: no robot 'nope' in this experiment", "unknown robot");
+  expectOneLineError(crawler({"experiment", "--preset", "quick", "--robots", "crawler", "--out",
+                              out.string()}),
+                     "quick.json: runs one robot", "--robots on one experiment");
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // ---- search and gait ----
 
 TEST(Search, GaitSearchWritesAGaitThatGaitPlays) {
