@@ -104,21 +104,16 @@ void printSuite(const experiment::ExperimentSuite& suite,
                 const std::vector<experiment::ExperimentResult>& results, const std::string& out) {
   const std::vector<experiment::SuiteRow> rows = experiment::suiteRows(suite, results);
   std::printf("robots compared: %s\n", (fs::path(out) / "robots.csv").c_str());
-  for (const std::string& robot : suite.robots) {
-    const experiment::SuiteRow* best = nullptr;
-    for (const experiment::SuiteRow& r : rows)
-      if (r.robot == robot && r.method_kind == "ga-is" && (!best || r.final_mean > best->final_mean))
-        best = &r;
-    if (!best) continue;
-    std::string line = "  " + robot + ": best GA-IS " + best->method + " " +
-                       std::to_string(best->final_mean);
-    if (best->fraction_of_top)
-      line += ", " + std::to_string(int(std::lround(100.0 * *best->fraction_of_top))) + " % of the " +
-              (best->class_ceiling ? "class ceiling" : "hand gait");
-    if (best->ahead_se) {
+  for (const experiment::SuiteRow& best : experiment::bestGaIsRows(suite, rows)) {
+    std::string line = "  " + best.robot + ": best GA-IS " + best.method + " " +
+                       std::to_string(best.final_mean);
+    if (best.fraction_of_top)
+      line += ", " + std::to_string(int(std::lround(100.0 * *best.fraction_of_top))) + " % of the " +
+              (best.class_ceiling ? "class ceiling" : "hand gait");
+    if (best.ahead_se) {
       char buf[96];
-      std::snprintf(buf, sizeof buf, ", %.1f SE %s %s", std::fabs(*best->ahead_se),
-                    *best->ahead_se >= 0 ? "above" : "below", best->versus.c_str());
+      std::snprintf(buf, sizeof buf, ", %.1f SE %s %s", std::fabs(*best.ahead_se),
+                    *best.ahead_se >= 0 ? "above" : "below", best.versus.c_str());
       line += buf;
     }
     std::printf("%s\n", line.c_str());

@@ -98,5 +98,16 @@ TEST(NumberText, TypedSourcesFollowTheSameRule) {
             "");
 }
 
+// What the experiments' CSV files write: ten significant digits, no trailing zeros, "nan".
+TEST(NumberText, SignificantTextKeepsTheGivenDigits) {
+  EXPECT_EQ(significantText(12.5), "12.5");
+  EXPECT_EQ(significantText(1.0 / 3.0), "0.3333333333");
+  EXPECT_EQ(significantText(2.0 / 3.0, 3), "0.667");
+  EXPECT_EQ(significantText(1e-5), "1e-05");
+  EXPECT_EQ(significantText(30000.0), "30000");
+  EXPECT_EQ(significantText(-1.788854382), "-1.788854382");
+  EXPECT_EQ(significantText(std::numeric_limits<double>::quiet_NaN()), "nan");
+}
+
 }  // namespace
 }  // namespace crawler::core

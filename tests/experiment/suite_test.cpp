@@ -200,6 +200,15 @@ TEST(ExperimentSuite, RowsCompareEachMethodWithRandomSearchOfItsClass) {
   EXPECT_NE(csv.find("\na,g,ga-is,sigmoid-gaussian,4,3,1,0.5,,0,0.5,4,,0.75,r,1.788854382\n"),
             std::string::npos)
       << csv;
+  // Each robot's best GA-IS variant, of either class: the highest final mean, not the first row.
+  std::vector<SuiteRow> changed = rows;
+  changed[6].final_mean = 1.5;  // b's periodic GA-IS above its paper-class GA-IS (1.0)
+  const std::vector<SuiteRow> best = bestGaIsRows(s, changed);
+  ASSERT_EQ(best.size(), 2u);
+  EXPECT_EQ(best[0].robot + "/" + best[0].method, "a/g");
+  EXPECT_EQ(best[1].robot + "/" + best[1].method, "b/gp");
+  s.robots.push_back("c");  // a robot without rows has no best row
+  EXPECT_EQ(bestGaIsRows(s, changed).size(), 2u);
 }
 
 // Each robot's folder is the experiment that robot alone gives, and the comparison is resumed

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <stdexcept>
 
 namespace crawler::core {
@@ -29,6 +30,14 @@ std::string integerRange(const std::string& key, const SourceNumber& n, T min, T
 }
 
 }  // namespace
+
+std::string significantText(double v, int digits) {
+  if (std::isnan(v)) return "nan";
+  std::ostringstream o;
+  o.precision(digits);
+  o << v;
+  return o.str();
+}
 
 std::string shortestText(double v) {
   char buf[40];

@@ -65,6 +65,10 @@ inline double realFromText(const std::string& key, const std::string& text, doub
 // (100000, not 1e+05). What options.toml, config files and messages write.
 std::string shortestText(double v);
 
+// v in `digits` significant digits as an iostream writes it at that precision (12.5, 0.1234567891,
+// 1e-05), NaN as "nan": what the experiments' CSV files, plot scripts and progress lines write.
+std::string significantText(double v, int digits = 10);
+
 // The range as the messages print it: "[1, 1099511627776]".
 std::string rangeText(double min, double max);
 

@@ -1,5 +1,6 @@
 #include "crawler/experiment/experiment.hpp"
 
+#include "crawler/core/number_text.hpp"
 #include "crawler/core/output_file.hpp"
 #include "crawler/core/output_manifest.hpp"
 
@@ -50,13 +51,7 @@ void writeFileAtomic(const fs::path& path, const std::string& text) {
   core::writeFileAtomic(path.string(), text);
 }
 
-std::string fmt(double v) {
-  if (std::isnan(v)) return "nan";
-  std::ostringstream o;
-  o.precision(10);
-  o << v;
-  return o.str();
-}
+std::string fmt(double v) { return core::significantText(v); }
 
 json optionalSteps(const std::optional<std::uint64_t>& s) {
   return s ? json(*s) : json(nullptr);

@@ -248,6 +248,10 @@ struct SuiteRow {
 std::vector<SuiteRow> suiteRows(const ExperimentSuite& suite,
                                 const std::vector<ExperimentResult>& results);
 std::string suiteCsv(const std::vector<SuiteRow>& rows);
+// Per robot of the suite, in its order, the row of its best GA-IS variant (method "ga-is", the
+// paper's pool or the archive, any policy class): the highest final mean, the first on a tie. A
+// robot without a GA-IS row has none.
+std::vector<SuiteRow> bestGaIsRows(const ExperimentSuite& suite, const std::vector<SuiteRow>& rows);
 
 // Runs a suite's robots one after the other, each by runExperiment into OUT/NAME (`resume` per
 // robot: one with no folder yet starts from its beginning; progress lines begin "[NAME] "), then

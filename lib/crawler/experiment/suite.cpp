@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "crawler/core/number_text.hpp"
 #include "crawler/core/output_file.hpp"
 #include "crawler/experiment/experiment.hpp"
 #include "crawler/experiment/plot.hpp"
@@ -14,13 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string fmt(double v) {
-  if (std::isnan(v)) return "nan";
-  std::ostringstream o;
-  o.precision(10);
-  o << v;
-  return o.str();
-}
+std::string fmt(double v) { return core::significantText(v); }
 std::string fmt(const std::optional<double>& v) { return v ? fmt(*v) : std::string(); }
 
 // The figure: per robot (x) a bar per method, its final value over the robot's top reference.
@@ -113,6 +108,18 @@ std::vector<SuiteRow> suiteRows(const ExperimentSuite& suite,
       }
   }
   return rows;
+}
+
+std::vector<SuiteRow> bestGaIsRows(const ExperimentSuite& suite, const std::vector<SuiteRow>& rows) {
+  std::vector<SuiteRow> best;
+  for (const std::string& robot : suite.robots) {
+    const SuiteRow* b = nullptr;
+    for (const SuiteRow& r : rows)
+      if (r.robot == robot && r.method_kind == "ga-is" && (!b || r.final_mean > b->final_mean))
+        b = &r;
+    if (b) best.push_back(*b);
+  }
+  return best;
 }
 
 std::string suiteCsv(const std::vector<SuiteRow>& rows) {

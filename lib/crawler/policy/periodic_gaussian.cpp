@@ -41,11 +41,15 @@ PeriodicGaussianPolicy::PeriodicGaussianPolicy(PolicyShape shape, Eigen::VectorX
     sigma_(i) = sigmoid(theta_(i * block() + 5)) + kSigmaFloor;
 }
 
-double PeriodicGaussianPolicy::argument(const Eigen::VectorXd& x, int t, int i) const {
-  const double* p = theta_.data() + static_cast<Eigen::Index>(i) * block();
+PeriodicGaussianPolicy::Harmonics PeriodicGaussianPolicy::harmonics(int t) const {
   const double wt = omega_ * t;
-  double u = p[0] + p[1] * std::sin(wt) + p[2] * std::cos(wt) + p[3] * std::sin(2 * wt) +
-             p[4] * std::cos(2 * wt);
+  return {std::sin(wt), std::cos(wt), std::sin(2 * wt), std::cos(2 * wt)};
+}
+
+double PeriodicGaussianPolicy::argument(const Eigen::VectorXd& x, const Harmonics& h,
+                                        int i) const {
+  const double* p = theta_.data() + static_cast<Eigen::Index>(i) * block();
+  double u = p[0] + p[1] * h.s1 + p[2] * h.c1 + p[3] * h.s2 + p[4] * h.c2;
   const int j = shape_.action_size;
   for (int k = 0; k < touch_; ++k) u += p[kTermsPerJoint + k] * x(j + k);
   return u;
@@ -56,8 +60,9 @@ Eigen::VectorXd PeriodicGaussianPolicy::meanAt(const Eigen::VectorXd& x, int t) 
     throw std::invalid_argument("PeriodicGaussianPolicy: observation of size " +
                                 std::to_string(x.size()) + ", shape needs " +
                                 std::to_string(shape_.observation_size));
+  const Harmonics h = harmonics(t);  // the phase is shared: once per decision, not per joint
   Eigen::VectorXd mu(shape_.action_size);
-  for (int i = 0; i < shape_.action_size; ++i) mu(i) = sigmoid(argument(x, t, i));
+  for (int i = 0; i < shape_.action_size; ++i) mu(i) = sigmoid(argument(x, h, i));
   return mu;
 }
 
@@ -84,8 +89,8 @@ Eigen::VectorXd PeriodicGaussianPolicy::gradLogProbAt(const Eigen::VectorXd& x, 
                                                       const Eigen::VectorXd& a) const {
   const Eigen::VectorXd mu = meanAt(x, t);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(theta_.size());
-  const double wt = omega_ * t;
-  const double s1 = std::sin(wt), c1 = std::cos(wt), s2 = std::sin(2 * wt), c2 = std::cos(2 * wt);
+  const Harmonics h = harmonics(t);
+  const double s1 = h.s1, c1 = h.c1, s2 = h.s2, c2 = h.c2;
   const double sw = omega_ / kPi;  // sigmoid(theta_w)
   const double domega = kPi * sw * (1.0 - sw);
   const int j = shape_.action_size;

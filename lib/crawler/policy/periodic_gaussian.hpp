@@ -57,7 +57,11 @@ class PeriodicGaussianPolicy : public Policy {
 
  private:
   int block() const { return kTermsPerJoint + touch_; }
-  double argument(const Eigen::VectorXd& x, int t, int i) const;  // u_i(t, x)
+  struct Harmonics {
+    double s1, c1, s2, c2;  // sin(wt), cos(wt), sin(2wt), cos(2wt)
+  };
+  Harmonics harmonics(int t) const;
+  double argument(const Eigen::VectorXd& x, const Harmonics& h, int i) const;  // u_i(t, x)
   PolicyShape shape_;
   Eigen::VectorXd theta_;
   int touch_ = 0;  // T
