@@ -3,11 +3,13 @@
 #include "crawler/is/batch_likelihood.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <gtest/gtest.h>
 
 #include "crawler/env/toy_env.hpp"
+#include "crawler/policy/periodic_gaussian.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/policy/truncated_normal.hpp"
 #include "test_rollout.hpp"
@@ -34,6 +36,22 @@ core::Episode randomEpisode(int s, int j, int m, Rng& rng) {
     for (int i = 0; i < j; ++i) h.actions(i, t) = core::uniform01(rng);
   }
   return h;
+}
+
+// An episode of the periodic class: J joint positions and T touch bits (0 or 1) observed, the
+// actions drawn from `p` at each decision t, so they lie where the policy puts its mass.
+core::Episode periodicEpisode(const policy::PeriodicGaussianPolicy& p, int m, Rng& rng) {
+  const int s = p.shape().observation_size, j = p.shape().action_size;
+  core::Episode h = randomEpisode(s, j, m, rng);
+  for (int t = 0; t < m; ++t) {
+    for (int k = j; k < s; ++k) h.observations(k, t) = core::uniform01(rng) < 0.4 ? 1.0 : 0.0;
+    h.actions.col(t) = p.sampleAt(h.observations.col(t), t, rng);
+  }
+  return h;
+}
+
+policy::PolicyShape periodicShape(int s, int j) {
+  return policy::PolicyShape{s, j, &policy::periodicGaussianClass()};
 }
 
 struct PathGuard {
@@ -142,10 +160,88 @@ TEST(BatchLikelihood, SameBitsAlonePerEpisodePerPolicyAndOnEveryPath) {
   EXPECT_EQ(batchLogLikelihoods(batch[0], store)(3), batchLogLikelihood(batch[0], episodes[7]));
 }
 
+TEST(BatchLikelihood, PeriodicClassMatchesItsReference) {
+  // the periodic class's phase, harmonics and touch feedback in float against
+  // PeriodicGaussianPolicy::logProbEpisode (double, std::sin): a 2-joint crawler with 1 touch
+  // bit, the 8-joint quadruped's shape (4 feet), 12 joints without touch, and 200-step episodes
+  // (w t up to 600 rad: the range reduction)
+  Rng rng(11);
+  double worst = 0.0;
+  for (const auto& [s, j, m, scale] :
+       {std::tuple{3, 2, 20, 2.0}, std::tuple{3, 2, 20, 8.0}, std::tuple{12, 8, 20, 2.0},
+        std::tuple{12, 12, 20, 1.0}, std::tuple{12, 8, 200, 2.0}}) {
+    const policy::PolicyShape shape = periodicShape(s, j);
+    for (int k = 0; k < 40; ++k) {
+      const policy::PeriodicGaussianPolicy p(shape, randomTheta(shape, rng, scale));
+      const core::Episode h = periodicEpisode(p, m, rng);
+      const double ref = p.logProbEpisode(h), got = batchLogLikelihood(BatchPolicy(p), h);
+      // float arithmetic on J M terms: within 1e-6 nats per term plus float's rounding of the
+      // sum, 2e-7 of it, of the reference (the worst seen: 1.2e-6 per term, on a 20-step
+      // unlikely episode of -519 nats)
+      const auto tol = [&](double v) { return 1e-6 * j * m + 2e-7 * std::abs(v); };
+      EXPECT_NEAR(got, ref, tol(ref)) << s << "x" << j << ", " << m << " steps, policy " << k;
+      worst = std::max(worst, std::abs(got - ref) / (j * m));
+      // and a random episode, whose actions the policy finds unlikely
+      const core::Episode r = randomEpisode(s, j, m, rng);
+      const double ref_r = p.logProbEpisode(r), got_r = batchLogLikelihood(BatchPolicy(p), r);
+      EXPECT_NEAR(got_r, ref_r, tol(ref_r)) << s << "x" << j << ", " << m << " steps, policy " << k;
+      worst = std::max(worst, std::abs(got_r - ref_r) / (j * m));
+    }
+  }
+  RecordProperty("worst_abs_error_per_term", std::to_string(worst));
+  std::printf("worst error per term %.3g nats\n", worst);
+}
+
+TEST(BatchLikelihood, PeriodicClassSameBitsPerEpisodePerPolicyAndOnEveryPath) {
+  PathGuard guard;
+  Rng rng(5);
+  const policy::PolicyShape shape = periodicShape(6, 4);  // 4 joints, 2 touch bits
+  std::vector<policy::PeriodicGaussianPolicy> policies;
+  std::vector<BatchPolicy> batch;
+  for (int j = 0; j < 21; ++j) policies.emplace_back(shape, randomTheta(shape, rng, 2.0));
+  for (const auto& p : policies) batch.emplace_back(p);
+  std::vector<core::Episode> episodes;
+  EpisodeColumnStore store(6, 4);
+  for (int i = 0; i < 19; ++i) {  // lengths 1 .. 40
+    episodes.push_back(
+        periodicEpisode(policies[std::size_t(i)], 1 + int(core::uniformIndex(rng, 40)), rng));
+    store.set(i, episodes.back());
+  }
+  std::vector<const BatchPolicy*> all;
+  for (const auto& b : batch) all.push_back(&b);
+  Eigen::MatrixXd first;
+  for (const KernelPath path : {KernelPath::generic, KernelPath::avx512}) {
+    if (!kernelPathAvailable(path)) continue;
+    setKernelPath(path);
+    Eigen::MatrixXd by_column(19, 21), by_row(19, 21);
+    for (int j = 0; j < 21; ++j) by_column.col(j) = batchLogLikelihoods(batch[std::size_t(j)], store);
+    for (int i = 0; i < 19; ++i)
+      by_row.row(i) = batchLogLikelihoods(all, episodes[std::size_t(i)]).transpose();
+    for (int i = 0; i < 19; ++i)
+      for (int j = 0; j < 21; ++j) {
+        ASSERT_EQ(by_column(i, j), by_row(i, j)) << kernelPathName() << " " << i << "," << j;
+        ASSERT_TRUE(std::isfinite(by_column(i, j)));
+      }
+    if (first.size() == 0) first = by_column;
+    for (int i = 0; i < 19; ++i)
+      for (int j = 0; j < 21; ++j) ASSERT_EQ(by_column(i, j), first(i, j)) << "path " << i << "," << j;
+  }
+  // one store holds one class
+  PolicyRowStore rows(6, 4);
+  rows.set(0, batch[0]);
+  const policy::PolicyShape paper{6, 4};
+  const policy::SigmoidGaussianPolicy sg(paper, randomTheta(paper, rng, 1.0));
+  EXPECT_THROW(rows.set(1, BatchPolicy(sg)), std::invalid_argument);
+  rows.clear();
+  EXPECT_NO_THROW(rows.set(0, BatchPolicy(sg)));
+}
+
 TEST(BatchLikelihood, RefusesWhatItCannotTake) {
   const policy::PolicyShape too_many{2, 65};
   EXPECT_FALSE(batchKernelSupports(too_many));
   EXPECT_TRUE(batchKernelSupports(policy::PolicyShape{2, 64}));
+  EXPECT_TRUE(batchKernelSupports(periodicShape(2, 2)));
+  EXPECT_FALSE(batchKernelSupports(periodicShape(65, 65)));
   const policy::SigmoidGaussianPolicy p(too_many, Eigen::VectorXd::Zero(too_many.parameterCount()));
   EXPECT_THROW(BatchPolicy{p}, std::invalid_argument);
   EpisodeColumnStore store(2, 2);

@@ -1,5 +1,5 @@
 // The batch likelihood kernel: log Pr of many (policy, episode) pairs of the paper's
-// sigmoid-Gaussian class in single precision, 16 lanes at a time. Plain data in, no Eigen and no
+// sigmoid-Gaussian class, or of the periodic class, in single precision, 16 lanes at a time. Plain data in, no Eigen and no
 // inline library code, because the kernel's source is compiled twice (batch_kernel_body.inc):
 // for any CPU and with AVX-512; a function is picked at run time from the CPU. Both compile the
 // same IEEE operations in the same order (no FMA contraction, table look-ups exact), so they
@@ -12,6 +12,13 @@
 //   z = (a - mu) inv_sigma_i;          q += -z^2 / 2 - lsn_i    (lsn = log(sigma sqrt(2 pi)))
 //   Z(mu) from the policy's table:     32 pieces over [0, 1], degree 5 in the local coordinate
 //   log Pr = -inf when an action is outside [0, 1] (or NaN): known from the episode alone
+// The periodic class (policy/periodic_gaussian.hpp) is the same with its phase in u:
+//   u = bias_i + h_i1 sin(wt) + h_i2 cos(wt) + h_i3 sin(2wt) + h_i4 cos(2wt)
+//       + sum_{k >= J} wx(i, k) x_k                               (the touch bits only)
+// where sin(wt), cos(wt) come from the kernel's own double-precision sine and cosine (a
+// Cody-Waite reduction by pi/2 in three parts, fdlibm's polynomials: ~1 ulp for wt < 2^19),
+// sin(2wt) = 2 s c and cos(2wt) = (c - s)(c + s) in double, each rounded to float once; w is
+// the sum of two floats (the policy's w to ~1e-14), so both forms compute the same phase.
 // per decision the lanes still running (t < steps) add q to a double sum and multiply the Z's
 // into a float product, which is logged (own log, in double) and folded into the sum before it
 // could underflow (Z >= 0.318 for every sigma of the class, so 72 factors stay normal), and at
@@ -37,7 +44,11 @@ struct PolicyTables {
   const float* inv_sigma = nullptr;  // J
   const float* lsn = nullptr;    // J
   const float* zc = nullptr;     // J x kZCoefs x kZPieces: zc[(i * kZCoefs + c) * kZPieces + p]
+  // The periodic class when set (above): its harmonic weights and its w as two floats.
+  const float* harmonic = nullptr;  // J x 4: harmonic[i * 4 + c], c: sin wt, cos wt, sin 2wt, cos 2wt
+  const float* omega = nullptr;     // 2: w = omega[0] + omega[1], summed in double
 };
+constexpr int kHarmonics = 4;
 
 // Episodes side by side: lane e of (decision t, observation k) at obs[(t * S + k) * lanes + e].
 struct EpisodeColumns {
@@ -65,10 +76,17 @@ struct EpisodeRow {
 void columnGeneric(const PolicyTables& policy, const EpisodeColumns& episodes, double* out);
 void columnAvx512(const PolicyTables& policy, const EpisodeColumns& episodes, double* out);
 // Policies side by side for rows, in blocks of kLanes: block b starts at
-// packed + b * (J (S + 3) + J kZCoefs kZPieces) kLanes and holds, per parameter, the kLanes
-// policies' values: wx (J S: i * S + k), bias, inv_sigma, lsn (J each), then zc (J kZCoefs kZPieces).
+// packed + b * rowBlockFloats(S, J, periodic) and holds, per parameter, the kLanes policies'
+// values: wx (J S: i * S + k), bias, inv_sigma, lsn (J each), for the periodic class harmonic
+// (J kHarmonics: i * kHarmonics + c) and omega (2), then zc (J kZCoefs kZPieces).
 // out[j] = log Pr(episode | policy j) for j < n (lanes past n are computed and dropped).
-void rowGeneric(const float* packed, int n, const EpisodeRow& episode, double* out);
-void rowAvx512(const float* packed, int n, const EpisodeRow& episode, double* out);
+constexpr int rowParameters(int s, int j, bool periodic) {  // per lane, before zc
+  return j * (s + 3) + (periodic ? j * kHarmonics + 2 : 0);
+}
+constexpr int rowBlockFloats(int s, int j, bool periodic) {
+  return (rowParameters(s, j, periodic) + j * kZCoefs * kZPieces) * kLanes;
+}
+void rowGeneric(const float* packed, int n, const EpisodeRow& episode, bool periodic, double* out);
+void rowAvx512(const float* packed, int n, const EpisodeRow& episode, bool periodic, double* out);
 
 }  // namespace crawler::is::kernel

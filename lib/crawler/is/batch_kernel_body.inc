@@ -92,6 +92,42 @@ inline vf reciprocal(vf d) {
   return r;
 }
 
+// The periodic class's phase at decision t (is/batch_kernel.hpp), per lane: w t reduced by pi/2
+// in three parts (fdlibm's pio2_1, pio2_2, pio2_3: n pio2_k is exact while n < 2^20), fdlibm's
+// sine and cosine polynomials on |r| <= pi/4, the quadrant from n's low bits, the second harmonic
+// by the double-angle formulas, each rounded to float once.
+struct Phase {
+  vf s1, c1, s2, c2;
+};
+inline Phase phaseAt(vd omega, int t) {
+  const vd x = omega * double(t);
+  const vd kd = x * 6.36619772367581382433e-01 + 6755399441055744.0;  // 1.5 * 2^52: rounds n
+  const vd n = kd - 6755399441055744.0;
+  vd r = x - n * 1.57079632673412561417e+00;
+  r = r - n * 6.07710050630396597660e-11;
+  r = r - n * 2.02226624871116645580e-21;
+  const vd z = r * r;
+  vd sp = 1.58969099521155010221e-10 * z - 2.50507602534068634195e-08;
+  sp = sp * z + 2.75573137070700676789e-06;
+  sp = sp * z - 1.98412698298579493134e-04;
+  sp = sp * z + 8.33333333332248946124e-03;
+  sp = sp * z - 1.66666666666666324348e-01;
+  const vd sn = r + r * z * sp;
+  vd cp = -1.13596475577881948265e-11 * z + 2.08757232129817482790e-09;
+  cp = cp * z - 2.75573143513906633035e-07;
+  cp = cp * z + 2.48015872894767294178e-05;
+  cp = cp * z - 1.38888888888741095749e-03;
+  cp = cp * z + 4.16666666666666019037e-02;
+  const vd cs = (1.0 - 0.5 * z) + z * z * cp;
+  const vl q = bits<vl>(kd) & 3;  // n mod 4
+  const vd sw = (q & 1) != 0 ? cs : sn, cw = (q & 1) != 0 ? sn : cs;
+  const vd sine = (q & 2) != 0 ? -sw : sw;
+  const vd cosine = ((q + 1) & 2) != 0 ? -cw : cw;
+  return {__builtin_convertvector(sine, vf), __builtin_convertvector(cosine, vf),
+          __builtin_convertvector(2.0 * sine * cosine, vf),
+          __builtin_convertvector((cosine - sine) * (cosine + sine), vf)};
+}
+
 // 32 entries of a table in two registers, picked per lane (an exact copy, on every path).
 inline vf pick32(const float* table, vi k) {
 #if defined(__AVX512F__)
@@ -124,6 +160,7 @@ struct ColumnLanes {
   vf bias(int i) const { return splat(p.bias[i]); }
   vf invSigma(int i) const { return splat(p.inv_sigma[i]); }
   vf lsn(int i) const { return splat(p.lsn[i]); }
+  vf harmonic(int i, int c) const { return splat(p.harmonic[i * kHarmonics + c]); }
   vf z(int i, int c, vi k) const { return pick32(p.zc + (i * kZCoefs + c) * kZPieces, k); }
   vi length() const {
     vi v;
@@ -141,6 +178,7 @@ struct ColumnLanes {
 struct RowLanes {
   const EpisodeRow& e;
   const float* packed;  // per parameter, kLanes values: wx (J*S), bias, inv_sigma, lsn (J each)
+                        // [, harmonic (J*kHarmonics), omega (2)] (is/batch_kernel.hpp)
   const float* packed_z;
   int S() const { return e.observation_size; }
   int J() const { return e.action_size; }
@@ -150,6 +188,13 @@ struct RowLanes {
   vf bias(int i) const { return loadf(packed + (J() * S() + i) * kLanes); }
   vf invSigma(int i) const { return loadf(packed + (J() * (S() + 1) + i) * kLanes); }
   vf lsn(int i) const { return loadf(packed + (J() * (S() + 2) + i) * kLanes); }
+  vf harmonic(int i, int c) const {
+    return loadf(packed + (J() * (S() + 3) + i * kHarmonics + c) * kLanes);
+  }
+  vd omega() const {
+    const float* w = packed + (J() * (S() + 3 + kHarmonics)) * kLanes;
+    return widen(loadf(w)) + widen(loadf(w + kLanes));
+  }
   // zc of lane l's policy at piece k_l: packed_z[((i * kZCoefs + c) * kZPieces + k) * kLanes + l]
   vf z(int i, int c, vi k) const {
     const float* base = packed_z + (i * kZCoefs + c) * kZPieces * kLanes;
@@ -170,10 +215,21 @@ struct RowLanes {
 
 // Action dimension i of decision t for one block of lanes: adds its quadratic term to q and
 // multiplies its normaliser into keep.
-template <class Lanes>
-inline void jointStep(const Lanes& src, int S, int t, int i, vf& q, vf& keep) {
+template <bool Periodic, class Lanes>
+inline void jointStep(const Lanes& src, int S, int J, int t, int i, const Phase& ph, vf& q,
+                      vf& keep) {
       vf u = src.bias(i);
-      for (int k = 0; k < S; ++k) u = u + src.wx(i, k) * src.x(t, k);
+      int first = 0;
+      if constexpr (Periodic) {  // the reference's order (policy/periodic_gaussian.cpp)
+        u = u + src.harmonic(i, 0) * ph.s1;
+        u = u + src.harmonic(i, 1) * ph.c1;
+        u = u + src.harmonic(i, 2) * ph.s2;
+        u = u + src.harmonic(i, 3) * ph.c2;
+        first = J;  // the touch bits: the joint positions have no weight
+      }
+      (void)J;
+      (void)ph;
+      for (int k = first; k < S; ++k) u = u + src.wx(i, k) * src.x(t, k);
       const vf mu = 1.0f / (1.0f + expf16(-u));  // in [0, 1]
       const vf z = (src.a(t, i) - mu) * src.invSigma(i);
       q = q + (-0.5f * z * z - src.lsn(i));
@@ -204,14 +260,14 @@ inline bool foldBefore(int& factors, int J) {
 }
 
 // Decision t of one block of lanes.
-template <class Lanes>
-inline void decide(const Lanes& src, int S, int J, int t, bool fold, Running& r) {
+template <bool Periodic, class Lanes>
+inline void decide(const Lanes& src, int S, int J, int t, bool fold, const Phase& ph, Running& r) {
   if (fold) {
     r.sum = r.sum - logd16(widen(r.prod));
     r.prod = splat(1.0f);
   }
   vf q = splat(0.0f), keep = splat(1.0f);
-  for (int i = 0; i < J; ++i) jointStep(src, S, t, i, q, keep);
+  for (int i = 0; i < J; ++i) jointStep<Periodic>(src, S, J, t, i, ph, q, keep);
   // a lane past its episode's end adds 0 and multiplies by 1: the same bits as leaving it
   const vi on = t < src.length();
   r.sum = r.sum + widen(on ? q : splat(0.0f));
@@ -227,43 +283,68 @@ inline void finish(const Lanes& src, const Running& r, double* out) {
   std::memcpy(out, &v, sizeof v);
 }
 
-}  // namespace
-
 // Decision-major over all blocks (for t, for each block), the blocks' sums and products kept in
 // memory: consecutive iterations are independent, so the CPU overlaps their long dependency
-// chains. Per lane the operations and their order are the rows', so the bits are the same.
-void CRAWLER_KERNEL_CAT(column, CRAWLER_KERNEL_SUFFIX)(const PolicyTables& policy,
-                                                       const EpisodeColumns& episodes,
-                                                       double* out) {
+// chains. Per lane the operations and their order are the rows', so the bits are the same (the
+// periodic phase too: every lane computes it from the same two floats).
+template <bool Periodic>
+void columns(const PolicyTables& policy, const EpisodeColumns& episodes, double* out) {
   const int blocks = episodes.lanes / kLanes;
   const int S = policy.observation_size, J = policy.action_size;
   if (blocks == 0) return;
   Running* state = new Running[std::size_t(blocks)];
   int factors = 0;
+  Phase ph{};
   for (int t = 0; t < episodes.steps; ++t) {
     const bool fold = foldBefore(factors, J);
-    for (int b = 0; b < blocks; ++b) decide(ColumnLanes{policy, episodes, b}, S, J, t, fold, state[b]);
+    if constexpr (Periodic)
+      ph = phaseAt(splatd(double(policy.omega[0])) + double(policy.omega[1]), t);
+    for (int b = 0; b < blocks; ++b)
+      decide<Periodic>(ColumnLanes{policy, episodes, b}, S, J, t, fold, ph, state[b]);
   }
   for (int b = 0; b < blocks; ++b) finish(ColumnLanes{policy, episodes, b}, state[b], out + b * kLanes);
   delete[] state;
 }
 
-void CRAWLER_KERNEL_CAT(row, CRAWLER_KERNEL_SUFFIX)(const float* packed, int n,
-                                                    const EpisodeRow& episode, double* out) {
+template <bool Periodic>
+void rows(const float* packed, int n, const EpisodeRow& episode, double* out) {
   const int s = episode.observation_size, j = episode.action_size;
-  const std::size_t per_lane = std::size_t(j) * std::size_t(s + 3);
-  const std::size_t block_floats =
-      (per_lane + std::size_t(j) * kZCoefs * kZPieces) * std::size_t(kLanes);
+  const std::size_t per_lane = std::size_t(rowParameters(s, j, Periodic));
+  const std::size_t block_floats = std::size_t(rowBlockFloats(s, j, Periodic));
   double lane_out[kLanes];
   for (int first = 0, b = 0; first < n; first += kLanes, ++b) {
     const float* blk = packed + std::size_t(b) * block_floats;
     const RowLanes src{episode, blk, blk + per_lane * kLanes};
     Running r;
     int factors = 0;
-    for (int t = 0; t < episode.steps; ++t) decide(src, s, j, t, foldBefore(factors, j), r);
+    Phase ph{};
+    for (int t = 0; t < episode.steps; ++t) {
+      if constexpr (Periodic) ph = phaseAt(src.omega(), t);
+      decide<Periodic>(src, s, j, t, foldBefore(factors, j), ph, r);
+    }
     finish(src, r, lane_out);
     for (int l = 0; l < kLanes && first + l < n; ++l) out[first + l] = lane_out[l];
   }
+}
+
+}  // namespace
+
+void CRAWLER_KERNEL_CAT(column, CRAWLER_KERNEL_SUFFIX)(const PolicyTables& policy,
+                                                       const EpisodeColumns& episodes,
+                                                       double* out) {
+  if (policy.harmonic)
+    columns<true>(policy, episodes, out);
+  else
+    columns<false>(policy, episodes, out);
+}
+
+void CRAWLER_KERNEL_CAT(row, CRAWLER_KERNEL_SUFFIX)(const float* packed, int n,
+                                                    const EpisodeRow& episode, bool periodic,
+                                                    double* out) {
+  if (periodic)
+    rows<true>(packed, n, episode, out);
+  else
+    rows<false>(packed, n, episode, out);
 }
 
 }  // namespace crawler::is::kernel

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "crawler/policy/periodic_gaussian.hpp"
 #include "crawler/policy/sigmoid_gaussian.hpp"
 #include "crawler/policy/truncated_normal.hpp"
 
@@ -71,10 +72,11 @@ void runColumn(const kernel::PolicyTables& p, const kernel::EpisodeColumns& e, d
   }
 }
 
-void runRow(const float* packed, int n, const kernel::EpisodeRow& e, double* out) {
+void runRow(const float* packed, int n, const kernel::EpisodeRow& e, bool periodic,
+            double* out) {
   switch (pathInUse()) {
-    case KernelPath::avx512: return kernel::rowAvx512(packed, n, e, out);
-    default: return kernel::rowGeneric(packed, n, e, out);
+    case KernelPath::avx512: return kernel::rowAvx512(packed, n, e, periodic, out);
+    default: return kernel::rowGeneric(packed, n, e, periodic, out);
   }
 }
 
@@ -116,35 +118,61 @@ const char* kernelPathName() {
 }
 
 bool batchKernelSupports(const policy::PolicyShape& shape) {
-  return shape.policy_class == &policy::sigmoidGaussianClass() && shape.action_size >= 1 &&
-         shape.action_size <= kernel::kMaxJoints && shape.observation_size >= 1;
+  return (shape.policy_class == &policy::sigmoidGaussianClass() ||
+          shape.policy_class == &policy::periodicGaussianClass()) &&
+         shape.action_size >= 1 && shape.action_size <= kernel::kMaxJoints &&
+         shape.observation_size >= 1;
 }
 
 BatchPolicy::BatchPolicy(const policy::Policy& p) {
   const auto* sg = dynamic_cast<const policy::SigmoidGaussianPolicy*>(&p);
-  if (!sg || !batchKernelSupports(p.shape()))
+  const auto* pg = dynamic_cast<const policy::PeriodicGaussianPolicy*>(&p);
+  if ((!sg && !pg) || !batchKernelSupports(p.shape()))
     throw std::invalid_argument("batch kernel: no batch form for " + shapeText(p.shape()));
   const int s = p.shape().observation_size, j = p.shape().action_size;
   const std::size_t zsize = std::size_t(j) * kZCoefs * kZPieces;
-  data_.resize(std::size_t(j) * std::size_t(s + 3) + zsize);
+  const std::size_t periodic_size = pg ? std::size_t(j) * kernel::kHarmonics + 2 : 0;
+  data_.assign(std::size_t(j) * std::size_t(s + 3) + zsize + periodic_size, 0.0f);
   float* wx = data_.data();
   float* bias = wx + j * s;
   float* inv_sigma = bias + j;
   float* lsn = inv_sigma + j;
   float* zc = lsn + j;
-  // the same split as SigmoidGaussianPolicy's: u = (w(0:S) - w(S:2S)) . x + sum w(S:2S)
+  float* harmonic = pg ? zc + zsize : nullptr;
+  float* omega = pg ? harmonic + j * kernel::kHarmonics : nullptr;
   const Eigen::VectorXd& theta = p.parameters();
+  if (sg) {
+    // the same split as SigmoidGaussianPolicy's: u = (w(0:S) - w(S:2S)) . x + sum w(S:2S)
+    for (int i = 0; i < j; ++i) {
+      double b = 0.0;
+      for (int k = 0; k < s; ++k) {
+        const double w_on = theta(policy::SigmoidGaussianPolicy::meanWeightIndex(s, k, i));
+        const double w_off = theta(policy::SigmoidGaussianPolicy::meanWeightIndex(s, s + k, i));
+        wx[i * s + k] = float(w_on - w_off);
+        b += w_off;
+      }
+      bias[i] = float(b);
+    }
+  } else {
+    // PeriodicGaussianPolicy's block i: (b, a1, c1, a2, c2, s, f_1..f_T); the joint positions
+    // (the first J inputs) have no weight, the touch bits have f
+    const int block = policy::PeriodicGaussianPolicy::kTermsPerJoint + (s - j);
+    for (int i = 0; i < j; ++i) {
+      const double* q = theta.data() + static_cast<Eigen::Index>(i) * block;
+      bias[i] = float(q[0]);
+      for (int c = 0; c < kernel::kHarmonics; ++c)
+        harmonic[i * kernel::kHarmonics + c] = float(q[1 + c]);
+      for (int k = j; k < s; ++k)
+        wx[i * s + k] = float(q[policy::PeriodicGaussianPolicy::kTermsPerJoint + (k - j)]);
+    }
+    const double w = pg->frequency();
+    omega[0] = float(w);
+    omega[1] = float(w - double(omega[0]));
+  }
+  const Eigen::VectorXd& sigmas = sg ? sg->stddev() : pg->stddev();
   const auto& inv = vandermondeInverse();
   for (int i = 0; i < j; ++i) {
-    double b = 0.0;
-    for (int k = 0; k < s; ++k) {
-      const double w_on = theta(policy::SigmoidGaussianPolicy::meanWeightIndex(s, k, i));
-      const double w_off = theta(policy::SigmoidGaussianPolicy::meanWeightIndex(s, s + k, i));
-      wx[i * s + k] = float(w_on - w_off);
-      b += w_off;
-    }
-    bias[i] = float(b);
-    const double sigma = sg->stddev()(i);
+    const double sigma = sigmas(i);
     const double is = 1.0 / sigma;
     inv_sigma[i] = float(is);
     lsn[i] = float(std::log(sigma) + policy::kLogSqrt2Pi);
@@ -165,7 +193,7 @@ BatchPolicy::BatchPolicy(const policy::Policy& p) {
       }
     }
   }
-  tables_ = {s, j, wx, bias, inv_sigma, lsn, zc};
+  tables_ = {s, j, wx, bias, inv_sigma, lsn, zc, harmonic, omega};
 }
 
 EpisodeColumnStore::EpisodeColumnStore(int observation_size, int action_size)
@@ -282,17 +310,21 @@ PolicyRowStore::PolicyRowStore(int observation_size, int action_size)
 
 void PolicyRowStore::clear() {
   slots_ = 0;
+  periodic_ = false;
   packed_.clear();
 }
 
 void PolicyRowStore::set(int slot, const BatchPolicy& policy) {
   const kernel::PolicyTables& p = policy.tables();
-  if (slot < 0 || p.observation_size != s_ || p.action_size != j_)
+  const bool periodic = p.harmonic != nullptr;
+  if (slot < 0 || p.observation_size != s_ || p.action_size != j_ ||
+      (slots_ > 0 && periodic != periodic_))
     throw std::invalid_argument("batch kernel: policy does not match the store's shape");
+  periodic_ = periodic;
   // the layout of kernel::rowGeneric (is/batch_kernel.hpp)
-  const std::size_t per_lane = std::size_t(j_) * std::size_t(s_ + 3);
+  const std::size_t per_lane = std::size_t(kernel::rowParameters(s_, j_, periodic));
   const std::size_t zcount = std::size_t(j_) * kZCoefs * kZPieces;
-  const std::size_t block_floats = (per_lane + zcount) * kernel::kLanes;
+  const std::size_t block_floats = std::size_t(kernel::rowBlockFloats(s_, j_, periodic));
   const auto block = std::size_t(slot / kernel::kLanes), lane = std::size_t(slot % kernel::kLanes);
   if (packed_.size() < (block + 1) * block_floats)
     packed_.resize(std::max((block + 1) * block_floats, 2 * packed_.size()), 0.0f);
@@ -305,6 +337,12 @@ void PolicyRowStore::set(int slot, const BatchPolicy& policy) {
     put(std::size_t(j * (s + 1) + i), p.inv_sigma[i]);
     put(std::size_t(j * (s + 2) + i), p.lsn[i]);
   }
+  if (periodic) {
+    const std::size_t h = std::size_t(j) * std::size_t(s + 3);
+    for (std::size_t c = 0; c < std::size_t(j) * kernel::kHarmonics; ++c) put(h + c, p.harmonic[c]);
+    put(h + std::size_t(j) * kernel::kHarmonics, p.omega[0]);
+    put(h + std::size_t(j) * kernel::kHarmonics + 1, p.omega[1]);
+  }
   for (std::size_t z = 0; z < zcount; ++z) put(per_lane + z, p.zc[z]);
   slots_ = std::max(slots_, slot + 1);
 }
@@ -313,7 +351,7 @@ Eigen::VectorXd batchLogLikelihoods(const PolicyRowStore& store, const core::Epi
   Eigen::VectorXd out(store.slots());
   if (store.slots() == 0) return out;
   const RowData d = rowOf(episode, store.observationSize(), store.actionSize());
-  runRow(store.data(), store.slots(), d.row, out.data());
+  runRow(store.data(), store.slots(), d.row, store.periodic(), out.data());
   return out;
 }
 

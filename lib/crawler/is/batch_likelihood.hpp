@@ -1,5 +1,5 @@
-// Batch likelihoods: log Pr(h | theta) of the paper's sigmoid-Gaussian class for many episodes
-// or many policies at once, through the vectorised single-precision kernel of
+// Batch likelihoods: log Pr(h | theta) of the paper's sigmoid-Gaussian class, or of the periodic
+// class (policy/periodic_gaussian.hpp), for many episodes or many policies at once, through the vectorised single-precision kernel of
 // is/batch_kernel.hpp (its arithmetic is described there). The experience archive uses it
 // (LikelihoodCache with LikelihoodKernel::batch); the paper's pool keeps the double-precision
 // reference kernel (Policy::logProbEpisode), so Figure 5 reruns bit for bit.
@@ -21,8 +21,8 @@
 
 namespace crawler::is {
 
-// Whether the batch kernel takes policies of this shape: the sigmoid-Gaussian class with at most
-// kernel::kMaxJoints action dimensions.
+// Whether the batch kernel takes policies of this shape: the sigmoid-Gaussian or the periodic
+// class with at most kernel::kMaxJoints action dimensions.
 bool batchKernelSupports(const policy::PolicyShape& shape);
 
 // A policy in the kernel's form: its parameters rounded to float and its normaliser Z(mu) as a
@@ -55,7 +55,8 @@ class EpisodeColumnStore {
   kernel::EpisodeColumns view_;
 };
 
-// Policies stored side by side for the kernel's rows (one episode under many), one per slot.
+// Policies stored side by side for the kernel's rows (one episode under many), one per slot, all
+// of one class (the first set after construction or clear() decides).
 class PolicyRowStore {
  public:
   PolicyRowStore(int observation_size, int action_size);
@@ -65,9 +66,11 @@ class PolicyRowStore {
   const float* data() const { return packed_.data(); }
   int observationSize() const { return s_; }
   int actionSize() const { return j_; }
+  bool periodic() const { return periodic_; }  // the periodic class's layout
 
  private:
   int s_, j_, slots_ = 0;
+  bool periodic_ = false;
   std::vector<float> packed_;
 };
 

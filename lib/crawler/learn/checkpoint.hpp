@@ -28,8 +28,9 @@ using core::BinaryWriter;
 // method's named columns (their count, then one f64 each, the shared ones first:
 // learn/method.hpp) after its fault counts, instead of five fixed fields; 8: the experience
 // archive's likelihoods from the batch kernel (is/batch_likelihood.hpp) instead of the
-// reference, so a version-7 archive run would resume with values of the other kernel
-constexpr std::uint32_t kCheckpointVersion = 8;
+// reference, so a version-7 archive run would resume with values of the other kernel; 9: the
+// periodic class's archive likelihoods from the batch kernel too (it had the reference)
+constexpr std::uint32_t kCheckpointVersion = 9;
 
 // Wraps the payload (magic, version, size, checksum) and writes it atomically.
 void writeCheckpointFile(const std::string& path, const std::string& payload);
