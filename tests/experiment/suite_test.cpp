@@ -240,5 +240,36 @@ TEST(ExperimentSuite, RunsEachRobotAsItsOwnExperimentAndComparesThem) {
   fs::remove_all(base);
 }
 
+TEST(ExperimentSuite, RobotsWithOnlyAThresholdGetTheirTableWithoutAFigure) {
+  // robots.png draws each value over its robot's top reference; with none anywhere the suite
+  // still ends well: robots.csv written, no figure, a note saying why
+  std::string text = twoRobots();
+  const std::string gait = R"("gait": ")" + kSource + R"(/assets/gaits/crawler.gait")";
+  text.replace(text.find(gait), gait.size(), R"("threshold": 0.25)");
+  ExperimentSuite s = loadExperimentSuite(writeTemp("nofig.json", text));
+  for (ExperimentConfig& c : s.configs) {
+    c.trials = 1;
+    c.steps = 300;
+    c.eval = {100, 2, 20};
+    c.random_policies = 2;
+    c.figure6.enabled = false;
+    c.methods.erase(c.methods.begin());
+  }
+  const fs::path base =
+      fs::path(CRAWLER_BINARY_DIR) / ("suite_test_nofig_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  std::vector<std::string> said;
+  const auto results = runExperimentSuite(s, base.string(), 1,
+                                          [&said](const std::string& l) { said.push_back(l); });
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_TRUE(fs::exists(base / "robots.csv"));
+  EXPECT_FALSE(fs::exists(base / "robots.png"));
+  ASSERT_FALSE(said.empty());
+  EXPECT_NE(said.back().find("robots.png not drawn: no robot has a class ceiling or a hand gait"),
+            std::string::npos)
+      << said.back();
+  fs::remove_all(base);
+}
+
 }  // namespace
 }  // namespace crawler::experiment

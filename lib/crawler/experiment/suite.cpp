@@ -159,6 +159,16 @@ std::vector<ExperimentResult> runExperimentSuite(const ExperimentSuite& suite,
   for (const SuiteRow& r : rows)
     if (std::find(methods.begin(), methods.end(), r.method) == methods.end())
       methods.push_back(r.method);
+  // the figure scales each value by its robot's top reference: with none anywhere (robots given
+  // a threshold only) there is nothing to draw, which gnuplot would call an error
+  const bool scaled = std::any_of(rows.begin(), rows.end(),
+                                  [](const SuiteRow& r) { return r.fraction_of_top.has_value(); });
+  if (!scaled) {
+    if (progress)
+      progress("robots.png not drawn: no robot has a class ceiling or a hand gait to scale its "
+               "values by (robots.csv is written)");
+    return results;
+  }
   std::string dat;
   const std::string script = suiteScript(suite, rows, methods, dat);
   core::writeFileAtomic((fs::path(out) / "robots.dat").string(), dat);
