@@ -25,6 +25,7 @@
 #include "crawler/is/batch_likelihood.hpp"
 #include "crawler/learn/methods/mgg_ga.hpp"
 #include "crawler/learn/rollout.hpp"
+#include "crawler/policy/periodic_gaussian.hpp"
 #include "crawler/robot/robot_model.hpp"
 
 namespace {
@@ -159,31 +160,59 @@ void BM_RowBatch(benchmark::State& state) {
 
 // The batch kernel's column on other shapes (random episodes of 1000 x M decisions, S
 // observations, J action dimensions): time per decision and action dimension shows whether it
-// stays linear in M and J.
-void BM_ColumnShape(benchmark::State& state) {
-  const int s = int(state.range(0)), j = int(state.range(1)), m = int(state.range(2));
-  const crawler::policy::PolicyShape sh{s, j};
-  Rng rng(13);
-  crawler::is::EpisodeColumnStore store(s, j);
+// stays linear in M and J. BM_ColumnPeriodic is the same for the periodic class (the last
+// S - J observations touch bits, 0 or 1), by the batch kernel (last argument 0) and by the
+// double-precision reference the archive used before the kernel took the class (1).
+std::vector<Episode> randomEpisodes(int s, int j, int m, int touch_from, Rng& rng) {
+  std::vector<Episode> out;
   for (int i = 0; i < 1000; ++i) {
     Episode h;
     h.observations.resize(s, m);
     h.actions.resize(j, m);
     h.rewards = Eigen::VectorXd::Zero(m);
     for (int t = 0; t < m; ++t) {
-      for (int k = 0; k < s; ++k) h.observations(k, t) = crawler::core::uniform01(rng);
+      for (int k = 0; k < s; ++k) {
+        const double u = crawler::core::uniform01(rng);
+        h.observations(k, t) = k < touch_from ? u : (u < 0.4 ? 1.0 : 0.0);
+      }
       for (int i2 = 0; i2 < j; ++i2) h.actions(i2, t) = crawler::core::uniform01(rng);
     }
-    store.set(i, h);
+    out.push_back(std::move(h));
   }
+  return out;
+}
+
+void columnShape(benchmark::State& state, const crawler::policy::PolicyShape& sh, int m,
+                 int touch_from, bool reference) {
+  Rng rng(13);
+  const std::vector<Episode> episodes =
+      randomEpisodes(sh.observation_size, sh.action_size, m, touch_from, rng);
+  crawler::is::EpisodeColumnStore store(sh.observation_size, sh.action_size);
+  for (int i = 0; i < 1000; ++i) store.set(i, episodes[std::size_t(i)]);
   Eigen::VectorXd theta(sh.parameterCount());
   for (Eigen::Index k = 0; k < theta.size(); ++k) theta(k) = crawler::core::standardNormal(rng);
-  const crawler::is::BatchPolicy bp(*sh.make(theta));
-  for (auto _ : state)
-    benchmark::DoNotOptimize(crawler::is::batchLogLikelihoods(bp, store).data());
+  const auto p = sh.make(theta);
+  const crawler::is::BatchPolicy bp(*p);
+  for (auto _ : state) {
+    if (reference) {
+      for (const Episode& h : episodes) benchmark::DoNotOptimize(p->logProbEpisode(h));
+    } else {
+      benchmark::DoNotOptimize(crawler::is::batchLogLikelihoods(bp, store).data());
+    }
+  }
   state.counters["ns_per_decision_dim"] = benchmark::Counter(
-      double(state.iterations()) * 1000.0 * m * j,
+      double(state.iterations()) * 1000.0 * m * sh.action_size,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_ColumnShape(benchmark::State& state) {
+  const int s = int(state.range(0)), j = int(state.range(1)), m = int(state.range(2));
+  columnShape(state, crawler::policy::PolicyShape{s, j}, m, s, false);
+}
+
+void BM_ColumnPeriodic(benchmark::State& state) {
+  const int s = int(state.range(0)), j = int(state.range(1)), m = int(state.range(2));
+  columnShape(state, {s, j, &crawler::policy::periodicGaussianClass()}, m, j, state.range(3) != 0);
 }
 
 BENCHMARK(BM_ColumnShape)
@@ -191,6 +220,10 @@ BENCHMARK(BM_ColumnShape)
     ->Args({3, 2, 80})    // four times the episode
     ->Args({16, 12, 20})  // quadruped12's shape
     ->Args({18, 12, 20})  // hexapod's
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ColumnPeriodic)
+    ->ArgsProduct({{12}, {8}, {20}, {0, 1}})   // quadruped8's shape: kernel, reference
+    ->ArgsProduct({{16}, {12}, {20}, {0, 1}})  // quadruped12's
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ColumnReference)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ColumnBatch)->Unit(benchmark::kMicrosecond);
@@ -208,6 +241,10 @@ class TableReporter : public benchmark::ConsoleReporter {
       if (r.run_type != Run::RT_Iteration) continue;
       const std::string name = r.benchmark_name();  // "BM_ArchiveGeneration/300/10"
       if (name.rfind("BM_ColumnShape", 0) == 0) continue;  // its counter is in the output
+      if (name.rfind("BM_ColumnPeriodic", 0) == 0) {  // "BM_ColumnPeriodic/12/8/20/1"
+        periodic_us[name] = r.GetAdjustedRealTime();
+        continue;
+      }
       if (name.rfind("BM_Column", 0) == 0 || name.rfind("BM_Row", 0) == 0) {
         kernel_us[name] = r.GetAdjustedRealTime();
         continue;
@@ -224,6 +261,7 @@ class TableReporter : public benchmark::ConsoleReporter {
   double env_us = 0.0;
   std::map<std::pair<int, int>, double> is_us;
   std::map<std::string, double> kernel_us;
+  std::map<std::string, double> periodic_us;
 };
 
 }  // namespace
@@ -268,6 +306,14 @@ int main(int argc, char** argv) {
         "%.1f us (%.1fx); one episode under 1000 policies %.1f us\n",
         crawler::is::kernelPathName(), k("BM_ColumnBatch"), k("BM_ColumnReference"),
         k("BM_ColumnReference") / k("BM_ColumnBatch"), k("BM_RowBatch"));
+  for (const char* shape : {"12/8/20", "16/12/20"}) {
+    const std::string base = std::string("BM_ColumnPeriodic/") + shape;
+    const auto b = reporter.periodic_us.find(base + "/0"), r = reporter.periodic_us.find(base + "/1");
+    if (b != reporter.periodic_us.end() && r != reporter.periodic_us.end())
+      std::printf("Periodic class, S/J/M = %s: one column over 1000 episodes %.1f us against the "
+                  "reference's %.1f us (%.1fx)\n",
+                  shape, b->second, r->second, r->second / b->second);
+  }
   std::printf("%6s  %4s  %10s  %22s  %18s\n", "K", "C", "IS [ms]", "IS share of generation",
               "IS / K [us]");
   for (const auto& [kc, us] : reporter.is_us)

@@ -87,16 +87,18 @@ double PeriodicGaussianPolicy::logProbAt(const Eigen::VectorXd& x, int t,
 
 Eigen::VectorXd PeriodicGaussianPolicy::gradLogProbAt(const Eigen::VectorXd& x, int t,
                                                       const Eigen::VectorXd& a) const {
-  const Eigen::VectorXd mu = meanAt(x, t);
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(theta_.size());
-  const Harmonics h = harmonics(t);
+  if (x.size() != shape_.observation_size || a.size() != shape_.action_size)
+    throw std::invalid_argument("PeriodicGaussianPolicy: observation or action of the wrong size");
+  const Harmonics h = harmonics(t);  // once, for the mean and the gradient
   const double s1 = h.s1, c1 = h.c1, s2 = h.s2, c2 = h.c2;
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(theta_.size());
   const double sw = omega_ / kPi;  // sigmoid(theta_w)
   const double domega = kPi * sw * (1.0 - sw);
   const int j = shape_.action_size;
   for (int i = 0; i < j; ++i) {
-    const LogNormaliserGrad d = truncLogDensityGrad(a(i), mu(i), sigma_(i));
-    const double du = d.d_mu * mu(i) * (1.0 - mu(i));  // d log pi / d u_i
+    const double mu = sigmoid(argument(x, h, i));
+    const LogNormaliserGrad d = truncLogDensityGrad(a(i), mu, sigma_(i));
+    const double du = d.d_mu * mu * (1.0 - mu);  // d log pi / d u_i
     const Eigen::Index o = static_cast<Eigen::Index>(i) * block();
     const double* p = theta_.data() + o;
     g(o + 0) = du;
