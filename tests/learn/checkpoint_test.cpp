@@ -109,15 +109,21 @@ TEST(Checkpoint, CorruptTruncatedAndForeignFilesAreClearErrors) {
 }
 
 // A checkpoint of an older format (version 5: its episodes drew their seeds as they ran) would
-// resume with other semantics: refused, saying so, not continued differently.
+// resume with other semantics: refused, saying so, not continued differently. The oldest
+// version read is read, and says which it was.
 TEST(Checkpoint, AnOlderVersionIsRefusedSayingWhy) {
   const std::string path = testing::tempPath("old_version.ckpt");
   writeCheckpointFile(path, std::string(100, 'x'));
   std::string bytes = readAll(path);
   ASSERT_EQ(std::uint8_t(bytes[8]), kCheckpointVersion);
-  bytes[8] = char(kCheckpointVersion - 1);
+  bytes[8] = char(kOldestCheckpointVersion);
   writeAll(path, bytes);
-  expectErrorNamingFile(path, "version " + std::to_string(kCheckpointVersion - 1) +
+  std::uint32_t version = 0;
+  EXPECT_EQ(readCheckpointFile(path, &version), std::string(100, 'x'));
+  EXPECT_EQ(version, kOldestCheckpointVersion);
+  bytes[8] = char(kOldestCheckpointVersion - 1);
+  writeAll(path, bytes);
+  expectErrorNamingFile(path, "version " + std::to_string(kOldestCheckpointVersion - 1) +
                                   " was written by an older program");
   expectErrorNamingFile(path, "start the run again");
   bytes[8] = char(kCheckpointVersion + 1);

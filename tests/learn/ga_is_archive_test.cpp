@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "crawler/env/toy_env.hpp"
 #include "crawler/is/estimators.hpp"
@@ -143,6 +144,46 @@ TEST(GaIsArchive, ResumesExactlyFromACheckpoint) {
   resumed->run(e3, 5000);
   EXPECT_EQ(whole.serialize(), resumed->serialize());
   EXPECT_EQ(whole.records(), resumed->records());
+}
+
+// Format 8 differs from 9 only in the periodic class's archive likelihoods (reference, then the
+// batch kernel): a version-8 checkpoint resumes, unless it is such a run.
+TEST(GaIsArchive, AVersion8CheckpointResumesUnlessItIsAnArchiveInThePeriodicClass) {
+  const auto asVersion = [](const std::string& path, char version) {
+    std::fstream f(path, std::ios::binary | std::ios::in | std::ios::out);
+    f.seekp(8);  // after the magic (learn/checkpoint.hpp)
+    f.put(version);
+  };
+  const policy::PolicyShape periodic{2, 2, &policy::findPolicyClass("periodic-gaussian")};
+  for (const policy::PolicyShape& shape : {kToy, periodic}) {
+    for (const int archive : {0, 60}) {
+      env::ToyCrawlerEnv e;
+      Learner l(archive ? archiveConfig(archive) : toyConfig("ga-is"), shape, 9);
+      l.run(e, 1200);
+      const std::string path = testing::tempPath("version8.ckpt");
+      l.save(path);
+      asVersion(path, 8);
+      if (archive && shape == periodic) {
+        try {
+          Learner::load(path);
+          ADD_FAILURE() << "a version-8 periodic archive run was resumed";
+        } catch (const CheckpointError& err) {
+          const std::string what = err.what();
+          EXPECT_EQ(what.rfind(path, 0), 0u) << what;
+          EXPECT_NE(what.find("version 8 holds GA-IS over an experience archive in the periodic "
+                              "class"),
+                    std::string::npos)
+              << what;
+          EXPECT_NE(what.find("start the run again"), std::string::npos) << what;
+        }
+      } else {
+        EXPECT_EQ(Learner::load(path)->serialize(), l.serialize())
+            << shape.policy_class->name() << ", archive " << archive;
+      }
+      asVersion(path, 7);
+      EXPECT_THROW(Learner::load(path), CheckpointError);
+    }
+  }
 }
 
 TEST(GaIsArchive, RefusesAnArchiveSmallerThanThePopulationOrWithPerDecision) {

@@ -25,7 +25,7 @@ void writeCheckpointFile(const std::string& path, const std::string& payload) {
   core::writeFileAtomic(path, out);
 }
 
-std::string readCheckpointFile(const std::string& path) {
+std::string readCheckpointFile(const std::string& path, std::uint32_t* version_out) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw CheckpointError(path + ": cannot open checkpoint");
   std::ostringstream ss;
@@ -36,12 +36,12 @@ std::string readCheckpointFile(const std::string& path) {
   if (std::memcmp(all.data(), kMagic, sizeof kMagic) != 0)
     throw CheckpointError(path + ": not a crawler checkpoint (bad magic)");
   const std::uint64_t version = getLe(all, sizeof kMagic, 4);
-  if (version < kCheckpointVersion)
+  if (version < kOldestCheckpointVersion)
     throw CheckpointError(path + ": checkpoint format version " + std::to_string(version) +
                           " was written by an older program (this one reads version " +
                           std::to_string(kCheckpointVersion) +
                           "), whose runs this one cannot continue exactly: start the run again");
-  if (version != kCheckpointVersion)
+  if (version > kCheckpointVersion)
     throw CheckpointError(path + ": checkpoint format version " + std::to_string(version) +
                           ", this program reads version " + std::to_string(kCheckpointVersion));
   const std::uint64_t size = getLe(all, sizeof kMagic + 4, 8);
@@ -50,6 +50,7 @@ std::string readCheckpointFile(const std::string& path) {
   std::string payload = all.substr(header, std::size_t(size));
   if (getLe(all, header + std::size_t(size), 8) != core::fnv1a64(payload))
     throw CheckpointError(path + ": corrupt checkpoint (checksum mismatch)");
+  if (version_out) *version_out = std::uint32_t(version);
   return payload;
 }
 

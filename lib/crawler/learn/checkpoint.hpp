@@ -31,10 +31,15 @@ using core::BinaryWriter;
 // reference, so a version-7 archive run would resume with values of the other kernel; 9: the
 // periodic class's archive likelihoods from the batch kernel too (it had the reference)
 constexpr std::uint32_t kCheckpointVersion = 9;
+// The oldest version read. 8 differs from 9 only for GA-IS over an experience archive in the
+// periodic class, which Learner::load refuses in a version-8 file (learn/learner.cpp): every
+// other run of version 8 continues bit for bit.
+constexpr std::uint32_t kOldestCheckpointVersion = 8;
 
 // Wraps the payload (magic, version, size, checksum) and writes it atomically.
 void writeCheckpointFile(const std::string& path, const std::string& payload);
-// Reads and verifies a checkpoint; returns its payload. Throws CheckpointError.
-std::string readCheckpointFile(const std::string& path);
+// Reads and verifies a checkpoint; returns its payload, and its format version in `version`
+// when given. Throws CheckpointError.
+std::string readCheckpointFile(const std::string& path, std::uint32_t* version = nullptr);
 
 }  // namespace crawler::learn

@@ -328,7 +328,24 @@ void Learner::save(const std::string& path) const {
   writeCheckpointFile(path, serialize());
 }
 
-std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const std::string& source) {
+namespace {
+// Whether a run of this method and class computes other values under this program than under
+// the version that wrote its checkpoint (learn/checkpoint.hpp): before version 9, GA-IS over an
+// experience archive in the periodic class valued with the double-precision reference.
+bool changedSince(std::uint32_t version, const LearnerConfig& config,
+                  const policy::PolicyShape& shape) {
+  if (version >= 9 || shape.policy_class != &policy::findPolicyClass("periodic-gaussian"))
+    return false;
+  for (const core::Field& f : core::listFields(config.settings()))
+    if (f.spec.name == std::string("archive") && std::holds_alternative<int>(f.value) &&
+        std::get<int>(f.value) > 0)
+      return true;
+  return false;
+}
+}  // namespace
+
+std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const std::string& source,
+                                              std::uint32_t version) {
   BinaryReader r(bytes, source);
   const LearnerConfig config = readConfig(r);
   policy::PolicyShape shape;
@@ -342,6 +359,11 @@ std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const st
   if (shape.observation_size < 1 || shape.observation_size > 100000 || shape.action_size < 1 ||
       shape.action_size > 100000)
     r.fail("implausible policy shape");
+  if (changedSince(version, config, shape))
+    r.fail("checkpoint format version " + std::to_string(version) +
+           " holds GA-IS over an experience archive in the periodic class, whose likelihoods "
+           "this program computes with the batch kernel (that one used the reference), so it "
+           "cannot continue the run exactly: start the run again");
   const std::uint64_t seed = r.u64();
   std::unique_ptr<Learner> l;
   try {
@@ -370,7 +392,9 @@ std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const st
 }
 
 std::unique_ptr<Learner> Learner::load(const std::string& path) {
-  return deserialize(readCheckpointFile(path), path);
+  std::uint32_t version = 0;
+  std::string bytes = readCheckpointFile(path, &version);
+  return deserialize(bytes, path, version);
 }
 
 std::unique_ptr<Learner> makeLearner(const LearnerConfig& config, policy::PolicyShape shape,

@@ -201,7 +201,9 @@ class Learner {
   void save(const std::string& path) const;
   std::string serialize() const;
   static std::unique_ptr<Learner> load(const std::string& path);
-  static std::unique_ptr<Learner> deserialize(const std::string& bytes, const std::string& source);
+  // `version`: the checkpoint format the bytes came in (learn/checkpoint.hpp).
+  static std::unique_ptr<Learner> deserialize(const std::string& bytes, const std::string& source,
+                                              std::uint32_t version = kCheckpointVersion);
 
  private:
   struct Evaluation;
