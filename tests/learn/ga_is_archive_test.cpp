@@ -175,6 +175,7 @@ TEST(GaIsArchive, AVersion8CheckpointResumesUnlessItIsAnArchiveInThePeriodicClas
                     std::string::npos)
               << what;
           EXPECT_NE(what.find("start the run again"), std::string::npos) << what;
+          EXPECT_EQ(what.find("corrupt"), std::string::npos) << what;
         }
       } else {
         EXPECT_EQ(Learner::load(path)->serialize(), l.serialize())

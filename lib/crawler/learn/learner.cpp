@@ -359,11 +359,12 @@ std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const st
   if (shape.observation_size < 1 || shape.observation_size > 100000 || shape.action_size < 1 ||
       shape.action_size > 100000)
     r.fail("implausible policy shape");
-  if (changedSince(version, config, shape))
-    r.fail("checkpoint format version " + std::to_string(version) +
-           " holds GA-IS over an experience archive in the periodic class, whose likelihoods "
-           "this program computes with the batch kernel (that one used the reference), so it "
-           "cannot continue the run exactly: start the run again");
+  if (changedSince(version, config, shape))  // not corrupt: r.fail would say so
+    throw CheckpointError(source + ": checkpoint format version " + std::to_string(version) +
+                          " holds GA-IS over an experience archive in the periodic class, whose "
+                          "likelihoods this program computes with the batch kernel (that one "
+                          "used the reference), so it cannot continue the run exactly: start "
+                          "the run again");
   const std::uint64_t seed = r.u64();
   std::unique_ptr<Learner> l;
   try {
