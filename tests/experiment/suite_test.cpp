@@ -43,6 +43,18 @@ std::string twoRobots(const std::string& extra = "", const std::string& top = ""
   "methods": {"g": {"method": "ga-is"}, "r": {"method": "random-search"}}})";
 }
 
+// One trial of 300 steps of random search alone, per robot: cheap.
+void cheapen(ExperimentSuite& s) {
+  for (ExperimentConfig& c : s.configs) {
+    c.trials = 1;
+    c.steps = 300;
+    c.eval = {100, 2, 20};
+    c.random_policies = 2;
+    c.figure6.enabled = false;
+    c.methods.erase(c.methods.begin());
+  }
+}
+
 void expectError(const std::string& text, const std::string& needle) {
   const std::string path = writeTemp("bad.json", text);
   try {
@@ -215,14 +227,7 @@ TEST(ExperimentSuite, RowsCompareEachMethodWithRandomSearchOfItsClass) {
 // to the same bytes.
 TEST(ExperimentSuite, RunsEachRobotAsItsOwnExperimentAndComparesThem) {
   ExperimentSuite s = loadExperimentSuite(writeTemp("run.json", twoRobots()));
-  for (ExperimentConfig& c : s.configs) {
-    c.trials = 1;
-    c.steps = 300;
-    c.eval = {100, 2, 20};
-    c.random_policies = 2;
-    c.figure6.enabled = false;
-    c.methods.erase(c.methods.begin());  // random search alone: cheap
-  }
+  cheapen(s);
   const fs::path base = fs::path(CRAWLER_BINARY_DIR) / ("suite_test_run_" + std::to_string(::getpid()));
   fs::remove_all(base);
   const auto results = runExperimentSuite(s, (base / "suite").string(), 1);
@@ -247,14 +252,7 @@ TEST(ExperimentSuite, RobotsWithOnlyAThresholdGetTheirTableWithoutAFigure) {
   const std::string gait = R"("gait": ")" + kSource + R"(/assets/gaits/crawler.gait")";
   text.replace(text.find(gait), gait.size(), R"("threshold": 0.25)");
   ExperimentSuite s = loadExperimentSuite(writeTemp("nofig.json", text));
-  for (ExperimentConfig& c : s.configs) {
-    c.trials = 1;
-    c.steps = 300;
-    c.eval = {100, 2, 20};
-    c.random_policies = 2;
-    c.figure6.enabled = false;
-    c.methods.erase(c.methods.begin());
-  }
+  cheapen(s);
   const fs::path base =
       fs::path(CRAWLER_BINARY_DIR) / ("suite_test_nofig_" + std::to_string(::getpid()));
   fs::remove_all(base);

@@ -113,6 +113,37 @@ TEST(BatchLikelihood, MatchesTheReferenceKernelOnRealAndRandomEpisodes) {
   }
 }
 
+// log Pr(episode i | policy j) by columns (one policy, the stored episodes) on every kernel path
+// the CPU has, each checked to be the same bits as by rows (one episode, many policies), as
+// alone for every 10th episode, and as on the first path; the matrix of the last path.
+Eigen::MatrixXd sameBitsEverywhere(const std::vector<BatchPolicy>& batch,
+                                   const std::vector<core::Episode>& episodes,
+                                   const EpisodeColumnStore& store) {
+  const int n = int(episodes.size()), m = int(batch.size());
+  std::vector<const BatchPolicy*> all;
+  for (const auto& b : batch) all.push_back(&b);
+  Eigen::MatrixXd first, by_column(n, m), by_row(n, m);
+  for (const KernelPath path : {KernelPath::generic, KernelPath::avx512}) {
+    if (!kernelPathAvailable(path)) continue;
+    setKernelPath(path);
+    for (int j = 0; j < m; ++j) by_column.col(j) = batchLogLikelihoods(batch[std::size_t(j)], store);
+    for (int i = 0; i < n; ++i)
+      by_row.row(i) = batchLogLikelihoods(all, episodes[std::size_t(i)]).transpose();
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < m; ++j) {
+        EXPECT_EQ(by_column(i, j), by_row(i, j)) << kernelPathName() << " " << i << "," << j;
+        if (i % 10 == 0) {
+          EXPECT_EQ(by_column(i, j),
+                    batchLogLikelihood(batch[std::size_t(j)], episodes[std::size_t(i)]));
+        }
+      }
+    if (first.size() == 0) first = by_column;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < m; ++j) EXPECT_EQ(by_column(i, j), first(i, j)) << "path " << i << "," << j;
+  }
+  return by_column;
+}
+
 TEST(BatchLikelihood, SameBitsAlonePerEpisodePerPolicyAndOnEveryPath) {
   PathGuard guard;
   Rng rng(3);
@@ -128,33 +159,11 @@ TEST(BatchLikelihood, SameBitsAlonePerEpisodePerPolicyAndOnEveryPath) {
     if (i == 5) episodes.back().actions(1, 0) = 1.5;  // outside [0, 1]: -inf
     store.set(i, episodes.back());
   }
-  std::vector<KernelPath> paths;
-  for (const KernelPath p : {KernelPath::generic, KernelPath::avx512})
-    if (kernelPathAvailable(p)) paths.push_back(p);
-  RecordProperty("paths", std::to_string(paths.size()));
-  Eigen::MatrixXd first;
-  for (const KernelPath path : paths) {
-    setKernelPath(path);
-    Eigen::MatrixXd by_column(41, 37), by_row(41, 37);
-    for (int j = 0; j < 37; ++j) by_column.col(j) = batchLogLikelihoods(batch[std::size_t(j)], store);
-    std::vector<const BatchPolicy*> all;
-    for (const auto& b : batch) all.push_back(&b);
-    for (int i = 0; i < 41; ++i) by_row.row(i) = batchLogLikelihoods(all, episodes[std::size_t(i)]).transpose();
-    for (int i = 0; i < 41; ++i)
-      for (int j = 0; j < 37; ++j) {
-        ASSERT_EQ(by_column(i, j), by_row(i, j)) << kernelPathName() << " " << i << "," << j;
-        if (i % 10 == 0) {
-          ASSERT_EQ(by_column(i, j), batchLogLikelihood(batch[std::size_t(j)], episodes[std::size_t(i)]));
-        }
-      }
-    EXPECT_EQ(by_column(5, 0), -std::numeric_limits<double>::infinity());
-    if (first.size() == 0) {
-      first = by_column;
-      continue;
-    }
-    for (int i = 0; i < 41; ++i)
-      for (int j = 0; j < 37; ++j) ASSERT_EQ(by_column(i, j), first(i, j)) << "path " << i << "," << j;
-  }
+  int paths = 0;
+  for (const KernelPath p : {KernelPath::generic, KernelPath::avx512}) paths += kernelPathAvailable(p);
+  RecordProperty("paths", std::to_string(paths));
+  const Eigen::MatrixXd by_column = sameBitsEverywhere(batch, episodes, store);
+  EXPECT_EQ(by_column(5, 0), -std::numeric_limits<double>::infinity());
   // a slot overwritten by a shorter episode keeps no trace of the longer one
   store.set(3, episodes[7]);
   EXPECT_EQ(batchLogLikelihoods(batch[0], store)(3), batchLogLikelihood(batch[0], episodes[7]));
@@ -207,25 +216,8 @@ TEST(BatchLikelihood, PeriodicClassSameBitsPerEpisodePerPolicyAndOnEveryPath) {
         periodicEpisode(policies[std::size_t(i)], 1 + int(core::uniformIndex(rng, 40)), rng));
     store.set(i, episodes.back());
   }
-  std::vector<const BatchPolicy*> all;
-  for (const auto& b : batch) all.push_back(&b);
-  Eigen::MatrixXd first;
-  for (const KernelPath path : {KernelPath::generic, KernelPath::avx512}) {
-    if (!kernelPathAvailable(path)) continue;
-    setKernelPath(path);
-    Eigen::MatrixXd by_column(19, 21), by_row(19, 21);
-    for (int j = 0; j < 21; ++j) by_column.col(j) = batchLogLikelihoods(batch[std::size_t(j)], store);
-    for (int i = 0; i < 19; ++i)
-      by_row.row(i) = batchLogLikelihoods(all, episodes[std::size_t(i)]).transpose();
-    for (int i = 0; i < 19; ++i)
-      for (int j = 0; j < 21; ++j) {
-        ASSERT_EQ(by_column(i, j), by_row(i, j)) << kernelPathName() << " " << i << "," << j;
-        ASSERT_TRUE(std::isfinite(by_column(i, j)));
-      }
-    if (first.size() == 0) first = by_column;
-    for (int i = 0; i < 19; ++i)
-      for (int j = 0; j < 21; ++j) ASSERT_EQ(by_column(i, j), first(i, j)) << "path " << i << "," << j;
-  }
+  const Eigen::MatrixXd by_column = sameBitsEverywhere(batch, episodes, store);
+  EXPECT_TRUE(by_column.allFinite());
   // one store holds one class
   PolicyRowStore rows(6, 4);
   rows.set(0, batch[0]);
