@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -126,7 +127,8 @@ Eigen::MatrixXd sameBitsEverywhere(const std::vector<BatchPolicy>& batch,
   for (const KernelPath path : {KernelPath::generic, KernelPath::avx512}) {
     if (!kernelPathAvailable(path)) continue;
     setKernelPath(path);
-    for (int j = 0; j < m; ++j) by_column.col(j) = batchLogLikelihoods(batch[std::size_t(j)], store);
+    for (int j = 0; j < m; ++j)
+      by_column.col(j) = batchLogLikelihoods(batch[std::size_t(j)], store);
     for (int i = 0; i < n; ++i)
       by_row.row(i) = batchLogLikelihoods(all, episodes[std::size_t(i)]).transpose();
     for (int i = 0; i < n; ++i)
@@ -139,19 +141,27 @@ Eigen::MatrixXd sameBitsEverywhere(const std::vector<BatchPolicy>& batch,
       }
     if (first.size() == 0) first = by_column;
     for (int i = 0; i < n; ++i)
-      for (int j = 0; j < m; ++j) EXPECT_EQ(by_column(i, j), first(i, j)) << "path " << i << "," << j;
+      for (int j = 0; j < m; ++j)
+        EXPECT_EQ(by_column(i, j), first(i, j)) << "path " << i << "," << j;
   }
   return by_column;
+}
+
+// n random policies of class P (parameters ~ N(0, 2^2)) and their kernel forms.
+template <class P>
+std::pair<std::vector<P>, std::vector<BatchPolicy>> randomPolicies(const policy::PolicyShape& shape,
+                                                                   int n, Rng& rng) {
+  std::pair<std::vector<P>, std::vector<BatchPolicy>> out;
+  for (int j = 0; j < n; ++j) out.first.emplace_back(shape, randomTheta(shape, rng, 2.0));
+  for (const auto& p : out.first) out.second.emplace_back(p);
+  return out;
 }
 
 TEST(BatchLikelihood, SameBitsAlonePerEpisodePerPolicyAndOnEveryPath) {
   PathGuard guard;
   Rng rng(3);
-  const policy::PolicyShape shape{3, 2};
-  std::vector<policy::SigmoidGaussianPolicy> policies;
-  std::vector<BatchPolicy> batch;
-  for (int j = 0; j < 37; ++j) policies.emplace_back(shape, randomTheta(shape, rng, 2.0));
-  for (const auto& p : policies) batch.emplace_back(p);
+  const auto [policies, batch] =
+      randomPolicies<policy::SigmoidGaussianPolicy>(policy::PolicyShape{3, 2}, 37, rng);
   std::vector<core::Episode> episodes;
   EpisodeColumnStore store(3, 2);
   for (int i = 0; i < 41; ++i) {  // lengths 1 .. 25, not a multiple of the 16 lanes
@@ -160,7 +170,8 @@ TEST(BatchLikelihood, SameBitsAlonePerEpisodePerPolicyAndOnEveryPath) {
     store.set(i, episodes.back());
   }
   int paths = 0;
-  for (const KernelPath p : {KernelPath::generic, KernelPath::avx512}) paths += kernelPathAvailable(p);
+  for (const KernelPath p : {KernelPath::generic, KernelPath::avx512})
+    paths += kernelPathAvailable(p);
   RecordProperty("paths", std::to_string(paths));
   const Eigen::MatrixXd by_column = sameBitsEverywhere(batch, episodes, store);
   EXPECT_EQ(by_column(5, 0), -std::numeric_limits<double>::infinity());
@@ -204,11 +215,8 @@ TEST(BatchLikelihood, PeriodicClassMatchesItsReference) {
 TEST(BatchLikelihood, PeriodicClassSameBitsPerEpisodePerPolicyAndOnEveryPath) {
   PathGuard guard;
   Rng rng(5);
-  const policy::PolicyShape shape = periodicShape(6, 4);  // 4 joints, 2 touch bits
-  std::vector<policy::PeriodicGaussianPolicy> policies;
-  std::vector<BatchPolicy> batch;
-  for (int j = 0; j < 21; ++j) policies.emplace_back(shape, randomTheta(shape, rng, 2.0));
-  for (const auto& p : policies) batch.emplace_back(p);
+  const auto [policies, batch] =  // 4 joints, 2 touch bits
+      randomPolicies<policy::PeriodicGaussianPolicy>(periodicShape(6, 4), 21, rng);
   std::vector<core::Episode> episodes;
   EpisodeColumnStore store(6, 4);
   for (int i = 0; i < 19; ++i) {  // lengths 1 .. 40

@@ -1,11 +1,11 @@
 // The batch likelihood kernel: log Pr of many (policy, episode) pairs of the paper's
-// sigmoid-Gaussian class, or of the periodic class, in single precision, 16 lanes at a time. Plain data in, no Eigen and no
-// inline library code, because the kernel's source is compiled twice (batch_kernel_body.inc):
-// for any CPU and with AVX-512; a function is picked at run time from the CPU. Both compile the
-// same IEEE operations in the same order (no FMA contraction, table look-ups exact), so they
-// give the same bits, and a lane's value does not depend on the other lanes. (An AVX2 build of
-// the same source was tried: GCC 12 made it slower than the portable one, 345 against 274 us
-// per 1000-episode column.)
+// sigmoid-Gaussian class, or of the periodic class, in single precision, 16 lanes at a time. Plain
+// data in, no Eigen and no inline library code, because the kernel's source is compiled twice
+// (batch_kernel_body.inc): for any CPU and with AVX-512; a function is picked at run time from the
+// CPU. Both compile the same IEEE operations in the same order (no FMA contraction, table look-ups
+// exact), so they give the same bits, and a lane's value does not depend on the other lanes. (An
+// AVX2 build of the same source was tried: GCC 12 made it slower than the portable one, 345 against
+// 274 us per 1000-episode column.)
 //
 // Arithmetic, per action dimension i of decision t (float unless said):
 //   u = bias_i + sum_k wx(i, k) x_k;   mu = 1 / (1 + exp(-u))   (own exp and reciprocal, ~2 ulp)
@@ -16,9 +16,10 @@
 //   u = bias_i + h_i1 sin(wt) + h_i2 cos(wt) + h_i3 sin(2wt) + h_i4 cos(2wt)
 //       + sum_{k >= J} wx(i, k) x_k                               (the touch bits only)
 // where sin(wt), cos(wt) come from the kernel's own double-precision sine and cosine (a
-// Cody-Waite reduction by pi/2 in three parts, fdlibm's polynomials: ~1 ulp for wt < 2^19),
-// sin(2wt) = 2 s c and cos(2wt) = (c - s)(c + s) in double, each rounded to float once; w is
-// the sum of two floats (the policy's w to ~1e-14), so both forms compute the same phase.
+// Cody-Waite reduction by pi/2 in three parts, exact while wt / (pi/2) < 2^20, then fdlibm's
+// polynomials), sin(2wt) = 2 s c and cos(2wt) = (c - s)(c + s) in double, each rounded to float
+// once; w is the sum of two floats (the policy's w to about 2^-48 of it), so both forms compute
+// the same phase. (Tested through the likelihoods, up to wt = 600 rad.)
 // per decision the lanes still running (t < steps) add q to a double sum and multiply the Z's
 // into a float product, which is logged (own log, in double) and folded into the sum before it
 // could underflow (Z >= 0.318 for every sigma of the class, so 72 factors stay normal), and at
@@ -45,7 +46,8 @@ struct PolicyTables {
   const float* lsn = nullptr;    // J
   const float* zc = nullptr;     // J x kZCoefs x kZPieces: zc[(i * kZCoefs + c) * kZPieces + p]
   // The periodic class when set (above): its harmonic weights and its w as two floats.
-  const float* harmonic = nullptr;  // J x 4: harmonic[i * 4 + c], c: sin wt, cos wt, sin 2wt, cos 2wt
+  // J x 4: harmonic[i * 4 + c], c: sin wt, cos wt, sin 2wt, cos 2wt
+  const float* harmonic = nullptr;
   const float* omega = nullptr;     // 2: w = omega[0] + omega[1], summed in double
 };
 constexpr int kHarmonics = 4;
@@ -80,8 +82,10 @@ void columnAvx512(const PolicyTables& policy, const EpisodeColumns& episodes, do
 // values: wx (J S: i * S + k), bias, inv_sigma, lsn (J each), for the periodic class harmonic
 // (J kHarmonics: i * kHarmonics + c) and omega (2), then zc (J kZCoefs kZPieces).
 // out[j] = log Pr(episode | policy j) for j < n (lanes past n are computed and dropped).
+constexpr int rowHarmonics(int s, int j) { return j * (s + 3); }  // offsets, in parameters
+constexpr int rowOmega(int s, int j) { return rowHarmonics(s, j) + j * kHarmonics; }
 constexpr int rowParameters(int s, int j, bool periodic) {  // per lane, before zc
-  return j * (s + 3) + (periodic ? j * kHarmonics + 2 : 0);
+  return periodic ? rowOmega(s, j) + 2 : rowHarmonics(s, j);
 }
 constexpr int rowBlockFloats(int s, int j, bool periodic) {
   return (rowParameters(s, j, periodic) + j * kZCoefs * kZPieces) * kLanes;

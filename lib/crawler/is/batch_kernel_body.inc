@@ -189,10 +189,10 @@ struct RowLanes {
   vf invSigma(int i) const { return loadf(packed + (J() * (S() + 1) + i) * kLanes); }
   vf lsn(int i) const { return loadf(packed + (J() * (S() + 2) + i) * kLanes); }
   vf harmonic(int i, int c) const {
-    return loadf(packed + (J() * (S() + 3) + i * kHarmonics + c) * kLanes);
+    return loadf(packed + (rowHarmonics(S(), J()) + i * kHarmonics + c) * kLanes);
   }
   vd omega() const {
-    const float* w = packed + (J() * (S() + 3 + kHarmonics)) * kLanes;
+    const float* w = packed + rowOmega(S(), J()) * kLanes;
     return widen(loadf(w)) + widen(loadf(w + kLanes));
   }
   // zc of lane l's policy at piece k_l: packed_z[((i * kZCoefs + c) * kZPieces + k) * kLanes + l]

@@ -338,10 +338,10 @@ void PolicyRowStore::set(int slot, const BatchPolicy& policy) {
     put(std::size_t(j * (s + 2) + i), p.lsn[i]);
   }
   if (periodic) {
-    const std::size_t h = std::size_t(j) * std::size_t(s + 3);
+    const auto h = std::size_t(kernel::rowHarmonics(s, j)), w = std::size_t(kernel::rowOmega(s, j));
     for (std::size_t c = 0; c < std::size_t(j) * kernel::kHarmonics; ++c) put(h + c, p.harmonic[c]);
-    put(h + std::size_t(j) * kernel::kHarmonics, p.omega[0]);
-    put(h + std::size_t(j) * kernel::kHarmonics + 1, p.omega[1]);
+    put(w, p.omega[0]);
+    put(w + 1, p.omega[1]);
   }
   for (std::size_t z = 0; z < zcount; ++z) put(per_lane + z, p.zc[z]);
   slots_ = std::max(slots_, slot + 1);

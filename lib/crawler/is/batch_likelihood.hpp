@@ -1,8 +1,9 @@
 // Batch likelihoods: log Pr(h | theta) of the paper's sigmoid-Gaussian class, or of the periodic
-// class (policy/periodic_gaussian.hpp), for many episodes or many policies at once, through the vectorised single-precision kernel of
-// is/batch_kernel.hpp (its arithmetic is described there). The experience archive uses it
-// (LikelihoodCache with LikelihoodKernel::batch); the paper's pool keeps the double-precision
-// reference kernel (Policy::logProbEpisode), so Figure 5 reruns bit for bit.
+// class (policy/periodic_gaussian.hpp), for many episodes or many policies at once, through the
+// vectorised single-precision kernel of is/batch_kernel.hpp (its arithmetic is described there).
+// The experience archive uses it (LikelihoodCache with LikelihoodKernel::batch); the paper's pool
+// keeps the double-precision reference kernel (Policy::logProbEpisode), so Figure 5 reruns bit for
+// bit.
 //
 // Every value has the same bits whichever way it is computed (one episode under many policies,
 // many episodes under one policy, alone, on the AVX-512 path or the portable one). Against the
