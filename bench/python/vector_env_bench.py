@@ -14,7 +14,8 @@ longest env step, and the crawler's steps last 3 to 240 substeps, so even n free
 most (all substeps) / (the longest step's substeps, summed over the calls). Past that bound: the vector env's
 asynchronous API (send/recv, batch_size 1: each result is answered with that env's next action
 as soon as it comes, so neither thread waits for the other's env), checked to give every env the
-same rewards as the lockstep run.
+same rewards as the lockstep run; and collect(policy, steps), where each env's policy calls run
+on that env's own worker thread (no hand-off between threads at all), checked the same way.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python/vector_env_bench.py [N] [STEPS] [ROUNDS] [URDF]
 """
@@ -96,6 +97,20 @@ def main():
             v.recv()
         return t * steps * m / got, rewards
 
+    def run_collect(v):
+        # collect(): the policy (here env i's next row of the same actions) is asked on env
+        # i's worker thread, so no step waits for a hand-off between threads
+        v.reset(seed=0)
+        calls = [0] * n
+
+        def policy(obs, i):
+            k = calls[i]
+            calls[i] = k + 1
+            return actions[k, i]
+        t0 = time.perf_counter()
+        _, _, rewards, _, _, _ = v.collect(policy, steps)
+        return time.perf_counter() - t0, rewards
+
     flat = actions.reshape(steps * n, J)[:steps]
 
     def run_rollouts(parallel):
@@ -112,9 +127,13 @@ def main():
         return time.perf_counter() - t0
 
     run_vector(vec), run_singles(singles), run_async(vec_async, actions)  # warm-up
+    run_collect(vec)
     best = {"vector": np.inf, "vector1": np.inf, "singles": np.inf, "single": np.inf,
-            "rollouts": np.inf, "rollouts_parallel": np.inf, "async": np.inf, "pool": np.inf}
+            "rollouts": np.inf, "rollouts_parallel": np.inf, "async": np.inf, "pool": np.inf,
+            "collect": np.inf}
     for _ in range(rounds):
+        t, rc = run_collect(vec)
+        best["collect"] = min(best["collect"], t)
         t, rv = run_vector(vec)
         best["vector"] = min(best["vector"], t)
         t, ra = run_async(vec_async, actions)
@@ -129,7 +148,8 @@ def main():
         best["single"] = min(best["single"], t)
         best["rollouts"] = min(best["rollouts"], run_rollouts(False))
         best["rollouts_parallel"] = min(best["rollouts_parallel"], run_rollouts(True))
-    same = np.array_equal(rv, rs) and np.array_equal(rv, r1) and np.array_equal(rv, ra)
+    same = (np.array_equal(rv, rs) and np.array_equal(rv, r1) and np.array_equal(rv, ra)
+            and np.array_equal(rv, rc))
     total = steps * n
     print(f"{urdf}: {steps} calls x {n} envs, M = 20 with autoreset, best of {rounds} rounds, "
           f"{os.cpu_count()} cores")
@@ -152,6 +172,9 @@ def main():
           f"{best['singles'] / best['async']:.2f}; rewards identical: {same}")
     print(f"ratio VectorEnv({2 * n}, threads={n}, batch_size={n}) send/recv / 1 CrawlerEnv: "
           f"{(2 * total / best['pool']) / (steps / best['single']):.2f}")
+    print(f"VectorEnv({n}, threads={n}).collect(policy) {total / best['collect']:8,.0f} env steps/s")
+    print(f"ratio VectorEnv({n}, threads={n}).collect / 1 CrawlerEnv: "
+          f"{(total / best['collect']) / (steps / best['single']):.2f}")
     return 0 if same else 1
 
 

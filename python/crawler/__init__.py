@@ -525,6 +525,27 @@ class VectorEnv(_VectorBase):
         infos["env_id"] = c["env_id"]
         return obs, rewards, terminated, truncated, infos
 
+    def collect(self, policy, steps):
+        """`steps` calls of every env, each env's action from `policy(obs, env_id)`.
+
+        The same as `steps` calls of `step()` with each env's action from the policy (the same
+        autoreset, clipping and refusals; each env gives the same bits), but env i runs on
+        worker thread i % threads from start to end: the policy is called on that thread (with
+        the GIL; calls for different envs may come in any order), the step runs with the GIL
+        released, so no env waits for another or for Python. A policy that draws random
+        numbers should draw them per env (e.g. one generator per env_id) for runs that repeat.
+
+        Returns (obs, actions, rewards, terminated, truncated, infos): obs (steps + 1,
+        num_envs, S), obs[0] the observations before the first call and obs[t + 1] what call
+        t returned; actions (steps, num_envs, J) as the policy gave them; rewards, terminated,
+        truncated (steps, num_envs); infos: step()'s per-env columns (stepped, end,
+        sim_seconds, substeps, sim_time, clipped, ended, fault, final_observation), each with
+        the steps axis first. An exception in the policy, a refused action or Ctrl-C stops
+        every env after its current call and is raised; the envs keep the steps they made.
+        """
+        obs, actions, c = self._v.collect(policy, steps)
+        return obs, actions, c.pop("rewards"), c.pop("terminated"), c.pop("truncated"), c
+
     def _infos(self, c):
         # Gymnasium's _add_info: a key per info entry, its values in an array (numbers) or an
         # object array (text), and "_key" True where an env's info had it (one row per env of

@@ -23,6 +23,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -549,6 +550,7 @@ class PyVectorEnv {
     for (Episode& e : episodes_) e.env = makeCrawlerEnv(model_, c);
     autoreset_.assign(n, 0);
     outstanding_.assign(n, 0);
+    last_obs_.resize(n);
     if (threads_ > 1) arena_ = std::make_unique<tbb::task_arena>(threads_);
   }
   PyVectorEnv(const PyVectorEnv&) = delete;
@@ -600,6 +602,7 @@ class PyVectorEnv {
       forEach([&](std::size_t i) {
         const Eigen::VectorXd x = episodes_[i].reset(seeds[i]);
         std::copy(x.data(), x.data() + S, o + i * S);
+        last_obs_[i] = x;
       });
     }
     autoreset_.assign(n, 0);
@@ -621,6 +624,127 @@ class PyVectorEnv {
       forEach([&](std::size_t i) { rows[i] = stepEnv(jobs[i]); });
     }
     return toPython(rows, false);
+  }
+
+  // collect(policy, steps): `steps` calls of every env, as `steps` step() calls would make,
+  // each env's action from policy(obs, env_id) (obs: the observation the env's last call
+  // returned, a fresh (S,) array; the action (J,), checked as step() checks it). Env i runs on
+  // worker i % threads from start to end, asking the policy and stepping in turn: the policy
+  // is called on that worker with the GIL held, the step runs with it released, so no env
+  // waits for another and no result is handed between threads. Each env gives, bit for bit,
+  // what step() gives it for the same actions; the order of the policy's calls across envs
+  // depends on the timing. Returns (obs (steps + 1, n, S): obs[0] the observations at the
+  // start; actions (steps, n, J) as the policy gave them; rewards, terminated, truncated
+  // (steps, n); columns: step()'s per-env info columns, each with a leading steps axis).
+  // An exception in the policy or a refused action stops every worker after its current call
+  // and is raised; so is Ctrl-C (KeyboardInterrupt, checked every 0.1 s). Either way the envs
+  // keep the steps they made.
+  py::tuple collect(const py::object& policy, const py::handle& steps_arg) {
+    const std::string where = "VectorEnv.collect";
+    const auto steps =
+        static_cast<std::size_t>(wholeArg(where, "steps", steps_arg, 1, 1000000000));
+    if (!PyCallable_Check(policy.ptr()))
+      throw py::type_error(where + ": policy must be callable as policy(obs, env_id) -> action");
+    Serial serial(mutex_);
+    refuseOutstanding(where);
+    const std::size_t n = size();
+    for (std::size_t i = 0; i < n; ++i)
+      if (!episodes_[i].was_reset) throw py::value_error(where + ": call reset() first");
+    const int S = spaces().observation.size(), J = spaces().action.size();
+    const auto N = static_cast<py::ssize_t>(n), T = static_cast<py::ssize_t>(steps);
+    py::array_t<double> obs({T + 1, N, static_cast<py::ssize_t>(S)});
+    py::array_t<double> actions({T, N, static_cast<py::ssize_t>(J)});
+    double* o = obs.mutable_data();
+    double* a = actions.mutable_data();
+    for (std::size_t i = 0; i < n; ++i)
+      std::copy(last_obs_[i].data(), last_obs_[i].data() + S, o + i * std::size_t(S));
+    std::vector<Row> rows(steps * n);
+    std::atomic<bool> stop{false};
+    std::mutex error_mutex;
+    std::exception_ptr error;
+    using Action = py::array_t<double, py::array::c_style | py::array::forcecast>;
+    const std::size_t workers = std::min<std::size_t>(std::size_t(threads_), n);
+    auto work = [&](std::size_t w) {
+      py::gil_scoped_acquire gil;
+      try {
+        for (std::size_t t = 0; t < steps && !stop; ++t) {
+          for (std::size_t i = w; i < n && !stop; i += workers) {
+            const std::string at = where + ": env " + std::to_string(i) + ", step " +
+                                   std::to_string(t);
+            py::array_t<double> x(S);
+            std::copy(last_obs_[i].data(), last_obs_[i].data() + S, x.mutable_data());
+            const py::object result = policy(x, i);
+            Action act;
+            try {
+              act = py::cast<Action>(result);
+            } catch (const py::cast_error&) {
+              throw py::value_error(at + ": the policy's action is not an array of numbers");
+            } catch (const py::error_already_set&) {
+              throw py::value_error(at + ": the policy's action is not an array of numbers");
+            }
+            if (act.ndim() != 1 || act.shape(0) != J)
+              throw py::value_error(at + ": the policy's action must have shape (" +
+                                    std::to_string(J) + ",)");
+            Job job;
+            job.env = i;
+            job.action = Eigen::Map<const Eigen::VectorXd>(act.data(), J);
+            if (!autoreset_[i]) job.clipped = checkAction(job.action, spaces().action, rules_, at);
+            std::copy(act.data(), act.data() + J, a + (t * n + i) * std::size_t(J));
+            Row& row = rows[t * n + i];
+            {
+              py::gil_scoped_release release;
+              row = stepEnv(job);
+            }
+            std::copy(row.obs.data(), row.obs.data() + S, o + ((t + 1) * n + i) * std::size_t(S));
+          }
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        stop = true;
+      }
+    };
+    if (workers == 1) {
+      work(0);
+    } else {
+      std::vector<std::thread> pool;
+      std::mutex done_mutex;
+      std::condition_variable done_cv;
+      std::size_t done = 0;
+      auto finish = [&] {
+        py::gil_scoped_release release;
+        for (std::thread& t : pool) t.join();
+      };
+      {
+        py::gil_scoped_release release;
+        for (std::size_t w = 0; w < workers; ++w)
+          pool.emplace_back([&, w] {
+            work(w);
+            std::lock_guard<std::mutex> lock(done_mutex);
+            ++done;
+            done_cv.notify_all();
+          });
+      }
+      for (;;) {
+        bool all_done;
+        {
+          py::gil_scoped_release release;
+          std::unique_lock<std::mutex> lock(done_mutex);
+          all_done = done_cv.wait_for(lock, std::chrono::milliseconds(100),
+                                      [&] { return done == workers; });
+        }
+        if (all_done) break;
+        if (PyErr_CheckSignals() != 0) {  // Ctrl-C: the workers stop after their current call
+          stop = true;
+          py::error_already_set interrupted;
+          finish();
+          throw interrupted;
+        }
+      }
+      finish();
+    }
+    if (error) std::rethrow_exception(error);
+    return py::make_tuple(obs, actions, rowColumns(rows, steps));
   }
 
   // Resets every env as reset(seed) does and makes their reset observations the first results
@@ -781,6 +905,7 @@ class PyVectorEnv {
     if (autoreset_[j.env]) {  // next_step: this call resets the env
       row.obs = e.reset(0);
       autoreset_[j.env] = 0;
+      last_obs_[j.env] = row.obs;
       return row;
     }
     const Episode::Step s = e.step(j.action, j.clipped, rules_);
@@ -802,6 +927,7 @@ class PyVectorEnv {
       row.obs = s.r.observation;
     }
     autoreset_[j.env] = !same_step_ && row.ended;
+    last_obs_[j.env] = row.obs;
     return row;
   }
 
@@ -847,6 +973,56 @@ class PyVectorEnv {
     columns["final_observation"] = final_obs;
     if (env_ids) columns["env_id"] = ids;
     return py::make_tuple(obs, rewards, terminated, truncated, columns);
+  }
+
+  // collect()'s rows (t * n + i) as arrays with a leading steps axis: a dict with rewards,
+  // terminated, truncated and step()'s columns (fault: a list of lists of text).
+  py::dict rowColumns(const std::vector<Row>& rows, std::size_t steps) const {
+    const int S = spaces().observation.size();
+    const auto T = static_cast<py::ssize_t>(steps), N = static_cast<py::ssize_t>(size());
+    py::array_t<double> rewards({T, N}), sim_seconds({T, N}), sim_time({T, N}),
+        final_obs({T, N, static_cast<py::ssize_t>(S)});
+    py::array_t<bool> terminated({T, N}), truncated({T, N}), stepped({T, N}), clip({T, N}),
+        ended({T, N});
+    py::array_t<std::int64_t> substeps({T, N});
+    py::array_t<std::int8_t> end({T, N});
+    double* fo = final_obs.mutable_data();
+    std::fill(fo, fo + T * N * S, 0.0);
+    py::list faults;
+    for (py::ssize_t t = 0; t < T; ++t) {
+      py::list row_faults;
+      for (py::ssize_t i = 0; i < N; ++i) {
+        const std::size_t k = static_cast<std::size_t>(t * N + i);
+        const Row& w = rows[k];
+        if (w.final_obs.size() == S) std::copy(w.final_obs.data(), w.final_obs.data() + S, fo + k * S);
+        rewards.mutable_at(t, i) = w.reward;
+        sim_seconds.mutable_at(t, i) = w.sim_seconds;
+        sim_time.mutable_at(t, i) = w.sim_time;
+        terminated.mutable_at(t, i) = w.terminated;
+        truncated.mutable_at(t, i) = w.truncated;
+        stepped.mutable_at(t, i) = w.stepped;
+        clip.mutable_at(t, i) = w.clipped;
+        ended.mutable_at(t, i) = w.ended;
+        substeps.mutable_at(t, i) = w.substeps;
+        end.mutable_at(t, i) = w.end;
+        row_faults.append(w.fault);
+      }
+      faults.append(row_faults);
+    }
+    py::dict c;
+    c["rewards"] = rewards;
+    c["terminated"] = terminated;
+    c["truncated"] = truncated;
+    c["stepped"] = stepped;
+    c["end"] = end;
+    c["sim_seconds"] = sim_seconds;
+    c["substeps"] = substeps;
+    c["sim_time"] = sim_time;
+    c["clipped"] = clip;
+    c["fault"] = faults;
+    c["ended"] = ended;
+    c["final_observation"] = final_obs;
+    return c;
   }
 
   // A queued step, run on any thread without a lock: its row, or the error it threw.
@@ -915,6 +1091,7 @@ class PyVectorEnv {
   std::shared_ptr<const robot::RobotModel> model_;
   std::vector<Episode> episodes_;
   std::vector<char> autoreset_;  // per env: a next-step autoreset is due (char: envs on threads)
+  std::vector<Eigen::VectorXd> last_obs_;  // per env: the observation its last call returned
   std::unique_ptr<tbb::task_arena> arena_;
   std::mutex mutex_;  // one Python call at a time
   // the asynchronous API: steps queued, rows finished, per env "sent or reset, not received"
@@ -1351,6 +1528,7 @@ PYBIND11_MODULE(_crawler, m) {
       .def("async_reset", &PyVectorEnv::asyncReset, py::arg("seeds"))
       .def("send", &PyVectorEnv::send, py::arg("actions"), py::arg("env_ids"))
       .def("recv", &PyVectorEnv::recv)
+      .def("collect", &PyVectorEnv::collect, py::arg("policy"), py::arg("steps"))
       .def_property_readonly("batch_size", &PyVectorEnv::batchSize)
       .def_property_readonly("num_envs", &PyVectorEnv::size)
       .def_property_readonly("threads", &PyVectorEnv::threads)

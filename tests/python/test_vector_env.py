@@ -242,3 +242,104 @@ def test_steps_release_the_gil():
         stop.set()
         t.join()
     assert min(ran) > 0, ran
+
+
+def table_policy(actions):
+    """policy(obs, env_id) giving env i its own next row of `actions` (steps, n, J), in order."""
+    calls = [0] * actions.shape[1]
+
+    def policy(obs, i):
+        assert obs.shape == (3,)
+        k = calls[i]
+        calls[i] += 1
+        return actions[k, i]
+    return policy, calls
+
+
+@pytest.mark.parametrize("mode", ["next_step", "same_step"])
+def test_collect_gives_each_env_what_step_gives_it(mode):
+    # 3 envs on 2 workers (env 0 and 2 on one), episodes of 3: autoreset inside the collection
+    n, steps = 3, 8
+    actions = np.random.default_rng(2).uniform(-0.2, 1.2, size=(steps + 2, n, 2))
+    expected = reference_run(n, 7, actions, mode, max_episode_steps=3)
+    vec = crawler.VectorEnv(n, URDF, max_episode_steps=3, threads=2, autoreset_mode=mode)
+    vec.reset(seed=7)
+    policy, calls = table_policy(actions)
+    obs, acts, rewards, terminated, truncated, infos = vec.collect(policy, steps)
+    assert calls == [steps] * n
+    assert obs.shape == (steps + 1, n, 3) and acts.shape == (steps, n, 2)
+    np.testing.assert_array_equal(acts, actions[:steps])
+    np.testing.assert_array_equal(obs[0], expected[0])
+    for t in range(steps):
+        o, r, te, tr = expected[t + 1]
+        np.testing.assert_array_equal(obs[t + 1], o)
+        np.testing.assert_array_equal(rewards[t], r)
+        np.testing.assert_array_equal(terminated[t], te)
+        np.testing.assert_array_equal(truncated[t], tr)
+    assert truncated.sum() == 2 * n  # steps 3 and 6 (next_step: 3 and 7) end an episode
+    assert infos["substeps"].shape == (steps, n) and len(infos["fault"]) == steps
+    assert infos["clipped"].any()  # some actions were outside the box
+    if mode == "next_step":
+        assert not infos["stepped"][3].any()  # the autoreset calls
+    # the envs go on from where the collection left them
+    for a, (o, r, te, tr) in zip(actions[steps:], expected[steps + 1:]):
+        got = vec.step(a)
+        for x, y in zip(got[:4], (o, r, te, tr)):
+            np.testing.assert_array_equal(x, y)
+
+
+def test_collect_refusals_and_errors():
+    v = crawler.VectorEnv(2, URDF, threads=2, clip_actions=False)
+    half = lambda obs, i: np.full(2, 0.5)
+    with pytest.raises(ValueError, match="call reset"):
+        v.collect(half, 1)
+    v.reset(seed=0)
+    with pytest.raises(TypeError, match="policy must be callable"):
+        v.collect(3, 1)
+    with pytest.raises(ValueError, match="steps must be in"):
+        v.collect(half, 0)
+    with pytest.raises(ValueError, match=r"env 1, step 0: the policy's action must have shape \(2,\)"):
+        v.collect(lambda obs, i: np.zeros(2 + i), 2)
+    with pytest.raises(ValueError, match="env 0, step 2: action component 1 = 3 is outside"):
+        v.collect(lambda obs, i, c=[0, 0]: (c.__setitem__(i, c[i] + 1),
+                                            [0.5, 3.0 if c[i] > 2 else 0.5])[1], 4)
+
+    def fails(obs, i):
+        raise RuntimeError("the user's policy failed")
+    with pytest.raises(RuntimeError, match="the user's policy failed"):
+        v.collect(fails, 3)
+    v.async_reset(seed=0)
+    with pytest.raises(ValueError, match="do not mix"):
+        v.collect(half, 1)
+    v.recv()
+    assert v.collect(half, 2)[2].shape == (2, 2)  # usable after every error
+
+
+def test_collect_stops_on_ctrl_c():
+    import _thread
+    v = crawler.VectorEnv(2, URDF, threads=2)
+    v.reset(seed=0)
+    calls = [0]
+
+    def policy(obs, i):
+        calls[0] += 1
+        if calls[0] == 10:
+            _thread.interrupt_main()  # as Ctrl-C does: the main thread's signal flag
+        return np.full(2, 0.5)
+    with pytest.raises(KeyboardInterrupt):
+        v.collect(policy, 100000)
+    # stopped at the next check (every 0.1 s: some thousands of these short steps), long
+    # before the 200,000 calls asked for
+    assert calls[0] < 100000
+    assert v.collect(lambda obs, i: np.full(2, 0.5), 1)[2].shape == (1, 2)
+
+
+def test_readme_collect_example_runs():
+    import os
+    import re
+    with open(os.path.join(os.getcwd(), "README.md")) as f:
+        blocks = [b for b in re.findall(r"```py\n(.*?)```", f.read(), re.S) if ".collect(" in b]
+    assert len(blocks) == 1
+    scope = {"crawler": crawler, "np": np}
+    exec(compile(blocks[0], "README.md", "exec"), scope)
+    assert scope["rewards"].shape == (1000, 2) and scope["obs"].shape == (1001, 2, 3)
