@@ -717,13 +717,19 @@ class PyVectorEnv {
       };
       {
         py::gil_scoped_release release;
-        for (std::size_t w = 0; w < workers; ++w)
-          pool.emplace_back([&, w] {
-            work(w);
-            std::lock_guard<std::mutex> lock(done_mutex);
-            ++done;
-            done_cv.notify_all();
-          });
+        try {
+          for (std::size_t w = 0; w < workers; ++w)
+            pool.emplace_back([&, w] {
+              work(w);
+              std::lock_guard<std::mutex> lock(done_mutex);
+              ++done;
+              done_cv.notify_all();
+            });
+        } catch (...) {  // no thread: the ones started stop after their current call
+          stop = true;
+          for (std::thread& t : pool) t.join();
+          throw;
+        }
       }
       for (;;) {
         bool all_done;
