@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 namespace crawler::robot {
@@ -154,10 +155,13 @@ INSTANTIATE_TEST_SUITE_P(
                 tinyUrdf("<inertial><mass value=\"-2\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" "
                          "ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"),
                 "mass must be positive"},
-        BadCase{"bad inertia",
-                tinyUrdf("<inertial><mass value=\"1\"/><inertia ixx=\"0\" iyy=\"1\" izz=\"1\" "
+        BadCase{"infinite inertia",
+                tinyUrdf("<inertial><mass value=\"1\"/><inertia ixx=\"inf\" iyy=\"1\" izz=\"1\" "
                          "ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"),
-                "positive definite"},
+                "inertial has non-finite values"},
+        BadCase{"equal limits",
+                tinyUrdf(kInertial, "<limit lower=\"0.5\" upper=\"0.5\" effort=\"2\" velocity=\"3\"/>"),
+                "joint 'j', line 1: lower limit equals upper limit"},
         BadCase{
             "lower > upper",
             tinyUrdf(kInertial, "<limit lower=\"1\" upper=\"-1\" effort=\"2\" velocity=\"3\"/>"),
@@ -725,7 +729,109 @@ TEST(PublishedRobots, FilesThatLoadSinceIssue21GiveTheirNotes) {
     EXPECT_TRUE(hasNote(m, line.substr(tab + 1))) << line << "\n" << allNotes(m);
     ++cases;
   }
-  EXPECT_EQ(cases, 4);
+  EXPECT_EQ(cases, 6);
+}
+
+// --- inertias that are not positive definite (zeros, 1e-6 placeholders, CAD slips): point
+// masses. Reference values by hand: for two point-like bodies a distance d apart, the
+// parallel-axis theorem adds the reduced mass m1 m2 / (m1 + m2) times d^2 about the common COM.
+
+TEST(PointMasses, OnAFixedJointTheyMergeIntoTheParentByTheParallelAxisTheorem) {
+  // base: 1 kg, inertia diag(0.01, 0.02, 0.03) at its origin; a 0.5 kg sensor with a zero
+  // inertia fixed 0.2 m along x
+  const RobotModel m = loadUrdfString(robot(
+      link("base", inertial(1.0) + collision()) + link("sensor", inertial(0.5, "0 0 0")) +
+      link("arm", inertial(0.1) + collision()) +
+      joint("s", "fixed", "base", "sensor", origin("0.2 0 0")) +
+      joint("j", "revolute", "base", "arm")));
+  ASSERT_EQ(m.links().size(), 2u) << allNotes(m);
+  const Inertial& in = m.links()[0].inertial;
+  EXPECT_DOUBLE_EQ(in.mass, 1.5);
+  EXPECT_NEAR(in.origin.translation().x(), 0.5 * 0.2 / 1.5, 1e-15);
+  const double reduced = 1.0 * 0.5 / 1.5 * 0.2 * 0.2;  // 0.013333 kg m^2
+  const Eigen::Matrix3d world = in.origin.linear() * in.inertia * in.origin.linear().transpose();
+  EXPECT_NEAR(world(0, 0), 0.01, 1e-15);
+  EXPECT_NEAR(world(1, 1), 0.02 + reduced, 1e-15);
+  EXPECT_NEAR(world(2, 2), 0.03 + reduced, 1e-15);
+  EXPECT_NEAR(world(0, 1), 0.0, 1e-15);
+  EXPECT_TRUE(hasNote(m, "link 'sensor': inertia not positive definite (least principal moment 0 "
+                         "kg m^2), on fixed joint 's': merged into 'base' as a point mass of 0.5 kg"))
+      << allNotes(m);
+  ASSERT_NE(m.frame("sensor"), nullptr);  // still a frame (touch and reach links)
+  EXPECT_NEAR(m.frame("sensor")->offset.translation().x(), 0.2, 1e-15);
+}
+
+TEST(PointMasses, APlaceholderRootTakesInTheTrunkFixedToIt) {
+  // KDL's workaround as published (a1, go1, hyq, anymal): a 1e-6 kg root whose inertia is 1e-6
+  // in every entry (rank one), fixed to the real trunk
+  const std::string placeholder =
+      "<inertial><mass value=\"1e-06\"/><inertia ixx=\"1e-06\" ixy=\"1e-06\" ixz=\"1e-06\" "
+      "iyy=\"1e-06\" iyz=\"1e-06\" izz=\"1e-06\"/></inertial>";
+  const RobotModel m = loadUrdfString(robot(
+      link("base", placeholder) + link("trunk", inertial(2.0) + collision()) +
+      link("leg", inertial(0.1) + collision()) + joint("f", "fixed", "base", "trunk") +
+      joint("j", "revolute", "trunk", "leg")));
+  ASSERT_EQ(m.links().size(), 2u) << allNotes(m);
+  const Inertial& in = m.links()[0].inertial;
+  EXPECT_NEAR(in.mass, 2.0 + 1e-6, 1e-15);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(in.inertia);
+  EXPECT_NEAR(eig.eigenvalues()(0), 0.01, 1e-12);  // the trunk's, the placeholder's dropped
+  EXPECT_NEAR(eig.eigenvalues()(2), 0.03, 1e-12);
+  EXPECT_TRUE(hasNote(m, "link 'trunk': on fixed joint 'f' under point-mass 'base' (inertia not "
+                         "positive definite"))
+      << allNotes(m);
+  EXPECT_FALSE(m.fixedBase());
+}
+
+TEST(PointMasses, OnAMovingJointTheyGetTheInertiaOfTheirBoundingBox) {
+  // a 1.2 kg arm with a zero inertia and a 0.1 x 0.2 x 0.3 m box: m/12 (b^2 + c^2) per axis
+  const std::string box = "<box size=\"0.1 0.2 0.3\"/>";
+  const RobotModel m = loadUrdfString(robot(
+      link("base", inertial(1.0) + collision()) +
+      link("arm", inertial(1.2, "0 0 0") + collision(origin("0 0 0.5"), box)) +
+      joint("j", "revolute", "base", "arm")));
+  const Inertial& in = m.links()[1].inertial;
+  EXPECT_DOUBLE_EQ(in.mass, 1.2);
+  EXPECT_NEAR(in.inertia(0, 0), 0.1 * (0.04 + 0.09), 1e-15);
+  EXPECT_NEAR(in.inertia(1, 1), 0.1 * (0.01 + 0.09), 1e-15);
+  EXPECT_NEAR(in.inertia(2, 2), 0.1 * (0.01 + 0.04), 1e-15);
+  EXPECT_TRUE(hasNote(m, "link 'arm': inertia not positive definite (least principal moment 0 "
+                         "kg m^2), on moving joint 'j': given the inertia of the solid box bounding "
+                         "its collision shapes (0.1 x 0.2 x 0.3 m) at its mass 1.2 kg"))
+      << allNotes(m);
+  // indefinite (a negative principal moment) and without any shape: a 1 cm sphere's
+  const RobotModel n = loadUrdfString(robot(
+      link("base", inertial(1.0) + collision()) +
+      link("arm", "<inertial><mass value=\"2\"/><inertia ixx=\"0.1\" iyy=\"0.1\" izz=\"0.01\" "
+                  "ixy=\"0\" ixz=\"0.2\" iyz=\"0\"/></inertial>") +
+      joint("j", "revolute", "base", "arm")));
+  EXPECT_NEAR(n.links()[1].inertial.inertia(1, 1), 0.4 * 2.0 * 0.01 * 0.01, 1e-15);
+  EXPECT_TRUE(hasNote(n, "given the inertia of a solid sphere of 0.01 m radius at its mass 2 kg"))
+      << allNotes(n);
+}
+
+TEST(PointMasses, EveryLinkOfARobotOfThemEndsPositiveDefinite) {
+  // every rule at once: a placeholder root, a zero-inertia foot on a fixed joint (with the
+  // touch sensor), a zero-inertia moving link (tests/env: it steps without a fault)
+  const RobotModel m = loadUrdfFile(kGood + "point_masses.urdf");
+  EXPECT_EQ(m.links().size(), 2u) << allNotes(m);  // base (with the trunk), leg (with the foot)
+  for (const Link& l : m.links()) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(l.inertial.inertia);
+    EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0) << l.name;
+  }
+}
+
+TEST(PublishedRobots, PackageUrisWithAnEmptyNameReadAsTheNameAfterTheSlashes) {
+  const std::string root = makePackageRoot();
+  LoadOptions o;
+  o.use_environment = false;
+  o.package_paths = {root};
+  const RobotModel m =
+      loadUrdfString(meshUrdf("package:///crawler_meshes/meshes/tip.obj"), "pkg.urdf", o);
+  EXPECT_EQ(m.links()[1].visuals[0].geometry.mesh_file, root + "/crawler_meshes/meshes/tip.obj");
+  EXPECT_TRUE(hasNote(m, "robot: mesh URIs written package:///NAME/PATH (first: "
+                         "'package:///crawler_meshes/meshes/tip.obj') read as package://NAME/PATH"))
+      << allNotes(m);
 }
 
 TEST(PublishedRobots, ARevoluteJointWithoutARangeIsContinuousAndAWheelIsAVelocityServo) {
@@ -937,7 +1043,7 @@ TEST(PublishedRobots, EveryProblemOfAFileIsReportedInOneError) {
       "<limit lower=\"1\" upper=\"-1\" effort=\"-3\" velocity=\"1\"/></joint>\n"  // 6
       "</robot>";
   const auto problems = problemsOf(urdf);
-  ASSERT_GE(problems.size(), 5u);
+  ASSERT_GE(problems.size(), 4u);
   auto has = [&](const std::string& fragment) {
     return std::any_of(problems.begin(), problems.end(), [&](const std::string& p) {
       return p.rfind("r.urdf: ", 0) == 0 && p.find(fragment) != std::string::npos;
@@ -946,7 +1052,8 @@ TEST(PublishedRobots, EveryProblemOfAFileIsReportedInOneError) {
   std::string all;
   for (const auto& p : problems) all += p + "\n";
   EXPECT_TRUE(has("link 'base', line 2: mass must be positive")) << all;
-  EXPECT_TRUE(has("link 'hand', line 4: inertia matrix must be positive definite")) << all;
+  // the hand's indefinite inertia is not among them: it is a point mass (PointMasses tests)
+  EXPECT_FALSE(has("link 'hand'")) << all;
   EXPECT_TRUE(has("joint 'j', line 5: unsupported joint type 'ball'")) << all;
   EXPECT_TRUE(has("joint 'k', line 6: effort must be positive")) << all;
   EXPECT_TRUE(has("joint 'k', line 6: lower limit 1 > upper limit -1")) << all;

@@ -260,6 +260,43 @@ bool isWheel(const std::vector<Collision>& collisions, const Eigen::Vector3d& ax
 
 constexpr double kTinyMass = 1e-3;     // [kg] given to a massless link that cannot merge
 constexpr double kTinyInertia = 1e-6;  // [kg m^2] (diagonal) given with it
+constexpr double kPointRadius = 0.01;  // [m] a point mass's inertia is at least this sphere's
+
+bool positiveDefinite(const Eigen::Matrix3d& m) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues().minCoeff() > 0.0;
+}
+
+// The axis-aligned bounds, in the link frame, of shapes posed in it (Visual or Collision);
+// false when there are none.
+template <class Shapes>
+bool shapeBounds(const Shapes& shapes, Eigen::AlignedBox3d& box) {
+  box.setEmpty();
+  for (const auto& s : shapes) {
+    const Geometry& g = s.geometry;
+    auto corners = [&](const Eigen::Vector3d& half) {
+      for (int k = 0; k < 8; ++k)
+        box.extend(s.origin * Eigen::Vector3d((k & 1 ? 1 : -1) * half.x(),
+                                              (k & 2 ? 1 : -1) * half.y(),
+                                              (k & 4 ? 1 : -1) * half.z()));
+    };
+    switch (g.kind) {
+      case Geometry::Kind::Box:
+        corners(0.5 * g.box_size);
+        break;
+      case Geometry::Kind::Sphere:
+        corners(Eigen::Vector3d::Constant(g.radius));
+        break;
+      case Geometry::Kind::Cylinder:
+        corners(Eigen::Vector3d(g.radius, g.radius, 0.5 * g.length));
+        break;
+      case Geometry::Kind::Mesh:
+        if (g.mesh)
+          for (const Eigen::Vector3d& v : g.mesh->vertices) box.extend(s.origin * v);
+        break;
+    }
+  }
+  return !box.isEmpty();
+}
 
 }  // namespace
 
@@ -313,11 +350,16 @@ class ModelBuilder {
   }
 
  private:
+  bool noted_empty_package_ = false;
   struct LinkInfo {
     std::string name;
     int line = 0;
     bool massless = false;   // no <inertial> or mass 0
     bool zero_mass = false;  // an explicit mass 0
+    // a positive mass whose inertia is not positive definite (a point mass, a placeholder, a
+    // CAD slip): its inertia is not used (mergeMasslessFrames, givePointMassesInertia)
+    bool point_mass = false;
+    double least_moment = 0.0;  // the file's smallest principal moment [kg m^2]
     std::vector<int> visual_lines, collision_lines;
   };
   struct JointInfo {
@@ -421,7 +463,7 @@ class ModelBuilder {
           e->DeleteChild(inertial);
           patched_ = true;
         } else {
-          checkInertia(inertial, where);
+          checkInertia(inertial, where, info);
         }
       }
       for (const auto* v = e->FirstChildElement("visual"); v; v = v->NextSiblingElement("visual"))
@@ -445,7 +487,8 @@ class ModelBuilder {
     }
   }
 
-  void checkInertia(const tinyxml2::XMLElement* inertial, const std::string& where) {
+  void checkInertia(const tinyxml2::XMLElement* inertial, const std::string& where,
+                    LinkInfo& info) {
     const auto* in = inertial->FirstChildElement("inertia");
     if (!in) {
       problem(where, "<inertial> has no <inertia ixx=.. ixy=.. ixz=.. iyy=.. iyz=.. izz=..>");
@@ -465,9 +508,10 @@ class ModelBuilder {
       problem(where, "inertial has non-finite values");
       return;
     }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
-    if (eig.eigenvalues().minCoeff() <= 0.0)
-      problem(where, "inertia matrix must be positive definite");
+    if (!positiveDefinite(m)) {
+      info.point_mass = true;
+      info.least_moment = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues().minCoeff();
+    }
   }
 
   void readJoints(tinyxml2::XMLElement* robot) {
@@ -562,6 +606,20 @@ class ModelBuilder {
     }
     const bool has_lower = limit->Attribute("lower"), has_upper = limit->Attribute("upper");
     if (info.type == "continuous") return;
+    // lower = upper = 0 is how exporters (SolidWorks' sw_urdf_exporter) write limits nobody set:
+    // read as no range, as a revolute joint without lower/upper
+    double lo0 = 1.0, up0 = 1.0;
+    const bool unset_zeros = !prismatic && has_lower && has_upper &&
+                             limit->QueryDoubleAttribute("lower", &lo0) == tinyxml2::XML_SUCCESS &&
+                             limit->QueryDoubleAttribute("upper", &up0) == tinyxml2::XML_SUCCESS &&
+                             lo0 == 0.0 && up0 == 0.0;
+    if (unset_zeros) {
+      e->SetAttribute("type", "continuous");
+      info.type = "continuous";
+      patched_ = true;
+      note(at, "revolute with lower = upper = 0 (limits left unset): continuous");
+      return;
+    }
     if (!has_lower && !has_upper) {
       if (prismatic) {
         problem(where, "a prismatic joint needs a range <limit lower=.. upper=..>");
@@ -627,6 +685,7 @@ class ModelBuilder {
                           "'): every link but one needs a parent joint");
       root = static_cast<int>(i);
     }
+    if (links_.empty()) fail("robot", "no <link> in the file (an empty robot)");
     if (root < 0) fail("robot", "no root link: the joints form a kinematic loop");
     std::vector<bool> seen(links_.size(), false);
     std::vector<int> stack{root};
@@ -783,7 +842,17 @@ class ModelBuilder {
     std::vector<std::string> candidates;
     const std::string pkg = "package://", file = "file://";
     if (uri.compare(0, pkg.size(), pkg) == 0) {
-      const std::string rest = uri.substr(pkg.size());
+      std::string rest = uri.substr(pkg.size());
+      // package:///NAME/PATH (an empty package name, as some generated files write it) reads as
+      // package://NAME/PATH, the way Pinocchio's resolver reads it; noted once per file
+      if (const auto lead = rest.find_first_not_of('/'); lead > 0 && lead != std::string::npos) {
+        rest.erase(0, lead);
+        if (!noted_empty_package_) {
+          note("robot", "mesh URIs written package:///NAME/PATH (first: '" + uri +
+                            "') read as package://NAME/PATH");
+          noted_empty_package_ = true;
+        }
+      }
       const auto slash = rest.find('/');
       if (slash == std::string::npos || slash == 0 || slash + 1 == rest.size()) {
         problem(where, "mesh '" + uri + "': expected package://NAME/PATH");
@@ -1024,6 +1093,7 @@ class ModelBuilder {
     std::size_t n = 0, root = 0;
     std::vector<int> parent_joint;
     std::vector<bool> massless, link_alive, joint_alive;
+    std::vector<bool> point;  // a mass without a usable inertia (LinkInfo::point_mass, merges)
     std::vector<int> frame_link;
     std::vector<Eigen::Isometry3d> frame_offset;
   };
@@ -1039,6 +1109,7 @@ class ModelBuilder {
     const bool fixed = decideFixedBase(tree.root);
     mergeMasslessFrames(tree, fixed);
     giveTinyMasses(tree, fixed);
+    givePointMassesInertia(tree);
     const Renumbering r = renumber(tree);
     resolveMimics(r.joint);
     const auto& joints = model_.joints_;
@@ -1071,6 +1142,8 @@ class ModelBuilder {
     t.link_alive.assign(t.n, true);
     t.joint_alive.assign(joints.size(), true);
     for (std::size_t i = 0; i < t.n; ++i) t.massless[i] = links_[i].massless;
+    t.point.resize(t.n);
+    for (std::size_t i = 0; i < t.n; ++i) t.point[i] = links_[i].point_mass;
     t.frame_link.resize(t.n);
     t.frame_offset.assign(t.n, Eigen::Isometry3d::Identity());
     for (std::size_t i = 0; i < t.n; ++i) t.frame_link[i] = static_cast<int>(i);
@@ -1101,7 +1174,12 @@ class ModelBuilder {
   }
 
   std::string massNote(std::size_t i) const {
+    if (links_[i].point_mass) return pointNote(i);
     return links_[i].zero_mass ? std::string("mass 0") : std::string("no <inertial>");
+  }
+  std::string pointNote(std::size_t i) const {
+    return "inertia not positive definite (least principal moment " + num(links_[i].least_moment) +
+           " kg m^2)";
   }
 
   // Moves link c (and everything living in it) into its parent p over fixed joint j.
@@ -1165,21 +1243,32 @@ class ModelBuilder {
     const std::size_t ur = tree.root;
     for (bool changed = true; changed;) {
       changed = false;
-      // a massless link on a fixed joint merges into its parent
+      // a massless link on a fixed joint merges into its parent; so does a point mass, its mass
+      // added to the parent's at its COM
       for (std::size_t c : topo(tree)) {
-        if (c == ur || !tree.massless[c]) continue;
+        if (c == ur || !(tree.massless[c] || tree.point[c])) continue;
         const auto j = static_cast<std::size_t>(tree.parent_joint[c]);
         if (joints[j].type != JointType::Fixed) continue;
         const auto p = static_cast<std::size_t>(joints[j].parent_link);
-        note("link '" + links[c].name + "'", massNote(c) + ", on fixed joint '" + joints[j].name +
-                                                 "': merged into '" + links[p].name + "'");
-        mergeInto(tree, c, p, j, false);
+        if (tree.massless[c]) {
+          note("link '" + links[c].name + "'", massNote(c) + ", on fixed joint '" + joints[j].name +
+                                                   "': merged into '" + links[p].name + "'");
+          mergeInto(tree, c, p, j, false);
+        } else {
+          note("link '" + links[c].name + "'",
+               pointNote(c) + ", on fixed joint '" + joints[j].name + "': merged into '" +
+                   links[p].name + "' as a point mass of " + num(links[c].inertial.mass) + " kg");
+          model_.links_[c].inertial.inertia.setZero();
+          mergeInto(tree, c, p, j, true);
+          tree.point[p] = !positiveDefinite(links[p].inertial.inertia);
+          tree.massless[p] = false;
+        }
         changed = true;
       }
       // a massless link that cannot merge up (a floating root, or on a moving joint) takes in
       // the massive links fixed to it; a fixed-base root stays a massless link of its own
       for (std::size_t p : topo(tree)) {
-        if (!tree.massless[p] || (p == ur && fixed)) continue;
+        if (!(tree.massless[p] || tree.point[p]) || (p == ur && fixed)) continue;
         if (p != ur && joints[static_cast<std::size_t>(tree.parent_joint[p])].type == JointType::Fixed)
           continue;
         std::vector<std::size_t> take;
@@ -1190,12 +1279,16 @@ class ModelBuilder {
             take.push_back(k);
         for (std::size_t k : take) {
           const auto c = static_cast<std::size_t>(joints[k].child_link);
+          const bool point = tree.point[p];
           note("link '" + links[c].name + "'",
-               "on fixed joint '" + joints[k].name + "' under massless '" + links[p].name + "' (" +
-                   massNote(p) + "): merged into '" + links[p].name +
-                   "', which takes its mass and inertia");
+               "on fixed joint '" + joints[k].name + "' under " +
+                   (point ? "point-mass" : "massless") + " '" + links[p].name + "' (" +
+                   massNote(p) + "): merged into '" + links[p].name + "', which takes its mass " +
+                   "and inertia" + (point ? " beside its own mass" : ""));
+          if (point) model_.links_[p].inertial.inertia.setZero();
           mergeInto(tree, c, p, k, true);
           tree.massless[p] = false;
+          tree.point[p] = !positiveDefinite(links[p].inertial.inertia);
           changed = true;
         }
       }
@@ -1221,6 +1314,48 @@ class ModelBuilder {
                               joints[static_cast<std::size_t>(tree.parent_joint[i])].name + "'") +
                ": given mass " + num(kTinyMass) + " kg and inertia " + num(kTinyInertia) +
                " kg m^2 (diagonal)");
+    }
+  }
+
+  // Every point mass left (on a moving joint, or a root with nothing fixed to it) gets the inertia
+  // of the solid box that bounds its collision shapes (else its visuals) at its mass, about its
+  // COM in the link's axes, each moment at least a 1 cm solid sphere's (pybullet's default
+  // inertia for every link), with a note.
+  void givePointMassesInertia(const Tree& tree) {
+    auto& links = model_.links_;
+    const auto& joints = model_.joints_;
+    for (std::size_t i = 0; i < tree.n; ++i) {
+      if (!tree.link_alive[i] || !tree.point[i]) continue;
+      Link& l = links[i];
+      Eigen::AlignedBox3d box;
+      const char* from = "collision shapes";
+      if (!shapeBounds(l.collisions, box)) {
+        from = "visuals";
+        if (!shapeBounds(l.visuals, box)) from = nullptr;
+      }
+      const double m = l.inertial.mass, floor = 0.4 * m * kPointRadius * kPointRadius;
+      const Eigen::Vector3d d = from ? Eigen::Vector3d(box.sizes()) : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d moments(m / 12.0 * (d.y() * d.y() + d.z() * d.z()),
+                                    m / 12.0 * (d.x() * d.x() + d.z() * d.z()),
+                                    m / 12.0 * (d.x() * d.x() + d.y() * d.y()));
+      l.inertial.origin.linear().setIdentity();
+      l.inertial.inertia = moments.cwiseMax(floor).asDiagonal();
+      const std::string where =
+          tree.parent_joint[i] < 0
+              ? std::string("a root")
+              : "on " +
+                    std::string(joints[static_cast<std::size_t>(tree.parent_joint[i])].type ==
+                                        JointType::Fixed
+                                    ? "fixed"
+                                    : "moving") +
+                    " joint '" + joints[static_cast<std::size_t>(tree.parent_joint[i])].name + "'";
+      note("link '" + l.name + "'",
+           (links_[i].point_mass ? pointNote(i) : std::string("a point mass after merging")) +
+               ", " + where + ": given the inertia of " +
+               (from ? "the solid box bounding its " + std::string(from) + " (" + num(d.x()) +
+                           " x " + num(d.y()) + " x " + num(d.z()) + " m)"
+                     : std::string("a solid sphere of ") + num(kPointRadius) + " m radius") +
+               " at its mass " + num(m) + " kg");
     }
   }
 

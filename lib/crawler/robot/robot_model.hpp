@@ -39,8 +39,18 @@
 //    own base fixed to it stays a real link; LoadOptions::fixed_base = false makes such a root an
 //    ordinary massless floating root, true fixes any root (its mass kept);
 //  - a massless link still left (on a moving joint, or a floating root with nothing fixed to it)
-//    gets 1e-3 kg and 1e-6 kg m^2 (diagonal) with a note; negative or NaN masses and inertias
-//    that are not positive definite stay errors;
+//    gets 1e-3 kg and 1e-6 kg m^2 (diagonal) with a note; negative or NaN masses and non-finite
+//    inertias stay errors;
+//  - point masses: a positive mass whose inertia is not positive definite (a zero inertia on a
+//    sensor frame, KDL's 1e-6-in-every-entry placeholder root, a CAD export's slip) keeps its
+//    mass and COM, its inertia dropped. On a fixed joint it merges into its parent like a
+//    massless frame, its mass added (parallel-axis theorem); a point mass that cannot merge up
+//    takes in the links fixed to it as a massless one does, beside its own mass; a point mass
+//    still left gets the inertia of the solid box bounding its collision shapes (else its
+//    visuals) at its mass, each moment at least a 1 cm sphere's (pybullet's default inertia);
+//  - a revolute joint with lower = upper = 0 (how exporters write limits nobody set) is
+//    continuous, as one without lower/upper; lower = upper otherwise stays an error;
+//  - `package:///NAME/PATH` (an empty package name) reads as `package://NAME/PATH`;
 //  - a revolute joint whose <limit> has neither lower nor upper (or that has no <limit>) becomes
 //    continuous; a missing effort / velocity takes kDefaultEffort / kDefaultVelocity (the
 //    loader inserts them into the XML urdfdom parses); a prismatic joint without a range, and

@@ -1,0 +1,7 @@
+<?xml version="1.0"?>
+<!-- tests/robot/good: limits all 0, as SolidWorks' exporter writes limits nobody set -->
+<robot name="unset_zero_limits">
+  <link name="base"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial><collision><geometry><box size="0.2 0.1 0.05"/></geometry></collision></link>
+  <link name="arm"><inertial><mass value="0.1"/><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial><collision><geometry><box size="0.1 0.02 0.02"/></geometry></collision></link>
+  <joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 1 0"/><limit lower="0" upper="0" effort="0" velocity="0"/></joint>
+</robot>
