@@ -75,15 +75,19 @@ namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-Eigen::VectorXd toVector(const py::handle& h, const char* what) {
-  Array a;
+// `v` as a C-ordered array of doubles, or ValueError(`message`) when it holds no numbers.
+Array numberArray(const py::handle& v, const std::string& message) {
   try {
-    a = py::cast<Array>(h);
+    return py::cast<Array>(v);
   } catch (const py::cast_error&) {
-    throw py::value_error(std::string(what) + ": not an array of numbers");
+    throw py::value_error(message);
   } catch (const py::error_already_set&) {  // numpy's conversion failed ("ab")
-    throw py::value_error(std::string(what) + ": not an array of numbers");
+    throw py::value_error(message);
   }
+}
+
+Eigen::VectorXd toVector(const py::handle& h, const char* what) {
+  const Array a = numberArray(h, std::string(what) + ": not an array of numbers");
   if (a.ndim() > 1) throw py::value_error(std::string(what) + ": expected a 1-D array");
   return Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
 }
@@ -662,7 +666,6 @@ class PyVectorEnv {
     std::atomic<bool> stop{false};
     std::mutex error_mutex;
     std::exception_ptr error;
-    using Action = py::array_t<double, py::array::c_style | py::array::forcecast>;
     const std::size_t workers = std::min<std::size_t>(std::size_t(threads_), n);
     auto work = [&](std::size_t w) {
       py::gil_scoped_acquire gil;
@@ -674,14 +677,8 @@ class PyVectorEnv {
             py::array_t<double> x(S);
             std::copy(last_obs_[i].data(), last_obs_[i].data() + S, x.mutable_data());
             const py::object result = policy(x, i);
-            Action act;
-            try {
-              act = py::cast<Action>(result);
-            } catch (const py::cast_error&) {
-              throw py::value_error(at + ": the policy's action is not an array of numbers");
-            } catch (const py::error_already_set&) {
-              throw py::value_error(at + ": the policy's action is not an array of numbers");
-            }
+            const Array act =
+                numberArray(result, at + ": the policy's action is not an array of numbers");
             if (act.ndim() != 1 || act.shape(0) != J)
               throw py::value_error(at + ": the policy's action must have shape (" +
                                     std::to_string(J) + ",)");
@@ -871,15 +868,7 @@ class PyVectorEnv {
     const int J = spaces().action.size();
     for (std::size_t i : ids)
       if (!episodes_[i].was_reset) throw py::value_error(where + ": call reset() first");
-    using Actions = py::array_t<double, py::array::c_style | py::array::forcecast>;
-    Actions actions;
-    try {
-      actions = py::cast<Actions>(actions_arg);
-    } catch (const py::cast_error&) {
-      throw py::value_error(where + ": actions: not an array of numbers");
-    } catch (const py::error_already_set&) {
-      throw py::value_error(where + ": actions: not an array of numbers");
-    }
+    const Array actions = numberArray(actions_arg, where + ": actions: not an array of numbers");
     const auto k = static_cast<py::ssize_t>(ids.size());
     if (actions.ndim() != 2 || actions.shape(0) != k || actions.shape(1) != J) {
       std::string shape;
