@@ -747,7 +747,9 @@ class PyVectorEnv {
       finish();
     }
     if (error) std::rethrow_exception(error);
-    return py::make_tuple(obs, actions, rowColumns(rows, steps));
+    py::dict c = rowColumns(rows, {T, N}, false);
+    c.attr("pop")("observations");  // obs above has them, after the start's row
+    return py::make_tuple(obs, actions, c);
   }
 
   // Resets every env as reset(seed) does and makes their reset observations the first results
@@ -926,85 +928,48 @@ class PyVectorEnv {
     return row;
   }
 
-  // (obs, rewards, terminated, truncated, columns) of these rows, in their order; with env_ids,
-  // columns["env_id"] says whose they are.
-  py::tuple toPython(const std::vector<Row>& rows, bool env_ids) const {
+  // The rows' columns as arrays of shape `lead` ({N}: step() and recv(), rows in their order;
+  // {T, N}: collect(), row t * N + i): observations and final_observation (lead x S), rewards,
+  // terminated, truncated, the info columns, fault (text, in nested lists of the same shape) and,
+  // with env_ids, env_id.
+  py::dict rowColumns(const std::vector<Row>& rows, const std::vector<py::ssize_t>& lead,
+                      bool env_ids) const {
     const int S = spaces().observation.size();
-    const auto N = static_cast<py::ssize_t>(rows.size());
-    py::array_t<double> obs({N, static_cast<py::ssize_t>(S)}), rewards(N), sim_seconds(N),
-        sim_time(N), final_obs({N, static_cast<py::ssize_t>(S)});
-    py::array_t<bool> terminated(N), truncated(N), stepped(N), clip(N), ended(N);
-    py::array_t<std::int64_t> substeps(N), ids(N);
-    py::array_t<std::int8_t> end(N);
-    py::list faults;
+    std::vector<py::ssize_t> with_s = lead;
+    with_s.push_back(S);
+    py::array_t<double> obs(with_s), final_obs(with_s), rewards(lead), sim_seconds(lead),
+        sim_time(lead);
+    py::array_t<bool> terminated(lead), truncated(lead), stepped(lead), clip(lead), ended(lead);
+    py::array_t<std::int64_t> substeps(lead), ids(lead);
+    py::array_t<std::int8_t> end(lead);
     double *o = obs.mutable_data(), *fo = final_obs.mutable_data();
-    std::fill(fo, fo + N * S, 0.0);
-    for (py::ssize_t r = 0; r < N; ++r) {
-      const Row& w = rows[static_cast<std::size_t>(r)];
-      std::copy(w.obs.data(), w.obs.data() + S, o + r * S);
-      if (w.final_obs.size() == S) std::copy(w.final_obs.data(), w.final_obs.data() + S, fo + r * S);
-      rewards.mutable_at(r) = w.reward;
-      sim_seconds.mutable_at(r) = w.sim_seconds;
-      sim_time.mutable_at(r) = w.sim_time;
-      terminated.mutable_at(r) = w.terminated;
-      truncated.mutable_at(r) = w.truncated;
-      stepped.mutable_at(r) = w.stepped;
-      clip.mutable_at(r) = w.clipped;
-      ended.mutable_at(r) = w.ended;
-      substeps.mutable_at(r) = w.substeps;
-      ids.mutable_at(r) = static_cast<std::int64_t>(w.env);
-      end.mutable_at(r) = w.end;
-      faults.append(w.fault);
-    }
-    py::dict columns;
-    columns["stepped"] = stepped;
-    columns["end"] = end;
-    columns["sim_seconds"] = sim_seconds;
-    columns["substeps"] = substeps;
-    columns["sim_time"] = sim_time;
-    columns["clipped"] = clip;
-    columns["fault"] = faults;
-    columns["ended"] = ended;
-    columns["final_observation"] = final_obs;
-    if (env_ids) columns["env_id"] = ids;
-    return py::make_tuple(obs, rewards, terminated, truncated, columns);
-  }
-
-  // collect()'s rows (t * n + i) as arrays with a leading steps axis: a dict with rewards,
-  // terminated, truncated and step()'s columns (fault: a list of lists of text).
-  py::dict rowColumns(const std::vector<Row>& rows, std::size_t steps) const {
-    const int S = spaces().observation.size();
-    const auto T = static_cast<py::ssize_t>(steps), N = static_cast<py::ssize_t>(size());
-    py::array_t<double> rewards({T, N}), sim_seconds({T, N}), sim_time({T, N}),
-        final_obs({T, N, static_cast<py::ssize_t>(S)});
-    py::array_t<bool> terminated({T, N}), truncated({T, N}), stepped({T, N}), clip({T, N}),
-        ended({T, N});
-    py::array_t<std::int64_t> substeps({T, N});
-    py::array_t<std::int8_t> end({T, N});
-    double* fo = final_obs.mutable_data();
-    std::fill(fo, fo + T * N * S, 0.0);
-    py::list faults;
-    for (py::ssize_t t = 0; t < T; ++t) {
-      py::list row_faults;
-      for (py::ssize_t i = 0; i < N; ++i) {
-        const std::size_t k = static_cast<std::size_t>(t * N + i);
-        const Row& w = rows[k];
-        if (w.final_obs.size() == S) std::copy(w.final_obs.data(), w.final_obs.data() + S, fo + k * S);
-        rewards.mutable_at(t, i) = w.reward;
-        sim_seconds.mutable_at(t, i) = w.sim_seconds;
-        sim_time.mutable_at(t, i) = w.sim_time;
-        terminated.mutable_at(t, i) = w.terminated;
-        truncated.mutable_at(t, i) = w.truncated;
-        stepped.mutable_at(t, i) = w.stepped;
-        clip.mutable_at(t, i) = w.clipped;
-        ended.mutable_at(t, i) = w.ended;
-        substeps.mutable_at(t, i) = w.substeps;
-        end.mutable_at(t, i) = w.end;
-        row_faults.append(w.fault);
+    std::fill(fo, fo + rows.size() * std::size_t(S), 0.0);
+    const std::size_t per_list = static_cast<std::size_t>(lead.back());
+    py::list faults, row_faults;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const Row& w = rows[k];
+      std::copy(w.obs.data(), w.obs.data() + S, o + k * std::size_t(S));
+      if (w.final_obs.size() == S)
+        std::copy(w.final_obs.data(), w.final_obs.data() + S, fo + k * std::size_t(S));
+      rewards.mutable_data()[k] = w.reward;
+      sim_seconds.mutable_data()[k] = w.sim_seconds;
+      sim_time.mutable_data()[k] = w.sim_time;
+      terminated.mutable_data()[k] = w.terminated;
+      truncated.mutable_data()[k] = w.truncated;
+      stepped.mutable_data()[k] = w.stepped;
+      clip.mutable_data()[k] = w.clipped;
+      ended.mutable_data()[k] = w.ended;
+      substeps.mutable_data()[k] = w.substeps;
+      ids.mutable_data()[k] = static_cast<std::int64_t>(w.env);
+      end.mutable_data()[k] = w.end;
+      (lead.size() == 1 ? faults : row_faults).append(w.fault);
+      if (lead.size() > 1 && (k + 1) % per_list == 0) {
+        faults.append(row_faults);
+        row_faults = py::list();
       }
-      faults.append(row_faults);
     }
     py::dict c;
+    c["observations"] = obs;
     c["rewards"] = rewards;
     c["terminated"] = terminated;
     c["truncated"] = truncated;
@@ -1017,7 +982,18 @@ class PyVectorEnv {
     c["fault"] = faults;
     c["ended"] = ended;
     c["final_observation"] = final_obs;
+    if (env_ids) c["env_id"] = ids;
     return c;
+  }
+
+  // (obs, rewards, terminated, truncated, columns) of these rows, in their order; with env_ids,
+  // columns["env_id"] says whose they are.
+  py::tuple toPython(const std::vector<Row>& rows, bool env_ids) const {
+    py::dict c = rowColumns(rows, {static_cast<py::ssize_t>(rows.size())}, env_ids);
+    const py::object pop = c.attr("pop");
+    const py::object obs = pop("observations"), rewards = pop("rewards"),
+                     terminated = pop("terminated"), truncated = pop("truncated");
+    return py::make_tuple(obs, rewards, terminated, truncated, c);
   }
 
   // A queued step, run on any thread without a lock: its row, or the error it threw.
