@@ -761,6 +761,25 @@ TEST(PointMasses, OnAFixedJointTheyMergeIntoTheParentByTheParallelAxisTheorem) {
   EXPECT_NEAR(m.frame("sensor")->offset.translation().x(), 0.2, 1e-15);
 }
 
+TEST(PointMasses, AStaticBaseTakesNoMassFromThem) {
+  // a mass-0 root (a static base) with a zero-inertia link fixed to it: the link stays a link
+  // of its own (given its bounding box's inertia), the base keeps mass 0
+  const RobotModel m = loadUrdfString(robot(
+      link("world_base", "<inertial><mass value=\"0\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\" "
+                         "ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>") +
+      link("pedestal", inertial(3.0, "0 0 0") + collision()) +
+      link("arm", inertial(0.1) + collision()) + joint("f", "fixed", "world_base", "pedestal") +
+      joint("j", "revolute", "pedestal", "arm")));
+  ASSERT_TRUE(m.fixedBase());
+  ASSERT_EQ(m.links().size(), 3u) << allNotes(m);
+  EXPECT_EQ(m.links()[0].inertial.mass, 0.0);
+  EXPECT_DOUBLE_EQ(m.links()[1].inertial.mass, 3.0);
+  EXPECT_GT(m.links()[1].inertial.inertia.diagonal().minCoeff(), 0.0);
+  EXPECT_TRUE(hasNote(m, "link 'pedestal': inertia not positive definite (least principal moment "
+                         "0 kg m^2), on fixed joint 'f': given the inertia of the solid box"))
+      << allNotes(m);
+}
+
 TEST(PointMasses, APlaceholderRootTakesInTheTrunkFixedToIt) {
   // KDL's workaround as published (a1, go1, hyq, anymal): a 1e-6 kg root whose inertia is 1e-6
   // in every entry (rank one), fixed to the real trunk

@@ -1250,6 +1250,7 @@ class ModelBuilder {
         const auto j = static_cast<std::size_t>(tree.parent_joint[c]);
         if (joints[j].type != JointType::Fixed) continue;
         const auto p = static_cast<std::size_t>(joints[j].parent_link);
+        if (!tree.massless[c] && p == ur && fixed) continue;  // a static base takes no mass
         if (tree.massless[c]) {
           note("link '" + links[c].name + "'", massNote(c) + ", on fixed joint '" + joints[j].name +
                                                    "': merged into '" + links[p].name + "'");
