@@ -1318,10 +1318,11 @@ class ModelBuilder {
     }
   }
 
-  // Every point mass left (on a moving joint, or a root with nothing fixed to it) gets the inertia
-  // of the solid box that bounds its collision shapes (else its visuals) at its mass, about its
-  // COM in the link's axes, each moment at least a 1 cm solid sphere's (pybullet's default
-  // inertia for every link), with a note.
+  // Every point mass left (on a moving joint, fixed to a static base, or a root with nothing
+  // fixed to it) gets the inertia of the solid box that bounds its collision shapes (else its
+  // visuals) at its mass, about its COM in the link's axes (as pybullet computes a link's inertia
+  // unless told to use the file's: Bullet's compound shapes take their bounding box's), each
+  // moment at least a 1 cm solid sphere's, with a note.
   void givePointMassesInertia(const Tree& tree) {
     auto& links = model_.links_;
     const auto& joints = model_.joints_;

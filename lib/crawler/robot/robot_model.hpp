@@ -44,7 +44,8 @@
 //  - point masses: a positive mass whose inertia is not positive definite (a zero inertia on a
 //    sensor frame, KDL's 1e-6-in-every-entry placeholder root, a CAD export's slip) keeps its
 //    mass and COM, its inertia dropped. On a fixed joint it merges into its parent like a
-//    massless frame, its mass added (parallel-axis theorem); a point mass that cannot merge up
+//    massless frame, its mass added (parallel-axis theorem), unless the parent is a static base
+//    (which takes no mass); a point mass that cannot merge up
 //    takes in the links fixed to it as a massless one does, beside its own mass; a point mass
 //    still left gets the inertia of the solid box bounding its collision shapes (else its
 //    visuals) at its mass, each moment at least a 1 cm sphere's (pybullet's default inertia);
