@@ -542,6 +542,8 @@ class VectorEnv(_VectorBase):
         sim_seconds, substeps, sim_time, clipped, ended, fault, final_observation), each with
         the steps axis first. An exception in the policy, a refused action or Ctrl-C stops
         every env after its current call and is raised; the envs keep the steps they made.
+        While it runs, the env's other calls (from the policy or another thread) raise
+        ValueError instead of waiting for it.
         """
         obs, actions, c = self._v.collect(policy, steps)
         return obs, actions, c.pop("rewards"), c.pop("terminated"), c.pop("truncated"), c

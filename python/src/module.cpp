@@ -578,6 +578,7 @@ class PyVectorEnv {
   // seed: None (every env 0, as CrawlerEnv.reset), an int s (env i: s + i, Gymnasium's
   // SyncVectorEnv) or a list of one seed (or None) per env; each by the number rule.
   py::array_t<double> reset(const py::object& seed) {
+    refuseDuringCollect("VectorEnv.reset");
     const std::size_t n = size();
     std::vector<std::uint64_t> seeds(n, 0);
     if (py::isinstance<py::list>(seed) || py::isinstance<py::tuple>(seed)) {
@@ -616,6 +617,7 @@ class PyVectorEnv {
   // (obs, rewards, terminated, truncated, columns): columns holds the per-env info as arrays
   // (__init__.py makes Gymnasium's infos of them).
   py::tuple step(const py::handle& actions_arg) {
+    refuseDuringCollect("VectorEnv.step");
     Serial serial(mutex_);
     refuseOutstanding("VectorEnv.step");
     const std::size_t n = size();
@@ -645,6 +647,7 @@ class PyVectorEnv {
   // keep the steps they made.
   py::tuple collect(const py::object& policy, const py::handle& steps_arg) {
     const std::string where = "VectorEnv.collect";
+    refuseDuringCollect(where);
     const auto steps =
         static_cast<std::size_t>(wholeArg(where, "steps", steps_arg, 1, 1000000000));
     if (!PyCallable_Check(policy.ptr()))
@@ -656,6 +659,11 @@ class PyVectorEnv {
       if (!episodes_[i].was_reset) throw py::value_error(where + ": call reset() first");
     const int S = spaces().observation.size(), J = spaces().action.size();
     const auto N = static_cast<py::ssize_t>(n), T = static_cast<py::ssize_t>(steps);
+    struct Collecting {  // set while the workers run, whatever ends the collection
+      std::atomic<bool>& flag;
+      explicit Collecting(std::atomic<bool>& f) : flag(f) { flag = true; }
+      ~Collecting() { flag = false; }
+    } collecting(collecting_);
     py::array_t<double> obs({T + 1, N, static_cast<py::ssize_t>(S)});
     py::array_t<double> actions({T, N, static_cast<py::ssize_t>(J)});
     double* o = obs.mutable_data();
@@ -755,6 +763,7 @@ class PyVectorEnv {
   // Resets every env as reset(seed) does and makes their reset observations the first results
   // recv() returns (in env order; stepped = False, reward 0).
   py::array_t<double> asyncReset(const py::object& seed) {
+    refuseDuringCollect("VectorEnv.async_reset");
     py::array_t<double> obs = reset(seed);  // refuses while steps are outstanding
     Serial serial(mutex_);
     startWorkers();  // under mutex_: the workers start only here, before any send
@@ -774,6 +783,7 @@ class PyVectorEnv {
   // since its last result must be received first) with its row of actions (len(env_ids), J);
   // returns at once. Actions are checked before any is queued, as by step().
   void send(const py::handle& actions_arg, const py::handle& ids_arg) {
+    refuseDuringCollect("VectorEnv.send");
     Serial serial(mutex_);
     if (!async_started_) throw py::value_error("VectorEnv.send: call async_reset() first");
     std::vector<std::size_t> ids;
@@ -853,6 +863,13 @@ class PyVectorEnv {
     std::string fault;
     std::exception_ptr error;  // the step threw (recv rethrows it)
   };
+
+  // While collect() runs, the env's other calls would wait for it, and from inside its policy
+  // forever: they are refused instead.
+  void refuseDuringCollect(const std::string& where) const {
+    if (collecting_)
+      throw py::value_error(where + ": collect() is running (its policy must not call the env)");
+  }
 
   void refuseOutstanding(const std::string& where) {
     std::lock_guard<std::mutex> lock(async_mutex_);
@@ -1063,6 +1080,7 @@ class PyVectorEnv {
   std::vector<Episode> episodes_;
   std::vector<char> autoreset_;  // per env: a next-step autoreset is due (char: envs on threads)
   std::vector<Eigen::VectorXd> last_obs_;  // per env: the observation its last call returned
+  std::atomic<bool> collecting_{false};     // collect() is running
   std::unique_ptr<tbb::task_arena> arena_;
   std::mutex mutex_;  // one Python call at a time
   // the asynchronous API: steps queued, rows finished, per env "sent or reset, not received"

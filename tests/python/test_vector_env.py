@@ -308,6 +308,8 @@ def test_collect_refusals_and_errors():
         raise RuntimeError("the user's policy failed")
     with pytest.raises(RuntimeError, match="the user's policy failed"):
         v.collect(fails, 3)
+    with pytest.raises(ValueError, match="VectorEnv.step: collect\\(\\) is running"):
+        v.collect(lambda obs, i: v.step([[0.5, 0.5], [0.5, 0.5]]), 1)  # would wait forever
     v.async_reset(seed=0)
     with pytest.raises(ValueError, match="do not mix"):
         v.collect(half, 1)
