@@ -695,12 +695,8 @@ class PyVectorEnv {
             job.action = Eigen::Map<const Eigen::VectorXd>(act.data(), J);
             if (!autoreset_[i]) job.clipped = checkAction(job.action, spaces().action, rules_, at);
             std::copy(act.data(), act.data() + J, a + (t * n + i) * std::size_t(J));
-            Row& row = rows[t * n + i];
-            {
-              py::gil_scoped_release release;
-              row = stepEnv(job);
-            }
-            std::copy(row.obs.data(), row.obs.data() + S, o + ((t + 1) * n + i) * std::size_t(S));
+            py::gil_scoped_release release;
+            rows[t * n + i] = stepEnv(job);
           }
         }
       } catch (...) {
@@ -756,7 +752,8 @@ class PyVectorEnv {
     }
     if (error) std::rethrow_exception(error);
     py::dict c = rowColumns(rows, {T, N}, false);
-    c.attr("pop")("observations");  // obs above has them, after the start's row
+    const Array stepped_obs = c.attr("pop")("observations");  // obs[1:], after the start's row
+    std::copy(stepped_obs.data(), stepped_obs.data() + stepped_obs.size(), o + n * std::size_t(S));
     return py::make_tuple(obs, actions, c);
   }
 

@@ -262,9 +262,10 @@ constexpr double kTinyMass = 1e-3;     // [kg] given to a massless link that can
 constexpr double kTinyInertia = 1e-6;  // [kg m^2] (diagonal) given with it
 constexpr double kPointRadius = 0.01;  // [m] a point mass's inertia is at least this sphere's
 
-bool positiveDefinite(const Eigen::Matrix3d& m) {
-  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues().minCoeff() > 0.0;
+double leastMoment(const Eigen::Matrix3d& m) {  // the smallest principal moment
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues().minCoeff();
 }
+bool positiveDefinite(const Eigen::Matrix3d& m) { return leastMoment(m) > 0.0; }
 
 // The axis-aligned bounds, in the link frame, of shapes posed in it (Visual or Collision);
 // false when there are none.
@@ -508,10 +509,8 @@ class ModelBuilder {
       problem(where, "inertial has non-finite values");
       return;
     }
-    if (!positiveDefinite(m)) {
-      info.point_mass = true;
-      info.least_moment = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues().minCoeff();
-    }
+    info.least_moment = leastMoment(m);
+    info.point_mass = !(info.least_moment > 0.0);
   }
 
   void readJoints(tinyxml2::XMLElement* robot) {
