@@ -302,7 +302,7 @@ def test_collect_refusals_and_errors():
         v.collect(lambda obs, i: np.zeros(2 + i), 2)
     with pytest.raises(ValueError, match="env 0, step 2: action component 1 = 3 is outside"):
         v.collect(lambda obs, i, c=[0, 0]: (c.__setitem__(i, c[i] + 1),
-                                            [0.5, 3.0 if c[i] > 2 else 0.5])[1], 4)
+                                            [0.5, 3.0 if i == 0 and c[i] > 2 else 0.5])[1], 4)  # env 0 only
 
     def fails(obs, i):
         raise RuntimeError("the user's policy failed")
