@@ -11,7 +11,8 @@ gymnasium Boxes and "Crawler-v0" is registered with gymnasium.make and make_vec)
 - reset(seed=s) seeds env.np_random as Gymnasium does, and the env's spaces (seeds spawned from
   s), so action_space.sample() repeats after a seeded reset; space.seed(k) seeds a space alone;
 - an episode is truncated after max_episode_steps decisions (default 20, the paper's M; None:
-  never), and terminated only when the physics faulted (the task has no goal state);
+  never), and terminated only when the physics faulted or the robot fell over (max_tilt; the
+  task has no goal state);
 - actions outside the action box are clipped (clip_actions=True, info["clipped"]) or refused;
 - render_mode "rgb_array" is the frame of the state now; "rgb_array_list" gives the frames at
   fixed simulated time, metadata["render_fps"] frames per simulated second (steps last 17 to
@@ -262,10 +263,11 @@ class CrawlerEnv(_EnvBase):
 
     max_episode_steps: truncated is True at that many decisions since the reset (default 20,
     the paper's M; None: never). terminated is True when the physics faulted (the state blew
-    up: info["fault"] says what; step() then refuses until reset()); nothing else terminates,
-    as the task has no goal state. clip_actions: True (default) clips an action outside the box
-    into it, as `crawler train`'s env clamps its servo targets (a Gaussian policy's actions
-    work unchanged; info["clipped"] tells), False refuses it with ValueError.
+    up: info["fault"] says what) or, with max_tilt set, the robot fell over (info "end" is
+    "fell" and that step's reward 0); step() then refuses until reset(). Nothing else
+    terminates, as the task has no goal state. clip_actions: True (default) clips an action
+    outside the box into it, as `crawler train`'s env clamps its servo targets (a Gaussian
+    policy's actions work unchanged; info["clipped"] tells), False refuses it with ValueError.
     config: the fields of the C++ CrawlerEnvConfig (physics_hz, step_timeout, reward=
     "displacement"|"speed"|"reach", reach_link, reach_x, ...); package_paths, fixed_base
     (None: from the URDF) and touch_links load the robot as `crawler train`'s --package-path,
@@ -273,8 +275,8 @@ class CrawlerEnv(_EnvBase):
     finds it (data_path). render_mode "rgb_array": render() is the frame of the state now;
     "rgb_array_list": render() is the frames since the reset or the last render(), taken at
     fixed simulated time, render_fps per simulated second (metadata["render_fps"]).
-    info of a step: end ("reached", "touch", "timeout", "fault"), sim_seconds (of the step),
-    substeps, sim_time (since reset), clipped, and fault (when terminated).
+    info of a step: end ("reached", "touch", "timeout", "fault", "fell"), sim_seconds (of the
+    step), substeps, sim_time (since reset), clipped, and fault (when it faulted).
     Pickling (and copy.deepcopy) makes a fresh env from the same constructor arguments, with
     the same spec: it must be reset before stepping.
     """
@@ -375,8 +377,9 @@ class CrawlerEnv(_EnvBase):
 
     def rollout(self, actions, seed=0):
         """Resets, then steps through actions (n x J) in one C++ loop, the project's episode
-        loop: the rewards, n of them, or fewer when the physics faults (the episode ends at the
-        faulting step and, as every faulted episode, is worth 0: its rewards are all 0)."""
+        loop: the rewards, n of them, or fewer when the physics faults or the robot falls (the
+        episode ends at that step and, as every faulted or fallen episode, is worth 0: its
+        rewards are all 0)."""
         return self._env.rollout(actions, seed)
 
     def close(self):

@@ -272,8 +272,9 @@ std::shared_ptr<const robot::RobotModel> loadModel(const std::string& urdf,
 // How a Python env runs an episode on top of env::CrawlerEnv (which knows no episode length):
 //  - truncated: the step that makes `max_steps` decisions since the reset (the paper's M = 20 by
 //    default, set in __init__.py), and every later one (Gymnasium's TimeLimit); none if unset;
-//  - terminated: the physics faulted (StepEnd::Fault). The walking task has no goal state, so
-//    nothing else ends an episode early; after a fault the env refuses to step until a reset;
+//  - terminated: the physics faulted (StepEnd::Fault) or the robot fell over (StepEnd::Fell,
+//    with max_tilt set; that step's reward is 0). The walking task has no goal state, so
+//    nothing else ends an episode early; after either the env refuses to step until a reset;
 //  - actions: non-finite or of the wrong size are refused; outside the action box they are
 //    clipped into it (clip, the default: the C++ env clamps servo targets to [0, 1] as
 //    `crawler train` does; info "clipped" tells when it happened) or refused (ValueError).
@@ -351,7 +352,7 @@ struct Episode {
     s.r = env->step(a);
     s.clipped = clipped;
     ++steps;
-    s.terminated = s.r.end == env::StepEnd::Fault;
+    s.terminated = s.r.end == env::StepEnd::Fault || s.r.end == env::StepEnd::Fell;
     s.truncated = rules.max_steps && steps >= *rules.max_steps;
     if (s.terminated) can_step = false;
     s.sim_time = env->simTime();
@@ -375,7 +376,7 @@ py::dict stepInfo(const Episode::Step& s, const env::CrawlerEnv& e) {
   info["substeps"] = s.r.substeps;
   info["sim_time"] = s.sim_time;
   info["clipped"] = s.clipped;
-  if (s.terminated) info["fault"] = e.lastFault();
+  if (s.r.end == env::StepEnd::Fault) info["fault"] = e.lastFault();
   return info;
 }
 
@@ -418,7 +419,7 @@ class PyEnv {
     Serial serial(mutex_);
     if (!episode_.can_step)
       throw py::value_error(episode_.was_reset
-                                ? "CrawlerEnv.step: the episode terminated (physics fault): call reset()"
+                                ? "CrawlerEnv.step: the episode terminated (a physics fault or a fall): call reset()"
                                 : "CrawlerEnv.step: call reset() first");
     const Eigen::VectorXd a = toVector(action, "CrawlerEnv.step: action");
     const bool clipped = checkAction(a, episode_.env->spaces().action, rules_, "CrawlerEnv.step");
@@ -429,8 +430,8 @@ class PyEnv {
 
   // The same steps as one episode of the project's episode loop (env::runEpisode with the
   // actions as a SequenceController): its rewards, n of them, or fewer when the physics faults
-  // (the episode ends at the faulting step and, as every faulted episode, is worth 0: its
-  // rewards are 0). For the benchmark against Python's loop. No truncation: the actions say how
+  // or the robot falls (the episode ends at that step and, as every faulted or fallen episode,
+  // is worth 0: its rewards are 0). For the benchmark against Python's loop. No truncation: the actions say how
   // long the episode is. Afterwards the env is where the episode left it (step() goes on from
   // there, unless it faulted).
   py::array_t<double> rollout(const py::array_t<double, py::array::c_style | py::array::forcecast>& actions,
@@ -929,7 +930,7 @@ class PyVectorEnv {
     row.sim_time = s.sim_time;
     row.substeps = s.r.substeps;
     row.end = static_cast<std::int8_t>(s.r.end);
-    if (s.terminated) row.fault = e.env->lastFault();
+    if (s.r.end == env::StepEnd::Fault) row.fault = e.env->lastFault();
     row.ended = s.terminated || s.truncated;
     if (row.ended && same_step_) {
       row.final_obs = s.r.observation;
@@ -1474,7 +1475,7 @@ PYBIND11_MODULE(_crawler, m) {
   {
     py::list ends;  // VectorEnv's info "end" codes: env::StepEnd in order
     for (env::StepEnd e : {env::StepEnd::Reached, env::StepEnd::TouchChanged, env::StepEnd::Timeout,
-                           env::StepEnd::Fault})
+                           env::StepEnd::Fault, env::StepEnd::Fell})
       ends.append(env::toString(e));
     m.attr("_step_ends") = ends;
   }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "crawler/env/episode.hpp"
 #include "crawler/env/keyframe_gait.hpp"
 
 namespace crawler::env {
@@ -162,6 +163,77 @@ TEST(CrawlerEnv, AFaultEndsTheEpisodeCleanly) {
   env.reset(0);
 }
 
+// The angle [degrees] between world up and the root's settled up (`up_in_root`) now.
+double tiltDegrees(const CrawlerEnv& env, const Eigen::Vector3d& up_in_root) {
+  const Eigen::Isometry3d root = env.linkPoses()[static_cast<std::size_t>(env.model().rootLink())];
+  const double z = std::clamp((root.linear() * up_in_root).z(), -1.0, 1.0);
+  return std::acos(z) * 180.0 / 3.14159265358979323846;
+}
+
+TEST(CrawlerEnv, MaxTiltEndsTheStepAtTheFirstSubstepPastItAndChangesNothingBefore) {
+  // The fast gait rocks the crawler's body. Run once with the check off, recording the body's
+  // tilt after every substep; then with max_tilt at half the largest tilt seen: every step is
+  // bit-identical until the first substep past the limit, and there the step ends Fell, with
+  // reward 0 and the episode worth 0 (runEpisode's fall rule), not faulted.
+  Eigen::Vector3d up_in_root;
+  {
+    CrawlerEnv probe(crawler());
+    probe.reset(0);
+    up_in_root = probe.linkPoses()[static_cast<std::size_t>(probe.model().rootLink())]
+                     .linear().transpose() * Eigen::Vector3d::UnitZ();
+  }
+  std::vector<double> tilts;  // after each substep, check off
+  KeyframeGait free_gait = fastGait();
+  CrawlerEnv free_env(crawler());
+  free_env.setSubstepObserver([&](double) { tilts.push_back(tiltDegrees(free_env, up_in_root)); });
+  const EpisodeRun free_run = runEpisode(free_env, free_gait, 40, 0);
+  ASSERT_EQ(free_run.episode.length(), 40);
+  const double most = *std::max_element(tilts.begin(), tilts.end());
+  ASSERT_GT(most, 2.0) << "the gait rocks the body";
+  EXPECT_LT(tilts.front(), 0.5) << "it starts from the settled pose";
+
+  CrawlerEnvConfig c;
+  c.max_tilt = most / 2;
+  const auto first_past = std::find_if(tilts.begin(), tilts.end(), [&](double t) { return t > c.max_tilt; });
+  const long substeps_until_fall = (first_past - tilts.begin()) + 1;
+  CrawlerEnv env(crawler(), c);
+  KeyframeGait gait = fastGait();
+  Eigen::VectorXd x = env.reset(0);
+  gait.restart();
+  long substeps = 0;
+  int t = 0;
+  for (;; ++t) {
+    ASSERT_LT(t, 40) << "the limit was passed in the free run, so it must end a step";
+    const Eigen::VectorXd a = gait.act(x, t);
+    const StepResult r = env.step(a);
+    gait.observe(x, t, a, r);
+    substeps += r.substeps;
+    if (r.end == StepEnd::Fell) {
+      EXPECT_EQ(r.reward, 0.0);
+      break;
+    }
+    ASSERT_EQ(r.reward, free_run.episode.rewards(t)) << "step " << t << " is the free run's";
+    x = r.observation;
+  }
+  EXPECT_EQ(substeps, substeps_until_fall) << "the fall is the first substep past max_tilt";
+  EXPECT_GT(tiltDegrees(env, up_in_root), c.max_tilt);
+
+  KeyframeGait again = fastGait();
+  const EpisodeRun run = runEpisode(env, again, 40, 0);
+  EXPECT_EQ(run.episode.length(), t + 1);
+  EXPECT_EQ(run.last_end, StepEnd::Fell);
+  EXPECT_FALSE(run.episode.faulted);
+  EXPECT_EQ(run.episode.rewards.cwiseAbs().sum(), 0.0);
+}
+
+TEST(CrawlerEnv, MaxTiltIsJudgedFromTheSettledPoseSoHoldingStillNeverFalls) {
+  CrawlerEnvConfig c;
+  c.max_tilt = 0.5;  // degrees
+  CrawlerEnv env(crawler(), c);
+  const Eigen::VectorXd rest = env.reset(0).head(2);
+  for (int k = 0; k < 20; ++k) ASSERT_NE(env.step(rest).end, StepEnd::Fell) << "step " << k;
+}
+
 TEST(CrawlerEnv, RejectsBadActionsAndConfigs) {
   CrawlerEnv env(crawler());
   env.reset(0);
@@ -174,6 +246,11 @@ TEST(CrawlerEnv, RejectsBadActionsAndConfigs) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("step_timeout"), std::string::npos);
+  }
+  for (const double tilt : {0.0, -1.0, 180.5}) {
+    CrawlerEnvConfig t;
+    t.max_tilt = tilt;
+    EXPECT_THROW(t.validate(), std::invalid_argument) << tilt;
   }
 }
 

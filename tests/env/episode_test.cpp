@@ -13,10 +13,11 @@ namespace crawler::env {
 namespace {
 
 // Observation = (step count / 100); reward of a step = 1 + its action; step `fault_at` (0-based)
-// ends in a Fault; every step lasts 0.25 s.
+// ends in `end_at` (a Fault unless told); every step lasts 0.25 s.
 class ScriptedEnv final : public Env {
  public:
-  explicit ScriptedEnv(int fault_at = -1) : fault_at_(fault_at) {
+  explicit ScriptedEnv(int fault_at = -1, StepEnd end_at = StepEnd::Fault)
+      : fault_at_(fault_at), end_at_(end_at) {
     spaces_.observation = {Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1)};
     spaces_.action = {Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1)};
   }
@@ -31,7 +32,7 @@ class ScriptedEnv final : public Env {
     StepResult r;
     r.reward = 1.0 + a[0];
     r.sim_seconds = 0.25;
-    r.end = k_ == fault_at_ ? StepEnd::Fault : StepEnd::Reached;
+    r.end = k_ == fault_at_ ? end_at_ : StepEnd::Reached;
     ++k_;
     ++total_;
     r.observation = Eigen::VectorXd::Constant(1, k_ / 100.0);
@@ -46,6 +47,7 @@ class ScriptedEnv final : public Env {
  private:
   Spaces spaces_;
   int fault_at_;
+  StepEnd end_at_;
   int k_ = 0;
   std::uint64_t total_ = 0;
 };
@@ -96,6 +98,18 @@ TEST(RunEpisode, AFaultEndsTheEpisodeKeepsItsStepAndZeroesEveryReward) {
   EXPECT_EQ(run.episode.meanReward(), 0.0);
   ASSERT_EQ(c.observed_reward.size(), 3u);
   EXPECT_DOUBLE_EQ(c.observed_reward[2], 1.2) << "the controller sees what the step earned";
+}
+
+TEST(RunEpisode, AFallEndsTheEpisodeKeepsItsStepAndZeroesEveryRewardButIsNoFault) {
+  ScriptedEnv env(/*fault_at=*/3, StepEnd::Fell);
+  Counting c;
+  const EpisodeRun run = runEpisode(env, c, 10, 0);
+  ASSERT_EQ(run.episode.length(), 4) << "the step that fell is kept";
+  EXPECT_FALSE(run.episode.faulted) << "the fault rule does not count falls";
+  EXPECT_EQ(run.last_end, StepEnd::Fell);
+  EXPECT_EQ(run.episode.rewards.cwiseAbs().sum(), 0.0) << "a fallen episode is worth 0";
+  ASSERT_EQ(c.observed_reward.size(), 4u);
+  EXPECT_DOUBLE_EQ(c.observed_reward[1], 1.1) << "the controller sees what the steps earned";
 }
 
 TEST(RunEpisode, AnObserverSeesEachStepAndMayEndTheEpisodeWithoutAFault) {

@@ -88,6 +88,26 @@ def test_terminated_is_a_physics_fault_and_ends_the_episode():
     env.step(env.action_space.low)  # a reset starts a new episode
 
 
+def test_a_fall_terminates_the_episode_with_reward_0_and_is_no_fault():
+    # max_tilt 1 degree: swinging the crawler's arm end to end rocks its body past it
+    env = crawler.CrawlerEnv(URDF, max_episode_steps=None, max_tilt=1.0)
+    free = crawler.CrawlerEnv(URDF, max_episode_steps=None)
+    env.reset(seed=0)
+    free.reset(seed=0)
+    for k in range(40):
+        a = env.action_space.high if k % 2 else env.action_space.low
+        obs, reward, terminated, truncated, info = env.step(a)
+        free_reward = free.step(a)[1]
+        if terminated:
+            break
+        assert info["end"] != "fell" and reward == free_reward
+    assert terminated and info["end"] == "fell" and reward == 0.0 and "fault" not in info
+    with pytest.raises(ValueError, match="a fall"):
+        env.step(env.action_space.low)
+    env.reset(seed=0)
+    assert not env.step(env.action_space.low)[2]  # a reset starts a new episode
+
+
 def test_out_of_box_actions_are_clipped_or_refused():
     clipping = crawler.CrawlerEnv(URDF)
     clipping.reset(seed=0)

@@ -74,6 +74,7 @@ void CrawlerEnvConfig::validate() const {
     bad("reach_x/y/z", "must be finite");
   if (!(action_range > 0.0 && action_range <= 1.0)) bad("action_range", "must be in (0, 1]");
   if (!(heading >= -360.0 && heading <= 360.0)) bad("heading", "must be in [-360, 360] degrees");
+  if (!(max_tilt > 0.0 && max_tilt <= 180.0)) bad("max_tilt", "must be in (0, 180] degrees");
 }
 
 void CrawlerEnvConfig::fields(core::FieldVisitor& v) {
@@ -139,6 +140,12 @@ void CrawlerEnvConfig::fields(core::FieldVisitor& v) {
            "from world +x in the ground plane (90: a robot that drives along +y)",
            -360, 360},
           heading);
+  v.visit({"max_tilt",
+           "the robot has fallen over when its root link tilts more than this from its settled "
+           "orientation's up: the step ends (fell, reward 0) and so does the episode, worth 0 "
+           "[degrees], (0, 180]; 180: never",
+           0, 180},
+          max_tilt);
 }
 
 struct CrawlerEnv::Impl {
@@ -157,6 +164,8 @@ struct CrawlerEnv::Impl {
   std::vector<bool> touch;              // debounced touch state (T)
   std::vector<int> touch_pending;       // substeps the raw state has differed (T)
   bool faulted = false;
+  Eigen::Vector3d up_in_root = Eigen::Vector3d::UnitZ();  // world up at the settled pose, in the root frame
+  double min_up_z = -2.0;               // cos(max_tilt); below it the robot has fallen (-2: never)
   std::function<void(double)> observer;
 };
 
@@ -236,6 +245,9 @@ CrawlerEnv::CrawlerEnv(std::shared_ptr<const robot::RobotModel> model, CrawlerEn
     m.world_config.base_pose = settling.basePose();
     m.start_q = settling.jointPositions();
   }
+  m.up_in_root = m.world_config.base_pose.linear().transpose() * Eigen::Vector3d::UnitZ();
+  if (config_.max_tilt < 180.0)
+    m.min_up_z = std::cos(config_.max_tilt * (3.14159265358979323846 / 180.0));
   reset(0);
 }
 
@@ -307,6 +319,10 @@ StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
       r.end = StepEnd::Fault;
       break;
     }
+    if (m.min_up_z > -2.0 && (m.world->basePose().linear() * m.up_in_root).z() < m.min_up_z) {
+      r.end = StepEnd::Fell;
+      break;
+    }
     bool changed = false;
     for (std::size_t s = 0; s < m.touch.size(); ++s) {
       if (m.world->touching(static_cast<int>(s)) != m.touch[s]) {
@@ -342,7 +358,7 @@ StepResult CrawlerEnv::step(const Eigen::VectorXd& action) {
   total_substeps_ += static_cast<std::uint64_t>(r.substeps);
   r.sim_seconds = m.world->time() - t0;
   r.observation = observe();
-  if (r.end != StepEnd::Fault) {
+  if (r.end != StepEnd::Fault && r.end != StepEnd::Fell) {
     const double dx_cm = 100.0 * forwardTravel(m.world->basePosition() - p0, config_.heading);
     switch (config_.reward) {
       case RewardKind::Displacement: r.reward = dx_cm; break;

@@ -14,7 +14,8 @@
 //   where touch bits are observed but end nothing), or `step_timeout` of sim time
 //   passes (Timeout), or the state turns non-finite or runaway (Fault: base speed or spin over
 //   `fault_speed`, or a joint over max(fault_speed, fault_joint_factor x its URDF velocity);
-//   lastFault() says which).
+//   lastFault() says which), or the root link tilts more than `max_tilt` degrees away from its
+//   settled orientation's up (Fell: the robot fell over; off at the default 180).
 // reward (`reward`): Displacement (default) = forward travel of the body (root link origin,
 //   along world +x, or the ground-plane direction `heading` degrees counterclockwise from it:
 //   forwardTravel) over the step in cm, so an episode's summed reward is its net progress and its
@@ -26,7 +27,10 @@
 //   much closer `reach_link`'s frame origin is to the target (reach_x, reach_y, reach_z) at the
 //   end of the step than at the start of the episode, in cm, and 0 when it is not closer:
 //   100 max(0, d_start - d). Never negative, so a faulted episode (worth 0) is never better
-//   than holding still; the reach error after a step is d_start - reward / 100.
+//   than holding still; the reach error after a step is d_start - reward / 100. A Fell step's
+//   reward is 0, as a Fault step's, and runEpisode ends its episode and zeroes it (episode.hpp):
+//   the displacement reward pays a dive or a tumble onto the back as progress, and `max_tilt`
+//   is how a legged robot is told that falling over is not walking.
 // reset: a fresh Bullet world every episode (bit-exact replays), the robot in its rest pose
 //   (every actuated joint at 0, clamped into its limits: the URDF as drawn), its lowest
 //   collision point `drop_height` above the ground, settled once (at construction) for
@@ -71,6 +75,8 @@ struct CrawlerEnvConfig : core::FieldList {
   double reach_x = 0.0, reach_y = 0.0, reach_z = 0.0;  // Reach reward: the target in world [m]
   double action_range = 1.0;  // position servos span this fraction of their range around rest
   double heading = 0.0;  // forward direction: degrees counterclockwise from world +x (ground plane)
+  double max_tilt = 180.0;  // the root tilting more than this from its settled up ends the
+                            // episode (Fell) [degrees]; 180: never
   void validate() const;              // throws std::invalid_argument naming the field
   void fields(core::FieldVisitor& v) override;
   void validateMore() const override { validate(); }

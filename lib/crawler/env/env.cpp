@@ -13,6 +13,7 @@ const char* toString(StepEnd end) {
     case StepEnd::TouchChanged: return "touch";
     case StepEnd::Timeout: return "timeout";
     case StepEnd::Fault: return "fault";
+    case StepEnd::Fell: return "fell";
   }
   return "?";
 }

@@ -28,6 +28,7 @@ enum class StepEnd {
   TouchChanged,  // a touch bit changed (debounced)
   Timeout,       // the step ran its maximum duration
   Fault,         // physics blew up (non-finite or runaway state); the episode must end
+  Fell,          // the robot fell over (CrawlerEnv's max_tilt); the episode must end
 };
 const char* toString(StepEnd end);
 

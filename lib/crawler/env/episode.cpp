@@ -22,6 +22,7 @@ EpisodeRun runEpisode(Env& env, Controller& controller, int steps, std::uint64_t
   controller.restart();
   if (observer) observer->started(x);
   int t = 0;
+  bool fell = false;
   while (t < steps) {
     Eigen::VectorXd a = controller.act(x, t);
     if (a.size() != j)
@@ -47,6 +48,10 @@ EpisodeRun runEpisode(Env& env, Controller& controller, int steps, std::uint64_t
       e.faulted = true;
       break;
     }
+    if (r.end == StepEnd::Fell) {
+      fell = true;
+      break;
+    }
     if (!go_on) break;
     x = r.observation;
   }
@@ -55,7 +60,7 @@ EpisodeRun runEpisode(Env& env, Controller& controller, int steps, std::uint64_t
     e.actions.conservativeResize(j, t);
     e.rewards.conservativeResize(t);
   }
-  if (e.faulted) e.rewards.setZero();  // a faulted episode is worth 0 (the rule above)
+  if (e.faulted || fell) e.rewards.setZero();  // worth 0 (the rules above)
   return run;
 }
 

@@ -9,6 +9,12 @@
 // physics throws the body about, which would otherwise read as fast crawling). The observer sees
 // the rewards as the steps earned them.
 //
+// The fall rule, likewise: a step that ends in StepEnd::Fell (the robot fell over: CrawlerEnv's
+// max_tilt) ends the episode, kept, and every reward of it is set to 0, for the same reason: the
+// displacement reward reads a dive or a tumble onto the back as progress, and without this rule
+// a learner on a legged robot finds that first. A fall is not a fault: Episode::faulted stays
+// false and the fault rule (learn/fault_rule.hpp) does not count it.
+//
 // Every learner, evaluation, gait run, search objective, render and Python rollout goes
 // through runEpisode; the seed layout of many episodes is learn/rollout.hpp's.
 #pragma once
@@ -59,7 +65,7 @@ struct EpisodeRun {
 };
 
 // Resets `env` with `reset_seed`, restarts `controller` and takes up to `steps` decisions
-// (steps >= 0), ending early on a Fault (the rule above) or when the observer says so.
+// (steps >= 0), ending early on a Fault or a Fell (the rules above) or when the observer says so.
 // Throws std::invalid_argument when an action's size is not the Env's action size.
 EpisodeRun runEpisode(Env& env, Controller& controller, int steps, std::uint64_t reset_seed,
                       EpisodeObserver* observer = nullptr);
