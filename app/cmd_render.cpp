@@ -151,6 +151,11 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
                  "crawler: warning: the physics faulted after %d steps; rendering the %zu "
                  "frames before it\n",
                  steps, frames.size());
+  if (captured.fell)
+    std::fprintf(stderr,
+                 "crawler: the robot fell over (tilted past max_tilt, %g degrees) after %d steps; "
+                 "rendering the %zu frames up to the fall\n",
+                 environment.config().max_tilt, steps, frames.size());
 
   // Frames.
   render::RenderOptions ro;
@@ -281,6 +286,7 @@ void runRender(const RenderCmdOptions& o, const CLI::App& cmd) {
       {"heading_degrees", environment.config().heading},
       {"forward_speed_cm_per_s", frames.back().t > 0.0 ? 100.0 * forward / frames.back().t : 0.0},
       {"faulted", faulted},
+      {"fell", captured.fell},
       {"width", o.width},
       {"height", o.height},
       {"samples", o.samples},

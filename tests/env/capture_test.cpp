@@ -63,6 +63,22 @@ TEST(CaptureEpisode, FramesComeAtTheFixedSimulatedRate) {
   EXPECT_EQ(one.frames.size(), 1u);
   EXPECT_EQ(one.steps, 0) << "one frame takes no step";
   EXPECT_THROW(captureEpisode(env, gait, 0, 30.0, 0), std::invalid_argument);
+  EXPECT_FALSE(c.fell);
+}
+
+TEST(CaptureEpisode, AFallEndsTheCaptureWithTheFramesUpToIt) {
+  // max_tilt 1 degree: the crawler's gait rocks its body past it within the first steps
+  auto model = std::make_shared<const robot::RobotModel>(
+      robot::loadUrdfFile(std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler.urdf"));
+  CrawlerEnvConfig config;
+  config.max_tilt = 1.0;
+  CrawlerEnv env(model, config);
+  KeyframeGait gait = KeyframeGait::load(std::string(CRAWLER_SOURCE_DIR) + "/assets/gaits/crawler.gait");
+  const Capture c = captureEpisode(env, gait, 150, 30.0, 0);
+  EXPECT_TRUE(c.fell);
+  EXPECT_FALSE(c.faulted);
+  EXPECT_GT(c.frames.size(), 1u);
+  EXPECT_LT(c.frames.size(), 150u) << "the capture stops at the fall";
 }
 
 }  // namespace

@@ -47,6 +47,7 @@ Capture captureEpisode(CrawlerEnv& env, Controller& controller, int frames, doub
         env, controller, frames > 1 ? std::numeric_limits<int>::max() : 0, seed, &observer);
     c.steps = run.episode.length();
     c.faulted = run.episode.faulted;
+    c.fell = run.last_end == StepEnd::Fell;
   } catch (...) {
     env.setSubstepObserver(nullptr);
     throw;

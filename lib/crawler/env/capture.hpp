@@ -27,11 +27,12 @@ struct Capture {
   std::vector<CapturedFrame> frames;  // frame 0 at the reset, then one every 1/fps s
   int steps = 0;                      // decisions taken
   bool faulted = false;               // the physics faulted (frames up to it are kept)
+  bool fell = false;                  // the robot fell over (max_tilt; frames up to it are kept)
 };
 
 // Resets `env` with `seed` and steps it with `controller` until `frames` frames are captured
 // at `fps` frames per simulated second (frames >= 1: one frame takes no step), or the physics
-// faults. Throws std::invalid_argument for frames < 1 or fps <= 0.
+// faults, or the robot falls over (the env's max_tilt). Throws std::invalid_argument for frames < 1 or fps <= 0.
 Capture captureEpisode(CrawlerEnv& env, Controller& controller, int frames, double fps,
                        std::uint64_t seed);
 
