@@ -202,6 +202,7 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
     subject.urdf = fs::absolute(o.urdf).lexically_normal().string();
     subject.robot = robotSpec(o.robot);
     subject.env_config = io::fieldsToJson(env_settings);
+    subject.env_defaults = io::fieldsToJson(env::CrawlerEnvConfig{});
   }
   const std::unique_ptr<env::Env> env = makeEnv();
   learn::EnvPool pool(*env, makeEnv, o.threads);

@@ -1268,6 +1268,7 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
   subject.env_description = e->describe();
   if (!toy) {
     subject.env_config = io::fieldsToJson(ec);
+    subject.env_defaults = io::fieldsToJson(env::CrawlerEnvConfig{});
     subject.robot = spec;
   }
   // The run (io::TrainingRun, as `crawler train`'s): with out=, a folder with the program's

@@ -619,6 +619,30 @@ TEST(PolicyClass, APeriodicPolicyTrainsReplaysAndResumes) {
   expectOneLineError(bad, "--policy-class", "an unknown class");
 }
 
+TEST(Resume, AnEnvSettingNewerThanTheRunCountsAsItsDefault) {
+  // A run recorded before max_tilt existed (its policy.json has no such env setting) resumes
+  // with max_tilt at its default, and refuses another value, naming the flag.
+  const fs::path run = kWork / ("resume_newer_" + std::to_string(::getpid()));
+  fs::remove_all(run);
+  const std::vector<std::string> train = {"train", "--urdf", kUrdf, "--population", "5",
+                                          "--children", "2", "--eval-every", "300",
+                                          "--eval-episodes", "2", "--out", run.string(), "--quiet"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = train;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return crawler(args);
+  };
+  expectOk(with({"--steps", "300"}), "first part");
+  json pj = json::parse(slurp(run / "policy.json"));
+  ASSERT_TRUE(pj["env_config"].contains("max_tilt"));
+  pj["env_config"].erase("max_tilt");
+  writeFile(run / "policy.json", pj.dump(2) + "\n");
+  expectOneLineError(with({"--steps", "600", "--resume", "--max-tilt", "45"}), "--max-tilt",
+                     "another max_tilt than the run's default");
+  expectOk(with({"--steps", "600", "--resume"}), "resumed with the setting at its default");
+  fs::remove_all(run);
+}
+
 TEST(OptionsFile, EvalRoundTrip) {
   const std::string p = (trainedRun() / "policy.json").string();
   const fs::path e1 = kWork / "eval_rt1", e2 = kWork / "eval_rt2";

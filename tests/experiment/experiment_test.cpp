@@ -709,6 +709,31 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
     EXPECT_NE(what.find((one / "config.json").string()), std::string::npos) << what;
     EXPECT_NE(what.find("/steps: 1200 there, 1400 now"), std::string::npos) << what;
   }
+
+  // a folder written before an env setting existed (max_tilt, in config.json and in each
+  // trial's policy.json): the setting counts as its default there, so it resumes, reusing
+  // every run; another value of it is another experiment
+  auto strip = [](const fs::path& file, const char* object) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(slurpFile(file));
+    ASSERT_TRUE(j[object].contains("max_tilt")) << file;
+    j[object].erase("max_tilt");
+    std::ofstream(file, std::ios::binary) << j.dump(2) << "\n";
+  };
+  strip(one / "config.json", "env");
+  for (const char* trial : {"ga-is/trial_0", "ga-is/trial_1", "naive-ga-1/trial_0", "naive-ga-1/trial_1"})
+    strip(one / trial / "policy.json", "env_config");
+  lines.clear();
+  runExperiment(c, one.string(), 1, [&](const std::string& l) { lines.push_back(l); }, nullptr, true);
+  EXPECT_TRUE(said("resume: 6 of 6 runs already in " + one.string())) << lines.front();
+  ExperimentConfig tilted = c;
+  tilted.env.max_tilt = 45.0;
+  try {
+    runExperiment(tilted, one.string(), 1, {}, nullptr, true);
+    ADD_FAILURE() << "resumed with another max_tilt";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("/env/max_tilt: 180.0 there, 45.0 now"), std::string::npos)
+        << e.what();
+  }
   fs::remove_all(base);
 }
 

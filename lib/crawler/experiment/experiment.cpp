@@ -675,6 +675,17 @@ std::optional<json> checkResumable(const fs::path& out, const json& now) {
   json a = then, b = now;
   a.erase("description");
   b.erase("description");
+  // an env setting newer than the folder counts as its default there (what its runs had); the
+  // settings in the order they are written now (ordered_json compares in order)
+  if (a.contains("env") && a["env"].is_object()) {
+    const json env_defaults = io::fieldsToJson(env::CrawlerEnvConfig{});
+    json env = json::object();
+    for (auto it = env_defaults.begin(); it != env_defaults.end(); ++it)
+      env[it.key()] = a["env"].contains(it.key()) ? a["env"][it.key()] : it.value();
+    for (auto it = a["env"].begin(); it != a["env"].end(); ++it)
+      if (!env.contains(it.key())) env[it.key()] = it.value();  // unknown: still a difference
+    a["env"] = env;
+  }
   if (a == b) return then.value("description", json(now["description"]));
   const json patch = json::diff(a, b);
   std::string where = patch.empty() ? std::string("?") : patch[0].value("path", std::string("?"));
@@ -701,6 +712,7 @@ io::RunSubject trialSubject(const ExperimentConfig& config, const env::Env& env)
   s.env_description = env.describe();
   s.robot = config.robot;
   s.env_config = io::fieldsToJson(config.env);
+  s.env_defaults = io::fieldsToJson(env::CrawlerEnvConfig{});
   return s;
 }
 

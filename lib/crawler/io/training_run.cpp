@@ -65,13 +65,18 @@ void checkSubject(const fs::path& policy_json, const RunSubject& now, const RunN
     throw TrainingRunError(policy_json.string() + ": the run loaded its robot with other " +
                            names.of("robot") + ": " + names.again);
   if (prev.env_config && now.env_config)
-    for (const auto& [key, value] : now.env_config->items())
-      if (!prev.env_config->contains(key) || (*prev.env_config)[key] != value)
+    for (const auto& [key, value] : now.env_config->items()) {
+      const bool recorded = prev.env_config->contains(key);
+      if (!recorded && now.env_defaults && now.env_defaults->contains(key) &&
+          (*now.env_defaults)[key] == value)
+        continue;  // a setting newer than the run, at its default: what the run had
+      if (!recorded || (*prev.env_config)[key] != value)
         throw TrainingRunError(policy_json.string() + ": the run was trained with " +
                                names.of(key) + " " +
                                (prev.env_config->contains(key) ? (*prev.env_config)[key].dump()
                                                                : std::string("(not recorded)")) +
                                ", not " + value.dump() + ": " + names.again);
+    }
 }
 
 // " or a smaller --population / --episode-steps"

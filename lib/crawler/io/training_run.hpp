@@ -42,6 +42,9 @@ struct RunSubject {
   std::string env_description;                       // env::Env::describe()
   std::optional<RobotSpec> robot;                    // how the URDF was loaded (not for the toy)
   std::optional<nlohmann::ordered_json> env_config;  // every env setting (not for the toy)
+  // The env settings' defaults: a setting that an earlier run's record lacks (written before the
+  // setting existed) counts as its default when it is resumed.
+  std::optional<nlohmann::ordered_json> env_defaults;
   bool toy() const { return urdf == "(toy)"; }
 };
 
