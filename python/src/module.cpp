@@ -419,7 +419,8 @@ class PyEnv {
     Serial serial(mutex_);
     if (!episode_.can_step)
       throw py::value_error(episode_.was_reset
-                                ? "CrawlerEnv.step: the episode terminated (a physics fault or a fall): call reset()"
+                                ? "CrawlerEnv.step: the episode terminated (a physics fault or "
+                                  "a fall): call reset()"
                                 : "CrawlerEnv.step: call reset() first");
     const Eigen::VectorXd a = toVector(action, "CrawlerEnv.step: action");
     const bool clipped = checkAction(a, episode_.env->spaces().action, rules_, "CrawlerEnv.step");
@@ -431,9 +432,9 @@ class PyEnv {
   // The same steps as one episode of the project's episode loop (env::runEpisode with the
   // actions as a SequenceController): its rewards, n of them, or fewer when the physics faults
   // or the robot falls (the episode ends at that step and, as every faulted or fallen episode,
-  // is worth 0: its rewards are 0). For the benchmark against Python's loop. No truncation: the actions say how
-  // long the episode is. Afterwards the env is where the episode left it (step() goes on from
-  // there, unless it faulted).
+  // is worth 0: its rewards are 0). For the benchmark against Python's loop. No truncation: the
+  // actions say how long the episode is. Afterwards the env is where the episode left it
+  // (step() goes on from there, unless it faulted or fell).
   py::array_t<double> rollout(const py::array_t<double, py::array::c_style | py::array::forcecast>& actions,
                               const py::object& seed_arg) {
     const std::uint64_t seed = seedArg("CrawlerEnv.rollout", seed_arg);

@@ -73,7 +73,8 @@ TEST(CaptureEpisode, AFallEndsTheCaptureWithTheFramesUpToIt) {
   CrawlerEnvConfig config;
   config.max_tilt = 1.0;
   CrawlerEnv env(model, config);
-  KeyframeGait gait = KeyframeGait::load(std::string(CRAWLER_SOURCE_DIR) + "/assets/gaits/crawler.gait");
+  KeyframeGait gait =
+      KeyframeGait::load(std::string(CRAWLER_SOURCE_DIR) + "/assets/gaits/crawler.gait");
   const Capture c = captureEpisode(env, gait, 150, 30.0, 0);
   EXPECT_TRUE(c.fell);
   EXPECT_FALSE(c.faulted);

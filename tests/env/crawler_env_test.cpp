@@ -194,7 +194,8 @@ TEST(CrawlerEnv, MaxTiltEndsTheStepAtTheFirstSubstepPastItAndChangesNothingBefor
 
   CrawlerEnvConfig c;
   c.max_tilt = most / 2;
-  const auto first_past = std::find_if(tilts.begin(), tilts.end(), [&](double t) { return t > c.max_tilt; });
+  const auto first_past =
+      std::find_if(tilts.begin(), tilts.end(), [&](double t) { return t > c.max_tilt; });
   const long substeps_until_fall = (first_past - tilts.begin()) + 1;
   CrawlerEnv env(crawler(), c);
   KeyframeGait gait = fastGait();

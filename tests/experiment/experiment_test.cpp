@@ -720,10 +720,12 @@ TEST(ExperimentResume, ReusesFinishedRunsAndWritesTheBytesOfARunFromScratch) {
     std::ofstream(file, std::ios::binary) << j.dump(2) << "\n";
   };
   strip(one / "config.json", "env");
-  for (const char* trial : {"ga-is/trial_0", "ga-is/trial_1", "naive-ga-1/trial_0", "naive-ga-1/trial_1"})
+  for (const char* trial :
+       {"ga-is/trial_0", "ga-is/trial_1", "naive-ga-1/trial_0", "naive-ga-1/trial_1"})
     strip(one / trial / "policy.json", "env_config");
   lines.clear();
-  runExperiment(c, one.string(), 1, [&](const std::string& l) { lines.push_back(l); }, nullptr, true);
+  runExperiment(
+      c, one.string(), 1, [&](const std::string& l) { lines.push_back(l); }, nullptr, true);
   EXPECT_TRUE(said("resume: 6 of 6 runs already in " + one.string())) << lines.front();
   ExperimentConfig tilted = c;
   tilted.env.max_tilt = 45.0;

@@ -32,7 +32,8 @@ struct Capture {
 
 // Resets `env` with `seed` and steps it with `controller` until `frames` frames are captured
 // at `fps` frames per simulated second (frames >= 1: one frame takes no step), or the physics
-// faults, or the robot falls over (the env's max_tilt). Throws std::invalid_argument for frames < 1 or fps <= 0.
+// faults, or the robot falls over (the env's max_tilt). Throws std::invalid_argument for
+// frames < 1 or fps <= 0.
 Capture captureEpisode(CrawlerEnv& env, Controller& controller, int frames, double fps,
                        std::uint64_t seed);
 

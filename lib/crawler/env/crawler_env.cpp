@@ -164,8 +164,8 @@ struct CrawlerEnv::Impl {
   std::vector<bool> touch;              // debounced touch state (T)
   std::vector<int> touch_pending;       // substeps the raw state has differed (T)
   bool faulted = false;
-  Eigen::Vector3d up_in_root = Eigen::Vector3d::UnitZ();  // world up at the settled pose, in the root frame
-  double min_up_z = -2.0;               // cos(max_tilt); below it the robot has fallen (-2: never)
+  Eigen::Vector3d up_in_root = Eigen::Vector3d::UnitZ();  // world up when settled, in root frame
+  double min_up_z = -2.0;  // cos(max_tilt): its up's z below this, the robot fell (-2: never)
   std::function<void(double)> observer;
 };
 
