@@ -201,8 +201,7 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
     // policy.json names its robot by absolute path: eval and render find it from any folder
     subject.urdf = fs::absolute(o.urdf).lexically_normal().string();
     subject.robot = robotSpec(o.robot);
-    subject.env_config = io::fieldsToJson(env_settings);
-    subject.env_defaults = io::fieldsToJson(env::CrawlerEnvConfig{});
+    subject.setEnv(env_settings);
   }
   const std::unique_ptr<env::Env> env = makeEnv();
   learn::EnvPool pool(*env, makeEnv, o.threads);

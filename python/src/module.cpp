@@ -1268,8 +1268,7 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
   subject.urdf = toy ? "(toy)" : std::filesystem::absolute(urdf).lexically_normal().string();
   subject.env_description = e->describe();
   if (!toy) {
-    subject.env_config = io::fieldsToJson(ec);
-    subject.env_defaults = io::fieldsToJson(env::CrawlerEnvConfig{});
+    subject.setEnv(ec);
     subject.robot = spec;
   }
   // The run (io::TrainingRun, as `crawler train`'s): with out=, a folder with the program's

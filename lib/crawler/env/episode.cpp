@@ -22,7 +22,6 @@ EpisodeRun runEpisode(Env& env, Controller& controller, int steps, std::uint64_t
   controller.restart();
   if (observer) observer->started(x);
   int t = 0;
-  bool fell = false;
   while (t < steps) {
     Eigen::VectorXd a = controller.act(x, t);
     if (a.size() != j)
@@ -48,10 +47,7 @@ EpisodeRun runEpisode(Env& env, Controller& controller, int steps, std::uint64_t
       e.faulted = true;
       break;
     }
-    if (r.end == StepEnd::Fell) {
-      fell = true;
-      break;
-    }
+    if (r.end == StepEnd::Fell) break;
     if (!go_on) break;
     x = r.observation;
   }
@@ -60,7 +56,8 @@ EpisodeRun runEpisode(Env& env, Controller& controller, int steps, std::uint64_t
     e.actions.conservativeResize(j, t);
     e.rewards.conservativeResize(t);
   }
-  if (e.faulted || fell) e.rewards.setZero();  // worth 0 (the rules above)
+  // worth 0 (the rules above); a fall is always the last step
+  if (e.faulted || run.last_end == StepEnd::Fell) e.rewards.setZero();
   return run;
 }
 

@@ -711,8 +711,7 @@ io::RunSubject trialSubject(const ExperimentConfig& config, const env::Env& env)
   s.urdf = fs::absolute(config.urdf).lexically_normal().string();
   s.env_description = env.describe();
   s.robot = config.robot;
-  s.env_config = io::fieldsToJson(config.env);
-  s.env_defaults = io::fieldsToJson(env::CrawlerEnvConfig{});
+  s.setEnv(config.env);
   return s;
 }
 

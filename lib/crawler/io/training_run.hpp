@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "crawler/io/policy_file.hpp"
+#include "crawler/io/settings_json.hpp"
 #include "crawler/learn/env_pool.hpp"
 #include "crawler/learn/learner.hpp"
 
@@ -46,6 +47,12 @@ struct RunSubject {
   // setting existed) counts as its default when it is resumed.
   std::optional<nlohmann::ordered_json> env_defaults;
   bool toy() const { return urdf == "(toy)"; }
+  // env_config from `config`, env_defaults from a default-made Config.
+  template <class Config>
+  void setEnv(const Config& config) {
+    env_config = fieldsToJson(config);
+    env_defaults = fieldsToJson(Config{});
+  }
 };
 
 // How messages name what a user sets: a setting key ("population", "eval_every", "seed",
