@@ -80,6 +80,7 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
   const std::vector<double>& values = run.values;
   const std::uint64_t env_steps = run.env_steps;
   const int faulted = run.faulted;
+  const int fell = run.fell;
   const double n = static_cast<double>(values.size());
   const double mean = run.mean();
   double sq = 0.0;
@@ -101,6 +102,7 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
     std::printf("env steps %llu (%d faulted episode%s%s%s)",
                 static_cast<unsigned long long>(env_steps), faulted, faulted == 1 ? "" : "s",
                 faulted > 0 ? "; last: " : "", faulted > 0 ? environment->lastFault().c_str() : "");
+    if (fell > 0) std::printf("; %d fell over (--max-tilt), worth 0", fell);
     if (pf.final_eval_mean)
       std::printf("; training's last evaluation %.4f +- %.4f %s", *pf.final_eval_mean,
                   pf.final_eval_std.value_or(std::nan("")), unit.c_str());
@@ -123,6 +125,7 @@ void runEval(const EvalOptions& o, const CLI::App& cmd) {
            {"max", hi},
            {"env_steps", env_steps},
            {"faulted_episodes", faulted},
+           {"fell_episodes", fell},
            {"values", values},
            {"options", optionsJson(cmd)},
            {"command_line", commandLine()},

@@ -663,8 +663,9 @@ def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=
     program's folder rules (a folder holding another run is refused unless resume=True, which
     continues it bit for bit with the same arguments, or force=True, which replaces it; a
     folder of the user's own is never cleared). progress, a callable, gets a dict (env_steps,
-    budget, iteration, eval_mean, eval_std, best_value, ess_mean, faulted_episodes) at every
-    evaluation record; an exception it raises stops the run, saved, and reaches the caller.
+    budget, iteration, eval_mean, eval_std, best_value, ess_mean, faulted_episodes,
+    fell_episodes) at every evaluation record; an exception it raises stops the run, saved,
+    and reaches the caller.
     Ctrl-C stops the run within one iteration with KeyboardInterrupt, the run saved in out."""
     robot = {"package_paths": package_paths, "fixed_base": fixed_base,
              "touch_links": touch_links}

@@ -319,7 +319,7 @@ struct Episode {
   std::unique_ptr<env::CrawlerEnv> env;
   int steps = 0;            // decisions since the reset
   bool was_reset = false;   // reset() was called once
-  bool can_step = false;    // reset and not faulted since
+  bool can_step = false;    // reset and not faulted or fallen since
   // rgb_array_list: the link poses at fixed simulated time (frames_dt apart), since the reset or
   // since they were taken
   double frames_dt = 0.0, next_frame = 0.0;
@@ -464,7 +464,7 @@ class PyEnv {
       } else {
         env::SequenceController replay(std::move(a));
         run = env::runEpisode(*episode_.env, replay, static_cast<int>(n), seed, &book);
-        if (run.episode.faulted) episode_.can_step = false;
+        if (run.episode.faulted || run.episode.fell) episode_.can_step = false;
       }
     }
     py::array_t<double> rewards(run.episode.length());
@@ -1189,7 +1189,7 @@ py::dict curveOf(const learn::Learner& l) {
   d["iteration"] = column([](const learn::Record& r) { return static_cast<double>(r.iteration); });
   d["best_value"] = column([](const learn::Record& r) { return r.best_value; });
   // the method's diagnostic columns (learn/method.hpp), the shared ones between best_value and
-  // episodes and its own after eval_faulted, as in curve.csv
+  // episodes and its own after eval_fell, as in curve.csv
   const std::vector<learn::DiagnosticColumn> diagnostics = learn::diagnosticColumns(l.method());
   auto diagnostic = [&](std::size_t k) {
     return column([k](const learn::Record& r) {
@@ -1203,6 +1203,9 @@ py::dict curveOf(const learn::Learner& l) {
       column([](const learn::Record& r) { return static_cast<double>(r.faulted_episodes); });
   d["eval_faulted"] =
       column([](const learn::Record& r) { return static_cast<double>(r.eval_faulted); });
+  d["fell_episodes"] =
+      column([](const learn::Record& r) { return static_cast<double>(r.fell_episodes); });
+  d["eval_fell"] = column([](const learn::Record& r) { return static_cast<double>(r.eval_fell); });
   for (std::size_t k = learn::kSharedDiagnostics; k < diagnostics.size(); ++k)
     d[diagnostics[k].name.c_str()] = diagnostic(k);
   return d;
@@ -1335,6 +1338,7 @@ std::shared_ptr<TrainResult> train(const std::string& method, const py::object& 
             d["best_value"] = r.best_value;
             d["ess_mean"] = r.diagnostics[learn::kEssMean];
             d["faulted_episodes"] = r.faulted_episodes;
+            d["fell_episodes"] = r.fell_episodes;
             progress(d);
           } catch (py::error_already_set& err) {
             raised.emplace(std::move(err));

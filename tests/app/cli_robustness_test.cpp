@@ -17,6 +17,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -636,8 +637,10 @@ TEST(Faults, TrainEvalAndGaitStopWithExitTwoWhenMostEpisodesFault) {
   // what it had is saved, and the faults are counted in curve.csv
   ASSERT_TRUE(fs::exists(run / "policy.json"));
   const std::string curve = slurp(run / "curve.csv");
-  EXPECT_NE(curve.find(",episodes,faulted_episodes,eval_faulted\n"), std::string::npos) << curve;
-  EXPECT_NE(curve.find(",0,0,10\n"), std::string::npos)
+  EXPECT_NE(curve.find(",episodes,faulted_episodes,eval_faulted,fell_episodes,eval_fell\n"),
+            std::string::npos)
+      << curve;
+  EXPECT_NE(curve.find(",0,0,10,0,0\n"), std::string::npos)
       << "10 of 10 evaluation episodes: " << curve;
 
   const fs::path ev = fresh("faults_eval");
@@ -670,7 +673,47 @@ TEST(Faults, AnOrdinaryRunCountsNoFaults) {
                 .code,
             0);
   const std::string curve = slurp(run / "curve.csv");
-  EXPECT_NE(curve.find(",30,0,0\n"), std::string::npos) << curve;
+  EXPECT_NE(curve.find(",30,0,0,0,0\n"), std::string::npos) << curve;
+}
+
+// The fall rule's episodes are worth 0 and are no faults: curve.csv and eval.json count them on
+// their own. max_tilt 0.3 degrees: nearly every policy of the crawler rocks its body past it.
+TEST(Faults, FallsAreCountedApartFromFaultsInTheCurveAndInEval) {
+  const fs::path run = fresh("falls_train");
+  const Outcome t = runCrawler({"train", "--urdf", kUrdf, "--steps", "600", "--eval-every", "600",
+                                "--max-tilt", "0.3", "--out", run.string(), "--quiet"});
+  ASSERT_EQ(t.code, 0) << t.err;
+  std::istringstream lines(slurp(run / "curve.csv"));
+  std::string header, row, last;
+  std::getline(lines, header);
+  while (std::getline(lines, row)) last = row;
+  const auto cell = [&](const std::string& name) {
+    std::vector<std::string> names, cells;
+    std::string c;
+    for (std::istringstream h(header); std::getline(h, c, ',');) names.push_back(c);
+    for (std::istringstream v(last); std::getline(v, c, ',');) cells.push_back(c);
+    const auto at = std::find(names.begin(), names.end(), name);
+    EXPECT_NE(at, names.end()) << name << " in " << header;
+    return at == names.end() ? -1 : std::stoll(cells.at(std::size_t(at - names.begin())));
+  };
+  // a fall ends its episode early: the 600 steps hold more than the first generation's 30
+  EXPECT_GT(cell("episodes"), 30);
+  EXPECT_EQ(cell("faulted_episodes"), 0);
+  EXPECT_GT(cell("fell_episodes"), 0) << last;
+  EXPECT_LE(cell("fell_episodes"), cell("episodes"));
+  EXPECT_GT(cell("eval_fell"), 0) << last;
+  EXPECT_LE(cell("eval_fell"), 10);
+  EXPECT_EQ(cell("eval_faulted"), 0);
+
+  const fs::path ev = fresh("falls_eval");
+  ASSERT_EQ(runCrawler({"eval", "--policy", (run / "policy.json").string(), "--episodes", "6",
+                        "--out", ev.string(), "--quiet"})
+                .code,
+            0);
+  const json j = json::parse(slurp(ev / "eval.json"));
+  EXPECT_EQ(j["faulted_episodes"], 0);
+  EXPECT_GT(j["fell_episodes"].get<int>(), 0) << "eval replays the run's max_tilt";
+  EXPECT_LE(j["fell_episodes"].get<int>(), 6);
 }
 
 // ---- 7. a gait file names its robot ----

@@ -211,10 +211,38 @@ TEST(BinaryIo, EpisodesRoundTrip) {
   ASSERT_EQ(back.rewards.size(), 4);
   for (Eigen::Index i = 0; i < 4; ++i) EXPECT_EQ(bitsOf(back.rewards(i)), bitsOf(e.rewards(i)));
   EXPECT_TRUE(back.faulted);
+  EXPECT_FALSE(back.fell);
   const Episode back_empty = r.episode();
   EXPECT_EQ(back_empty.length(), 0);
   EXPECT_FALSE(back_empty.faulted);
+  EXPECT_FALSE(back_empty.fell);
   EXPECT_TRUE(r.atEnd());
+}
+
+// The flags word: bit 0 faulted (all a file of before the fall rule holds: 0 or 1), bit 1 fell.
+TEST(BinaryIo, AnEpisodesFallIsBitOneOfItsFlagsAndAnUnknownFlagIsCorrupt) {
+  Episode fell;
+  fell.fell = true;
+  BinaryWriter w;
+  w.episode(fell);
+  const std::string bytes = w.bytes();
+  {
+    BinaryReader r(bytes, "fell.bin");
+    const Episode back = r.episode();
+    EXPECT_TRUE(back.fell);
+    EXPECT_FALSE(back.faulted);
+  }
+  ASSERT_EQ(bytes[bytes.size() - 8], char(2)) << "the flags are the episode's last u64, LE";
+  std::string bad = bytes;
+  bad[bad.size() - 8] = char(4);
+  BinaryReader r(bad, "flags.bin");
+  try {
+    r.episode();
+    ADD_FAILURE() << "flag 4 was read";
+  } catch (const CorruptDataError& e) {
+    EXPECT_NE(std::string(e.what()).find("flags.bin: corrupt"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unknown flags"), std::string::npos) << e.what();
+  }
 }
 
 // One of everything, in one buffer.

@@ -224,6 +224,7 @@ TEST(CrawlerEnv, MaxTiltEndsTheStepAtTheFirstSubstepPastItAndChangesNothingBefor
   EXPECT_EQ(run.episode.length(), t + 1);
   EXPECT_EQ(run.last_end, StepEnd::Fell);
   EXPECT_FALSE(run.episode.faulted);
+  EXPECT_TRUE(run.episode.fell);
   EXPECT_EQ(run.episode.rewards.cwiseAbs().sum(), 0.0);
 }
 

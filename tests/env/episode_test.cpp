@@ -106,6 +106,7 @@ TEST(RunEpisode, AFallEndsTheEpisodeKeepsItsStepAndZeroesEveryRewardButIsNoFault
   const EpisodeRun run = runEpisode(env, c, 10, 0);
   ASSERT_EQ(run.episode.length(), 4) << "the step that fell is kept";
   EXPECT_FALSE(run.episode.faulted) << "the fault rule does not count falls";
+  EXPECT_TRUE(run.episode.fell);
   EXPECT_EQ(run.last_end, StepEnd::Fell);
   EXPECT_EQ(run.episode.rewards.cwiseAbs().sum(), 0.0) << "a fallen episode is worth 0";
   ASSERT_EQ(c.observed_reward.size(), 4u);

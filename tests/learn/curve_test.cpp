@@ -34,6 +34,8 @@ TEST(Curve, HeaderAndRowsRoundTrip) {
   r.episodes = 90;
   r.faulted_episodes = 3;
   r.eval_faulted = 1;
+  r.fell_episodes = 5;
+  r.eval_fell = 2;
   const std::string path = testing::tempPath("curve.csv");
   writeCurveCsvFile(path, {r, r}, findMethod("ga-is"));
   std::ifstream f(path);
@@ -45,19 +47,21 @@ TEST(Curve, HeaderAndRowsRoundTrip) {
       EXPECT_EQ(curveCsvHeader(m),
                 "env_steps,eval_mean,eval_std,eval_env_steps,iteration,best_value,"
                 "population_mean,ess_mean,ess_min,experience,guard_excluded,episodes,"
-                "faulted_episodes,eval_faulted")
+                "faulted_episodes,eval_faulted,fell_episodes,eval_fell")
           << m.name;
     }
   EXPECT_EQ(header, curveCsvHeader(findMethod("ga-is")));
   std::getline(f, row);
   EXPECT_EQ(row, curveCsvRow(r));
   const std::vector<std::string> cells = cellsOf(row);
-  ASSERT_EQ(cells.size(), 14u);
+  ASSERT_EQ(cells.size(), 16u);
   EXPECT_EQ(cells[9], "600");  // counts print as whole numbers, as they always did
   EXPECT_EQ(cells[10], "7");
   EXPECT_EQ(cells[11], "90");
   EXPECT_EQ(cells[12], "3");
   EXPECT_EQ(cells[13], "1");
+  EXPECT_EQ(cells[14], "5");
+  EXPECT_EQ(cells[15], "2");
   EXPECT_EQ(cells[0], "1200");
   EXPECT_EQ(std::stod(cells[2]), 1.0 / 3.0);  // 17 digits: exact round trip
   EXPECT_EQ(cells[6], "nan");                 // population_mean unset
@@ -119,7 +123,7 @@ TEST(Curve, AMethodsOwnDiagnosticIsAColumnItDeclares) {
   std::stringstream lines(csv.str());
   std::string header, row;
   std::getline(lines, header);
-  EXPECT_EQ(header.substr(header.rfind(",eval_faulted,")), ",eval_faulted,episodes_told");
+  EXPECT_EQ(header.substr(header.rfind(",eval_fell,")), ",eval_fell,episodes_told");
   const Record& last = l.records().back();
   ASSERT_EQ(last.diagnostics.size(), kSharedDiagnostics + 1);
   EXPECT_EQ(last.diagnostics.back(), 10.0);

@@ -106,6 +106,13 @@ def test_a_fall_terminates_the_episode_with_reward_0_and_is_no_fault():
         env.step(env.action_space.low)
     env.reset(seed=0)
     assert not env.step(env.action_space.low)[2]  # a reset starts a new episode
+    # rollout(), the episode loop: the same fall ends it at the same step, and step() refuses
+    actions = np.array([env.action_space.high if k % 2 else env.action_space.low
+                        for k in range(40)])
+    rewards = env.rollout(actions, seed=0)
+    assert len(rewards) == k + 1 and not rewards.any()
+    with pytest.raises(ValueError, match="a fall"):
+        env.step(env.action_space.low)
 
 
 def test_out_of_box_actions_are_clipped_or_refused():

@@ -305,13 +305,15 @@ def test_curve_has_the_columns_of_curve_csv():
     lines = r.curve_csv().splitlines()
     header = lines[0].split(",")
     assert list(r.curve) == header
-    assert header[-3:] == ["episodes", "faulted_episodes", "eval_faulted"]
+    assert header[-5:] == ["episodes", "faulted_episodes", "eval_faulted", "fell_episodes",
+                           "eval_fell"]
     rows = np.array([[float(v) for v in line.split(",")] for line in lines[1:]])
     for k, name in enumerate(header):  # the same values, column by column
         np.testing.assert_array_equal(r.curve[name], rows[:, k])
     # at 0, 600 and 1200 env steps: the initial 30 episodes, then 2 per GA-IS generation of 40
     np.testing.assert_array_equal(r.curve["episodes"], [0, 30, 60])
     assert not np.any(r.curve["faulted_episodes"]) and not np.any(r.curve["eval_faulted"])
+    assert not np.any(r.curve["fell_episodes"]) and not np.any(r.curve["eval_fell"])
 
 
 LONG_TRAIN = """

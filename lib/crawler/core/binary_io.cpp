@@ -59,7 +59,8 @@ void BinaryWriter::episode(const Episode& e) {
   mat(e.observations);
   mat(e.actions);
   vec(e.rewards);
-  u64(e.faulted ? 1 : 0);
+  // flags: bit 0 faulted, bit 1 fell (a file of before the fall rule holds 0 or 1)
+  u64((e.faulted ? 1u : 0u) | (e.fell ? 2u : 0u));
 }
 
 BinaryReader::BinaryReader(std::string bytes, std::string source, std::string kind)
@@ -121,7 +122,10 @@ Episode BinaryReader::episode() {
   e.observations = mat();
   e.actions = mat();
   e.rewards = vec();
-  e.faulted = u64() != 0;
+  const std::uint64_t flags = u64();
+  if (flags > 3) fail("episode with unknown flags");
+  e.faulted = (flags & 1u) != 0;
+  e.fell = (flags & 2u) != 0;
   if (e.observations.cols() != e.rewards.size() || e.actions.cols() != e.rewards.size())
     fail("episode with inconsistent lengths");
   return e;

@@ -12,6 +12,7 @@ struct Episode {
   Eigen::MatrixXd actions;       // action taken (J x M)
   Eigen::VectorXd rewards;       // reward of each step (M)
   bool faulted = false;          // ended early by a physics fault
+  bool fell = false;             // ended early by the fall rule (env/episode.hpp)
   int length() const { return static_cast<int>(rewards.size()); }
   double totalReward() const { return rewards.sum(); }
   // The paper's value of an episode: average reward per step (2.1).

@@ -47,7 +47,10 @@ EpisodeRun runEpisode(Env& env, Controller& controller, int steps, std::uint64_t
       e.faulted = true;
       break;
     }
-    if (r.end == StepEnd::Fell) break;
+    if (r.end == StepEnd::Fell) {
+      e.fell = true;
+      break;
+    }
     if (!go_on) break;
     x = r.observation;
   }
@@ -57,7 +60,7 @@ EpisodeRun runEpisode(Env& env, Controller& controller, int steps, std::uint64_t
     e.rewards.conservativeResize(t);
   }
   // worth 0 (the rules above); a fall is always the last step
-  if (e.faulted || run.last_end == StepEnd::Fell) e.rewards.setZero();
+  if (e.faulted || e.fell) e.rewards.setZero();
   return run;
 }
 

@@ -12,8 +12,8 @@
 // The fall rule, likewise: a step that ends in StepEnd::Fell (the robot fell over: CrawlerEnv's
 // max_tilt) ends the episode, kept, and every reward of it is set to 0, for the same reason: the
 // displacement reward reads a dive or a tumble onto the back as progress, and without this rule
-// a learner on a legged robot finds that first. A fall is not a fault: Episode::faulted stays
-// false and the fault rule (learn/fault_rule.hpp) does not count it.
+// a learner on a legged robot finds that first. A fall is not a fault: Episode::fell is set,
+// Episode::faulted stays false and the fault rule (learn/fault_rule.hpp) does not count it.
 //
 // Every learner, evaluation, gait run, search objective, render and Python rollout goes
 // through runEpisode; the seed layout of many episodes is learn/rollout.hpp's.

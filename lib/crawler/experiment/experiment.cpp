@@ -455,7 +455,7 @@ Speedups computeSpeedups(const std::vector<RunResult>& runs, const SpeedupPair& 
 
 std::string serializeRuns(const std::vector<std::pair<std::size_t, RunResult>>& runs) {
   learn::BinaryWriter w;
-  w.str("crawler-runs-2");
+  w.str("crawler-runs-3");
   w.u64(runs.size());
   for (const auto& [task, r] : runs) {
     w.u64(task);
@@ -473,7 +473,7 @@ std::string serializeRuns(const std::vector<std::pair<std::size_t, RunResult>>& 
 std::vector<std::pair<std::size_t, RunResult>> parseRuns(const std::string& bytes,
                                                          const std::string& source) {
   learn::BinaryReader rd(bytes, source);
-  if (rd.str() != "crawler-runs-2") rd.fail("not a runs payload");
+  if (rd.str() != "crawler-runs-3") rd.fail("not a runs payload");
   const std::uint64_t n = rd.u64();
   if (n > bytes.size()) rd.fail("run count larger than the payload");
   std::vector<std::pair<std::size_t, RunResult>> out;

@@ -29,8 +29,13 @@ using core::BinaryWriter;
 // learn/method.hpp) after its fault counts, instead of five fixed fields; 8: the experience
 // archive's likelihoods from the batch kernel (is/batch_likelihood.hpp) instead of the
 // reference, so a version-7 archive run would resume with values of the other kernel; 9: the
-// periodic class's archive likelihoods from the batch kernel too (it had the reference)
-constexpr std::uint32_t kCheckpointVersion = 9;
+// periodic class's archive likelihoods from the batch kernel too (it had the reference); 10:
+// falls counted (the fall rule, env/episode.hpp): the learner's fell episodes after its faulted
+// ones, each record's fell_episodes and eval_fell after eval_faulted, and an episode's flags
+// word with bit 1 for a fall (bit 0 the fault it held before). A version-9 file reads as one
+// with no falls counted so far (they count from the resume on), and continues bit for bit: the
+// fall rule zeroed the same episodes then.
+constexpr std::uint32_t kCheckpointVersion = 10;
 // The oldest version read. 8 differs from 9 only for GA-IS over an experience archive in the
 // periodic class, which Learner::load refuses in a version-8 file (learn/learner.cpp): every
 // other run of version 8 continues bit for bit.

@@ -22,7 +22,7 @@ std::string curveCsvHeader(const MethodInfo& method) {
   const std::vector<DiagnosticColumn> columns = diagnosticColumns(method);
   std::string h = "env_steps,eval_mean,eval_std,eval_env_steps,iteration,best_value";
   for (std::size_t k = 0; k < kSharedDiagnostics; ++k) h += "," + columns[k].name;
-  h += ",episodes,faulted_episodes,eval_faulted";
+  h += ",episodes,faulted_episodes,eval_faulted,fell_episodes,eval_fell";
   for (std::size_t k = kSharedDiagnostics; k < columns.size(); ++k) h += "," + columns[k].name;
   return h;
 }
@@ -35,7 +35,8 @@ std::string curveCsvRow(const Record& r) {
   const std::size_t n = r.diagnostics.size();
   for (std::size_t k = 0; k < kSharedDiagnostics && k < n; ++k) row += "," + num(r.diagnostics[k]);
   row += "," + std::to_string(r.episodes) + "," + std::to_string(r.faulted_episodes) + "," +
-         std::to_string(r.eval_faulted);
+         std::to_string(r.eval_faulted) + "," + std::to_string(r.fell_episodes) + "," +
+         std::to_string(r.eval_fell);
   for (std::size_t k = kSharedDiagnostics; k < n; ++k) row += "," + num(r.diagnostics[k]);
   return row;
 }

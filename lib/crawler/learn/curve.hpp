@@ -12,8 +12,9 @@
 namespace crawler::learn {
 
 // "env_steps,eval_mean,eval_std,eval_env_steps,iteration,best_value,population_mean,ess_mean,
-//  ess_min,experience,guard_excluded,episodes,faulted_episodes,eval_faulted" (training episodes
-//  and faulted ones so far; faulted episodes of the record's evaluation), then the method's own
+//  ess_min,experience,guard_excluded,episodes,faulted_episodes,eval_faulted,fell_episodes,
+//  eval_fell" (training episodes and faulted ones so far; faulted episodes of the record's
+//  evaluation; the same two for falls, env/episode.hpp's fall rule), then the method's own
 //  diagnostic columns (MethodInfo::diagnostics); the diagnostics between best_value and
 //  episodes are the shared ones (learn/method.hpp: sharedDiagnostics()).
 std::string curveCsvHeader(const MethodInfo& method);

@@ -24,7 +24,7 @@ void bad(const std::string& field, const std::string& what) {
 
 }  // namespace
 
-void writeRecord(BinaryWriter& w, const Record& r) {
+void writeRecord(BinaryWriter& w, const Record& r, std::uint32_t version) {
   w.u64(r.env_steps);
   w.u64(r.eval_env_steps);
   w.u64(r.iteration);
@@ -34,11 +34,15 @@ void writeRecord(BinaryWriter& w, const Record& r) {
   w.u64(r.episodes);
   w.u64(r.faulted_episodes);
   w.u64(r.eval_faulted);
+  if (version >= 10) {
+    w.u64(r.fell_episodes);
+    w.u64(r.eval_fell);
+  }
   w.u64(r.diagnostics.size());
   for (double v : r.diagnostics) w.f64(v);
 }
 
-Record readRecord(BinaryReader& rd) {
+Record readRecord(BinaryReader& rd, std::uint32_t version) {
   Record r;
   r.env_steps = rd.u64();
   r.eval_env_steps = rd.u64();
@@ -49,6 +53,10 @@ Record readRecord(BinaryReader& rd) {
   r.episodes = rd.u64();
   r.faulted_episodes = rd.u64();
   r.eval_faulted = rd.u64();
+  if (version >= 10) {
+    r.fell_episodes = rd.u64();
+    r.eval_fell = rd.u64();
+  }
   const std::uint64_t n = rd.u64();
   if (n < kSharedDiagnostics || n > kMaxDiagnostics) rd.fail("implausible diagnostic count");
   r.diagnostics.assign(static_cast<std::size_t>(n), 0.0);
@@ -102,7 +110,8 @@ bool Record::operator==(const Record& o) const {
          std::equal(diagnostics.begin(), diagnostics.end(), o.diagnostics.begin(),
                     [](double a, double b) { return sameBits(a, b); }) &&
          episodes == o.episodes && faulted_episodes == o.faulted_episodes &&
-         eval_faulted == o.eval_faulted;
+         eval_faulted == o.eval_faulted && fell_episodes == o.fell_episodes &&
+         eval_fell == o.eval_fell;
 }
 
 Learner::Learner(const LearnerConfig& config, policy::PolicyShape shape, std::uint64_t seed,
@@ -144,6 +153,7 @@ struct Learner::Evaluation {
     double value = 0.0;
     int length = 0;
     bool faulted = false;
+    bool fell = false;
   };
   std::vector<One> runs;
   std::unique_ptr<EnvPool::Batch> batch;
@@ -158,6 +168,7 @@ std::unique_ptr<Learner::Evaluation> Learner::startEvaluation(EnvPool& pool) {
   r.diagnostics = diagnosticValues(config_.info(), algorithm_->diagnostics());
   r.episodes = episodes_;
   r.faulted_episodes = faulted_episodes_;
+  r.fell_episodes = fell_episodes_;
   ev->policy = shape_.make(bestParameters());
   // the layout of runEpisodes (learn/rollout.hpp), on the evaluation stream
   ev->seeds = drawEpisodeSeeds(eval_rng_, config_.eval.episodes);
@@ -167,7 +178,7 @@ std::unique_ptr<Learner::Evaluation> Learner::startEvaluation(EnvPool& pool) {
   ev->batch = pool.start(e.seeds.size(), [&e, steps](env::Env& env, std::size_t k) {
     core::Rng action_rng(e.seeds[k].actions);
     const core::Episode ep = runEpisode(env, *e.policy, steps, e.seeds[k].reset, action_rng);
-    e.runs[k] = {ep.meanReward(), ep.length(), ep.faulted};
+    e.runs[k] = {ep.meanReward(), ep.length(), ep.faulted, ep.fell};
   });
   return ev;
 }
@@ -175,11 +186,12 @@ std::unique_ptr<Learner::Evaluation> Learner::startEvaluation(EnvPool& pool) {
 void Learner::finishEvaluation(Evaluation& ev, const RecordSink& sink) {
   ev.batch->wait();
   std::vector<double> values;
-  std::uint64_t steps = 0, faulted = 0;
+  std::uint64_t steps = 0, faulted = 0, fell = 0;
   for (const Evaluation::One& one : ev.runs) {
     values.push_back(one.value);
     steps += static_cast<std::uint64_t>(one.length);
     faulted += one.faulted ? 1 : 0;
+    fell += one.fell ? 1 : 0;
   }
   eval_steps_ += steps;
   Record r = ev.record;
@@ -187,6 +199,7 @@ void Learner::finishEvaluation(Evaluation& ev, const RecordSink& sink) {
   r.eval_mean = core::mean(values);
   r.eval_std = core::sampleStddev(values, r.eval_mean);
   r.eval_faulted = faulted;
+  r.eval_fell = fell;
   records_.push_back(r);
   if (sink) sink(r);
 }
@@ -262,6 +275,7 @@ void Learner::iterate(EnvPool& pool) {
     env_steps_ += std::uint64_t(e.length());
     ++episodes_;
     faulted_episodes_ += e.faulted ? 1 : 0;
+    fell_episodes_ += e.fell ? 1 : 0;
   }
   algorithm_->tell(std::move(episodes), rng_);
 }
@@ -303,7 +317,10 @@ bool sameConfig(const LearnerConfig& a, const LearnerConfig& b) {
   return wa.bytes() == wb.bytes();
 }
 
-std::string Learner::serialize() const {
+std::string Learner::serialize(std::uint32_t version) const {
+  if (version < kOldestCheckpointVersion || version > kCheckpointVersion)
+    throw std::invalid_argument("Learner::serialize: no checkpoint format " +
+                                std::to_string(version));
   BinaryWriter w;
   writeConfig(w, config_);
   w.str(shape_.policy_class->name());
@@ -318,8 +335,9 @@ std::string Learner::serialize() const {
   w.u64(next_eval_);
   w.u64(episodes_);
   w.u64(faulted_episodes_);
+  if (version >= 10) w.u64(fell_episodes_);
   w.u64(records_.size());
-  for (const Record& r : records_) writeRecord(w, r);
+  for (const Record& r : records_) writeRecord(w, r, version);
   algorithm_->save(w);
   return w.bytes();
 }
@@ -380,9 +398,10 @@ std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const st
   l->next_eval_ = r.u64();
   l->episodes_ = r.u64();
   l->faulted_episodes_ = r.u64();
+  if (version >= 10) l->fell_episodes_ = r.u64();
   const std::uint64_t n = r.u64();
   if (n > bytes.size()) r.fail("record count larger than the file");
-  for (std::uint64_t k = 0; k < n; ++k) l->records_.push_back(readRecord(r));
+  for (std::uint64_t k = 0; k < n; ++k) l->records_.push_back(readRecord(r, version));
   try {
     l->algorithm_->load(r);
   } catch (const std::invalid_argument& e) {

@@ -125,6 +125,10 @@ struct Record {
   std::uint64_t episodes = 0;
   std::uint64_t faulted_episodes = 0;
   std::uint64_t eval_faulted = 0;
+  // Falls (env/episode.hpp's fall rule, worth 0 too; not faults): training episodes so far that
+  // fell, and this record's evaluation episodes that fell. 0 in a checkpoint of version < 10.
+  std::uint64_t fell_episodes = 0;
+  std::uint64_t eval_fell = 0;
   bool operator==(const Record& o) const;  // bit-exact comparison (NaN equals NaN)
 };
 using RecordSink = std::function<void(const Record&)>;
@@ -176,6 +180,8 @@ class Learner {
   // Training episodes run so far, and how many of them ended by a physics fault.
   std::uint64_t episodes() const { return episodes_; }
   std::uint64_t faultedEpisodes() const { return faulted_episodes_; }
+  // ... and how many ended by the fall rule (counted since checkpoint version 10).
+  std::uint64_t fellEpisodes() const { return fell_episodes_; }
   const std::vector<Record>& records() const { return records_; }
 
   // The best policy by the algorithm's own value, and that value.
@@ -199,7 +205,9 @@ class Learner {
   // Full state to a checkpoint file (atomic) and back. load() throws CheckpointError naming the
   // file when it is unreadable, truncated or corrupt.
   void save(const std::string& path) const;
-  std::string serialize() const;
+  // `version`: the format whose layout to write, kOldestCheckpointVersion.. kCheckpointVersion
+  // (an older one, for the compatibility tests: before 10 without the fall counts).
+  std::string serialize(std::uint32_t version = kCheckpointVersion) const;
   static std::unique_ptr<Learner> load(const std::string& path);
   // `version`: the checkpoint format the bytes came in (learn/checkpoint.hpp).
   static std::unique_ptr<Learner> deserialize(const std::string& bytes, const std::string& source,
@@ -220,7 +228,7 @@ class Learner {
   core::Rng eval_rng_;  // evaluation stream
   std::unique_ptr<Algorithm> algorithm_;
   std::uint64_t env_steps_ = 0, eval_steps_ = 0, iterations_ = 0, next_eval_ = 0;
-  std::uint64_t episodes_ = 0, faulted_episodes_ = 0;
+  std::uint64_t episodes_ = 0, faulted_episodes_ = 0, fell_episodes_ = 0;
   std::vector<Record> records_;
 };
 
@@ -234,8 +242,9 @@ std::uint64_t firstIterationSteps(const LearnerConfig& config);
 std::string describeFirstIteration(const LearnerConfig& config);
 
 // A record to/from the checkpoint payload (all fields, bit for bit).
-void writeRecord(BinaryWriter& w, const Record& r);
-Record readRecord(BinaryReader& r);
+void writeRecord(BinaryWriter& w, const Record& r, std::uint32_t version = kCheckpointVersion);
+// `version`: the checkpoint format the record is written in (before 10: no fall counts).
+Record readRecord(BinaryReader& r, std::uint32_t version = kCheckpointVersion);
 
 // Configuration to/from the checkpoint payload: the method's name, the evaluation protocol, then
 // the method's settings in field order.

@@ -77,7 +77,7 @@ void registerMethod(MethodInfo method) {
   // the record's other columns (curve.csv), the shared diagnostics and the method's own
   std::vector<std::string> taken = {"env_steps", "eval_mean", "eval_std", "eval_env_steps",
                                     "iteration", "best_value", "episodes", "faulted_episodes",
-                                    "eval_faulted"};
+                                    "eval_faulted", "fell_episodes", "eval_fell"};
   for (const DiagnosticColumn& c : sharedDiagnostics()) taken.push_back(c.name);
   for (const DiagnosticColumn& c : method.diagnostics) {
     const bool plain = !c.name.empty() && std::all_of(c.name.begin(), c.name.end(), [](char ch) {

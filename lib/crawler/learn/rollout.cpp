@@ -85,18 +85,20 @@ EpisodeValues runEpisodes(EnvPool& pool, const policy::Policy& policy, int episo
     double value = 0.0;
     int length = 0;
     bool faulted = false;
+    bool fell = false;
   };
   std::vector<One> runs(seeds.size());
   pool.forEach(seeds.size(), [&](env::Env& env, std::size_t k) {
     core::Rng action_rng(seeds[k].actions);
     const core::Episode ep = runEpisode(env, policy, steps, seeds[k].reset, action_rng, actions);
-    runs[k] = {ep.meanReward(), ep.length(), ep.faulted};
+    runs[k] = {ep.meanReward(), ep.length(), ep.faulted, ep.fell};
   });
   EpisodeValues out;
   for (const One& r : runs) {
     out.values.push_back(r.value);
     out.env_steps += static_cast<std::uint64_t>(r.length);
     out.faulted += r.faulted ? 1 : 0;
+    out.fell += r.fell ? 1 : 0;
   }
   return out;
 }

@@ -67,6 +67,7 @@ struct EpisodeValues {
   std::vector<double> values;   // Episode::meanReward of each episode
   std::uint64_t env_steps = 0;  // decisions taken in all
   int faulted = 0;              // episodes ended by a Fault
+  int fell = 0;                 // episodes ended by the fall rule (env/episode.hpp)
   double mean() const;          // of values (NaN when empty)
 };
 EpisodeValues runEpisodes(EnvPool& pool, const policy::Policy& policy, int episodes, int steps,
