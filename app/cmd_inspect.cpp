@@ -1,10 +1,15 @@
-// `crawler inspect URDF`: the model summary a user checks before training a new arm.
+// `crawler inspect URDF`: the model summary a user checks before training a new arm, then the
+// env it gives with the env flags (as train's): where the robot settles, what touches, and what
+// each joint's actions command.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "crawler/env/crawler_env.hpp"
 #include "crawler/policy/policy.hpp"
 #include "crawler/robot/plausibility.hpp"
 #include "crawler/robot/robot_model.hpp"
@@ -17,9 +22,12 @@ void addInspectCommand(CLI::App& app) {
                                  "sensors and the sizes learning will use");
   auto path = std::make_shared<std::string>();
   auto flags = std::make_shared<RobotFlags>();
+  auto env_flags = std::make_shared<EnvFlags>();
   cmd->add_option("urdf", *path, "URDF file")->required()->transform(dataFile());
   addRobotFlags(*cmd, *flags);
-  cmd->callback([path, flags] {
+  addEnvFlags(*cmd, *env_flags);
+  cmd->callback([path, flags, env_flags] {
+    const env::CrawlerEnvConfig env_config = envConfigFrom(*env_flags);
     const auto model = loadRobot(*path, robotSpec(*flags));
     const robot::RobotModel& m = *model;
     std::printf("robot %s (%s)\n", m.name().c_str(), m.source().c_str());
@@ -72,6 +80,43 @@ void addInspectCommand(CLI::App& app) {
     // every class of the registry (--policy-class), with its size for this robot
     for (const policy::PolicyClass* c : policy::policyClasses())
       std::printf("policy class %-18s parameters %d\n", c->name(), c->parameterCount(S, J));
+    std::fflush(stdout);  // the model's summary stands whatever the env says
+
+    // the env of these flags, as train builds it: settled once at rest, every reset from there
+    std::unique_ptr<env::CrawlerEnv> e;
+    try {
+      e = std::make_unique<env::CrawlerEnv>(model, env_config);
+    } catch (const std::invalid_argument& err) {
+      throw InputError(err.what());
+    }
+    const Eigen::VectorXd x = e->reset(0);
+    std::printf("env %s\n", e->describe().c_str());
+    const Eigen::Isometry3d base = e->settledBasePose();
+    const Eigen::Vector3d up = base.linear().col(2);  // the root's z axis in world
+    const double tilt = std::acos(std::clamp(up.z(), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+    std::printf("settled at rest (%.2f s; every reset starts here): root at (%.3f, %.3f, %.3f) m, "
+                "its z axis %.1f deg from world up\n",
+                env_config.settle_time, base.translation().x(), base.translation().y(),
+                base.translation().z(), tilt);
+    std::string touching;
+    for (std::size_t k = 0; k < m.touchSensors().size(); ++k)
+      if (x[J + static_cast<Eigen::Index>(k)] > 0.5)
+        touching += (touching.empty() ? "" : ", ") + m.touchSensors()[k].name;
+    std::printf("touching at rest: %s\n", touching.empty() ? "none" : touching.c_str());
+    const Eigen::VectorXd rest = e->restAction();
+    const Eigen::VectorXd q = e->jointPositions();
+    const Eigen::VectorXd lo = e->servoCommands(Eigen::VectorXd::Zero(J));
+    const Eigen::VectorXd hi = e->servoCommands(Eigen::VectorXd::Ones(J));
+    std::printf("actions (0 .. 1) command (action range %g):\n", env_config.action_range);
+    for (int a = 0; a < J; ++a) {
+      const auto& j = m.joints()[static_cast<std::size_t>(m.actuatedJoints()[static_cast<std::size_t>(a)])];
+      if (j.drive == robot::Joint::Drive::Velocity)
+        std::printf("  joint %-12s speed %.3f .. %.3f, rest action %.3f (stands still)\n",
+                    j.name.c_str(), lo[a], hi[a], rest[a]);
+      else
+        std::printf("  joint %-12s target %.3f .. %.3f, rest action %.3f, at rest %.3f\n",
+                    j.name.c_str(), lo[a], hi[a], rest[a], q[a]);
+    }
   });
 }
 

@@ -832,4 +832,42 @@ TEST(Progress, TerminalGetsALineUpdatedInPlace) {
   EXPECT_TRUE(quiet.out.empty()) << quiet.out;
 }
 
+
+// inspect: the model as loaded, then the env of the given env flags as train builds it.
+TEST(Inspect, ShowsTheModelAndWhereTheRobotSettlesWithTheEnvFlags) {
+  const std::string q8 = std::string(CRAWLER_SOURCE_DIR) + "/robots/quadruped8.urdf";
+  const Outcome legged = crawler({"inspect", q8});
+  expectOk(legged, "inspect quadruped8");
+  for (const char* line :
+       {"actuated joints (action order) J = 8\n", "touch sensors T = 4\n",
+        "policy class periodic-gaussian  parameters 81\n",
+        // it stands on its four feet, and says so (the touch bits of decision 0)
+        "\ntouching at rest: front_left_touch, front_right_touch, rear_left_touch, "
+        "rear_right_touch\n",
+        "  joint front_left_knee target -1.200 .. 0.300, rest action 0.800, at rest "})
+    EXPECT_NE(legged.out.find(line), std::string::npos) << line << " not in\n" << legged.out;
+  EXPECT_TRUE(std::regex_search(legged.out, std::regex("settled at rest \\(0\\.50 s; every reset "
+                                                       "starts here\\): root at \\(.*\\) m, its z "
+                                                       "axis [0-9.]+ deg from world up\n")))
+      << legged.out;
+
+  // the crawler's tip is in the air at rest; --action-range halves each servo's span
+  const Outcome whole = crawler({"inspect", kUrdf});
+  const Outcome half = crawler({"inspect", kUrdf, "--action-range", "0.5"});
+  expectOk(whole, "inspect crawler");
+  expectOk(half, "inspect crawler --action-range 0.5");
+  EXPECT_NE(whole.out.find("\ntouching at rest: none\n"), std::string::npos) << whole.out;
+  EXPECT_NE(whole.out.find("  joint elbow        target -0.900 .. 0.900, rest action 0.500"),
+            std::string::npos)
+      << whole.out;
+  EXPECT_NE(half.out.find("  joint elbow        target -0.450 .. 0.450, rest action 0.500"),
+            std::string::npos)
+      << half.out;
+  EXPECT_NE(half.out.find("actions (0 .. 1) command (action range 0.5):"), std::string::npos);
+
+  // a bad env flag is refused as train refuses it
+  expectOneLineError(crawler({"inspect", kUrdf, "--max-tilt", "0"}), "max_tilt",
+                     "inspect --max-tilt 0");
+}
+
 }  // namespace

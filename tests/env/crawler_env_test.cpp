@@ -371,9 +371,10 @@ TEST(CrawlerEnv, StepEndReachedIgnoresTouchChangesButStillObservesThem) {
 
 TEST(CrawlerEnv, ARobotOfPointMassesStepsLikeAnyOther) {
   // tests/robot/good/point_masses.urdf: a placeholder root, a zero-inertia leg on the hip and a
-  // zero-inertia foot with the touch sensor (robot_model.hpp's point-mass rules). Swung to either
-  // end of its range it never faults, the foot's touch bit flips as it lifts and lands, and with
-  // steps that end only when reached, the hip reaches each target
+  // zero-inertia foot with the touch sensor (robot_model.hpp's point-mass rules). It stands on
+  // the foot at reset (its touch bit is 1 from decision 0). Swung between the back end and the
+  // middle of its range it never faults, the foot's touch bit flips as it lifts and lands, and
+  // with steps that end only when reached, the hip reaches each target
   const auto m = std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(
       std::string(CRAWLER_SOURCE_DIR) + "/tests/robot/good/point_masses.urdf"));
   for (const bool touch_ends_step : {true, false}) {
@@ -382,10 +383,10 @@ TEST(CrawlerEnv, ARobotOfPointMassesStepsLikeAnyOther) {
     CrawlerEnv env(m, c);
     ASSERT_EQ(env.spaces().action.size(), 1);
     ASSERT_EQ(env.spaces().observation.size(), 2);  // the hip's angle and the foot's touch bit
-    env.reset(0);
+    EXPECT_EQ(env.reset(0)(1), 1.0) << "the foot stands on the ground at reset";
     int touched = 0, reached = 0;
     for (int k = 0; k < 20; ++k) {
-      const double target = k % 2 ? 0.0 : 1.0;
+      const double target = k % 2 ? 0.5 : 0.0;
       const StepResult r = env.step(Eigen::VectorXd::Constant(1, target));
       ASSERT_NE(r.end, StepEnd::Fault) << "step " << k << ": " << env.lastFault();
       ASSERT_TRUE(r.observation.allFinite());

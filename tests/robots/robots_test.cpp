@@ -39,6 +39,7 @@ struct Robot {
   std::string name;
   int J, T;
   Learning learning;
+  bool stands_on_its_sensors = false;  // the legged robots' feet: touching at rest
 };
 
 // Measured per robot: GA-IS's best (true value over 30 episodes) for seeds 0-9 and random
@@ -99,8 +100,10 @@ TEST_P(ShippedRobot, SizesComeFromTheUrdf) {
   EXPECT_EQ(env.spaces().observation.size(), GetParam().J + GetParam().T);
   const Eigen::VectorXd obs = env.reset(0);
   EXPECT_TRUE(env.spaces().observation.contains(obs));
+  // the arm crawlers' rest pose holds every tip in the air; the legged robots stand on their feet,
+  // and observe them touching from decision 0 (a fresh world's contacts are queried at reset)
   for (int s = 0; s < GetParam().T; ++s)
-    EXPECT_EQ(obs[GetParam().J + s], 0.0) << "the rest pose holds every tip in the air";
+    EXPECT_EQ(obs[GetParam().J + s], GetParam().stands_on_its_sensors ? 1.0 : 0.0) << "sensor " << s;
 }
 
 TEST_P(ShippedRobot, RandomCommandsNeverFault) {
@@ -251,9 +254,9 @@ INSTANTIATE_TEST_SUITE_P(Robots, ShippedRobot,
                                            Robot{"crawler_cylinder", 2, 1, kCylinderLearning},
                                            Robot{"crawler_twin", 4, 2, kTwinLearning},
                                            Robot{"crawler_mesh", 2, 1, kMeshLearning},
-                                           Robot{"quadruped8", 8, 4, kLeggedLearning},
-                                           Robot{"quadruped12", 12, 4, kLeggedLearning},
-                                           Robot{"hexapod", 12, 6, kLeggedLearning}),
+                                           Robot{"quadruped8", 8, 4, kLeggedLearning, true},
+                                           Robot{"quadruped12", 12, 4, kLeggedLearning, true},
+                                           Robot{"hexapod", 12, 6, kLeggedLearning, true}),
                          [](const ::testing::TestParamInfo<Robot>& p) { return p.param.name; });
 
 TEST(ShippedRobots, EveryUrdfInRobotsIsCovered) {

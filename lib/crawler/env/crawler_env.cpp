@@ -259,7 +259,9 @@ Eigen::VectorXd CrawlerEnv::reset(std::uint64_t /*seed*/) {
   m.world->setServoTargets(m.rest);
   m.faulted = false;
   if (m.reach) m.reach_start = reachDistance();
-  m.touch = m.world->touches();
+  // a fresh world has run no collision detection yet: its contacts are queried (a robot that
+  // stands on its feet observes them touching at decision 0)
+  m.touch = m.world->touchesNow();
   m.touch_pending.assign(m.touch.size(), 0);
   Eigen::VectorXd obs(model_->observationSize());
   const Eigen::VectorXd q = m.world->jointPositions();
@@ -400,5 +402,20 @@ std::string CrawlerEnv::lastFault() const {
 Eigen::Vector3d CrawlerEnv::bodyPosition() const { return impl_->world->basePosition(); }
 Eigen::VectorXd CrawlerEnv::jointPositions() const { return impl_->world->jointPositions(); }
 double CrawlerEnv::simTime() const { return impl_->world->time(); }
+Eigen::VectorXd CrawlerEnv::servoCommands(const Eigen::VectorXd& action) const {
+  if (action.size() != impl_->lower.size())
+    throw std::invalid_argument("CrawlerEnv::servoCommands: an action of size " +
+                                std::to_string(action.size()) + " for " +
+                                std::to_string(impl_->lower.size()) + " joints");
+  return impl_->lower + action.cwiseMax(0.0).cwiseMin(1.0).cwiseProduct(impl_->range);
+}
+Eigen::VectorXd CrawlerEnv::restAction() const {
+  const Impl& m = *impl_;
+  Eigen::VectorXd a(m.lower.size());
+  for (Eigen::Index k = 0; k < a.size(); ++k)
+    a[k] = m.range[k] > 0.0 ? (m.rest[k] - m.lower[k]) / m.range[k] : 0.5;
+  return a;
+}
+Eigen::Isometry3d CrawlerEnv::settledBasePose() const { return impl_->world_config.base_pose; }
 
 }  // namespace crawler::env

@@ -114,6 +114,14 @@ class CrawlerEnv : public Env {
   Eigen::Vector3d bodyPosition() const;        // root link origin in world [m]
   Eigen::VectorXd jointPositions() const;      // actuated joints [rad or m] (J)
   double simTime() const;                      // since reset [s]
+  // What step() commands each actuated joint for `action` (clamped into [0, 1] first, as step
+  // does): a target position [rad or m] for a position servo, a speed [rad/s or m/s] for a
+  // velocity servo (J).
+  Eigen::VectorXd servoCommands(const Eigen::VectorXd& action) const;
+  // The action that commands the rest targets the robot settled at (J).
+  Eigen::VectorXd restAction() const;
+  // The root link's pose after the construction's settling: every reset starts from it.
+  Eigen::Isometry3d settledBasePose() const;
   const robot::RobotModel& model() const { return *model_; }
   const CrawlerEnvConfig& config() const { return config_; }
 

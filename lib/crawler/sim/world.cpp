@@ -453,6 +453,29 @@ bool World::touching(int sensor) const {
   return false;
 }
 
+std::vector<bool> World::touchesNow() const {
+  auto& m = *impl_;
+  struct Within final : btCollisionWorld::ContactResultCallback {
+    double distance = 0.0;
+    bool touching = false;
+    btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int,
+                             const btCollisionObjectWrapper*, int, int) override {
+      if (cp.getDistance() < distance) touching = true;
+      return 0;
+    }
+  };
+  std::vector<bool> out(m.sensor_collider.size());
+  for (std::size_t s = 0; s < out.size(); ++s) {
+    Within within;
+    within.distance = config_.touch_distance;
+    within.m_closestDistanceThreshold = btScalar(config_.touch_distance);
+    m.world->contactPairTest(const_cast<btCollisionObject*>(m.sensor_collider[s]), &m.ground,
+                             within);
+    out[s] = within.touching;
+  }
+  return out;
+}
+
 std::vector<bool> World::touches() const {
   std::vector<bool> out(impl_->sensor_collider.size());
   for (std::size_t s = 0; s < out.size(); ++s) out[s] = touching(static_cast<int>(s));

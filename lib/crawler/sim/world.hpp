@@ -56,8 +56,14 @@ class World {
   Eigen::VectorXd jointPositions() const;           // actuated joints (J)
   void jointPositions(Eigen::VectorXd& out) const;  // the same, into `out` (no allocation)
   Eigen::VectorXd jointVelocities() const;          // actuated joints (J)
+  // Whether a sensor's link is within touch_distance of the ground, from the contact manifolds
+  // of the last substep's collision detection (none before the first substep: false).
   bool touching(int sensor) const;                  // sensor indexes RobotModel::touchSensors()
   std::vector<bool> touches() const;
+  // The same, from a collision query of each sensor's link against the ground as they stand now
+  // (btCollisionWorld::contactPairTest, which leaves the world's manifolds as they are): the
+  // touch bits of a world not yet stepped, as a reset starts one.
+  std::vector<bool> touchesNow() const;
   // URDF link frames in world, indexed like RobotModel::links().
   std::vector<Eigen::Isometry3d> linkPoses() const;
   Eigen::Vector3d basePosition() const;  // root link origin [m]
