@@ -1,5 +1,6 @@
 #include "crawler/io/training_run.hpp"
 
+#include <optional>
 #include <utility>
 
 #include "crawler/io/settings_json.hpp"
@@ -162,10 +163,21 @@ void TrainingRun::save() const {
 TrainingRun::End TrainingRun::run(learn::EnvPool& pool, std::uint64_t budget,
                                   const learn::RecordSink& on_record, const Progress& progress) {
   bool faulted = false;
+  // what the last save() held: the final record is saved as it arrives, and not again when the
+  // run ends right after it (an archive run's checkpoint is megabytes)
+  struct Saved {
+    std::uint64_t iterations, env_steps;
+    std::size_t records;
+  };
+  const auto now = [&] {
+    return Saved{learner_->iterations(), learner_->envSteps(), learner_->records().size()};
+  };
+  std::optional<Saved> saved;
   const bool finished = learner_->run(
       pool, budget,
       [&](const learn::Record& r) {
         save();
+        saved = now();
         if (on_record) on_record(r);
       },
       [&] {
@@ -173,7 +185,10 @@ TrainingRun::End TrainingRun::run(learn::EnvPool& pool, std::uint64_t budget,
         if (faulted) return false;
         return progress ? progress(*learner_) : true;
       });
-  save();
+  const Saved end = now();
+  if (!saved || saved->iterations != end.iterations || saved->env_steps != end.env_steps ||
+      saved->records != end.records)
+    save();
   if (finished) return End::Budget;
   return faulted ? End::Faults : End::Stopped;
 }
