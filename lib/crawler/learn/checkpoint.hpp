@@ -34,7 +34,9 @@ using core::BinaryWriter;
 // ones, each record's fell_episodes and eval_fell after eval_faulted, and an episode's flags
 // word with bit 1 for a fall (bit 0 the fault it held before). A version-9 file reads as one
 // with no falls counted so far (they count from the resume on), and continues bit for bit: the
-// fall rule zeroed the same episodes then.
+// fall rule zeroed the same episodes then. Except for a robot that stands on a touch sensor:
+// since 10 its touch bits at reset are its contacts (they read 0 before, env/crawler_env.cpp),
+// so such a run resumes in the corrected env, not as it began.
 constexpr std::uint32_t kCheckpointVersion = 10;
 // The oldest version read. 8 differs from 9 only for GA-IS over an experience archive in the
 // periodic class, which Learner::load refuses in a version-8 file (learn/learner.cpp): every
