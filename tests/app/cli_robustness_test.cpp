@@ -668,10 +668,10 @@ TEST(Faults, TrainEvalAndGaitStopWithExitTwoWhenMostEpisodesFault) {
 
 TEST(Faults, AnOrdinaryRunCountsNoFaults) {
   const fs::path run = fresh("faults_none");
-  ASSERT_EQ(runCrawler({"train", "--urdf", kUrdf, "--steps", "600", "--eval-every", "600", "--out",
-                        run.string(), "--quiet"})
-                .code,
-            0);
+  const Outcome t = runCrawler(
+      {"train", "--urdf", kUrdf, "--steps", "600", "--eval-every", "600", "--out", run.string()});
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_EQ(t.out.find(" fell "), std::string::npos) << "no fall count without the rule: " << t.out;
   const std::string curve = slurp(run / "curve.csv");
   EXPECT_NE(curve.find(",30,0,0,0,0\n"), std::string::npos) << curve;
 }
@@ -681,8 +681,12 @@ TEST(Faults, AnOrdinaryRunCountsNoFaults) {
 TEST(Faults, FallsAreCountedApartFromFaultsInTheCurveAndInEval) {
   const fs::path run = fresh("falls_train");
   const Outcome t = runCrawler({"train", "--urdf", kUrdf, "--steps", "600", "--eval-every", "600",
-                                "--max-tilt", "0.3", "--out", run.string(), "--quiet"});
+                                "--max-tilt", "0.3", "--out", run.string()});
   ASSERT_EQ(t.code, 0) << t.err;
+  // each record line says how many episodes fell, when the fall rule is on
+  EXPECT_TRUE(std::regex_search(t.out, std::regex("\n?steps +[0-9]+  eval .*  fell [1-9][0-9]* "
+                                                  "of [0-9]+ \\(eval [0-9]+\\)\n")))
+      << t.out;
   std::istringstream lines(slurp(run / "curve.csv"));
   std::string header, row, last;
   std::getline(lines, header);
