@@ -234,22 +234,19 @@ void runTrain(const TrainOptions& o, const CLI::App& cmd) {
   const bool falls = !o.toy && env_settings.max_tilt < 180.0;
   const auto sink = [&](const learn::Record& r) {
     if (!o.quiet) {
-      char line[320];
-      const int n = std::snprintf(line, sizeof line,
-                                  "steps %8llu  eval %s +- %s  best(own) %s  ess %s (min %s)",
-                                  static_cast<unsigned long long>(r.env_steps),
-                                  fmt(r.eval_mean).c_str(), fmt(r.eval_std).c_str(),
-                                  fmt(r.best_value).c_str(),
-                                  fmt(r.diagnostics[learn::kEssMean], "%.2f").c_str(),
-                                  fmt(r.diagnostics[learn::kEssMin], "%.2f").c_str());
-      const std::size_t at = n < 0 ? 0 : std::min(sizeof line - 1, static_cast<std::size_t>(n));
+      char fell[96] = "";
       if (falls)
-        std::snprintf(line + at, sizeof line - at, "  fell %llu of %llu (eval %llu)\n",
+        std::snprintf(fell, sizeof fell, "  fell %llu of %llu (eval %llu)",
                       static_cast<unsigned long long>(r.fell_episodes),
                       static_cast<unsigned long long>(r.episodes),
                       static_cast<unsigned long long>(r.eval_fell));
-      else
-        std::snprintf(line + at, sizeof line - at, "\n");
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "steps %8llu  eval %s +- %s  best(own) %s  ess %s (min %s)%s\n",
+                    static_cast<unsigned long long>(r.env_steps), fmt(r.eval_mean).c_str(),
+                    fmt(r.eval_std).c_str(), fmt(r.best_value).c_str(),
+                    fmt(r.diagnostics[learn::kEssMean], "%.2f").c_str(),
+                    fmt(r.diagnostics[learn::kEssMin], "%.2f").c_str(), fell);
       progress.printAbove(line);
     }
     std::fflush(stdout);

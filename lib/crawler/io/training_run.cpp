@@ -163,21 +163,15 @@ void TrainingRun::save() const {
 TrainingRun::End TrainingRun::run(learn::EnvPool& pool, std::uint64_t budget,
                                   const learn::RecordSink& on_record, const Progress& progress) {
   bool faulted = false;
-  // what the last save() held: the final record is saved as it arrives, and not again when the
-  // run ends right after it (an archive run's checkpoint is megabytes)
-  struct Saved {
-    std::uint64_t iterations, env_steps;
-    std::size_t records;
-  };
-  const auto now = [&] {
-    return Saved{learner_->iterations(), learner_->envSteps(), learner_->records().size()};
-  };
-  std::optional<Saved> saved;
+  // the iteration the last save() was at: the final record is saved as it arrives, and not
+  // again when the run ends right after it (an archive run's checkpoint is megabytes); a record
+  // comes only between iterations, so the iteration count says whether anything is unsaved
+  std::optional<std::uint64_t> saved;
   const bool finished = learner_->run(
       pool, budget,
       [&](const learn::Record& r) {
         save();
-        saved = now();
+        saved = learner_->iterations();
         if (on_record) on_record(r);
       },
       [&] {
@@ -185,10 +179,7 @@ TrainingRun::End TrainingRun::run(learn::EnvPool& pool, std::uint64_t budget,
         if (faulted) return false;
         return progress ? progress(*learner_) : true;
       });
-  const Saved end = now();
-  if (!saved || saved->iterations != end.iterations || saved->env_steps != end.env_steps ||
-      saved->records != end.records)
-    save();
+  if (saved != learner_->iterations()) save();
   if (finished) return End::Budget;
   return faulted ? End::Faults : End::Stopped;
 }

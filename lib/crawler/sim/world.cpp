@@ -456,18 +456,16 @@ bool World::touching(int sensor) const {
 std::vector<bool> World::touchesNow() const {
   auto& m = *impl_;
   struct Within final : btCollisionWorld::ContactResultCallback {
-    double distance = 0.0;
     bool touching = false;
     btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int,
                              const btCollisionObjectWrapper*, int, int) override {
-      if (cp.getDistance() < distance) touching = true;
+      if (cp.getDistance() < m_closestDistanceThreshold) touching = true;
       return 0;
     }
   };
   std::vector<bool> out(m.sensor_collider.size());
   for (std::size_t s = 0; s < out.size(); ++s) {
-    Within within;
-    within.distance = config_.touch_distance;
+    Within within;  // reports the points closer than the threshold; touching is strictly closer
     within.m_closestDistanceThreshold = btScalar(config_.touch_distance);
     m.world->contactPairTest(const_cast<btCollisionObject*>(m.sensor_collider[s]), &m.ground,
                              within);
