@@ -367,6 +367,51 @@ TEST(Fields, CheckpointPayloadIsTheValuesInFieldOrder) {
   EXPECT_EQ(bitsOf(back.scale), bitsOf(-0.0));
 }
 
+// A field added in a later format (FieldSpec::since) is left out of an older payload, written
+// or read: the older payload reads into the list with that field at its value, and the rest
+// in order.
+struct Grown : FieldList {
+  int count = 3;
+  double added = 0.0;  // since format 5
+  std::string mode = "fast";
+  void fields(FieldVisitor& v) override {
+    v.visit({"count", "how many", 1, 100}, count);
+    v.visit({"added", "since 5", 0, 10, {}, 5}, added);
+    v.visit({"mode", "fast or slow", -kInf, kInf, {"fast", "slow"}}, mode);
+  }
+};
+
+TEST(Fields, AFieldAddedLaterIsLeftOutOfAnOlderPayload) {
+  Grown g;
+  g.count = 7;
+  g.added = 2.5;
+  g.mode = "slow";
+  BinaryWriter old4, new5;
+  writeFields(old4, g, 4);
+  writeFields(new5, g, 5);
+  BinaryReader r4(old4.bytes(), "old.bin");
+  EXPECT_EQ(r4.i64(), 7);
+  EXPECT_EQ(r4.str(), "slow");
+  EXPECT_TRUE(r4.atEnd());
+  Grown back4;
+  BinaryReader b4(old4.bytes(), "old.bin");
+  readFields(b4, back4, 4);
+  EXPECT_TRUE(b4.atEnd());
+  EXPECT_EQ(back4.count, 7);
+  EXPECT_EQ(back4.added, 0.0);  // its default
+  EXPECT_EQ(back4.mode, "slow");
+  Grown back5;
+  BinaryReader b5(new5.bytes(), "new.bin");
+  readFields(b5, back5);  // every field, the default
+  EXPECT_TRUE(b5.atEnd());
+  EXPECT_EQ(back5.added, 2.5);
+  EXPECT_EQ(new5.bytes().size(), old4.bytes().size() + 8);
+  // an older payload read as a newer one is short: corrupt, not misread
+  Grown wrong;
+  BinaryReader w4(old4.bytes(), "old.bin");
+  EXPECT_THROW(readFields(w4, wrong, 5), CorruptDataError);
+}
+
 TEST(Fields, ACorruptPayloadIsACorruptDataError) {
   Demo d;
   BinaryWriter w;

@@ -148,7 +148,8 @@ TEST(GaIsArchive, ResumesExactlyFromACheckpoint) {
 
 // Format 8 differs from 9 only in the periodic class's archive likelihoods (reference, then the
 // batch kernel): a version-8 checkpoint resumes, unless it is such a run. 9 differs from 10 only
-// in the fall counts it lacks: a version-9 checkpoint resumes as one with no falls counted.
+// in the fall counts it lacks: a version-9 checkpoint resumes as one with no falls counted; 10
+// from 11 in the GA's box it lacks: a version-10 checkpoint resumes with the box off.
 TEST(GaIsArchive, AVersion8CheckpointResumesUnlessItIsAnArchiveInThePeriodicClass) {
   const auto asVersion = [](const std::string& path, char version) {
     std::fstream f(path, std::ios::binary | std::ios::in | std::ios::out);
@@ -162,6 +163,10 @@ TEST(GaIsArchive, AVersion8CheckpointResumesUnlessItIsAnArchiveInThePeriodicClas
       Learner l(archive ? archiveConfig(archive) : toyConfig("ga-is"), shape, 9);
       l.run(e, 1200);
       const std::string path = testing::tempPath("version8.ckpt");
+      writeCheckpointFile(path, l.serialize(10));  // without the GA's box (11)
+      asVersion(path, 10);
+      EXPECT_EQ(Learner::load(path)->serialize(), l.serialize())
+          << shape.policy_class->name() << ", archive " << archive;
       writeCheckpointFile(path, l.serialize(9));  // the layout of 8 and 9
       asVersion(path, 9);
       EXPECT_EQ(Learner::load(path)->serialize(), l.serialize())

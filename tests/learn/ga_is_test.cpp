@@ -123,6 +123,44 @@ TEST(GaIs, PerDecisionResumesExactly) {
   EXPECT_EQ(whole.serialize(), resumed->serialize());
 }
 
+// The box (GaSettings::bound): every initial policy and every child is clipped into it, the
+// bound is reached (the initial N(0, 2^2) draws pass 1 often), the run resumes bit for bit with
+// the bound read back from the checkpoint, and a box takes other steps than none.
+TEST(GaIs, TheBoxHoldsEveryPolicyTheGaMakesAndResumesExactly) {
+  LearnerConfig c = toyConfig("ga-is");
+  c.set("bound", 1.0);
+  env::ToyCrawlerEnv e1, e2, e3, e4;
+  Learner whole(c, kToy, 3);
+  std::size_t children = 0;
+  bool at_bound = false;
+  const auto inBox = [&](const Eigen::VectorXd& t) {
+    EXPECT_LE(t.cwiseAbs().maxCoeff(), 1.0);
+    at_bound = at_bound || t.cwiseAbs().maxCoeff() == 1.0;
+  };
+  gaOf(whole).setGenerationObserver([&](const GenerationInfo& g) {
+    for (const Eigen::VectorXd& t : g.children) inBox(t);
+    children += g.children.size();
+  });
+  for (const Eigen::VectorXd& t : gaOf(whole).population()) inBox(t);
+  whole.run(e1, 3000);
+  EXPECT_EQ(children, 10u * (3000u - 600u) / 40u);
+  for (const Eigen::VectorXd& t : gaOf(whole).population()) inBox(t);
+  EXPECT_TRUE(at_bound);
+
+  auto first = makeLearner(c, kToy, 3);
+  first->run(e2, 3000, {}, 30);
+  const std::string path = testing::tempPath("box_resume.ckpt");
+  first->save(path);
+  auto resumed = Learner::load(path);
+  EXPECT_EQ(resumed->config().settingsAs<GaIsSettings>().bound, 1.0);
+  resumed->run(e3, 3000);
+  EXPECT_EQ(whole.serialize(), resumed->serialize());
+
+  Learner open(toyConfig("ga-is"), kToy, 3);
+  open.run(e4, 3000);
+  EXPECT_NE(gaOf(open).population().front(), gaOf(whole).population().front());
+}
+
 TEST(GaIs, PerDecisionBeatsRandomSearchWithTheSameBudgetOnTheToyCrawler) {
   // As above with the per-decision estimator, 5 seeds of 7,000 steps. Measured over seeds 0-39:
   // learnt 0.215 per step (sd 0.092 per seed), random search 0.042 (0.025), the difference 0.173

@@ -106,24 +106,38 @@ class Validator : public FieldVisitor {
 
 class Writer : public FieldVisitor {
  public:
-  explicit Writer(core::BinaryWriter& w) : w_(w) {}
-  void visit(const FieldSpec&, int& v) override { w_.i64(v); }
-  void visit(const FieldSpec&, double& v) override { w_.f64(v); }
-  void visit(const FieldSpec&, std::string& v) override { w_.str(v); }
+  Writer(core::BinaryWriter& w, std::uint32_t version) : w_(w), version_(version) {}
+  void visit(const FieldSpec& f, int& v) override {
+    if (f.since <= version_) w_.i64(v);
+  }
+  void visit(const FieldSpec& f, double& v) override {
+    if (f.since <= version_) w_.f64(v);
+  }
+  void visit(const FieldSpec& f, std::string& v) override {
+    if (f.since <= version_) w_.str(v);
+  }
 
  private:
   core::BinaryWriter& w_;
+  std::uint32_t version_;
 };
 
 class Reader : public FieldVisitor {
  public:
-  explicit Reader(core::BinaryReader& r) : r_(r) {}
-  void visit(const FieldSpec&, int& v) override { v = r_.i32(); }
-  void visit(const FieldSpec&, double& v) override { v = r_.f64(); }
-  void visit(const FieldSpec&, std::string& v) override { v = r_.str(); }
+  Reader(core::BinaryReader& r, std::uint32_t version) : r_(r), version_(version) {}
+  void visit(const FieldSpec& f, int& v) override {
+    if (f.since <= version_) v = r_.i32();
+  }
+  void visit(const FieldSpec& f, double& v) override {
+    if (f.since <= version_) v = r_.f64();
+  }
+  void visit(const FieldSpec& f, std::string& v) override {
+    if (f.since <= version_) v = r_.str();
+  }
 
  private:
   core::BinaryReader& r_;
+  std::uint32_t version_;
 };
 
 }  // namespace
@@ -179,13 +193,13 @@ std::string fieldText(const FieldValue& v) {
   return shortestText(d);
 }
 
-void writeFields(core::BinaryWriter& w, const FieldList& s) {
-  Writer wr(w);
+void writeFields(core::BinaryWriter& w, const FieldList& s, std::uint32_t version) {
+  Writer wr(w, version);
   mutableFields(s).fields(wr);
 }
 
-void readFields(core::BinaryReader& r, FieldList& s) {
-  Reader rd(r);
+void readFields(core::BinaryReader& r, FieldList& s, std::uint32_t version) {
+  Reader rd(r, version);
   s.fields(rd);
 }
 

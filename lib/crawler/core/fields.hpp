@@ -6,6 +6,7 @@
 // are field lists.
 #pragma once
 
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -24,6 +25,11 @@ struct FieldSpec {
   double min = -std::numeric_limits<double>::infinity();  // numbers: closed range
   double max = std::numeric_limits<double>::infinity();
   std::vector<std::string> choices = {};  // text: the allowed values
+  // The checkpoint format version (learn/checkpoint.hpp) that added the field, 0 for the
+  // fields of the first format read. A payload of an older format lacks it: readFields leaves
+  // it at the value it has (the default, which must mean what the older program did) and
+  // writeFields, writing that format, leaves it out.
+  std::uint32_t since = 0;
 };
 
 // Visits a field list: one call per field, in its fixed order.
@@ -71,8 +77,10 @@ void validateFields(const FieldList& s);
 // The value as text: integers in decimal, numbers in the shortest form that reads back exactly.
 std::string fieldText(const FieldValue& v);
 
-// Checkpoint payload: the values in field order (i64, f64, str).
-void writeFields(core::BinaryWriter& w, const FieldList& s);
-void readFields(core::BinaryReader& r, FieldList& s);
+// Checkpoint payload: the values in field order (i64, f64, str), of the fields a payload of
+// format `version` holds (FieldSpec::since <= version; every field by default).
+constexpr std::uint32_t kEveryField = 0xffffffffu;
+void writeFields(core::BinaryWriter& w, const FieldList& s, std::uint32_t version = kEveryField);
+void readFields(core::BinaryReader& r, FieldList& s, std::uint32_t version = kEveryField);
 
 }  // namespace crawler::core

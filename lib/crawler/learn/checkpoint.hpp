@@ -36,8 +36,10 @@ using core::BinaryWriter;
 // with no falls counted so far (they count from the resume on), and continues bit for bit: the
 // fall rule zeroed the same episodes then. Except for a robot that stands on a touch sensor:
 // since 10 its touch bits at reset are its contacts (they read 0 before, env/crawler_env.cpp),
-// so such a run resumes in the corrected env, not as it began.
-constexpr std::uint32_t kCheckpointVersion = 10;
+// so such a run resumes in the corrected env, not as it began. 11: the GA's box (GaSettings::
+// bound, after undx_beta); a version-10 file reads with the box off, as it ran, and continues
+// bit for bit.
+constexpr std::uint32_t kCheckpointVersion = 11;
 // The oldest version read. 8 differs from 9 only for GA-IS over an experience archive in the
 // periodic class, which Learner::load refuses in a version-8 file (learn/learner.cpp): every
 // other run of version 8 continues bit for bit.

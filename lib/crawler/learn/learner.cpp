@@ -149,13 +149,7 @@ struct Learner::Evaluation {
   Record record;
   std::unique_ptr<policy::Policy> policy;
   std::vector<EpisodeSeeds> seeds;
-  struct One {
-    double value = 0.0;
-    int length = 0;
-    bool faulted = false;
-    bool fell = false;
-  };
-  std::vector<One> runs;
+  std::vector<EpisodeOutcome> runs;
   std::unique_ptr<EnvPool::Batch> batch;
 };
 
@@ -177,29 +171,21 @@ std::unique_ptr<Learner::Evaluation> Learner::startEvaluation(EnvPool& pool) {
   const int steps = config_.eval.episode_steps;
   ev->batch = pool.start(e.seeds.size(), [&e, steps](env::Env& env, std::size_t k) {
     core::Rng action_rng(e.seeds[k].actions);
-    const core::Episode ep = runEpisode(env, *e.policy, steps, e.seeds[k].reset, action_rng);
-    e.runs[k] = {ep.meanReward(), ep.length(), ep.faulted, ep.fell};
+    e.runs[k] = outcomeOf(runEpisode(env, *e.policy, steps, e.seeds[k].reset, action_rng));
   });
   return ev;
 }
 
 void Learner::finishEvaluation(Evaluation& ev, const RecordSink& sink) {
   ev.batch->wait();
-  std::vector<double> values;
-  std::uint64_t steps = 0, faulted = 0, fell = 0;
-  for (const Evaluation::One& one : ev.runs) {
-    values.push_back(one.value);
-    steps += static_cast<std::uint64_t>(one.length);
-    faulted += one.faulted ? 1 : 0;
-    fell += one.fell ? 1 : 0;
-  }
-  eval_steps_ += steps;
+  const EpisodeValues t = tally(ev.runs);
+  eval_steps_ += t.env_steps;
   Record r = ev.record;
   r.eval_env_steps = eval_steps_;
-  r.eval_mean = core::mean(values);
-  r.eval_std = core::sampleStddev(values, r.eval_mean);
-  r.eval_faulted = faulted;
-  r.eval_fell = fell;
+  r.eval_mean = t.mean();
+  r.eval_std = core::sampleStddev(t.values, r.eval_mean);
+  r.eval_faulted = std::uint64_t(t.faulted);
+  r.eval_fell = std::uint64_t(t.fell);
   records_.push_back(r);
   if (sink) sink(r);
 }
@@ -288,15 +274,15 @@ std::string describeFirstIteration(const LearnerConfig& c) {
   return c.info().describe_first_iteration(c.settings());
 }
 
-void writeConfig(BinaryWriter& w, const LearnerConfig& c) {
+void writeConfig(BinaryWriter& w, const LearnerConfig& c, std::uint32_t version) {
   w.str(c.method());
   w.u64(c.eval.every);
   w.i64(c.eval.episodes);
   w.i64(c.eval.episode_steps);
-  core::writeFields(w, c.settings());
+  core::writeFields(w, c.settings(), version);
 }
 
-LearnerConfig readConfig(BinaryReader& r) {
+LearnerConfig readConfig(BinaryReader& r, std::uint32_t version) {
   std::unique_ptr<LearnerConfig> c;
   try {
     c = std::make_unique<LearnerConfig>(r.str());
@@ -306,7 +292,7 @@ LearnerConfig readConfig(BinaryReader& r) {
   c->eval.every = r.u64();
   c->eval.episodes = r.i32();
   c->eval.episode_steps = r.i32();
-  core::readFields(r, c->settings());
+  core::readFields(r, c->settings(), version);
   return *c;
 }
 
@@ -322,7 +308,7 @@ std::string Learner::serialize(std::uint32_t version) const {
     throw std::invalid_argument("Learner::serialize: no checkpoint format " +
                                 std::to_string(version));
   BinaryWriter w;
-  writeConfig(w, config_);
+  writeConfig(w, config_, version);
   w.str(shape_.policy_class->name());
   w.i64(shape_.observation_size);
   w.i64(shape_.action_size);
@@ -365,7 +351,7 @@ bool changedSince(std::uint32_t version, const LearnerConfig& config,
 std::unique_ptr<Learner> Learner::deserialize(const std::string& bytes, const std::string& source,
                                               std::uint32_t version) {
   BinaryReader r(bytes, source);
-  const LearnerConfig config = readConfig(r);
+  const LearnerConfig config = readConfig(r, version);
   policy::PolicyShape shape;
   try {
     shape.policy_class = &policy::findPolicyClass(r.str());

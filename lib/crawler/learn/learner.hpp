@@ -247,9 +247,11 @@ void writeRecord(BinaryWriter& w, const Record& r, std::uint32_t version = kChec
 Record readRecord(BinaryReader& r, std::uint32_t version = kCheckpointVersion);
 
 // Configuration to/from the checkpoint payload: the method's name, the evaluation protocol, then
-// the method's settings in field order.
-void writeConfig(BinaryWriter& w, const LearnerConfig& c);
-LearnerConfig readConfig(BinaryReader& r);
+// the method's settings in field order, those that format `version` holds (a setting added
+// since keeps its default: core::FieldSpec::since).
+void writeConfig(BinaryWriter& w, const LearnerConfig& c,
+                 std::uint32_t version = kCheckpointVersion);
+LearnerConfig readConfig(BinaryReader& r, std::uint32_t version = kCheckpointVersion);
 bool sameConfig(const LearnerConfig& a, const LearnerConfig& b);
 
 }  // namespace crawler::learn

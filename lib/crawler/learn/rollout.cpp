@@ -60,6 +60,21 @@ core::Episode runRequest(env::Env& env, const policy::PolicyShape& shape,
   return env::runEpisode(env, c, request.steps, reset_seed).episode;
 }
 
+EpisodeOutcome outcomeOf(const core::Episode& episode) {
+  return {episode.meanReward(), episode.length(), episode.faulted, episode.fell};
+}
+
+EpisodeValues tally(const std::vector<EpisodeOutcome>& outcomes) {
+  EpisodeValues out;
+  for (const EpisodeOutcome& r : outcomes) {
+    out.values.push_back(r.value);
+    out.env_steps += static_cast<std::uint64_t>(r.length);
+    out.faulted += r.faulted ? 1 : 0;
+    out.fell += r.fell ? 1 : 0;
+  }
+  return out;
+}
+
 double EpisodeValues::mean() const {
   return core::mean(values);
 }
@@ -81,26 +96,12 @@ std::vector<EpisodeSeeds> drawEpisodeSeeds(core::Rng& rng, int episodes) {
 EpisodeValues runEpisodes(EnvPool& pool, const policy::Policy& policy, int episodes, int steps,
                           core::Rng& rng, Actions actions) {
   const std::vector<EpisodeSeeds> seeds = drawEpisodeSeeds(rng, episodes);
-  struct One {
-    double value = 0.0;
-    int length = 0;
-    bool faulted = false;
-    bool fell = false;
-  };
-  std::vector<One> runs(seeds.size());
+  std::vector<EpisodeOutcome> runs(seeds.size());
   pool.forEach(seeds.size(), [&](env::Env& env, std::size_t k) {
     core::Rng action_rng(seeds[k].actions);
-    const core::Episode ep = runEpisode(env, policy, steps, seeds[k].reset, action_rng, actions);
-    runs[k] = {ep.meanReward(), ep.length(), ep.faulted, ep.fell};
+    runs[k] = outcomeOf(runEpisode(env, policy, steps, seeds[k].reset, action_rng, actions));
   });
-  EpisodeValues out;
-  for (const One& r : runs) {
-    out.values.push_back(r.value);
-    out.env_steps += static_cast<std::uint64_t>(r.length);
-    out.faulted += r.faulted ? 1 : 0;
-    out.fell += r.fell ? 1 : 0;
-  }
-  return out;
+  return tally(runs);
 }
 
 EpisodeValues runEpisodes(env::Env& env, const policy::Policy& policy, int episodes, int steps,

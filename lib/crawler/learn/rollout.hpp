@@ -59,6 +59,16 @@ core::Episode runEpisode(env::Env& env, const policy::Policy& policy, int steps,
 core::Episode runRequest(env::Env& env, const policy::PolicyShape& shape,
                          const EpisodeRequest& request, std::uint64_t reset_seed, core::Rng& rng);
 
+// What an evaluation keeps of one episode, and the episodes' outcomes counted up (in order):
+// runEpisodes below and the learner's background evaluation (learn/learner.cpp) share both.
+struct EpisodeOutcome {
+  double value = 0.0;  // Episode::meanReward
+  int length = 0;      // decisions taken
+  bool faulted = false;
+  bool fell = false;
+};
+EpisodeOutcome outcomeOf(const core::Episode& episode);
+
 // `episodes` episodes of one policy, the evaluation protocol of every learner and command: the
 // seeds of every episode drawn from `rng` first (the layout above), then the episodes run, on
 // the pool's Envs at once when it is parallel; the values come back in episode order, so the
@@ -70,6 +80,7 @@ struct EpisodeValues {
   int fell = 0;                 // episodes ended by the fall rule (env/episode.hpp)
   double mean() const;          // of values (NaN when empty)
 };
+EpisodeValues tally(const std::vector<EpisodeOutcome>& outcomes);
 EpisodeValues runEpisodes(EnvPool& pool, const policy::Policy& policy, int episodes, int steps,
                           core::Rng& rng, Actions actions = Actions::Sampled);
 EpisodeValues runEpisodes(env::Env& env, const policy::Policy& policy, int episodes, int steps,

@@ -34,6 +34,11 @@ void gaFields(GaSettings& s, core::FieldVisitor& v) {
   v.visit({"undx_beta", "UNDX: sd across the axis times sqrt(n), in units of the distance to p3", 0,
            100},
           s.undx.beta);
+  v.visit({"bound",
+           "box for the parameters: every initial policy and child is clipped into [-bound, "
+           "bound] in each parameter (0 = off, the paper's unbounded space)",
+           0, 1e6, {}, 11},
+          s.bound);
 }
 
 std::uint64_t gaFirstSteps(const GaSettings& g) {
@@ -251,8 +256,13 @@ MggGa::MggGa(const GaSettings& settings, std::unique_ptr<FamilyValuation> valuat
     Eigen::VectorXd t(shape_.parameterCount());
     for (Eigen::Index k = 0; k < t.size(); ++k)
       t(k) = settings_.init_stddev * core::standardNormal(rng);
-    initial_.push_back(std::move(t));
+    initial_.push_back(clipped(std::move(t)));
   }
+}
+
+Eigen::VectorXd MggGa::clipped(Eigen::VectorXd theta) const {
+  if (settings_.bound > 0.0) theta = theta.cwiseMax(-settings_.bound).cwiseMin(settings_.bound);
+  return theta;
 }
 
 std::vector<Eigen::VectorXd> MggGa::population() const {
@@ -319,6 +329,7 @@ std::vector<EpisodeRequest> MggGa::ask(core::Rng& rng) {
   pending_.children = ga::undxChildren(pending_.parent_parameters[0], pending_.parent_parameters[1],
                                        valuation_->member(pending_.parents[2]), settings_.children,
                                        settings_.undx, rng);
+  for (Eigen::VectorXd& c : pending_.children) c = clipped(std::move(c));
   if (valuation_->runsChildren()) return requests(pending_.children);
   valueAndSelect(nullptr, rng);
   return requests({familyMember(pending_.survivors.best), familyMember(pending_.survivors.second)});

@@ -45,6 +45,14 @@ struct GaSettings : SettingsBase<GaSettings> {
   // near-uniform noise (sigma ~ 0.6, means ~ 0.5) and the naive GA never leaves the random level.
   double init_stddev = 2.0;
   ga::UndxConfig undx;  // alpha = 0.5, beta = 0.35
+  // Box for the parameters, [-bound, bound] in each (0 = off: the paper's unbounded space).
+  // Every initial policy and every child is clipped into it. Without a box, in a class whose
+  // actions pass through sigmoids, the population drifts to |theta| of 20 to 100 (the
+  // periodic class on quadruped12: README), where every mean is saturated at 0 or 1 and UNDX's
+  // steps, scaled by the parents' distances, are as wide as the drift. CMA-ES and xNES search
+  // the box [-10, 10] (learn/methods/pagmo_peers.cpp). A setting of checkpoint format 11: an
+  // older file reads with 0.
+  double bound = 0.0;
   void fields(core::FieldVisitor& v) override;
 };
 
@@ -273,6 +281,7 @@ class MggGa : public Algorithm {
   // them in place (the others get theirs when their fresh episodes come back).
   void valueAndSelect(const std::vector<core::Episode>* child_episodes, core::Rng& rng);
   const Eigen::VectorXd& familyMember(int family_index) const;
+  Eigen::VectorXd clipped(Eigen::VectorXd theta) const;  // into the box (settings_.bound)
 
   GaSettings settings_;
   std::unique_ptr<FamilyValuation> valuation_;
