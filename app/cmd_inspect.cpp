@@ -2,6 +2,7 @@
 // env it gives with the env flags (as train's): where the robot settles, what touches, and what
 // each joint's actions command.
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -78,8 +79,11 @@ void addInspectCommand(CLI::App& app) {
     const int S = m.observationSize(), J = m.actionSize();
     std::printf("observation S = J + T = %d, action J = %d\n", S, J);
     // every class of the registry (--policy-class), with its size for this robot
+    int width = 0;
     for (const policy::PolicyClass* c : policy::policyClasses())
-      std::printf("policy class %-18s parameters %d\n", c->name(), c->parameterCount(S, J));
+      width = std::max(width, int(std::strlen(c->name())));
+    for (const policy::PolicyClass* c : policy::policyClasses())
+      std::printf("policy class %-*s  parameters %d\n", width, c->name(), c->parameterCount(S, J));
     std::fflush(stdout);  // the model's summary stands whatever the env says
 
     // the env of these flags, as train builds it: settled once at rest, every reset from there

@@ -10,9 +10,9 @@
 
 #include "commands.hpp"
 #include "crawler/core/fields.hpp"
+#include "crawler/io/settings_json.hpp"
 #include "crawler/policy/policy.hpp"
 #include "crawler/robot/plausibility.hpp"
-#include "crawler/io/settings_json.hpp"
 #include "crawler/robot/robot_model.hpp"
 
 namespace crawler::app {
@@ -33,8 +33,8 @@ void addEnvFlags(CLI::App& cmd, EnvFlags& flags) {
   for (const core::Field& field : fields) {
     flags.flags.push_back({field.spec.name, "", nullptr});
     EnvFlags::Flag& f = flags.flags.back();
-    CLI::Option* opt = cmd.add_option(flagOf(field.spec.name), f.value,
-                                      std::string("env: ") + field.spec.help);
+    CLI::Option* opt =
+        cmd.add_option(flagOf(field.spec.name), f.value, std::string("env: ") + field.spec.help);
     opt->default_str(core::fieldText(field.value));
     if (std::holds_alternative<std::string>(field.value)) {
       opt->type_name("TEXT");
@@ -72,7 +72,8 @@ env::CrawlerEnvConfig envConfigFrom(const EnvFlags& flags) {
     for (int k = 0; k < 3; ++k) {
       const double given = *fields[k];  // a --reach-x etc. that was given (options.toml has both)
       bool flag = false;
-      for (const EnvFlags::Flag& f : flags.flags) flag = flag || (f.name == names[k] && !f.value.empty());
+      for (const EnvFlags::Flag& f : flags.flags)
+        flag = flag || (f.name == names[k] && !f.value.empty());
       try {
         core::assignFieldText(c, names[k], parts[k]);
       } catch (const std::invalid_argument& e) {
@@ -164,7 +165,8 @@ io::RobotSpec replaySpec(const RobotFlags& f, const PolicyFile& pf,
 
 std::shared_ptr<const robot::RobotModel> loadRobot(const std::string& urdf,
                                                    const io::RobotSpec& spec) {
-  return std::make_shared<const robot::RobotModel>(robot::loadUrdfFile(urdf, io::loadOptionsOf(spec)));
+  return std::make_shared<const robot::RobotModel>(
+      robot::loadUrdfFile(urdf, io::loadOptionsOf(spec)));
 }
 
 env::CrawlerEnvConfig replayEnvConfig(const PolicyFile& pf, const std::string& policy_path) {
@@ -185,7 +187,8 @@ void addPolicyClassFlag(CLI::App& cmd, std::string& name) {
   cmd.add_option("--policy-class", name,
                  "policy class: sigmoid-gaussian (the paper's; (2S+1) J parameters) or "
                  "periodic-gaussian (gait-shaped: per joint a two-harmonic cycle on a shared "
-                 "frequency plus touch feedback; (6+T) J + 1 parameters)")
+                 "frequency plus touch feedback; (6+T) J + 1 parameters; action noise sigma >= "
+                 "0.1) or periodic-gaussian-fine (the same with sigma >= 0.03)")
       ->check(CLI::IsMember(names))
       ->capture_default_str();
 }
@@ -215,7 +218,8 @@ void warnAboutRobot(const robot::RobotModel& model) {
   const std::vector<std::string> implausible = robot::plausibilityWarnings(model);
   constexpr std::size_t kShown = 3;
   for (std::size_t k = 0; k < std::min(kShown, implausible.size()); ++k)
-    std::fprintf(stderr, "crawler: warning: %s: %s\n", model.source().c_str(), implausible[k].c_str());
+    std::fprintf(stderr, "crawler: warning: %s: %s\n", model.source().c_str(),
+                 implausible[k].c_str());
   if (implausible.size() > kShown)
     std::fprintf(stderr,
                  "crawler: warning: %s: %zu more plausibility warnings: `crawler inspect %s` "

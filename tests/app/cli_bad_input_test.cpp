@@ -121,13 +121,13 @@ TEST(Cli, EveryShippedRobotInspectsCleanly) {
     const Outcome r = crawler({"inspect", e.path().string()});
     EXPECT_TRUE(r.exited && r.code == 0) << e.path() << ": " << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;
-    EXPECT_NE(r.out.find("policy class sigmoid-gaussian   parameters "), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("policy class periodic-gaussian  parameters "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("policy class sigmoid-gaussian        parameters "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("policy class periodic-gaussian       parameters "), std::string::npos) << r.out;
   }
   // the default crawler: (2S+1) J = 14 and (6+T) J + 1 = 15
   const Outcome c = crawler({"inspect", std::string(CRAWLER_SOURCE_DIR) + "/robots/crawler.urdf"});
-  EXPECT_NE(c.out.find("policy class sigmoid-gaussian   parameters 14\n"), std::string::npos) << c.out;
-  EXPECT_NE(c.out.find("policy class periodic-gaussian  parameters 15\n"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("policy class sigmoid-gaussian        parameters 14\n"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("policy class periodic-gaussian       parameters 15\n"), std::string::npos) << c.out;
 }
 
 }  // namespace

@@ -840,7 +840,7 @@ TEST(Inspect, ShowsTheModelAndWhereTheRobotSettlesWithTheEnvFlags) {
   expectOk(legged, "inspect quadruped8");
   for (const char* line :
        {"actuated joints (action order) J = 8\n", "touch sensors T = 4\n",
-        "policy class periodic-gaussian  parameters 81\n",
+        "policy class periodic-gaussian       parameters 81\n",
         // it stands on its four feet, and says so (the touch bits of decision 0)
         "\ntouching at rest: front_left_touch, front_right_touch, rear_left_touch, "
         "rear_right_touch\n",

@@ -51,8 +51,9 @@ core::Episode periodicEpisode(const policy::PeriodicGaussianPolicy& p, int m, Rn
   return h;
 }
 
-policy::PolicyShape periodicShape(int s, int j) {
-  return policy::PolicyShape{s, j, &policy::periodicGaussianClass()};
+policy::PolicyShape periodicShape(int s, int j,
+                                  const policy::PolicyClass* c = &policy::periodicGaussianClass()) {
+  return policy::PolicyShape{s, j, c};
 }
 
 struct PathGuard {
@@ -205,6 +206,41 @@ TEST(BatchLikelihood, PeriodicClassMatchesItsReference) {
       const core::Episode r = randomEpisode(s, j, m, rng);
       const double ref_r = p.logProbEpisode(r), got_r = batchLogLikelihood(BatchPolicy(p), r);
       EXPECT_NEAR(got_r, ref_r, tol(ref_r)) << s << "x" << j << ", " << m << " steps, policy " << k;
+      worst = std::max(worst, std::abs(got_r - ref_r) / (j * m));
+    }
+  }
+  RecordProperty("worst_abs_error_per_term", std::to_string(worst));
+  std::printf("worst error per term %.3g nats\n", worst);
+}
+
+// The fine class (noise floor 0.03): its normaliser Z(mu) changes over a few hundredths of mu
+// near 0 and 1, where the 32 degree-5 pieces interpolate it within 3.4e-6 (against 2e-9 at the
+// floor of 0.1; the Chebyshev error of Z computed apart), and its (a - mu)^2 / 2 sigma^2 terms
+// reach 550 nats, so float's rounding is larger too. Policies with every sigma near the floor
+// and policies as drawn, means saturated (scale 8) and not.
+TEST(BatchLikelihood, PeriodicFineClassMatchesItsReference) {
+  Rng rng(12);
+  double worst = 0.0;
+  for (const auto& [s, j, m, scale, narrow] :
+       {std::tuple{3, 2, 20, 2.0, false}, std::tuple{3, 2, 20, 8.0, true},
+        std::tuple{16, 12, 20, 2.0, true}, std::tuple{16, 12, 20, 8.0, false}}) {
+    const policy::PolicyShape shape = periodicShape(s, j, &policy::periodicGaussianFineClass());
+    for (int k = 0; k < 40; ++k) {
+      Eigen::VectorXd th = randomTheta(shape, rng, scale);
+      const int block = policy::PeriodicGaussianPolicy::kTermsPerJoint + (s - j);
+      if (narrow)
+        for (int i = 0; i < j; ++i) th(i * block + 5) = -4.0 - 4.0 * core::uniform01(rng);
+      const policy::PeriodicGaussianPolicy p(shape, th);
+      const core::Episode h = periodicEpisode(p, m, rng);
+      const double ref = p.logProbEpisode(h), got = batchLogLikelihood(BatchPolicy(p), h);
+      // within 1e-5 nats per term plus float's rounding of the sum, 2e-7 of it (the worst seen:
+      // 1.5e-5 per term, inside the second part)
+      const auto tol = [&](double v) { return 1e-5 * j * m + 2e-7 * std::abs(v); };
+      EXPECT_NEAR(got, ref, tol(ref)) << s << "x" << j << ", policy " << k;
+      worst = std::max(worst, std::abs(got - ref) / (j * m));
+      const core::Episode r = randomEpisode(s, j, m, rng);
+      const double ref_r = p.logProbEpisode(r), got_r = batchLogLikelihood(BatchPolicy(p), r);
+      EXPECT_NEAR(got_r, ref_r, tol(ref_r)) << s << "x" << j << ", policy " << k;
       worst = std::max(worst, std::abs(got_r - ref_r) / (j * m));
     }
   }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -19,7 +20,12 @@ namespace {
 
 constexpr double kPi = 3.141592653589793238462643383279502884;
 
-PolicyShape shapeOf(int s, int j) { return PolicyShape{s, j, &periodicGaussianClass()}; }
+PolicyShape shapeOf(int s, int j, const PolicyClass* c = &periodicGaussianClass()) {
+  return PolicyShape{s, j, c};
+}
+// Both classes of the form: the moments, the density and the gradient are tested in each.
+const std::vector<const PolicyClass*> kBoth = {&periodicGaussianClass(),
+                                               &periodicGaussianFineClass()};
 
 Eigen::VectorXd randomTheta(const PolicyShape& shape, std::uint64_t seed, double scale = 1.0) {
   core::Rng rng(seed);
@@ -61,9 +67,19 @@ TEST(PeriodicGaussianPolicy, TheMeanIsTheTwoHarmonicCycleWithTouchFeedback) {
       EXPECT_NEAR(mu(1), sigmoid(u1), 1e-15) << t;
     }
   // the joint angles are not inputs: only t and the touch bits move the mean
-  EXPECT_EQ(p.meanAt(Eigen::Vector3d(0.0, 0.0, 1.0), 3), p.meanAt(Eigen::Vector3d(1.0, 1.0, 1.0), 3));
+  EXPECT_EQ(p.meanAt(Eigen::Vector3d(0.0, 0.0, 1.0), 3),
+            p.meanAt(Eigen::Vector3d(1.0, 1.0, 1.0), 3));
   EXPECT_NEAR(p.stddev()(0), 0.5 + 0.1, 1e-15);
   EXPECT_NEAR(p.stddev()(1), sigmoid(2.0) + 0.1, 1e-15);
+  // the fine class: the same mean, the noise floor 0.03 instead of 0.1
+  const PeriodicGaussianPolicy fine(shapeOf(3, 2, &periodicGaussianFineClass()), th);
+  EXPECT_EQ(fine.meanAt(Eigen::Vector3d(0.2, 0.9, 1.0), 3),
+            p.meanAt(Eigen::Vector3d(0.2, 0.9, 1.0), 3));
+  EXPECT_NEAR(fine.stddev()(0), 0.5 + 0.03, 1e-15);
+  EXPECT_NEAR(fine.stddev()(1), sigmoid(2.0) + 0.03, 1e-15);
+  EXPECT_EQ(&findPolicyClass("periodic-gaussian-fine"), &periodicGaussianFineClass());
+  EXPECT_TRUE(isPeriodicGaussian(periodicGaussianFineClass()));
+  EXPECT_FALSE(isPeriodicGaussian(sigmoidGaussianClass()));
   // without t the action is undefined
   core::Rng rng(1);
   EXPECT_THROW(p.sample(Eigen::Vector3d::Zero(), rng), std::logic_error);
@@ -71,65 +87,78 @@ TEST(PeriodicGaussianPolicy, TheMeanIsTheTwoHarmonicCycleWithTouchFeedback) {
 }
 
 TEST(PeriodicGaussianPolicy, SampleMomentsAreTheTruncatedNormals) {
-  const PolicyShape shape = shapeOf(3, 2);
-  const PeriodicGaussianPolicy p(shape, randomTheta(shape, 4));
-  const Eigen::Vector3d x(0.5, 0.5, 1.0);
-  const int t = 3, n = 40000;
-  const Eigen::VectorXd mu = p.meanAt(x, t);
-  core::Rng rng(11);
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero(), sq = Eigen::Vector2d::Zero();
-  for (int k = 0; k < n; ++k) {
-    const Eigen::VectorXd a = p.sampleAt(x, t, rng);
-    ASSERT_TRUE(a.minCoeff() >= 0.0 && a.maxCoeff() <= 1.0);
-    sum += a;
-    sq += a.cwiseAbs2();
-  }
-  for (int i = 0; i < 2; ++i) {
-    const TruncMoments m = truncMoments(mu(i), p.stddev()(i));
-    const double mean = sum(i) / n, var = sq(i) / n - mean * mean;
-    // 5 standard errors of the mean; the variance to 3 % (its SE is ~1 % at this n)
-    EXPECT_NEAR(mean, m.mean, 5 * std::sqrt(m.variance / n)) << i;
-    EXPECT_NEAR(var, m.variance, 0.03 * m.variance) << i;
+  for (const PolicyClass* c : kBoth) {
+    SCOPED_TRACE(c->name());
+    const PolicyShape shape = shapeOf(3, 2, c);
+    Eigen::VectorXd th = randomTheta(shape, 4);
+    if (c == &periodicGaussianFineClass()) th(5) = th(12) = -6.0;  // sigma near the floor
+    const PeriodicGaussianPolicy p(shape, th);
+    const Eigen::Vector3d x(0.5, 0.5, 1.0);
+    const int t = 3, n = 40000;
+    const Eigen::VectorXd mu = p.meanAt(x, t);
+    core::Rng rng(11);
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero(), sq = Eigen::Vector2d::Zero();
+    for (int k = 0; k < n; ++k) {
+      const Eigen::VectorXd a = p.sampleAt(x, t, rng);
+      ASSERT_TRUE(a.minCoeff() >= 0.0 && a.maxCoeff() <= 1.0);
+      sum += a;
+      sq += a.cwiseAbs2();
+    }
+    for (int i = 0; i < 2; ++i) {
+      const TruncMoments m = truncMoments(mu(i), p.stddev()(i));
+      const double mean = sum(i) / n, var = sq(i) / n - mean * mean;
+      // 5 standard errors of the mean; the variance to 3 % (its SE is ~1 % at this n)
+      EXPECT_NEAR(mean, m.mean, 5 * std::sqrt(m.variance / n)) << i;
+      EXPECT_NEAR(var, m.variance, 0.03 * m.variance) << i;
+    }
   }
 }
 
 TEST(PeriodicGaussianPolicy, TheDensityIntegratesToOne) {
-  const PolicyShape shape = shapeOf(1, 1);  // J = 1, T = 0
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
-    const PeriodicGaussianPolicy p(shape, randomTheta(shape, seed, 2.0));
-    for (int t : {0, 1, 5}) {
-      // Simpson's rule on 2,000 intervals of [0, 1]
-      const int n = 2000;
-      double integral = 0.0;
-      for (int k = 0; k <= n; ++k) {
-        const double a = double(k) / n;
-        const double w = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0);
-        integral += w * std::exp(p.logProbAt(Eigen::VectorXd::Zero(1), t, Eigen::VectorXd::Constant(1, a)));
+  for (const PolicyClass* c : kBoth) {
+    const PolicyShape shape = shapeOf(1, 1, c);  // J = 1, T = 0
+    for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+      Eigen::VectorXd th = randomTheta(shape, seed, 2.0);
+      if (seed == 4) th(5) = -8.0;  // sigma at the floor
+      const PeriodicGaussianPolicy p(shape, th);
+      for (int t : {0, 1, 5}) {
+        // Simpson's rule on 2,000 intervals of [0, 1]
+        const int n = 2000;
+        double integral = 0.0;
+        for (int k = 0; k <= n; ++k) {
+          const double a = double(k) / n;
+          const double w = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+          integral += w * std::exp(p.logProbAt(Eigen::VectorXd::Zero(1), t,
+                                               Eigen::VectorXd::Constant(1, a)));
+        }
+        EXPECT_NEAR(integral / (3.0 * n), 1.0, 1e-8) << c->name() << " " << seed << " " << t;
       }
-      EXPECT_NEAR(integral / (3.0 * n), 1.0, 1e-8) << seed << " " << t;
     }
   }
 }
 
 TEST(PeriodicGaussianPolicy, GradientMatchesFiniteDifferences) {
-  const PolicyShape shape = shapeOf(4, 2);  // T = 2
-  const Eigen::VectorXd th = randomTheta(shape, 7);
-  const PeriodicGaussianPolicy p(shape, th);
-  core::Rng rng(3);
-  for (int t : {0, 1, 2, 7}) {
-    const Eigen::Vector4d x(0.3, 0.6, 1.0, 0.0);
-    const Eigen::VectorXd a = p.sampleAt(x, t, rng);
-    const Eigen::VectorXd g = p.gradLogProbAt(x, t, a);
-    ASSERT_EQ(g.size(), th.size());
-    for (Eigen::Index k = 0; k < th.size(); ++k) {
-      const double h = 1e-6;
-      Eigen::VectorXd up = th, down = th;
-      up(k) += h;
-      down(k) -= h;
-      const double fd = (PeriodicGaussianPolicy(shape, up).logProbAt(x, t, a) -
-                         PeriodicGaussianPolicy(shape, down).logProbAt(x, t, a)) /
-                        (2 * h);
-      EXPECT_NEAR(g(k), fd, 1e-6 * std::max(1.0, std::abs(fd))) << "t " << t << " theta " << k;
+  for (const PolicyClass* c : kBoth) {
+    SCOPED_TRACE(c->name());
+    const PolicyShape shape = shapeOf(4, 2, c);  // T = 2
+    const Eigen::VectorXd th = randomTheta(shape, 7);
+    const PeriodicGaussianPolicy p(shape, th);
+    core::Rng rng(3);
+    for (int t : {0, 1, 2, 7}) {
+      const Eigen::Vector4d x(0.3, 0.6, 1.0, 0.0);
+      const Eigen::VectorXd a = p.sampleAt(x, t, rng);
+      const Eigen::VectorXd g = p.gradLogProbAt(x, t, a);
+      ASSERT_EQ(g.size(), th.size());
+      for (Eigen::Index k = 0; k < th.size(); ++k) {
+        const double h = 1e-6;
+        Eigen::VectorXd up = th, down = th;
+        up(k) += h;
+        down(k) -= h;
+        const double fd = (PeriodicGaussianPolicy(shape, up).logProbAt(x, t, a) -
+                           PeriodicGaussianPolicy(shape, down).logProbAt(x, t, a)) /
+                          (2 * h);
+        EXPECT_NEAR(g(k), fd, 1e-6 * std::max(1.0, std::abs(fd))) << "t " << t << " theta " << k;
+      }
     }
   }
 }

@@ -119,7 +119,7 @@ const char* kernelPathName() {
 
 bool batchKernelSupports(const policy::PolicyShape& shape) {
   return (shape.policy_class == &policy::sigmoidGaussianClass() ||
-          shape.policy_class == &policy::periodicGaussianClass()) &&
+          policy::isPeriodicGaussian(*shape.policy_class)) &&
          shape.action_size >= 1 && shape.action_size <= kernel::kMaxJoints &&
          shape.observation_size >= 1;
 }

@@ -24,21 +24,24 @@ PeriodicGaussianPolicy::PeriodicGaussianPolicy(PolicyShape shape, Eigen::VectorX
     : shape_(shape), theta_(std::move(theta)) {
   if (shape_.observation_size < 1 || shape_.action_size < 1 ||
       shape_.observation_size < shape_.action_size)
-    throw std::invalid_argument("PeriodicGaussianPolicy: shape needs S >= J >= 1 (the joint "
-                                "positions, then the touch bits)");
-  if (shape_.policy_class != &periodicGaussianClass())
+    throw std::invalid_argument(
+        "PeriodicGaussianPolicy: shape needs S >= J >= 1 (the joint "
+        "positions, then the touch bits)");
+  if (!isPeriodicGaussian(*shape_.policy_class))
     throw std::invalid_argument(std::string("PeriodicGaussianPolicy: the shape is of class ") +
                                 shape_.policy_class->name());
   if (theta_.size() != shape_.parameterCount())
     throw std::invalid_argument("PeriodicGaussianPolicy: theta has " +
                                 std::to_string(theta_.size()) + " parameters, shape needs " +
                                 std::to_string(shape_.parameterCount()));
-  if (!theta_.allFinite()) throw std::invalid_argument("PeriodicGaussianPolicy: theta is not finite");
+  if (!theta_.allFinite())
+    throw std::invalid_argument("PeriodicGaussianPolicy: theta is not finite");
   touch_ = shape_.observation_size - shape_.action_size;
   omega_ = kPi * sigmoid(theta_(theta_.size() - 1));
+  floor_ = shape_.policy_class == &periodicGaussianFineClass() ? kFineSigmaFloor : kSigmaFloor;
   sigma_.resize(shape_.action_size);
   for (int i = 0; i < shape_.action_size; ++i)
-    sigma_(i) = sigmoid(theta_(i * block() + 5)) + kSigmaFloor;
+    sigma_(i) = sigmoid(theta_(i * block() + 5)) + floor_;
 }
 
 PeriodicGaussianPolicy::Harmonics PeriodicGaussianPolicy::harmonics(int t) const {
@@ -46,8 +49,7 @@ PeriodicGaussianPolicy::Harmonics PeriodicGaussianPolicy::harmonics(int t) const
   return {std::sin(wt), std::cos(wt), std::sin(2 * wt), std::cos(2 * wt)};
 }
 
-double PeriodicGaussianPolicy::argument(const Eigen::VectorXd& x, const Harmonics& h,
-                                        int i) const {
+double PeriodicGaussianPolicy::argument(const Eigen::VectorXd& x, const Harmonics& h, int i) const {
   const double* p = theta_.data() + static_cast<Eigen::Index>(i) * block();
   double u = p[0] + p[1] * h.s1 + p[2] * h.c1 + p[3] * h.s2 + p[4] * h.c2;
   const int j = shape_.action_size;
@@ -106,7 +108,7 @@ Eigen::VectorXd PeriodicGaussianPolicy::gradLogProbAt(const Eigen::VectorXd& x, 
     g(o + 2) = du * c1;
     g(o + 3) = du * s2;
     g(o + 4) = du * c2;
-    const double s = sigma_(i) - kSigmaFloor;
+    const double s = sigma_(i) - floor_;
     g(o + 5) = d.d_sigma * s * (1.0 - s);
     for (int k = 0; k < touch_; ++k) g(o + kTermsPerJoint + k) = du * x(j + k);
     // d u_i / d w, through every joint's phase
@@ -119,7 +121,9 @@ Eigen::VectorXd PeriodicGaussianPolicy::gradLogProbAt(const Eigen::VectorXd& x, 
 Eigen::VectorXd PeriodicGaussianPolicy::sample(const Eigen::VectorXd&, core::Rng&) const {
   needsTime();
 }
-Eigen::VectorXd PeriodicGaussianPolicy::mean(const Eigen::VectorXd&) const { needsTime(); }
+Eigen::VectorXd PeriodicGaussianPolicy::mean(const Eigen::VectorXd&) const {
+  needsTime();
+}
 double PeriodicGaussianPolicy::logProb(const Eigen::VectorXd&, const Eigen::VectorXd&) const {
   needsTime();
 }
@@ -132,26 +136,41 @@ namespace {
 
 class PeriodicGaussianClass : public PolicyClass {
  public:
-  const char* name() const override { return "periodic-gaussian"; }
-  const char* description() const override {
-    return "per joint i, block (b, a1, c1, a2, c2, s, f_1..f_T), then theta_w: w = pi "
-           "sigmoid(theta_w); at decision t, mu_i = sigmoid(b + a1 sin(wt) + c1 cos(wt) + a2 "
-           "sin(2wt) + c2 cos(2wt) + f . touch), sigma_i = sigmoid(s) + 0.1; actions N(mu, "
-           "sigma^2) truncated to [0,1]";
-  }
+  PeriodicGaussianClass(const char* name, const char* floor)
+      : name_(name),
+        description_(
+            "per joint i, block (b, a1, c1, a2, c2, s, f_1..f_T), then theta_w: w = pi "
+            "sigmoid(theta_w); at decision t, mu_i = sigmoid(b + a1 sin(wt) + c1 cos(wt) + a2 "
+            "sin(2wt) + c2 cos(2wt) + f . touch), sigma_i = sigmoid(s) + " +
+            std::string(floor) + "; actions N(mu, sigma^2) truncated to [0,1]") {}
+  const char* name() const override { return name_; }
+  const char* description() const override { return description_.c_str(); }
   int parameterCount(int observation_size, int action_size) const override {
     return PeriodicGaussianPolicy::parameterCount(observation_size, action_size);
   }
   std::unique_ptr<Policy> make(const PolicyShape& shape, Eigen::VectorXd theta) const override {
     return std::make_unique<PeriodicGaussianPolicy>(shape, std::move(theta));
   }
+
+ private:
+  const char* name_;
+  std::string description_;
 };
 
 }  // namespace
 
 const PolicyClass& periodicGaussianClass() {
-  static const PeriodicGaussianClass c;
+  static const PeriodicGaussianClass c("periodic-gaussian", "0.1");
   return c;
+}
+
+const PolicyClass& periodicGaussianFineClass() {
+  static const PeriodicGaussianClass c("periodic-gaussian-fine", "0.03");
+  return c;
+}
+
+bool isPeriodicGaussian(const PolicyClass& policy_class) {
+  return &policy_class == &periodicGaussianClass() || &policy_class == &periodicGaussianFineClass();
 }
 
 }  // namespace crawler::policy

@@ -15,6 +15,13 @@
 // Parameters: (6 + T) per joint plus one shared, P = (6 + T) J + 1, linear in J whatever S
 // (the sigmoid-Gaussian's (2S+1) J grows with S x J: 528 against 97 for a 16-joint quadruped).
 // Layout: theta = [block_0 .. block_{J-1}, theta_w], block_i = (b, a1, c1, a2, c2, s, f_i1..f_iT).
+//
+// Two classes share this form and differ only in the noise floor: "periodic-gaussian" (sigma_i =
+// sigmoid(s_i) + 0.1, the paper's floor) and "periodic-gaussian-fine" (sigma_i = sigmoid(s_i) +
+// 0.03). Under the floor of 0.1 an exact walking gait is worth a quarter of itself
+// (quadruped12's upright keyframe gait: 3.01 cm/step exact, 0.72 with sigma = 0.1 on its
+// targets), hardly more than a noisy shuffle, so the sampled value a learner climbs barely tells
+// a gait from a shuffle; the fine class lets the noise come down to where it does.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,7 +33,8 @@ namespace crawler::policy {
 
 class PeriodicGaussianPolicy : public Policy {
  public:
-  static constexpr double kSigmaFloor = 0.1;
+  static constexpr double kSigmaFloor = 0.1;       // periodic-gaussian
+  static constexpr double kFineSigmaFloor = 0.03;  // periodic-gaussian-fine
   static constexpr int kMaxResampleTries = 64;
   static constexpr int kTermsPerJoint = 6;  // b, a1, c1, a2, c2, s
 
@@ -42,6 +50,7 @@ class PeriodicGaussianPolicy : public Policy {
   const Eigen::VectorXd& parameters() const override { return theta_; }
   double frequency() const { return omega_; }  // w [rad per decision]
   const Eigen::VectorXd& stddev() const { return sigma_; }
+  double sigmaFloor() const { return floor_; }
 
   Eigen::VectorXd meanAt(const Eigen::VectorXd& x, int t) const override;
   Eigen::VectorXd sampleAt(const Eigen::VectorXd& x, int t, core::Rng& rng) const override;
@@ -66,9 +75,13 @@ class PeriodicGaussianPolicy : public Policy {
   Eigen::VectorXd theta_;
   int touch_ = 0;  // T
   double omega_ = 0.0;
+  double floor_ = kSigmaFloor;
   Eigen::VectorXd sigma_;
 };
 
 const PolicyClass& periodicGaussianClass();
+const PolicyClass& periodicGaussianFineClass();
+// Whether the class is one of the two above.
+bool isPeriodicGaussian(const PolicyClass& policy_class);
 
 }  // namespace crawler::policy

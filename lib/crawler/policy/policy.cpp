@@ -44,7 +44,8 @@ void Policy::stepLogProbs(const Eigen::Ref<const Eigen::MatrixXd>& observations,
 namespace {
 
 std::vector<const PolicyClass*>& registry() {
-  static std::vector<const PolicyClass*> all = {&sigmoidGaussianClass(), &periodicGaussianClass()};
+  static std::vector<const PolicyClass*> all = {&sigmoidGaussianClass(), &periodicGaussianClass(),
+                                                &periodicGaussianFineClass()};
   return all;
 }
 

@@ -1,10 +1,10 @@
 // Policy: a stochastic policy with parameters theta, the interface everything that learns or
 // values policies uses (rollouts, the importance-sampling pool, SGA's gradient, policy files).
 // A PolicyClass names a family of policies and builds one from its parameters; a PolicyShape is
-// a class plus the observation and action sizes, i.e. a parameter space. Two classes are
+// a class plus the observation and action sizes, i.e. a parameter space. Three classes are
 // shipped, registered in policyClasses(): the paper's sigmoid-Gaussian
-// (policy/sigmoid_gaussian.hpp, the default) and the periodic Gaussian
-// (policy/periodic_gaussian.hpp, a gait-shaped class whose size grows linearly in J).
+// (policy/sigmoid_gaussian.hpp, the default) and the periodic Gaussian with its noise floor of
+// 0.1 or 0.03 (policy/periodic_gaussian.hpp, a gait-shaped class whose size grows linearly in J).
 #pragma once
 
 #include <memory>
