@@ -188,7 +188,7 @@ void addPolicyClassFlag(CLI::App& cmd, std::string& name) {
                  "policy class: sigmoid-gaussian (the paper's; (2S+1) J parameters) or "
                  "periodic-gaussian (gait-shaped: per joint a two-harmonic cycle on a shared "
                  "frequency plus touch feedback; (6+T) J + 1 parameters; action noise sigma >= "
-                 "0.1) or periodic-gaussian-fine (the same with sigma >= 0.03)")
+                 "0.1) or periodic-gaussian-fine (the same with sigma in (0.03, 0.08))")
       ->check(CLI::IsMember(names))
       ->capture_default_str();
 }

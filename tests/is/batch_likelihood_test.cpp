@@ -234,7 +234,7 @@ TEST(BatchLikelihood, PeriodicFineClassMatchesItsReference) {
       const core::Episode h = periodicEpisode(p, m, rng);
       const double ref = p.logProbEpisode(h), got = batchLogLikelihood(BatchPolicy(p), h);
       // within 1e-5 nats per term plus float's rounding of the sum, 2e-7 of it (the worst seen:
-      // 1.5e-5 per term, inside the second part)
+      // 2.3e-5 per term, inside the second part)
       const auto tol = [&](double v) { return 1e-5 * j * m + 2e-7 * std::abs(v); };
       EXPECT_NEAR(got, ref, tol(ref)) << s << "x" << j << ", policy " << k;
       worst = std::max(worst, std::abs(got - ref) / (j * m));

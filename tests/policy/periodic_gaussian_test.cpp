@@ -71,12 +71,12 @@ TEST(PeriodicGaussianPolicy, TheMeanIsTheTwoHarmonicCycleWithTouchFeedback) {
             p.meanAt(Eigen::Vector3d(1.0, 1.0, 1.0), 3));
   EXPECT_NEAR(p.stddev()(0), 0.5 + 0.1, 1e-15);
   EXPECT_NEAR(p.stddev()(1), sigmoid(2.0) + 0.1, 1e-15);
-  // the fine class: the same mean, the noise floor 0.03 instead of 0.1
+  // the fine class: the same mean, the noise in (0.03, 0.08) instead of (0.1, 1.1)
   const PeriodicGaussianPolicy fine(shapeOf(3, 2, &periodicGaussianFineClass()), th);
   EXPECT_EQ(fine.meanAt(Eigen::Vector3d(0.2, 0.9, 1.0), 3),
             p.meanAt(Eigen::Vector3d(0.2, 0.9, 1.0), 3));
-  EXPECT_NEAR(fine.stddev()(0), 0.5 + 0.03, 1e-15);
-  EXPECT_NEAR(fine.stddev()(1), sigmoid(2.0) + 0.03, 1e-15);
+  EXPECT_NEAR(fine.stddev()(0), 0.03 + 0.05 * 0.5, 1e-15);
+  EXPECT_NEAR(fine.stddev()(1), 0.03 + 0.05 * sigmoid(2.0), 1e-15);
   EXPECT_EQ(&findPolicyClass("periodic-gaussian-fine"), &periodicGaussianFineClass());
   EXPECT_TRUE(isPeriodicGaussian(periodicGaussianFineClass()));
   EXPECT_FALSE(isPeriodicGaussian(sigmoidGaussianClass()));

@@ -38,10 +38,13 @@ PeriodicGaussianPolicy::PeriodicGaussianPolicy(PolicyShape shape, Eigen::VectorX
     throw std::invalid_argument("PeriodicGaussianPolicy: theta is not finite");
   touch_ = shape_.observation_size - shape_.action_size;
   omega_ = kPi * sigmoid(theta_(theta_.size() - 1));
-  floor_ = shape_.policy_class == &periodicGaussianFineClass() ? kFineSigmaFloor : kSigmaFloor;
+  if (shape_.policy_class == &periodicGaussianFineClass()) {
+    floor_ = kFineSigmaFloor;
+    span_ = kFineSigmaSpan;
+  }
   sigma_.resize(shape_.action_size);
   for (int i = 0; i < shape_.action_size; ++i)
-    sigma_(i) = sigmoid(theta_(i * block() + 5)) + floor_;
+    sigma_(i) = floor_ + span_ * sigmoid(theta_(i * block() + 5));
 }
 
 PeriodicGaussianPolicy::Harmonics PeriodicGaussianPolicy::harmonics(int t) const {
@@ -108,8 +111,9 @@ Eigen::VectorXd PeriodicGaussianPolicy::gradLogProbAt(const Eigen::VectorXd& x, 
     g(o + 2) = du * c1;
     g(o + 3) = du * s2;
     g(o + 4) = du * c2;
-    const double s = sigma_(i) - floor_;
-    g(o + 5) = d.d_sigma * s * (1.0 - s);
+    const double q = (sigma_(i) - floor_) / span_;  // sigma_i = floor_ + span_ q (the bits of
+                                                    // before for the span 1 of periodic-gaussian)
+    g(o + 5) = d.d_sigma * span_ * q * (1.0 - q);
     for (int k = 0; k < touch_; ++k) g(o + kTermsPerJoint + k) = du * x(j + k);
     // d u_i / d w, through every joint's phase
     const double dudw = t * (p[1] * c1 - p[2] * s1) + 2.0 * t * (p[3] * c2 - p[4] * s2);
@@ -136,13 +140,13 @@ namespace {
 
 class PeriodicGaussianClass : public PolicyClass {
  public:
-  PeriodicGaussianClass(const char* name, const char* floor)
+  PeriodicGaussianClass(const char* name, const char* sigma)
       : name_(name),
         description_(
             "per joint i, block (b, a1, c1, a2, c2, s, f_1..f_T), then theta_w: w = pi "
             "sigmoid(theta_w); at decision t, mu_i = sigmoid(b + a1 sin(wt) + c1 cos(wt) + a2 "
-            "sin(2wt) + c2 cos(2wt) + f . touch), sigma_i = sigmoid(s) + " +
-            std::string(floor) + "; actions N(mu, sigma^2) truncated to [0,1]") {}
+            "sin(2wt) + c2 cos(2wt) + f . touch), sigma_i = " +
+            std::string(sigma) + "; actions N(mu, sigma^2) truncated to [0,1]") {}
   const char* name() const override { return name_; }
   const char* description() const override { return description_.c_str(); }
   int parameterCount(int observation_size, int action_size) const override {
@@ -160,12 +164,12 @@ class PeriodicGaussianClass : public PolicyClass {
 }  // namespace
 
 const PolicyClass& periodicGaussianClass() {
-  static const PeriodicGaussianClass c("periodic-gaussian", "0.1");
+  static const PeriodicGaussianClass c("periodic-gaussian", "sigmoid(s) + 0.1");
   return c;
 }
 
 const PolicyClass& periodicGaussianFineClass() {
-  static const PeriodicGaussianClass c("periodic-gaussian-fine", "0.03");
+  static const PeriodicGaussianClass c("periodic-gaussian-fine", "0.03 + 0.05 sigmoid(s)");
   return c;
 }
 

@@ -16,12 +16,15 @@
 // (the sigmoid-Gaussian's (2S+1) J grows with S x J: 528 against 97 for a 16-joint quadruped).
 // Layout: theta = [block_0 .. block_{J-1}, theta_w], block_i = (b, a1, c1, a2, c2, s, f_i1..f_iT).
 //
-// Two classes share this form and differ only in the noise floor: "periodic-gaussian" (sigma_i =
-// sigmoid(s_i) + 0.1, the paper's floor) and "periodic-gaussian-fine" (sigma_i = sigmoid(s_i) +
-// 0.03). Under the floor of 0.1 an exact walking gait is worth a quarter of itself
-// (quadruped12's upright keyframe gait: 3.01 cm/step exact, 0.72 with sigma = 0.1 on its
-// targets), hardly more than a noisy shuffle, so the sampled value a learner climbs barely tells
-// a gait from a shuffle; the fine class lets the noise come down to where it does.
+// Two classes share this form and differ only in the noise: "periodic-gaussian" (sigma_i =
+// sigmoid(s_i) + 0.1, the paper's range) and "periodic-gaussian-fine" (sigma_i = 0.03 + 0.05
+// sigmoid(s_i), in (0.03, 0.08)). Under the floor of 0.1 an exact walking gait is worth a quarter
+// of itself (quadruped12's upright keyframe gait: 3.01 cm/step exact, 0.72 with sigma = 0.1 on
+// its targets), hardly more than a noisy shuffle, so the sampled value a learner climbs barely
+// tells a gait from a shuffle. A lower floor alone is not enough: with sigma in (0.03, 1.03),
+// GA-IS left half of quadruped12's joints at sigma near 1 (near-uniform actions), so the mean
+// action was another policy than the one valued (README, "A box and less noise"). The fine
+// class caps the noise too, so its mean action is the policy it learned, give or take 0.08.
 #pragma once
 
 #include <Eigen/Core>
@@ -34,7 +37,8 @@ namespace crawler::policy {
 class PeriodicGaussianPolicy : public Policy {
  public:
   static constexpr double kSigmaFloor = 0.1;       // periodic-gaussian
-  static constexpr double kFineSigmaFloor = 0.03;  // periodic-gaussian-fine
+  static constexpr double kFineSigmaFloor = 0.03;  // periodic-gaussian-fine: sigma in
+  static constexpr double kFineSigmaSpan = 0.05;   //   (floor, floor + span)
   static constexpr int kMaxResampleTries = 64;
   static constexpr int kTermsPerJoint = 6;  // b, a1, c1, a2, c2, s
 
@@ -76,6 +80,7 @@ class PeriodicGaussianPolicy : public Policy {
   int touch_ = 0;  // T
   double omega_ = 0.0;
   double floor_ = kSigmaFloor;
+  double span_ = 1.0;  // sigma_i = floor_ + span_ sigmoid(s_i)
   Eigen::VectorXd sigma_;
 };
 
