@@ -655,8 +655,9 @@ def train(method="ga-is", steps=30000, seed=0, urdf=None, toy=False, eval_every=
     every value. package_paths, fixed_base and touch_links load the robot as CrawlerEnv's do;
     save_policy records them, as `crawler train` does. A run in which most episodes fault (the
     physics blew up) stops with PhysicsFault, as `crawler train` stops with exit 2.
-    policy_class is `crawler train --policy-class`: "sigmoid-gaussian" (the paper's) or
-    "periodic-gaussian" (gait-shaped, (6+T) J + 1 parameters).
+    policy_class is `crawler train --policy-class`: "sigmoid-gaussian" (the paper's),
+    "periodic-gaussian" (gait-shaped, (6+T) J + 1 parameters) or "periodic-gaussian-fine" (the
+    same with action noise sigma in (0.03, 0.08)).
 
     out=FOLDER keeps the run as `crawler train --out` does: FOLDER/checkpoint.bin, curve.csv
     and policy.json, written at every evaluation record and whenever the run stops, under the
