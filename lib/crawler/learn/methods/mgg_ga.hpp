@@ -47,11 +47,13 @@ struct GaSettings : SettingsBase<GaSettings> {
   ga::UndxConfig undx;  // alpha = 0.5, beta = 0.35
   // Box for the parameters, [-bound, bound] in each (0 = off: the paper's unbounded space).
   // Every initial policy and every child is clipped into it. Without a box, in a class whose
-  // actions pass through sigmoids, the population drifts to |theta| of 20 to 100 (the
+  // actions pass through sigmoids, the population drifts to |theta| of 19 to 113 (the
   // periodic class on quadruped12: README), where every mean is saturated at 0 or 1 and UNDX's
   // steps, scaled by the parents' distances, are as wide as the drift. CMA-ES and xNES search
   // the box [-10, 10] (learn/methods/pagmo_peers.cpp). A setting of checkpoint format 11: an
-  // older file reads with 0.
+  // older file reads with 0. Measured on that robot, the box alone did not help: the sampled
+  // value moved from 0.35 to 0.43 cm/step over 8 seeds, and no mean action walked (README, "A
+  // box for the GA, and less noise").
   double bound = 0.0;
   void fields(core::FieldVisitor& v) override;
 };
