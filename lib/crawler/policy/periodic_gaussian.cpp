@@ -18,6 +18,34 @@ constexpr double kPi = 3.141592653589793238462643383279502884;
       "logProbAt or gradLogProbAt");
 }
 
+class PeriodicGaussianClass : public PolicyClass {
+ public:
+  // sigma_i = floor + span sigmoid(s_i), written `sigma` in the description
+  PeriodicGaussianClass(const char* name, const char* sigma, double floor, double span)
+      : sigma_floor(floor),
+        sigma_span(span),
+        name_(name),
+        description_(
+            "per joint i, block (b, a1, c1, a2, c2, s, f_1..f_T), then theta_w: w = pi "
+            "sigmoid(theta_w); at decision t, mu_i = sigmoid(b + a1 sin(wt) + c1 cos(wt) + a2 "
+            "sin(2wt) + c2 cos(2wt) + f . touch), sigma_i = " +
+            std::string(sigma) + "; actions N(mu, sigma^2) truncated to [0,1]") {}
+  const char* name() const override { return name_; }
+  const char* description() const override { return description_.c_str(); }
+  int parameterCount(int observation_size, int action_size) const override {
+    return PeriodicGaussianPolicy::parameterCount(observation_size, action_size);
+  }
+  std::unique_ptr<Policy> make(const PolicyShape& shape, Eigen::VectorXd theta) const override {
+    return std::make_unique<PeriodicGaussianPolicy>(shape, std::move(theta));
+  }
+
+  const double sigma_floor, sigma_span;
+
+ private:
+  const char* name_;
+  std::string description_;
+};
+
 }  // namespace
 
 PeriodicGaussianPolicy::PeriodicGaussianPolicy(PolicyShape shape, Eigen::VectorXd theta)
@@ -38,10 +66,9 @@ PeriodicGaussianPolicy::PeriodicGaussianPolicy(PolicyShape shape, Eigen::VectorX
     throw std::invalid_argument("PeriodicGaussianPolicy: theta is not finite");
   touch_ = shape_.observation_size - shape_.action_size;
   omega_ = kPi * sigmoid(theta_(theta_.size() - 1));
-  if (shape_.policy_class == &periodicGaussianFineClass()) {
-    floor_ = kFineSigmaFloor;
-    span_ = kFineSigmaSpan;
-  }
+  const auto& noise = static_cast<const PeriodicGaussianClass&>(*shape_.policy_class);
+  floor_ = noise.sigma_floor;
+  span_ = noise.sigma_span;
   sigma_.resize(shape_.action_size);
   for (int i = 0; i < shape_.action_size; ++i)
     sigma_(i) = floor_ + span_ * sigmoid(theta_(i * block() + 5));
@@ -136,40 +163,16 @@ Eigen::VectorXd PeriodicGaussianPolicy::gradLogProb(const Eigen::VectorXd&,
   needsTime();
 }
 
-namespace {
-
-class PeriodicGaussianClass : public PolicyClass {
- public:
-  PeriodicGaussianClass(const char* name, const char* sigma)
-      : name_(name),
-        description_(
-            "per joint i, block (b, a1, c1, a2, c2, s, f_1..f_T), then theta_w: w = pi "
-            "sigmoid(theta_w); at decision t, mu_i = sigmoid(b + a1 sin(wt) + c1 cos(wt) + a2 "
-            "sin(2wt) + c2 cos(2wt) + f . touch), sigma_i = " +
-            std::string(sigma) + "; actions N(mu, sigma^2) truncated to [0,1]") {}
-  const char* name() const override { return name_; }
-  const char* description() const override { return description_.c_str(); }
-  int parameterCount(int observation_size, int action_size) const override {
-    return PeriodicGaussianPolicy::parameterCount(observation_size, action_size);
-  }
-  std::unique_ptr<Policy> make(const PolicyShape& shape, Eigen::VectorXd theta) const override {
-    return std::make_unique<PeriodicGaussianPolicy>(shape, std::move(theta));
-  }
-
- private:
-  const char* name_;
-  std::string description_;
-};
-
-}  // namespace
-
 const PolicyClass& periodicGaussianClass() {
-  static const PeriodicGaussianClass c("periodic-gaussian", "sigmoid(s) + 0.1");
+  static const PeriodicGaussianClass c("periodic-gaussian", "sigmoid(s) + 0.1",
+                                       PeriodicGaussianPolicy::kSigmaFloor, 1.0);
   return c;
 }
 
 const PolicyClass& periodicGaussianFineClass() {
-  static const PeriodicGaussianClass c("periodic-gaussian-fine", "0.03 + 0.05 sigmoid(s)");
+  static const PeriodicGaussianClass c("periodic-gaussian-fine", "0.03 + 0.05 sigmoid(s)",
+                                       PeriodicGaussianPolicy::kFineSigmaFloor,
+                                       PeriodicGaussianPolicy::kFineSigmaSpan);
   return c;
 }
 
