@@ -146,10 +146,14 @@ void addExperimentCommand(CLI::App& app) {
   cmd->add_option("--trials", o->trials, "override the number of trials")->transform(wholeInRange(1, 10000));
   cmd->add_option("--steps", o->steps, "override the env-step budget per run")->transform(wholeInRange(1, learn::kMaxBudgetSteps));
   cmd->add_option("--jobs", o->jobs, "worker threads (default: all cores)")->transform(wholeInRange(1, 1024));
-  cmd->add_option("--methods", o->methods, "run only these methods of the preset");
+  // a list is given as separate words or split at commas (--robots a,b), as users type it
+  cmd->add_option("--methods", o->methods,
+                  "run only these methods of the preset (separate words, or a,b)")
+      ->delimiter(',');
   cmd->add_option("--robots", o->robots,
                   "run only these robots of a preset over several robots (\"robots\", e.g. the "
-                  "robots preset)");
+                  "robots preset; separate words, or a,b)")
+      ->delimiter(',');
   cmd->add_option("--urdf", o->urdf,
                   "another robot (sizes come from the URDF); its reference gait is --gait, else "
                   "assets/gaits/NAME.gait when it exists")

@@ -439,6 +439,13 @@ TEST(Experiment, SuiteFlagsAreCheckedBeforeAnyFolder) {
   expectOneLineError(crawler({"experiment", "--preset", "robots", "--robots", "crawler", "nope",
                               "--out", out.string()}),
                      "robots.json: no robot 'nope' in this experiment", "unknown robot");
+  // a comma splits the list, as separate words do: the error names the unknown one alone
+  expectOneLineError(crawler({"experiment", "--preset", "robots", "--robots", "crawler,nope",
+                              "--out", out.string()}),
+                     "robots.json: no robot 'nope' in this experiment", "comma-separated robots");
+  expectOneLineError(crawler({"experiment", "--preset", "quick", "--methods", "sga,nope",
+                              "--out", out.string()}),
+                     "quick.json: no method 'nope' in this experiment", "comma-separated methods");
   expectOneLineError(crawler({"experiment", "--preset", "quick", "--robots", "crawler", "--out",
                               out.string()}),
                      "quick.json: runs one robot", "--robots on one experiment");
