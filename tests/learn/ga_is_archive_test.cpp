@@ -149,7 +149,8 @@ TEST(GaIsArchive, ResumesExactlyFromACheckpoint) {
 // Format 8 differs from 9 only in the periodic class's archive likelihoods (reference, then the
 // batch kernel): a version-8 checkpoint resumes, unless it is such a run. 9 differs from 10 only
 // in the fall counts it lacks: a version-9 checkpoint resumes as one with no falls counted; 10
-// from 11 in the GA's box it lacks: a version-10 checkpoint resumes with the box off.
+// from 11 in the GA's box it lacks: a version-10 checkpoint resumes with the box off; 11 from 12
+// in GA-IS's survivors rule: a version-11 checkpoint resumes with "replace".
 TEST(GaIsArchive, AVersion8CheckpointResumesUnlessItIsAnArchiveInThePeriodicClass) {
   const auto asVersion = [](const std::string& path, char version) {
     std::fstream f(path, std::ios::binary | std::ios::in | std::ios::out);
@@ -163,6 +164,10 @@ TEST(GaIsArchive, AVersion8CheckpointResumesUnlessItIsAnArchiveInThePeriodicClas
       Learner l(archive ? archiveConfig(archive) : toyConfig("ga-is"), shape, 9);
       l.run(e, 1200);
       const std::string path = testing::tempPath("version8.ckpt");
+      writeCheckpointFile(path, l.serialize(11));  // without the survivors rule (12)
+      asVersion(path, 11);
+      EXPECT_EQ(Learner::load(path)->serialize(), l.serialize())
+          << shape.policy_class->name() << ", archive " << archive;
       writeCheckpointFile(path, l.serialize(10));  // without the GA's box (11)
       asVersion(path, 10);
       EXPECT_EQ(Learner::load(path)->serialize(), l.serialize())
@@ -194,6 +199,88 @@ TEST(GaIsArchive, AVersion8CheckpointResumesUnlessItIsAnArchiveInThePeriodicClas
       EXPECT_THROW(Learner::load(path), CheckpointError);
     }
   }
+}
+
+// survivors = confirm: a survivor's fresh episode joins the archive whoever keeps the slot, and
+// the survivor takes its parent's slot exactly when its value over the grown archive (Shelton's,
+// written out) is at least the parent's; "replace" (the paper) takes the slot regardless.
+TEST(GaIsArchive, ConfirmLetsASurvivorInOnlyWhenItsValueWithItsOwnEpisodeIsAtLeastTheParents) {
+  env::ToyCrawlerEnv e;
+  core::Rng rng(21);
+  std::vector<Eigen::VectorXd> members;
+  std::vector<core::Episode> episodes;
+  for (int j = 0; j < 30; ++j) {
+    Eigen::VectorXd t(kToy.parameterCount());
+    for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = 2.0 * core::standardNormal(rng);
+    episodes.push_back(runEpisode(e, *kToy.make(t), 20, std::uint64_t(j), rng));
+    members.push_back(t);
+  }
+  Eigen::VectorXd candidate = members[3];
+  candidate.array() += 0.5;  // a child of member 3, far enough that its own episode is its own
+  const core::Episode ran = runEpisode(e, *kToy.make(candidate), 20, 99, rng);
+  int accepted = 0, rejected = 0;
+  for (const bool confirm : {false, true}) {
+    for (const double reward : {-5.0, 5.0, 0.0}) {  // a poor, a good and a middling episode
+      ArchiveValuation v(kToy, 100, 0.0, 0.0, confirm);
+      v.initialise(members, episodes);
+      core::Episode fresh = ran;
+      if (reward != 0.0) fresh.rewards.setConstant(reward);
+      v.replace(3, candidate, is::Estimate{}, &fresh);
+      ASSERT_EQ(v.archive().size(), 31);  // the episode is data either way
+      EXPECT_EQ(v.archive().theta(30), candidate);
+      const double c = direct(v.archive(), candidate).value;
+      const double p = direct(v.archive(), members[3]).value;
+      const bool in = v.member(3) == candidate;
+      if (!confirm) {
+        EXPECT_TRUE(in) << reward;
+      } else {
+        EXPECT_EQ(in, c >= p) << "reward " << reward << ": " << c << " against " << p;
+        EXPECT_EQ(v.rejected(), in ? 0u : 1u);
+        (in ? accepted : rejected) += 1;
+      }
+      if (reward < 0.0 && confirm) {
+        EXPECT_FALSE(in);
+      }
+      if (reward > 0.0) {
+        EXPECT_TRUE(in);
+      }
+      // every member's column against recomputation, the kept or the new member's alike
+      for (int j = 0; j < v.size(); ++j) {
+        const is::KernelPolicy m = v.archive().prepare(v.member(j));
+        for (int i = 0; i < v.archive().size(); ++i)
+          ASSERT_EQ(v.memberLogLikelihoods(j)(i),
+                    v.archive().logLikelihood(m, v.archive().episode(i)))
+              << "member " << j << " ep " << i;
+      }
+    }
+  }
+  EXPECT_GE(accepted, 1);
+  EXPECT_GE(rejected, 1);
+}
+
+// In a run, confirm keeps some survivors out, lets others in, and resumes bit for bit.
+TEST(GaIsArchive, ConfirmRunsResumeExactlyAndKeepSomeSurvivorsOut) {
+  LearnerConfig c = archiveConfig(100);
+  c.set("survivors", std::string("confirm"));
+  env::ToyCrawlerEnv e1, e2, e3;
+  Learner whole(c, kToy, 7);
+  whole.run(e1, 600 + 100 * 40);
+  const ArchiveValuation& v = archiveOf(whole);
+  EXPECT_TRUE(v.confirms());
+  EXPECT_GT(v.rejected(), 0u);
+  EXPECT_LT(v.rejected(), 2u * 100u);
+  EXPECT_EQ(v.archive().size(), 100);
+  auto first = makeLearner(c, kToy, 7);
+  first->run(e2, 600 + 100 * 40, {}, 50);
+  const std::string path = testing::tempPath("confirm_resume.ckpt");
+  first->save(path);
+  auto resumed = Learner::load(path);
+  EXPECT_EQ(resumed->config().settingsAs<GaIsSettings>().survivors, "confirm");
+  resumed->run(e3, 600 + 100 * 40);
+  EXPECT_EQ(whole.serialize(), resumed->serialize());
+  LearnerConfig pool = toyConfig("ga-is");
+  pool.set("survivors", std::string("confirm"));
+  EXPECT_THROW(Learner(pool, kToy, 1), std::invalid_argument);  // the paper's pool: refused
 }
 
 TEST(GaIsArchive, RefusesAnArchiveSmallerThanThePopulationOrWithPerDecision) {

@@ -1,4 +1,5 @@
 // ArchiveValuation (declared in mgg_ga.hpp): GA-IS valued over an experience archive.
+#include <cmath>
 #include <stdexcept>
 
 #include "crawler/learn/methods/mgg_ga.hpp"
@@ -6,11 +7,12 @@
 namespace crawler::learn {
 
 ArchiveValuation::ArchiveValuation(policy::PolicyShape shape, int capacity, double ess_guard,
-                                   double ess_target)
+                                   double ess_target, bool confirm)
     : shape_(shape),
       capacity_(capacity),
       ess_guard_(ess_guard),
       ess_target_(ess_target),
+      confirm_(confirm),
       archive_(shape, capacity, is::LikelihoodKernel::batch) {
   if (capacity < 1) throw std::invalid_argument("ArchiveValuation: capacity must be >= 1");
 }
@@ -66,8 +68,8 @@ std::vector<is::Estimate> ArchiveValuation::valueFamily(
   return out;
 }
 
-void ArchiveValuation::addEpisode(const Eigen::VectorXd& theta, core::Episode episode,
-                                  const Eigen::VectorXd& column) {
+int ArchiveValuation::addEpisode(const Eigen::VectorXd& theta, core::Episode episode,
+                                 const Eigen::VectorXd& column) {
   int slot;
   if (archive_.size() < capacity_) {
     slot = archive_.size();
@@ -82,6 +84,7 @@ void ArchiveValuation::addEpisode(const Eigen::VectorXd& theta, core::Episode ep
   member_lik_.row(slot).head(size()) =
       archive_.logLikelihoodsOf(members, archive_.episode(slot)).transpose();
   changed_.push_back(slot);
+  return slot;
 }
 
 void ArchiveValuation::replace(int slot, Eigen::VectorXd theta, const is::Estimate&,
@@ -104,9 +107,26 @@ void ArchiveValuation::replace(int slot, Eigen::VectorXd theta, const is::Estima
     }
     if (column.size() == 0) column = archive_.logLikelihoodsUnder(prepared);
   }
-  member_lik_.col(slot).head(n) = column;
-  members_[std::size_t(slot)] = std::move(prepared);
-  addEpisode(theta, std::move(*fresh_episode), column);
+  const bool stays = members_[std::size_t(slot)].policy->parameters() == theta;
+  if (!confirm_ || stays) {
+    member_lik_.col(slot).head(n) = column;
+    members_[std::size_t(slot)] = std::move(prepared);
+    addEpisode(theta, std::move(*fresh_episode), column);
+    return;
+  }
+  // Confirm: the episode is data whoever keeps the slot; theta, its behaviour policy, now has
+  // the archive's column of that slot (every episode's likelihood under theta).
+  const int added = addEpisode(theta, std::move(*fresh_episode), column);
+  const Eigen::VectorXd mix = archive_.logMixtures();
+  const Eigen::VectorXd grown = archive_.logLikelihoods().col(added);
+  const is::Estimate candidate = valueOfColumn(grown, mix);
+  const is::Estimate incumbent = valueOfColumn(memberLogLikelihoods(slot), mix);
+  if (candidate.value >= incumbent.value || std::isnan(incumbent.value)) {
+    member_lik_.col(slot).head(archive_.size()) = grown;
+    members_[std::size_t(slot)] = std::move(prepared);
+  } else {
+    ++rejected_;
+  }
 }
 
 std::pair<int, double> ArchiveValuation::best() const {

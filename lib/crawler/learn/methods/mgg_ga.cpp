@@ -78,6 +78,15 @@ void GaIsSettings::fields(core::FieldVisitor& v) {
            "that reaches this ESS (0 = off, the paper's weights; shelton only)",
            0, 1000000},
           ess_target);
+  v.visit({"survivors",
+           "what the two survivors do with their fresh episodes: replace (the paper: they take "
+           "the parents' slots) or confirm (archive only: one takes its parent's slot only if its "
+           "value over the archive, its fresh episode included, is at least the parent's)",
+           0,
+           0,
+           {"replace", "confirm"},
+           12},
+          survivors);
 }
 
 // ---- EpisodeValuation ----
@@ -462,8 +471,12 @@ MethodInfo gaIsMethod() {
     if (g.ess_target > 0.0 && g.estimator != "shelton")
       throw std::invalid_argument("ga-is: tempered weights (ess_target) work with estimator "
                                   "shelton only");
+    if (g.survivors == "confirm" && g.archive == 0)
+      throw std::invalid_argument("ga-is: survivors confirm works with an archive only (archive "
+                                  "K >= population)");
     if (g.archive > 0) {
-      valuation = std::make_unique<ArchiveValuation>(shape, g.archive, g.ess_guard, g.ess_target);
+      valuation = std::make_unique<ArchiveValuation>(shape, g.archive, g.ess_guard, g.ess_target,
+                                                     g.survivors == "confirm");
     } else {
       const auto estimator = g.estimator == "per-decision" ? PoolValuation::Estimator::PerDecision
                                                            : PoolValuation::Estimator::Shelton;

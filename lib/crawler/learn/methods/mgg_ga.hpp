@@ -69,6 +69,14 @@ struct GaIsSettings : GaSettings {
   // Tempered weights (is::temperedWeightedIs): every IS value's weights are tempered just
   // enough to reach this ESS (0 = off: the paper's weights; shelton only).
   double ess_target = 0.0;
+  // What the two survivors do with their fresh episodes: "replace" (the paper: they take the
+  // parents' slots) or "confirm" (archive only: a survivor's episode joins the archive, and the
+  // survivor takes its parent's slot only if its value over the archive, that episode included,
+  // is at least the parent's; otherwise the parent stays). Where the children's ESS is about 1
+  // (many joints), a child's IS value is in effect its nearest parent's episode, so "replace"
+  // lets a random child of the better parent displace it; "confirm" keeps what a real episode
+  // does not support out of the population, at no extra env cost.
+  std::string survivors = "replace";
   std::unique_ptr<MethodSettings> clone() const override {
     return std::make_unique<GaIsSettings>(*this);
   }
@@ -197,7 +205,7 @@ class PoolValuation : public FamilyValuation {
 class ArchiveValuation : public FamilyValuation {
  public:
   ArchiveValuation(policy::PolicyShape shape, int capacity, double ess_guard,
-                   double ess_target = 0.0);
+                   double ess_target = 0.0, bool confirm = false);
   bool runsChildren() const override { return false; }
   void initialise(std::vector<Eigen::VectorXd> members,
                   std::vector<core::Episode> episodes) override;
@@ -207,11 +215,17 @@ class ArchiveValuation : public FamilyValuation {
   std::vector<is::Estimate> valueFamily(
       const std::array<int, 2>& parents, const std::vector<Eigen::VectorXd>& children,
       const std::vector<core::Episode>* child_episodes) const override;
+  // With `confirm`: the fresh episode joins the archive as data (run by `theta`), and `theta`
+  // takes the slot only if its value over the archive so grown is at least the slot's member's
+  // value over it; otherwise the member stays (rejected() counts these).
   void replace(int slot, Eigen::VectorXd theta, const is::Estimate& value,
                core::Episode* fresh_episode) override;
   std::pair<int, double> best() const override;  // the first of the highest
   bool mayReplace(const is::Estimate& child) const override { return !(child.ess < ess_guard_); }
   int experience() const override { return archive_.size(); }
+  bool confirms() const { return confirm_; }
+  // Survivors `confirm` kept out since this object was made (not checkpointed).
+  std::uint64_t rejected() const { return rejected_; }
   void save(core::BinaryWriter& w) const override;
   void load(core::BinaryReader& r, int population, Eigen::Index parameters) override;
 
@@ -224,8 +238,9 @@ class ArchiveValuation : public FamilyValuation {
 
  private:
   // `column`: log Pr(h_i | theta) over the archive as it is.
-  void addEpisode(const Eigen::VectorXd& theta, core::Episode episode,
-                  const Eigen::VectorXd& column);
+  // Returns the archive slot it took.
+  int addEpisode(const Eigen::VectorXd& theta, core::Episode episode,
+                 const Eigen::VectorXd& column);
   is::Estimate valueOfColumn(const Eigen::VectorXd& log_target,
                              const Eigen::VectorXd& log_mixture) const;
 
@@ -233,6 +248,8 @@ class ArchiveValuation : public FamilyValuation {
   int capacity_;
   double ess_guard_;
   double ess_target_;  // tempered weights (0 = off)
+  bool confirm_;
+  std::uint64_t rejected_ = 0;
   is::LikelihoodCache archive_;
   int oldest_ = 0;  // the slot the next episode replaces once the archive is full
   std::vector<is::KernelPolicy> members_;  // prepared for the archive's kernel
