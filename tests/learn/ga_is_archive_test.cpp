@@ -270,6 +270,13 @@ TEST(GaIsArchive, ConfirmRunsResumeExactlyAndKeepSomeSurvivorsOut) {
   EXPECT_GT(v.rejected(), 0u);
   EXPECT_LT(v.rejected(), 2u * 100u);
   EXPECT_EQ(v.archive().size(), 100);
+  // past the ring's first turn, kept and new members' columns alike match recomputation
+  for (int j = 0; j < v.size(); ++j) {
+    const is::KernelPolicy m = v.archive().prepare(v.member(j));
+    for (int i = 0; i < v.archive().size(); ++i)
+      ASSERT_EQ(v.memberLogLikelihoods(j)(i), v.archive().logLikelihood(m, v.archive().episode(i)))
+          << "member " << j << " ep " << i;
+  }
   auto first = makeLearner(c, kToy, 7);
   first->run(e2, 600 + 100 * 40, {}, 50);
   const std::string path = testing::tempPath("confirm_resume.ckpt");
