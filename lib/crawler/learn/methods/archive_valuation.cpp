@@ -93,7 +93,8 @@ void ArchiveValuation::replace(int slot, Eigen::VectorXd theta, const is::Estima
   const int n = archive_.size();
   Eigen::VectorXd column;
   is::KernelPolicy prepared;
-  if (members_[std::size_t(slot)].policy->parameters() == theta) {
+  const bool stays = members_[std::size_t(slot)].policy->parameters() == theta;
+  if (stays) {
     column = member_lik_.col(slot).head(n);  // a parent that stays: its column is current
     prepared = members_[std::size_t(slot)];
   } else {
@@ -107,7 +108,6 @@ void ArchiveValuation::replace(int slot, Eigen::VectorXd theta, const is::Estima
     }
     if (column.size() == 0) column = archive_.logLikelihoodsUnder(prepared);
   }
-  const bool stays = members_[std::size_t(slot)].policy->parameters() == theta;
   if (!confirm_ || stays) {
     member_lik_.col(slot).head(n) = column;
     members_[std::size_t(slot)] = std::move(prepared);
