@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "crawler/env/toy_env.hpp"
 #include "crawler/is/estimators.hpp"
@@ -150,7 +151,8 @@ TEST(GaIsArchive, ResumesExactlyFromACheckpoint) {
 // batch kernel): a version-8 checkpoint resumes, unless it is such a run. 9 differs from 10 only
 // in the fall counts it lacks: a version-9 checkpoint resumes as one with no falls counted; 10
 // from 11 in the GA's box it lacks: a version-10 checkpoint resumes with the box off; 11 from 12
-// in GA-IS's survivors rule: a version-11 checkpoint resumes with "replace".
+// in GA-IS's survivors rule: a version-11 checkpoint resumes with "replace"; 12 from 13 in its
+// recommendation: a version-12 checkpoint resumes with recommend_ess 0.
 TEST(GaIsArchive, AVersion8CheckpointResumesUnlessItIsAnArchiveInThePeriodicClass) {
   const auto asVersion = [](const std::string& path, char version) {
     std::fstream f(path, std::ios::binary | std::ios::in | std::ios::out);
@@ -164,6 +166,10 @@ TEST(GaIsArchive, AVersion8CheckpointResumesUnlessItIsAnArchiveInThePeriodicClas
       Learner l(archive ? archiveConfig(archive) : toyConfig("ga-is"), shape, 9);
       l.run(e, 1200);
       const std::string path = testing::tempPath("version8.ckpt");
+      writeCheckpointFile(path, l.serialize(12));  // without the recommendation (13)
+      asVersion(path, 12);
+      EXPECT_EQ(Learner::load(path)->serialize(), l.serialize())
+          << shape.policy_class->name() << ", archive " << archive;
       writeCheckpointFile(path, l.serialize(11));  // without the survivors rule (12)
       asVersion(path, 11);
       EXPECT_EQ(Learner::load(path)->serialize(), l.serialize())
@@ -288,6 +294,71 @@ TEST(GaIsArchive, ConfirmRunsResumeExactlyAndKeepSomeSurvivorsOut) {
   LearnerConfig pool = toyConfig("ga-is");
   pool.set("survivors", std::string("confirm"));
   EXPECT_THROW(Learner(pool, kToy, 1), std::invalid_argument);  // the paper's pool: refused
+}
+
+// recommend_ess: the recommended policy is the member with the highest value under weights
+// tempered to reach that ESS (the tempering of is::temperedWeightedIs, over the archive's or the
+// pool's own weights), and nothing the GA does changes: the same population and episodes, bit
+// for bit, as a run without it. Over a run the two recommendations differ at some record, so a
+// recommendation that ignored the setting would fail here.
+TEST(GaIsArchive, RecommendEssPicksTheHighestTemperedValueAndChangesNoChoiceOfTheGa) {
+  for (const int archive : {0, 100}) {
+    LearnerConfig plain = archiveConfig(archive);
+    LearnerConfig tempered = plain;
+    tempered.set("recommend_ess", 10.0);
+    env::ToyCrawlerEnv e1, e2;
+    Learner a(plain, kToy, 11), b(tempered, kToy, 11);
+    int differed = 0;
+    for (int stage = 1; stage <= 12; ++stage) {
+      const std::uint64_t budget = 600 + std::uint64_t(stage) * 10 * 40;
+      a.run(e1, budget);
+      b.run(e2, budget);
+      const MggGa& ga = a.algorithmAs<MggGa>();
+      const MggGa& gb = b.algorithmAs<MggGa>();
+      ASSERT_EQ(ga.population(), gb.population()) << "archive " << archive << ", stage " << stage;
+      ASSERT_EQ(a.envSteps(), b.envSteps());
+      // the recommendation against the tempered values written out from the stored weights
+      Eigen::VectorXd log_mix, returns;
+      std::vector<Eigen::VectorXd> columns;
+      if (archive) {
+        const ArchiveValuation& v = gb.valuationAs<ArchiveValuation>();
+        ASSERT_EQ(v.archive().returns(), a.algorithmAs<MggGa>()
+                                             .valuationAs<ArchiveValuation>()
+                                             .archive()
+                                             .returns());
+        log_mix = v.archive().logMixtures();
+        returns = v.archive().returns();
+        for (int j = 0; j < v.size(); ++j) columns.push_back(v.memberLogLikelihoods(j));
+      } else {
+        const PoolValuation& v = gb.valuationAs<PoolValuation>();
+        log_mix = v.pool().logMixtures();
+        returns = v.pool().returns();
+        for (int j = 0; j < v.size(); ++j) columns.push_back(v.pool().logLikelihoods().col(j));
+      }
+      double top = -std::numeric_limits<double>::infinity();
+      int top_j = -1;
+      for (int j = 0; j < int(columns.size()); ++j) {
+        const is::Estimate t = is::temperedWeightedIs(columns[j] - log_mix, returns, 10.0);
+        EXPECT_GE(t.ess, 10.0 - 1e-6);
+        if (t.value > top) top = t.value, top_j = j;
+      }
+      EXPECT_EQ(b.bestParameters(), gb.population().at(std::size_t(top_j))) << "stage " << stage;
+      EXPECT_NEAR(b.bestValue(), top, 1e-12);
+      differed += a.bestParameters() != b.bestParameters();
+    }
+    EXPECT_GE(differed, 1) << "archive " << archive;
+    // the record of each evaluation: the same steps and iterations, the recommendation's own
+    // evaluation
+    ASSERT_EQ(a.records().size(), b.records().size());
+    for (std::size_t r = 0; r < a.records().size(); ++r) {
+      EXPECT_EQ(a.records()[r].env_steps, b.records()[r].env_steps);
+      EXPECT_EQ(a.records()[r].iteration, b.records()[r].iteration);
+    }
+  }
+  LearnerConfig pd = toyConfig("ga-is");
+  pd.set("estimator", "per-decision");
+  pd.set("recommend_ess", 5.0);
+  EXPECT_THROW(Learner(pd, kToy, 1), std::invalid_argument);
 }
 
 TEST(GaIsArchive, RefusesAnArchiveSmallerThanThePopulationOrWithPerDecision) {

@@ -39,8 +39,10 @@ using core::BinaryWriter;
 // so such a run resumes in the corrected env, not as it began. 11: the GA's box (GaSettings::
 // bound, after undx_beta); a version-10 file reads with the box off, as it ran, and continues
 // bit for bit. 12: GA-IS's survivors rule (GaIsSettings::survivors, after ess_target); a
-// version-11 file reads with "replace", as it ran, and continues bit for bit.
-constexpr std::uint32_t kCheckpointVersion = 12;
+// version-11 file reads with "replace", as it ran, and continues bit for bit. 13: GA-IS's
+// recommendation (GaIsSettings::recommend_ess, after survivors); a version-12 file reads with 0,
+// as it ran, and continues bit for bit.
+constexpr std::uint32_t kCheckpointVersion = 13;
 // The oldest version read. 8 differs from 9 only for GA-IS over an experience archive in the
 // periodic class, which Learner::load refuses in a version-8 file (learn/learner.cpp): every
 // other run of version 8 continues bit for bit.

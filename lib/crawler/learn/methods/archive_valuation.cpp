@@ -7,12 +7,13 @@
 namespace crawler::learn {
 
 ArchiveValuation::ArchiveValuation(policy::PolicyShape shape, int capacity, double ess_guard,
-                                   double ess_target, bool confirm)
+                                   double ess_target, bool confirm, double recommend_ess)
     : shape_(shape),
       capacity_(capacity),
       ess_guard_(ess_guard),
       ess_target_(ess_target),
       confirm_(confirm),
+      recommend_ess_(recommend_ess),
       archive_(shape, capacity, is::LikelihoodKernel::batch) {
   if (capacity < 1) throw std::invalid_argument("ArchiveValuation: capacity must be >= 1");
 }
@@ -130,7 +131,13 @@ void ArchiveValuation::replace(int slot, Eigen::VectorXd theta, const is::Estima
 }
 
 std::pair<int, double> ArchiveValuation::best() const {
-  return firstOfHighest(memberEstimates());
+  if (recommend_ess_ <= 0.0) return firstOfHighest(memberEstimates());
+  const Eigen::VectorXd mix = archive_.logMixtures();
+  std::vector<is::Estimate> tempered;
+  for (int j = 0; j < size(); ++j)
+    tempered.push_back(
+        is::sheltonIs(memberLogLikelihoods(j), mix, archive_.returns(), recommend_ess_));
+  return firstOfHighest(tempered);
 }
 
 is::Estimate ArchiveValuation::estimate(const Eigen::VectorXd& theta) const {

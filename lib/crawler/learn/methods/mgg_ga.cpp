@@ -87,6 +87,12 @@ void GaIsSettings::fields(core::FieldVisitor& v) {
            {"replace", "confirm"},
            12},
           survivors);
+  v.visit({"recommend_ess",
+           "the recommended policy (evaluated, saved): the member with the highest value under "
+           "weights tempered to reach this ESS (0 = its own value, the paper; shelton only; "
+           "changes no choice the GA makes)",
+           0, 1000000, {}, 13},
+          recommend_ess);
 }
 
 // ---- EpisodeValuation ----
@@ -202,7 +208,13 @@ std::pair<int, double> firstOfHighest(const std::vector<is::Estimate>& est) {
 }
 
 std::pair<int, double> PoolValuation::best() const {
-  return firstOfHighest(memberEstimates());  // once: O(N^2 M) per-decision
+  if (recommend_ess_ <= 0.0) return firstOfHighest(memberEstimates());  // per-decision: O(N^2 M)
+  const Eigen::VectorXd mix = pool_.logMixtures();
+  std::vector<is::Estimate> tempered;
+  for (int j = 0; j < pool_.size(); ++j)
+    tempered.push_back(
+        is::sheltonIs(pool_.logLikelihoods().col(j), mix, pool_.returns(), recommend_ess_));
+  return firstOfHighest(tempered);
 }
 
 is::Estimate PoolValuation::estimate(const Eigen::VectorXd& theta) const {
@@ -471,16 +483,19 @@ MethodInfo gaIsMethod() {
     if (g.ess_target > 0.0 && g.estimator != "shelton")
       throw std::invalid_argument("ga-is: tempered weights (ess_target) work with estimator "
                                   "shelton only");
+    if (g.recommend_ess > 0.0 && g.estimator != "shelton")
+      throw std::invalid_argument("ga-is: recommend_ess works with estimator shelton only");
     if (g.survivors == "confirm" && g.archive == 0)
       throw std::invalid_argument("ga-is: survivors confirm works with an archive only (archive "
                                   "K >= population)");
     if (g.archive > 0) {
       valuation = std::make_unique<ArchiveValuation>(shape, g.archive, g.ess_guard, g.ess_target,
-                                                     g.survivors == "confirm");
+                                                     g.survivors == "confirm", g.recommend_ess);
     } else {
       const auto estimator = g.estimator == "per-decision" ? PoolValuation::Estimator::PerDecision
                                                            : PoolValuation::Estimator::Shelton;
-      valuation = std::make_unique<PoolValuation>(shape, estimator, g.ess_guard, g.ess_target);
+      valuation = std::make_unique<PoolValuation>(shape, estimator, g.ess_guard, g.ess_target,
+                                                  g.recommend_ess);
     }
     return std::make_unique<MggGa>(g, std::move(valuation), shape, ctx.rng);
   };

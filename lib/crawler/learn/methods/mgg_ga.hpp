@@ -77,6 +77,14 @@ struct GaIsSettings : GaSettings {
   // lets a random child of the better parent displace it; "confirm" keeps what a real episode
   // does not support out of the population, at no extra env cost.
   std::string survivors = "replace";
+  // The recommended policy (best(): what is evaluated, saved and rendered) is the member with the
+  // highest value under weights tempered to reach this ESS (0 = the GA's own value, the paper's
+  // best). Where the children's ESS is about 1, every member's own value is in effect one
+  // episode's return, so the member with the highest is the luckiest (the winner's curse);
+  // tempered to 10, a member's value pools the ~10 archive episodes nearest it. It changes no
+  // choice the GA makes: a run's population and episodes are the same bits with any setting.
+  // shelton only; a setting of checkpoint format 13 (an older file reads with 0).
+  double recommend_ess = 0.0;
   std::unique_ptr<MethodSettings> clone() const override {
     return std::make_unique<GaIsSettings>(*this);
   }
@@ -159,8 +167,12 @@ class PoolValuation : public FamilyValuation {
  public:
   enum class Estimator { Shelton, PerDecision };
   PoolValuation(policy::PolicyShape shape, Estimator estimator, double ess_guard = 0.0,
-                double ess_target = 0.0)
-      : estimator_(estimator), ess_guard_(ess_guard), ess_target_(ess_target), pool_(shape) {}
+                double ess_target = 0.0, double recommend_ess = 0.0)
+      : estimator_(estimator),
+        ess_guard_(ess_guard),
+        ess_target_(ess_target),
+        recommend_ess_(recommend_ess),
+        pool_(shape) {}
   bool runsChildren() const override { return false; }
   void initialise(std::vector<Eigen::VectorXd> members,
                   std::vector<core::Episode> episodes) override;
@@ -185,7 +197,8 @@ class PoolValuation : public FamilyValuation {
  private:
   Estimator estimator_;
   double ess_guard_;
-  double ess_target_;  // tempered weights (0 = off)
+  double ess_target_;     // tempered weights (0 = off)
+  double recommend_ess_;  // best()'s tempered weights (0 = the members' own values)
   is::LikelihoodCache pool_;
 };
 
@@ -205,7 +218,7 @@ class PoolValuation : public FamilyValuation {
 class ArchiveValuation : public FamilyValuation {
  public:
   ArchiveValuation(policy::PolicyShape shape, int capacity, double ess_guard,
-                   double ess_target = 0.0, bool confirm = false);
+                   double ess_target = 0.0, bool confirm = false, double recommend_ess = 0.0);
   bool runsChildren() const override { return false; }
   void initialise(std::vector<Eigen::VectorXd> members,
                   std::vector<core::Episode> episodes) override;
@@ -220,7 +233,8 @@ class ArchiveValuation : public FamilyValuation {
   // value over it; otherwise the member stays (rejected() counts these).
   void replace(int slot, Eigen::VectorXd theta, const is::Estimate& value,
                core::Episode* fresh_episode) override;
-  std::pair<int, double> best() const override;  // the first of the highest
+  // The first of the highest (with recommend_ess: of the highest tempered values).
+  std::pair<int, double> best() const override;
   bool mayReplace(const is::Estimate& child) const override { return !(child.ess < ess_guard_); }
   int experience() const override { return archive_.size(); }
   bool confirms() const { return confirm_; }
@@ -249,6 +263,7 @@ class ArchiveValuation : public FamilyValuation {
   double ess_guard_;
   double ess_target_;  // tempered weights (0 = off)
   bool confirm_;
+  double recommend_ess_;  // best()'s tempered weights (0 = the members' own values)
   std::uint64_t rejected_ = 0;
   is::LikelihoodCache archive_;
   int oldest_ = 0;  // the slot the next episode replaces once the archive is full
