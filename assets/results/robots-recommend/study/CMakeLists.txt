@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.16)
+project(study CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(crawler REQUIRED)
+add_executable(study study.cpp)
+target_link_libraries(study PRIVATE crawler::learn crawler::env crawler::robot crawler::is crawler::policy)
