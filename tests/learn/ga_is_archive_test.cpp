@@ -322,10 +322,7 @@ TEST(GaIsArchive, RecommendEssPicksTheHighestTemperedValueAndChangesNoChoiceOfTh
       std::vector<Eigen::VectorXd> columns;
       if (archive) {
         const ArchiveValuation& v = gb.valuationAs<ArchiveValuation>();
-        ASSERT_EQ(v.archive().returns(), a.algorithmAs<MggGa>()
-                                             .valuationAs<ArchiveValuation>()
-                                             .archive()
-                                             .returns());
+        ASSERT_EQ(v.archive().returns(), ga.valuationAs<ArchiveValuation>().archive().returns());
         log_mix = v.archive().logMixtures();
         returns = v.archive().returns();
         for (int j = 0; j < v.size(); ++j) columns.push_back(v.memberLogLikelihoods(j));

@@ -47,10 +47,15 @@ is::Estimate ArchiveValuation::valueOfColumn(const Eigen::VectorXd& log_target,
 }
 
 std::vector<is::Estimate> ArchiveValuation::memberEstimates() const {
+  return memberValues(ess_target_);
+}
+
+std::vector<is::Estimate> ArchiveValuation::memberValues(double ess_target) const {
   std::vector<is::Estimate> out;
   if (archive_.size() == 0) return out;
   const Eigen::VectorXd mix = archive_.logMixtures();
-  for (int j = 0; j < size(); ++j) out.push_back(valueOfColumn(memberLogLikelihoods(j), mix));
+  for (int j = 0; j < size(); ++j)
+    out.push_back(is::sheltonIs(memberLogLikelihoods(j), mix, archive_.returns(), ess_target));
   return out;
 }
 
@@ -131,13 +136,7 @@ void ArchiveValuation::replace(int slot, Eigen::VectorXd theta, const is::Estima
 }
 
 std::pair<int, double> ArchiveValuation::best() const {
-  if (recommend_ess_ <= 0.0) return firstOfHighest(memberEstimates());
-  const Eigen::VectorXd mix = archive_.logMixtures();
-  std::vector<is::Estimate> tempered;
-  for (int j = 0; j < size(); ++j)
-    tempered.push_back(
-        is::sheltonIs(memberLogLikelihoods(j), mix, archive_.returns(), recommend_ess_));
-  return firstOfHighest(tempered);
+  return firstOfHighest(memberValues(recommend_ess_ > 0.0 ? recommend_ess_ : ess_target_));
 }
 
 is::Estimate ArchiveValuation::estimate(const Eigen::VectorXd& theta) const {

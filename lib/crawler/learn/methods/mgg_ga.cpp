@@ -159,16 +159,19 @@ void PoolValuation::initialise(std::vector<Eigen::VectorXd> members,
 }
 
 std::vector<is::Estimate> PoolValuation::memberEstimates() const {
+  if (estimator_ != Estimator::PerDecision || pool_.size() == 0) return sheltonValues(ess_target_);
+  const is::PerDecisionMixture pd(pool_);
+  std::vector<is::Estimate> out;
+  for (int j = 0; j < pool_.size(); ++j) out.push_back(pd.member(j));
+  return out;
+}
+
+std::vector<is::Estimate> PoolValuation::sheltonValues(double ess_target) const {
   std::vector<is::Estimate> out;
   if (pool_.size() == 0) return out;
-  if (estimator_ == Estimator::PerDecision) {
-    const is::PerDecisionMixture pd(pool_);
-    for (int j = 0; j < pool_.size(); ++j) out.push_back(pd.member(j));
-    return out;
-  }
   const Eigen::VectorXd mix = pool_.logMixtures();
   for (int j = 0; j < pool_.size(); ++j)
-    out.push_back(is::sheltonIs(pool_.logLikelihoods().col(j), mix, pool_.returns(), ess_target_));
+    out.push_back(is::sheltonIs(pool_.logLikelihoods().col(j), mix, pool_.returns(), ess_target));
   return out;
 }
 
@@ -208,13 +211,8 @@ std::pair<int, double> firstOfHighest(const std::vector<is::Estimate>& est) {
 }
 
 std::pair<int, double> PoolValuation::best() const {
-  if (recommend_ess_ <= 0.0) return firstOfHighest(memberEstimates());  // per-decision: O(N^2 M)
-  const Eigen::VectorXd mix = pool_.logMixtures();
-  std::vector<is::Estimate> tempered;
-  for (int j = 0; j < pool_.size(); ++j)
-    tempered.push_back(
-        is::sheltonIs(pool_.logLikelihoods().col(j), mix, pool_.returns(), recommend_ess_));
-  return firstOfHighest(tempered);
+  if (recommend_ess_ > 0.0) return firstOfHighest(sheltonValues(recommend_ess_));  // shelton only
+  return firstOfHighest(memberEstimates());  // once: O(N^2 M) per-decision
 }
 
 is::Estimate PoolValuation::estimate(const Eigen::VectorXd& theta) const {

@@ -195,6 +195,9 @@ class PoolValuation : public FamilyValuation {
   is::Estimate estimate(const Eigen::VectorXd& theta) const;
 
  private:
+  // Every member's Shelton value over the pool, weights tempered to `ess_target` (0 = off).
+  std::vector<is::Estimate> sheltonValues(double ess_target) const;
+
   Estimator estimator_;
   double ess_guard_;
   double ess_target_;     // tempered weights (0 = off)
@@ -251,6 +254,8 @@ class ArchiveValuation : public FamilyValuation {
   is::Estimate estimate(const Eigen::VectorXd& theta) const;
 
  private:
+  // Every member's value over the archive, weights tempered to `ess_target` (0 = off).
+  std::vector<is::Estimate> memberValues(double ess_target) const;
   // `column`: log Pr(h_i | theta) over the archive as it is.
   // Returns the archive slot it took.
   int addEpisode(const Eigen::VectorXd& theta, core::Episode episode,
