@@ -5,7 +5,9 @@
 // Episodes are real crawler episodes of random policies (parameters ~ N(0, 2^2), as the GA's
 // initial population), reused cyclically for the larger archives.
 //   env:     2 episodes of 20 steps (CrawlerEnv, reset included)
-//   archive: valueFamily + 2 replace() with K = 30 ... 3000, C = 10, 30 and 50
+//   archive: valueFamily + 2 replace() with K = 30 ... 3000, C = 10, 30 and 50; and in the
+//            class periodic-gaussian-fine with survivors confirm, without and with
+//            ess_target 3 (K = 300 and 1000, C = 10 and 50)
 //   columns: one child's likelihoods over 1000 episodes, batch kernel against the reference;
 //            and on other shapes (M, S, J), time per decision and action dimension
 // After the Google Benchmark output a table prints, per K and C, the IS time, its share of the
@@ -16,6 +18,7 @@
 #include <stdexcept>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -41,32 +44,40 @@ std::shared_ptr<const crawler::robot::RobotModel> model() {
   return m;
 }
 
-crawler::policy::PolicyShape shape() {
+// The crawler's shape in the paper's class (fine = false) or in periodic-gaussian-fine.
+crawler::policy::PolicyShape shape(bool fine = false) {
   static crawler::env::CrawlerEnv e(model());
-  return {e.spaces().observation.size(), e.spaces().action.size()};
+  crawler::policy::PolicyShape s{e.spaces().observation.size(), e.spaces().action.size()};
+  if (fine) s.policy_class = &crawler::policy::periodicGaussianFineClass();
+  return s;
 }
 
-Eigen::VectorXd randomTheta(Rng& rng) {
-  Eigen::VectorXd t(shape().parameterCount());
+Eigen::VectorXd randomTheta(Rng& rng, bool fine = false) {
+  Eigen::VectorXd t(shape(fine).parameterCount());
   for (Eigen::Index k = 0; k < t.size(); ++k) t(k) = 2.0 * crawler::core::standardNormal(rng);
   return t;
 }
 
-// 240 policies and one real episode of each.
-const std::vector<std::pair<Eigen::VectorXd, Episode>>& experience() {
-  static const auto all = [] {
+// 240 policies and one real episode of each, reused cyclically for larger archives; in the fine
+// class 1000 policies, so that an archive of up to 1000 holds no episode twice (a child whose
+// weight sits on one episode then has an ESS of 1, not of the episode's copies, and the
+// tempering has work to do).
+const std::vector<std::pair<Eigen::VectorXd, Episode>>& experience(bool fine = false) {
+  static const auto make = [](bool f) {
     std::vector<std::pair<Eigen::VectorXd, Episode>> out;
     crawler::env::CrawlerEnv e(model());
     Rng rng(11);
-    for (int k = 0; k < 240; ++k) {
-      Eigen::VectorXd t = randomTheta(rng);
-      const auto p = shape().make(t);
+    for (int k = 0; k < (f ? 1000 : 240); ++k) {
+      Eigen::VectorXd t = randomTheta(rng, f);
+      const auto p = shape(f).make(t);
       Episode h = crawler::learn::runEpisode(e, *p, kSteps, rng(), rng);
       out.emplace_back(std::move(t), std::move(h));
     }
     return out;
-  }();
-  return all;
+  };
+  static const auto paper = make(false);
+  static const auto fine_class = make(true);
+  return fine ? fine_class : paper;
 }
 
 void BM_EnvGeneration(benchmark::State& state) {
@@ -82,11 +93,10 @@ void BM_EnvGeneration(benchmark::State& state) {
   }
 }
 
-void BM_ArchiveGeneration(benchmark::State& state) {
-  const int capacity = static_cast<int>(state.range(0));
-  const int children = static_cast<int>(state.range(1));
-  const auto& ex = experience();
-  crawler::learn::ArchiveValuation v(shape(), capacity, 0.0);
+// An archive of `capacity` episodes, its population the first N policies; returns the index of
+// the next experience to add.
+std::size_t fillArchive(crawler::learn::ArchiveValuation& v, int capacity, bool fine) {
+  const auto& ex = experience(fine);
   std::vector<Eigen::VectorXd> members;
   std::vector<Episode> episodes;
   for (int j = 0; j < kPopulation; ++j) {
@@ -95,14 +105,31 @@ void BM_ArchiveGeneration(benchmark::State& state) {
   }
   v.initialise(members, episodes);
   std::size_t k = kPopulation;
-  while (v.archive().size() < capacity) {  // fill the archive (outside the timed loop)
+  while (v.archive().size() < capacity) {
     Episode h = ex[k % ex.size()].second;
     v.replace(int(k % kPopulation), ex[k % ex.size()].first, {}, &h);
     ++k;
   }
+  return k;
+}
+
+void archiveGeneration(benchmark::State& state, double ess_target, bool confirm, bool fine) {
+  const int capacity = static_cast<int>(state.range(0));
+  const int children = static_cast<int>(state.range(1));
+  const auto& ex = experience(fine);
+  crawler::learn::ArchiveValuation v(shape(fine), capacity, 0.0, ess_target, confirm);
+  std::size_t k = fillArchive(v, capacity, fine);  // outside the timed loop
   Rng rng(5);
   std::vector<Eigen::VectorXd> kids;
-  for (int c = 0; c < children; ++c) kids.push_back(randomTheta(rng));
+  for (int c = 0; c < children; ++c) kids.push_back(randomTheta(rng, fine));
+  if (ess_target > 0.0) {  // the share of the family's values whose ESS the tempering lifts
+    crawler::learn::ArchiveValuation plain(shape(fine), capacity, 0.0);
+    fillArchive(plain, capacity, fine);
+    int below = 0;
+    const auto values = plain.valueFamily({0, 1}, kids, nullptr);
+    for (const auto& e : values) below += e.ess < ess_target ? 1 : 0;
+    state.counters["tempered_share"] = double(below) / double(values.size());
+  }
   for (auto _ : state) {
     const auto values = v.valueFamily({0, 1}, kids, nullptr);
     benchmark::DoNotOptimize(values.data());
@@ -111,6 +138,19 @@ void BM_ArchiveGeneration(benchmark::State& state) {
       v.replace(s, kids[std::size_t(s)], values[std::size_t(2 + s)], &h);
     }
   }
+}
+
+void BM_ArchiveGeneration(benchmark::State& state) {
+  archiveGeneration(state, 0.0, false, false);
+}
+
+// The variant of robots-temper (README) on the crawler: class periodic-gaussian-fine, the
+// confirm rule, and every IS value tempered to an ESS of at least 3 (--survivors confirm
+// --ess-target 3: each value whose ESS is below 3 bisects its tempering exponent); last
+// argument 0: without the tempering, 1: with it. The counter tempered_share is the share of the
+// family's values whose plain ESS is below 3.
+void BM_ArchiveFine(benchmark::State& state) {
+  archiveGeneration(state, state.range(2) != 0 ? 3.0 : 0.0, true, true);
 }
 
 // One child's column over an archive of 1000 episodes: the batch kernel against the reference
@@ -232,6 +272,9 @@ BENCHMARK(BM_EnvGeneration)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ArchiveGeneration)
     ->ArgsProduct({{30, 100, 300, 1000, 3000}, {10, 30, 50}})
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ArchiveFine)
+    ->ArgsProduct({{300, 1000}, {10, 50}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
 
 class TableReporter : public benchmark::ConsoleReporter {
  public:
@@ -254,12 +297,19 @@ class TableReporter : public benchmark::ConsoleReporter {
         continue;
       }
       const auto a = name.find('/'), b = name.find('/', a + 1);
+      if (name.rfind("BM_ArchiveFine", 0) == 0) {  // "BM_ArchiveFine/1000/50/1"
+        const auto c = name.find('/', b + 1);
+        fine_us[{std::stoi(name.substr(a + 1, b - a - 1)), std::stoi(name.substr(b + 1, c - b - 1)),
+                 std::stoi(name.substr(c + 1))}] = r.GetAdjustedRealTime();
+        continue;
+      }
       is_us[{std::stoi(name.substr(a + 1, b - a - 1)), std::stoi(name.substr(b + 1))}] =
           r.GetAdjustedRealTime();
     }
   }
   double env_us = 0.0;
   std::map<std::pair<int, int>, double> is_us;
+  std::map<std::tuple<int, int, int>, double> fine_us;  // K, C, tempered
   std::map<std::string, double> kernel_us;
   std::map<std::string, double> periodic_us;
 };
@@ -292,6 +342,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   experience();  // the episodes, before any timing
+  experience(true);
   TableReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
@@ -319,5 +370,17 @@ int main(int argc, char** argv) {
   for (const auto& [kc, us] : reporter.is_us)
     std::printf("%6d  %4d  %10.3f  %21.1f%%  %18.3f\n", kc.first, kc.second, us / 1000.0,
                 reporter.env_us > 0 ? 100.0 * us / (us + reporter.env_us) : 0.0, us / kc.first);
+  if (!reporter.fine_us.empty())
+    std::printf("Class periodic-gaussian-fine, survivors confirm (BM_ArchiveFine), without and "
+                "with ess_target 3:\n%6s  %4s  %10s  %10s  %14s  %14s\n", "K", "C", "IS [ms]",
+                "tempered", "share", "tempered share");
+  for (const auto& [kct, us] : reporter.fine_us) {
+    if (std::get<2>(kct) != 0) continue;
+    const auto t = reporter.fine_us.find({std::get<0>(kct), std::get<1>(kct), 1});
+    const double tus = t == reporter.fine_us.end() ? 0.0 : t->second;
+    const auto share = [&](double x) { return reporter.env_us > 0 ? 100.0 * x / (x + reporter.env_us) : 0.0; };
+    std::printf("%6d  %4d  %10.3f  %10.3f  %13.1f%%  %13.1f%%\n", std::get<0>(kct), std::get<1>(kct),
+                us / 1000.0, tus / 1000.0, share(us), share(tus));
+  }
   return 0;
 }
