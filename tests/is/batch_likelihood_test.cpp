@@ -132,6 +132,23 @@ Eigen::MatrixXd sameBitsEverywhere(const std::vector<BatchPolicy>& batch,
       by_column.col(j) = batchLogLikelihoods(batch[std::size_t(j)], store);
     for (int i = 0; i < n; ++i)
       by_row.row(i) = batchLogLikelihoods(all, episodes[std::size_t(i)]).transpose();
+    // rows from stores that keep the periodic class's phases: for 13 decisions, set before the
+    // policies (each set() computes its block's), so the longer episodes' later phases are
+    // computed in the row; and for 64, set after them (every block at once)
+    const int s = batch[0].tables().observation_size, a = batch[0].tables().action_size;
+    PolicyRowStore short_table(s, a), long_table(s, a);
+    short_table.setPhaseSteps(13);
+    for (int j = m; j-- > 0;) short_table.set(j, batch[std::size_t(j)]);
+    for (int j = 0; j < m; ++j) long_table.set(j, batch[std::size_t(j)]);
+    long_table.setPhaseSteps(64);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::VectorXd s13 = batchLogLikelihoods(short_table, episodes[std::size_t(i)]);
+      const Eigen::VectorXd s64 = batchLogLikelihoods(long_table, episodes[std::size_t(i)]);
+      for (int j = 0; j < m; ++j) {
+        EXPECT_EQ(s13(j), by_row(i, j)) << kernelPathName() << " phases 13: " << i << "," << j;
+        EXPECT_EQ(s64(j), by_row(i, j)) << kernelPathName() << " phases 64: " << i << "," << j;
+      }
+    }
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < m; ++j) {
         EXPECT_EQ(by_column(i, j), by_row(i, j)) << kernelPathName() << " " << i << "," << j;

@@ -236,6 +236,37 @@ TEST(Estimators, SheltonWithOneBehaviourIsWeightedIs) {
 }
 
 
+// The weights below e^-708 are 0 (estimators.cpp: Eigen's exp gives subnormals there, which are
+// slow); every other weight, and so every value and ESS whose sums are not themselves ~1e-308,
+// keeps the bits of the plain form exp(log_w - max).
+TEST(Estimators, WeightsFarBelowTheLargestAreZeroAndTheValuesKeepTheirBits) {
+  Rng rng(17);
+  for (const int k : {1000, 999}) {  // 999: the vectorised exp's scalar tail too
+    for (const double spread : {5.0, 700.0, 5000.0}) {
+      Eigen::VectorXd lw(k), r(k);
+      for (int i = 0; i < k; ++i) {
+        lw(i) = -spread * core::uniform01(rng) + 40.0;
+        r(i) = 3.0 * core::standardNormal(rng);
+      }
+      lw(7) = -std::numeric_limits<double>::infinity();
+      const double m = lw.maxCoeff();
+      const Eigen::ArrayXd w = (lw.array() - m).exp();  // the plain form
+      const double sw = w.sum();
+      const Estimate e = weightedIs(lw, r);
+      EXPECT_EQ(e.value, (r.array() * w).sum() / sw) << k << " " << spread;
+      EXPECT_EQ(e.ess, sw * sw / w.square().sum()) << k << " " << spread;
+      EXPECT_EQ(effectiveSampleSize(lw), w.sum() * w.sum() / w.square().sum());
+    }
+  }
+  // where the sum R w is made of the small weights alone, they are 0, not subnormal
+  Eigen::VectorXd lw(3), r(3);
+  lw << 0.0, -709.0, -5000.0;
+  r << 0.0, 1.0, 1.0;
+  EXPECT_GT(((lw.array()).exp() * r.array()).sum(), 0.0) << "Eigen's exp: subnormal, not 0";
+  EXPECT_EQ(weightedIs(lw, r).value, 0.0);
+  EXPECT_EQ(weightedIs(lw, r).ess, 1.0);
+}
+
 TEST(Estimators, TemperedWeightsReachTheTargetEssWithTheLargestExponent) {
   // log weights spread over 60 nats: the plain weights sit on one episode
   Eigen::VectorXd lw(6), r(6);

@@ -90,7 +90,17 @@ constexpr int rowParameters(int s, int j, bool periodic) {  // per lane, before 
 constexpr int rowBlockFloats(int s, int j, bool periodic) {
   return (rowParameters(s, j, periodic) + j * kZCoefs * kZPieces) * kLanes;
 }
-void rowGeneric(const float* packed, int n, const EpisodeRow& episode, bool periodic, double* out);
-void rowAvx512(const float* packed, int n, const EpisodeRow& episode, bool periodic, double* out);
+// For the periodic class, `phases` may hold every block's phases for its first phase_steps
+// decisions, as rowPhases writes them (null or 0: none); the later ones are computed. The bits
+// are the same either way.
+void rowGeneric(const float* packed, int n, const EpisodeRow& episode, bool periodic,
+                const float* phases, int phase_steps, double* out);
+void rowAvx512(const float* packed, int n, const EpisodeRow& episode, bool periodic,
+               const float* phases, int phase_steps, double* out);
+// The phases of the kLanes policies of one periodic block (packed as above) at decisions
+// 0 .. steps - 1: out[(t * kHarmonics + c) * kLanes + l], c: sin wt, cos wt, sin 2wt, cos 2wt.
+constexpr int rowPhaseFloats(int steps) { return steps * kHarmonics * kLanes; }
+void rowPhasesGeneric(const float* block, int s, int j, int steps, float* out);
+void rowPhasesAvx512(const float* block, int s, int j, int steps, float* out);
 
 }  // namespace crawler::is::kernel

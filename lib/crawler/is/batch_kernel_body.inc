@@ -307,19 +307,29 @@ void columns(const PolicyTables& policy, const EpisodeColumns& episodes, double*
 }
 
 template <bool Periodic>
-void rows(const float* packed, int n, const EpisodeRow& episode, double* out) {
+void rows(const float* packed, int n, const EpisodeRow& episode, const float* phases,
+          int phase_steps, double* out) {
   const int s = episode.observation_size, j = episode.action_size;
   const std::size_t per_lane = std::size_t(rowParameters(s, j, Periodic));
   const std::size_t block_floats = std::size_t(rowBlockFloats(s, j, Periodic));
+  const int tabled = phases ? phase_steps : 0;
   double lane_out[kLanes];
   for (int first = 0, b = 0; first < n; first += kLanes, ++b) {
     const float* blk = packed + std::size_t(b) * block_floats;
     const RowLanes src{episode, blk, blk + per_lane * kLanes};
+    const float* tab = tabled ? phases + std::size_t(b) * std::size_t(rowPhaseFloats(tabled)) : nullptr;
     Running r;
     int factors = 0;
     Phase ph{};
     for (int t = 0; t < episode.steps; ++t) {
-      if constexpr (Periodic) ph = phaseAt(src.omega(), t);
+      if constexpr (Periodic) {
+        if (t < tabled) {
+          const float* at = tab + std::size_t(t) * kHarmonics * kLanes;
+          ph = {loadf(at), loadf(at + kLanes), loadf(at + 2 * kLanes), loadf(at + 3 * kLanes)};
+        } else {
+          ph = phaseAt(src.omega(), t);
+        }
+      }
       decide<Periodic>(src, s, j, t, foldBefore(factors, j), ph, r);
     }
     finish(src, r, lane_out);
@@ -340,11 +350,26 @@ void CRAWLER_KERNEL_CAT(column, CRAWLER_KERNEL_SUFFIX)(const PolicyTables& polic
 
 void CRAWLER_KERNEL_CAT(row, CRAWLER_KERNEL_SUFFIX)(const float* packed, int n,
                                                     const EpisodeRow& episode, bool periodic,
+                                                    const float* phases, int phase_steps,
                                                     double* out) {
   if (periodic)
-    rows<true>(packed, n, episode, out);
+    rows<true>(packed, n, episode, phases, phase_steps, out);
   else
-    rows<false>(packed, n, episode, out);
+    rows<false>(packed, n, episode, phases, phase_steps, out);
+}
+
+void CRAWLER_KERNEL_CAT(rowPhases, CRAWLER_KERNEL_SUFFIX)(const float* block, int s, int j,
+                                                          int steps, float* out) {
+  const EpisodeRow none{s, j, 0, nullptr, nullptr, 0};
+  const RowLanes src{none, block, nullptr};
+  for (int t = 0; t < steps; ++t) {  // the rows' own phaseAt on the same omega: the same bits
+    const Phase ph = phaseAt(src.omega(), t);
+    float* at = out + std::size_t(t) * kHarmonics * kLanes;
+    std::memcpy(at, &ph.s1, sizeof ph.s1);
+    std::memcpy(at + kLanes, &ph.c1, sizeof ph.c1);
+    std::memcpy(at + 2 * kLanes, &ph.s2, sizeof ph.s2);
+    std::memcpy(at + 3 * kLanes, &ph.c2, sizeof ph.c2);
+  }
 }
 
 }  // namespace crawler::is::kernel

@@ -73,10 +73,18 @@ void runColumn(const kernel::PolicyTables& p, const kernel::EpisodeColumns& e, d
 }
 
 void runRow(const float* packed, int n, const kernel::EpisodeRow& e, bool periodic,
-            double* out) {
+            const float* phases, int phase_steps, double* out) {
   switch (pathInUse()) {
-    case KernelPath::avx512: return kernel::rowAvx512(packed, n, e, periodic, out);
-    default: return kernel::rowGeneric(packed, n, e, periodic, out);
+    case KernelPath::avx512:
+      return kernel::rowAvx512(packed, n, e, periodic, phases, phase_steps, out);
+    default: return kernel::rowGeneric(packed, n, e, periodic, phases, phase_steps, out);
+  }
+}
+
+void runRowPhases(const float* block, int s, int j, int steps, float* out) {
+  switch (pathInUse()) {
+    case KernelPath::avx512: return kernel::rowPhasesAvx512(block, s, j, steps, out);
+    default: return kernel::rowPhasesGeneric(block, s, j, steps, out);
   }
 }
 
@@ -311,7 +319,25 @@ PolicyRowStore::PolicyRowStore(int observation_size, int action_size)
 void PolicyRowStore::clear() {
   slots_ = 0;
   periodic_ = false;
+  phase_steps_ = 0;
   packed_.clear();
+  phases_.clear();
+}
+
+void PolicyRowStore::computePhases(std::size_t block) {
+  const auto floats = std::size_t(kernel::rowPhaseFloats(phase_steps_));
+  if (phases_.size() < (block + 1) * floats) phases_.resize((block + 1) * floats, 0.0f);
+  runRowPhases(packed_.data() + block * std::size_t(kernel::rowBlockFloats(s_, j_, true)), s_, j_,
+               phase_steps_, phases_.data() + block * floats);
+}
+
+void PolicyRowStore::setPhaseSteps(int steps) {
+  if (steps < 0) throw std::invalid_argument("batch kernel: negative phase steps");
+  phase_steps_ = steps;
+  phases_.clear();
+  if (!periodic_ || steps == 0) return;
+  const int blocks = (slots_ + kernel::kLanes - 1) / kernel::kLanes;
+  for (int b = 0; b < blocks; ++b) computePhases(std::size_t(b));
 }
 
 void PolicyRowStore::set(int slot, const BatchPolicy& policy) {
@@ -345,13 +371,15 @@ void PolicyRowStore::set(int slot, const BatchPolicy& policy) {
   }
   for (std::size_t z = 0; z < zcount; ++z) put(per_lane + z, p.zc[z]);
   slots_ = std::max(slots_, slot + 1);
+  if (periodic && phase_steps_ > 0) computePhases(block);
 }
 
 Eigen::VectorXd batchLogLikelihoods(const PolicyRowStore& store, const core::Episode& episode) {
   Eigen::VectorXd out(store.slots());
   if (store.slots() == 0) return out;
   const RowData d = rowOf(episode, store.observationSize(), store.actionSize());
-  runRow(store.data(), store.slots(), d.row, store.periodic(), out.data());
+  runRow(store.data(), store.slots(), d.row, store.periodic(), store.phases(), store.phaseSteps(),
+         out.data());
   return out;
 }
 

@@ -68,11 +68,22 @@ class PolicyRowStore {
   int observationSize() const { return s_; }
   int actionSize() const { return j_; }
   bool periodic() const { return periodic_; }  // the periodic class's layout
+  // The periodic class's phases of every slot for the first `steps` decisions, computed once
+  // here (and for a slot again when it is set) instead of in every row: for a 2-joint policy
+  // they are about a tenth of a row's work. Later decisions are computed in the row; the bits
+  // are the same either way. 0 (the default, and after clear()): none. Ignored for the paper's
+  // class.
+  void setPhaseSteps(int steps);
+  int phaseSteps() const { return phase_steps_; }
+  const float* phases() const { return phase_steps_ > 0 ? phases_.data() : nullptr; }
 
  private:
+  void computePhases(std::size_t block);
   int s_, j_, slots_ = 0;
   bool periodic_ = false;
+  int phase_steps_ = 0;
   std::vector<float> packed_;
+  std::vector<float> phases_;  // per block kernel::rowPhaseFloats(phase_steps_)
 };
 
 // log Pr(episode in slot i | policy) for i < store.slots().

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace crawler::is {
 
@@ -12,6 +13,46 @@ constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 
 void requireSameSize(Eigen::Index a, Eigen::Index b, const char* where) {
   if (a != b) throw std::invalid_argument(std::string(where) + ": sizes differ");
+}
+
+// Weights below e^kWeightFloor (3.3e-308, a few times the smallest normal double) are 0.
+constexpr double kWeightFloor = -708.0;
+
+// w_i = exp(log_w_i - m) for a maximum m of log_w, with the bits of the plain form
+// (log_w.array() - m).exp(), except that a weight below e^kWeightFloor is 0. Eigen's exp clamps
+// its argument at -709.78 and returns a subnormal there (never 0 for a finite argument), and
+// arithmetic on subnormals is about ten times slower; with a fine class an archive's log weights
+// spread over thousands of nats, and most weights are that small. Beside the largest weight, 1,
+// such a weight changes neither sum w nor sum w^2, and sum R w only if that sum is itself below
+// about K |R| 1e-308. So only the entries at or above the floor go through the exp: the plain
+// form evaluates packets of kPacket entries with Eigen's vectorised exp, whose lanes do not
+// depend on each other, and the last n % kPacket entries with std::exp (Eigen's scalar path);
+// here the packet entries that are kept are packed together and given to the same vectorised
+// exp, and the tail to std::exp. NaN stays NaN. (Tested against the plain form.)
+constexpr Eigen::Index kPacket = Eigen::internal::packet_traits<double>::size;
+
+Eigen::ArrayXd weightsBelowMax(const Eigen::Ref<const Eigen::VectorXd>& log_w, double m) {
+  const Eigen::Index n = log_w.size(), packed_end = n - n % kPacket;
+  const auto kept = [](double x) { return !(x < kWeightFloor); };  // NaN too
+  Eigen::ArrayXd w = Eigen::ArrayXd::Zero(n);
+  std::vector<Eigen::Index> at;
+  Eigen::ArrayXd args(packed_end + kPacket);
+  for (Eigen::Index i = 0; i < packed_end; ++i) {
+    const double x = log_w(i) - m;
+    if (!kept(x)) continue;
+    args(Eigen::Index(at.size())) = x;
+    at.push_back(i);
+  }
+  const auto count = Eigen::Index(at.size());
+  const Eigen::Index whole = (count + kPacket - 1) / kPacket * kPacket;
+  args.segment(count, whole - count).setZero();
+  const Eigen::ArrayXd e = args.head(whole).exp();  // whole packets: Eigen's vectorised exp
+  for (Eigen::Index k = 0; k < count; ++k) w(at[std::size_t(k)]) = e(k);
+  for (Eigen::Index i = packed_end; i < n; ++i) {
+    const double x = log_w(i) - m;
+    if (kept(x)) w(i) = std::exp(x);
+  }
+  return w;
 }
 
 }  // namespace
@@ -28,7 +69,7 @@ double effectiveSampleSize(const Eigen::Ref<const Eigen::VectorXd>& log_w) {
   if (log_w.size() == 0) return 0.0;
   const double m = log_w.maxCoeff();
   if (!std::isfinite(m)) return 0.0;
-  const Eigen::ArrayXd w = (log_w.array() - m).exp();
+  const Eigen::ArrayXd w = weightsBelowMax(log_w, m);
   return w.sum() * w.sum() / w.square().sum();
 }
 
@@ -59,7 +100,7 @@ Estimate weightedIs(const Eigen::VectorXd& log_w, const Eigen::VectorXd& returns
   if (log_w.size() == 0) return e;
   const double m = log_w.maxCoeff();
   if (!std::isfinite(m)) return e;  // no usable weight: value undefined (NaN)
-  const Eigen::ArrayXd w = (log_w.array() - m).exp();
+  const Eigen::ArrayXd w = weightsBelowMax(log_w, m);
   const double sw = w.sum();
   e.value = (returns.array() * w).sum() / sw;
   e.ess = sw * sw / w.square().sum();

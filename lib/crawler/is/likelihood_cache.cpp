@@ -59,10 +59,13 @@ void LikelihoodCache::setEpisodes() {
   columns_.clear();
   rows_.clear();
   if (kernel_ != LikelihoodKernel::batch) return;
+  int longest = 0;
   for (std::size_t i = 0; i < episodes_.size(); ++i) {
     columns_.set(int(i), episodes_[i]);
     rows_.set(int(i), *policies_[i].batch);
+    longest = std::max(longest, episodes_[i].length());
   }
+  rows_.setPhaseSteps(longest);  // the rows' phases, once (PolicyRowStore::setPhaseSteps)
 }
 
 void LikelihoodCache::reserveSlots(int n) {
@@ -174,7 +177,9 @@ void LikelihoodCache::put(int slot, Eigen::VectorXd theta, core::Episode episode
   }
   if (kernel_ == LikelihoodKernel::batch) {
     columns_.set(slot, episodes_[std::size_t(slot)]);
-    rows_.set(slot, *policies_[std::size_t(slot)].batch);
+    rows_.set(slot, *policies_[std::size_t(slot)].batch);  // and its block's phases
+    const int m = episodes_[std::size_t(slot)].length();
+    if (m > rows_.phaseSteps()) rows_.setPhaseSteps(m);  // every block's, when episodes grow
   }
   returns_(slot) = episodes_[std::size_t(slot)].meanReward();
   // column: every other episode under the new policy
