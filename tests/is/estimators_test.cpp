@@ -267,6 +267,48 @@ TEST(Estimators, WeightsFarBelowTheLargestAreZeroAndTheValuesKeepTheirBits) {
   EXPECT_EQ(weightedIs(lw, r).ess, 1.0);
 }
 
+// The tempering's halvings answer from the weights near the largest where the answer is clear
+// (estimators.cpp); alpha and the value must be the plain bisection's, bit for bit.
+TEST(Estimators, TemperingGivesThePlainBisectionsBits) {
+  const double inf = std::numeric_limits<double>::infinity();
+  Rng rng(23);
+  int tempered_cases = 0;
+  for (const int k : {30, 1000}) {
+    for (const double spread : {20.0, 300.0, 3000.0}) {
+      for (const double target : {1.5, 3.0, 10.0}) {
+        for (int rep = 0; rep < 4; ++rep) {
+          Eigen::VectorXd lw(k), r(k);
+          for (int i = 0; i < k; ++i) {
+            // few near the top, most far below (as an archive's log weights are)
+            const double u = core::uniform01(rng);
+            lw(i) = -spread * std::sqrt(u) - 100.0;
+            r(i) = 2.0 * core::standardNormal(rng);
+          }
+          lw(3) = -inf;
+          const auto usable = lw.array() > -inf;
+          const auto tempered = [&](double alpha) -> Eigen::VectorXd {
+            return usable.select(alpha * lw.array(), -inf).matrix();
+          };
+          if (!(effectiveSampleSize(lw) < target)) continue;
+          ++tempered_cases;
+          double lo = 0.0, hi = 1.0;
+          for (int h = 0; h < 50; ++h) {
+            const double mid = 0.5 * (lo + hi);
+            (effectiveSampleSize(tempered(mid)) >= target ? lo : hi) = mid;
+          }
+          double alpha = -1.0;
+          const Estimate e = temperedWeightedIs(lw, r, target, &alpha);
+          EXPECT_EQ(alpha, lo) << k << " " << spread << " " << target << " " << rep;
+          const Estimate plain = weightedIs(tempered(lo), r);
+          EXPECT_EQ(e.value, plain.value);
+          EXPECT_EQ(e.ess, plain.ess);
+        }
+      }
+    }
+  }
+  EXPECT_GE(tempered_cases, 50);
+}
+
 TEST(Estimators, TemperedWeightsReachTheTargetEssWithTheLargestExponent) {
   // log weights spread over 60 nats: the plain weights sit on one episode
   Eigen::VectorXd lw(6), r(6);

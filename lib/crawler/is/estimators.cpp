@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -121,10 +123,49 @@ Estimate temperedWeightedIs(const Eigen::VectorXd& log_w, const Eigen::VectorXd&
   auto tempered = [&](double alpha) -> Eigen::VectorXd {
     return usable.select(alpha * log_w.array(), kNegInf).matrix();
   };
+  // Each halving asks whether effectiveSampleSize(tempered(mid)) >= target. Most answers are
+  // clear from the few largest weights: with the log weights sorted once, a halving adds
+  // w = exp(alpha l - alpha l_max) from the largest down (std::exp) and stops as soon as the
+  // answer is known. A weight no larger than all before it can only raise the ESS, so the ESS
+  // of the weights so far bounds it from below; the later weights are at most the last one, so
+  // (s1 + n w)^2 / s2 bounds it from above (n of them left). Weights more than kNearNats below
+  // the largest are left out (they add at most K e^-40 beside the largest weight, 1). These
+  // sums are within about 4 K 2^-53 of the full form's, relative (exp and sums of K terms
+  // round at about K 2^-53), so an answer is taken only when it is clear by 1e-9 + 64 K 2^-53;
+  // otherwise, as the halvings close in on the target, the full form is computed. Every answer,
+  // and with it alpha's bits, is the full form's (tested against the plain bisection).
+  constexpr double kNearNats = 40.0;
+  std::vector<double> sorted;
+  for (Eigen::Index i = 0; i < log_w.size(); ++i)
+    if (usable(i)) sorted.push_back(log_w(i));
+  std::sort(sorted.begin(), sorted.end(), std::greater<double>());
+  const double clear =
+      64.0 * double(sorted.size()) * std::numeric_limits<double>::epsilon() / 2.0;
+  const double above = target * (1.0 + clear), below = target * (1.0 - clear);
+  const auto reaches = [&](double alpha) {
+    // the full form's log weights are alpha * log_w and its maximum alpha * l_max, rounded the
+    // same way (alpha > 0: the rounded product is monotone in l)
+    const double top = alpha * sorted.front();
+    const std::size_t n = sorted.size();
+    double s1 = 0.0, s2 = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double d = alpha * sorted[k] - top;
+      if (d < -kNearNats) break;
+      const double w = std::exp(d);
+      s1 += w;
+      s2 += w * w;
+      if (s1 * s1 >= above * s2) return true;
+      const double high = s1 + double(n - 1 - k) * w;
+      if (high * high < below * s2) return false;
+    }
+    if (s1 * s1 >= above * s2) return true;
+    if (s1 * s1 < below * s2) return false;
+    return effectiveSampleSize(tempered(alpha)) >= target;
+  };
   double lo = 0.0, hi = 1.0;  // ESS at lo >= target > ESS at hi
   for (int k = 0; k < 50; ++k) {
     const double mid = 0.5 * (lo + hi);
-    (effectiveSampleSize(tempered(mid)) >= target ? lo : hi) = mid;
+    (reaches(mid) ? lo : hi) = mid;
   }
   if (alpha_out) *alpha_out = lo;
   return weightedIs(tempered(lo), returns);
