@@ -1,6 +1,6 @@
 # python3 table.py (any folder): the README's table of the 500-children variant, seed by seed
-# (seed1/ all eight robots, seed2/ and seed3/ the two small arms), the same robots pooled over
-# the seeds run, and bar.dat for bar.gp. Random search of the class: robots-fine at seed 1,
+# (seed1/ all eight robots; seed2/ and seed3/ the two small arms, seed2-others/ and
+# seed3-others/ the six others, where run), each robot pooled over the seeds run, and bar.dat for bar.gp. Random search of the class: robots-fine at seed 1,
 # robots-temper/seed2 and seed3 at seeds 2 and 3. Best class ceilings as in the README's
 # fine-class bar table (and robots-temper/table.py).
 import csv, math, os
@@ -13,17 +13,18 @@ V = 'ga-is-archive-confirm-r10-c500-fine'
 RS = 'random-search-fine'
 
 
-def row(f, robot, method):
-    if not os.path.exists(f):
-        return None
-    for r in csv.DictReader(open(f)):
-        if r['robot'] == robot and r['method'] == method:
-            return float(r['final_mean']), float(r['final_sd']), int(r['trials'])
+def row(files, robot, method):
+    for f in [files] if isinstance(files, str) else files:
+        if not os.path.exists(f):
+            continue
+        for r in csv.DictReader(open(f)):
+            if r['robot'] == robot and r['method'] == method:
+                return float(r['final_mean']), float(r['final_sd']), int(r['trials'])
     return None
 
 
 seeds = [s for s in ('1', '2', '3') if os.path.exists(f'{here}/seed{s}/robots.csv')]
-src = {s: (f'{here}/seed{s}/robots.csv',
+src = {s: ([f'{here}/seed{s}/robots.csv', f'{here}/seed{s}-others/robots.csv'],
            f'{A}/robots-fine/robots.csv' if s == '1' else f'{A}/robots-temper/seed{s}/robots.csv')
        for s in seeds}
 met = {s: [0, 0] for s in seeds}
