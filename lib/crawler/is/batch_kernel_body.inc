@@ -317,7 +317,8 @@ void rows(const float* packed, int n, const EpisodeRow& episode, const float* ph
   for (int first = 0, b = 0; first < n; first += kLanes, ++b) {
     const float* blk = packed + std::size_t(b) * block_floats;
     const RowLanes src{episode, blk, blk + per_lane * kLanes};
-    const float* tab = tabled ? phases + std::size_t(b) * std::size_t(rowPhaseFloats(tabled)) : nullptr;
+    const float* tab =
+        tabled ? phases + std::size_t(b) * std::size_t(rowPhaseFloats(tabled)) : nullptr;
     Running r;
     int factors = 0;
     Phase ph{};

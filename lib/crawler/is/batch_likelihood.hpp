@@ -75,7 +75,7 @@ class PolicyRowStore {
   // class.
   void setPhaseSteps(int steps);
   int phaseSteps() const { return phase_steps_; }
-  const float* phases() const { return phase_steps_ > 0 ? phases_.data() : nullptr; }
+  const float* phases() const { return periodic_ && phase_steps_ > 0 ? phases_.data() : nullptr; }
 
  private:
   void computePhases(std::size_t block);
