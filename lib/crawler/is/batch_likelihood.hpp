@@ -70,7 +70,7 @@ class PolicyRowStore {
   bool periodic() const { return periodic_; }  // the periodic class's layout
   // The periodic class's phases of every slot for the first `steps` decisions, computed once
   // here (and for a slot again when it is set) instead of in every row: for a 2-joint policy
-  // they are about a tenth of a row's work. Later decisions are computed in the row; the bits
+  // they were nearly half a row's work. Later decisions are computed in the row; the bits
   // are the same either way. 0 (the default, and after clear()): none. Ignored for the paper's
   // class.
   void setPhaseSteps(int steps);

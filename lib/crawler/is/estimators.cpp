@@ -131,9 +131,10 @@ Estimate temperedWeightedIs(const Eigen::VectorXd& log_w, const Eigen::VectorXd&
   // (s1 + n w)^2 / s2 bounds it from above (n of them left). Weights more than kNearNats below
   // the largest are left out (they add at most K e^-40 beside the largest weight, 1). These
   // sums are within about 4 K 2^-53 of the full form's, relative (exp and sums of K terms
-  // round at about K 2^-53), so an answer is taken only when it is clear by 1e-9 + 64 K 2^-53;
-  // otherwise, as the halvings close in on the target, the full form is computed. Every answer,
-  // and with it alpha's bits, is the full form's (tested against the plain bisection).
+  // round at about K 2^-53), so an answer is taken only when it is clear by 64 K 2^-53;
+  // otherwise, as the halvings close in on the target, the full form is computed (about 5 of
+  // the 50 halvings in BM_ArchiveFine). Every answer, and with it alpha's bits, is the full
+  // form's (tested against the plain bisection).
   constexpr double kNearNats = 40.0;
   std::vector<double> sorted;
   for (Eigen::Index i = 0; i < log_w.size(); ++i)
