@@ -40,8 +40,13 @@ std::string suiteScript(const ExperimentSuite& suite, const std::vector<SuiteRow
       "#9400d3 #009e73 #56b4e9 #e69f00 #d55e00 #0072b2 #cc79a7 #444488 #8c564b #bcbd22 #7f7f7f "
       "#17becf";
   const ExperimentConfig& c = suite.configs.front();
+  // Twelve colours; from the 13th method on they repeat with a hatched fill, and the figure
+  // widens so that a bar stays about as wide as with 12 methods (the robots preset has 19).
+  const std::size_t n = methods.size();
+  const std::size_t width = 1400 + (n > 12 ? 75 * (n - 12) : 0);
   std::ostringstream g;
-  g << "set terminal pngcairo noenhanced size 1400,650 font 'DejaVu Sans,10'\n"
+  g << "set terminal pngcairo noenhanced size " << width
+    << ",650 font 'DejaVu Sans,10'\n"
        "set output 'robots.png.tmp'\n"
        "set title \"Final value after "
     << c.steps << " env steps, mean of " << c.trials
@@ -59,9 +64,14 @@ std::string suiteScript(const ExperimentSuite& suite, const std::vector<SuiteRow
     << kColours
     << "'\n"
        "plot for [i=2:"
-    << methods.size() + 1
+    << std::min<std::size_t>(n, 12) + 1
     << "] 'robots.dat' using i:xtic(1) title columnheader(i) "
-       "lc rgb word(colours, (i - 2) % 12 + 1)\n";
+       "lc rgb word(colours, (i - 2) % 12 + 1)";
+  if (n > 12)
+    g << ", \\\n     for [i=14:" << n + 1
+      << "] 'robots.dat' using i:xtic(1) title columnheader(i) fs pattern 4 border "
+         "lc rgb word(colours, (i - 2) % 12 + 1)";
+  g << '\n';
   return g.str();
 }
 
