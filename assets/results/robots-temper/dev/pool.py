@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """The dev runs pooled: per robot and variant, mean +- sd at each seed and over both, and the
 lead over random search of the class in standard errors of the difference (Welch). Reads
-trials.csv (variants A-G and random search) and trials2.csv (H, I) beside this script."""
+trials.csv (variants A-G and random search), trials2.csv (H, I) and trials3.csv (J, K) beside
+this script."""
 import collections, csv, math, os
 
 here = os.path.dirname(os.path.abspath(__file__))
 d = collections.defaultdict(list)
-for name in ("trials.csv", "trials2.csv"):
+for name in ("trials.csv", "trials2.csv", "trials3.csv"):
     with open(os.path.join(here, name)) as f:
         for r in csv.DictReader(f):
             d[(int(r["seed"]), r["robot"], r["method"])].append(float(r["final_eval_mean"]))
