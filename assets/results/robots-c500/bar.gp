@@ -1,4 +1,4 @@
-# gnuplot bar.gp (in this folder): bar.png from bar.dat
+# gnuplot bar.gp (in this folder): bar.png from bar.dat (both written by robots-c500/table.py)
 set terminal pngcairo size 1100,440 font "sans,10"
 set output "bar.png"
 set title "Issue 24, first bar with one GA-IS variant on every robot (archive 1000, C = 500, confirm, recommend_ess 10), seeds run; bars: +- 1 SE"
