@@ -116,7 +116,7 @@ TEST(ExperimentSuite, ErrorsNameTheFileAndTheRobot) {
   expectError(R"({"robots": {"a": {"urdf": "u"}}, "methods": {}})", "robots.a: no methods");
 }
 
-TEST(ExperimentSuite, ShippedRobotsPresetRunsEveryMethodInBothClassesOnEveryShippedRobot) {
+TEST(ExperimentSuite, ShippedRobotsPresetRunsEveryMethodInEveryClassOnEveryShippedRobot) {
   const std::string dir = kSource + "/assets/experiments/";
   const ExperimentSuite s = loadExperimentSuite(dir + "robots.json");
   const ExperimentConfig f5 = loadExperimentConfig(dir + "figure5.json");
@@ -137,22 +137,63 @@ TEST(ExperimentSuite, ShippedRobotsPresetRunsEveryMethodInBothClassesOnEveryShip
     EXPECT_EQ(c.eval.every, f5.eval.every);
     EXPECT_EQ(c.eval.episodes, f5.eval.episodes);
     EXPECT_EQ(c.threshold_fraction, f5.threshold_fraction);
-    // six methods, each in the paper's class and in the periodic one
-    std::map<std::string, int> kinds;
-    int periodic = 0;
+    // six methods in each of the three classes, and the fine class's best GA-IS variant
+    std::map<std::string, int> kinds, classes;
     for (const MethodSpec& m : c.methods) {
       ++kinds[m.config.method()];
-      periodic += m.policy_class == &policy::findPolicyClass("periodic-gaussian");
+      ++classes[m.policy_class->name()];
     }
-    EXPECT_EQ(c.methods.size(), 12u);
-    EXPECT_EQ(periodic, 6);
+    EXPECT_EQ(c.methods.size(), 19u);
+    EXPECT_EQ(classes, (std::map<std::string, int>{{"sigmoid-gaussian", 6},
+                                                   {"periodic-gaussian", 6},
+                                                   {"periodic-gaussian-fine", 7}}));
     EXPECT_EQ(kinds, (std::map<std::string, int>{
-                         {"ga-is", 4}, {"naive-ga", 2}, {"cmaes", 2}, {"xnes", 2},
-                         {"random-search", 2}}));
+                         {"ga-is", 7}, {"naive-ga", 3}, {"cmaes", 3}, {"xnes", 3},
+                         {"random-search", 3}}));
   }
   // the crawler's references are Figure 5's
   EXPECT_EQ(s.configs[0].gait, f5.gait);
   EXPECT_EQ(s.configs[0].ceiling, f5.ceiling);
+}
+
+// The preset's fine-class rows are the committed runs': each method has the settings of the
+// same-named method in the run that the README's tables come from, and the same protocol, so
+// those runs are the preset's rows bit for bit (a trial's seed is the experiment's seed and the
+// trial's number, whatever the other methods).
+TEST(ExperimentSuite, ShippedRobotsPresetsFineClassRowsAreTheCommittedRuns) {
+  const ExperimentSuite preset =
+      loadExperimentSuite(kSource + "/assets/experiments/robots.json");
+  const std::string results = kSource + "/assets/results/";
+  const ExperimentSuite fine = loadExperimentSuite(results + "robots-fine/robots-fine.json");
+  const ExperimentSuite variant = loadExperimentSuite(results + "robots-c500/robots-c500.json");
+  const auto find = [](const ExperimentConfig& c, const std::string& name) -> const MethodSpec* {
+    for (const MethodSpec& m : c.methods)
+      if (m.name == name) return &m;
+    return nullptr;
+  };
+  int compared = 0;
+  for (std::size_t k = 0; k < preset.configs.size(); ++k) {
+    const ExperimentConfig& c = preset.configs[k];
+    for (const ExperimentSuite* run : {&fine, &variant}) {
+      ASSERT_EQ(run->robots, preset.robots);
+      const ExperimentConfig& r = run->configs[k];
+      EXPECT_EQ(r.seed, c.seed);
+      EXPECT_EQ(r.trials, c.trials);
+      EXPECT_EQ(r.steps, c.steps);
+      EXPECT_EQ(r.eval.every, c.eval.every);
+      EXPECT_EQ(r.eval.episodes, c.eval.episodes);
+      EXPECT_EQ(r.eval.episode_steps, c.eval.episode_steps);
+      EXPECT_EQ(fs::canonical(r.urdf), fs::canonical(c.urdf));
+      for (const MethodSpec& m : r.methods) {
+        const MethodSpec* p = find(c, m.name);
+        ASSERT_NE(p, nullptr) << m.name << " is not in the preset";
+        EXPECT_EQ(p->policy_class, m.policy_class) << m.name;
+        EXPECT_EQ(io::methodToJson(p->config).dump(), io::methodToJson(m.config).dump()) << m.name;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 8 * 7);
 }
 
 MethodSpec spec(const std::string& name, const std::string& method, const char* cls) {
